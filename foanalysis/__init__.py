@@ -1,0 +1,45 @@
+"""foanalysis: fractional-order impedance control analysis.
+
+The public API is re-exported lazily: ``import foanalysis`` imports none of numpy, scipy,
+sympy, control or matplotlib; the first use of a name imports its module.
+"""
+import importlib
+
+__version__ = "0.1.0"
+
+# public name -> module that defines it (each module keeps an __all__)
+_LAZY = {
+    # errors / parameters
+    "FOAnalysisError": "errors",
+    "ParameterError": "errors",
+    "ParseError": "errors",
+    "StabilityWarning": "errors",
+    "ImpedanceParams": "params",
+    "ContactScenario": "params",
+    "PAPER_DEFAULT": "params",
+    "PAPER_SCENARIO": "params",
+    # fractional operators
+    "fractional_power": "fractional",
+    "gl_weights": "fractional",
+    "gl_derivative": "fractional",
+    "oustaloup": "fractional",
+    "refined_oustaloup": "fractional",
+    "oustaloup_zpk": "fractional",
+    "refined_oustaloup_zpk": "fractional",
+    "zpk_response": "fractional",
+}
+
+__all__ = sorted(_LAZY) + ["__version__"]
+
+
+def __getattr__(name):
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module 'foanalysis' has no attribute {name!r}")
+    value = getattr(importlib.import_module(f".{module}", __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return __all__

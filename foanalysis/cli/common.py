@@ -1,0 +1,64 @@
+"""Helpers shared by the CLI jobs: JSON output, stderr messages, list parsing, shared options."""
+import json
+import math
+import sys
+
+__all__ = ["emit_json", "info", "parse_float_list", "add_impedance_options", "to_jsonable"]
+
+
+def to_jsonable(obj):
+    """Convert numpy arrays/scalars (and NaN/inf -> None) into plain JSON values."""
+    try:
+        import numpy as np
+    except ImportError:  # pragma: no cover
+        np = None
+    if isinstance(obj, dict):
+        return {str(k): to_jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [to_jsonable(v) for v in obj]
+    if np is not None:
+        if isinstance(obj, np.ndarray):
+            return to_jsonable(obj.tolist())
+        if isinstance(obj, np.bool_):
+            return bool(obj)
+        if isinstance(obj, np.integer):
+            return int(obj)
+        if isinstance(obj, np.floating):
+            obj = float(obj)
+    if isinstance(obj, float):
+        return obj if math.isfinite(obj) else None
+    return obj
+
+
+def emit_json(obj):
+    """Print ``obj`` as the one JSON document on stdout."""
+    json.dump(to_jsonable(obj), sys.stdout, allow_nan=False)
+    sys.stdout.write("\n")
+
+
+def info(msg):
+    """Print a progress/table line on stderr (stdout is reserved for --json)."""
+    sys.stderr.write(f"{msg}\n")
+
+
+def parse_float_list(name, text):
+    """Parse ``"1.1,1.3"`` into floats; raise ParseError naming ``name`` on failure."""
+    from ..errors import ParseError, check_real
+
+    items = [t for t in str(text).replace(" ", "").split(",") if t]
+    if not items:
+        raise ParseError(f"{name} must be a comma-separated list of numbers, got {text!r}")
+    out = []
+    for t in items:
+        try:
+            v = float(t)
+        except ValueError:
+            raise ParseError(f"{name} must be a comma-separated list of numbers, got {t!r} in {text!r}") from None
+        out.append(check_real(name, v))
+    return out
+
+
+def add_impedance_options(parser, defaults=None):
+    """Add --m-d, --b-d options (paper Sec. 4.1 defaults)."""
+    parser.add_argument("--m-d", type=float, default=1.0, help="desired mass m_d (default 1)")
+    parser.add_argument("--b-d", type=float, default=44.0, help="desired damping b_d in N s/m (default 44)")

@@ -1,0 +1,13 @@
+"""`foanalysis derive`: not implemented yet."""
+
+
+def register(sub):
+    p = sub.add_parser("derive", help="(not implemented yet)")
+    p.set_defaults(func=run)
+
+
+def run(args):
+    import sys
+
+    sys.stderr.write("foanalysis derive: not implemented yet\n")
+    return 2

@@ -1,0 +1,13 @@
+"""`foanalysis quadruped`: not implemented yet."""
+
+
+def register(sub):
+    p = sub.add_parser("quadruped", help="(not implemented yet)")
+    p.set_defaults(func=run)
+
+
+def run(args):
+    import sys
+
+    sys.stderr.write("foanalysis quadruped: not implemented yet\n")
+    return 2

@@ -1,0 +1,13 @@
+"""`foanalysis stability`: not implemented yet."""
+
+
+def register(sub):
+    p = sub.add_parser("stability", help="(not implemented yet)")
+    p.set_defaults(func=run)
+
+
+def run(args):
+    import sys
+
+    sys.stderr.write("foanalysis stability: not implemented yet\n")
+    return 2

@@ -1,0 +1,101 @@
+"""Exception and warning types of foanalysis, and the validators that raise them.
+
+Every bad value raises an error that names the parameter, the value and the allowed
+range, so that the CLI can print it as one line (exit code 2).  Legal but unstable
+settings emit :class:`StabilityWarning` and still run.
+"""
+import math
+import numbers
+
+__all__ = [
+    "FOAnalysisError",
+    "ParameterError",
+    "ParseError",
+    "StabilityWarning",
+    "check_real",
+    "check_positive",
+    "check_range",
+    "check_int",
+]
+
+
+class FOAnalysisError(Exception):
+    """Base class of every error foanalysis raises on purpose."""
+
+
+class ParameterError(FOAnalysisError, ValueError):
+    """A parameter is outside its allowed range, or is NaN or infinite."""
+
+
+class ParseError(FOAnalysisError, ValueError):
+    """A text input (an FO polynomial, a list of numbers) cannot be parsed."""
+
+
+class StabilityWarning(UserWarning):
+    """A legal setting that the analysis predicts to be unstable."""
+
+
+def check_real(name, value):
+    """Return ``value`` as a finite float, or raise :class:`ParameterError`.
+
+    Parameters
+    ----------
+    name : str
+        Parameter name used in the message.
+    value : object
+        Value to check.
+
+    Raises
+    ------
+    ParameterError
+        If ``value`` is not a real number or is NaN/inf.
+    """
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        try:
+            value = float(value)
+        except (TypeError, ValueError):
+            raise ParameterError(f"{name} must be a real number, got {value!r}") from None
+    value = float(value)
+    if not math.isfinite(value):
+        raise ParameterError(f"{name} must be finite, got {value}")
+    return value
+
+
+def check_positive(name, value, allow_zero=False):
+    """Return ``value`` as a float if it is > 0 (or >= 0 with ``allow_zero``)."""
+    value = check_real(name, value)
+    if value < 0 or (value == 0 and not allow_zero):
+        rng = "[0, inf)" if allow_zero else "(0, inf)"
+        raise ParameterError(f"{name} must be in {rng}, got {value:g}")
+    return value
+
+
+def check_range(name, value, lo, hi, lo_open=True, hi_open=True, why=""):
+    """Return ``value`` as a float if it lies in the interval (lo, hi).
+
+    ``lo_open``/``hi_open`` choose open or closed ends; ``why`` is appended to the
+    message (for example ``"for the FO impedance"``).
+    """
+    value = check_real(name, value)
+    bad_lo = value <= lo if lo_open else value < lo
+    bad_hi = value >= hi if hi_open else value > hi
+    if bad_lo or bad_hi:
+        rng = f"{'(' if lo_open else '['}{lo:g}, {hi:g}{')' if hi_open else ']'}"
+        suffix = f" {why}" if why else ""
+        raise ParameterError(f"{name} must be in {rng}{suffix}, got {value:g}")
+    return value
+
+
+def check_int(name, value, lo=None, hi=None):
+    """Return ``value`` as an int in [lo, hi], or raise :class:`ParameterError`."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        if isinstance(value, numbers.Real) and float(value).is_integer():
+            value = int(value)
+        else:
+            raise ParameterError(f"{name} must be an integer, got {value!r}")
+    value = int(value)
+    if (lo is not None and value < lo) or (hi is not None and value > hi):
+        lo_s = "-inf" if lo is None else str(lo)
+        hi_s = "inf" if hi is None else str(hi)
+        raise ParameterError(f"{name} must be an integer in [{lo_s}, {hi_s}], got {value}")
+    return value

@@ -1,0 +1,277 @@
+"""Fractional operators: ``(jw)^alpha``, Grunwald-Letnikov weights and derivative, Oustaloup filters.
+
+Conventions
+-----------
+* ``(j w)^alpha`` is taken on the principal branch: ``|w|^alpha exp(+-j alpha pi/2)`` with the
+  sign of ``w`` (eq. 8).
+* Oustaloup filters use Oustaloup's ``2N+1`` zero/pole pairs, ``k = -N..N``:
+  ``w'_k = wb mu^((k+N+(1-r)/2)/(2N+1))`` (zeros), ``w_k = wb mu^((k+N+(1+r)/2)/(2N+1))``
+  (poles), ``mu = wh/wb``, gain ``wh^r``, for the fractional part ``r`` in (0, 1).  The
+  integer part of the order is split off exactly (``floor``): ``s^2.3 = s^2 * s^0.3`` and
+  ``s^-0.3 = s^-1 * s^0.7``, as exact zeros or poles at the origin.
+* The refined (modified) Oustaloup filter of Xue, Zhao & Chen (2006) multiplies the same
+  product by ``(d s^2 + b wh s) / (d (1-r) s^2 + b wh s + d r)`` with gain ``(d wh / b)^r``
+  (``b = 10``, ``d = 9``), exactly as published and as FOMCON's ``new_fod`` builds it.  Inside the
+  band that gain leaves a constant bias of ``20 r log10(d/b)`` dB (-0.27 dB at r = 0.3); the
+  comparison tables show it and ``normalise=True`` removes it.
+"""
+import math
+
+import numpy as np
+
+from .errors import ParameterError, check_int, check_positive, check_real
+
+__all__ = [
+    "fractional_power",
+    "gl_weights",
+    "gl_derivative",
+    "split_order",
+    "oustaloup_zpk",
+    "refined_oustaloup_zpk",
+    "oustaloup",
+    "refined_oustaloup",
+    "zpk_response",
+]
+
+
+def fractional_power(omega, alpha):
+    """Return ``(j omega)^alpha`` on the principal branch, vectorised.
+
+    Parameters
+    ----------
+    omega : array_like
+        Angular frequencies in rad/s (any sign).
+    alpha : float
+        Real order.
+
+    Returns
+    -------
+    ndarray of complex
+        ``|omega|^alpha exp(j sign(omega) alpha pi / 2)`` (eq. 8); 0 at ``omega = 0`` for
+        ``alpha > 0``.
+
+    Examples
+    --------
+    >>> fractional_power([1.0], 1.0)
+    array([0.+1.j])
+    """
+    omega = np.asarray(omega, dtype=float)
+    alpha = check_real("alpha", alpha)
+    # cos/sin of the exact angle avoid the rounding of (1j*w)**alpha near integer alpha.
+    angle = np.sign(omega) * alpha * math.pi / 2.0
+    with np.errstate(divide="ignore"):
+        mag = np.abs(omega) ** alpha
+    return mag * (np.cos(angle) + 1j * np.sin(angle))
+
+
+def gl_weights(alpha, n):
+    """Grunwald-Letnikov weights ``C_i^alpha = (-1)^i binom(alpha, i)``, i = 0..n-1 (eq. 2).
+
+    Parameters
+    ----------
+    alpha : float
+        Order (any real; negative orders give the GL integral).
+    n : int
+        Number of weights, >= 1.
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        ``C_0 = 1``, ``C_i = C_{i-1} (1 - (alpha + 1) / i)``.
+    """
+    alpha = check_real("alpha", alpha)
+    n = check_int("n", n, lo=1)
+    i = np.arange(1, n, dtype=float)
+    return np.concatenate(([1.0], np.cumprod(1.0 - (alpha + 1.0) / i)))
+
+
+def gl_derivative(y, alpha, h, memory=None):
+    """Grunwald-Letnikov derivative of order ``alpha`` at every sample (eq. 1), lower terminal t_0.
+
+    ``D^alpha y(t_n) ~ h^-alpha sum_{i=0}^{n} C_i^alpha y(t_{n-i})``, first-order accurate in
+    ``h`` for smooth ``y`` with ``y(t_0) = 0`` (O(h) in general).  Computed as a linear
+    (zero-padded) FFT convolution: O(N log N), no wrap-around.
+
+    Parameters
+    ----------
+    y : array_like, shape (N,)
+        Uniformly sampled signal, ``y[0]`` at the lower terminal.
+    alpha : float
+        Order.
+    h : float
+        Step, > 0.
+    memory : int, optional
+        Short-memory window length L (samples): only the last L samples are kept in the sum
+        (Podlubny's short-memory principle).  None (default) keeps the full memory.
+
+    Returns
+    -------
+    ndarray, shape (N,)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> t = np.linspace(0, 1, 1001)
+    >>> d = gl_derivative(t, 0.5, t[1])   # ~ 2 sqrt(t/pi)
+    >>> bool(abs(d[-1] - 2 / np.sqrt(np.pi)) < 1e-3)
+    True
+    """
+    from scipy.signal import fftconvolve
+
+    y = np.asarray(y, dtype=float)
+    if y.ndim != 1 or y.size == 0:
+        raise ParameterError(f"y must be a non-empty 1-D array, got shape {y.shape}")
+    if not np.all(np.isfinite(y)):
+        raise ParameterError("y must be finite, got NaN or inf")
+    h = check_positive("h", h)
+    n = y.size
+    length = n if memory is None else min(n, check_int("memory", memory, lo=1))
+    w = gl_weights(alpha, length)
+    if n * length < 4096:
+        conv = np.convolve(y, w)[:n]
+    else:
+        conv = fftconvolve(y, w)[:n]
+    return conv / h**alpha
+
+
+def split_order(r):
+    """Split ``r`` into ``(n, f)`` with integer ``n = floor(r)`` and ``f = r - n`` in [0, 1)."""
+    r = check_real("r", r)
+    n = math.floor(r)
+    f = r - n
+    if abs(f) < 1e-12 or abs(f - 1.0) < 1e-12:  # integer up to rounding
+        n, f = round(r), 0.0
+    return n, f
+
+
+def _check_band(wb, wh, N):
+    wb = check_positive("wb", wb)
+    wh = check_positive("wh", wh)
+    if wb >= wh:
+        raise ParameterError(f"band (wb, wh) must have wb < wh, got wb={wb:g} >= wh={wh:g}")
+    N = check_int("N", N, lo=1)
+    return wb, wh, N
+
+
+def _oustaloup_pairs(f, wb, wh, N):
+    """Zeros, poles (negative reals) of Oustaloup's product for fractional order f in (0, 1)."""
+    k = np.arange(-N, N + 1, dtype=float)
+    mu = wh / wb
+    zeros = -wb * mu ** ((k + N + 0.5 * (1.0 - f)) / (2 * N + 1))
+    poles = -wb * mu ** ((k + N + 0.5 * (1.0 + f)) / (2 * N + 1))
+    return zeros, poles
+
+
+def _with_integer_part(n, zeros, poles):
+    if n > 0:
+        zeros = np.concatenate((zeros, np.zeros(n)))
+    elif n < 0:
+        poles = np.concatenate((poles, np.zeros(-n)))
+    return zeros, poles
+
+
+def oustaloup_zpk(r, wb, wh, N):
+    """Zeros, poles and gain of Oustaloup's approximation of ``s^r`` on ``(wb, wh)``.
+
+    Parameters
+    ----------
+    r : float
+        Any real order; its integer part is exact (zeros/poles at 0).
+    wb, wh : float
+        Band edges in rad/s, ``0 < wb < wh``.
+    N : int
+        Order: ``2N+1`` zero/pole pairs, N >= 1.
+
+    Returns
+    -------
+    zeros, poles : ndarray
+    gain : float
+
+    Raises
+    ------
+    ParameterError
+        On ``wb >= wh``, ``N < 1``, or non-finite values.
+    """
+    wb, wh, N = _check_band(wb, wh, N)
+    n, f = split_order(r)
+    if f == 0.0:
+        zeros, poles, gain = np.empty(0), np.empty(0), 1.0
+    else:
+        zeros, poles = _oustaloup_pairs(f, wb, wh, N)
+        gain = wh**f
+    zeros, poles = _with_integer_part(n, zeros, poles)
+    return zeros, poles, float(gain)
+
+
+def refined_oustaloup_zpk(r, wb, wh, N, b=10.0, d=9.0, normalise=False):
+    """Zeros, poles and gain of the refined Oustaloup approximation of ``s^r`` (Xue et al. 2006).
+
+    ``s^f ~ (d wh / b)^f (d s^2 + b wh s) / (d (1-f) s^2 + b wh s + d f) prod (s + w'_k)/(s + w_k)``
+    for the fractional part ``f``; the integer part is exact.
+
+    Parameters
+    ----------
+    r, wb, wh, N
+        As in :func:`oustaloup_zpk`.
+    b, d : float
+        Weights, > 0 (defaults 10 and 9).
+    normalise : bool
+        If True, scale the gain by ``(b/d)^f`` so the mid-band gain is exact.
+
+    Returns
+    -------
+    zeros, poles : ndarray
+    gain : float
+    """
+    wb, wh, N = _check_band(wb, wh, N)
+    b = check_positive("b", b)
+    d = check_positive("d", d)
+    n, f = split_order(r)
+    if f == 0.0:
+        zeros, poles, gain = np.empty(0), np.empty(0), 1.0
+    else:
+        zeros, poles = _oustaloup_pairs(f, wb, wh, N)
+        # Second-order factor: numerator d s (s + b wh / d); denominator d(1-f) s^2 + b wh s + d f.
+        den_roots = np.roots([d * (1.0 - f), b * wh, d * f])
+        zeros = np.concatenate((zeros, [0.0, -b * wh / d]))
+        poles = np.concatenate((poles, den_roots.real if np.all(np.isreal(den_roots)) else den_roots))
+        gain = (d * wh / b) ** f * d / (d * (1.0 - f))
+        if normalise:
+            gain *= (b / d) ** f
+    zeros, poles = _with_integer_part(n, zeros, poles)
+    return zeros, poles, float(gain)
+
+
+def zpk_response(zeros, poles, gain, omega):
+    """Evaluate ``gain prod(jw - z) / prod(jw - p)`` on a frequency grid, vectorised.
+
+    Products of first-order factors keep full accuracy where expanded polynomial
+    coefficients of high order would not.
+    """
+    s = 1j * np.asarray(omega, dtype=float)[..., None]
+    num = np.prod(s - np.asarray(zeros)[None, :], axis=-1) if len(zeros) else 1.0
+    den = np.prod(s - np.asarray(poles)[None, :], axis=-1) if len(poles) else 1.0
+    return gain * num / den * np.ones(s.shape[:-1])
+
+
+def _to_tf(zeros, poles, gain, name):
+    import control
+
+    return control.zpk(zeros, poles, gain, name=name)
+
+
+def oustaloup(r, wb=1e-2, wh=1e3, N=5):
+    """Oustaloup's filter for ``s^r`` as a ``control.TransferFunction`` (see :func:`oustaloup_zpk`).
+
+    Examples
+    --------
+    >>> G = oustaloup(0.5, 1e-2, 1e2, 4)
+    >>> bool(abs(abs(G(1j)) - 1.0) < 1e-2)
+    True
+    """
+    return _to_tf(*oustaloup_zpk(r, wb, wh, N), name=f"oustaloup_s^{r:g}")
+
+
+def refined_oustaloup(r, wb=1e-2, wh=1e3, N=5, b=10.0, d=9.0, normalise=False):
+    """Refined Oustaloup filter for ``s^r`` as a ``control.TransferFunction``."""
+    return _to_tf(*refined_oustaloup_zpk(r, wb, wh, N, b, d, normalise), name=f"refined_oustaloup_s^{r:g}")
