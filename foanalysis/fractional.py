@@ -254,6 +254,11 @@ def zpk_response(zeros, poles, gain, omega):
     return gain * num / den * np.ones(s.shape[:-1])
 
 
+def _tf_name(kind, r):
+    # python-control forbids '.' in system names.
+    return f"{kind}_s^{r:g}".replace(".", "p")
+
+
 def _to_tf(zeros, poles, gain, name):
     import control
 
@@ -269,9 +274,9 @@ def oustaloup(r, wb=1e-2, wh=1e3, N=5):
     >>> bool(abs(abs(G(1j)) - 1.0) < 1e-2)
     True
     """
-    return _to_tf(*oustaloup_zpk(r, wb, wh, N), name=f"oustaloup_s^{r:g}")
+    return _to_tf(*oustaloup_zpk(r, wb, wh, N), name=_tf_name("oustaloup", r))
 
 
 def refined_oustaloup(r, wb=1e-2, wh=1e3, N=5, b=10.0, d=9.0, normalise=False):
     """Refined Oustaloup filter for ``s^r`` as a ``control.TransferFunction``."""
-    return _to_tf(*refined_oustaloup_zpk(r, wb, wh, N, b, d, normalise), name=f"refined_oustaloup_s^{r:g}")
+    return _to_tf(*refined_oustaloup_zpk(r, wb, wh, N, b, d, normalise), name=_tf_name("refined_oustaloup", r))

@@ -1,13 +1,88 @@
-"""`foanalysis bode`: not implemented yet."""
+"""`foanalysis bode`: exact FO admittance against Oustaloup, refined Oustaloup, eq. 9 and eq. 10 models."""
+import sys
+
+from .common import add_impedance_options, emit_json, info, parse_float_list
+
+__all__ = ["register", "run"]
 
 
 def register(sub):
-    p = sub.add_parser("bode", help="(not implemented yet)")
+    p = sub.add_parser(
+        "bode",
+        help="exact FO frequency response against its approximations, with error table and figure",
+        description="Bode of the admittance Y = 1/(m_d s^alpha + b_d (s + rho)) (eq. 6), exact (principal "
+        "branch) against Oustaloup, refined Oustaloup (b=10, d=9), the beta-mapped model (eq. 9) and the "
+        "filter of eq. 10, on one grid. Errors are over the printed grid (or --error-band).",
+    )
+    p.add_argument("--alpha", default="1.3", help="order(s) in (0, 2), comma-separated to overlay (default 1.3)")
+    add_impedance_options(p)
+    p.add_argument("--rho", type=float, default=0.0, help="constant damping compensation rho (default 0)")
+    p.add_argument("--band", nargs=2, type=float, metavar=("WB", "WH"), default=(1e-2, 1e3),
+                   help="Oustaloup band in rad/s (default 0.01 1000)")
+    p.add_argument("--order", type=int, default=5, help="Oustaloup order N, 2N+1 zero/pole pairs (default 5)")
+    p.add_argument("--omega-min", type=float, default=1e-2, help="grid start, rad/s (default 0.01)")
+    p.add_argument("--omega-max", type=float, default=1e4, help="grid end, rad/s (default 1e4)")
+    p.add_argument("--points", type=int, default=400, help="grid points, log-spaced (default 400)")
+    p.add_argument("--omega", default=None, help="explicit frequencies W1,W2,... (rad/s); overrides the grid")
+    p.add_argument("--error-band", nargs=2, type=float, metavar=("LO", "HI"), default=None,
+                   help="frequencies over which max/RMS errors are taken (default: the whole grid)")
+    p.add_argument("--tol-db", type=float, default=1.0, help="magnitude tolerance for the valid range (default 1 dB)")
+    p.add_argument("--tol-deg", type=float, default=5.0, help="phase tolerance for the valid range (default 5 deg)")
+    p.add_argument("--out", default="bode.png", help="figure file, .png/.svg/.pdf (default bode.png)")
+    p.add_argument("--no-plot", action="store_true", help="do not write the figure")
+    p.add_argument("--json", action="store_true", help="print the numbers as one JSON document on stdout")
     p.set_defaults(func=run)
 
 
-def run(args):
-    import sys
+def _table(comp):
+    lines = [f"alpha = {comp.params.alpha:g}: errors against the exact admittance "
+             f"over {comp.error_band[0]:g}-{comp.error_band[1]:g} rad/s",
+             f"  {'model':<18} {'max |dB|':>9} {'max |deg|':>10} {'rms dB':>8} {'rms deg':>8}  within {comp.tol_db:g} dB/{comp.tol_deg:g} deg"]
+    mx, rms, tol = comp.max_error(), comp.rms_error(), comp.within_tolerance()
+    for name in mx:
+        rng = tol[name]
+        rng_s = f"{rng[0]:.3g}-{rng[1]:.3g} rad/s" if rng else "nowhere"
+        lines.append(f"  {name:<18} {mx[name]['mag_db']:9.3g} {mx[name]['phase_deg']:10.3g} "
+                     f"{rms[name]['mag_db']:8.3g} {rms[name]['phase_deg']:8.3g}  {rng_s}")
+    return "\n".join(lines)
 
-    sys.stderr.write("foanalysis bode: not implemented yet\n")
-    return 2
+
+def run(args):
+    import numpy as np
+
+    from ..errors import ParameterError
+    from ..frequency import compare_bode, frequency_grid
+    from ..params import ImpedanceParams
+
+    alphas = parse_float_list("alpha", args.alpha)
+    for a in alphas:
+        if not 0 < a < 2:
+            raise ParameterError(f"alpha must be in (0, 2) for bode, got {a:g}")
+    if args.omega is not None:
+        omega = np.asarray(parse_float_list("omega", args.omega))
+    else:
+        omega = frequency_grid(args.omega_min, args.omega_max, args.points)
+    comps = []
+    for a in alphas:
+        params = ImpedanceParams(m_d=args.m_d, b_d=args.b_d, alpha=a, rho=args.rho)
+        comps.append(compare_bode(params, omega, band=tuple(args.band), order=args.order,
+                                  error_band=tuple(args.error_band) if args.error_band else None,
+                                  tol_db=args.tol_db, tol_deg=args.tol_deg))
+    out = sys.stderr if args.json else sys.stdout
+    for comp in comps:
+        for note in comp.notes:
+            info(f"note: {note}")
+        out.write(_table(comp) + "\n")
+    if not args.no_plot:
+        from ..plotting.bode import plot_bode_comparison
+
+        fig = plot_bode_comparison(comps)
+        try:
+            fig.savefig(args.out)
+        except (ValueError, OSError) as exc:
+            raise ParameterError(f"out must be a writable .png/.svg/.pdf path, got {args.out!r} ({exc})") from None
+        info(f"wrote {args.out}")
+    if args.json:
+        docs = [c.as_dict() for c in comps]
+        emit_json(docs[0] if len(docs) == 1 else docs)
+    return 0

@@ -1,0 +1,224 @@
+"""Exact FO admittance against its approximations on one frequency grid, with error figures.
+
+All responses are of the admittance ``Y = 1/Z`` (eq. 6), frequencies in rad/s.  The phase error
+is ``arg(Y_approx / Y_exact)`` in degrees (wrap-free), the magnitude error
+``20 log10 |Y_approx / Y_exact|`` in dB.
+"""
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .errors import ParameterError, check_int, check_positive, check_range
+from .params import ImpedanceParams
+
+__all__ = ["MODELS", "ModelResponse", "BodeComparison", "frequency_grid", "compare_bode"]
+
+MODELS = ("exact", "oustaloup", "refined_oustaloup", "beta_mapped", "eq10_implied")
+
+
+@dataclass
+class ModelResponse:
+    """One model on the grid: complex response, magnitude (dB), phase (deg), errors against exact."""
+
+    name: str
+    response: np.ndarray
+    mag_db: np.ndarray
+    phase_deg: np.ndarray
+    mag_err_db: np.ndarray
+    phase_err_deg: np.ndarray
+
+
+@dataclass
+class BodeComparison:
+    """Result of :func:`compare_bode`.
+
+    Attributes
+    ----------
+    params : ImpedanceParams
+    omega : ndarray
+        The grid, in the user's order.
+    band : (float, float)
+        Oustaloup band ``(wb, wh)``.
+    order : int
+        Oustaloup order N.
+    error_band : (float, float)
+        Frequencies over which max/RMS errors are taken (default: the whole grid).
+    models : dict of ModelResponse
+    notes : list of str
+        Models left out and why.
+    """
+
+    params: ImpedanceParams
+    omega: np.ndarray
+    band: tuple
+    order: int
+    error_band: tuple
+    tol_db: float
+    tol_deg: float
+    models: dict = field(default_factory=dict)
+    notes: list = field(default_factory=list)
+
+    def _mask(self):
+        lo, hi = self.error_band
+        return (self.omega >= lo) & (self.omega <= hi)
+
+    def max_error(self):
+        """``{model: {"mag_db": max |err|, "phase_deg": max |err|}}`` over the error band."""
+        m = self._mask()
+        return {
+            k: {"mag_db": float(np.max(np.abs(v.mag_err_db[m]))), "phase_deg": float(np.max(np.abs(v.phase_err_deg[m])))}
+            for k, v in self.models.items()
+            if k != "exact" and m.any()
+        }
+
+    def rms_error(self):
+        """``{model: {"mag_db": rms, "phase_deg": rms}}`` over the error band."""
+        m = self._mask()
+        return {
+            k: {
+                "mag_db": float(np.sqrt(np.mean(v.mag_err_db[m] ** 2))),
+                "phase_deg": float(np.sqrt(np.mean(v.phase_err_deg[m] ** 2))),
+            }
+            for k, v in self.models.items()
+            if k != "exact" and m.any()
+        }
+
+    def within_tolerance(self):
+        """Widest contiguous grid range (sorted in frequency) where both errors stay within tolerance.
+
+        Returns ``{model: [w_lo, w_hi]}`` or ``None`` for a model that never is.
+        """
+        order = np.argsort(self.omega)
+        w = self.omega[order]
+        out = {}
+        for k, v in self.models.items():
+            if k == "exact":
+                continue
+            ok = (np.abs(v.mag_err_db[order]) <= self.tol_db) & (np.abs(v.phase_err_deg[order]) <= self.tol_deg)
+            # Runs of True: starts where the padded mask rises, ends where it falls.
+            edges = np.diff(np.concatenate(([0], ok.astype(np.int8), [0])))
+            starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
+            best = None
+            if starts.size:
+                i = int(np.argmax(ends - starts))
+                best = [float(w[starts[i]]), float(w[ends[i] - 1])]
+            out[k] = best
+        return out
+
+    def as_dict(self):
+        """The document ``foanalysis bode --json`` prints for one alpha."""
+        return {
+            "alpha": self.params.alpha,
+            "params": self.params.as_dict(),
+            "band": list(self.band),
+            "order": self.order,
+            "error_band": list(self.error_band),
+            "tolerance": {"mag_db": self.tol_db, "phase_deg": self.tol_deg},
+            "omega": self.omega.tolist(),
+            "models": {k: {"mag_db": v.mag_db.tolist(), "phase_deg": v.phase_deg.tolist()} for k, v in self.models.items()},
+            "max_error": self.max_error(),
+            "rms_error": self.rms_error(),
+            "within_tolerance": self.within_tolerance(),
+            "notes": list(self.notes),
+        }
+
+
+def frequency_grid(omega_min=1e-2, omega_max=1e4, points=400):
+    """Logarithmic grid of ``points`` frequencies in [omega_min, omega_max] rad/s, validated."""
+    omega_min = check_positive("omega_min", omega_min)
+    omega_max = check_positive("omega_max", omega_max)
+    if omega_min >= omega_max:
+        raise ParameterError(f"omega_min must be < omega_max, got omega_min={omega_min:g} >= omega_max={omega_max:g}")
+    points = check_int("points", points, lo=2, hi=10_000_000)
+    return np.logspace(np.log10(omega_min), np.log10(omega_max), points)
+
+
+def _model(name, resp, exact):
+    ratio = resp / exact
+    phase_exact = np.degrees(np.angle(exact))
+    err_deg = np.degrees(np.angle(ratio))
+    return ModelResponse(
+        name=name,
+        response=resp,
+        mag_db=20 * np.log10(np.abs(resp)),
+        phase_deg=phase_exact + err_deg,
+        mag_err_db=20 * np.log10(np.abs(ratio)),
+        phase_err_deg=err_deg,
+    )
+
+
+def compare_bode(params=None, omega=None, band=(1e-2, 1e3), order=5, error_band=None, tol_db=1.0, tol_deg=5.0,
+                 b=10.0, d=9.0):
+    """Compare the exact FO admittance with every approximation on one grid.
+
+    Parameters
+    ----------
+    params : ImpedanceParams, optional
+        Paper defaults (``m_d = 1, b_d = 44, alpha = 1.3, rho = 0``) when omitted.  ``alpha`` in (0, 2).
+    omega : array_like, optional
+        Frequencies in rad/s (> 0, finite), kept in the given order; default
+        :func:`frequency_grid`.
+    band : (float, float)
+        Oustaloup band ``(wb, wh)``, ``0 < wb < wh``.
+    order : int
+        Oustaloup order N >= 1 (``2N+1`` zero/pole pairs).
+    error_band : (float, float), optional
+        Frequencies over which max/RMS errors are taken; default the whole grid.
+    tol_db, tol_deg : float
+        Tolerances for :meth:`BodeComparison.within_tolerance`.
+    b, d : float
+        Refined-Oustaloup weights.
+
+    Returns
+    -------
+    BodeComparison
+        Models ``exact``, ``oustaloup``, ``refined_oustaloup`` and, for ``1 < alpha < 2``,
+        ``beta_mapped`` (eq. 9) and ``eq10_implied`` (eq. 10).
+
+    Raises
+    ------
+    ParameterError
+        On ``alpha`` outside (0, 2), a bad band, order, or grid.
+    """
+    from .fractional import zpk_response
+    from .impedance import approximate_admittance, beta_mapped_admittance, eq10_admittance, fo_admittance
+
+    p = ImpedanceParams() if params is None else params
+    check_range("alpha", p.alpha, 0, 2, why="for bode")
+    if omega is None:
+        omega = frequency_grid()
+    omega = np.asarray(omega, dtype=float).ravel()
+    if omega.size == 0 or not np.all(np.isfinite(omega)) or np.any(omega <= 0):
+        bad = omega[~(np.isfinite(omega) & (omega > 0))] if omega.size else omega
+        raise ParameterError(f"omega must be finite frequencies in (0, inf) rad/s, got {bad[:3].tolist()}")
+    wb, wh = (check_positive("wb", band[0]), check_positive("wh", band[1]))
+    if wb >= wh:
+        raise ParameterError(f"band (wb, wh) must have wb < wh, got wb={wb:g} >= wh={wh:g}")
+    order = check_int("order", order, lo=1, hi=200)
+    if error_band is None:
+        error_band = (float(omega.min()), float(omega.max()))
+    tol_db = check_positive("tol_db", tol_db)
+    tol_deg = check_positive("tol_deg", tol_deg)
+
+    exact = fo_admittance(omega, p)
+    result = BodeComparison(p, omega, (wb, wh), order, tuple(error_band), tol_db, tol_deg)
+    result.models["exact"] = _model("exact", exact, exact)
+    for method in ("oustaloup", "refined_oustaloup"):
+        approx = approximate_admittance(p, method, wb, wh, order, b, d)
+        result.models[method] = _model(method, approx.response(omega), exact)
+    if 1.0 < p.alpha < 2.0:
+        for name, sys in (("beta_mapped", beta_mapped_admittance(p)), ("eq10_implied", eq10_admittance(p))):
+            z, pl, k = sys.zeros(), sys.poles(), _tf_gain(sys)
+            result.models[name] = _model(name, zpk_response(z, pl, k, omega), exact)
+    else:
+        result.notes.append(
+            f"beta_mapped (eq. 9) and eq10_implied (eq. 10) exist only for 1 < alpha < 2; left out at alpha = {p.alpha:g}"
+        )
+    return result
+
+
+def _tf_gain(sys):
+    """Leading-coefficient gain of a SISO TransferFunction (ratio of leading coefficients)."""
+    num = np.trim_zeros(np.atleast_1d(sys.num[0][0]), "f")
+    den = np.trim_zeros(np.atleast_1d(sys.den[0][0]), "f")
+    return float(num[0] / den[0])

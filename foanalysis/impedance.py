@@ -1,0 +1,292 @@
+"""FO impedance and admittance (eq. 6, 8), their integer-order approximations (eq. 9, 10, Oustaloup).
+
+Conventions
+-----------
+* The impedance maps position to force, ``F = Z(s) X`` (position-based impedance control,
+  Sec. 2.2): ``Z(s) = m_d s^alpha + b_d (s + rho)`` (eq. 6) with a constant compensation ``rho``;
+  the admittance is ``Y = 1/Z``.  Frequency responses are on the principal branch
+  ``(j w)^alpha = w^alpha e^{j alpha pi / 2}``.
+* Because ``Z`` maps position to force, ``Re Z(jw) = k - m w^2`` holds stiffness and inertia and
+  ``Im Z(jw) = b w`` holds damping.  Eq. 8 expands ``Z(jw)`` correctly, but the paper's reading of it
+  swaps the roles: it calls ``m_d w^alpha sin(alpha pi/2)`` the effective mass and
+  ``m_d w^alpha cos(alpha pi/2) + b_d (jw + rho)`` the effective damping.  Dimensionally and in the
+  limits (``alpha -> 2``: pure mass ``m_d``; ``alpha -> 1``: pure damping ``m_d``) the correct
+  quantities are :func:`effective_mass` ``= -m_d w^(alpha-2) cos(alpha pi/2)`` [kg] and
+  :func:`effective_damping` ``= b_d + m_d w^(alpha-1) sin(alpha pi/2)`` [N s/m].  The unit of
+  ``m_d`` is N s^alpha / m.
+"""
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import ParameterError, check_range
+from .fractional import (
+    fractional_power,
+    oustaloup_zpk,
+    refined_oustaloup_zpk,
+    split_order,
+    zpk_response,
+)
+from .params import ImpedanceParams
+
+__all__ = [
+    "fo_impedance",
+    "fo_admittance",
+    "fo_impedance_response",
+    "fo_admittance_response",
+    "effective_mass",
+    "effective_damping",
+    "effective_stiffness",
+    "paper_effective_mass",
+    "paper_effective_damping",
+    "beta_mapped_admittance",
+    "eq10_admittance",
+    "io_admittance",
+    "ApproximateAdmittance",
+    "approximate_admittance",
+]
+
+
+def _params(params):
+    return ImpedanceParams() if params is None else params
+
+
+def fo_impedance(omega, params=None):
+    """Exact ``Z(jw) = m_d (jw)^alpha + b_d (jw + rho)`` (eq. 6, 8) on a grid, vectorised."""
+    p = _params(params)
+    w = np.asarray(omega, dtype=float)
+    return p.m_d * fractional_power(w, p.alpha) + p.b_d * (1j * w + p.rho)
+
+
+def fo_admittance(omega, params=None):
+    """Exact ``Y(jw) = 1 / Z(jw)`` (eq. 6)."""
+    return 1.0 / fo_impedance(omega, params)
+
+
+def _frd(values, omega, name):
+    import control
+
+    return control.FrequencyResponseData(values, np.asarray(omega, dtype=float), name=name)
+
+
+def fo_impedance_response(omega, params=None):
+    """Exact FO impedance as a named ``control.FrequencyResponseData`` (``"Z_fo"``)."""
+    return _frd(fo_impedance(omega, params), omega, "Z_fo")
+
+
+def fo_admittance_response(omega, params=None):
+    """Exact FO admittance as a named ``control.FrequencyResponseData`` (``"Y_fo"``).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> Y = fo_admittance_response(np.logspace(-1, 3, 5))
+    >>> Y.name
+    'Y_fo'
+    """
+    return _frd(fo_admittance(omega, params), omega, "Y_fo")
+
+
+def effective_mass(omega, params=None):
+    """Frequency-dependent effective mass ``-m_d w^(alpha-2) cos(alpha pi/2)`` in kg.
+
+    From ``Re Z(jw) = -m_eff w^2 + b_d rho`` (eq. 8 read as a position-to-force impedance).
+    Equals ``m_d`` at ``alpha = 2`` and 0 at ``alpha = 1``.
+    """
+    p = _params(params)
+    w = np.asarray(omega, dtype=float)
+    return -p.m_d * w ** (p.alpha - 2.0) * math.cos(p.alpha * math.pi / 2.0)
+
+
+def effective_damping(omega, params=None):
+    """Frequency-dependent effective damping ``b_d + m_d w^(alpha-1) sin(alpha pi/2)`` in N s/m.
+
+    From ``Im Z(jw) = b_eff w`` (eq. 8).  Equals ``b_d`` at ``alpha = 2`` and ``b_d + m_d`` at
+    ``alpha = 1``.
+    """
+    p = _params(params)
+    w = np.asarray(omega, dtype=float)
+    return p.b_d + p.m_d * w ** (p.alpha - 1.0) * math.sin(p.alpha * math.pi / 2.0)
+
+
+def effective_stiffness(omega, params=None):
+    """Stiffness-like constant term ``b_d rho`` of ``Re Z`` in N/m (independent of w)."""
+    p = _params(params)
+    return p.b_d * p.rho + 0.0 * np.asarray(omega, dtype=float)
+
+
+def paper_effective_mass(omega, params=None):
+    """The paper's reading of eq. 8: "effective mass" ``m_d w^alpha sin(alpha pi/2)`` (N/m, not kg)."""
+    p = _params(params)
+    w = np.asarray(omega, dtype=float)
+    return p.m_d * w**p.alpha * math.sin(p.alpha * math.pi / 2.0)
+
+
+def paper_effective_damping(omega, params=None):
+    """The paper's reading of eq. 8: "effective damping" ``m_d w^alpha cos(alpha pi/2) + b_d (jw + rho)``.
+
+    Complex-valued, as printed.
+    """
+    p = _params(params)
+    w = np.asarray(omega, dtype=float)
+    return p.m_d * w**p.alpha * math.cos(p.alpha * math.pi / 2.0) + p.b_d * (1j * w + p.rho)
+
+
+def _require_beta_range(p, what):
+    check_range("alpha", p.alpha, 1, 2, why=f"for the {what} (beta = alpha - 1 in (0, 1))")
+    return p.alpha - 1.0
+
+
+def beta_mapped_admittance(params=None):
+    """The paper's beta-mapped admittance (eq. 9) as a ``control.TransferFunction``.
+
+    ``Y_9(s) = beta / (m_d s^2 + b_d (s + rho)) + (1 - beta) / (b_d (s + rho))``, ``beta = alpha - 1``.
+
+    Raises
+    ------
+    ParameterError
+        If ``alpha`` is not in (1, 2).
+    """
+    import control
+
+    p = _params(params)
+    beta = _require_beta_range(p, "beta-mapped model (eq. 9)")
+    second = control.tf([beta], [p.m_d, p.b_d, p.b_d * p.rho])
+    first = control.tf([1.0 - beta], [p.b_d, p.b_d * p.rho])
+    sys = control.minreal(second + first, verbose=False)
+    sys.name = "Y_eq9_beta_mapped"
+    return sys
+
+
+def eq10_admittance(params=None):
+    """Admittance implied by the time-domain law of eq. 10, as a ``control.TransferFunction``.
+
+    Eq. 10, ``e_f = (m_d/beta) e'' + b_d/(beta(1-beta)) (e' + rho)``, is one second-order filter:
+    ``Y_10(s) = beta (1-beta) / ((1-beta) m_d s^2 + b_d (s + rho))``.  It is not eq. 9 (a parallel
+    sum of two admittances); :mod:`foanalysis.frequency` shows the difference.
+    """
+    import control
+
+    p = _params(params)
+    beta = _require_beta_range(p, "eq. 10 model")
+    sys = control.tf([beta * (1.0 - beta)], [(1.0 - beta) * p.m_d, p.b_d, p.b_d * p.rho])
+    sys.name = "Y_eq10"
+    return sys
+
+
+def io_admittance(params=None, order=2):
+    """Integer-order admittance ``1 / (m_d s^order + b_d (s + rho) + k_d)`` (eq. 3, 5).
+
+    ``order`` is 1 or 2: the ``alpha -> 1`` and ``alpha -> 2`` limits of eq. 6 (with ``k_d = 0``).
+    """
+    import control
+
+    p = _params(params)
+    if order not in (1, 2):
+        raise ParameterError(f"order must be 1 or 2 for the integer-order admittance, got {order!r}")
+    den = np.zeros(order + 1)
+    den[0] += p.m_d
+    den[-2] += p.b_d
+    den[-1] += p.b_d * p.rho + p.k_d
+    sys = control.tf([1.0], den)
+    sys.name = f"Y_io{order}"
+    return sys
+
+
+@dataclass
+class ApproximateAdmittance:
+    """Admittance with ``s^alpha`` replaced by a rational filter, kept as zeros/poles/gain.
+
+    Attributes
+    ----------
+    name : str
+    zeros, poles : ndarray
+    gain : float
+    filter_zpk : tuple
+        The ``(zeros, poles, gain)`` of the filter of ``s^alpha`` that was substituted.
+    """
+
+    name: str
+    zeros: np.ndarray
+    poles: np.ndarray
+    gain: float
+    filter_zpk: tuple
+    params: ImpedanceParams
+
+    def response(self, omega):
+        """``1 / (m_d G(jw) + b_d (jw + rho))`` evaluated by direct substitution (full accuracy)."""
+        w = np.asarray(omega, dtype=float)
+        g = zpk_response(*self.filter_zpk, w)
+        return 1.0 / (self.params.m_d * g + self.params.b_d * (1j * w + self.params.rho))
+
+    @property
+    def tf(self):
+        """The admittance as a ``control.TransferFunction`` (built from zeros, poles, gain)."""
+        import control
+
+        return control.zpk(self.zeros, self.poles, self.gain, name=self.name)
+
+
+def _sections_ss(zeros, poles, gain):
+    """Biproper filter ``gain prod (s - z)/(s - p)`` as a cascade of first-order state-space sections."""
+    import control
+
+    sys = control.ss([], [], [], [[gain]])
+    for z, p in zip(zeros, poles):
+        # (s - z)/(s - p) = 1 + (p - z)/(s - p): a well-conditioned first-order section.
+        sys = control.series(sys, control.ss([[p]], [[1.0]], [[p - z]], [[1.0]]))
+    return sys
+
+
+def approximate_admittance(params=None, method="oustaloup", wb=1e-2, wh=1e3, N=5, b=10.0, d=9.0):
+    """FO admittance with ``s^alpha`` replaced by an Oustaloup-type filter (eq. 6).
+
+    Parameters
+    ----------
+    params : ImpedanceParams, optional
+        Paper defaults when omitted; ``alpha`` in (0, 2).
+    method : {"oustaloup", "refined_oustaloup"}
+    wb, wh, N : float, float, int
+        Filter band and order (``2N+1`` zero/pole pairs).
+    b, d : float
+        Weights of the refined filter.
+
+    Returns
+    -------
+    ApproximateAdmittance
+        Zeros/poles/gain of ``Y ~ 1/(m_d G(s) + b_d (s + rho))``.  The poles are computed as the
+        eigenvalues of a state-space realisation built from first-order sections (not by rooting a
+        high-degree polynomial), so N = 20 keeps full accuracy.
+    """
+    import control
+
+    p = _params(params)
+    check_range("alpha", p.alpha, 0, 2, why="for the Oustaloup-approximated admittance")
+    if method == "oustaloup":
+        fz, fp, fk = oustaloup_zpk(p.alpha, wb, wh, N)
+    elif method == "refined_oustaloup":
+        fz, fp, fk = refined_oustaloup_zpk(p.alpha, wb, wh, N, b, d)
+    else:
+        raise ParameterError(f"method must be one of 'oustaloup', 'refined_oustaloup', got {method!r}")
+    n_int, _ = split_order(p.alpha)
+    frac_zeros = fz[: len(fp)] if n_int >= 0 else fz
+    # Minimal realisations (no cancelling modes at s = 0), n = floor(alpha):
+    #   n = 0: Y = 1/(b_d s + b_d rho + m_d G_f)   = feedback(1/s, rho + (m_d/b_d) G_f) / b_d
+    #   n = 1: Y = 1/(s (b_d + m_d G_f) + b_d rho)  = feedback(series(feedback(1/b_d, m_d G_f), 1/s), b_d rho)
+    gf = _sections_ss(frac_zeros, fp, fk)
+    integ = control.ss([[0.0]], [[1.0]], [[1.0]], [[0.0]])
+    if n_int == 0:
+        closed = (1.0 / p.b_d) * control.feedback(integ, p.rho + (p.m_d / p.b_d) * gf)
+    else:
+        inner = control.feedback(control.ss([], [], [], [[1.0 / p.b_d]]), p.m_d * gf)
+        closed = control.feedback(control.series(inner, integ), p.b_d * p.rho)
+    poles = np.linalg.eigvals(closed.A)
+    zeros = np.asarray(fp, dtype=complex)
+    # Gain from one exact evaluation in the middle of the band.
+    w0 = math.sqrt(wb * wh)
+    filter_zpk = (fz, fp, fk)
+    model = ApproximateAdmittance(f"Y_{method}", zeros, poles, 1.0, filter_zpk, p)
+    ratio = model.response([w0])[0] / zpk_response(zeros, poles, 1.0, [w0])[0]
+    model.gain = float(ratio.real)
+    return model

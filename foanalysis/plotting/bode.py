@@ -1,0 +1,91 @@
+"""Bode figures of the exact FO admittance against its approximations (paper Fig. 2 analogue)."""
+import numpy as np
+
+__all__ = ["MODEL_STYLE", "plot_bode_comparison", "plot_error_atlas"]
+
+# One line style per model; one colour per alpha.
+MODEL_STYLE = {
+    "exact": dict(ls="-", lw=2.0, label="exact FO"),
+    "oustaloup": dict(ls="--", lw=1.2, label="Oustaloup"),
+    "refined_oustaloup": dict(ls="-.", lw=1.2, label="refined Oustaloup"),
+    "beta_mapped": dict(ls=":", lw=1.6, label="beta-mapped (eq. 9)"),
+    "eq10_implied": dict(ls=(0, (5, 1, 1, 1, 1, 1)), lw=1.0, label="eq. 10 filter"),
+}
+
+
+def plot_bode_comparison(comparisons, fig=None):
+    """Magnitude, phase, and their errors against the exact response, for one or several alphas.
+
+    Parameters
+    ----------
+    comparisons : BodeComparison or list of BodeComparison
+    fig : matplotlib.figure.Figure, optional
+        Drawn into (4 stacked axes); a new Figure is made when omitted.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from matplotlib.figure import Figure
+
+    if not isinstance(comparisons, (list, tuple)):
+        comparisons = [comparisons]
+    if fig is None:
+        fig = Figure(figsize=(8, 10), layout="constrained")
+    ax_mag, ax_ph, ax_emag, ax_eph = fig.subplots(4, 1, sharex=True)
+    colours = ["C0", "C1", "C2", "C3", "C4", "C5", "C6", "C7"]
+    for i, comp in enumerate(comparisons):
+        c = colours[i % len(colours)]
+        order = np.argsort(comp.omega)
+        w = comp.omega[order]
+        for name, model in comp.models.items():
+            style = dict(MODEL_STYLE[name])
+            label = f"{style.pop('label')}, alpha={comp.params.alpha:g}"
+            ax_mag.semilogx(w, model.mag_db[order], color=c, label=label, **style)
+            ax_ph.semilogx(w, model.phase_deg[order], color=c, **style)
+            if name != "exact":
+                ax_emag.semilogx(w, model.mag_err_db[order], color=c, **style)
+                ax_eph.semilogx(w, model.phase_err_deg[order], color=c, **style)
+        for ax in (ax_mag, ax_ph, ax_emag, ax_eph):
+            for edge in comp.band:
+                ax.axvline(edge, color="0.6", lw=0.6, ls="--")
+    ax_mag.set_ylabel("|Y| (dB re 1 m/N)")
+    ax_ph.set_ylabel("phase Y (deg)")
+    ax_emag.set_ylabel("magnitude error (dB)")
+    ax_eph.set_ylabel("phase error (deg)")
+    ax_eph.set_xlabel("frequency (rad/s)")
+    ax_mag.set_title("Admittance Y = 1/(m_d s^alpha + b_d (s + rho)): exact vs approximations "
+                     f"(band {comparisons[0].band[0]:g}-{comparisons[0].band[1]:g} rad/s, N={comparisons[0].order})",
+                     fontsize=9)
+    ax_mag.legend(fontsize=6, ncol=2)
+    for ax in (ax_mag, ax_ph, ax_emag, ax_eph):
+        ax.grid(True, which="both", alpha=0.3)
+    return fig
+
+
+def plot_error_atlas(atlas, fig=None):
+    """Max error against alpha and N for each approximation (heat maps), from an atlas dict.
+
+    ``atlas = {"alpha": [...], "order": [...], "models": {name: {"mag_db": 2-D, "phase_deg": 2-D}},
+    "band": [lo, hi]}`` with arrays of shape (len(order), len(alpha)); models that do not depend on
+    N (beta-mapped) are shown as one row repeated.
+    """
+    from matplotlib.figure import Figure
+
+    names = list(atlas["models"])
+    if fig is None:
+        fig = Figure(figsize=(3.2 * len(names), 5.5), layout="constrained")
+    axes = fig.subplots(2, len(names), squeeze=False)
+    alpha, order = np.asarray(atlas["alpha"]), np.asarray(atlas["order"])
+    for j, name in enumerate(names):
+        for i, key in enumerate(("mag_db", "phase_deg")):
+            ax = axes[i, j]
+            data = np.asarray(atlas["models"][name][key], dtype=float)
+            mesh = ax.pcolormesh(alpha, order, np.log10(np.maximum(data, 1e-6)), shading="nearest", cmap="viridis")
+            cb = fig.colorbar(mesh, ax=ax)
+            cb.set_label(f"log10 max |{key.replace('_', ' ')} error|", fontsize=7)
+            ax.set_xlabel("alpha")
+            ax.set_ylabel("order N")
+            ax.set_title(f"{name}: {'magnitude (dB)' if i == 0 else 'phase (deg)'}", fontsize=8)
+    fig.suptitle(f"Max error over {atlas['band'][0]:g}-{atlas['band'][1]:g} rad/s", fontsize=9)
+    return fig
