@@ -27,6 +27,11 @@ _LAZY = {
     "oustaloup_zpk": "fractional",
     "refined_oustaloup_zpk": "fractional",
     "zpk_response": "fractional",
+    # FO pseudo-polynomials, FO stability test, FO time responses
+    "parse_fo_poly": "fopoly",
+    "FOPoly": "fopoly",
+    "fo_stability": "fostability",
+    "FOStabilityResult": "fostability",
 }
 
 __all__ = sorted(_LAZY) + ["__version__"]
