@@ -1,0 +1,158 @@
+"""impedance.py and frequency.py against closed forms, limits, and eq. 8 term by term."""
+import math
+
+import mpmath as mp
+import numpy as np
+import pytest
+
+from foanalysis.errors import ParameterError
+from foanalysis.frequency import compare_bode, frequency_grid
+from foanalysis.impedance import (
+    approximate_admittance,
+    beta_mapped_admittance,
+    effective_damping,
+    effective_mass,
+    eq10_admittance,
+    fo_admittance,
+    fo_admittance_response,
+    fo_impedance,
+    io_admittance,
+    paper_effective_damping,
+    paper_effective_mass,
+)
+from foanalysis.params import ImpedanceParams
+
+W = np.logspace(-2, 4, 61)
+
+
+@pytest.mark.parametrize("alpha,rho", [(1.3, 0.0), (1.7, 2.5), (0.6, 1.0)])
+def test_impedance_against_mpmath(alpha, rho):
+    p = ImpedanceParams(m_d=1.5, b_d=44.0, alpha=alpha, rho=rho)
+    for w in (0.01, 3.0, 700.0):
+        s = mp.mpc(0, w)
+        exact = complex(p.m_d * mp.power(s, alpha) + p.b_d * (s + rho))
+        assert fo_impedance([w], p)[0] == pytest.approx(exact, rel=1e-13)
+
+
+def test_eq8_expansion_holds_term_by_term():
+    # Eq. 8: Z = m w^a cos(a pi/2) + b (jw + rho) + j m w^a sin(a pi/2): the printed expansion is right.
+    p = ImpedanceParams(alpha=1.3, rho=0.7)
+    printed = (p.m_d * W**p.alpha * math.cos(p.alpha * math.pi / 2) + p.b_d * (1j * W + p.rho)
+               + 1j * p.m_d * W**p.alpha * math.sin(p.alpha * math.pi / 2))
+    np.testing.assert_allclose(fo_impedance(W, p), printed, rtol=1e-13)
+    # ... and the paper's "effective mass + effective damping" split adds up to it too.
+    np.testing.assert_allclose(1j * paper_effective_mass(W, p) + paper_effective_damping(W, p), printed, rtol=1e-13)
+
+
+@pytest.mark.parametrize("alpha", [1.1, 1.3, 1.7, 1.95])
+def test_effective_mass_and_damping_reconstruct_Z(alpha):
+    # Position-to-force impedance: Re Z = -m_eff w^2 + b rho, Im Z = b_eff w.
+    p = ImpedanceParams(alpha=alpha, rho=0.4)
+    Z = fo_impedance(W, p)
+    np.testing.assert_allclose(Z.real, -effective_mass(W, p) * W**2 + p.b_d * p.rho, rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(Z.imag, effective_damping(W, p) * W, rtol=1e-12)
+
+
+def test_effective_mass_damping_limits():
+    p2, p1 = ImpedanceParams(alpha=2.0, m_d=1.7), ImpedanceParams(alpha=1.0, m_d=1.7)
+    np.testing.assert_allclose(effective_mass(W, p2), 1.7, rtol=1e-12)
+    np.testing.assert_allclose(effective_damping(W, p2), 44.0, rtol=1e-12)
+    np.testing.assert_allclose(effective_mass(W, p1), 0.0, atol=1e-12)
+    np.testing.assert_allclose(effective_damping(W, p1), 44.0 + 1.7, rtol=1e-12)
+    # The paper's "effective mass" has units of N/m (stiffness), not kg: at alpha = 2 it is 0.
+    np.testing.assert_allclose(paper_effective_mass(W, p2), 0.0, atol=1e-9 * W.max() ** 2)
+
+
+@pytest.mark.parametrize("order,alpha", [(2, 2.0), (1, 1.0)])
+def test_alpha_limits_recover_integer_order(order, alpha):
+    p = ImpedanceParams(alpha=alpha, rho=1.2)
+    io = io_admittance(ImpedanceParams(alpha=1.3, rho=1.2), order=2)
+    if order == 1:
+        expected = 1.0 / ((p.m_d + p.b_d) * 1j * W + p.b_d * p.rho)
+    else:
+        expected = io(1j * W)
+    np.testing.assert_allclose(fo_admittance(W, p), expected, rtol=1e-12)
+    # continuity: alpha -> limit
+    near = ImpedanceParams(alpha=alpha - 1e-7 if alpha == 2.0 else alpha + 1e-7, rho=1.2)
+    np.testing.assert_allclose(fo_admittance(W, near), expected, rtol=1e-4)
+
+
+def test_eq9_beta_limits():
+    s = 1j * W
+    hi = beta_mapped_admittance(ImpedanceParams(alpha=2 - 1e-9))(s)
+    lo = beta_mapped_admittance(ImpedanceParams(alpha=1 + 1e-9))(s)
+    np.testing.assert_allclose(hi, 1 / (s**2 + 44 * s), rtol=1e-6)   # beta -> 1: IO-AIC
+    np.testing.assert_allclose(lo, 1 / (44 * s), rtol=1e-6)          # beta -> 0: pure damper
+
+
+def test_eq9_and_eq10_closed_forms():
+    p = ImpedanceParams(alpha=1.3, rho=0.5)
+    s = 1j * W
+    beta = 0.3
+    eq9 = beta / (s**2 + 44 * (s + 0.5)) + (1 - beta) / (44 * (s + 0.5))
+    eq10 = 1 / ((1 / beta) * s**2 + 44 / (beta * (1 - beta)) * (s + 0.5))
+    np.testing.assert_allclose(beta_mapped_admittance(p)(s), eq9, rtol=1e-10)
+    np.testing.assert_allclose(eq10_admittance(p)(s), eq10, rtol=1e-10)
+    # eq. 10 is not the time-domain form of eq. 9: at low frequency they differ by beta(1-beta).
+    assert abs(eq10[0] / eq9[0]) == pytest.approx(beta * (1 - beta), rel=1e-2)
+
+
+@pytest.mark.parametrize("method", ["oustaloup", "refined_oustaloup"])
+@pytest.mark.parametrize("alpha,rho,N", [(1.3, 0.0, 5), (1.3, 2.0, 20), (1.9, 0.0, 20), (0.6, 1.5, 8)])
+def test_approximate_admittance_zpk_matches_substitution(method, alpha, rho, N):
+    p = ImpedanceParams(alpha=alpha, rho=rho)
+    A = approximate_admittance(p, method, 1e-2, 1e3, N)
+    direct = A.response(W)
+    np.testing.assert_allclose(A.tf(1j * W), direct, rtol=1e-6)
+    # In the band the approximation follows the exact admittance.
+    inner = (W > 1e-1) & (W < 1e2)
+    ratio = direct[inner] / fo_admittance(W[inner], p)
+    assert np.max(np.abs(20 * np.log10(np.abs(ratio)))) < 0.6
+
+
+def test_frd_is_named_and_consistent():
+    Y = fo_admittance_response(W)
+    assert Y.name == "Y_fo"
+    np.testing.assert_allclose(Y.complex.ravel(), fo_admittance(W), rtol=1e-14)
+
+
+def test_compare_bode_errors_and_grid_order():
+    omega = np.array([100.0, 1.0, 10.0])
+    comp = compare_bode(ImpedanceParams(alpha=1.5), omega)
+    assert comp.omega.tolist() == [100.0, 1.0, 10.0]
+    assert set(comp.models) == {"exact", "oustaloup", "refined_oustaloup", "beta_mapped", "eq10_implied"}
+    exact = fo_admittance(omega, ImpedanceParams(alpha=1.5))
+    b9 = beta_mapped_admittance(ImpedanceParams(alpha=1.5))(1j * omega)
+    err = 20 * np.log10(np.abs(b9 / exact))
+    assert comp.max_error()["beta_mapped"]["mag_db"] == pytest.approx(np.max(np.abs(err)), rel=1e-9)
+    assert comp.rms_error()["beta_mapped"]["mag_db"] == pytest.approx(np.sqrt(np.mean(err**2)), rel=1e-9)
+    np.testing.assert_allclose(comp.models["exact"].mag_db, 20 * np.log10(np.abs(exact)))
+
+
+def test_compare_bode_below_one_leaves_out_beta_models():
+    comp = compare_bode(ImpedanceParams(alpha=0.7), frequency_grid(1e-1, 1e2, 20))
+    assert "beta_mapped" not in comp.models and comp.notes
+
+
+def test_within_tolerance_range():
+    comp = compare_bode(ImpedanceParams(alpha=1.3), frequency_grid(1e-3, 1e5, 400), band=(1e-2, 1e3), order=5)
+    lo, hi = comp.within_tolerance()["oustaloup"]
+    assert lo <= 1e-1 and 1e2 <= hi <= 1e5
+
+
+@pytest.mark.parametrize("kw,match", [
+    (dict(band=(10, 1)), "wb < wh"),
+    (dict(order=0), "order"),
+    (dict(omega=[1.0, np.nan]), "omega"),
+    (dict(omega=[-1.0]), "omega"),
+])
+def test_compare_bode_bad_input(kw, match):
+    with pytest.raises(ParameterError, match=match):
+        compare_bode(**kw)
+
+
+def test_alpha_out_of_range_for_bode_and_beta_models():
+    with pytest.raises(ParameterError, match=r"alpha must be in \(0, 2\]"):
+        ImpedanceParams(alpha=2.4)
+    with pytest.raises(ParameterError, match=r"alpha must be in \(1, 2\)"):
+        beta_mapped_admittance(ImpedanceParams(alpha=0.8))
