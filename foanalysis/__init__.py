@@ -27,6 +27,17 @@ _LAZY = {
     "oustaloup_zpk": "fractional",
     "refined_oustaloup_zpk": "fractional",
     "zpk_response": "fractional",
+    # exact sampled-data stability, sigma bounds, stability regions
+    "spectral_radius": "stability",
+    "critical_sigma": "stability",
+    "state_matrix": "stability",
+    "characteristic_polynomial": "stability",
+    "sigma_bounds": "regions",
+    "SigmaBounds": "regions",
+    "s_domain_bounds": "regions",
+    "stability_region": "regions",
+    "StabilityRegion": "regions",
+    "plot_region": "plotting.stability",
     # FO pseudo-polynomials, FO stability test, FO time responses
     "parse_fo_poly": "fopoly",
     "FOPoly": "fopoly",

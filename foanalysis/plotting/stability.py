@@ -1,0 +1,78 @@
+"""Stability-region figure: exact spectral radius with the printed, derived and exact boundaries.
+
+Draws a :class:`foanalysis.regions.StabilityRegion`; computes nothing.
+"""
+import numpy as np
+
+__all__ = ["BOUNDARY_STYLE", "plot_region"]
+
+# Drawn in this order: the exact boundary underneath, thick, so that the dashed ones stay
+# visible where they coincide with it.
+BOUNDARY_STYLE = {
+    "sampled_exact": dict(color="black", ls="-", lw=3.0, label="exact sampled-data"),
+    "derived": dict(color="tab:orange", ls="--", lw=1.6, label="derived (corrected eq. 17-20)"),
+    "printed_eq20": dict(color="tab:red", ls=":", lw=2.0, label="printed eq. 20"),
+}
+
+
+def plot_region(result, ax=None, onsets=None):
+    """Draw a stability region: spectral radius map and the three sigma boundaries.
+
+    Parameters
+    ----------
+    result : StabilityRegion
+        From :func:`foanalysis.regions.stability_region`.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into; a new Agg :class:`~matplotlib.figure.Figure` is made when omitted.
+    onsets : sequence of (x, y), optional
+        Instability onsets found by simulation, overlaid as markers.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure holding the axes.
+    """
+    from matplotlib.colors import TwoSlopeNorm
+    from matplotlib.figure import Figure
+    from matplotlib.lines import Line2D
+
+    from ..regions import UNITS
+
+    if ax is None:
+        fig = Figure(figsize=(7, 5), layout="constrained")
+        ax = fig.add_subplot()
+    fig = ax.figure
+    rad = np.asarray(result.spectral_radius, dtype=float)
+    finite = rad[np.isfinite(rad)]
+    lo = min(float(finite.min()), 0.999) if finite.size else 0.9
+    hi = max(min(float(finite.max()), 1.2), 1.001) if finite.size else 1.1
+    # Diverging map centred on |z| = 1: blue stable, red unstable.
+    mesh = ax.pcolormesh(result.x, result.y, np.clip(rad, lo, hi), shading="auto", cmap="RdBu_r",
+                         norm=TwoSlopeNorm(vcenter=1.0, vmin=lo, vmax=hi), rasterized=True)
+    fig.colorbar(mesh, ax=ax, label="spectral radius max|z| (exact, %s)" % result.method)
+    handles = []
+    for name, style in BOUNDARY_STYLE.items():
+        margin = result.margins.get(name)
+        if margin is None:
+            continue
+        style = dict(style)
+        label = style.pop("label")
+        if np.nanmin(margin) < 0 < np.nanmax(margin):
+            ax.contour(result.x, result.y, margin, levels=[0.0], colors=[style["color"]],
+                       linestyles=[style["ls"]], linewidths=[style["lw"]])
+        else:
+            label += " (outside the plot)"
+        handles.append(Line2D([], [], label=label, **style))
+    if onsets is not None and len(onsets):
+        pts = np.asarray(onsets, dtype=float).reshape(-1, 2)
+        handles.append(ax.plot(pts[:, 0], pts[:, 1], "o", mfc="none", mec="lime", mew=1.5, ms=6,
+                               label="simulated instability onset")[0])
+    ax.set_xlabel(UNITS[result.x_name])
+    ax.set_ylabel(UNITS[result.y_name])
+    fixed = ", ".join(f"{k}={v:g}" for k, v in result.fixed.items())
+    ax.set_title(f"Stability of the sampled adaptive loop (eq. 10-11), {result.update}-sample update\n"
+                 f"fixed: {fixed}", fontsize=8)
+    ax.set_xlim(result.x[0], result.x[-1])
+    ax.set_ylim(result.y[0], result.y[-1])
+    ax.legend(handles=handles, fontsize=7, loc="best", framealpha=0.85)
+    return fig
