@@ -11,7 +11,7 @@ import numpy as np
 from .errors import ParameterError, check_int, check_positive, check_range
 from .params import ImpedanceParams
 
-__all__ = ["MODELS", "ModelResponse", "BodeComparison", "frequency_grid", "compare_bode"]
+__all__ = ["MODELS", "ModelResponse", "BodeComparison", "frequency_grid", "compare_bode", "error_atlas"]
 
 MODELS = ("exact", "oustaloup", "refined_oustaloup", "beta_mapped", "eq10_implied")
 
@@ -222,3 +222,61 @@ def _tf_gain(sys):
     num = np.trim_zeros(np.atleast_1d(sys.num[0][0]), "f")
     den = np.trim_zeros(np.atleast_1d(sys.den[0][0]), "f")
     return float(num[0] / den[0])
+
+
+def error_atlas(alphas, orders, band=(1e-2, 1e3), error_band=(1e-1, 1e2), points=200, params=None):
+    """Max magnitude/phase error of each approximation against alpha and Oustaloup order N.
+
+    Parameters
+    ----------
+    alphas : sequence of float
+        Orders in (1, 2) (the beta-mapped model needs them).
+    orders : sequence of int
+        Oustaloup orders N.
+    band : (float, float)
+        Filter band ``(wb, wh)`` in rad/s.
+    error_band : (float, float)
+        Frequencies over which the max error is taken.
+    points : int
+        Log-spaced grid points in ``error_band``.
+    params : ImpedanceParams, optional
+        ``m_d, b_d, rho`` (alpha is overridden).
+
+    Returns
+    -------
+    dict
+        ``{"alpha": [...], "order": [...], "band": [...], "error_band": [...],
+        "models": {name: {"mag_db": [[...]], "phase_deg": [[...]]}}}``, arrays of shape
+        ``(len(orders), len(alphas))``; the beta-mapped model does not depend on N.
+    """
+    from .fractional import oustaloup_zpk, refined_oustaloup_zpk, zpk_response
+    from .impedance import fo_admittance
+
+    base = ImpedanceParams() if params is None else params
+    omega = frequency_grid(error_band[0], error_band[1], points)
+    s = 1j * omega
+    names = ("oustaloup", "refined_oustaloup", "beta_mapped")
+    out = {n: {"mag_db": np.zeros((len(orders), len(alphas))), "phase_deg": np.zeros((len(orders), len(alphas)))}
+           for n in names}
+    for j, a in enumerate(alphas):
+        p = base.replace(alpha=float(a))
+        check_range("alpha", p.alpha, 1, 2, why="for the error atlas")
+        exact = fo_admittance(omega, p)
+        beta = p.alpha - 1.0
+        y9 = beta / (p.m_d * s**2 + p.b_d * (s + p.rho)) + (1 - beta) / (p.b_d * (s + p.rho))
+        r9 = y9 / exact
+        out["beta_mapped"]["mag_db"][:, j] = np.max(np.abs(20 * np.log10(np.abs(r9))))
+        out["beta_mapped"]["phase_deg"][:, j] = np.max(np.abs(np.degrees(np.angle(r9))))
+        for i, N in enumerate(orders):
+            for name, builder in (("oustaloup", oustaloup_zpk), ("refined_oustaloup", refined_oustaloup_zpk)):
+                g = zpk_response(*builder(p.alpha, band[0], band[1], int(N)), omega)
+                ratio = (1.0 / (p.m_d * g + p.b_d * (s + p.rho))) / exact
+                out[name]["mag_db"][i, j] = np.max(np.abs(20 * np.log10(np.abs(ratio))))
+                out[name]["phase_deg"][i, j] = np.max(np.abs(np.degrees(np.angle(ratio))))
+    return {
+        "alpha": [float(a) for a in alphas],
+        "order": [int(n) for n in orders],
+        "band": [float(band[0]), float(band[1])],
+        "error_band": [float(error_band[0]), float(error_band[1])],
+        "models": {n: {k: v.tolist() for k, v in d.items()} for n, d in out.items()},
+    }

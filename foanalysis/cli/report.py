@@ -1,13 +1,41 @@
-"""`foanalysis report`: not implemented yet."""
+"""`foanalysis report`: build reports/ (index.md, figures, numbers.json) atomically."""
+from .common import emit_json
+
+__all__ = ["register", "run"]
 
 
 def register(sub):
-    p = sub.add_parser("report", help="(not implemented yet)")
+    p = sub.add_parser(
+        "report",
+        help="write reports/: the paper's figures and claims reproduced and checked",
+        description="Build the report (index.md, figures/, numbers.json) into a temporary folder and move it "
+        "into place only when complete. Progress on stderr.",
+    )
+    p.add_argument("--out", default="reports", help="destination folder (default reports)")
+    p.add_argument("--quick", action="store_true", help="coarser grids and shorter runs; every section kept")
+    p.add_argument("--only", default=None, help=argparse_hidden())
+    p.add_argument("--json", action="store_true", help="print numbers.json on stdout")
     p.set_defaults(func=run)
 
 
-def run(args):
-    import sys
+def argparse_hidden():
+    import argparse
 
-    sys.stderr.write("foanalysis report: not implemented yet\n")
-    return 2
+    return argparse.SUPPRESS
+
+
+def run(args):
+    from ..report import build_report
+    from ..report.build import SECTIONS
+    from ..errors import ParameterError
+
+    sections = None
+    if args.only:
+        sections = [s.strip() if s.strip().endswith("_section") else f"{s.strip()}_section" for s in args.only.split(",")]
+        unknown = [s for s in sections if s not in SECTIONS]
+        if unknown:
+            raise ParameterError(f"only must name sections among {', '.join(x[:-8] for x in SECTIONS)}, got {unknown}")
+    numbers = build_report(args.out, quick=args.quick, sections=sections)
+    if args.json:
+        emit_json(numbers)
+    return 0

@@ -1,7 +1,7 @@
 """Bode figures of the exact FO admittance against its approximations (paper Fig. 2 analogue)."""
 import numpy as np
 
-__all__ = ["MODEL_STYLE", "plot_bode_comparison", "plot_error_atlas"]
+__all__ = ["MODEL_STYLE", "plot_bode_comparison", "plot_error_atlas", "plot_effective_parameters"]
 
 # One line style per model; one colour per alpha.
 MODEL_STYLE = {
@@ -13,7 +13,7 @@ MODEL_STYLE = {
 }
 
 
-def plot_bode_comparison(comparisons, fig=None):
+def plot_bode_comparison(comparisons, fig=None, models=None):
     """Magnitude, phase, and their errors against the exact response, for one or several alphas.
 
     Parameters
@@ -21,6 +21,8 @@ def plot_bode_comparison(comparisons, fig=None):
     comparisons : BodeComparison or list of BodeComparison
     fig : matplotlib.figure.Figure, optional
         Drawn into (4 stacked axes); a new Figure is made when omitted.
+    models : sequence of str, optional
+        Models to draw (default: all in the comparison).
 
     Returns
     -------
@@ -39,6 +41,8 @@ def plot_bode_comparison(comparisons, fig=None):
         order = np.argsort(comp.omega)
         w = comp.omega[order]
         for name, model in comp.models.items():
+            if models is not None and name not in models:
+                continue
             style = dict(MODEL_STYLE[name])
             label = f"{style.pop('label')}, alpha={comp.params.alpha:g}"
             ax_mag.semilogx(w, model.mag_db[order], color=c, label=label, **style)
@@ -87,5 +91,36 @@ def plot_error_atlas(atlas, fig=None):
             ax.set_xlabel("alpha")
             ax.set_ylabel("order N")
             ax.set_title(f"{name}: {'magnitude (dB)' if i == 0 else 'phase (deg)'}", fontsize=8)
-    fig.suptitle(f"Max error over {atlas['band'][0]:g}-{atlas['band'][1]:g} rad/s", fontsize=9)
+    fig.suptitle(f"Max error over {atlas['error_band'][0]:g}-{atlas['error_band'][1]:g} rad/s "
+                 f"(filter band {atlas['band'][0]:g}-{atlas['band'][1]:g} rad/s)", fontsize=9)
+    return fig
+
+
+def plot_effective_parameters(data, fig=None):
+    """Effective mass and damping of the FO impedance against frequency, our reading and the paper's.
+
+    ``data = {"omega": [...], "alpha": [...], "mass": 2-D, "damping": 2-D, "paper_mass": 2-D}``
+    (rows per alpha), as built by the report from :mod:`foanalysis.impedance`.
+    """
+    from matplotlib.figure import Figure
+
+    if fig is None:
+        fig = Figure(figsize=(10, 3.8), layout="constrained")
+    ax_m, ax_b, ax_p = fig.subplots(1, 3)
+    w = np.asarray(data["omega"])
+    for i, a in enumerate(data["alpha"]):
+        c = f"C{i}"
+        ax_m.loglog(w, np.abs(data["mass"][i]), color=c, label=f"alpha={a:g}")
+        ax_b.semilogx(w, data["damping"][i], color=c)
+        ax_p.loglog(w, np.abs(data["paper_mass"][i]), color=c)
+    ax_m.set_title("effective mass -m_d w^(a-2) cos(a pi/2)", fontsize=8)
+    ax_m.set_ylabel("kg")
+    ax_b.set_title("effective damping b_d + m_d w^(a-1) sin(a pi/2)", fontsize=8)
+    ax_b.set_ylabel("N s/m")
+    ax_p.set_title("paper's 'effective mass' m_d w^a sin(a pi/2)", fontsize=8)
+    ax_p.set_ylabel("N/m (a stiffness, not a mass)")
+    for ax in (ax_m, ax_b, ax_p):
+        ax.set_xlabel("frequency (rad/s)")
+        ax.grid(True, which="both", alpha=0.3)
+    ax_m.legend(fontsize=7)
     return fig

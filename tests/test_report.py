@@ -1,0 +1,95 @@
+"""`foanalysis report --quick` into a temporary folder: links, numbers.json claims, atomic replacement."""
+import json
+import os
+import re
+
+import pytest
+
+from foanalysis.cli import main
+from foanalysis.report import build_report
+from foanalysis.report import build as build_mod
+
+
+@pytest.fixture(scope="module")
+def quick_report(tmp_path_factory):
+    out = tmp_path_factory.mktemp("rep") / "reports"
+    code = main(["report", "--quick", "--out", str(out)])
+    assert code == 0
+    return out
+
+
+def test_every_linked_figure_exists(quick_report):
+    text = (quick_report / "index.md").read_text()
+    links = re.findall(r"!\[([^\]]*)\]\(([^)]+)\)", text)
+    assert links, "the report links no figure"
+    for caption, rel in links:
+        assert caption.strip(), f"figure {rel} has no caption"
+        assert (quick_report / rel).is_file() and (quick_report / rel).stat().st_size > 1000, rel
+
+
+def test_numbers_json_holds_claims_table(quick_report):
+    numbers = json.loads((quick_report / "numbers.json").read_text())
+    claims = numbers["claims"]
+    assert len(claims) >= 5
+    for c in claims:
+        assert set(c) >= {"claim", "paper", "ours", "holds", "reason"}
+        assert c["holds"] in (True, False, None) and c["reason"]
+    text = (quick_report / "index.md").read_text()
+    # The claims table in index.md has one row per claim.
+    rows = [line for line in text.splitlines() if re.match(r"^\| \d+ \|", line)]
+    assert len(rows) == len(claims)
+
+
+def test_report_numbers_agree_with_the_library(quick_report):
+    from foanalysis.frequency import compare_bode
+    from foanalysis.report.frequency_section import BAND, ERROR_BAND
+
+    numbers = json.loads((quick_report / "numbers.json").read_text())
+    stated = numbers["sections"]["frequency"]["default_alpha_1.3"]["max_error"]["beta_mapped"]["mag_db"]
+    import numpy as np
+
+    comp = compare_bode(omega=np.logspace(np.log10(ERROR_BAND[0]), np.log10(ERROR_BAND[1]), 2000), band=BAND)
+    # a finer grid can only find an equal or slightly larger maximum
+    assert comp.max_error()["beta_mapped"]["mag_db"] == pytest.approx(stated, rel=0.05)
+
+
+def test_failure_midway_leaves_previous_report_intact(tmp_path, monkeypatch):
+    out = tmp_path / "reports"
+    out.mkdir()
+    (out / "index.md").write_text("previous report")
+
+    def boom(ctx):
+        raise RuntimeError("section failed")
+
+    import types
+
+    failing = types.SimpleNamespace(TITLE="failing", build=boom)
+    real_import = __import__("importlib").import_module
+
+    def fake_import(name, *a, **k):
+        if name.endswith("failing_section"):
+            return failing
+        return real_import(name, *a, **k)
+
+    monkeypatch.setattr("importlib.import_module", fake_import)
+    with pytest.raises(RuntimeError, match="section failed"):
+        build_report(str(out), quick=True, progress=lambda m: None,
+                     sections=["frequency_section", "failing_section"])
+    assert (out / "index.md").read_text() == "previous report"
+    assert sorted(os.listdir(tmp_path)) == ["reports"]  # no temporary folder left behind
+
+
+def test_report_is_deterministic(tmp_path):
+    a, b = tmp_path / "a", tmp_path / "b"
+    for d in (a, b):
+        build_report(str(d), quick=True, progress=lambda m: None, sections=["frequency_section"])
+    assert (a / "numbers.json").read_bytes() == (b / "numbers.json").read_bytes()
+    for f in sorted(os.listdir(a / "figures")):
+        assert (a / "figures" / f).read_bytes() == (b / "figures" / f).read_bytes(), f
+
+
+def test_report_bad_section_is_one_line_error(capsys, tmp_path):
+    code = main(["report", "--out", str(tmp_path / "r"), "--only", "nope"])
+    err = capsys.readouterr().err
+    assert code == 2 and "only must name sections" in err and len(err.strip().splitlines()) == 1
+    assert build_mod.SECTIONS[0] == "frequency_section"
