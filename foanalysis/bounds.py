@@ -7,20 +7,65 @@ ideal position tracking; ``c = f_d - f_e``.  The adaptive law (eq. 11) as printe
 With ``S(s) = sum_{n>=1} e^{-nTs}`` the characteristic equation is
 ``(1-beta) m_d s^2 + b_d s + beta(1-beta) k_e (1 + sigma S(s)) = 0``.
 
-The symbolic derivation that produces these formulas lives in ``derivations/`` and
-:mod:`foanalysis.symbolic`; the tests check both agree.
+The symbolic derivation that produces these formulas lives in :mod:`foanalysis.derivation`
+(Routh tables from :mod:`foanalysis.symbolic`); the tests check that both agree.
+
+Variants (other choices the paper leaves open):
+
+* ``sigma_bound_laurent``: the correct two-term Laurent expansion ``S ~ 1/(Ts) - 1/2``;
+* ``sigma_bound_integral_law``: a continuous-time integral law, ``S -> 1/(Ts)``;
+* ``sigma_bound_eq19_as_printed``: what eq. 19's first condition gives if taken literally;
+* ``exact_s_root_shift``: with the exact ``S = 1/(e^{Ts} - 1)`` the characteristic quasi-polynomial
+  has a root chain near ``s = 2 pi j k / T``; its real part is > 0 for every sigma > 0.
 """
 import numpy as np
 
-__all__ = ["sigma_bound_printed", "sigma_bound_derived"]
+from .errors import ParameterError
+
+__all__ = [
+    "sigma_bound_printed",
+    "sigma_bound_derived",
+    "sigma_bound_laurent",
+    "sigma_bound_integral_law",
+    "sigma_bound_eq19_as_printed",
+    "exact_s_root_shift",
+]
+
+
+def _arrays(**values):
+    """Convert to float arrays; each must be finite and > 0, and beta in (0, 1)."""
+    out = []
+    for name, v in values.items():
+        try:
+            a = np.asarray(v, dtype=float)
+        except (TypeError, ValueError):
+            raise ParameterError(f"{name} must be a real number or array, got {v!r}") from None
+        if not np.all(np.isfinite(a)):
+            raise ParameterError(f"{name} must be finite, got {v!r}")
+        if name == "beta":
+            if np.any((a <= 0) | (a >= 1)):
+                raise ParameterError(f"beta must be in (0, 1) (beta = alpha - 1), got {v!r}")
+        elif name == "sigma":
+            if np.any(a < 0):
+                raise ParameterError(f"sigma must be in [0, inf), got {v!r}")
+        elif np.any(a <= 0):
+            raise ParameterError(f"{name} must be in (0, inf), got {v!r}")
+        out.append(a)
+    return out
 
 
 def sigma_bound_printed(beta, T, m_d, b_d):
     """Upper bound on sigma as printed in eq. 20: ``b_d T beta (1-beta) / ((1-beta) m_d + b_d T)``.
 
-    Vectorised over numpy arrays (broadcasting).
+    It is the correct Routh consequence of the printed eq. 17 (whose sigma term lacks the
+    factor ``beta(1-beta)`` of eq. 11); 0.04219 at the Sec. 4.1 values.  Vectorised (broadcasting).
+
+    Raises
+    ------
+    ParameterError
+        Non-finite or non-positive values, or beta outside (0, 1).
     """
-    beta, T, m_d, b_d = (np.asarray(v, dtype=float) for v in (beta, T, m_d, b_d))
+    beta, T, m_d, b_d = _arrays(beta=beta, T=T, m_d=m_d, b_d=b_d)
     return b_d * T * beta * (1 - beta) / ((1 - beta) * m_d + b_d * T)
 
 
@@ -29,7 +74,56 @@ def sigma_bound_derived(beta, T, m_d, b_d):
 
     Characteristic polynomial ``(1-beta) m_d T s^3 + b_d T s^2 + beta(1-beta) k_e T (1-sigma) s
     + beta(1-beta) sigma k_e``; Routh gives ``0 < sigma < b_d T / ((1-beta) m_d + b_d T)``
-    (independent of k_e).  Vectorised.
+    (independent of k_e; 0.2009 at the Sec. 4.1 values).  Vectorised.
     """
-    beta, T, m_d, b_d = (np.asarray(v, dtype=float) for v in (beta, T, m_d, b_d))
+    beta, T, m_d, b_d = _arrays(beta=beta, T=T, m_d=m_d, b_d=b_d)
     return b_d * T / ((1 - beta) * m_d + b_d * T) + 0.0 * beta
+
+
+def sigma_bound_laurent(beta, T, m_d, b_d):
+    """Bound with ``S ~ 1/(Ts) - 1/2`` (Laurent series of ``1/(e^{Ts}-1)``): ``b_d T / ((1-beta) m_d + b_d T / 2)``.
+
+    Characteristic polynomial ``(1-beta) m_d T s^3 + b_d T s^2 + beta(1-beta) k_e T (1 - sigma/2) s
+    + beta(1-beta) sigma k_e``; 0.2234 at the Sec. 4.1 values.  Vectorised.
+    """
+    beta, T, m_d, b_d = _arrays(beta=beta, T=T, m_d=m_d, b_d=b_d)
+    return b_d * T / ((1 - beta) * m_d + 0.5 * b_d * T) + 0.0 * beta
+
+
+def sigma_bound_integral_law(beta, T, m_d, b_d):
+    """Bound for the continuous-time integral law ``rho' = sigma beta(1-beta) c / (b_d T)`` (``S -> 1/(Ts)``).
+
+    Characteristic polynomial ``(1-beta) m_d T s^3 + b_d T s^2 + beta(1-beta) k_e T s + beta(1-beta) sigma k_e``;
+    Routh gives ``sigma < b_d T / ((1-beta) m_d)`` (0.2514 at the Sec. 4.1 values).  Vectorised.
+    """
+    beta, T, m_d, b_d = _arrays(beta=beta, T=T, m_d=m_d, b_d=b_d)
+    return b_d * T / ((1 - beta) * m_d) + 0.0 * beta
+
+
+def sigma_bound_eq19_as_printed(beta, T, m_d, b_d, k_e):
+    """What eq. 19's first condition gives if read literally: ``b_d T beta(1-beta) / ((1-beta) m_d k_e + b_d T)``.
+
+    The print drops k_e from the ``b_d T^2`` term, so this bound (6.6e-6 at the Sec. 4.1 values) depends on k_e
+    and is dimensionally inconsistent; shown only to document the misprint.  Vectorised.
+    """
+    beta, T, m_d, b_d, k_e = _arrays(beta=beta, T=T, m_d=m_d, b_d=b_d, k_e=k_e)
+    return b_d * T * beta * (1 - beta) / ((1 - beta) * m_d * k_e + b_d * T)
+
+
+def exact_s_root_shift(sigma, beta, T, m_d, b_d, k_e, k=1):
+    """First-order real part of the root near ``s = 2 pi j k / T`` with the exact ``S = 1/(e^{Ts}-1)``.
+
+    The characteristic equation ``P(s) (e^{Ts} - 1) + sigma K = 0`` (``P = (1-beta) m_d s^2 + b_d s + K``,
+    ``K = beta(1-beta) k_e``) has, at sigma = 0, roots ``s_k = 2 pi j k / T`` on the imaginary axis.  For small
+    sigma they move by ``delta = -sigma K / (T P(s_k))``, whose real part
+    ``sigma K ((1-beta) m_d w_k^2 - K) / (T |P(j w_k)|^2)`` is positive for every sigma > 0 as soon as
+    ``w_k^2 > beta k_e / m_d``: the continuous-time delay-difference model (a neutral equation) is not
+    asymptotically stable for any sigma > 0.  Vectorised over all arguments.
+    """
+    sigma, beta, T, m_d, b_d, k_e = _arrays(sigma=sigma, beta=beta, T=T, m_d=m_d, b_d=b_d, k_e=k_e)
+    if int(k) != k or k < 1:
+        raise ParameterError(f"k must be an integer in [1, inf], got {k!r}")
+    K = beta * (1 - beta) * k_e
+    w = 2 * np.pi * k / T
+    P = (1 - beta) * m_d * (1j * w) ** 2 + b_d * 1j * w + K
+    return np.real(-sigma * K / (T * P))

@@ -1,0 +1,9 @@
+"""The paper's derivation chain (eq. 1-20) regenerated with sympy, printed beside derived.
+
+Modules: :mod:`.model` (symbols, sign convention, helpers), :mod:`.prelim` (eq. 1-9),
+:mod:`.chain` (eq. 10-20), :mod:`.variants` (sigma bounds under each choice),
+:mod:`.render` (the dict of ``foanalysis derive --json`` and the markdown).
+"""
+from .render import derivation_markdown, derivation_result, derivation_steps
+
+__all__ = ["derivation_result", "derivation_markdown", "derivation_steps"]

@@ -1,0 +1,138 @@
+"""Symbols, sign conventions and helpers shared by the derivation steps (eq. 1-20).
+
+Sign convention (the one that makes the printed adaptive law eq. 11 a negative feedback):
+
+* ``e_f = f_e - f_d`` in eq. 10 (measured minus desired force);
+* the environment is elastic, ``f_e = -k_e e`` (eq. 13), under ideal position tracking;
+* ``c = f_d - f_e`` and ``r = f_d - hat f_e`` (eq. 15), so ``e_f = -c``;
+* ``S(s) = sum_{n>=1} e^{-nTs}`` is the Laplace image of the accumulated compensation (eq. 16).
+
+Every symbol except ``s`` and ``t`` is positive; ``beta`` is in (0, 1) (Sec. 3.2).
+"""
+from dataclasses import dataclass, field
+
+import sympy as sp
+
+__all__ = ["SYM", "Step", "DEFAULTS", "K_E_VALUES", "same_equation", "is_zero", "laplace_image", "delay_sum"]
+
+_p = dict(positive=True)
+SYM = {
+    "m_d": sp.Symbol("m_d", **_p),
+    "b_d": sp.Symbol("b_d", **_p),
+    "k_d": sp.Symbol("k_d", **_p),
+    "k_e": sp.Symbol("k_e", **_p),
+    "T": sp.Symbol("T", **_p),
+    "sigma": sp.Symbol("sigma", **_p),
+    "beta": sp.Symbol("beta", **_p),
+    "alpha": sp.Symbol("alpha", **_p),
+    "omega": sp.Symbol("omega", **_p),
+    "rho": sp.Symbol("rho"),
+    "h": sp.Symbol("h", **_p),
+    "s": sp.Symbol("s"),
+    "t": sp.Symbol("t", real=True),
+    "S": sp.Symbol("S"),  # stands for sum_{n>=1} e^{-nTs}
+}
+
+# Sec. 4.1 values used for the numbers (k_e: mean of 8000 + 800 sin(pi t / 2)).
+DEFAULTS = {"m_d": 1.0, "b_d": 44.0, "beta": 0.3, "T": 0.004, "k_e": 8000.0}
+# The stiffness range of Sec. 4.1: min, mean and max of 8000 + 800 sin(pi t / 2).
+K_E_VALUES = (7200.0, 8000.0, 8800.0)
+PAPER_SIGMA_RANGE = (0.0, 0.05)
+
+
+@dataclass
+class Step:
+    """One printed equation next to our own derivation of it.
+
+    Attributes
+    ----------
+    equation : str
+        Bare equation number, e.g. ``"17"``.
+    title : str
+        What the step does.
+    printed : sympy object
+        The equation as printed, entered verbatim (an expression means ``expr = 0`` or the
+        right-hand side, as the note says).
+    derived : sympy object
+        Our derivation of the same quantity.
+    agrees : bool
+        Whether printed and derived are the same (exact sympy check).
+    note : str
+        How it was checked; if it differs, by how much and why.
+    kind : str
+        ``"derivation"``, ``"definition"`` (a model choice, checked for consistency only) or
+        ``"approximation"``.
+    difference : sympy object or None
+        ``printed - derived`` (or the relevant discrepancy) when they differ.
+    erratum : dict or None
+        ``{"printed", "correct", "evidence"}`` when the print is wrong.
+    """
+
+    equation: str
+    title: str
+    printed: object
+    derived: object
+    agrees: bool
+    note: str
+    kind: str = "derivation"
+    difference: object = None
+    erratum: dict = field(default=None)
+
+    def as_dict(self):
+        d = {
+            "equation": self.equation,
+            "title": self.title,
+            "kind": self.kind,
+            "printed": _text(self.printed),
+            "derived": _text(self.derived),
+            "agrees": bool(self.agrees),
+            "note": self.note,
+        }
+        if self.difference is not None:
+            d["difference"] = _text(self.difference)
+        return d
+
+
+def _text(obj):
+    if isinstance(obj, str):
+        return obj
+    if isinstance(obj, (list, tuple)):
+        return "; ".join(_text(o) for o in obj)
+    return sp.sstr(obj)
+
+
+def is_zero(expr):
+    """Exact zero test of a rational (or exp/ff-expanded) expression, without simplify."""
+    return sp.cancel(sp.expand(expr)) == 0
+
+
+def same_equation(a, b, *variables):
+    """True if ``a = 0`` and ``b = 0`` are the same equation: ``a/b`` free of ``variables``."""
+    ratio = sp.cancel(sp.together(a / b))
+    return ratio != 0 and not (ratio.free_symbols & set(variables))
+
+
+def delay_sum(fn, t, T, start, stop):
+    """``fn(t - start T) + ... + fn(t - stop T)`` written out (finite, since rho(0) = 0)."""
+    return sp.Add(*[fn(t - n * T) for n in range(start, stop + 1)])
+
+
+def laplace_image(expr, funcs, t, s, T):
+    """Laplace image of a linear delay-differential expression with zero initial conditions.
+
+    ``funcs`` maps an undefined function (``c``) to the symbol of its image (``C``):
+    ``d^k c/dt^k -> s^k C`` and ``c(t - nT) -> e^{-nTs} C``.  The mapping is the
+    differentiation and shift theorems, applied term by term.
+    """
+    reps = {}
+    for d in expr.atoms(sp.Derivative):
+        f = d.expr.func
+        if f in funcs:
+            reps[d] = s ** d.derivative_count * funcs[f]
+    expr = expr.xreplace(reps)
+    reps = {}
+    for a in expr.atoms(sp.core.function.AppliedUndef):
+        if a.func in funcs:
+            shift = sp.expand(t - a.args[0])  # = n T
+            reps[a] = sp.exp(-shift * s) * funcs[a.func]
+    return sp.expand(expr.xreplace(reps))
