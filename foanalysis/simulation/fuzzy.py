@@ -1,0 +1,110 @@
+"""Mamdani fuzzy scheduler of the update rate ``sigma`` (Sec. 3.4, Table 1, eq. 21-23), vectorised.
+
+Choices the paper leaves open (documented, not tuned):
+
+* **Universe.**  Inputs and output live on the fuzzy universe ``[-10, 10]`` ("a threshold of 10",
+  Sec. 3.4) with seven triangular sets NB, NM, NS, ZO, PS, PM, PB centred at ``-10, -20/3, ..., 10``,
+  each of half-width ``10/3`` (neighbours cross at 0.5; the outer sets peak at the universe edges).
+  Inputs are clipped to the universe, so NB/PB act as shoulders.
+* **Input scaling.**  ``x = 10 e_f / X_ef`` and ``dx = 10 de_f / X_def`` with ``X_ef = F_d = 30 N``
+  (the force error at first contact is ``-F_d``, so the largest error just reaches the edge) and
+  ``X_def = 10 F_d / s = 300 N/s`` (a 30 N change within ~0.1 s, the closed-loop contact time scale).
+* **Output mapping.**  Eq. 22-23 as printed (``sigma = (B_sigma/10) sigma*``) would map the
+  negative sets onto negative update rates, i.e. positive feedback.  Table 1 gives NB for large
+  errors (contact transient) and PB near zero error (steady tracking), matching Sec. 2.2's "low
+  update rate at contact, high in steady state", so we map NB..PB affinely onto
+  ``[0, sigma_max]``: ``sigma = sigma_max (sigma* + 10) / 20`` (i.e. ``Q_sigma = sigma_max/10`` of
+  eq. 22 applied to ``(sigma* + 10)/2``); sigma is clipped into ``[0, sigma_max]``.
+* **Defuzzification.**  ``"centroid"`` (default): Mamdani min implication, max aggregation, centre
+  of gravity of the aggregated set on a grid of ``n_grid`` points -- what the text says
+  ("center of gravity").  ``"weighted"``: eq. 21 as printed, a weighted average of the output-set
+  centres with rule weights ``A_j(e_f) B_j(de_f)`` (product).  We default to the centroid because the
+  text names it and because eq. 21 is not a centre of gravity of any set.
+"""
+import numpy as np
+
+from ..errors import ParameterError, check_int, check_positive
+
+__all__ = ["LABELS", "RULE_TABLE", "CENTRES", "memberships", "FuzzyScheduler"]
+
+LABELS = ("NB", "NM", "NS", "ZO", "PS", "PM", "PB")
+CENTRES = np.linspace(-10.0, 10.0, 7)
+_HALF_WIDTH = 10.0 / 3.0
+
+# Table 1 exactly as printed: rows e_f NB..PB, columns de_f NB..PB.
+RULE_TABLE = (
+    ("NB", "NB", "NM", "PM", "NM", "NB", "NB"),
+    ("NB", "NB", "NM", "PM", "NM", "NB", "NB"),
+    ("NM", "NM", "NS", "PS", "NS", "NM", "NM"),
+    ("NM", "ZO", "PM", "PB", "PM", "ZO", "NM"),
+    ("NM", "NM", "NS", "PS", "NS", "NM", "NM"),
+    ("NB", "NB", "NM", "PM", "NM", "NB", "NB"),
+    ("NB", "NB", "NM", "PM", "NM", "NB", "NB"),
+)
+_RULE_IDX = np.array([[LABELS.index(c) for c in row] for row in RULE_TABLE])
+
+
+def memberships(x):
+    """Grades of the seven triangular sets at ``x`` (clipped to [-10, 10]); shape ``x.shape + (7,)``."""
+    x = np.clip(np.asarray(x, dtype=float), -10.0, 10.0)
+    return np.clip(1.0 - np.abs(x[..., None] - CENTRES) / _HALF_WIDTH, 0.0, 1.0)
+
+
+class FuzzyScheduler:
+    """Table-1 scheduler ``sigma(e_f, de_f)`` in ``[0, sigma_max]`` (Sec. 3.4).
+
+    Parameters
+    ----------
+    sigma_max : float
+        Upper update rate (``--sigma`` of the fuzzy controllers), >= 0.
+    X_ef : float
+        Force-error scale in N (default 30).
+    X_def : float
+        Force-error-rate scale in N/s (default 300).
+    defuzz : {"centroid", "weighted"}
+        Centre of gravity (default) or eq. 21 weighted average.
+    n_grid : int
+        Points of the output universe for the centroid (default 201).
+
+    Examples
+    --------
+    >>> s = FuzzyScheduler(0.05)
+    >>> round(float(s(0.0, 0.0)), 4)   # ZO, ZO -> PB (with its NM/PM neighbours not firing)
+    0.0458
+    """
+
+    def __init__(self, sigma_max, X_ef=30.0, X_def=300.0, defuzz="centroid", n_grid=201):
+        self.sigma_max = check_positive("sigma_max", sigma_max, allow_zero=True)
+        self.X_ef = check_positive("X_ef", X_ef)
+        self.X_def = check_positive("X_def", X_def)
+        if defuzz not in ("centroid", "weighted"):
+            raise ParameterError(f"defuzz must be one of centroid, weighted, got {defuzz!r}")
+        self.defuzz = defuzz
+        self.grid = np.linspace(-10.0, 10.0, check_int("n_grid", n_grid, lo=3))
+        self._out_mf = memberships(self.grid).T  # (7, n_grid)
+
+    def firing(self, e_f, de_f):
+        """Rule strengths (min t-norm), shape ``(..., 7, 7)`` (rows e_f sets, columns de_f sets)."""
+        mu_e = memberships(10.0 * np.asarray(e_f, dtype=float) / self.X_ef)
+        mu_d = memberships(10.0 * np.asarray(de_f, dtype=float) / self.X_def)
+        if self.defuzz == "weighted":
+            return mu_e[..., :, None] * mu_d[..., None, :]
+        return np.minimum(mu_e[..., :, None], mu_d[..., None, :])
+
+    def crisp(self, e_f, de_f):
+        """Defuzzified output ``sigma*`` on the fuzzy universe [-10, 10]."""
+        w = self.firing(e_f, de_f)
+        flat = w.reshape(w.shape[:-2] + (49,))
+        if self.defuzz == "weighted":
+            c = CENTRES[_RULE_IDX.ravel()]
+            return np.sum(flat * c, axis=-1) / np.sum(flat, axis=-1)
+        # strength of each output set = max over the rules that conclude it
+        strength = np.stack([np.max(np.where(_RULE_IDX.ravel() == j, flat, 0.0), axis=-1)
+                             for j in range(7)], axis=-1)
+        agg = np.max(np.minimum(strength[..., :, None], self._out_mf), axis=-2)
+        return np.sum(agg * self.grid, axis=-1) / np.sum(agg, axis=-1)
+
+    def __call__(self, e_f, de_f):
+        """``sigma`` in ``[0, sigma_max]`` (eq. 22-23 with the affine map of the module docstring)."""
+        s_star = self.crisp(e_f, de_f)
+        return np.clip(self.sigma_max * (s_star + 10.0) / 20.0, 0.0, self.sigma_max)

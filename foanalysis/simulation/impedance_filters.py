@@ -1,0 +1,202 @@
+"""Discrete-time impedance filters of the position-based scheme, batched over parameter sets.
+
+Every filter maps the force input ``u = e_f - w`` (force error ``e_f = f_e - f_d`` minus the
+adaptive compensation force ``w``, see :mod:`foanalysis.simulation.loop`) to the position
+correction ``e``; the position command is ``x_c = x_r - e``.  State arrays carry a leading batch
+dimension ``B``.  All filters share one timing: the correction ``e_k`` applied over
+``[t_k, t_k+1)`` depends on inputs up to ``u_{k-1}`` (one-sample computation delay, as in the
+zero-order-hold model of the stability analysis).
+
+Realisations (``kind``)
+-----------------------
+``io``         ``m_d e'' + b_d e' + k_d e = u`` (eq. 3; eq. 5 with ``k_d = 0``), exact ZOH.
+``eq10``       ``(m_d/beta) e'' + b_d/(beta(1-beta)) e' + k_d e = u`` (eq. 10; ``k_d`` term added
+               for FO-IC), exact ZOH.  This is the filter the paper's stability derivation assumes.
+``beta``       eq. 9: ``e = [beta/(m_d s^2 + b_d s + k_d) + (1-beta)/(b_d s + k_d)] u``, two parallel
+               branches, exact ZOH.  (Eq. 9 and eq. 10 are different filters: see the tests.)
+``oustaloup``  ``m_d s^alpha e = m_d s^(alpha-1) (s e)`` with ``s^(alpha-1)`` replaced by Oustaloup's
+               filter (``foanalysis.fractional.oustaloup_zpk``), realised as a chain of first-order
+               sections ``(s - z)/(s - p)`` (bidiagonal state matrix, never polynomial
+               coefficients), closed with ``b_d e' + k_d e`` and discretised by exact ZOH (batched
+               matrix exponential of the well-conditioned section realisation).
+``gl``         ``m_d D^alpha e + b_d e' + k_d e = u`` with the Grunwald-Letnikov operator (eq. 1-2,
+               lower terminal t = 0 where e = 0) and a backward difference for ``e'``, solved
+               explicitly for the newest sample: ``m_d T^-alpha sum_i C_i e_{k+1-i} + b_d (e_{k+1}
+               - e_k)/T + k_d e_{k+1} = u_k``.  Full memory by default (O(k) per step), or a
+               short-memory window of ``memory`` samples.  First-order accurate in T.
+"""
+import numpy as np
+
+from ..errors import ParameterError, check_int, check_positive
+from ..fractional import gl_weights, oustaloup_zpk
+
+__all__ = ["REALISATIONS", "LinearFilter", "GLFilter", "make_filter", "zoh_discretise"]
+
+REALISATIONS = ("gl", "oustaloup", "beta", "eq10")
+
+
+def zoh_discretise(A, Bu, T):
+    """Exact zero-order-hold discretisation, batched: ``Phi = e^{AT}``, ``Gamma = int_0^T e^{As} ds Bu``.
+
+    Parameters
+    ----------
+    A : ndarray, shape (B, n, n)
+    Bu : ndarray, shape (B, n)
+    T : float
+
+    Returns
+    -------
+    Phi : ndarray, shape (B, n, n)
+    Gamma : ndarray, shape (B, n)
+    """
+    from scipy.linalg import expm
+
+    nb, n, _ = A.shape
+    aug = np.zeros((nb, n + 1, n + 1))
+    aug[:, :n, :n] = A * T
+    aug[:, :n, n] = Bu * T
+    E = expm(aug)  # batched over the leading axis
+    return E[:, :n, :n], E[:, :n, n]
+
+
+class LinearFilter:
+    """A batched linear filter ``x' = A x + Bu u``, ``e = C x``, discretised exactly (ZOH)."""
+
+    def __init__(self, A, Bu, C, T):
+        self.Phi, self.Gamma = zoh_discretise(A, Bu, T)
+        self.C = np.broadcast_to(np.asarray(C, dtype=float), Bu.shape).copy()
+        self.x = np.zeros(Bu.shape)
+
+    def output(self):
+        """Current correction ``e_k``, shape (B,)."""
+        return np.einsum("bn,bn->b", self.C, self.x)
+
+    def update(self, u):
+        """Advance one sample with ``u_k`` held over the period."""
+        self.x = np.einsum("bij,bj->bi", self.Phi, self.x) + self.Gamma * u[:, None]
+
+
+class GLFilter:
+    """Batched Grunwald-Letnikov realisation of ``m_d D^alpha e + b_d e' + k_d e = u`` (eq. 1-2, 6)."""
+
+    def __init__(self, m_d, b_d, k_d, alpha, T, n_steps, memory=None):
+        nb = m_d.shape[0]
+        length = n_steps + 2 if memory is None else min(n_steps + 2, check_int("memory", memory, lo=1) + 1)
+        # weights per batch member (alpha may differ): C_0..C_{length-1}
+        uniq, inv = np.unique(alpha, return_inverse=True)
+        table = np.stack([gl_weights(a, length) for a in uniq])
+        self.W = table[inv]  # (B, length)
+        self.L = length - 1  # number of past samples kept in the sum
+        self.scale = m_d * T ** (-alpha)
+        self.b_T = b_d / T
+        self.den = self.scale + self.b_T + k_d
+        self.E = np.zeros((nb, n_steps + 2))
+        self.k = 0
+
+    def output(self):
+        return self.E[:, self.k].copy()
+
+    def update(self, u):
+        k = self.k
+        n_past = min(k + 1, self.L)  # samples e_k, e_{k-1}, ... used with C_1, C_2, ...
+        past = self.E[:, k - n_past + 1:k + 1][:, ::-1]  # e_k, e_{k-1}, ...
+        hist = np.einsum("bi,bi->b", self.W[:, 1:n_past + 1], past)
+        self.E[:, k + 1] = (u - self.scale * hist + self.b_T * self.E[:, k]) / self.den
+        self.k = k + 1
+
+
+def _two_state(M, Bd, K):
+    nb = M.shape[0]
+    A = np.zeros((nb, 2, 2))
+    A[:, 0, 1] = 1.0
+    A[:, 1, 0] = -K / M
+    A[:, 1, 1] = -Bd / M
+    Bu = np.zeros((nb, 2))
+    Bu[:, 1] = 1.0 / M
+    return A, Bu, np.array([1.0, 0.0])
+
+
+def _beta_mapped(m_d, b_d, k_d, beta):
+    nb = m_d.shape[0]
+    A = np.zeros((nb, 3, 3))
+    A[:, 0, 1] = 1.0
+    A[:, 1, 0] = -k_d / m_d
+    A[:, 1, 1] = -b_d / m_d
+    A[:, 2, 2] = -k_d / b_d
+    Bu = np.stack([np.zeros(nb), beta / m_d, (1.0 - beta) / b_d], axis=1)
+    return A, Bu, np.array([1.0, 0.0, 1.0])
+
+
+def _oustaloup(m_d, b_d, k_d, alpha, band, N):
+    """State (e, xi_1..xi_n): xi' = A_o xi + 1 v, s^f v ~ g (v + d . xi), v = e'."""
+    nb = m_d.shape[0]
+    rows = []
+    for a in alpha:
+        f = a - 1.0
+        z, p, g = oustaloup_zpk(f, band[0], band[1], N)
+        rows.append((z, p, g))
+    n = 1 + rows[0][0].size
+    A = np.zeros((nb, n, n))
+    Bu = np.zeros((nb, n))
+    for b, (z, p, g) in enumerate(rows):
+        d = p - z
+        Ao = np.diag(p) + np.tril(np.ones((p.size, p.size)), -1) * d[None, :]
+        D = m_d[b] * g + b_d[b]
+        # v = (u - k_d e - m_d g d . xi) / D
+        v_row = np.concatenate(([-k_d[b] / D], -m_d[b] * g * d / D))
+        A[b, 0, :] = v_row
+        A[b, 1:, 1:] = Ao
+        A[b, 1:, :] += v_row[None, :]
+        Bu[b, :] = 1.0 / D
+    C = np.zeros(n)
+    C[0] = 1.0
+    return A, Bu, C
+
+
+def make_filter(kind, m_d, b_d, k_d, alpha, T, n_steps, memory=None, band=(1e-2, 1e3), N=5):
+    """Build a batched impedance filter.
+
+    Parameters
+    ----------
+    kind : {"io", "gl", "oustaloup", "beta", "eq10"}
+        Realisation (module docstring).
+    m_d, b_d, k_d, alpha : ndarray, shape (B,)
+        Impedance parameters per batch member; ``beta = alpha - 1``.
+    T : float
+        Sample period.
+    n_steps : int
+        Number of samples to be simulated (GL history length).
+    memory : int, optional
+        GL short-memory window in samples (None = full memory).
+    band : (float, float)
+        Oustaloup band ``(wb, wh)`` in rad/s; default (1e-2, 1e3) (Nyquist is pi/T = 785 rad/s).
+    N : int
+        Oustaloup order (2N+1 sections).
+
+    Returns
+    -------
+    LinearFilter or GLFilter
+
+    Raises
+    ------
+    ParameterError
+        Unknown ``kind``, or ``alpha`` outside (1, 2) for the beta-based forms.
+    """
+    T = check_positive("T", T)
+    m_d, b_d, k_d, alpha = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (m_d, b_d, k_d, alpha)))
+    m_d, b_d, k_d, alpha = (np.atleast_1d(v).astype(float) for v in (m_d, b_d, k_d, alpha))
+    if kind == "io":
+        return LinearFilter(*_two_state(m_d, b_d, k_d), T)
+    if kind == "gl":
+        return GLFilter(m_d, b_d, k_d, alpha, T, n_steps, memory)
+    if kind in ("beta", "eq10", "oustaloup"):
+        if np.any(alpha <= 1.0) or np.any(alpha >= 2.0):
+            bad = alpha[(alpha <= 1.0) | (alpha >= 2.0)][0]
+            raise ParameterError(f"alpha must be in (1, 2) for the {kind} realisation (beta = alpha - 1 in (0, 1)), got {bad:g}")
+        beta = alpha - 1.0
+        if kind == "eq10":
+            return LinearFilter(*_two_state(m_d / beta, b_d / (beta * (1.0 - beta)), k_d), T)
+        if kind == "beta":
+            return LinearFilter(*_beta_mapped(m_d, b_d, k_d, beta), T)
+        return LinearFilter(*_oustaloup(m_d, b_d, k_d, alpha, band, N), T)
+    raise ParameterError(f"realisation must be one of io, {', '.join(REALISATIONS)}, got {kind!r}")
