@@ -43,6 +43,9 @@ _LAZY = {
     "FOPoly": "fopoly",
     "fo_stability": "fostability",
     "FOStabilityResult": "fostability",
+    "step_response": "fotime",
+    "forced_response": "fotime",
+    "FOTimeResponse": "fotime",
 }
 
 __all__ = sorted(_LAZY) + ["__version__"]

@@ -1,0 +1,336 @@
+"""Time responses of FO transfer functions by the Grunwald-Letnikov scheme.
+
+The FO ODE ``sum_k a_k D^{alpha_k} y = sum_k b_k D^{beta_k} u`` (transfer function
+``num(s)/den(s)``, both FO pseudo-polynomials in the syntax of :mod:`foanalysis.fopoly`) with
+zero initial conditions (all memory starts at ``t = 0``) is discretised with the
+Grunwald-Letnikov operator of eq. 1-2 at every sample ``t_n = n h``::
+
+    sum_k a_k h^-alpha_k sum_{i<=n} C_i^{alpha_k} y_{n-i} = sum_k b_k h^-beta_k sum_{i<=n} C_i^{beta_k} u_{n-i}
+
+i.e. ``A * y = B * u`` (causal convolutions), a lower-triangular Toeplitz system.
+
+Solvers
+-------
+``method="fast"`` (default)
+    ``r = B * u`` by one FFT convolution, then ``A * y = r`` by divide and conquer (halves
+    coupled by FFT convolutions, 64-sample blocks solved densely): O(N log^2 N).  Newton
+    power-series inversion (O(N log N)) was rejected: numerically unstable for lightly
+    damped systems (see :func:`series_inverse`).
+``method="recursive"``
+    The full-memory recursion ``y_n = (r_n - sum_{i=1}^n A_i y_{n-i}) / A_0``: O(N^2), the
+    reference.  The two agree to ~1e-12 (tested to 1e-10).
+
+Accuracy
+--------
+First order in ``h`` at any fixed ``t > 0`` (measured: observed orders 0.99-1.00 for
+alpha = 0.5, 0.8, 1.3, 1.8 against Mittag-Leffler values, ``1/(s^alpha + 1)`` stepping to
+``1 - E_alpha(-t^alpha)``).  For ``alpha < 1`` the first samples carry an ``O(h^alpha)`` error
+(``y_0 = 1/(h^-alpha + 1) ~ h^alpha`` where the exact value is 0), so the max-norm error over
+the whole grid is ``O(h^min(alpha, 1))``.
+
+Round-off: both solvers are forward substitutions; their difference is bounded by
+``~eps ||A^{-1}||_1``, ~1e-12 for well-damped systems and ~1e-9 for lightly damped ones such
+as ``0.8 s^2.2 + 0.5 s^0.9 + 1`` at 5000 samples (the discrete system's conditioning, not the
+method).
+
+The step input is the Heaviside step with ``u(0) = 1``.
+"""
+import math
+import warnings
+from dataclasses import dataclass
+
+from .errors import ParameterError, StabilityWarning, check_int, check_positive
+from .fopoly import FOPoly, parse_fo_poly
+
+__all__ = ["FOTimeResponse", "step_response", "forced_response", "gl_system_sequence",
+           "series_inverse", "toeplitz_solve"]
+
+_MAX_SAMPLES = 20_000_000
+_METHODS = ("fast", "recursive")
+
+
+@dataclass
+class FOTimeResponse:
+    """Result of :func:`step_response` / :func:`forced_response`; unpacks as ``t, y``.
+
+    Attributes
+    ----------
+    t, y, u : ndarray
+        Time (s), output and input samples, ``t_n = n dt``.
+    num, den : FOPoly
+    dt : float
+    method : str
+    """
+
+    t: object
+    y: object
+    u: object
+    num: FOPoly
+    den: FOPoly
+    dt: float
+    method: str
+
+    def __iter__(self):
+        # python-control's TimeResponseData habit: ``t, y = step_response(...)``.
+        yield self.t
+        yield self.y
+
+    def as_dict(self):
+        return {"t": self.t, "y": self.y, "num": str(self.num), "den": str(self.den),
+                "dt": self.dt, "method": self.method,
+                "scheme": "Grunwald-Letnikov, full memory, first order in dt"}
+
+
+def gl_system_sequence(poly, n, h):
+    """The GL convolution sequence ``sum_k a_k h^-alpha_k C^{alpha_k}_i``, i < n, of a pseudo-polynomial.
+
+    Parameters
+    ----------
+    poly : str or FOPoly
+    n : int
+        Length.
+    h : float
+        Step, > 0.
+
+    Returns
+    -------
+    ndarray, shape (n,)
+    """
+    import numpy as np
+
+    from .fractional import gl_weights
+
+    p = parse_fo_poly(poly)
+    seq = np.zeros(n)
+    for o, c in p.terms:  # a handful of terms, each a vectorised weight sequence
+        seq += c * h ** (-float(o)) * gl_weights(float(o), n)
+    return seq
+
+
+def _conv(a, b, n):
+    """First ``n`` samples of the linear convolution ``a * b`` (zero-padded FFT)."""
+    import numpy as np
+
+    a = a[:n]
+    b = b[:n]
+    if a.size * b.size <= 4096:
+        return np.convolve(a, b)[:n]
+    size = 1 << (a.size + b.size - 2).bit_length()
+    return np.fft.irfft(np.fft.rfft(a, size) * np.fft.rfft(b, size), size)[:n]
+
+
+def series_inverse(a, n):
+    """First ``n`` coefficients of ``1 / a(x)`` (power series): the impulse response of ``A``.
+
+    Solved as ``a * g = delta`` by :func:`toeplitz_solve` (Newton's doubling iteration
+    ``g <- g (2 - a g)`` was tried first and is numerically unstable here: with FFT products,
+    its error is multiplied by ``||g||_1`` at every doubling, and for lightly damped FO
+    systems ``||g||_1 ~ 1e6`` -- it diverged for ``s^2 + 0.2 s + 1`` at 1000 samples).
+    """
+    import numpy as np
+
+    d = np.zeros(n)
+    d[0] = 1.0
+    return toeplitz_solve(np.asarray(a, dtype=float), d)
+
+
+_LEAF = 64
+
+
+def toeplitz_solve(A, r):
+    """Solve the lower-triangular Toeplitz system ``A * y = r`` (``y_n`` from ``r_0..r_n``).
+
+    Divide and conquer: solve the first half, subtract its effect on the second half with
+    one FFT convolution, solve the second half; blocks of 64 samples are solved densely.
+    O(N log^2 N) work, and round-off behaves like forward substitution (each ``y_n`` is
+    computed from its own residual), unlike power-series Newton inversion.
+
+    Parameters
+    ----------
+    A : ndarray, shape (>= N,)
+        First column of the Toeplitz matrix, ``A[0] != 0``.
+    r : ndarray, shape (N,)
+
+    Returns
+    -------
+    ndarray, shape (N,)
+    """
+    import numpy as np
+    from scipy.linalg import solve_triangular, toeplitz
+
+    r = np.array(r, dtype=float)
+    n = r.size
+    A = np.concatenate((A[:n], np.zeros(max(0, n - A.size))))
+    leaf = min(_LEAF, n)
+    T = toeplitz(A[:leaf], np.zeros(leaf))  # every leaf block has the same matrix
+    y = np.zeros(n)
+
+    def solve(lo, hi):
+        if hi - lo <= leaf:
+            k = hi - lo
+            y[lo:hi] = solve_triangular(T[:k, :k], r[lo:hi], lower=True, check_finite=False)
+            return
+        mid = (lo + hi) // 2
+        solve(lo, mid)
+        # effect of y[lo:mid] on r[mid:hi]: sum_j A[k - j] y[j]
+        r[mid:hi] -= _conv(A[: hi - lo], y[lo:mid], hi - lo)[mid - lo:]
+        solve(mid, hi)
+
+    solve(0, n)
+    return y
+
+
+def _recursive_solve(A, r):
+    """Full-memory recursion ``y_n = (r_n - sum_{i>=1} A_i y_{n-i}) / A_0``, O(N^2) reference."""
+    import numpy as np
+
+    n = r.size
+    y = np.zeros(n)
+    a_rev = A[::-1]  # a_rev[n-1-i] = A[i]: the history sum is one contiguous slice
+    for k in range(n):
+        hist = np.dot(a_rev[n - 1 - k: n - 1], y[:k]) if k else 0.0
+        y[k] = (r[k] - hist) / A[0]
+    return y
+
+
+def _check_time(t_end, dt):
+    t_end = check_positive("t_end", t_end)
+    dt = check_positive("dt", dt)
+    if dt > t_end:
+        raise ParameterError(f"dt must be in (0, t_end] = (0, {t_end:g}], got {dt:g}")
+    steps = t_end / dt
+    n = round(steps)
+    if abs(steps - n) > 1e-9 * max(1.0, steps):
+        raise ParameterError(f"t_end/dt must be an integer number of steps, got t_end/dt = {steps:.12g}")
+    if n + 1 > _MAX_SAMPLES:
+        raise ParameterError(f"t_end/dt + 1 must be at most {_MAX_SAMPLES} samples, got {n + 1}")
+    return t_end, dt, n
+
+
+def _check_system(num, den):
+    nump = parse_fo_poly(num)
+    denp = parse_fo_poly(den)
+    if nump.degree > denp.degree:
+        raise ParameterError(
+            f"num/den must be proper: highest order of num ({float(nump.degree):g}) must be <= "
+            f"that of den ({float(denp.degree):g})")
+    return nump, denp
+
+
+def _warn_if_unstable(denp):
+    from .fostability import argument_principle_test
+
+    ap = argument_principle_test(denp)
+    if not ap["stable"]:
+        if ap["n_unstable"] is None:
+            where = "a zero on the imaginary axis"
+        else:
+            where = f"{ap['n_unstable']} zero(s) with Re s >= 0"
+            if ap["zero_at_origin"]:
+                where += " (one at the branch point s = 0)"
+        warnings.warn(f"den = {denp} has {where} (argument principle): the response does not "
+                      "settle", StabilityWarning, stacklevel=3)
+
+
+def _solve(nump, denp, u, dt, method):
+    import numpy as np
+
+    if method not in _METHODS:
+        raise ParameterError(f"method must be one of {', '.join(_METHODS)}, got {method!r}")
+    n = u.size
+    A = gl_system_sequence(denp, n, dt)
+    if A[0] == 0.0 or abs(A[0]) < 1e-14 * np.abs(A[: min(n, 64)]).max():
+        raise ParameterError(
+            f"dt = {dt:g} makes the leading GL coefficient sum_k a_k dt^-alpha_k of den vanish; "
+            "choose another dt")
+    B = gl_system_sequence(nump, n, dt)
+    scale = A[0]  # normalise so that A[0] = 1: keeps FFT round-off relative to O(1) numbers
+    A = A / scale
+    r = _conv(B / scale, u, n)
+    if method == "fast":
+        return toeplitz_solve(A, r)
+    return _recursive_solve(A, r)
+
+
+def forced_response(num, den, t, u, method="fast"):
+    """Response of ``num(s)/den(s)`` to samples ``u`` on a uniform grid ``t`` (zero ICs).
+
+    Parameters
+    ----------
+    num, den : str or FOPoly
+        FO pseudo-polynomials, e.g. ``"1"`` and ``"s^1.3 + 1"``; ``den`` at least as high in
+        order as ``num``.
+    t : array_like, shape (N,)
+        Uniform times starting at 0.
+    u : array_like, shape (N,)
+        Input samples ``u(t_n)`` (finite).
+    method : {"fast", "recursive"}
+        O(N log N) Toeplitz solve (default) or the O(N^2) full-memory recursion.
+
+    Returns
+    -------
+    FOTimeResponse
+        Unpacks as ``t, y``.
+
+    Raises
+    ------
+    ParameterError
+        Non-uniform or non-zero-based ``t``, mismatched lengths, non-finite input, an
+        improper system, an unknown method.
+
+    Warns
+    -----
+    StabilityWarning
+        If ``den`` has zeros in ``Re s >= 0`` (the run still happens).
+    """
+    import numpy as np
+
+    nump, denp = _check_system(num, den)
+    t = np.asarray(t, dtype=float)
+    u = np.asarray(u, dtype=float)
+    if t.ndim != 1 or t.size < 2:
+        raise ParameterError(f"t must be a 1-D array of at least 2 times, got shape {t.shape}")
+    if u.shape != t.shape:
+        raise ParameterError(f"u must have the shape of t {t.shape}, got {u.shape}")
+    if not (np.all(np.isfinite(t)) and np.all(np.isfinite(u))):
+        raise ParameterError("t and u must be finite, got NaN or inf")
+    if t.size > _MAX_SAMPLES:
+        raise ParameterError(f"t must have at most {_MAX_SAMPLES} samples, got {t.size}")
+    dt = float(t[1] - t[0])
+    if t[0] != 0.0 or dt <= 0 or np.max(np.abs(np.diff(t) - dt)) > 1e-9 * max(dt, abs(t[-1])):
+        raise ParameterError("t must be uniformly spaced, increasing and start at 0")
+    _warn_if_unstable(denp)
+    y = _solve(nump, denp, u, dt, method)
+    return FOTimeResponse(t=t, y=y, u=u, num=nump, den=denp, dt=dt, method=method)
+
+
+def step_response(num, den, t_end, dt, method="fast"):
+    """Unit-step response of ``num(s)/den(s)`` by the GL scheme (zero ICs, ``u(t) = 1, t >= 0``).
+
+    Parameters
+    ----------
+    num, den : str or FOPoly
+        FO pseudo-polynomials (``"1"``, ``"s^1.3 + 1"``).
+    t_end : float
+        Final time, > 0; the grid is ``0, dt, ..., t_end`` (``t_end/dt + 1`` samples).
+    dt : float
+        Step, ``0 < dt <= t_end``, with ``t_end/dt`` an integer.
+    method : {"fast", "recursive"}
+
+    Returns
+    -------
+    FOTimeResponse
+        Unpacks as ``t, y``.
+
+    Examples
+    --------
+    >>> t, y = step_response("1", "s + 1", 1.0, 1e-3)   # ~ 1 - exp(-t), O(dt)
+    >>> bool(abs(y[-1] - (1 - math.exp(-1))) < 1e-3)
+    True
+    """
+    import numpy as np
+
+    t_end, dt, n = _check_time(t_end, dt)
+    method = str(method)
+    t = np.arange(n + 1) * dt
+    return forced_response(num, den, t, np.ones(n + 1), method=method)
