@@ -27,6 +27,15 @@ _LAZY = {
     "oustaloup_zpk": "fractional",
     "refined_oustaloup_zpk": "fractional",
     "zpk_response": "fractional",
+    # contact simulation (Sec. 4.1)
+    "simulate_contact": "simulation",
+    "compare_controllers": "simulation",
+    "CONTROLLERS": "simulation",
+    "sweep_stability": "simulation",
+    "fig3_scenario": "simulation",
+    "fig9_scenario": "simulation",
+    "kd_sweep": "simulation",
+    "FuzzyScheduler": "simulation",
     # exact sampled-data stability, sigma bounds, stability regions
     "spectral_radius": "stability",
     "critical_sigma": "stability",

@@ -1,13 +1,159 @@
-"""`foanalysis simulate`: not implemented yet."""
+"""`foanalysis simulate`: the contact simulation of Sec. 4.1 and batched stability sweeps.
+
+    foanalysis simulate --controller fo-aic --sigma 0.05 [--realisation gl|oustaloup|beta|eq10]
+                        [--environment paper|step|ramp] [--force step|slope|sine] [--t-end 10]
+                        [--out FILE] [--json]
+    foanalysis simulate --controller all ...          (the six controllers, Fig. 7/8)
+    foanalysis simulate sweep --param sigma --range A B --points N [--json]
+
+``--json`` prints a list with one object per run (``controller``, ``t``, ``force`` (compression
+positive), ``sigma``, ``metrics``, ``paper``); for ``sweep`` one object with the swept values,
+the simulated stability per mode and the printed/derived/exact bounds.  ``--out`` writes the
+figure (.png/.pdf/.svg) or the JSON document (.json).
+"""
+
+__all__ = ["register", "run"]
+
+_CONTROLLERS = ("io-ic", "io-aic", "fuzzy-io-aic", "fo-ic", "fo-aic", "fuzzy-fo-aic")
 
 
 def register(sub):
-    p = sub.add_parser("simulate", help="(not implemented yet)")
+    p = sub.add_parser(
+        "simulate",
+        help="time-domain contact simulation of Sec. 4.1 (six controllers) and stability sweeps",
+        description="1-DOF contact simulation of Sec. 4.1 (m = 0.8 kg, m_hat = 1 kg, friction, "
+        "unilateral spring k_e(t), T = 4 ms). Sub-job 'sweep' runs batched stability sweeps.",
+    )
+    p.add_argument("--controller", default="fo-aic",
+                   help=f"one of {', '.join(_CONTROLLERS)} or 'all' (default fo-aic)")
+    p.add_argument("--sigma", type=float, default=0.05,
+                   help="update rate of eq. 11; sigma_max for the fuzzy controllers (default 0.05)")
+    p.add_argument("--realisation", default="gl", help="FO realisation: gl, oustaloup, beta, eq10 (default gl)")
+    p.add_argument("--environment", default="paper", help="stiffness profile: paper, step, ramp, constant")
+    p.add_argument("--force", default="step", help="desired force: step, slope, sine (default step)")
+    p.add_argument("--t-end", type=float, default=10.0, help="duration in s (default 10)")
+    p.add_argument("--T", type=float, default=0.004, help="controller sample period in s (default 0.004)")
+    p.add_argument("--alpha", type=float, default=1.3, help="FO order (default 1.3, beta = 0.3)")
+    p.add_argument("--k-d", type=float, default=484.0,
+                   help="elastic term of IO-IC/FO-IC in N/m (default b_d^2/(4 m_d) = 484)")
+    p.add_argument("--memory", type=int, default=None, help="GL short-memory window in samples (default: full)")
+    p.add_argument("--ideal-tracking", action="store_true", help="robot position = command (no plant)")
+    p.add_argument("--no-friction", action="store_true", help="switch friction off")
+    p.add_argument("--defuzz", default="centroid", help="fuzzy defuzzification: centroid or weighted (eq. 21)")
+    p.add_argument("--out", metavar="FILE", help="write a figure (.png/.pdf/.svg) or the JSON (.json)")
+    p.add_argument("--json", action="store_true", help="print the runs as one JSON document")
     p.set_defaults(func=run)
+    s = p.add_subparsers(dest="action", metavar="ACTION")
+    w = s.add_parser("sweep", help="batched stability sweep against the printed/derived/exact bounds")
+    w.add_argument("--param", default="sigma", help="sigma or beta (default sigma)")
+    w.add_argument("--range", nargs=2, type=float, metavar=("A", "B"), default=None,
+                   help="sweep range (default 0 0.4 for sigma, 0.05 0.95 for beta)")
+    w.add_argument("--points", type=int, default=41, help="number of values (default 41)")
+    w.add_argument("--controller", dest="sw_controller", default="fo-aic", help="adaptive controller (default fo-aic)")
+    w.add_argument("--realisation", dest="sw_realisation", default="eq10", help="FO realisation (default eq10)")
+    w.add_argument("--environment", dest="sw_environment", default="constant",
+                   help="stiffness profile (default constant k_e = 8000, as the bounds assume)")
+    w.add_argument("--sigma", dest="sw_sigma", type=float, default=0.05, help="sigma for a beta sweep")
+    w.add_argument("--beta", type=float, default=0.3, help="beta for a sigma sweep (default 0.3)")
+    w.add_argument("--t-end", dest="sw_t_end", type=float, default=10.0, help="duration of each run (default 10)")
+    w.add_argument("--out", dest="sw_out", metavar="FILE", help="write the figure or the JSON (.json)")
+    w.add_argument("--json", dest="sw_json", action="store_true", help="print one JSON document")
+    w.set_defaults(func=run)
+
+
+def _write_out(path, doc, figure):
+    import json
+
+    from .common import info, to_jsonable
+
+    if path.lower().endswith(".json"):
+        with open(path, "w", encoding="utf-8") as fh:
+            json.dump(to_jsonable(doc), fh)
+    else:
+        fig = figure()
+        fig.savefig(path)
+    info(f"wrote {path}")
+
+
+def _run_sweep(args):
+    import numpy as np
+
+    from ..errors import ParameterError, check_int
+    from ..simulation import sweep_stability
+    from ..plotting.simulation import plot_sweep
+    from .common import emit_json
+
+    n = check_int("points", args.points, lo=2)
+    if args.range is None:
+        a, b = (0.0, 0.4) if args.param == "sigma" else (0.05, 0.95)
+    else:
+        a, b = args.range
+    if not b > a:
+        raise ParameterError(f"range must be A B with B > A, got {a:g} {b:g}")
+    res = sweep_stability(args.param, np.linspace(a, b, n), controller=args.sw_controller,
+                          realisation=args.sw_realisation, sigma=args.sw_sigma, beta=args.beta,
+                          environment=args.sw_environment, t_end=args.sw_t_end)
+    doc = res.as_dict()
+    if args.sw_out:
+        _write_out(args.sw_out, doc, lambda: plot_sweep(res))
+    if args.sw_json:
+        emit_json(doc)
+        return 0
+    pr = res.predicted
+    print(f"stability sweep of {args.param} for {args.sw_controller} ({args.sw_realisation}), "
+          f"environment {args.sw_environment}, {n} points on [{a:g}, {b:g}]")
+    if args.param == "sigma":
+        print(f"  predicted bound: printed eq. 20 {float(pr['printed']):.4g}, derived {float(pr['derived']):.4g}, "
+              f"exact sampled-data {float(pr['exact']):.4g}")
+    for mode, d in res.modes.items():
+        print(f"  simulated ({mode}): last stable {d['last_stable']}, first unstable {d['first_unstable']}")
+    return 0
 
 
 def run(args):
-    import sys
+    if getattr(args, "action", None) == "sweep":
+        return _run_sweep(args)
 
-    sys.stderr.write("foanalysis simulate: not implemented yet\n")
-    return 2
+    from ..errors import ParameterError
+    from ..params import ContactScenario
+    from ..plotting.simulation import plot_contact_force
+    from ..simulation import CONTROLLER_NAMES, PAPER_NUMBERS, compare_controllers
+    from ..simulation.loop import InnerLoop  # noqa: F401  (documented defaults)
+    from .common import emit_json
+
+    name = args.controller.strip().lower()
+    names = CONTROLLER_NAMES if name == "all" else (name,)
+    if name != "all" and name not in CONTROLLER_NAMES:
+        raise ParameterError(f"controller must be one of {', '.join(CONTROLLER_NAMES)} or all, got {args.controller!r}")
+    if args.environment not in ("paper", "step", "ramp", "constant"):
+        raise ParameterError(f"environment must be one of paper, step, ramp, constant, got {args.environment!r}")
+    if not args.sigma >= 0:
+        raise ParameterError(f"sigma must be in [0, inf), got {args.sigma:g}")
+    if not args.T > 0:
+        raise ParameterError(f"T must be in (0, inf), got {args.T:g}")
+    if not args.t_end > 0:
+        raise ParameterError(f"t_end must be in (0, inf), got {args.t_end:g}")
+    scenario = ContactScenario(T=args.T)
+    res = compare_controllers(sigma=args.sigma, realisation=args.realisation, environment=args.environment,
+                              force=args.force, t_end=args.t_end, controllers=names, alpha=args.alpha,
+                              k_d=args.k_d, scenario=scenario, memory=args.memory,
+                              ideal_tracking=args.ideal_tracking, friction=not args.no_friction,
+                              fuzzy_options={"defuzz": args.defuzz})
+    doc = [res.run_dict(i, PAPER_NUMBERS.get(res.controller[i], {})) for i in range(len(res))]
+    if args.out:
+        _write_out(args.out, doc, lambda: plot_contact_force(res, title=f"environment {args.environment}, "
+                                                                        f"force {args.force}"))
+    if args.json:
+        emit_json(doc)
+        return 0
+    print(f"contact simulation, environment {args.environment}, force {args.force}, sigma {args.sigma:g}, "
+          f"realisation {args.realisation}, t_end {args.t_end:g} s, T {args.T:g} s")
+    print(f"  {'controller':14s} {'peak N':>8s} {'overshoot N':>12s} {'settle s':>9s} {'ss err N':>9s} "
+          f"{'stable':>7s}  paper (Fig. 7 overshoot, Fig. 8 error)")
+    for d in doc:
+        m, pp = d["metrics"], d["paper"]
+        settle = "-" if m["settling_time_s"] != m["settling_time_s"] else f"{m['settling_time_s']:.3f}"
+        print(f"  {d['controller']:14s} {m['peak_N']:8.2f} {m['overshoot_N']:12.2f} {settle:>9s} "
+              f"{m['steady_state_error_N']:9.4f} {str(bool(m['stable'])):>7s}  "
+              f"{pp.get('figure_7_overshoot_N', '-')}, {pp.get('figure_8_steady_state_error_N', '-')}")
+    return 0
