@@ -1,0 +1,156 @@
+"""Controllers of Sec. 4.2: joint PD, and the FO impedance ``m_d s^alpha + b_d s + k_d`` at the feet.
+
+Reading of the paper's "beta = 1.7"
+-----------------------------------
+Sec. 4.2 prints "the order beta is selected as 1.7".  Everywhere else ``beta = alpha - 1`` is the
+percentage factor of eq. 9 and must lie in (0, 1) (Sec. 3.2), so 1.7 cannot be a beta; it is the
+order ``alpha`` of ``m_d s^alpha`` (in (1, 2), eq. 6), i.e. ``beta = 0.7``.  We take ``alpha = 1.7``.
+
+Two realisations of the FO impedance (eq. 6 with the stiffness of eq. 3, rho = 0)
+---------------------------------------------------------------------------------
+Per foot and per Cartesian axis (x, z of the hip frame), with ``D^alpha`` the Grunwald-Letnikov
+derivative (eq. 1-2) over the 4 ms control samples, full memory, lower terminal at the release:
+
+* **admittance** (position-based impedance, the paper's own architecture: Sec. 2.2, Fig. 1 and
+  the "hierarchical separation between position control and impedance control" of Sec. 3.4;
+  default).  The measured ground force on the foot ``f`` drives a compliant offset ``d`` of the
+  foot reference, ``m_d D^alpha d + b_d D d + k_d d = f`` (:class:`FOAdmittance`, solved
+  implicitly at each sample), and the joint PD below tracks ``p_ref + d``.
+* **direct** (force-based): ``F = -(m_d D^alpha e + b_d de/dt + k_d e)`` on the foot error
+  ``e = p_foot - p_ref``, ``tau = J^T F`` with MuJoCo's foot Jacobian (:class:`FOImpedance`).
+  With the paper's ``m_d = 1`` this diverges at touch-down on the Sec. 4.2 leg: sampled at 4 ms,
+  feeding back ``m_d D^alpha e`` is stable only when the foot's own inertia exceeds a fraction of
+  ``m_d`` (measured in the tests), and the foot's operational inertia is only 0.21-0.79 kg.
+
+For alpha = 2 the GL weights are (1, -2, 1): ``D^2`` is the backward second difference and both
+realisations are the integer-order impedance ``m_d s^2 + b_d s + k_d``.
+
+Joint PD
+--------
+``tau = kp (q_ref - q) + kd (qdot_ref - qdot)``, kp = 1e3 N m/rad, kd = 1e2 N m s/rad, with
+``q_ref`` from the closed-form inverse kinematics of the foot references.  Realised as MuJoCo
+position servos (kp, kv = kd, damping integrated implicitly, i.e. a motor-driver loop much faster
+than the 4 ms controller) whose set points are updated every control period, plus the feed-forward
+``kd qdot_ref`` on the torque motors.  Sampled at 4 ms instead, this PD is unstable on the
+Sec. 4.2 leg: the knee's inertia is about 8.7e-3 kg m^2 with armature, so ``kd T / I ~ 46``, far
+above the explicit-damping limit 2 (``pd_mode="sampled"`` in :func:`~.run.run_quadruped`).
+"""
+import numpy as np
+
+from ..errors import ParameterError, check_int, check_positive, check_range
+from ..fractional import gl_weights
+
+__all__ = ["PD_KP", "PD_KD", "FO_PARAMS", "FOImpedance", "FOAdmittance", "sampled_pd_torque"]
+
+PD_KP = 1.0e3
+PD_KD = 1.0e2
+FO_PARAMS = {"m_d": 1.0, "b_d": 50.0, "k_d": 1000.0, "alpha": 1.7}
+
+
+def sampled_pd_torque(q, qd, q_ref, qd_ref, kp=PD_KP, kd=PD_KD):
+    """Joint PD torque ``kp (q_ref - q) + kd (qd_ref - qd)``, vectorised over joints."""
+    return kp * (np.asarray(q_ref) - q) + kd * (np.asarray(qd_ref) - qd)
+
+
+class _GLImpedance:
+    """Shared state: validated parameters and a full- (or short-) memory GL history per channel."""
+
+    def __init__(self, m_d=1.0, b_d=50.0, k_d=1000.0, alpha=1.7, h=0.004, n_steps=2500, n_channels=8,
+                 memory=None):
+        self.m_d = check_positive("m_d", m_d)
+        self.b_d = check_positive("b_d", b_d, allow_zero=True)
+        self.k_d = check_positive("k_d", k_d, allow_zero=True)
+        self.alpha = check_range("alpha", alpha, 1.0, 2.0, hi_open=False, why="for the FO impedance")
+        self.h = check_positive("h", h)
+        self.n_steps = check_int("n_steps", n_steps, lo=1)
+        self.n_channels = check_int("n_channels", n_channels, lo=1)
+        self.memory = None if memory is None else check_int("memory", memory, lo=2)
+        n_w = self.n_steps if self.memory is None else min(self.memory, self.n_steps)
+        # weights reversed so that the newest sample multiplies C_0; scaled by h^-alpha (eq. 1)
+        self._w_rev = gl_weights(self.alpha, n_w)[::-1] / self.h**self.alpha
+        self._hist = np.zeros((self.n_steps, self.n_channels))
+        self._n = 0
+
+    def _check_room(self):
+        if self._n >= self.n_steps:
+            raise ParameterError(f"history full: n_steps must be > {self.n_steps} for this run")
+
+    def _gl_past(self):
+        """``h^-alpha sum_{i>=1} C_i x_{n-i}``: the GL sum without the current sample."""
+        n = self._n if self.memory is None else min(self._n, self.memory - 1)
+        if n == 0:
+            return np.zeros(self.n_channels)
+        return self._w_rev[-(n + 1):-1] @ self._hist[self._n - n:self._n]
+
+    def _vec(self, x):
+        return np.asarray(x, dtype=float).reshape(self.n_channels)
+
+
+class FOImpedance(_GLImpedance):
+    """Direct FO impedance: force ``-(m_d D^alpha e + b_d edot + k_d e)`` from position errors.
+
+    Parameters
+    ----------
+    m_d, b_d, k_d : float
+        Desired mass (N s^alpha/m, > 0), damping (N s/m, >= 0), stiffness (N/m, >= 0).
+        Paper Sec. 4.2: 1, 50, 1000.
+    alpha : float
+        Order in (1, 2]; 2 is the integer-order impedance.  Paper: 1.7 (printed "beta").
+    h : float
+        Sample period (s), > 0; paper: 4 ms.
+    n_steps : int
+        Maximum number of samples (sizes the full-memory history), >= 1.
+    n_channels : int
+        Independent channels (4 feet x 2 axes = 8), >= 1.
+    memory : int, optional
+        Short-memory window (samples) of the GL sum, >= 2; None = full memory.
+
+    Notes
+    -----
+    Call :meth:`force` once per sample, in order.  The GL sum costs O(n) per sample (one dot
+    product over the stored history): at 4 ms and 10 s, 2500 samples, negligible next to the physics.
+    """
+
+    def frac_derivative(self, e):
+        """Push sample ``e`` (shape (n_channels,)) and return ``D^alpha e`` at it (GL, eq. 1)."""
+        self._check_room()
+        e = self._vec(e)
+        past = self._gl_past()
+        self._hist[self._n] = e
+        self._n += 1
+        return past + self._w_rev[-1] * e
+
+    def force(self, e, edot, on_velocity=False):
+        """Commanded force ``-(m_d D^alpha e + b_d edot + k_d e)`` per channel.
+
+        With ``on_velocity`` the FO term is computed as ``D^(alpha-1)`` of the measured
+        ``edot`` (equal to ``D^alpha e`` for ``e(0) = 0``; the instance must then have been built
+        with order ``alpha - 1``... see :class:`FOImpedance` notes).
+        """
+        e, edot = self._vec(e), self._vec(edot)
+        fo = self.frac_derivative(edot if on_velocity else e)
+        return -(self.m_d * fo + self.b_d * edot + self.k_d * e)
+
+
+class FOAdmittance(_GLImpedance):
+    """FO admittance: offset ``d`` with ``m_d D^alpha d + b_d D d + k_d d = f`` (position-based).
+
+    Parameters are those of :class:`FOImpedance`.  Each call of :meth:`displacement` solves the
+    implicit GL / backward-difference equation for the new sample:
+
+        (m_d h^-alpha + b_d / h + k_d) d_n = f_n - m_d h^-alpha sum_{i>=1} C_i d_{n-i} + (b_d / h) d_{n-1},
+
+    which is the exact backward-difference (GL with ``C = 1, -2, 1``) scheme of
+    ``m_d s^2 + b_d s + k_d`` at alpha = 2.
+    """
+
+    def displacement(self, f):
+        """Push the force sample ``f`` and return the new offset ``d_n`` per channel."""
+        self._check_room()
+        f = self._vec(f)
+        prev = self._hist[self._n - 1] if self._n else np.zeros(self.n_channels)
+        c0 = self._w_rev[-1]  # h^-alpha (C_0 = 1)
+        d = (f - self.m_d * self._gl_past() + self.b_d / self.h * prev) / (self.m_d * c0 + self.b_d / self.h + self.k_d)
+        self._hist[self._n] = d
+        self._n += 1
+        return d

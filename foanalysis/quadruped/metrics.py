@@ -1,0 +1,122 @@
+"""Metrics of a quadruped run: contact-force peaks per leg and per step, landing oscillation,
+joint torque peaks and smoothness.  Pure numpy on the recorded traces (no MuJoCo here)."""
+import numpy as np
+
+from .model import LEGS
+
+__all__ = ["contact_episodes", "moving_average", "landing_metrics", "walking_metrics", "torque_metrics",
+           "CONTACT_THRESHOLD_N"]
+
+CONTACT_THRESHOLD_N = 1.0  # a foot is "in contact" above this normal force
+
+
+def moving_average(x, n):
+    """Centred moving average over ``n`` samples along axis 0 (edges use the available samples)."""
+    x = np.asarray(x, dtype=float)
+    if n <= 1 or x.shape[0] == 0:
+        return x.copy()
+    c = np.cumsum(np.concatenate((np.zeros((1,) + x.shape[1:]), x)), axis=0)
+    i = np.arange(x.shape[0])
+    lo = np.clip(i - n // 2, 0, x.shape[0])
+    hi = np.clip(i - n // 2 + n, 0, x.shape[0])
+    shape = (-1,) + (1,) * (x.ndim - 1)
+    return (c[hi] - c[lo]) / (hi - lo).reshape(shape)
+
+
+def contact_episodes(f, threshold=CONTACT_THRESHOLD_N, min_gap=10):
+    """Start/stop indices ``[(i0, i1), ...]`` of contact episodes of a 1-D force trace.
+
+    Samples above ``threshold`` are in contact; gaps shorter than ``min_gap`` samples (a foot
+    bouncing at touch-down) are merged into one episode, so each episode is one step.
+    """
+    on = np.asarray(f) > threshold
+    if not on.any():
+        return []
+    d = np.diff(np.concatenate(([0], on.astype(int), [0])))
+    starts, stops = np.nonzero(d == 1)[0], np.nonzero(d == -1)[0]
+    keep = np.concatenate(([True], starts[1:] - stops[:-1] >= min_gap))
+    # merge: an episode starts at a kept start and ends at the stop before the next kept start
+    s = starts[keep]
+    e = np.concatenate((stops[np.nonzero(keep)[0][1:] - 1], [stops[-1]]))
+    return list(zip(s.tolist(), e.tolist()))
+
+
+def landing_metrics(t, fz, weight, t_walk, dt):
+    """Landing after the drop: peaks, settling of the total normal force, oscillation count.
+
+    Returns a dict; ``landing_settle_time_s`` is None when the 20 ms moving average of the total
+    normal force never stays within +-10 % of the weight before ``t_walk`` (not damped).
+    """
+    total = fz.sum(axis=1)
+    win = t < t_walk
+    touch = np.nonzero(win & (total > CONTACT_THRESHOLD_N))[0]
+    if touch.size == 0:
+        return {"touchdown_s": None, "landing_peak_N": None, "landing_peak_per_leg_N": None,
+                "landing_peak_total_N": None, "landing_settle_time_s": None,
+                "landing_oscillation_peaks": 0, "landing_decay_ratio": None}
+    i0, i1 = touch[0], np.nonzero(win)[0][-1] + 1
+    sm = moving_average(total[i0:i1], max(1, int(round(0.02 / dt))))
+    out_band = np.abs(sm - weight) > 0.1 * weight
+    settle = None
+    if not out_band[-1]:
+        last_out = np.nonzero(out_band)[0]
+        settle = float((last_out[-1] + 1 if last_out.size else 0) * dt)
+    # oscillation peaks of the smoothed total force above 1.1 W (local maxima)
+    ex = sm - weight
+    is_pk = (ex[1:-1] > ex[:-2]) & (ex[1:-1] >= ex[2:]) & (ex[1:-1] > 0.1 * weight)
+    pk = ex[1:-1][is_pk]
+    seg = fz[i0:i1]
+    return {
+        "touchdown_s": float(t[i0]),
+        "landing_peak_N": float(seg.max()),
+        "landing_peak_per_leg_N": {leg: float(v) for leg, v in zip(LEGS, seg.max(axis=0))},
+        "landing_peak_total_N": float(total[i0:i1].max()),
+        "landing_settle_time_s": settle,
+        "landing_oscillation_peaks": int(pk.size),
+        "landing_decay_ratio": float(pk[1] / pk[0]) if pk.size >= 2 else None,
+    }
+
+
+def walking_metrics(t, fz, t_from, dt):
+    """Per-leg, per-step peaks of the normal force for ``t >= t_from`` (full-amplitude trot)."""
+    win = t >= t_from
+    if not win.any():
+        return {"walking_peak_N": None, "walking_peak_per_leg_N": None, "walking_step_peaks_N": None,
+                "walking_step_peak_mean_N": None, "walking_step_peak_std_N": None}
+    seg = fz[win]
+    steps = {}
+    for j, leg in enumerate(LEGS):  # 4 legs: tiny loop, each call vectorised
+        eps = contact_episodes(seg[:, j], min_gap=max(1, int(round(0.01 / dt))))
+        # an episode cut by the window edges is not a whole step
+        eps = [(a, b) for a, b in eps if a > 0 and b < seg.shape[0]]
+        steps[leg] = [float(seg[a:b, j].max()) for a, b in eps]
+    allp = np.array([p for v in steps.values() for p in v])
+    return {
+        "walking_peak_N": float(seg.max()),
+        "walking_peak_per_leg_N": {leg: float(v) for leg, v in zip(LEGS, seg.max(axis=0))},
+        "walking_step_peaks_N": steps,
+        "walking_step_peak_mean_N": float(allp.mean()) if allp.size else None,
+        "walking_step_peak_std_N": float(allp.std()) if allp.size else None,
+        "walking_steps": int(allp.size),
+    }
+
+
+def torque_metrics(t, tau, t_from, dt):
+    """Joint torque peaks (whole run and walking) and smoothness (RMS torque rate while walking).
+
+    ``tau`` has shape (n, 4, 2): legs x (hip, knee), the total actuator torque on each joint.
+    """
+    win = t >= t_from
+    out = {
+        "torque_peak_Nm": {"hip": float(np.abs(tau[..., 0]).max()), "knee": float(np.abs(tau[..., 1]).max())},
+    }
+    if win.sum() > 2:
+        w = tau[win]
+        rate = np.diff(w, axis=0) / dt
+        out["walking_torque_peak_Nm"] = {"hip": float(np.abs(w[..., 0]).max()),
+                                         "knee": float(np.abs(w[..., 1]).max())}
+        out["walking_torque_rate_rms_Nm_per_s"] = {"hip": float(np.sqrt(np.mean(rate[..., 0] ** 2))),
+                                                   "knee": float(np.sqrt(np.mean(rate[..., 1] ** 2)))}
+        out["walking_torque_rms_Nm"] = {"hip": float(np.sqrt(np.mean(w[..., 0] ** 2))),
+                                        "knee": float(np.sqrt(np.mean(w[..., 1] ** 2)))}
+    return out

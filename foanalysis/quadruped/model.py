@@ -1,0 +1,208 @@
+"""The MuJoCo quadruped of Sec. 4.2: loading, stated dimensions and masses, leg kinematics.
+
+Conventions
+-----------
+* World frame: x forward, y left, z up.  Legs are ordered ``FL, FR, RL, RR`` everywhere.
+* Hip and knee hinges turn about +y; a positive angle swings the distal segment backward (-x).
+  At zero angles the leg points straight down.  Knees bend backward (knee angle < 0, knee behind
+  the hip), the "knees-back" configuration of e.g. MIT Mini Cheetah.
+* Foot position = centre of the spherical foot, expressed in the hip frame (the trunk frame
+  translated to the hip): ``(x, z)``; the foot is under the hip at ``(0, -h)``.
+"""
+from dataclasses import dataclass, asdict
+from importlib import resources
+
+import numpy as np
+
+from ..errors import ParameterError, check_positive, check_range
+
+__all__ = [
+    "LEGS",
+    "QuadrupedDims",
+    "DIMS",
+    "MODEL_FILE",
+    "load_model",
+    "LegIndex",
+    "leg_index",
+    "leg_ik",
+    "leg_fk",
+]
+
+LEGS = ("FL", "FR", "RL", "RR")
+MODEL_FILE = "quadruped.xml"
+
+
+@dataclass(frozen=True)
+class QuadrupedDims:
+    """Dimensions and masses of ``quadruped.xml`` (SI units).
+
+    The paper gives only the masses (``m_body = 2 kg``, ``m_uleg = m_lleg = 0.5 kg``, Sec. 4.2);
+    the lengths are ours: a 6 kg robot with 0.2 m leg segments stands with its trunk at about
+    0.32 m, a proportion close to small research quadrupeds (Solo-8, Mini Cheetah).
+    """
+
+    m_body: float = 2.0
+    m_uleg: float = 0.5
+    m_lleg: float = 0.5
+    l_upper: float = 0.2
+    l_lower: float = 0.2
+    foot_radius: float = 0.02
+    trunk_size: tuple = (0.4, 0.2, 0.06)
+    hip_x: float = 0.15
+    hip_y: float = 0.13
+    stand_height: float = 0.30  # hip-to-foot-centre distance of the nominal stance (m)
+
+    @property
+    def total_mass(self):
+        return self.m_body + 4 * (self.m_uleg + self.m_lleg)
+
+    def as_dict(self):
+        d = asdict(self)
+        d["total_mass"] = self.total_mass
+        return d
+
+
+DIMS = QuadrupedDims()
+
+
+def _apply_contact(model, solref, solimp):
+    # Every geom gets the same solref/solimp, so MuJoCo's mixing of the two geoms of a contact
+    # (solmix) returns exactly these values.
+    model.geom_solref[:] = np.asarray(solref, dtype=float)
+    model.geom_solimp[:] = np.asarray(solimp, dtype=float)
+
+
+def load_model(servos=True, solref=(0.005, 1.0), solimp=(0.9, 0.95, 0.001, 0.5, 2.0), timestep=0.001):
+    """Compile ``quadruped.xml`` and prepare it for one controller.
+
+    Parameters
+    ----------
+    servos : bool
+        True keeps the joint position servos (kp = 1e3, kv = 1e2, the continuous joint PD);
+        False zeroes them so that only the torque motors act (FO impedance through
+        ``tau = J^T F``, or a PD sampled at the control period).
+    solref : (float, float)
+        MuJoCo contact ``(timeconst, dampratio)``; timeconst must be >= 2 * timestep (below
+        that MuJoCo silently clamps it).  Default (0.005, 1): a hard floor, 5 physics steps.
+    solimp : sequence of 5 floats
+        MuJoCo impedance ``(dmin, dmax, width, midpoint, power)``; MuJoCo's default.
+    timestep : float
+        Physics step (s), in (0, 0.002]; default 1 ms (control runs every 4 ms).
+
+    Returns
+    -------
+    model : mujoco.MjModel
+
+    Raises
+    ------
+    ParameterError
+        On out-of-range contact/time settings.
+    """
+    import mujoco
+
+    timestep = check_range("timestep", timestep, 0.0, 0.002, hi_open=False)
+    solref = tuple(solref)
+    if len(solref) != 2:
+        raise ParameterError(f"solref must have 2 values (timeconst, dampratio), got {solref!r}")
+    tc = check_positive("solref timeconst", solref[0])
+    check_positive("solref dampratio", solref[1])
+    if tc < 2 * timestep:
+        raise ParameterError(
+            f"solref timeconst must be in [{2 * timestep:g}, inf) (2 x timestep), got {tc:g}")
+    solimp = tuple(solimp)
+    if len(solimp) != 5:
+        raise ParameterError(f"solimp must have 5 values, got {solimp!r}")
+    check_range("solimp dmin", solimp[0], 0.0, 1.0)
+    check_range("solimp dmax", solimp[1], 0.0, 1.0)
+    path = resources.files("foanalysis.quadruped").joinpath(MODEL_FILE)
+    model = mujoco.MjModel.from_xml_path(str(path))
+    model.opt.timestep = timestep
+    _apply_contact(model, solref, solimp)
+    if not servos:
+        servo = slice(8, 16)
+        model.actuator_gainprm[servo, 0] = 0.0
+        model.actuator_biasprm[servo, 1:3] = 0.0
+    return model
+
+
+@dataclass(frozen=True)
+class LegIndex:
+    """MuJoCo indices of the model, per leg in ``LEGS`` order (numpy int arrays)."""
+
+    qpos: np.ndarray  # (4, 2) qpos addresses of hip, knee
+    dof: np.ndarray  # (4, 2) dof addresses of hip, knee
+    motor: np.ndarray  # (4, 2) torque actuator ids
+    servo: np.ndarray  # (4, 2) position servo ids
+    foot_geom: np.ndarray  # (4,)
+    foot_site: np.ndarray  # (4,)
+    lower_body: np.ndarray  # (4,)
+    trunk_body: int
+    trunk_geom: int
+    floor_geom: int
+    hip_offset: np.ndarray  # (4, 3) hip position in the trunk frame
+
+
+def leg_index(model):
+    """Look up every index the controllers and recorders need (by name, never by position)."""
+    import mujoco
+
+    def nid(kind, name):
+        i = mujoco.mj_name2id(model, kind, name)
+        if i < 0:
+            raise ParameterError(f"model has no {kind.name} named {name!r}")
+        return i
+
+    J, A, G, S, B = (mujoco.mjtObj.mjOBJ_JOINT, mujoco.mjtObj.mjOBJ_ACTUATOR, mujoco.mjtObj.mjOBJ_GEOM,
+                     mujoco.mjtObj.mjOBJ_SITE, mujoco.mjtObj.mjOBJ_BODY)
+    joints = [[nid(J, f"{leg}_{j}") for j in ("hip", "knee")] for leg in LEGS]
+    upper = [nid(B, f"{leg}_upper") for leg in LEGS]
+    return LegIndex(
+        qpos=np.array([[model.jnt_qposadr[j] for j in jj] for jj in joints]),
+        dof=np.array([[model.jnt_dofadr[j] for j in jj] for jj in joints]),
+        motor=np.array([[nid(A, f"{leg}_{j}_tau") for j in ("hip", "knee")] for leg in LEGS]),
+        servo=np.array([[nid(A, f"{leg}_{j}_pd") for j in ("hip", "knee")] for leg in LEGS]),
+        foot_geom=np.array([nid(G, f"{leg}_foot") for leg in LEGS]),
+        foot_site=np.array([nid(S, f"{leg}_foot") for leg in LEGS]),
+        lower_body=np.array([nid(B, f"{leg}_lower") for leg in LEGS]),
+        trunk_body=nid(B, "trunk"),
+        trunk_geom=nid(G, "trunk"),
+        floor_geom=nid(G, "floor"),
+        hip_offset=np.array([model.body_pos[b] for b in upper]),
+    )
+
+
+def leg_fk(q, l1=DIMS.l_upper, l2=DIMS.l_lower):
+    """Foot position ``(x, z)`` in the hip frame from joint angles ``q[..., (hip, knee)]``.
+
+    ``x = -l1 sin q1 - l2 sin(q1 + q2)``, ``z = -l1 cos q1 - l2 cos(q1 + q2)``; vectorised.
+    """
+    q = np.asarray(q, dtype=float)
+    q1, q12 = q[..., 0], q[..., 0] + q[..., 1]
+    return np.stack((-l1 * np.sin(q1) - l2 * np.sin(q12), -l1 * np.cos(q1) - l2 * np.cos(q12)), axis=-1)
+
+
+def leg_ik(p, l1=DIMS.l_upper, l2=DIMS.l_lower, clip=False):
+    """Joint angles ``(hip, knee)`` placing the foot at ``p[..., (x, z)]`` (hip frame), knee back.
+
+    Closed-form two-link inverse kinematics, vectorised over any leading shape.  With
+    ``clip=True`` (used inside the controllers) an unreachable target is replaced by the nearest
+    reachable radius instead of raising.
+
+    Raises
+    ------
+    ParameterError
+        If a target is out of reach (``|l1 - l2| <= |p| <= l1 + l2`` violated) and not ``clip``.
+    """
+    p = np.asarray(p, dtype=float)
+    u, v = -p[..., 0], -p[..., 1]  # backward and downward components
+    r2 = u * u + v * v
+    c2 = (r2 - l1 * l1 - l2 * l2) / (2 * l1 * l2)
+    if clip:
+        c2 = np.clip(c2, -1.0, 1.0)
+    elif np.any(np.abs(c2) > 1.0):
+        raise ParameterError(
+            f"foot target out of reach: |p| must be in [{abs(l1 - l2):g}, {l1 + l2:g}] m, "
+            f"got {np.sqrt(r2).max():g}")
+    q2 = -np.arccos(c2)
+    q1 = np.arctan2(u, v) - np.arctan2(l2 * np.sin(q2), l1 + l2 * np.cos(q2))
+    return np.stack((q1, q2), axis=-1)

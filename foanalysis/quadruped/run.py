@@ -1,0 +1,367 @@
+"""The Sec. 4.2 experiment: drop, settle, trot, under joint PD or FO impedance (MuJoCo).
+
+:func:`run_quadruped` runs one controller and returns a :class:`QuadrupedResult`;
+:func:`contact_sensitivity` repeats it over MuJoCo soft-contact settings.
+"""
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import ParameterError, check_int, check_positive, check_range
+from .controllers import FO_PARAMS, PD_KD, PD_KP, FOAdmittance, FOImpedance, sampled_pd_torque
+from .gait import TrotGait
+from .metrics import landing_metrics, torque_metrics, walking_metrics
+from .model import DIMS, LEGS, leg_ik, leg_index, load_model
+
+__all__ = ["QuadrupedResult", "run_quadruped", "contact_sensitivity", "PAPER_CLAIMS", "DEFAULT_SOLREF",
+           "DEFAULT_SOLIMP"]
+
+DEFAULT_SOLREF = (0.005, 1.0)
+DEFAULT_SOLIMP = (0.9, 0.95, 0.001, 0.5, 2.0)
+PAPER_CLAIMS = {
+    "pd": {"walking_peak_N": "about 70", "landing": "landing oscillation not damped"},
+    "fo": {"walking_peak_N": "below 50", "landing": "landing oscillation not damped"},
+}
+_FALL_HEIGHT = 0.12  # trunk centre below this height (m) = fallen
+_FALL_PITCH = 1.0  # |pitch| above this (rad) = fallen
+
+
+@dataclass
+class QuadrupedResult:
+    """Recorded run: traces at the physics step, metrics, settings.
+
+    Attributes
+    ----------
+    controller : str
+        ``"pd"`` or ``"fo"``.
+    t : ndarray, shape (n,)
+        Times (s) at the end of each physics step.
+    forces : ndarray, shape (n, 4, 3)
+        World-frame ground force on each foot (``FL, FR, RL, RR``), from ``mj_contactForce``.
+    torques : ndarray, shape (n, 4, 2)
+        Total actuator torque on (hip, knee) of each leg (``qfrc_actuator``).
+    trunk : ndarray, shape (n, 3)
+        Trunk x, z (m) and pitch (rad).
+    metrics : dict
+    settings : dict
+    """
+
+    controller: str
+    t: np.ndarray
+    forces: np.ndarray
+    torques: np.ndarray
+    trunk: np.ndarray
+    metrics: dict
+    settings: dict = field(default_factory=dict)
+
+    @property
+    def normal_forces(self):
+        """Vertical (normal, flat floor) force per leg, shape (n, 4)."""
+        return self.forces[..., 2]
+
+    def __iter__(self):  # python-control habit: t, y = result
+        return iter((self.t, self.normal_forces))
+
+    def decimated(self, output_dt=0.004):
+        """Peak-preserving decimation: max of the normal force over each ``output_dt`` window.
+
+        Returns ``(t_out, f_out)`` with ``t_out`` the window end times; a plain sub-sampling
+        would miss impact peaks that last a few ms.
+        """
+        dt = self.settings["timestep"]
+        k = max(1, int(round(check_positive("output_dt", output_dt) / dt)))
+        n = (len(self.t) // k) * k
+        f = self.normal_forces[:n].reshape(-1, k, 4).max(axis=1)
+        return self.t[k - 1:n:k], f
+
+    def as_dict(self, output_dt=0.004):
+        """JSON-ready dict: ``controller``, ``t``, ``forces`` per leg (decimated), ``metrics``."""
+        t, f = self.decimated(output_dt)
+        return {
+            "controller": self.controller,
+            "t": np.round(t, 6).tolist(),
+            "forces": {leg: np.round(f[:, j], 4).tolist() for j, leg in enumerate(LEGS)},
+            "output_dt_s": float(output_dt),
+            "trace": "vertical ground force per foot (N); each sample is the max over its output_dt window "
+                     "of the 1 ms physics samples",
+            "metrics": self.metrics,
+            "settings": self.settings,
+        }
+
+
+def _validate(controller, t_end, drop_height, timestep, control_period, pd_mode, fo_form):
+    if controller not in ("pd", "fo"):
+        raise ParameterError(f"controller must be one of 'pd', 'fo', got {controller!r}")
+    if fo_form not in ("admittance", "direct"):
+        raise ParameterError(f"fo_form must be one of 'admittance', 'direct', got {fo_form!r}")
+    if pd_mode not in ("servo", "sampled"):
+        raise ParameterError(f"pd_mode must be one of 'servo', 'sampled', got {pd_mode!r}")
+    t_end = check_range("t_end", t_end, 0.0, 60.0, hi_open=False, why="s")
+    drop_height = check_range("drop_height", drop_height, 0.0, 0.5, lo_open=False, hi_open=False, why="m")
+    timestep = check_range("timestep", timestep, 0.0, 0.002, hi_open=False, why="s")
+    control_period = check_range("control_period", control_period, 0.0, 0.02, hi_open=False, why="s")
+    n_sub = int(round(control_period / timestep))
+    if n_sub < 1 or abs(n_sub * timestep - control_period) > 1e-9:
+        raise ParameterError(f"control_period must be a multiple of timestep={timestep:g}, got {control_period:g}")
+    return t_end, drop_height, timestep, control_period, n_sub
+
+
+def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, solref=DEFAULT_SOLREF,
+                  solimp=DEFAULT_SOLIMP, timestep=0.001, control_period=0.004, fo_params=None,
+                  pd_gains=(PD_KP, PD_KD), pd_mode="servo", fo_form="admittance", force_filter_tau=0.006, memory=None):
+    """Drop the quadruped, let it settle, trot; record the foot contact forces (Sec. 4.2, Fig. 11).
+
+    Parameters
+    ----------
+    controller : {"pd", "fo"}
+        Joint PD (kp = 1e3, kd = 1e2) or FO impedance at the feet (m_d = 1, b_d = 50,
+        k_d = 1000, alpha = 1.7), see :mod:`foanalysis.quadruped.controllers`.  Both run the
+        same trot references.
+    t_end : float
+        Simulated time (s), in (0, 60]; default 5 (drop + 1 s settling + 4 s = 8 trot cycles).
+    drop_height : float
+        Gap between feet and ground at release (m), in [0, 0.5]; default 0.1.
+    gait : TrotGait, optional
+        Foot references; default ``TrotGait()`` (trot from t = 1 s, 0.5 s cycle, 8 cm steps).
+    solref, solimp : sequence
+        MuJoCo soft-contact settings (see :func:`~foanalysis.quadruped.model.load_model`).
+    timestep : float
+        Physics step (s), default 1 ms.
+    control_period : float
+        Controller sample period (s), a multiple of ``timestep``; default 4 ms (Sec. 4.1).
+    fo_params : dict, optional
+        Overrides of ``m_d, b_d, k_d, alpha`` for the FO impedance.
+    pd_gains : (kp, kd)
+        Joint PD gains.
+    pd_mode : {"servo", "sampled"}
+        ``"servo"`` (default): MuJoCo position servos, set points updated every control period.
+        ``"sampled"``: the PD torque computed every control period and held (zero-order hold);
+        with the paper's gains this is unstable (it exists to show that).
+    fo_form : {"admittance", "direct"}
+        FO realisation: ``"admittance"`` (default; position-based impedance, the paper's
+        architecture: the measured foot force, averaged over the last control period, drives the
+        FO admittance whose offset is added to the foot reference tracked by the joint PD) or
+        ``"direct"`` (``tau = J^T F``, ``F = -(m_d D^alpha e + b_d de/dt + k_d e)``; diverges at
+        touch-down with ``m_d = 1``, kept to show it).  In the admittance form the force error
+        is ``f - f_d`` with ``f_d`` (vertical) the weight shared by the legs whose reference is in
+        stance (the desired force of eq. 4), 0 for swing legs.
+    force_filter_tau : float
+        Time constant (s) of the first-order low-pass on the measured foot force (admittance
+        form), in [0, 0.1]; default 6 ms.  0 = no filter: the standing robot then keeps a
+        125 Hz (two-sample) limit cycle of about +-8 N on the front feet.
+    memory : int, optional
+        GL short-memory window (samples); None = full memory.
+
+    Returns
+    -------
+    QuadrupedResult
+        Metrics include ``peak_N``, ``peak_per_leg_N``, ``fell``, landing and walking metrics,
+        torque peaks and smoothness.  A fall (trunk touching the ground, trunk below 0.12 m,
+        |pitch| > 1 rad, or a MuJoCo instability) ends the run early with ``fell = True``.
+
+    Raises
+    ------
+    ParameterError
+        On any value outside its range.
+    """
+    import mujoco
+
+    t_end, drop_height, timestep, control_period, n_sub = _validate(
+        controller, t_end, drop_height, timestep, control_period, pd_mode, fo_form)
+    gait = TrotGait() if gait is None else gait
+    if not isinstance(gait, TrotGait):
+        raise ParameterError(f"gait must be a TrotGait, got {type(gait).__name__}")
+    force_filter_tau = check_range("force_filter_tau", force_filter_tau, 0.0, 0.1, lo_open=False,
+                                   hi_open=False, why="s")
+    kp = check_positive("kp", pd_gains[0])
+    kd = check_positive("kd", pd_gains[1], allow_zero=True)
+    fo = dict(FO_PARAMS, **(fo_params or {}))
+    unknown = set(fo) - set(FO_PARAMS)
+    if unknown:
+        raise ParameterError(f"fo_params keys must be in {sorted(FO_PARAMS)}, got {sorted(unknown)}")
+    direct = controller == "fo" and fo_form == "direct"
+    servos = (controller == "pd" and pd_mode == "servo") or (controller == "fo" and not direct)
+    model = load_model(servos=servos, solref=solref, solimp=solimp, timestep=timestep)
+    if servos:
+        model.actuator_gainprm[8:16, 0] = kp
+        model.actuator_biasprm[8:16, 1] = -kp
+        model.actuator_biasprm[8:16, 2] = -kd
+    data = mujoco.MjData(model)
+    idx = leg_index(model)
+
+    # initial state: stance pose, feet drop_height above the ground, at rest
+    q0 = leg_ik(gait.position(0.0))
+    data.qpos[idx.qpos] = q0
+    trunk_z0 = model.body_pos[idx.trunk_body][2]
+    data.qpos[1] = gait.stand_height + DIMS.foot_radius + drop_height - trunk_z0
+    mujoco.mj_forward(model, data)
+
+    n_ctrl = int(round(t_end / control_period))
+    n = n_ctrl * n_sub
+    t_rec = np.empty(n)
+    f_rec = np.zeros((n, 4, 3))
+    tau_rec = np.zeros((n, 4, 2))
+    trunk_rec = np.zeros((n, 3))
+    imp = None
+    if controller == "fo":
+        cls = FOImpedance if direct else FOAdmittance
+        imp = cls(**fo, h=control_period, n_steps=max(n_ctrl, 1), n_channels=8, memory=memory)
+    f_filt = np.zeros((4, 3))
+    weight = DIMS.total_mass * -model.opt.gravity[2]
+    lp_gain = 1.0 - np.exp(-control_period / force_filter_tau) if force_filter_tau > 0 else 1.0
+    i_last = 0
+    jac = np.zeros((3, model.nv))
+    buf = np.zeros(6)
+    fbuf = np.zeros((4, 3))
+    fell, fall_time, fall_reason, i = False, None, None, 0
+    from .contacts import foot_forces
+
+    for k in range(n_ctrl):
+        tk = k * control_period
+        p_ref, v_ref = gait.position(tk), gait.velocity(tk)
+        q, qd = data.qpos[idx.qpos], data.qvel[idx.dof]
+        if controller == "fo" and not direct:
+            # force "sensor": the ground force on each foot averaged over the last control period
+            f_w = f_rec[i_last:i].mean(axis=0) if i > i_last else np.zeros((4, 3))
+            f_filt += lp_gain * (f_w - f_filt)  # first-order sensor low-pass
+            R = data.xmat[idx.trunk_body].reshape(3, 3)
+            f_b = (f_filt @ R)[:, [0, 2]]  # R^T f per row: hip frame
+            # force error f - f_d: f_d = the weight shared by the legs scheduled in stance (eq. 4)
+            st = gait.in_stance(tk)
+            f_b[:, 1] -= np.where(st, weight / max(int(st.sum()), 1), 0.0)
+            offset = imp.displacement(f_b.ravel()).reshape(4, 2)
+            # the offset enters the set point only: feeding its rate forward through kd = 1e2
+            # closes a loop of gain ~kd / (l^2 h) that diverges within a few samples
+            p_ref = p_ref + offset
+            i_last = i
+        if not direct:
+            q_ref = leg_ik(p_ref, clip=True)
+            qd_ref = (leg_ik(p_ref + 1e-4 * v_ref, clip=True) - q_ref) / 1e-4
+            if servos:
+                data.ctrl[idx.servo] = q_ref
+                data.ctrl[idx.motor] = kd * qd_ref  # feed-forward so the law is kd (qd_ref - qd)
+            else:
+                data.ctrl[idx.motor] = sampled_pd_torque(q, qd, q_ref, qd_ref, kp, kd)
+        else:
+            data.ctrl[idx.motor] = _fo_torques(model, data, idx, imp, p_ref, v_ref, jac)
+        for _ in range(n_sub):
+            mujoco.mj_step(model, data)
+            t_rec[i] = data.time
+            foot_forces(model, data, idx.foot_geom, idx.trunk_geom, out=fbuf, buf=buf)
+            f_rec[i] = fbuf
+            tau_rec[i] = data.qfrc_actuator[idx.dof]
+            trunk_rec[i] = data.qpos[:3]
+            trunk_rec[i, 1] += trunk_z0
+            i += 1
+        reason = _fall_reason(model, data, idx, trunk_rec[i - 1])
+        if reason:
+            fell, fall_time, fall_reason = True, float(data.time), reason
+            break
+    t_rec, f_rec, tau_rec, trunk_rec = t_rec[:i], f_rec[:i], tau_rec[:i], trunk_rec[:i]
+    settings = {
+        "controller": controller, "t_end": t_end, "drop_height_m": drop_height, "timestep": timestep,
+        "control_period": control_period, "solref": list(map(float, solref)),
+        "solimp": list(map(float, solimp)), "integrator": "implicitfast",
+        "pd": {"kp": kp, "kd": kd, "mode": pd_mode} if controller == "pd" else None,
+        "fo": dict(fo, form=fo_form, pd_inner_loop={"kp": kp, "kd": kd} if not direct else None,
+                   force_filter_tau_s=force_filter_tau if not direct else None,
+                   desired_force="weight / (legs in reference stance), vertical" if not direct else None,
+                   realisation="Grunwald-Letnikov (eq. 1-2), " + ("full memory" if memory is None else
+                                                                 f"short memory {memory} samples"))
+        if controller == "fo" else None,
+        "gait": gait.as_dict(), "model": DIMS.as_dict(), "weight_N": weight,
+        "planar_constraint": "trunk restricted to x, z, pitch (no roll, yaw or lateral motion)",
+    }
+    metrics = _metrics(t_rec, f_rec, tau_rec, trunk_rec, gait, weight, timestep, controller)
+    metrics.update({"fell": fell, "fall_time_s": fall_time, "fall_reason": fall_reason})
+    return QuadrupedResult(controller, t_rec, f_rec, tau_rec, trunk_rec, metrics, settings)
+
+
+def _fo_torques(model, data, idx, imp, p_ref, v_ref, jac):
+    """FO impedance at the four feet -> joint torques ``tau = J^T F`` (world frame, MuJoCo Jacobian)."""
+    import mujoco
+
+    # positions/Jacobians at the current state (mj_step leaves kinematics one step old)
+    mujoco.mj_kinematics(model, data)
+    mujoco.mj_comPos(model, data)
+    R = data.xmat[idx.trunk_body].reshape(3, 3)
+    hips = data.xpos[idx.lower_body * 0 + idx.trunk_body] + (R @ idx.hip_offset.T).T
+    e = np.empty((4, 2))
+    edot = np.empty((4, 2))
+    jacs = np.empty((4, 3, 2))
+    qd = data.qvel[idx.dof]
+    for j in range(4):  # four feet: per-foot MuJoCo Jacobian call
+        mujoco.mj_jacSite(model, data, jac, None, idx.foot_site[j])
+        jacs[j] = jac[:, idx.dof[j]]
+    rel_w = data.site_xpos[idx.foot_site] - hips  # foot relative to hip, world frame
+    rel_b = rel_w @ R  # = R^T rel_w per row: hip frame
+    vel_b = np.einsum("lij,lj->li", jacs, qd) @ R  # relative velocity from the leg joints only
+    e[:] = rel_b[:, [0, 2]] - p_ref
+    edot[:] = vel_b[:, [0, 2]] - v_ref
+    F_b = imp.force(e.ravel(), edot.ravel()).reshape(4, 2)
+    F_w = np.stack((F_b[:, 0], np.zeros(4), F_b[:, 1]), axis=1) @ R.T  # R F_b per row
+    return np.einsum("lij,li->lj", jacs, F_w)
+
+
+def _fall_reason(model, data, idx, trunk_state):
+    import mujoco
+
+    if not np.all(np.isfinite(data.qacc)) or data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number > 0:
+        return "simulation unstable (MuJoCo bad qacc)"
+    if trunk_state[1] < _FALL_HEIGHT:
+        return f"trunk below {_FALL_HEIGHT} m"
+    if abs(trunk_state[2]) > _FALL_PITCH:
+        return f"|pitch| above {_FALL_PITCH} rad"
+    for c in range(data.ncon):
+        if idx.trunk_geom in (data.contact[c].geom1, data.contact[c].geom2):
+            return "trunk touched the ground"
+    return None
+
+
+def _metrics(t, f, tau, trunk, gait, weight, dt, controller):
+    fz = f[..., 2]
+    if fz.shape[0] == 0:
+        return {"peak_N": None, "peak_per_leg_N": None}
+    t_full = gait.t_walk + gait.ramp_cycles * gait.period  # full-amplitude trot from here
+    m = {
+        "peak_N": float(fz.max()),
+        "peak_per_leg_N": {leg: float(v) for leg, v in zip(LEGS, fz.max(axis=0))},
+        "walking_from_s": t_full,
+    }
+    m.update(landing_metrics(t, fz, weight, gait.t_walk, dt))
+    m.update(walking_metrics(t, fz, t_full, dt))
+    m.update(torque_metrics(t, tau, t_full, dt))
+    walk = t >= t_full
+    if walk.sum() > 1:
+        dist = trunk[walk][-1, 0] - trunk[walk][0, 0]
+        m["walk_distance_m"] = float(dist)
+        m["walk_speed_m_per_s"] = float(dist / (t[walk][-1] - t[walk][0]))
+        m["trunk_height_mean_m"] = float(trunk[walk][:, 1].mean())
+        m["pitch_max_abs_rad"] = float(np.abs(trunk[walk][:, 2]).max())
+    claim = PAPER_CLAIMS[controller]
+    wp = m.get("walking_peak_N")
+    m["paper_claims"] = dict(claim)
+    if wp is not None:
+        m["paper_claims"]["walking_peak_holds"] = bool(wp < 50.0) if controller == "fo" else \
+            bool(abs(wp - 70.0) <= 0.2 * 70.0)
+        m["paper_claims"]["criterion"] = "walking peak < 50 N" if controller == "fo" else \
+            "walking peak within +-20 % of 70 N"
+    m["paper_claims"]["landing_damped_here"] = m.get("landing_settle_time_s") is not None
+    return m
+
+
+def contact_sensitivity(controller="fo", timeconsts=(0.004, 0.005, 0.01, 0.02), dampratios=(1.0,), **kw):
+    """Peak forces against MuJoCo's soft-contact ``solref = (timeconst, dampratio)``.
+
+    Returns a list of dicts (one per setting, stable order): ``solref``, ``peak_N``,
+    ``landing_peak_N``, ``walking_peak_N``, ``walking_step_peak_mean_N``, ``fell``.
+    Other keyword arguments go to :func:`run_quadruped`.
+    """
+    rows = []
+    for tc in timeconsts:  # a handful of full simulations: nothing to vectorise
+        for dr in dampratios:
+            r = run_quadruped(controller, solref=(tc, dr), **kw).metrics
+            rows.append({"solref": [float(tc), float(dr)], "peak_N": r["peak_N"],
+                         "landing_peak_N": r.get("landing_peak_N"), "walking_peak_N": r.get("walking_peak_N"),
+                         "walking_step_peak_mean_N": r.get("walking_step_peak_mean_N"), "fell": r["fell"]})
+    return rows
