@@ -46,6 +46,7 @@ from .errors import ParameterError, check_range, check_positive, check_real
 
 __all__ = [
     "METHODS",
+    "SIGMA_MAX",
     "UPDATES",
     "zoh_matrices",
     "state_matrix",
@@ -56,6 +57,10 @@ __all__ = [
 ]
 
 METHODS = ("zoh", "tustin", "backward_euler", "forward_euler")
+# Crossings are searched up to here.  sigma = 1 already moves rho by the whole force error / B
+# per sample; far above, Tustin with the current-sample law tends to a marginal double root at
+# z = -1 and the location of a crossing is decided by rounding.
+SIGMA_MAX = 1e6
 UPDATES = ("previous", "current")
 
 
@@ -343,7 +348,8 @@ def critical_sigma(beta, T, m_d, b_d, k_e, method="zoh", update="previous"):
     Returns
     -------
     float or ndarray
-        The critical sigma; 0 where no sigma > 0 is stable, inf where no crossing exists.
+        The critical sigma; 0 where no sigma > 0 is stable, inf where no crossing exists up to
+        ``SIGMA_MAX = 1e6``.
 
     Examples
     --------
@@ -362,7 +368,10 @@ def critical_sigma(beta, T, m_d, b_d, k_e, method="zoh", update="previous"):
         # real root at z = -1 (y = -2)
         pm_u = u[0] - 2 * u[1] + 4 * u[2] - 8 * u[3]
         pm_w = w[0] - 2 * w[1] + 4 * w[2] - 8 * w[3]
-        cands.append(-pm_u / pm_w)
+        # N(-1) = 0 for Tustin (a zero of (z + 1)^2): then sigma does not move P(-1) at all,
+        # and a rounding-level pm_w must not become a spurious candidate.
+        pm_scale = np.abs(w[0]) + 2 * np.abs(w[1]) + 4 * np.abs(w[2]) + 8 * np.abs(w[3])
+        cands.append(np.where(np.abs(pm_w) > 1e-12 * pm_scale, -pm_u / pm_w, np.nan))
         # complex pair on |z| = 1: F(sigma) = A0 + A1 sigma + A2 sigma^2
         A = [0.0, 0.0, 0.0]
         for sgn, i, j in ((1, 1, 2), (-1, 0, 3), (-1, 1, 1), (2, 0, 1), (-1, 0, 2), (-1, 0, 0)):
@@ -374,10 +383,13 @@ def critical_sigma(beta, T, m_d, b_d, k_e, method="zoh", update="previous"):
         qq = -0.5 * (A1 + np.copysign(sq, A1))  # cancellation-free quadratic roots
         for r in (qq / A2, A0 / qq):
             b3, b1, b0 = u[3] + r * w[3], u[1] + r * w[1], u[0] + r * w[0]
-            valid = np.abs(b0 - b1 + 2 * b3) < 2 * np.abs(b3)
+            # cos(theta) = (b0 - b1 + 2 b3) / (2 b3) must be inside (-1, 1); the margin rejects
+            # the double root at z = -1 that Tustin with the current-sample update approaches as
+            # sigma -> inf, where rounding would otherwise produce a spurious crossing.
+            valid = np.abs(b0 - b1 + 2 * b3) < 2 * (1 - 1e-9) * np.abs(b3)
             cands.append(np.where(valid, r, np.nan))
     cands = np.stack(cands, axis=-1)
-    cands = np.where(np.isfinite(cands) & (cands > 0), cands, np.inf)
+    cands = np.where(np.isfinite(cands) & (cands > 0) & (cands <= SIGMA_MAX), cands, np.inf)
     crit = np.min(cands, axis=-1)
     # sigma = 0+: proportional loop y q(y) + k_e N(y) = g2 y^2 + g1 y + g0, Jury in z = 1 + y
     g2, g1, g0 = u[3], u[2], u[1]
