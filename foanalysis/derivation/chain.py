@@ -119,9 +119,11 @@ def _eq10():
     lim1 = sp.limit(Y10, beta, 1)
     # Time-domain form of eq. 9 (rho constant): b_d (D + rho)(m_d D^2 + b_d(D + rho)) e = ((1-beta) m_d D^2 + b_d(D + rho)) e_f
     num9, den9 = sp.fraction(sp.cancel(sp.together(Y9)))
-    derived = sp.Eq(sp.expand(den9), sp.expand(num9))
+    # Readable form, checked: b_d (D + rho)(m_d D^2 + b_d (D + rho)) e = ((1-beta) m_d D^2 + b_d (D + rho)) e_f
+    ode_num, ode_den = (1 - beta) * m_d * s ** 2 + b_d * (s + rho), b_d * (s + rho) * (m_d * s ** 2 + b_d * (s + rho))
+    assert is_zero(sp.together(num9 / den9 - ode_num / ode_den))
     step = Step("10", "time-domain FO impedance vs eq. 9", printed,
-                sp.Eq(sp.Symbol("E_f") * sp.expand(num9), sp.Symbol("E") * sp.expand(den9)), False,
+                sp.Eq(sp.Symbol("E") * ode_den, sp.Symbol("E_f") * ode_num), False,
                 "Eq. 10 is NOT the time-domain form of eq. 9. With rho a constant compensation, eq. 10's admittance is "
                 "1/(m_d s^2/beta + b_d (s+rho)/(beta(1-beta))) = 1/(Z2/beta + Z1/(1-beta)) (Z2 = m_d s^2 + b_d(s+rho), "
                 f"Z1 = b_d(s+rho)): the SERIES connection of the two branches (verified: {series}) that eq. 9 connects "
@@ -132,8 +134,8 @@ def _eq10():
                 "(effective mass m_d/beta, damping b_d/(beta(1-beta))), and so is ours. Eq. 12 also shows that eq. 10 "
                 "is meant with the estimated position ê = e + delta p_e.", difference=gap)
     step.erratum = {"printed": sp.sstr(printed) + " (presented as the time-domain form of eq. 9)",
-                    "correct": "time-domain form of eq. 9: " + sp.sstr(derived).replace("s", "D") +
-                               " acting on (e, e_f), D = d/dt; eq. 10 is the series (impedance-sum) connection "
+                    "correct": "time-domain form of eq. 9 (D = d/dt, rho constant): b_d (D + rho)(m_d D^2 + b_d (D + rho)) e "
+                               "= ((1-beta) m_d D^2 + b_d (D + rho)) e_f; eq. 10 is the series (impedance-sum) connection "
                                "Z2/beta + Z1/(1-beta) of the branches eq. 9 puts in parallel",
                     "evidence": f"sympy: 1/Y10 - (Z2/beta + Z1/(1-beta)) = 0, Y9 - (beta/Z2 + (1-beta)/Z1) = 0, "
                                 "Y9/Y10 = 2 + a + 1/a, a = beta Z1/((1-beta) Z2); beta -> 1: Y9 -> 1/Z2, Y10 -> 0",
@@ -299,6 +301,8 @@ def _eq19():
     fc = routh_table(printed_eq17(), s).first_column
     for_printed17 = [fc[2], k_e * T * (beta * (1 - beta) - sigma), fc[3]]
     diff = sp.factor(sp.together(printed[0] - for_printed17[0]))
+    correct1 = k_e * (b_d * T ** 2 * (beta * (1 - beta) - sigma) - (1 - beta) * m_d * T * sigma) / (b_d * T)
+    assert is_zero(sp.together(correct1 - for_printed17[0]))
     own = [is_zero(sp.together(a - b)) for a, b in zip(printed, for_printed17)]
     dfc = routh_table(characteristic(S_PAPER), s).first_column
     derived = [DERIVED_ROWS[2][0], DERIVED_EQ17.coeff(s, 1), DERIVED_ROWS[3][0]]
@@ -309,7 +313,7 @@ def _eq19():
                 f"{sp.sstr(diff)}; its two terms have different units). Our conditions come from the corrected eq. 17.",
                 difference=diff)
     step.erratum = {"printed": sp.sstr(printed[0]) + " > 0",
-                    "correct": sp.sstr(sp.factor(for_printed17[0])) + " > 0 (for the printed eq. 17); "
+                    "correct": sp.sstr(correct1) + " > 0 (for the printed eq. 17); "
                                + sp.sstr(derived[0]) + " > 0 (corrected eq. 17)",
                     "evidence": f"s^1 entry (a2 a1 - a3 a0)/a2 of eq. 17; printed - correct = {sp.sstr(diff)}; "
                                 "b_d T^2 (N s^3/m) and (1-beta) m_d T sigma k_e (N^2 s^3/m^2) cannot be subtracted",
@@ -322,7 +326,8 @@ def _eq20():
     (from_printed17,) = upper_bound(routh_table(printed_eq17(), s).first_column[2:3])
     derived = DERIVED_BOUND
     assert is_zero(sp.together(derived - derived_bound()))
-    ratio = sp.factor(printed / derived)
+    ratio = beta * (1 - beta)
+    assert is_zero(sp.together(printed / derived - ratio))
     step = Step("20", "bound on the update rate", _interval(printed), _interval(derived), False,
                 f"The printed bound is the correct Routh consequence of the printed eq. 17 "
                 f"({is_zero(sp.together(printed - from_printed17))}; k_e cancels) - not of eq. 19 as printed. From the "

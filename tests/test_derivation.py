@@ -1,0 +1,208 @@
+"""The derivation chain eq. 1-20: each step as an exact identity, each erratum exhibited, the JSON/markdown."""
+import json
+import re
+from fractions import Fraction
+
+import mpmath as mp
+import numpy as np
+import pytest
+import sympy as sp
+
+from foanalysis.derivation import derivation_markdown, derivation_result, derivation_steps
+from foanalysis.derivation.chain import (DERIVED_BOUND, DERIVED_EQ17, S_EXACT, S_PAPER, characteristic,
+                                         printed_eq17, printed_eq19, printed_eq20)
+from foanalysis.derivation.model import SYM
+from foanalysis.derivation.prelim import admittance_eq9, admittance_eq10
+
+m_d, b_d, k_e, T, sigma, beta, s, rho, alpha = (SYM[k] for k in
+                                                  ("m_d", "b_d", "k_e", "T", "sigma", "beta", "s", "rho", "alpha"))
+zero = lambda e: sp.cancel(sp.together(sp.expand(e))) == 0
+
+
+@pytest.fixture(scope="module")
+def result():
+    return derivation_result()
+
+
+@pytest.fixture(scope="module")
+def steps():
+    return {st.equation: st for st in derivation_steps()}
+
+
+# Our hand derivation (the lead's sheet, re-done): which printed equations hold.
+EXPECTED_AGREES = {"1": True, "2": True, "3": True, "4": True, "5": True, "6": True, "7": True, "8": True, "9": True,
+                   "10": False, "11": True, "12": True, "13": True, "14": True, "15": True, "16": False, "17": False,
+                   "18": False, "19": False, "20": False}
+
+
+def test_one_step_per_printed_equation_in_order(result):
+    assert [st["equation"] for st in result["steps"]] == [str(i) for i in range(1, 21)]
+    for st in result["steps"]:
+        assert set(st) >= {"equation", "printed", "derived", "agrees", "note"}
+        assert isinstance(st["agrees"], bool) and st["note"]
+
+
+@pytest.mark.parametrize("eq, agrees", sorted(EXPECTED_AGREES.items(), key=lambda kv: int(kv[0])))
+def test_verdicts(steps, eq, agrees):
+    assert steps[eq].agrees is agrees
+
+
+def test_eq2_recursion_gives_signed_binomials_symbolically_and_numerically():
+    from foanalysis.fractional import gl_weights
+
+    c = sp.Integer(1)
+    for i in range(1, 9):
+        c = c * (1 - (alpha + 1) / i)
+        assert zero(c - (-1) ** i * sp.expand_func(sp.binomial(alpha, i)))
+    for a in (0.3, 1.3, 1.7, -0.5):
+        w = gl_weights(a, 20)
+        ref = [float((-1) ** i * mp.binomial(a, i)) for i in range(20)]
+        np.testing.assert_allclose(w, ref, rtol=1e-12, atol=1e-15)
+
+
+def test_eq4_steady_state_by_direct_algebra(steps):
+    # independent: static equilibrium k_d e = f_d - f_e, f_e = k_e (x_r + e - x_e)
+    x_r, x_e, f_d, e, f_e, kd = sp.symbols("x_r x_e f_d e f_e k_d", real=True)
+    sol = sp.solve([kd * e - (f_d - f_e), f_e - k_e * (x_r + e - x_e)], [e, f_e], dict=True)[0]
+    ess = sol[f_e] - f_d
+    assert zero(ess - kd / (kd + k_e) * (k_e * (x_r - x_e) - f_d))
+    assert zero(steps["4"].derived.subs(SYM["k_d"], kd) - ess)
+
+
+def test_eq8_identity_numerically_on_principal_branch():
+    rng = np.random.default_rng(0)
+    w, a, md, bd, r = rng.uniform(0.1, 50, 30), rng.uniform(1, 2, 30), 1.3, 44.0, 0.7
+    printed = md * w ** a * np.cos(a * np.pi / 2) + bd * (1j * w + r) + 1j * md * w ** a * np.sin(a * np.pi / 2)
+    exact = md * (1j * w) ** a + bd * (1j * w + r)
+    np.testing.assert_allclose(printed, exact, rtol=1e-12)
+    # effective mass/damping: Z = -m_eff w^2 + j b_eff w + b_d rho
+    m_eff = -md * w ** (a - 2) * np.cos(a * np.pi / 2)
+    b_eff = bd + md * w ** (a - 1) * np.sin(a * np.pi / 2)
+    np.testing.assert_allclose(-m_eff * w ** 2 + 1j * b_eff * w + bd * r, exact, rtol=1e-12)
+
+
+def test_eq9_and_eq10_are_parallel_and_series_connections():
+    Z1, Z2 = b_d * (s + rho), m_d * s ** 2 + b_d * (s + rho)
+    assert zero(admittance_eq9() - (beta / Z2 + (1 - beta) / Z1))
+    assert zero(1 / admittance_eq10() - (Z2 / beta + Z1 / (1 - beta)))
+    pt = {m_d: 1, b_d: 44, rho: 0, beta: sp.Rational(3, 10), s: 2 * sp.I}
+    assert sp.nsimplify(admittance_eq9().subs(pt)) != sp.nsimplify(admittance_eq10().subs(pt))
+    assert zero(admittance_eq9().subs(beta, 1) - 1 / Z2)
+    assert sp.limit(admittance_eq10(), beta, 1) == 0
+
+
+def test_eq15_sign_convention_is_forced(steps):
+    from foanalysis.derivation.chain import _eq15_expr, c
+
+    t = SYM["t"]
+    # e_f = f_e - f_d (= -c) gives +k_e c as printed; e_f = f_d - f_e would give a negative stiffness
+    assert sp.expand(_eq15_expr(3, e_f_sign=-1)).coeff(c(t)) == k_e
+    assert sp.expand(_eq15_expr(3, e_f_sign=1)).coeff(c(t)) == -k_e
+    assert steps["15"].agrees
+
+
+def test_characteristic_polynomial_independent_rederivation():
+    # M c'' + B c' + k_e c + sigma k_e sum c(t - nT): char. eq M s^2 + B s + k_e (1 + sigma S) = 0
+    M, B = m_d / beta, b_d / (beta * (1 - beta))
+    den = M * s ** 2 + B * s + k_e * (1 + sigma * (1 - T * s) / (T * s))
+    ours = sp.expand(den * beta * (1 - beta) * T * s)
+    assert zero(ours - DERIVED_EQ17) and zero(ours - characteristic(S_PAPER))
+
+
+def test_eq16_erratum_exhibited(steps):
+    st = steps["16"]
+    assert not zero(st.printed - st.derived)
+    assert zero((st.printed - st.derived).subs(sigma, 0))
+
+
+def test_eq17_erratum_difference_exhibited():
+    diff = printed_eq17() - DERIVED_EQ17
+    assert zero(diff - k_e * sigma * (1 - T * s) * (1 - beta + beta ** 2))
+    # the print is the polynomial of the gain sigma/b_d, i.e. sigma -> sigma beta(1-beta) in ours
+    assert zero(printed_eq17() - DERIVED_EQ17.subs(sigma, sigma / (beta * (1 - beta))))
+
+
+def test_eq19_first_condition_misplaces_k_e():
+    a = beta * (1 - beta) - sigma
+    correct = k_e * (b_d * T ** 2 * a - (1 - beta) * m_d * T * sigma) / (b_d * T)
+    assert zero(printed_eq19()[0] - correct - T * a * (1 - k_e))
+
+
+def test_eq20_printed_is_routh_of_printed_eq17_and_derived_is_ours():
+    a3, a2, a1, a0 = (printed_eq17().coeff(s, k) for k in (3, 2, 1, 0))
+    root = sp.solve(sp.numer(sp.together((a2 * a1 - a3 * a0) / a2)), sigma)
+    assert len(root) == 1 and zero(root[0] - printed_eq20())
+    a3, a2, a1, a0 = (DERIVED_EQ17.coeff(s, k) for k in (3, 2, 1, 0))
+    root = sp.solve(sp.numer(sp.together((a2 * a1 - a3 * a0) / a2)), sigma)
+    assert len(root) == 1 and zero(root[0] - DERIVED_BOUND)
+    assert zero(printed_eq20() / DERIVED_BOUND - beta * (1 - beta))
+
+
+def test_exact_S_series_shows_paper_approximation_constant_is_wrong():
+    ser = sp.series(S_EXACT, s, 0, 1).removeO()
+    assert zero(ser - (1 / (T * s) - sp.Rational(1, 2)))
+    assert zero(sp.series(S_PAPER - S_EXACT, s, 0, 1).removeO() + sp.Rational(1, 2))
+
+
+def test_result_numbers_against_fractions(result):
+    bt, Tt, md, bd = Fraction(3, 10), Fraction(4, 1000), Fraction(1), Fraction(44)
+    sb = result["sigma_bound"]
+    assert sb["printed_eq20"]["value"] == pytest.approx(float(bd * Tt * bt * (1 - bt) / ((1 - bt) * md + bd * Tt)))
+    assert sb["derived"]["value"] == pytest.approx(float(bd * Tt / ((1 - bt) * md + bd * Tt)))
+    assert sb["printed_eq20"]["paper_range_inside"] is False and sb["derived"]["paper_range_inside"] is True
+    assert set(result["values_by_k_e"]) == {"7200", "8000", "8800"}
+    for b in (sb["printed_eq20"], sb["derived"]):
+        for kv, grid in b["grid_check_by_k_e"].items():
+            assert abs(grid - b["values_by_k_e"][kv]) <= 1e-5  # grid step 5e-6
+    names = {v["name"]: v for v in result["variants"]}
+    assert names["positive_feedback"]["value"] == 0.0 and names["exact_S"]["paper_range_inside"] is False
+    assert names["eq7_gain"]["value"] == pytest.approx(sb["printed_eq20"]["value"], rel=1e-14)
+
+
+def test_errata_list(result):
+    eqs = {e["equation"] for e in result["errata"]}
+    assert {"10", "16", "17", "19", "20"} <= eqs
+    for e in result["errata"]:
+        assert e["printed"] and e["correct"] and e["evidence"]
+
+
+def test_json_roundtrip_and_fresh_copies(result):
+    text = json.dumps(result, allow_nan=False)
+    assert json.loads(text)["routh_table"][2][1] == "0"
+    again = derivation_result()
+    again["steps"].clear()
+    assert len(derivation_result()["steps"]) == 20
+
+
+def test_routh_table_in_result_is_sympy_readable(result):
+    rows = [[sp.sympify(c, locals={str(v): v for v in SYM.values()}) for c in row] for row in result["routh_table"]]
+    a2, a1, a0 = DERIVED_EQ17.coeff(s, 2), DERIVED_EQ17.coeff(s, 1), DERIVED_EQ17.coeff(s, 0)
+    assert zero(rows[2][0] - (a2 * a1 - DERIVED_EQ17.coeff(s, 3) * a0) / a2)
+
+
+def test_markdown_renders_in_mathtext():
+    from matplotlib.mathtext import MathTextParser
+
+    md = derivation_markdown()
+    assert "\\begin{matrix}" not in md and "| $s^{1}$ |" in md
+    parser = MathTextParser("agg")
+    segments = re.findall(r"\$([^$]+)\$", md)
+    assert len(segments) > 30
+    for seg in segments:
+        parser.parse(f"${seg}$")
+
+
+def test_cli_json_markdown_and_bad_flags(capsys):
+    from foanalysis.cli import main
+
+    assert main(["derive", "--json"]) == 0
+    out, err = capsys.readouterr()
+    doc = json.loads(out)
+    assert doc["sigma_bound"]["derived"]["formula"] == "b_d*T/((1 - beta)*m_d + b_d*T)"
+    assert main(["derive", "--markdown"]) == 0
+    out, _ = capsys.readouterr()
+    assert out.startswith("# Derivation")
+    with pytest.raises(SystemExit) as exc:
+        main(["derive", "--json", "--markdown"])
+    assert exc.value.code == 2
+    assert "not allowed with" in capsys.readouterr().err
