@@ -69,8 +69,8 @@ class FuzzyScheduler:
     Examples
     --------
     >>> s = FuzzyScheduler(0.05)
-    >>> round(float(s(0.0, 0.0)), 4)   # ZO, ZO -> PB (with its NM/PM neighbours not firing)
-    0.0458
+    >>> round(float(s(0.0, 0.0)), 4)   # ZO, ZO -> PB alone: centroid 10 - 10/9 -> 0.05 * 18.89 / 20
+    0.0472
     """
 
     def __init__(self, sigma_max, X_ef=30.0, X_def=300.0, defuzz="centroid", n_grid=201):
@@ -102,7 +102,13 @@ class FuzzyScheduler:
         strength = np.stack([np.max(np.where(_RULE_IDX.ravel() == j, flat, 0.0), axis=-1)
                              for j in range(7)], axis=-1)
         agg = np.max(np.minimum(strength[..., :, None], self._out_mf), axis=-2)
-        return np.sum(agg * self.grid, axis=-1) / np.sum(agg, axis=-1)
+        # centre of gravity of the piecewise-linear interpolant of the sampled set (exact per segment)
+        y0, y1 = self.grid[:-1], self.grid[1:]
+        m0, m1 = agg[..., :-1], agg[..., 1:]
+        hstep = y1 - y0
+        area = np.sum(hstep * (m0 + m1), axis=-1) / 2.0
+        moment = np.sum(hstep * ((2 * y0 + y1) * m0 + (y0 + 2 * y1) * m1), axis=-1) / 6.0
+        return moment / area
 
     def __call__(self, e_f, de_f):
         """``sigma`` in ``[0, sigma_max]`` (eq. 22-23 with the affine map of the module docstring)."""
