@@ -6,4 +6,23 @@ Modules: :mod:`.model` (symbols, sign convention, helpers), :mod:`.prelim` (eq. 
 """
 from .render import derivation_markdown, derivation_result, derivation_steps
 
-__all__ = ["derivation_result", "derivation_markdown", "derivation_steps"]
+__all__ = ["derivation_result", "derivation_markdown", "derivation_steps", "derivation_step"]
+
+
+def derivation_step(equation):
+    """The :class:`~.model.Step` of one printed equation (``"1"`` .. ``"20"``), computed alone.
+
+    Raises
+    ------
+    ParameterError
+        If ``equation`` is not one of "1" .. "20".
+    """
+    from ..errors import ParameterError
+    from .chain import CHAIN
+    from .prelim import PRELIM
+
+    funcs = {**PRELIM, **CHAIN}
+    key = str(equation)
+    if key not in funcs:
+        raise ParameterError(f"equation must be one of 1..20, got {equation!r}")
+    return funcs[key]()

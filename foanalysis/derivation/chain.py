@@ -11,7 +11,7 @@ from ..symbolic import routh_table
 from .model import SYM, Step, delay_sum, is_zero, laplace_image, same_equation
 from .prelim import admittance_eq9, admittance_eq10
 
-__all__ = ["chain_steps", "characteristic", "printed_eq17", "printed_eq18", "printed_eq19", "printed_eq20",
+__all__ = ["chain_steps", "CHAIN", "characteristic", "printed_eq17", "printed_eq18", "printed_eq19", "printed_eq20",
            "derived_bound", "derived_routh_rows", "DERIVED_EQ17", "DERIVED_ROWS", "DERIVED_BOUND", "S_PAPER", "S_EXACT", "S_LAURENT"]
 
 m_d, b_d, k_e, T, sigma, beta, rho, s, t, S = (SYM[k] for k in
@@ -339,6 +339,10 @@ def _eq20():
     return step
 
 
+CHAIN = {"10": _eq10, "11": _eq11, "12": _eq12, "13": _eq13, "14": _eq14, "15": _eq15, "16": _eq16, "17": _eq17,
+         "18": _eq18, "19": _eq19, "20": _eq20}
+
+
 def chain_steps():
     """Steps for eq. 10-20 in order."""
-    return [_eq10(), _eq11(), _eq12(), _eq13(), _eq14(), _eq15(), _eq16(), _eq17(), _eq18(), _eq19(), _eq20()]
+    return [f() for f in CHAIN.values()]

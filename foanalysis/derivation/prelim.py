@@ -7,7 +7,7 @@ import sympy as sp
 
 from .model import SYM, Step, is_zero
 
-__all__ = ["prelim_steps", "eq1", "eq2", "eq3", "eq4", "eq5", "eq6", "eq7", "eq8", "eq9",
+__all__ = ["prelim_steps", "PRELIM", "eq1", "eq2", "eq3", "eq4", "eq5", "eq6", "eq7", "eq8", "eq9",
            "admittance_eq9", "admittance_eq10"]
 
 m_d, b_d, k_d, k_e = SYM["m_d"], SYM["b_d"], SYM["k_d"], SYM["k_e"]
@@ -179,6 +179,9 @@ def eq9():
                 kind="approximation")
 
 
+PRELIM = {"1": eq1, "2": eq2, "3": eq3, "4": eq4, "5": eq5, "6": eq6, "7": eq7, "8": eq8, "9": eq9}
+
+
 def prelim_steps():
     """Steps for eq. 1-9 in order."""
-    return [eq1(), eq2(), eq3(), eq4(), eq5(), eq6(), eq7(), eq8(), eq9()]
+    return [f() for f in PRELIM.values()]
