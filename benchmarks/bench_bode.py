@@ -1,0 +1,130 @@
+"""Exact and approximate Bode on 10^5 frequencies against python-control's ``frequency_response``.
+
+Grid: ``omega = logspace(-3, 5, 10^5)`` rad/s (the Oustaloup band is 1e-2..1e3, the grid goes a
+decade beyond it on each side).
+
+* approximate: Oustaloup's filter of ``s^0.3`` (N = 5, 11 zero/pole pairs; and N = 20, 41 pairs).
+  ours: ``foanalysis.fractional.zpk_response(*oustaloup_zpk(0.3, 1e-2, 1e3, N), omega)``;
+  peer: ``control.frequency_response(oustaloup(0.3, 1e-2, 1e3, N), omega)``, the same filter as a
+  ``control.TransferFunction`` (polynomial coefficients).  Exact: the same rational function
+  (same float zeros, poles, gain) evaluated as a product in mpmath at 30 digits on 200 grid points.
+* exact FO admittance ``Y = 1 / (m_d (jw)^1.3 + b_d jw)`` (eq. 6, paper m_d = 1, b_d = 44, rho = 0):
+  ours ``foanalysis.impedance.fo_admittance(omega)``; peer: python-control has no FO model, so its
+  route is ``frequency_response`` of the Oustaloup-approximated admittance
+  (``approximate_admittance().tf``, N = 5).  Exact: mpmath at 30 digits on 200 grid points.
+  The peer's error there is the approximation's, not round-off: that is the point of the row.
+
+Errors are max relative errors ``|H - H_exact| / |H_exact|`` at the check points.
+"""
+from _timing import make_row, side_by_side
+
+__all__ = ["run"]
+
+R = 0.3
+BAND = (1e-2, 1e3)
+
+
+def _mp_zpk(zeros, poles, gain, omega, dps=30):
+    import mpmath as mp
+    import numpy as np
+
+    out = []
+    with mp.workdps(dps):
+        for w in omega:
+            s = mp.mpc(0, w)
+            v = mp.mpf(gain)
+            for z in zeros:
+                v *= s - mp.mpc(complex(z))
+            for p in poles:
+                v /= s - mp.mpc(complex(p))
+            out.append(complex(v))
+    return np.array(out)
+
+
+def _mp_fo_admittance(omega, alpha, m_d, b_d, dps=30):
+    import mpmath as mp
+    import numpy as np
+
+    out = []
+    with mp.workdps(dps):
+        for w in omega:
+            w = mp.mpf(w)
+            s_a = w**alpha * mp.expjpi(mp.mpf(alpha) / 2)  # principal branch (j w)^alpha
+            out.append(complex(1 / (m_d * s_a + b_d * mp.mpc(0, w))))
+    return np.array(out)
+
+
+def _rel(a, b):
+    import numpy as np
+
+    return float(np.max(np.abs(a - b) / np.abs(b)))
+
+
+def _prod_axis0(zeros, poles, gain, omega):
+    """Same product with the factors on the first axis, ``(n_factors, n_omega)``: a candidate fast path.
+
+    numpy reduces a product over axis 0 of a C-ordered array row by row (vectorised over omega);
+    over the last axis, as ``zpk_response`` does, it runs one short strided reduction per frequency.
+    """
+    import numpy as np
+
+    s = 1j * np.asarray(omega, dtype=float)[None, :]
+    num = np.prod(s - np.asarray(zeros)[:, None], axis=0)
+    den = np.prod(s - np.asarray(poles)[:, None], axis=0)
+    return gain * num / den
+
+
+def run(quick=False):
+    import control
+    import numpy as np
+    from foanalysis.fractional import oustaloup, oustaloup_zpk, zpk_response
+    from foanalysis.impedance import approximate_admittance, fo_admittance
+    from foanalysis.params import ImpedanceParams
+
+    n = 100_000
+    omega = np.logspace(-3, 5, n)
+    check = np.linspace(0, n - 1, 200).astype(int)
+    reps = 5 if quick else 15
+    rows = []
+    for order in (5, 20):
+        z, p, k = oustaloup_zpk(R, *BAND, order)
+        tf = oustaloup(R, *BAND, order)
+        med, res = side_by_side(
+            {"ours": lambda: zpk_response(z, p, k, omega),
+             "control": lambda: control.frequency_response(tf, omega),
+             "axis0": lambda: _prod_axis0(z, p, k, omega)},
+            repeats=reps,
+        )
+        exact = _mp_zpk(z, p, k, omega[check])
+        peer = np.squeeze(res["control"].complex)
+        note = (f"{type(tf).__name__} of degree {len(p)}; the same product with the factors on axis 0 "
+                f"(prod(axis=0) of a (factors, omega) array) takes {med['axis0']:.4f} s "
+                f"(rel. err {_rel(res['axis0'][check], exact):.1e}): a fix for zpk_response")
+        rows.append(make_row(f"Bode of Oustaloup s^{R} (N={order})", n, "zpk_response", "control.frequency_response (TF)",
+                             med["ours"], med["control"], _rel(res["ours"][check], exact), _rel(peer[check], exact),
+                             "max rel. error vs mpmath product of the same zpk (200 points)", target=1.0, note=note))
+
+    params = ImpedanceParams()
+    approx = approximate_admittance(params, "oustaloup", *BAND, 5)
+    tf = approx.tf
+    med, res = side_by_side(
+        {"ours": lambda: fo_admittance(omega, params), "control": lambda: control.frequency_response(tf, omega)},
+        repeats=reps,
+    )
+    exact = _mp_fo_admittance(omega[check], params.alpha, params.m_d, params.b_d)
+    peer = np.squeeze(res["control"].complex)
+    inband = (omega[check] >= BAND[0]) & (omega[check] <= BAND[1])
+    note = (f"peer = Oustaloup (N=5) admittance TF: its error is the approximation's "
+            f"({_rel(peer[check][inband], exact[inband]):.1e} inside the band 1e-2..1e3, "
+            f"{_rel(peer[check], exact):.1e} over the whole grid)")
+    rows.append(make_row(f"exact FO admittance (alpha={params.alpha:g})", n, "fo_admittance (exact)",
+                         "control.frequency_response (Oustaloup TF)", med["ours"], med["control"],
+                         _rel(res["ours"][check], exact), _rel(peer[check], exact),
+                         "max rel. error vs mpmath exact FO admittance (200 points)", target=1.0, note=note))
+    return rows
+
+
+if __name__ == "__main__":
+    import json
+
+    print(json.dumps(run(quick=True), indent=1))
