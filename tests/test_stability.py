@@ -368,3 +368,29 @@ def test_bad_sigma_method_update():
         critical_sigma(**PAPER, method="euler")
     with pytest.raises(ParameterError, match=r"update must be one of previous, current, got 'next'"):
         spectral_radius(0.1, **PAPER, update="next")
+
+
+# --------------------------------------------------------------------------------------------
+# Which discretisation the paper's S ~ (1 - Ts)/(Ts) is
+# --------------------------------------------------------------------------------------------
+def test_paper_approximation_is_the_backward_euler_loop():
+    # Laurent series: 1/(e^{Ts} - 1) = 1/(Ts) - 1/2 + Ts/12 + ...; the paper's (1 - Ts)/(Ts) has -1
+    T_, w = sp.symbols("T w", positive=True)
+    laurent = sp.series(1 / (sp.exp(T_ * w) - 1), w, 0, 2).removeO()
+    assert sp.simplify(laurent - (1 / (T_ * w) - sp.Rational(1, 2) + T_ * w / 12)) == 0
+    # 1/(z - 1) under the backward-Euler map z = 1/(1 - T w) is exactly (1 - T w)/(T w)
+    assert sp.simplify(1 / (1 / (1 - T_ * w) - 1) - (1 - T_ * w) / (T_ * w)) == 0
+    # so the backward-Euler loop (previous-sample law), written in w = (z - 1)/(T z), has the corrected
+    # eq. 17 polynomial (1-b) m T w^3 + b_d T w^2 + b(1-b) k_e T (1 - sigma) w + b(1-b) sigma k_e
+    p, sigma = CASES[0], sp.Rational(1, 10)
+    Pz = sympy_char_poly(sigma, p, "backward_euler", "previous").as_expr()
+    beta, T, m_d, b_d, k_e = (sp.nsimplify(v) for v in _args(p))
+    eq17 = ((1 - beta) * m_d * T * w**3 + b_d * T * w**2 + beta * (1 - beta) * k_e * T * (1 - sigma) * w
+            + beta * (1 - beta) * sigma * k_e)
+    ratio = sp.cancel(Pz.subs(z, 1 / (1 - T * w)) * (1 - T * w) ** 3 / eq17)
+    assert ratio.free_symbols == set() and ratio != 0
+    # ... yet its |z| < 1 region, |1 - T w| > 1, is larger than Re w < 0: the discrete loop's bound is
+    # above the Routh bound of eq. 17 (= derived)
+    from foanalysis.bounds import sigma_bound_derived
+
+    assert critical_sigma(*_args(p), method="backward_euler") > float(sigma_bound_derived(*_args(p)[:4]))
