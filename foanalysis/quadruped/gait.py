@@ -64,10 +64,10 @@ class TrotGait:
         check_range("stand_height", self.stand_height, 0.1, 0.38)
         check_positive("ramp_cycles", self.ramp_cycles, allow_zero=True)
         reach = math.hypot(self.step_length / 2, self.stand_height)
-        if reach >= DIMS.l_upper + DIMS.l_lower - 0.005:
+        if reach >= DIMS.l_upper + DIMS.l_lower - 0.01:
             raise ParameterError(
                 f"step_length/stand_height put the foot out of reach: hypot(step/2, height) must be "
-                f"in (0, {DIMS.l_upper + DIMS.l_lower - 0.005:g}) m, got {reach:g}")
+                f"in (0, {DIMS.l_upper + DIMS.l_lower - 0.01:g}) m, got {reach:g}")
 
     def as_dict(self):
         return asdict(self) | {"gait": "trot", "pairs": [["FL", "RR"], ["FR", "RL"]]}

@@ -13,7 +13,7 @@ from .gait import TrotGait
 from .metrics import landing_metrics, torque_metrics, walking_metrics
 from .model import DIMS, LEGS, leg_ik, leg_index, load_model
 
-__all__ = ["QuadrupedResult", "run_quadruped", "contact_sensitivity", "PAPER_CLAIMS", "DEFAULT_SOLREF",
+__all__ = ["QuadrupedResult", "run_quadruped", "contact_sensitivity", "check_scenario", "PAPER_CLAIMS", "DEFAULT_SOLREF",
            "DEFAULT_SOLIMP"]
 
 DEFAULT_SOLREF = (0.005, 1.0)
@@ -89,6 +89,13 @@ class QuadrupedResult:
         }
 
 
+def check_scenario(t_end, drop_height):
+    """Validate ``t_end`` in (0, 60] s and ``drop_height`` in [0, 0.5] m; return them as floats."""
+    t_end = check_range("t_end", t_end, 0.0, 60.0, hi_open=False, why="s")
+    drop_height = check_range("drop_height", drop_height, 0.0, 0.5, lo_open=False, hi_open=False, why="m")
+    return t_end, drop_height
+
+
 def _validate(controller, t_end, drop_height, timestep, control_period, pd_mode, fo_form):
     if controller not in ("pd", "fo"):
         raise ParameterError(f"controller must be one of 'pd', 'fo', got {controller!r}")
@@ -96,8 +103,7 @@ def _validate(controller, t_end, drop_height, timestep, control_period, pd_mode,
         raise ParameterError(f"fo_form must be one of 'admittance', 'direct', got {fo_form!r}")
     if pd_mode not in ("servo", "sampled"):
         raise ParameterError(f"pd_mode must be one of 'servo', 'sampled', got {pd_mode!r}")
-    t_end = check_range("t_end", t_end, 0.0, 60.0, hi_open=False, why="s")
-    drop_height = check_range("drop_height", drop_height, 0.0, 0.5, lo_open=False, hi_open=False, why="m")
+    t_end, drop_height = check_scenario(t_end, drop_height)
     timestep = check_range("timestep", timestep, 0.0, 0.002, hi_open=False, why="s")
     control_period = check_range("control_period", control_period, 0.0, 0.02, hi_open=False, why="s")
     n_sub = int(round(control_period / timestep))
@@ -108,7 +114,8 @@ def _validate(controller, t_end, drop_height, timestep, control_period, pd_mode,
 
 def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, solref=DEFAULT_SOLREF,
                   solimp=DEFAULT_SOLIMP, timestep=0.001, control_period=0.004, fo_params=None,
-                  pd_gains=(PD_KP, PD_KD), pd_mode="servo", fo_form="admittance", force_filter_tau=0.006, memory=None):
+                  pd_gains=(PD_KP, PD_KD), pd_mode="servo", fo_form="admittance", force_filter_tau=0.006, memory=None,
+                  sensitivity=()):
     """Drop the quadruped, let it settle, trot; record the foot contact forces (Sec. 4.2, Fig. 11).
 
     Parameters
@@ -151,6 +158,10 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
         125 Hz (two-sample) limit cycle of about +-8 N on the front feet.
     memory : int, optional
         GL short-memory window (samples); None = full memory.
+    sensitivity : sequence of float
+        Extra contact time constants (s): the run is repeated with ``solref = (tc, dampratio)``
+        for each and ``metrics["contact_sensitivity"]`` lists the peaks of every setting (this
+        run first).  Empty (default) = no repetition.
 
     Returns
     -------
@@ -274,6 +285,14 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
     }
     metrics = _metrics(t_rec, f_rec, tau_rec, trunk_rec, gait, weight, timestep, controller)
     metrics.update({"fell": fell, "fall_time_s": fall_time, "fall_reason": fall_reason})
+    if len(sensitivity):
+        kw = dict(t_end=t_end, drop_height=drop_height, gait=gait, solimp=solimp, timestep=timestep,
+                  control_period=control_period, fo_params=fo_params, pd_gains=pd_gains, pd_mode=pd_mode,
+                  fo_form=fo_form, force_filter_tau=force_filter_tau, memory=memory)
+        rows = [_sens_row(solref, metrics)]
+        rows += contact_sensitivity(controller, timeconsts=[float(v) for v in sensitivity],
+                                    dampratios=(float(solref[1]),), **kw)
+        metrics["contact_sensitivity"] = rows
     return QuadrupedResult(controller, t_rec, f_rec, tau_rec, trunk_rec, metrics, settings)
 
 
@@ -360,8 +379,11 @@ def contact_sensitivity(controller="fo", timeconsts=(0.004, 0.005, 0.01, 0.02), 
     rows = []
     for tc in timeconsts:  # a handful of full simulations: nothing to vectorise
         for dr in dampratios:
-            r = run_quadruped(controller, solref=(tc, dr), **kw).metrics
-            rows.append({"solref": [float(tc), float(dr)], "peak_N": r["peak_N"],
-                         "landing_peak_N": r.get("landing_peak_N"), "walking_peak_N": r.get("walking_peak_N"),
-                         "walking_step_peak_mean_N": r.get("walking_step_peak_mean_N"), "fell": r["fell"]})
+            rows.append(_sens_row((tc, dr), run_quadruped(controller, solref=(tc, dr), **kw).metrics))
     return rows
+
+
+def _sens_row(solref, m):
+    return {"solref": [float(solref[0]), float(solref[1])], "peak_N": m["peak_N"],
+            "landing_peak_N": m.get("landing_peak_N"), "walking_peak_N": m.get("walking_peak_N"),
+            "walking_step_peak_mean_N": m.get("walking_step_peak_mean_N"), "fell": m["fell"]}

@@ -1,0 +1,344 @@
+"""Tests of the Sec. 4.2 quadruped experiment (MuJoCo).  Oracles: the paper's masses, MuJoCo's own
+kinematics and per-body contact totals (cfrc_ext), the weight of the robot, closed forms of the GL
+derivative, a high-precision inverse Laplace transform (mpmath) of the FO admittance step response,
+and the alpha -> 2 limit."""
+import json
+import math
+import subprocess
+import sys
+
+import mpmath as mp
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+mujoco = pytest.importorskip("mujoco")
+
+from foanalysis.errors import ParameterError  # noqa: E402
+from foanalysis.quadruped.contacts import foot_forces  # noqa: E402
+from foanalysis.quadruped.controllers import FOAdmittance, FOImpedance  # noqa: E402
+from foanalysis.quadruped.gait import TrotGait  # noqa: E402
+from foanalysis.quadruped.metrics import contact_episodes, landing_metrics, moving_average  # noqa: E402
+from foanalysis.quadruped.model import DIMS, LEGS, leg_fk, leg_ik, leg_index, load_model  # noqa: E402
+from foanalysis.quadruped.run import run_quadruped  # noqa: E402
+
+G = 9.81
+
+
+@pytest.fixture(autouse=True)
+def _no_mujoco_log_in_repo(tmp_path, monkeypatch):
+    # MuJoCo appends warnings to ./MUJOCO_LOG.TXT; keep them out of the working tree.
+    monkeypatch.chdir(tmp_path)
+
+
+@pytest.fixture(scope="module")
+def stand_runs():
+    gait = TrotGait(t_walk=50.0)  # never walks: stand after the drop
+    return {c: run_quadruped(c, t_end=1.5, drop_height=0.0, gait=gait) for c in ("pd", "fo")}
+
+
+# ---------------------------------------------------------------- model
+def test_masses_match_sec_4_2():
+    m = load_model()
+    body = lambda name: m.body_mass[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, name)]  # noqa: E731
+    assert body("trunk") == pytest.approx(2.0, abs=1e-12)
+    for leg in LEGS:
+        assert body(f"{leg}_upper") == pytest.approx(0.5, abs=1e-12)
+        assert body(f"{leg}_lower") == pytest.approx(0.5, abs=1e-12)
+    assert m.body_subtreemass[1] == pytest.approx(6.0, abs=1e-12)
+    assert DIMS.total_mass == 6.0
+    assert m.nu == 16 and m.opt.timestep == 0.001
+
+
+def test_fo_model_has_no_servo_gain():
+    m = load_model(servos=False)
+    assert np.all(m.actuator_gainprm[8:16, 0] == 0) and np.all(m.actuator_biasprm[8:16, 1:3] == 0)
+    m = load_model(servos=True)
+    assert np.all(m.actuator_gainprm[8:16, 0] == 1e3) and np.all(m.actuator_biasprm[8:16, 2] == -1e2)
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.floats(-0.12, 0.12), st.floats(-0.37, -0.12))
+def test_ik_fk_roundtrip(x, z):
+    p = np.array([x, z])
+    assert np.allclose(leg_fk(leg_ik(p)), p, atol=1e-12)
+    assert leg_ik(p)[1] < 0  # knees back
+
+
+def test_fk_and_jacobian_against_mujoco():
+    m = load_model()
+    d = mujoco.MjData(m)
+    idx = leg_index(m)
+    rng = np.random.default_rng(0)
+    q = np.column_stack((rng.uniform(-1, 1, 4), rng.uniform(-2.5, -0.2, 4)))
+    d.qpos[idx.qpos] = q
+    mujoco.mj_forward(m, d)  # trunk level, at the origin: trunk frame = world frame shifted
+    hips = d.xpos[idx.trunk_body] + idx.hip_offset
+    rel = d.site_xpos[idx.foot_site] - hips
+    assert np.allclose(rel[:, [0, 2]], leg_fk(q), atol=1e-12)
+    assert np.allclose(rel[:, 1], 0, atol=1e-12)
+    jac = np.zeros((3, m.nv))
+    eps = 1e-7
+    for j in range(4):
+        mujoco.mj_jacSite(m, d, jac, None, idx.foot_site[j])
+        num = np.column_stack([(leg_fk(q[j] + eps * e) - leg_fk(q[j] - eps * e)) / (2 * eps) for e in np.eye(2)])
+        assert np.allclose(jac[[0, 2]][:, idx.dof[j]], num, atol=1e-7)
+
+
+def test_ik_out_of_reach_raises():
+    with pytest.raises(ParameterError, match=r"foot target out of reach: \|p\| must be in \[0, 0.4\] m, got 0.5"):
+        leg_ik(np.array([0.3, -0.4]))
+
+
+# ---------------------------------------------------------------- contact forces
+@pytest.mark.parametrize("controller", ["pd", "fo"])
+def test_standing_total_foot_force_equals_weight(stand_runs, controller):
+    r = stand_runs[controller]
+    late = r.t > 1.2
+    total = r.forces[late].sum(axis=1)  # (n, 3)
+    assert not r.metrics["fell"]
+    assert np.allclose(total[:, 2], 6.0 * G, rtol=2e-3)
+    assert np.allclose(total[:, :2], 0.0, atol=0.05 * 6.0 * G)
+
+
+def _settled_state(t_end):
+    m = load_model()
+    d = mujoco.MjData(m)
+    idx = leg_index(m)
+    q = leg_ik(np.array([0.03, -0.3]))
+    d.qpos[idx.qpos] = q
+    d.ctrl[idx.servo] = q
+    d.qpos[1] = 0.30 + 0.02 + 0.05 - m.body_pos[idx.trunk_body][2]
+    d.qpos[2] = 0.05  # pitched: front feet land first, unequal loads
+    for _ in range(int(t_end / m.opt.timestep)):
+        mujoco.mj_step(m, d)
+    return m, d, idx
+
+
+@pytest.mark.parametrize("t_end", [0.115, 0.16, 0.4, 1.5])
+def test_contact_recording_matches_mujoco_cfrc_ext(t_end):
+    m, d, idx = _settled_state(t_end)
+    f, trunk_contact = foot_forces(m, d, idx.foot_geom, idx.trunk_geom)
+    mujoco.mj_rnePostConstraint(m, d)
+    assert not trunk_contact
+    # cfrc_ext rows are (torque, force) in world axes; only the feet touch anything
+    assert np.allclose(f, d.cfrc_ext[idx.lower_body][:, 3:], atol=1e-9, rtol=1e-9)
+    if t_end == 1.5:
+        assert f[:, 2].sum() == pytest.approx(6.0 * G, rel=2e-3)
+
+
+def test_decimation_preserves_peaks():
+    r = run_quadruped("pd", t_end=0.6, drop_height=0.05)
+    t, f = r.decimated(0.004)
+    assert f.max() == pytest.approx(r.metrics["peak_N"], abs=1e-12)
+    assert np.allclose(np.diff(t), 0.004)
+    doc = r.as_dict(0.004)
+    assert set(doc["forces"]) == set(LEGS) and len(doc["t"]) == len(doc["forces"]["FL"]) == 150
+    assert max(max(v) for v in doc["forces"].values()) == pytest.approx(r.metrics["peak_N"], abs=1e-3)
+
+
+# ---------------------------------------------------------------- FO machinery
+@pytest.mark.parametrize("h", [1e-2, 1e-3])
+def test_gl_order_two_is_exact_second_difference(h):
+    imp = FOImpedance(alpha=2.0, h=h, n_steps=50, n_channels=1)
+    t = np.arange(50) * h
+    d2 = np.array([imp.frac_derivative([ti * ti])[0] for ti in t])
+    assert np.allclose(d2[2:], 2.0, rtol=1e-9)  # D^2 t^2 = 2 once the three-point stencil is full
+
+
+def test_gl_fractional_derivative_of_t_squared_converges():
+    # D^1.7 t^2 = Gamma(3) / Gamma(1.3) t^0.3 (Riemann-Liouville, lower terminal 0)
+    exact = 2.0 / math.gamma(1.3)
+    errs = []
+    for h in (1e-2, 5e-3, 2.5e-3):
+        n = int(round(1.0 / h)) + 1
+        imp = FOImpedance(alpha=1.7, h=h, n_steps=n, n_channels=1)
+        vals = [imp.frac_derivative([(i * h) ** 2])[0] for i in range(n)]
+        errs.append(abs(vals[-1] - exact))
+    assert errs[-1] < 1e-2 * exact
+    assert errs[0] / errs[1] == pytest.approx(2.0, rel=0.1) and errs[1] / errs[2] == pytest.approx(2.0, rel=0.1)
+
+
+def test_impedance_alpha_two_is_integer_order_law():
+    h, m_d, b_d, k_d = 0.004, 1.0, 50.0, 1000.0
+    rng = np.random.default_rng(1)
+    e, ed = rng.normal(size=(30, 8)), rng.normal(size=(30, 8))
+    io = FOImpedance(m_d, b_d, k_d, 2.0, h=h, n_steps=30)
+    near = FOImpedance(m_d, b_d, k_d, 2.0 - 1e-7, h=h, n_steps=30)
+    f_io = np.array([io.force(e[n], ed[n]) for n in range(30)])
+    f_near = np.array([near.force(e[n], ed[n]) for n in range(30)])
+    e_pad = np.vstack((np.zeros((2, 8)), e))
+    d2 = (e_pad[2:] - 2 * e_pad[1:-1] + e_pad[:-2]) / h**2
+    assert np.allclose(f_io, -(m_d * d2 + b_d * ed + k_d * e), rtol=1e-12, atol=1e-9)
+    assert np.allclose(f_near, f_io, rtol=1e-4, atol=1e-3)
+
+
+@pytest.mark.parametrize("alpha", [1.3, 1.7, 2.0])
+def test_admittance_step_matches_inverse_laplace(alpha):
+    # unit force step into Y(s) = 1 / (m_d s^alpha + b_d s + k_d): x(t) = L^-1[Y(s)/s]
+    m_d, b_d, k_d, h = 1.0, 50.0, 1000.0, 1e-4
+    ts = (0.02, 0.05, 0.1, 0.2)
+    exact = [float(mp.invertlaplace(lambda s: 1 / (s * (m_d * s**alpha + b_d * s + k_d)), t, method="talbot"))
+             for t in ts]
+    n = int(round(0.2 / h)) + 1
+    adm = FOAdmittance(m_d, b_d, k_d, alpha, h=h, n_steps=n, n_channels=1)
+    d = np.array([adm.displacement([1.0])[0] for _ in range(n)])
+    got = [d[int(round(t / h))] for t in ts]
+    assert np.allclose(got, exact, atol=2e-6)  # first-order scheme: 0.2 % of the final value 1/k_d
+
+
+def test_admittance_alpha_to_two_is_continuous():
+    n = 400
+    ys = {}
+    for a in (2.0, 2.0 - 1e-6, 1.999):
+        adm = FOAdmittance(alpha=a, h=0.004, n_steps=n, n_channels=1)
+        ys[a] = np.array([adm.displacement([math.sin(0.05 * i)])[0] for i in range(n)])
+    assert np.allclose(ys[2.0 - 1e-6], ys[2.0], atol=1e-9)
+    assert np.max(np.abs(ys[1.999] - ys[2.0])) < 2e-3 * np.max(np.abs(ys[2.0]))
+
+
+def test_short_memory_window_matches_truncated_sum():
+    L, n = 5, 20
+    x = np.linspace(0, 1, n) ** 2
+    full = FOImpedance(alpha=1.7, h=0.01, n_steps=n, n_channels=1, memory=L)
+    got = np.array([full.frac_derivative([v])[0] for v in x])
+    w = np.concatenate(([1.0], np.cumprod(1 - 2.7 / np.arange(1, L))))  # eq. 2 by hand
+    ref = np.array([sum(w[i] * x[k - i] for i in range(min(L, k + 1))) for k in range(n)]) / 0.01**1.7
+    assert np.allclose(got, ref, rtol=1e-12)
+
+
+# ---------------------------------------------------------------- experiment
+@pytest.mark.parametrize("controller", ["pd", "fo"])
+def test_default_scenario_walks_without_falling(controller):
+    r = run_quadruped(controller, t_end=3.0)
+    m = r.metrics
+    assert not m["fell"] and m["fall_time_s"] is None
+    assert m["walk_distance_m"] > 0.2  # forward trot, ~0.3 m/s
+    assert m["walking_steps"] >= 8
+    assert set(m["peak_per_leg_N"]) == set(LEGS)
+    assert m["peak_N"] == pytest.approx(max(m["peak_per_leg_N"].values()))
+    assert m["walking_peak_N"] <= m["peak_N"]
+
+
+def test_sampled_pd_with_paper_gains_diverges_and_is_flagged():
+    r = run_quadruped("pd", t_end=0.5, drop_height=0.0, pd_mode="sampled")
+    assert r.metrics["fell"] and r.t[-1] < 0.5
+    assert r.metrics["fall_reason"]
+
+
+def test_direct_fo_with_paper_mass_falls_but_light_mass_stands():
+    fell = run_quadruped("fo", t_end=1.0, drop_height=0.1, fo_form="direct")
+    assert fell.metrics["fell"] and fell.metrics["fall_time_s"] < 1.0
+    ok = run_quadruped("fo", t_end=1.0, drop_height=0.0, fo_form="direct", fo_params={"m_d": 0.01})
+    assert not ok.metrics["fell"]
+
+
+def test_gait_reference_is_continuous_and_trots():
+    g = TrotGait()
+    t = np.arange(0.0, 4.0, 1e-4)
+    p = g.position(t)
+    assert np.max(np.abs(np.diff(p, axis=0))) < 1e-4  # no jump (max speed ~0.5 m/s)
+    assert np.allclose(p[:, 0], p[:, 3]) and np.allclose(p[:, 1], p[:, 2])  # diagonal pairs
+    full = t > g.t_walk + g.period
+    st_ = g.in_stance(t[full])
+    v = g.velocity(t[full])[..., 0][st_ & (np.abs(p[full][..., 1] + g.stand_height) < 1e-12)]
+    assert np.allclose(np.median(v), -g.step_length / (g.duty * g.period), rtol=1e-6)
+
+
+def test_contact_episodes_and_landing_metrics_on_synthetic_signals():
+    f = np.zeros(100)
+    f[10:20] = 5
+    f[24:30] = 7  # gap of 4 < 10: same step
+    f[60:70] = 3
+    assert contact_episodes(f, min_gap=10) == [(10, 30), (60, 70)]
+    assert contact_episodes(np.zeros(5)) == []
+    x = np.arange(10.0)
+    assert np.allclose(moving_average(x, 3)[1:-1], np.convolve(x, np.ones(3) / 3, mode="valid"))
+    # damped total force W (1 + e^{-t/tau} cos(2 pi 20 t)) from t = 0.1: settles when 1.5e^{-t/tau} < 0.1 W
+    dt, W, tau = 1e-3, 60.0, 0.05
+    t = np.arange(0, 1.0, dt)
+    tot = np.where(t >= 0.1, W * (1 + 1.5 * np.exp(-(t - 0.1) / tau) * np.cos(2 * np.pi * 20 * (t - 0.1))), 0.0)
+    lm = landing_metrics(t, np.column_stack([tot / 4] * 4), W, 0.9, dt)
+    assert lm["touchdown_s"] == pytest.approx(0.1, abs=dt)
+    assert 0.05 < lm["landing_settle_time_s"] < tau * math.log(15) + 0.03
+    assert lm["landing_oscillation_peaks"] >= 2 and lm["landing_decay_ratio"] < 1
+
+
+# ---------------------------------------------------------------- bad input
+@pytest.mark.parametrize("kwargs, match", [
+    ({"controller": "lqr"}, r"controller must be one of 'pd', 'fo', got 'lqr'"),
+    ({"t_end": 0.0}, r"t_end must be in \(0, 60\] s, got 0"),
+    ({"t_end": 100.0}, r"t_end must be in \(0, 60\] s, got 100"),
+    ({"drop_height": -0.1}, r"drop_height must be in \[0, 0.5\] m, got -0.1"),
+    ({"control_period": 0.0035}, r"control_period must be a multiple of timestep=0.001, got 0.0035"),
+    ({"solref": (0.001, 1.0)}, r"solref timeconst must be in \[0.002, inf\)"),
+    ({"fo_params": {"alpha": 2.5}}, r"alpha must be in \(1, 2\] for the FO impedance, got 2.5"),
+    ({"fo_params": {"beta": 0.7}}, r"fo_params keys must be in"),
+    ({"fo_form": "hybrid"}, r"fo_form must be one of 'admittance', 'direct', got 'hybrid'"),
+    ({"pd_mode": "x"}, r"pd_mode must be one of 'servo', 'sampled', got 'x'"),
+    ({"t_end": float("nan")}, r"t_end must be finite"),
+    ({"force_filter_tau": -1.0}, r"force_filter_tau must be in \[0, 0.1\] s, got -1"),
+])
+def test_bad_input_raises(kwargs, match):
+    kw = {"controller": "fo", "t_end": 0.1} | kwargs
+    with pytest.raises(ParameterError, match=match):
+        run_quadruped(**kw)
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    ({"duty": 1.0}, r"duty must be in \(0, 1\), got 1"),
+    ({"period": 0.0}, r"period must be in \(0, inf\), got 0"),
+    ({"swing_height": 0.5}, r"swing_height must be in \[0, 0.1\], got 0.5"),
+    ({"step_length": 0.2, "stand_height": 0.379}, r"hypot\(step/2, height\) must be in \(0, 0.39\) m, got 0.39"),
+])
+def test_bad_gait_raises(kwargs, match):
+    with pytest.raises(ParameterError, match=match):
+        TrotGait(**kwargs)
+
+
+# ---------------------------------------------------------------- CLI and plot
+def _cli(*args):
+    return subprocess.run([sys.executable, "-m", "foanalysis", "quadruped", *args], capture_output=True, text=True)
+
+
+def test_cli_json_is_one_document_per_run():
+    p = _cli("--t-end", "2", "--json", "--no-sensitivity")
+    assert p.returncode == 0, p.stderr
+    doc = json.loads(p.stdout)
+    assert [d["controller"] for d in doc] == ["pd", "fo"]
+    for d in doc:
+        assert set(d["forces"]) == set(LEGS) and len(d["t"]) == len(d["forces"]["RR"]) == 500
+        m = d["metrics"]
+        assert m["fell"] is False
+        assert m["peak_N"] == pytest.approx(max(m["peak_per_leg_N"].values()))
+        assert max(max(v) for v in d["forces"].values()) == pytest.approx(m["peak_N"], abs=1e-3)
+
+
+@pytest.mark.parametrize("args, match", [
+    (("--t-end", "-1"), "t_end must be in"),
+    (("--drop-height", "2"), "drop_height must be in"),
+    (("--solref", "0.01"), "--solref must have 2 values"),
+    (("--solref", "a,b"), "--solref must be a comma-separated list"),
+    (("--controller", "lqr"), "invalid choice"),
+])
+def test_cli_bad_input_one_line_exit_2(args, match):
+    p = _cli(*args, "--json")
+    assert p.returncode == 2 and p.stdout == ""
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1 and match in lines[0] and "Traceback" not in p.stderr
+
+
+def test_plot_draws_the_result_traces():
+    from foanalysis.plotting.quadruped import plot_quadruped_forces
+
+    rs = [run_quadruped(c, t_end=0.4, drop_height=0.02) for c in ("pd", "fo")]
+    fig = plot_quadruped_forces(rs)
+    assert len(fig.axes) == 2
+    for ax, r in zip(fig.axes, rs):
+        t, f = r.decimated(0.004)
+        lines = {ln.get_label(): ln for ln in ax.get_lines()}
+        for j, leg in enumerate(LEGS):
+            assert np.allclose(lines[leg].get_ydata(), f[:, j]) and np.allclose(lines[leg].get_xdata(), t)
+        assert ax.get_ylabel() == "foot contact force [N]"
+    assert fig.axes[-1].get_xlabel() == "time [s]"
