@@ -68,6 +68,11 @@ _LAZY = {
     "step_response": "fotime",
     "forced_response": "fotime",
     "FOTimeResponse": "fotime",
+    # quadruped walking on MuJoCo (Sec. 4.2)
+    "run_quadruped": "quadruped.run",
+    "QuadrupedResult": "quadruped.run",
+    "contact_sensitivity": "quadruped.run",
+    "plot_quadruped_forces": "plotting.quadruped",
 }
 
 __all__ = sorted(_LAZY) + ["__version__"]
