@@ -19,7 +19,8 @@ from foanalysis.errors import ParameterError  # noqa: E402
 from foanalysis.quadruped.contacts import foot_forces  # noqa: E402
 from foanalysis.quadruped.controllers import FOAdmittance, FOImpedance  # noqa: E402
 from foanalysis.quadruped.gait import TrotGait  # noqa: E402
-from foanalysis.quadruped.metrics import contact_episodes, landing_metrics, moving_average  # noqa: E402
+from foanalysis.quadruped.metrics import (  # noqa: E402
+    contact_episodes, landing_metrics, moving_average, walking_metrics)
 from foanalysis.quadruped.model import DIMS, LEGS, leg_fk, leg_ik, leg_index, load_model  # noqa: E402
 from foanalysis.quadruped.run import run_quadruped  # noqa: E402
 
@@ -263,6 +264,24 @@ def test_contact_episodes_and_landing_metrics_on_synthetic_signals():
     assert lm["touchdown_s"] == pytest.approx(0.1, abs=dt)
     assert 0.05 < lm["landing_settle_time_s"] < tau * math.log(15) + 0.03
     assert lm["landing_oscillation_peaks"] >= 2 and lm["landing_decay_ratio"] < 1
+
+
+def test_walking_metrics_steps_and_touchdown_speed_on_synthetic_signals():
+    dt = 1e-3
+    t = np.arange(0, 1.0, dt)
+    fz = np.zeros((t.size, 4))
+    z = np.full((t.size, 4), 0.05)
+    for j, (t0, peak) in enumerate([(0.2, 40.0), (0.3, 55.0), (0.5, 70.0), (0.6, 20.0)]):
+        on = (t >= t0) & (t < t0 + 0.2)
+        fz[on, j] = 2.0 + (peak - 2.0) * (1.0 - (t[on] - t0) / 0.2)  # impact-like: peak at touch-down
+        before = (t < t0) & (t > t0 - 0.05)
+        z[before, j] = 0.02 + 0.4 * (t0 - t[before])  # falling at 0.4 m/s onto the ground
+        z[on, j] = 0.02
+    wm = walking_metrics(t, fz, 0.1, dt, foot_z=z)
+    assert wm["walking_steps"] == 4
+    assert [round(v[0], 6) for v in wm["walking_step_peaks_N"].values()] == pytest.approx([40, 55, 70, 20], abs=0.01)
+    assert wm["walking_peak_N"] == pytest.approx(70, abs=0.01)
+    assert wm["walking_touchdown_speed_mean_m_per_s"] == pytest.approx(0.4, rel=1e-6)
 
 
 # ---------------------------------------------------------------- bad input

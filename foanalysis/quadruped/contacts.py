@@ -8,10 +8,17 @@ MuJoCo's own per-body totals ``cfrc_ext`` and with the weight of a standing robo
 """
 import numpy as np
 
-__all__ = ["foot_forces"]
+__all__ = ["foot_forces", "foot_lookup"]
 
 
-def foot_forces(model, data, foot_geoms, trunk_geom, out=None, buf=None):
+def foot_lookup(model, foot_geoms):
+    """Array ``geom id -> foot index`` (-1 for geoms that are not feet), for :func:`foot_forces`."""
+    lut = np.full(model.ngeom, -1, dtype=int)
+    lut[np.asarray(foot_geoms)] = np.arange(len(foot_geoms))
+    return lut
+
+
+def foot_forces(model, data, foot_geoms, trunk_geom, out=None, buf=None, lut=None):
     """World-frame contact force on each foot, summed over its contacts.
 
     Parameters
@@ -22,6 +29,10 @@ def foot_forces(model, data, foot_geoms, trunk_geom, out=None, buf=None):
         Geom whose contact with anything flags a fall.
     out : ndarray, shape (n_feet, 3), optional
         Filled in place (zeroed first).
+    buf : ndarray, shape (6,), optional
+        Scratch space for ``mj_contactForce``.
+    lut : ndarray, optional
+        ``foot_lookup(model, foot_geoms)``, to avoid rebuilding it every call.
 
     Returns
     -------
@@ -34,21 +45,19 @@ def foot_forces(model, data, foot_geoms, trunk_geom, out=None, buf=None):
     forces = np.zeros((len(foot_geoms), 3)) if out is None else out
     forces[:] = 0.0
     f6 = np.zeros(6) if buf is None else buf
-    trunk_contact = False
-    for i in range(data.ncon):
-        c = data.contact[i]
-        g1, g2 = c.geom1, c.geom2
-        if g1 == trunk_geom or g2 == trunk_geom:
-            trunk_contact = True
-            continue
-        hit2 = np.nonzero(foot_geoms == g2)[0]
-        hit1 = np.nonzero(foot_geoms == g1)[0]
-        if hit1.size == 0 and hit2.size == 0:
-            continue
+    lut = foot_lookup(model, foot_geoms) if lut is None else lut
+    ncon = data.ncon
+    if ncon == 0:
+        return forces, False
+    geoms = data.contact.geom[:ncon]
+    trunk_contact = bool(np.any(geoms == trunk_geom))
+    frames = data.contact.frame[:ncon]
+    feet = lut[geoms]  # (ncon, 2): foot index of geom1, geom2 or -1
+    for i in np.nonzero((feet >= 0).any(axis=1))[0]:  # a few contacts per step
         mujoco.mj_contactForce(model, data, i, f6)
-        fw = c.frame.reshape(3, 3).T @ f6[:3]
-        if hit2.size:
-            forces[hit2[0]] += fw
-        if hit1.size:
-            forces[hit1[0]] -= fw
+        fw = frames[i].reshape(3, 3).T @ f6[:3]
+        if feet[i, 1] >= 0:
+            forces[feet[i, 1]] += fw
+        if feet[i, 0] >= 0:
+            forces[feet[i, 0]] -= fw
     return forces, trunk_contact

@@ -77,21 +77,31 @@ def landing_metrics(t, fz, weight, t_walk, dt):
     }
 
 
-def walking_metrics(t, fz, t_from, dt):
-    """Per-leg, per-step peaks of the normal force for ``t >= t_from`` (full-amplitude trot)."""
+def walking_metrics(t, fz, t_from, dt, foot_z=None):
+    """Per-leg, per-step peaks of the normal force for ``t >= t_from`` (full-amplitude trot).
+
+    With ``foot_z`` (foot-centre heights, shape like ``fz``) the downward foot speed just before
+    each touch-down is reported too (mean over the steps): an impact peak grows with it.
+    """
     win = t >= t_from
     if not win.any():
         return {"walking_peak_N": None, "walking_peak_per_leg_N": None, "walking_step_peaks_N": None,
                 "walking_step_peak_mean_N": None, "walking_step_peak_std_N": None}
     seg = fz[win]
-    steps = {}
+    steps, speeds = {}, []
+    zw = None if foot_z is None else foot_z[win]
     for j, leg in enumerate(LEGS):  # 4 legs: tiny loop, each call vectorised
         eps = contact_episodes(seg[:, j], min_gap=max(1, int(round(0.01 / dt))))
         # an episode cut by the window edges is not a whole step
-        eps = [(a, b) for a, b in eps if a > 0 and b < seg.shape[0]]
+        eps = [(a, b) for a, b in eps if a > 2 and b < seg.shape[0]]
         steps[leg] = [float(seg[a:b, j].max()) for a, b in eps]
+        if zw is not None:
+            speeds += [float((zw[a - 3, j] - zw[a - 1, j]) / (2 * dt)) for a, _ in eps]
     allp = np.array([p for v in steps.values() for p in v])
-    return {
+    extra = {}
+    if zw is not None:
+        extra["walking_touchdown_speed_mean_m_per_s"] = float(np.mean(speeds)) if speeds else None
+    return extra | {
         "walking_peak_N": float(seg.max()),
         "walking_peak_per_leg_N": {leg: float(v) for leg, v in zip(LEGS, seg.max(axis=0))},
         "walking_step_peaks_N": steps,

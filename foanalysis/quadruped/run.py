@@ -213,6 +213,7 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
     f_rec = np.zeros((n, 4, 3))
     tau_rec = np.zeros((n, 4, 2))
     trunk_rec = np.zeros((n, 3))
+    footz_rec = np.zeros((n, 4))
     imp = None
     if controller == "fo":
         cls = FOImpedance if direct else FOAdmittance
@@ -223,13 +224,18 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
     i_last = 0
     jac = np.zeros((3, model.nv))
     buf = np.zeros(6)
-    fbuf = np.zeros((4, 3))
     fell, fall_time, fall_reason, i = False, None, None, 0
-    from .contacts import foot_forces
+    from .contacts import foot_forces, foot_lookup
 
+    # references on the whole control grid at once (they do not depend on the state)
+    t_ctrl = np.arange(n_ctrl) * control_period
+    P_ref, V_ref, stance = gait.position(t_ctrl), gait.velocity(t_ctrl), gait.in_stance(t_ctrl)
+    if controller == "pd":
+        Q_ref = leg_ik(P_ref, clip=True)
+        QD_ref = (leg_ik(P_ref + 1e-4 * V_ref, clip=True) - Q_ref) / 1e-4
+    lut = foot_lookup(model, idx.foot_geom)
     for k in range(n_ctrl):
-        tk = k * control_period
-        p_ref, v_ref = gait.position(tk), gait.velocity(tk)
+        p_ref, v_ref = P_ref[k], V_ref[k]
         q, qd = data.qpos[idx.qpos], data.qvel[idx.dof]
         if controller == "fo" and not direct:
             # force "sensor": the ground force on each foot averaged over the last control period
@@ -238,16 +244,19 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
             R = data.xmat[idx.trunk_body].reshape(3, 3)
             f_b = (f_filt @ R)[:, [0, 2]]  # R^T f per row: hip frame
             # force error f - f_d: f_d = the weight shared by the legs scheduled in stance (eq. 4)
-            st = gait.in_stance(tk)
+            st = stance[k]
             f_b[:, 1] -= np.where(st, weight / max(int(st.sum()), 1), 0.0)
             offset = imp.displacement(f_b.ravel()).reshape(4, 2)
             # the offset enters the set point only: feeding its rate forward through kd = 1e2
             # closes a loop of gain ~kd / (l^2 h) that diverges within a few samples
             p_ref = p_ref + offset
             i_last = i
-        if not direct:
+        if controller == "pd":
+            q_ref, qd_ref = Q_ref[k], QD_ref[k]
+        elif not direct:
             q_ref = leg_ik(p_ref, clip=True)
             qd_ref = (leg_ik(p_ref + 1e-4 * v_ref, clip=True) - q_ref) / 1e-4
+        if not direct:
             if servos:
                 data.ctrl[idx.servo] = q_ref
                 data.ctrl[idx.motor] = kd * qd_ref  # feed-forward so the law is kd (qd_ref - qd)
@@ -258,17 +267,17 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
         for _ in range(n_sub):
             mujoco.mj_step(model, data)
             t_rec[i] = data.time
-            foot_forces(model, data, idx.foot_geom, idx.trunk_geom, out=fbuf, buf=buf)
-            f_rec[i] = fbuf
+            foot_forces(model, data, idx.foot_geom, idx.trunk_geom, out=f_rec[i], buf=buf, lut=lut)
             tau_rec[i] = data.qfrc_actuator[idx.dof]
             trunk_rec[i] = data.qpos[:3]
+            footz_rec[i] = data.site_xpos[idx.foot_site, 2]  # kinematics of the step's start
             trunk_rec[i, 1] += trunk_z0
             i += 1
         reason = _fall_reason(model, data, idx, trunk_rec[i - 1])
         if reason:
             fell, fall_time, fall_reason = True, float(data.time), reason
             break
-    t_rec, f_rec, tau_rec, trunk_rec = t_rec[:i], f_rec[:i], tau_rec[:i], trunk_rec[:i]
+    t_rec, f_rec, tau_rec, trunk_rec, footz_rec = t_rec[:i], f_rec[:i], tau_rec[:i], trunk_rec[:i], footz_rec[:i]
     settings = {
         "controller": controller, "t_end": t_end, "drop_height_m": drop_height, "timestep": timestep,
         "control_period": control_period, "solref": list(map(float, solref)),
@@ -283,7 +292,7 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
         "gait": gait.as_dict(), "model": DIMS.as_dict(), "weight_N": weight,
         "planar_constraint": "trunk restricted to x, z, pitch (no roll, yaw or lateral motion)",
     }
-    metrics = _metrics(t_rec, f_rec, tau_rec, trunk_rec, gait, weight, timestep, controller)
+    metrics = _metrics(t_rec, f_rec, tau_rec, trunk_rec, footz_rec, gait, weight, timestep, controller)
     metrics.update({"fell": fell, "fall_time_s": fall_time, "fall_reason": fall_reason})
     if len(sensitivity):
         kw = dict(t_end=t_end, drop_height=drop_height, gait=gait, solimp=solimp, timestep=timestep,
@@ -337,7 +346,7 @@ def _fall_reason(model, data, idx, trunk_state):
     return None
 
 
-def _metrics(t, f, tau, trunk, gait, weight, dt, controller):
+def _metrics(t, f, tau, trunk, foot_z, gait, weight, dt, controller):
     fz = f[..., 2]
     if fz.shape[0] == 0:
         return {"peak_N": None, "peak_per_leg_N": None}
@@ -348,7 +357,7 @@ def _metrics(t, f, tau, trunk, gait, weight, dt, controller):
         "walking_from_s": t_full,
     }
     m.update(landing_metrics(t, fz, weight, gait.t_walk, dt))
-    m.update(walking_metrics(t, fz, t_full, dt))
+    m.update(walking_metrics(t, fz, t_full, dt, foot_z=foot_z))
     m.update(torque_metrics(t, tau, t_full, dt))
     walk = t >= t_full
     if walk.sum() > 1:
