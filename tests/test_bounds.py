@@ -117,3 +117,20 @@ def test_bad_inputs_of_root_shift():
         exact_s_root_shift(-0.01, 0.3, 0.004, 1, 44, 8000)
     with pytest.raises(ParameterError, match=r"k_e must be in \(0, inf\)"):
         sigma_bound_eq19_as_printed(0.3, 0.004, 1, 44, 0)
+
+
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.floats(0.01, 0.99), st.floats(1e-4, 0.05), st.floats(0.05, 20), st.floats(0.5, 500))
+def test_bound_ordering_laws(bt, Tt, md, bd):
+    printed = sigma_bound_printed(bt, Tt, md, bd)
+    derived = sigma_bound_derived(bt, Tt, md, bd)
+    # printed eq. 20 = beta(1-beta) x derived (the factor eq. 17 drops), hence at most a quarter of it
+    assert printed == pytest.approx(bt * (1 - bt) * derived, rel=1e-12)
+    assert 0 < printed <= 0.25 * derived * (1 + 1e-12)
+    # a smaller constant term of S (-1 paper, -1/2 Laurent, 0 integral law) leaves more room, always below 1 first
+    assert derived < sigma_bound_laurent(bt, Tt, md, bd) < sigma_bound_integral_law(bt, Tt, md, bd)
+    assert derived < 1

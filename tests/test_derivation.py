@@ -9,7 +9,7 @@ import pytest
 import sympy as sp
 
 from foanalysis.derivation import derivation_markdown, derivation_result, derivation_steps
-from foanalysis.derivation.chain import (DERIVED_BOUND, DERIVED_EQ17, S_EXACT, S_PAPER, characteristic,
+from foanalysis.derivation.chain import (DERIVED_BOUND, DERIVED_EQ17, S_PAPER, characteristic,
                                          printed_eq17, printed_eq19, printed_eq20)
 from foanalysis.derivation.model import SYM
 from foanalysis.derivation.prelim import admittance_eq9, admittance_eq10
@@ -139,9 +139,11 @@ def test_eq20_printed_is_routh_of_printed_eq17_and_derived_is_ours():
 
 
 def test_exact_S_series_shows_paper_approximation_constant_is_wrong():
-    ser = sp.series(S_EXACT, s, 0, 1).removeO()
-    assert zero(ser - (1 / (T * s) - sp.Rational(1, 2)))
-    assert zero(sp.series(S_PAPER - S_EXACT, s, 0, 1).removeO() + sp.Rational(1, 2))
+    # mpmath oracle: S_exact - (1/x - 1/2) -> x/12 as x = Ts -> 0; the paper's S_paper - S_exact -> -1/2
+    for x in (1e-2, 1e-3):
+        exact = 1 / mp.expm1(mp.mpf(x))
+        assert float((exact - (1 / mp.mpf(x) - 0.5)) / x) == pytest.approx(1 / 12, rel=1e-2)
+        assert float((1 - mp.mpf(x)) / x - exact) == pytest.approx(-0.5, abs=1e-2)
 
 
 def test_result_numbers_against_fractions(result):
@@ -197,7 +199,8 @@ def test_cli_json_markdown_and_bad_flags(capsys):
 
     assert main(["derive", "--json"]) == 0
     out, err = capsys.readouterr()
-    doc = json.loads(out)
+    doc = json.loads(out)  # stdout is exactly one JSON document
+    assert err == ""
     assert doc["sigma_bound"]["derived"]["formula"] == "b_d*T/((1 - beta)*m_d + b_d*T)"
     assert main(["derive", "--markdown"]) == 0
     out, _ = capsys.readouterr()
@@ -206,3 +209,11 @@ def test_cli_json_markdown_and_bad_flags(capsys):
         main(["derive", "--json", "--markdown"])
     assert exc.value.code == 2
     assert "not allowed with" in capsys.readouterr().err
+
+
+def test_derivation_step_rejects_unknown_equation():
+    from foanalysis.derivation import derivation_step
+    from foanalysis.errors import ParameterError
+
+    with pytest.raises(ParameterError, match=r"equation must be one of 1..20, got '21'"):
+        derivation_step("21")

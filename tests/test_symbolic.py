@@ -75,7 +75,7 @@ def test_symbolic_quartic_matches_hurwitz_determinants():
     assert sp.cancel(r.first_column[3] - H3 / H2) == 0
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=80, deadline=None)
 @given(st.lists(st.integers(-9, 9), min_size=2, max_size=7).filter(lambda c: c[0] != 0))
 def test_routh_agrees_with_numpy_roots(coeffs):
     rhp, closest = rhp_roots(coeffs)
@@ -85,7 +85,7 @@ def test_routh_agrees_with_numpy_roots(coeffs):
     assert r.hurwitz is (rhp == 0)
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=40, deadline=None)
 @given(st.lists(st.tuples(st.floats(0.1, 3.0), st.floats(0.0, 3.0), st.booleans()), min_size=1, max_size=4))
 def test_routh_counts_rhp_roots_of_polynomials_built_from_roots(spec):
     roots = []

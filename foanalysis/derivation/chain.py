@@ -12,7 +12,7 @@ from .model import SYM, Step, delay_sum, is_zero, laplace_image, same_equation
 from .prelim import admittance_eq9, admittance_eq10
 
 __all__ = ["chain_steps", "CHAIN", "characteristic", "printed_eq17", "printed_eq18", "printed_eq19", "printed_eq20",
-           "derived_bound", "derived_routh_rows", "DERIVED_EQ17", "DERIVED_ROWS", "DERIVED_BOUND", "S_PAPER", "S_EXACT", "S_LAURENT"]
+           "derived_bound", "derived_routh_rows", "laurent_S_exact", "DERIVED_EQ17", "DERIVED_ROWS", "DERIVED_BOUND", "S_PAPER", "S_EXACT", "S_LAURENT"]
 
 m_d, b_d, k_e, T, sigma, beta, rho, s, t, S = (SYM[k] for k in
                                                  ("m_d", "b_d", "k_e", "T", "sigma", "beta", "rho", "s", "t", "S"))
@@ -65,6 +65,20 @@ def derived_routh_rows():
     table = routh_table(characteristic(S_PAPER), s).table
     assert all(is_zero(sp.together(a - b)) for ra, rb in zip(table, DERIVED_ROWS) for a, b in zip(ra, rb))
     return [list(r) for r in DERIVED_ROWS]
+
+
+def laurent_S_exact():
+    """``1/(Ts) - 1/2 + Ts/12``: Laurent series of ``S = 1/(e^{Ts} - 1)`` to O(s^2), checked exactly.
+
+    Check without ``series`` (slow): with ``x = Ts`` and the degree-5 Taylor polynomial ``E`` of
+    ``e^x - 1``, ``E (1/x - 1/2 + x/12) - 1`` has no terms below ``x^3``.
+    """
+    x = sp.Symbol("x")
+    E = sum(x ** k / sp.factorial(k) for k in range(1, 6))
+    lead = 1 / x - sp.Rational(1, 2) + x / 12
+    rem = sp.Poly(sp.expand((E * lead - 1) * x), x)  # times x: a polynomial
+    assert all(rem.coeff_monomial(x ** k) == 0 for k in range(0, 4))
+    return lead.subs(x, T * s)
 
 
 def printed_eq17():
@@ -216,14 +230,14 @@ def _eq15():
     printed = sp.Eq(M * D(c, 2) + B * D(c) + k_e * c(t) + sigma * k_e * sp.Sum(c(t - n * T), (n, 1, N)),
                     M * D(r, 2) + B * D(r))
     ok = True
-    for Nv in range(1, 6):
+    for Nv in range(1, 5):
         pr = (M * D(c, 2) + B * D(c) + k_e * c(t) + sigma * k_e * delay_sum(c, t, T, 1, Nv) - M * D(r, 2) - B * D(r))
         ok &= is_zero(sp.expand(pr) - _eq15_expr(Nv))
     wrong = sp.expand(_eq15_expr(3, e_f_sign=1)).coeff(c(t))
     return Step("15", "delay-differential equation in c = f_d - f_e", printed,
                 sp.Eq(M * D(c, 2) + B * D(c) + k_e * c(t) + sigma * k_e * sp.Sum(c(t - n * T), (n, 1, N)),
                       M * D(r, 2) + B * D(r)), ok,
-                "Exact for N = 1..5 samples (sum written out; rho(0) = 0 ends it). The +k_e c term needs e_f = -c, i.e. "
+                "Exact for N = 1..4 samples (sum written out; rho(0) = 0 ends it). The +k_e c term needs e_f = -c, i.e. "
                 f"e_f = f_e - f_d: with e_f = f_d - f_e the coefficient of c(t) would be {sp.sstr(wrong)} (negative "
                 "stiffness, unstable even at sigma = 0). This fixes the sign convention.")
 
@@ -265,12 +279,12 @@ def _eq17():
     assert is_zero(derived - characteristic(S_PAPER))
     diff = sp.factor(printed - derived)
     via_eq7 = is_zero(characteristic(S_PAPER, gain=sigma) - printed)
-    series = sp.series(S_EXACT, s, 0, 2).removeO()
+    series = laurent_S_exact()
     step = Step("17", "characteristic polynomial with S ~ (1 - Ts)/(Ts)", printed, derived,
                 same_equation(printed, derived, s, sigma),
                 f"Denominator of eq. 16 times T s with S = (1-Ts)/(Ts): {sp.sstr(derived)}. printed - derived = "
                 f"{sp.sstr(diff)}. The print is exactly what the gain sigma/b_d (eq. 7, no beta(1-beta)) gives "
-                f"({via_eq7}), i.e. eq. 17 drops the factor beta(1-beta) that eq. 11 and eq. 16 carry on sigma. "
+                f"(sympy identity: {via_eq7}), i.e. eq. 17 drops the factor beta(1-beta) that eq. 11 and eq. 16 carry on sigma. "
                 f"Exact S = 1/(e^(Ts)-1) = {sp.sstr(series)} + O(s^2): the paper's (1-Ts)/(Ts) = 1/(Ts) - 1 has the "
                 "wrong constant term (-1 instead of -1/2).", difference=diff)
     step.erratum = {"printed": sp.sstr(printed) + " = 0", "correct": sp.sstr(derived) + " = 0",

@@ -27,17 +27,18 @@ def _recursion_weights(a, n):
 
 def eq1():
     """Eq. 1 (GL definition) with the eq. 2 weights reduces to y' and y'' for alpha = 1, 2."""
-    y = sp.sin(t)
+    # A quartic test function makes the truncated GL sum a polynomial in h: its h -> 0 limit is h = 0.
+    y = t ** 4 - 3 * t ** 3 + 2 * t
     ok = True
     for order in (1, 2):
         w = _recursion_weights(sp.Integer(order), order + 2)
-        gl = sum(wi * y.subs(t, t - i * h) for i, wi in enumerate(w)) / h ** order
-        limit = sp.series(gl, h, 0, 1).removeO()
-        ok &= is_zero(sp.expand_trig(limit - sp.diff(y, t, order)))
+        assert all(wi == 0 for wi in w[order + 1:])  # integer order: the sum terminates
+        gl = sp.cancel(sum(wi * y.subs(t, t - i * h) for i, wi in enumerate(w)) / h ** order)
+        ok &= is_zero(gl.subs(h, 0) - sp.diff(y, t, order))
     printed = sp.Limit(sp.Sum(_C[_i] * sp.Function("y")(t - _i * h), (_i, 0, sp.Symbol("N"))) / h ** alpha, h, 0)
     return Step("1", "Grunwald-Letnikov definition", printed,
                 "for alpha = 1, 2 with the eq. 2 weights: (y(t) - y(t-h))/h -> y', (y(t) - 2y(t-h) + y(t-2h))/h^2 -> y''",
-                ok, "Checked on y = sin t: the h -> 0 limit of the truncated GL sum equals the integer derivative "
+                ok, "Checked on y = t^4 - 3t^3 + 2t: the h -> 0 limit of the truncated GL sum equals the integer derivative "
                 "(series in h). The sum runs over i = 0..(t-a)/h, so a is the lower terminal (start of memory), "
                 "not a 'window length' as the text says.", kind="definition")
 

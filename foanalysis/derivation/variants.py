@@ -24,19 +24,20 @@ def _value(expr, k_e_value):
     return float(expr.subs(vals))
 
 
-def grid_boundary(poly, k_e_value, sigma_max=1.0, n=200001):
-    """Largest sigma of a uniform grid on [0, sigma_max] below which every grid point passes Routh.
+def grid_boundary(poly, k_e_values=K_E_VALUES, sigma_max=1.0, n=100001):
+    """First sigma of a uniform grid on (0, sigma_max] that fails Routh, for each k_e.
 
     Evaluates the lambdified first-column conditions of ``poly`` (in ``s``) at the Sec. 4.1 values
-    over the whole grid at once; returns the first failing grid point (or ``nan`` if none fails).
-    This is an independent numeric check of each closed-form bound.
+    over the whole (k_e, sigma) grid at once; ``nan`` where no grid point fails.  This is an
+    independent numeric check of each closed-form bound (grid step ``sigma_max/(n-1)``).
     """
     res = routh_table(poly, s)
     f = res.evaluator([sigma, beta, T, m_d, b_d, k_e])
     grid = np.linspace(0.0, sigma_max, n)[1:]
-    stable, _ = f(grid, DEFAULTS["beta"], DEFAULTS["T"], DEFAULTS["m_d"], DEFAULTS["b_d"], k_e_value)
-    bad = np.flatnonzero(~stable)
-    return float(grid[bad[0]]) if bad.size else float("nan")
+    kes = np.asarray(k_e_values, dtype=float)[:, None]
+    stable, _ = f(grid[None, :], DEFAULTS["beta"], DEFAULTS["T"], DEFAULTS["m_d"], DEFAULTS["b_d"], kes)
+    first_bad = np.argmax(~stable, axis=1)
+    return [float(grid[i]) if not stable[row, i] else float("nan") for row, i in enumerate(first_bad)]
 
 
 def bound_entry(formula, text, poly=None, note=""):
@@ -48,8 +49,7 @@ def bound_entry(formula, text, poly=None, note=""):
          "paper_range_inside": bool(all(v > PAPER_SIGMA_RANGE[1] for v in by_k.values()))}
     if poly is not None:
         d["characteristic"] = sp.sstr(sp.collect(sp.expand(poly), s, sp.factor)) + " = 0"
-        d["grid_check_by_k_e"] = {f"{kv:g}": grid_boundary(poly, kv)
-                                  for kv in K_E_VALUES} if formula is not None else None
+        d["grid_check_by_k_e"] = (dict(zip(by_k, grid_boundary(poly))) if formula is not None else None)
     if note:
         d["note"] = note
     return d
@@ -108,7 +108,7 @@ def sigma_bounds():
                                        f"constant coefficient {sp.sstr(a0)} < 0 for sigma > 0, so a real positive root "
                                        "exists (also with the exact S, since S(0+) = +inf)")))
     cond1 = printed_eq19()[0]
-    b19 = sp.solve(sp.numer(sp.together(cond1)), sigma)[0]
+    (b19,) = upper_bound([cond1])
     variants.append(dict(name="eq19_as_printed", description="eq. 19's first condition taken literally (k_e "
                          "misplaced); depends on k_e and is dimensionally inconsistent",
                          **bound_entry(b19, "b_d*T*beta*(1 - beta)/((1 - beta)*m_d*k_e + b_d*T)")))
