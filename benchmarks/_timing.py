@@ -30,8 +30,9 @@ def side_by_side(contenders, repeats, warmup=True):
     repeats : int or dict of str -> int
         Timed calls per contender (a dict lets a slow baseline run fewer times; the runs stay
         interleaved while both still have runs left).
-    warmup : bool
-        One untimed call each first (imports, caches, FFT plans).
+    warmup : bool or collection of str
+        One untimed call each first (imports, caches, FFT plans); a collection names the
+        contenders to warm up (skip a long batch whose first call is as warm as the next).
 
     Returns
     -------
@@ -43,9 +44,9 @@ def side_by_side(contenders, repeats, warmup=True):
     names = list(contenders)
     reps = {n: (repeats[n] if isinstance(repeats, dict) else repeats) for n in names}
     results = {}
-    if warmup:
-        for n in names:
-            results[n] = contenders[n]()
+    warm = names if warmup is True else ([] if not warmup else [n for n in names if n in warmup])
+    for n in warm:
+        results[n] = contenders[n]()
     times = {n: [] for n in names}
     for i in range(max(reps.values())):
         for n in names:
