@@ -310,3 +310,24 @@ def test_figure_is_drawn_from_the_result():
     fig2 = plot_force_error(res, window=(0.2, 0.5))
     sel = (res.t >= 0.2) & (res.t <= 0.5)
     np.testing.assert_allclose(fig2.axes[0].lines[0].get_ydata(), res.force[0, sel] - 30.0)
+
+
+def test_scenario_figures_and_out_files(tmp_path, capsys):
+    from foanalysis.cli import main
+    from foanalysis.plotting.simulation import plot_fig3, plot_fig9
+    from foanalysis.simulation import fig3_scenario, fig9_scenario
+
+    f3 = fig3_scenario(orders=(1.3, 1.7), t_end=0.2)
+    assert set(f3) == {"step", "slope", "sine"}
+    assert [r.controller for r in f3.values()] == [["fo-aic", "fo-aic", "io-aic"]] * 3
+    fig = plot_fig3(f3)
+    np.testing.assert_allclose(fig.axes[1].lines[0].get_ydata(), f3["slope"].force[0])
+    f9 = fig9_scenario(t_end=4.2)
+    assert np.all(f9["step"].k_e[f9["step"].t >= 4.0] == 20000.0)
+    fig = plot_fig9(f9)
+    assert fig.axes[0].get_title() == "stiffness profile 'step'"
+    js, png = tmp_path / "r.json", tmp_path / "r.png"
+    assert main(["simulate", "--t-end", "0.2", "--out", str(js)]) == 0
+    assert main(["simulate", "--t-end", "0.2", "--out", str(png)]) == 0
+    assert json.loads(js.read_text())[0]["controller"] == "fo-aic"
+    assert png.read_bytes()[:4] == b"\x89PNG"

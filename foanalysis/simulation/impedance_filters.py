@@ -130,24 +130,23 @@ def _beta_mapped(m_d, b_d, k_d, beta):
 def _oustaloup(m_d, b_d, k_d, alpha, band, N):
     """State (e, xi_1..xi_n): xi' = A_o xi + 1 v, s^f v ~ g (v + d . xi), v = e'."""
     nb = m_d.shape[0]
-    rows = []
-    for a in alpha:
-        f = a - 1.0
-        z, p, g = oustaloup_zpk(f, band[0], band[1], N)
-        rows.append((z, p, g))
-    n = 1 + rows[0][0].size
+    uniq, inv = np.unique(alpha, return_inverse=True)
+    zpk = [oustaloup_zpk(a - 1.0, band[0], band[1], N) for a in uniq]  # one filter per distinct order
+    p = np.stack([z[1] for z in zpk])[inv]                # (B, n) poles
+    d = p - np.stack([z[0] for z in zpk])[inv]            # (B, n) p - z of each section
+    g = np.array([z[2] for z in zpk])[inv]                # (B,)
+    n = 1 + p.shape[1]
+    lower = np.tril(np.ones((n - 1, n - 1)), -1)
+    Ao = lower[None, :, :] * d[:, None, :]
+    Ao[:, np.arange(n - 1), np.arange(n - 1)] = p
+    D = m_d * g + b_d
+    # v = (u - k_d e - m_d g d . xi) / D
+    v_row = np.concatenate(((-k_d / D)[:, None], -(m_d * g / D)[:, None] * d), axis=1)  # (B, n)
     A = np.zeros((nb, n, n))
-    Bu = np.zeros((nb, n))
-    for b, (z, p, g) in enumerate(rows):
-        d = p - z
-        Ao = np.diag(p) + np.tril(np.ones((p.size, p.size)), -1) * d[None, :]
-        D = m_d[b] * g + b_d[b]
-        # v = (u - k_d e - m_d g d . xi) / D
-        v_row = np.concatenate(([-k_d[b] / D], -m_d[b] * g * d / D))
-        A[b, 0, :] = v_row
-        A[b, 1:, 1:] = Ao
-        A[b, 1:, :] += v_row[None, :]
-        Bu[b, :] = 1.0 / D
+    A[:, 0, :] = v_row
+    A[:, 1:, 1:] = Ao
+    A[:, 1:, :] += v_row[:, None, :]
+    Bu = np.repeat((1.0 / D)[:, None], n, axis=1)
     C = np.zeros(n)
     C[0] = 1.0
     return A, Bu, C

@@ -238,7 +238,8 @@ def simulate_batch(groups, params=None, scenario=None, environment="paper", forc
         names += [spec.name] * nb
         reals += [kind] * nb
         adaptive.append(spec.adaptive)
-        sched.append([FuzzyScheduler(s, **fuzzy_options) for s in np.unique(g.sigma)] if spec.fuzzy else None)
+        # one unit scheduler per group: sigma = sigma_max * s(e_f, de_f), so the batch needs no loop over sigma_max
+        sched.append(FuzzyScheduler(1.0, **fuzzy_options) if spec.fuzzy else None)
     B = start
     sigma_param = np.concatenate([g.sigma for g in groups])
     alpha_all = np.concatenate([g.alpha if get_controller(g.controller).fractional else np.full(len(g), 2.0)
@@ -289,15 +290,12 @@ def simulate_batch(groups, params=None, scenario=None, environment="paper", forc
         fe = spring(x, k_e_tr[k])
         ef = fe - f_d[k]
         # sigma_k from the scheduler (fuzzy) or constant
-        for sl, sc_list, g in zip(slices, sched, groups):
-            if sc_list is None:
+        for sl, s_obj, g in zip(slices, sched, groups):
+            if s_obj is None:
                 sig[sl] = g.sigma
             else:
                 de = np.zeros(len(g)) if ef_prev is None else (ef[sl] - ef_prev[sl]) / T
-                for s_obj in sc_list:
-                    sel = g.sigma == s_obj.sigma_max
-                    idx = np.arange(sl.start, sl.stop)[sel]
-                    sig[idx] = s_obj(ef[idx], de[sel])
+                sig[sl] = g.sigma * s_obj(ef[sl], de)
         # eq. 11 in force units: w_k = w_{k-1} + sigma_{k-1} c_{k-1}
         w = np.where(adaptive_mask & alive, w + sig_prev * c_prev, w)
         force_tr[:, k] = np.where(alive, fe, force_tr[:, k - 1] if k else 0.0)
