@@ -217,3 +217,40 @@ def test_derivation_step_rejects_unknown_equation():
 
     with pytest.raises(ParameterError, match=r"equation must be one of 1..20, got '21'"):
         derivation_step("21")
+
+
+def test_eq12_to_eq15_hold_for_concrete_signals():
+    """Independent numeric oracle: pick signals, define e_f by eq. 10 (with ê) and rho by eq. 11, then
+    the printed eq. 12-15 (re-entered here) must vanish at any time instant."""
+    t = sp.Symbol("t")
+    md, bd, bt, sg, ke, Tt, N = 1.0, 44.0, 0.3, 0.05, 8000.0, 0.004, 6
+    M, B = md / bt, bd / (bt * (1 - bt))
+    e = lambda x: sp.sin(3 * x) + x / 2
+    dp = lambda x: x ** 2 / 3 + sp.exp(-x) / 100
+    f_d = lambda x: 30 + sp.cos(2 * x)
+    f_e = lambda x: -ke * e(x)                    # elastic environment
+    c = lambda x: f_d(x) - f_e(x)
+    fh = lambda x: ke * dp(x)                     # hat f_e = k_e delta p_e
+    r = lambda x: f_d(x) - fh(x)
+    # rho(t - T) accumulated from rho(0) = 0 over N samples (eq. 11)
+    rho_prev = sg * bt * (1 - bt) / bd * sum(c(t - n * Tt) for n in range(2, N + 1))
+    rho = rho_prev + sg * bt * (1 - bt) * (f_d(t - Tt) - f_e(t - Tt)) / bd
+    ehat = e(t) + dp(t)
+    e_f = M * sp.diff(ehat, t, 2) + B * (sp.diff(ehat, t) + rho)   # eq. 10 with ê defines e_f
+    d = lambda f, k=1: sp.diff(f, t, k)
+    eq12 = (M * d(e(t), 2) + B * d(e(t)) - e_f + B * rho_prev + sg * (f_d(t - Tt) - f_e(t - Tt))
+            + M * d(dp(t), 2) + B * d(dp(t)))
+    eq13 = (-M * d(f_e(t), 2) - B * d(f_e(t)) - ke * e_f + B * ke * rho_prev + sg * ke * (f_d(t - Tt) - f_e(t - Tt))
+            + ke * (M * d(dp(t), 2) + B * d(dp(t))))
+    eq14 = (M * (d(f_d(t), 2) - d(f_e(t), 2)) + B * (d(f_d(t)) - d(f_e(t))) - ke * e_f + B * ke * rho_prev
+            + sg * ke * (f_d(t - Tt) - f_e(t - Tt)) - M * (d(f_d(t), 2) - d(fh(t), 2)) - B * (d(f_d(t)) - d(fh(t))))
+    # eq. 15 needs e_f = f_e - f_d: the printed +k_e c holds iff the force error of eq. 10 is f_e - f_d.
+    eq15 = (M * d(c(t), 2) + B * d(c(t)) + ke * c(t) + sg * ke * sum(c(t - n * Tt) for n in range(1, N + 1))
+            - M * d(r(t), 2) - B * d(r(t)))
+    for t0 in (0.37, 1.9):
+        scale = float(abs(ke * M * d(e(t), 2)).subs(t, t0)) + 1.0
+        for expr in (eq12, eq13, eq14):
+            assert abs(float(expr.subs(t, t0))) < 1e-9 * scale
+        # eq. 15 is eq. 14 with e_f replaced by -c: its residual is -k_e (e_f + c)
+        res15 = float((eq15 - (eq14 + ke * (e_f + c(t)))).subs(t, t0))
+        assert abs(res15) < 1e-9 * scale
