@@ -8,7 +8,7 @@ import functools
 
 import sympy as sp
 
-from .chain import DERIVED_ROWS, chain_steps, printed_eq17
+from .chain import DERIVED_ROWS, chain_steps, printed_eq17, printed_eq18
 from .model import DEFAULTS, K_E_VALUES, PAPER_SIGMA_RANGE, SYM
 from .prelim import prelim_steps
 from .variants import sigma_bounds
@@ -128,8 +128,9 @@ def derivation_markdown():
         lines.append(f"| ${label}$ | ${sp.latex(row[0])}$ | ${sp.latex(row[1])}$ |")
     lines += ["", "## Routh table of the printed eq. 17 (= printed eq. 18)", "", "| row | first | second |",
               "|---|---|---|"]
-    for label, row in zip(("s^{3}", "s^{2}", "s^{1}", "s^{0}"), routh_table(printed_eq17(), SYM["s"]).table):
-        lines.append(f"| ${label}$ | ${sp.latex(sp.factor(row[0]))}$ | ${sp.latex(sp.factor(row[1]))}$ |")
+    # printed_eq18() is the print; the eq. 18 step checks it equals routh_table(printed eq. 17)
+    for label, row in zip(("s^{3}", "s^{2}", "s^{1}", "s^{0}"), printed_eq18()):
+        lines.append(f"| ${label}$ | ${sp.latex(row[0])}$ | ${sp.latex(row[1])}$ |")
     lines += ["", "## Bounds on sigma (Sec. 4.1: m_d = 1, b_d = 44, beta = 0.3, T = 0.004)", "",
               "| case | formula | k_e = 7200 | k_e = 8000 | k_e = 8800 | 0..0.05 inside |", "|---|---|---|---|---|---|"]
     sb = res["sigma_bound"]
