@@ -30,7 +30,7 @@ def steps():
 
 
 # Our hand derivation (the lead's sheet, re-done): which printed equations hold.
-EXPECTED_AGREES = {"1": True, "2": True, "3": True, "4": True, "5": True, "6": True, "7": True, "8": True, "9": True,
+EXPECTED_AGREES = {"1": True, "2": True, "3": True, "4": True, "5": True, "6": True, "7": False, "8": True, "9": True,
                    "10": False, "11": True, "12": True, "13": True, "14": True, "15": True, "16": False, "17": False,
                    "18": False, "19": False, "20": False}
 
@@ -163,7 +163,7 @@ def test_result_numbers_against_fractions(result):
 
 def test_errata_list(result):
     eqs = {e["equation"] for e in result["errata"]}
-    assert {"10", "16", "17", "19", "20"} <= eqs
+    assert {"7", "10", "16", "17", "19", "20"} <= eqs
     for e in result["errata"]:
         assert e["printed"] and e["correct"] and e["evidence"]
 
@@ -254,3 +254,16 @@ def test_eq12_to_eq15_hold_for_concrete_signals():
         # eq. 15 is eq. 14 with e_f replaced by -c: its residual is -k_e (e_f + c)
         res15 = float((eq15 - (eq14 + ke * (e_f + c(t)))).subs(t, t0))
         assert abs(res15) < 1e-9 * scale
+
+
+def test_eq7_is_not_the_image_of_eq11():
+    # independent: z-domain of rho_k = rho_{k-1} + g c_{k-1} gives rho = g z^-1/(1 - z^-1) c, z = e^{Ts}
+    z = sp.exp(T * s)
+    g = sigma * beta * (1 - beta) / b_d
+    E_f = sp.Symbol("E_f")
+    image = g * (1 / z) / (1 - 1 / z) * (-E_f)
+    from foanalysis.derivation import derivation_step
+
+    st = derivation_step("7")
+    assert zero(sp.cancel(st.derived - image))
+    assert not zero(sp.cancel(st.derived - st.printed.subs(sp.Symbol("b"), b_d)))

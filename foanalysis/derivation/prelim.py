@@ -5,7 +5,7 @@ entered verbatim and our own derivation beside it.
 """
 import sympy as sp
 
-from .model import SYM, Step, is_zero
+from .model import SYM, Step, is_zero, laplace_image
 
 __all__ = ["prelim_steps", "PRELIM", "eq1", "eq2", "eq3", "eq4", "eq5", "eq6", "eq7", "eq8", "eq9",
            "admittance_eq9", "admittance_eq10"]
@@ -109,16 +109,32 @@ def eq6():
 
 
 def eq7():
-    """Eq. 7: adaptive law rho = -(sigma/b) e_f; sign consistent with eq. 11 under e_f = f_e - f_d."""
-    e_f = sp.Symbol("e_f")
-    printed = -sigma / sp.Symbol("b") * e_f
-    derived = sigma / b_d * (-e_f)  # = sigma c / b_d with c = f_d - f_e = -e_f
-    return Step("7", "adaptive compensation law", printed, derived, True,
-                "Definition ('b' read as b_d). With e_f = f_e - f_d, rho = sigma c / b_d grows while the force is "
-                "below the desired one: the same sign as eq. 11. Eq. 7 is a proportional law with gain sigma/b_d; "
-                "eq. 11 accumulates sigma beta(1-beta) c / b_d per sample: they differ by the factor beta(1-beta) "
-                "and by the accumulation. The printed eq. 17 is what the gain sigma/b_d (no beta(1-beta)) gives.",
-                kind="definition")
+    """Eq. 7: rho = -(sigma/b) e_f, against the Laplace image of the law actually used (eq. 11)."""
+    T = SYM["T"]
+    E_f, R, C = sp.symbols("E_f R C")
+    rho_f, c = sp.Function("rho"), sp.Function("c")
+    law = rho_f(t) - rho_f(t - T) - sigma * beta * (1 - beta) * c(t - T) / b_d  # eq. 11 = 0, c = f_d - f_e
+    img = laplace_image(law, {rho_f: R, c: C}, t, s, T)
+    R_sol = -img.subs(R, 0) / img.coeff(R)  # the image is linear in R
+    derived = sp.factor(sp.cancel(R_sol.subs(C, -E_f)))  # e_f = f_e - f_d = -c
+    S_exact = 1 / (sp.exp(T * s) - 1)
+    ok_form = is_zero(sp.cancel(derived - (-sigma * beta * (1 - beta) / b_d * S_exact * E_f).rewrite(sp.exp)))
+    printed = -sigma / sp.Symbol("b") * E_f
+    ratio = beta * (1 - beta) / (sp.exp(T * s) - 1)
+    assert is_zero(sp.cancel(derived / printed.subs(sp.Symbol("b"), b_d) - ratio))
+    step = Step("7", "adaptive compensation law vs eq. 11", printed, derived, False,
+                "'b' read as b_d. Same sign as eq. 11 under e_f = f_e - f_d (rho grows while the force is below the "
+                "desired one), but eq. 7 is not the law the analysis uses: the Laplace image of eq. 11 (shift theorem, "
+                f"rho(0) = 0) is rho(s) = -sigma beta(1-beta)/b_d S(s) E_f(s), S = 1/(e^(Ts)-1) (verified: {ok_form}); "
+                f"its ratio to eq. 7 is {sp.sstr(ratio)}: an accumulation (integral action, S ~ 1/(Ts)) instead of a "
+                "proportional gain, and an extra factor beta(1-beta). The printed eq. 17 is what eq. 7's gain "
+                "sigma/b_d (no beta(1-beta)) gives once accumulated.", kind="definition",
+                difference=ratio)
+    step.erratum = {"printed": "rho(s) = -(sigma/b) e_f(s)",
+                    "correct": "rho(s) = -sigma beta(1-beta)/b_d * e_f(s)/(e^(Ts) - 1) (the Laplace image of eq. 11)",
+                    "evidence": f"shift theorem on eq. 11 with rho(0) = 0 (sympy); ratio to eq. 7 = {sp.sstr(ratio)}",
+                    "own_error": True}
+    return step
 
 
 def eq8():
