@@ -16,6 +16,11 @@ Special cases
 In the regular case the number of sign changes of the first column equals the number of
 right-half-plane roots; the polynomial is Hurwitz iff every first-column entry is > 0 (for a
 positive leading coefficient).
+
+Symbolic entries are reduced with ``cancel`` only (no ``simplify``, which is slow); an entry is
+treated as zero only when it cancels to 0 identically, so the conditions hold for generic values
+of the symbols.  Entries that vanish for particular values (a boundary) show up as ``entry > 0``
+conditions failing there.
 """
 from dataclasses import dataclass, field
 

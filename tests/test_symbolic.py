@@ -142,3 +142,18 @@ def test_bad_evaluator_and_verdict_requests():
         r.evaluator()(1.0, 2.0)
     with pytest.raises(ParameterError, match=r"numeric coefficients for a verdict"):
         r.hurwitz
+
+
+@pytest.mark.parametrize("coeffs, hurwitz", [([-1, -2, -3, -4], True), ([-1, -2, -3, -7], False), ([-2, 1, -3], False)])
+def test_negative_leading_coefficient(coeffs, hurwitz):
+    r = routh_table(coeffs)
+    assert r.hurwitz is hurwitz
+    assert r.hurwitz is (rhp_roots(coeffs)[0] == 0)
+
+
+def test_expression_input_and_as_dict():
+    k = sp.Symbol("k", positive=True)
+    r = routh_table(s ** 3 + 2 * s ** 2 + s + k, s)
+    d = r.as_dict()
+    assert d["rows"] == ["s^3", "s^2", "s^1", "s^0"]
+    assert sp.sympify(d["first_column"][2], locals={"k": k}) == 1 - k / 2  # (2*1 - 1*k)/2
