@@ -44,6 +44,7 @@ def run(quick=False):
          "control": _runner([sys.executable, "-c", "import control"]),
          "floor": _runner([sys.executable, "-c", "pass"])},
         repeats=3 if quick else 7,
+        warmup=not quick,  # a warm-up here only fills the OS file cache; --quick skips it
     )
     note = (f"subprocess wall time incl. interpreter start; python -c pass = {med['floor']:.3f} s; "
             f"without that floor: ours {med['ours'] - med['floor']:.3f} s, "

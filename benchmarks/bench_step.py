@@ -1,7 +1,8 @@
 """Step response of ``1/(s^1.3 + 1)`` by the GL scheme: fast Toeplitz solve against the O(N^2) recursion.
 
-* ours: ``foanalysis.fotime.step_response(..., method="fast")`` (power-series inverse by Newton's
-  iteration and FFT products, O(N log N));
+* ours: ``foanalysis.fotime.step_response(..., method="fast")`` (the default; at the time of
+  writing a divide-and-conquer lower-triangular Toeplitz solve, halves coupled by FFT
+  convolutions, 64-sample leaves solved densely, O(N log^2 N));
 * baseline: the same function with ``method="recursive"``, the full-memory recursion
   ``y_n = (r_n - sum_{i>=1} A_i y_{n-i}) / A_0`` (O(N^2); each step is one BLAS dot over the
   whole history, i.e. already the fastest form of that recursion in numpy).
@@ -89,8 +90,8 @@ def _sizes_rows(quick):
         else:
             peer_err = None
             note += "fast vs recursive agreement not checked at this size in --quick"
-        rows.append(make_row(f"step 1/(s^{ALPHA}+1), GL", n, "step_response fast (Newton+FFT)",
-                             "step_response recursive O(N^2)", t_fast, t_rec, _ml_errors(y_fast, dt), peer_err,
+        rows.append(make_row(f"step 1/(s^{ALPHA}+1), GL", n, "step_response (fast)",
+                             "step_response (recursive, O(N^2))", t_fast, t_rec, _ml_errors(y_fast, dt), peer_err,
                              "max abs error vs 1 - E_1.3(-t^1.3) (mpmath) at t=0.5,1,2,5,10",
                              target=target, note=note))
     return rows
