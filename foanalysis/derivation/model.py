@@ -97,7 +97,9 @@ def _text(obj):
     if isinstance(obj, str):
         return obj
     if isinstance(obj, (list, tuple)):
-        return "; ".join(_text(o) for o in obj)
+        # a table (list of rows) keeps its rows visible: "[a, b]; [c, d]"
+        return "; ".join("[" + ", ".join(_text(x) for x in o) + "]" if isinstance(o, (list, tuple)) else _text(o)
+                         for o in obj)
     return sp.sstr(obj)
 
 
