@@ -58,6 +58,13 @@ def run(quick=False):
     t2 = np.linspace(0.0, 1.0, n2)
     err_half = float(np.max(np.abs(gl_derivative(t2**2, ALPHA, t2[1]) - _exact(t2))))
     order = math.log(err_half / float(err_ours.max())) / math.log((n - 1) / (n2 - 1))
+    # The usual cure for circular convolution, zero-padding the input to 2N samples (same step),
+    # does not work here: differint's filter grows with the input (2N coefficients), so the
+    # wrap-around still reaches back into the data, only with smaller coefficients.
+    padded = np.concatenate((f, np.zeros(n)))
+    med_pad, res_pad = side_by_side({"pad": lambda: df.GL(ALPHA, padded, 0.0, (2 * n - 1) * h, 2 * n)},
+                                    repeats=3 if quick else 7)
+    err_pad = float(np.max(np.abs(np.asarray(res_pad["pad"])[:n] - exact)))
     # differint with an odd number of points: irfft of the default length drops one sample.
     odd = np.linspace(0.0, 1.0, 1001) ** 2
     odd_len = len(df.GL(ALPHA, odd, 0.0, 1.0, 1001))
@@ -66,7 +73,8 @@ def run(quick=False):
             f"{wrong} of {n} samples off by >10x our error (last-sample error {err_peer[-1]:.1e}, "
             f"ours {err_ours[-1]:.1e}; max differint error at t={t[np.argmax(err_peer)]:.3g}); "
             f"our observed order {order:.2f} (GL is O(h)); differint on 1001 points returns "
-            f"{odd_len} samples")
+            f"{odd_len} samples; zero-padding the input to 2N does not cure differint "
+            f"(its filter grows to 2N taps): max error {err_pad:.1e}, {med_pad['pad'] * 1e3:.1f} ms")
     return [make_row("gl_derivative D^0.5 t^2", n, "gl_derivative (FFT, zero-padded)", "differint.GL",
                      med["ours"], med["differint"], float(err_ours.max()), float(err_peer.max()),
                      "max abs error vs Gamma closed form, every sample", target=1.0, note=note)]
