@@ -60,18 +60,25 @@ def _rel(a, b):
     return float(np.max(np.abs(a - b) / np.abs(b)))
 
 
-def _prod_axis0(zeros, poles, gain, omega):
-    """Same product with the factors on the first axis, ``(n_factors, n_omega)``: a candidate fast path.
+def _pairs(zeros, poles, gain, omega):
+    """Same product, one zero/pole pair at a time (loop over the factors, vectorised over omega).
 
-    numpy reduces a product over axis 0 of a C-ordered array row by row (vectorised over omega);
-    over the last axis, as ``zpk_response`` does, it runs one short strided reduction per frequency.
+    A candidate fast path for ``zpk_response``: it never builds the ``(n_omega, n_factors)``
+    array whose last-axis ``prod`` is one short strided reduction per frequency.
     """
     import numpy as np
 
-    s = 1j * np.asarray(omega, dtype=float)[None, :]
-    num = np.prod(s - np.asarray(zeros)[:, None], axis=0)
-    den = np.prod(s - np.asarray(poles)[:, None], axis=0)
-    return gain * num / den
+    s = 1j * np.asarray(omega, dtype=float)
+    zeros, poles = np.asarray(zeros), np.asarray(poles)
+    h = np.full(s.shape, complex(gain))
+    m = min(len(zeros), len(poles))
+    for z, p in zip(zeros[:m], poles[:m]):
+        h *= (s - z) / (s - p)
+    for z in zeros[m:]:
+        h *= s - z
+    for p in poles[m:]:
+        h /= s - p
+    return h
 
 
 def run(quick=False):
@@ -92,14 +99,15 @@ def run(quick=False):
         med, res = side_by_side(
             {"ours": lambda: zpk_response(z, p, k, omega),
              "control": lambda: control.frequency_response(tf, omega),
-             "axis0": lambda: _prod_axis0(z, p, k, omega)},
+             "pairs": lambda: _pairs(z, p, k, omega)},
             repeats=reps,
         )
         exact = _mp_zpk(z, p, k, omega[check])
         peer = np.squeeze(res["control"].complex)
-        note = (f"{type(tf).__name__} of degree {len(p)}; the same product with the factors on axis 0 "
-                f"(prod(axis=0) of a (factors, omega) array) takes {med['axis0']:.4f} s "
-                f"(rel. err {_rel(res['axis0'][check], exact):.1e}): a fix for zpk_response")
+        note = (f"{type(tf).__name__} of degree {len(p)}; the same product taken pair by pair (loop over the "
+                f"{len(p)} zero/pole pairs, vectorised over omega) takes {med['pairs'] * 1e3:.1f} ms, "
+                f"ratio {med['control'] / med['pairs']:.2f}x against control "
+                f"(rel. err {_rel(res['pairs'][check], exact):.1e}): a candidate fix for zpk_response")
         rows.append(make_row(f"Bode of Oustaloup s^{R} (N={order})", n, "zpk_response", "control.frequency_response (TF)",
                              med["ours"], med["control"], _rel(res["ours"][check], exact), _rel(peer[check], exact),
                              "max rel. error vs mpmath product of the same zpk (200 points)", target=1.0, note=note))
