@@ -9,9 +9,12 @@ Partington 2000).  Two independent methods:
    ``w = s^q``, ``P`` becomes an ordinary polynomial ``Q(w) = sum a_k w^{alpha_k/q}``;
    ``P`` is stable iff every root of ``Q`` has ``|arg w| > q pi/2``.  For ``q > 1`` the test
    uses ``q/m`` with ``m = ceil(q)`` (still a base order, and ``<= 1`` so that ``w -> s`` is a
-   bijection of the sector ``|arg w| < q pi`` onto the principal sheet).  Roots of ``Q`` come
-   from the companion-matrix eigenvalues (``numpy.roots``), the few physically relevant ones
-   polished by Newton steps on the sparse ``Q`` (a handful of terms, any degree).
+   bijection of the sector ``|arg w| < q pi`` onto the principal sheet).  Roots of ``Q``:
+   companion-matrix eigenvalues (``numpy.roots``, O(n^3)) up to degree 300; above, the
+   Aberth-Ehrlich simultaneous iteration on the *sparse* ``Q`` (a handful of terms, so each
+   Newton ratio costs O(K); O(n^2) per sweep), started on the Newton-polygon circles.  A base
+   order of 0.001 with orders up to 2.2 (degree 2200) takes ~1 s instead of ~10-60 s for the
+   dense eigenproblem.  The roots on the principal sheet are polished by Newton steps.
 2. **Argument principle** on the exact FO function along the imaginary axis (principal
    branch; works for any real orders, commensurate or not).  With conjugate symmetry the
    number of zeros in the closed right half-plane is
@@ -36,8 +39,10 @@ __all__ = ["FOStabilityResult", "fo_stability", "matignon_test", "argument_princ
 
 # Relative angle tolerance for "on the boundary |arg w| = q pi/2" (marginal stability).
 _ANGLE_TOL = 1e-9
-# Above this degree in w the dense companion eigenproblem (O(n^3)) is not attempted.
-MAX_DEGREE = 3000
+# Above this degree in w Matignon's test is not attempted (Aberth costs O(n^2) per sweep).
+MAX_DEGREE = 10000
+# Up to this degree the roots come from the companion eigenvalues (O(n^3)), above from Aberth.
+_DENSE_DEGREE = 300
 # Roots listed in full up to this degree; above, only those on the principal sheet.
 _LIST_ALL = 64
 
@@ -74,41 +79,107 @@ class FOStabilityResult:
         }
 
 
-def _sparse_q(coefs, degs, w):
-    """``Q(w)`` and ``Q'(w)`` from the few nonzero terms (no dense coefficient vector)."""
+def _newton_ratio(coefs, degs, z):
+    """``Q(z) / Q'(z)`` of the sparse ``Q(w) = sum c_k w^{n_k}`` and ``|Q| / sum |c_k w^{n_k}|``.
+
+    Each term is scaled by the largest ``|c_k z^{n_k}|`` (log domain), so ``z^3000`` neither
+    overflows nor underflows; the ratio is scale-free.  O(K) per point for K terms.
+    """
     import numpy as np
 
-    w = np.asarray(w, dtype=complex)[..., None]
+    z = np.asarray(z, dtype=complex)
     c = np.asarray(coefs, dtype=float)
     n = np.asarray(degs, dtype=float)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        pw = np.where(n == 0, 1.0, w ** n)
-        dpw = np.where(n == 0, 0.0, n * w ** np.maximum(n - 1, 0))
-    return (c * pw).sum(-1), (c * dpw).sum(-1)
+    logz = np.log(z)[:, None]
+    expo = n * logz + np.log(np.abs(c))
+    expo = expo - expo.real.max(axis=1, keepdims=True)
+    terms = np.sign(c) * np.exp(expo)
+    q = terms.sum(axis=1)
+    dq = (terms * n).sum(axis=1) / z
+    return q / dq, np.abs(q) / np.abs(terms).sum(axis=1)
 
 
-def _polish(coefs, degs, roots, steps=4):
-    """A few Newton steps on the sparse Q; a step is kept only if it lowers |Q|."""
+def _initial_guesses(coefs, degs):
+    """Starting points on the circles of the Newton polygon of ``log|c_k|`` against ``n_k``."""
+    import numpy as np
+
+    pts = sorted(zip(degs, np.log(np.abs(coefs))))
+    hull = []
+    for p in pts:  # upper convex hull (monotone chain)
+        while len(hull) >= 2 and (hull[-1][0] - hull[-2][0]) * (p[1] - hull[-2][1]) \
+                >= (hull[-1][1] - hull[-2][1]) * (p[0] - hull[-2][0]):
+            hull.pop()
+        hull.append(p)
+    z = []
+    for (n0, l0), (n1, l1) in zip(hull[:-1], hull[1:]):
+        m = n1 - n0
+        r = math.exp((l0 - l1) / m)
+        # an irrational offset keeps the guesses off the real axis and off each other
+        z.append(r * np.exp(1j * (2 * math.pi * (np.arange(m) + 0.5) / m + 0.4)))
+    return np.concatenate(z)
+
+
+def _aberth_roots(coefs, degs, max_iter=200, tol=1e-13, block=512):
+    """All roots of a sparse polynomial by the Aberth-Ehrlich iteration (as in MPSolve).
+
+    ``degs`` descending with ``degs[-1] == 0``.  Each sweep costs O(N K) for the sparse
+    Newton ratios plus O(N^2) for the pair sums (blocked, only over unconverged roots):
+    against O(N^3) for the companion eigenvalues.  Returns ``(roots, converged)``.
+    """
+    import numpy as np
+
+    z = _initial_guesses(coefs, degs)
+    # z^n carries a relative phase error ~ n eps: ask no more than that of the corrections
+    tol = max(tol, 20.0 * z.size * np.finfo(float).eps)
+    active = np.ones(z.size, dtype=bool)
+    with np.errstate(all="ignore"):
+        for _ in range(max_iter):
+            idx = np.flatnonzero(active)
+            if idx.size == 0:
+                break
+            ratio, _ = _newton_ratio(coefs, degs, z[idx])
+            pair = np.empty(idx.size, dtype=complex)
+            for b in range(0, idx.size, block):
+                ib = idx[b:b + block]
+                d = z[ib, None] - z[None, :]
+                d[np.arange(ib.size), ib] = np.inf  # drop the j = i term
+                pair[b:b + block] = (1.0 / d).sum(axis=1)
+            corr = ratio / (1.0 - ratio * pair)
+            bad = ~np.isfinite(corr)
+            # a collision (two equal iterates, Q' = 0): nudge off it and keep iterating
+            corr[bad] = z[idx][bad] * 1e-7 * np.exp(1j * np.arange(bad.sum()))
+            z[idx] -= corr
+            active[idx] = bad | (np.abs(corr) > tol * np.abs(z[idx]))
+        _, rel = _newton_ratio(coefs, degs, z)
+    return z, bool(np.all(np.isfinite(z)) and np.all(rel < 1e-8))
+
+
+def _polish(coefs, degs, roots, steps=3):
+    """A few Newton steps on the sparse Q; a step is kept only if it lowers |Q| (relative)."""
     import numpy as np
 
     r = np.array(roots, dtype=complex)
+    if r.size == 0:
+        return r
     for _ in range(steps):
-        f, df = _sparse_q(coefs, degs, r)
-        ok = np.abs(df) > 0
-        cand = np.where(ok, r - np.where(ok, f / np.where(ok, df, 1), 0), r)
-        fc, _ = _sparse_q(coefs, degs, cand)
-        r = np.where(np.abs(fc) < np.abs(f), cand, r)
+        ratio, rel = _newton_ratio(coefs, degs, r)
+        cand = r - ratio
+        _, rel_c = _newton_ratio(coefs, degs, cand)
+        r = np.where(rel_c < rel, cand, r)
     return r
 
 
-def matignon_test(poly, max_degree=MAX_DEGREE):
+def matignon_test(poly, max_degree=MAX_DEGREE, solver="auto"):
     """Matignon's commensurate-order test (method 1).
 
     Parameters
     ----------
     poly : str or FOPoly
     max_degree : int
-        Largest degree in ``w`` attempted (dense eigenvalues are O(n^3)).
+        Largest degree in ``w`` attempted.
+    solver : {"auto", "dense", "aberth"}
+        Roots of ``Q`` from the companion eigenvalues (O(n^3)) or the Aberth-Ehrlich
+        iteration on the sparse ``Q`` (O(n^2) per sweep); "auto" takes dense up to degree 300.
 
     Returns
     -------
@@ -137,13 +208,27 @@ def matignon_test(poly, max_degree=MAX_DEGREE):
     if n > max_degree:
         out["note"] = f"degree {n} in w exceeds max_degree={max_degree}; not attempted"
         return out
-    dense = np.zeros(n + 1)
-    for d, c in zip(degs, p.coefficients):
-        dense[n - d] = c
-    roots = np.roots(dense).astype(complex)  # trailing zero coefficients come back as exact zero roots
+    low = degs[-1]  # w^low factors out: exact zero roots (s = 0)
+    sdeg = [d - low for d in degs]
+    if solver not in ("auto", "dense", "aberth"):
+        raise ParameterError(f"solver must be one of auto, dense, aberth, got {solver!r}")
+    if solver == "dense" or (solver == "auto" and n - low <= _DENSE_DEGREE):
+        dense = np.zeros(n - low + 1)
+        for d, c in zip(sdeg, p.coefficients):
+            dense[n - low - d] = c
+        nz = np.roots(dense).astype(complex)
+        solver = "companion eigenvalues (numpy.roots)"
+    else:
+        nz, converged = _aberth_roots(p.coefficients, sdeg)
+        solver = "Aberth-Ehrlich on the sparse polynomial"
+        if not converged:
+            out.update(applicable=False, note="Aberth iteration did not converge")
+            return out
+    roots = np.concatenate((nz, np.zeros(low, dtype=complex)))
+    out["root_solver"] = solver
     ang = np.abs(np.angle(roots))
     sheet = (ang < float(qt) * math.pi) & (roots != 0)
-    roots[sheet] = _polish(p.coefficients, degs, roots[sheet])
+    roots[sheet] = _polish(p.coefficients, sdeg, roots[sheet])
     ang = np.abs(np.angle(roots))
     thr = float(qt) * math.pi / 2
     zero = roots == 0

@@ -8,7 +8,7 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from foanalysis.errors import ParseError
+from foanalysis.errors import ParameterError, ParseError
 from foanalysis.fopoly import FOPoly
 from foanalysis.fostability import argument_principle_test, fo_stability, matignon_test
 
@@ -141,6 +141,40 @@ def test_fine_base_order_both_methods():
     assert r.agree
     # a nearby coarse polynomial has the same verdict (continuity of the zeros in the order)
     assert fo_stability("s - 0.3 s^0.5 + 1").stable is r.stable
+
+
+def test_fine_base_order_paper_like():
+    # q = 1/1000, degree 2200 in w (sparse Aberth path); s^2.2 is beyond alpha = 2 but the
+    # s^0.901 term is not enough: two zeros in the right half-plane by both methods
+    r = fo_stability("0.8 s^2.2 - 0.5s^0.901 + s^0.001 + 1")
+    assert r.matignon["degree_w"] == 2200 and "Aberth" in r.matignon["root_solver"]
+    assert r.matignon["n_unstable"] == r.argument_principle["n_unstable"] == 2
+
+
+@settings(max_examples=20, deadline=None)
+@given(st.integers(40, 200), st.integers(1, 39), st.floats(-3, 3).filter(lambda x: abs(x) > 0.1),
+       st.floats(0.1, 5) | st.floats(-5, -0.1))
+def test_aberth_against_companion_eigenvalues(n, m, b, c):
+    # sparse w^n + b w^m + c: the same roots from both solvers (matched by nearest neighbour);
+    # degrees kept small so that the O(n^3) dense oracle stays cheap
+    poly = FOPoly.from_terms([(F(n, 1000), 1.0), (F(m, 1000), b), (0, c)])
+    assume(poly.commensurate_order() == F(1, 1000))
+    dense = matignon_test(poly, solver="dense")
+    sparse = matignon_test(poly, solver="aberth")
+    assert sparse["root_solver"].startswith("Aberth") and dense["root_solver"].startswith("companion")
+    assert dense["n_unstable"] == sparse["n_unstable"]
+    assert dense["stable"] == sparse["stable"]
+    a = np.array([complex(*z) for z in dense["roots_s"]])
+    b_ = np.array([complex(*z) for z in sparse["roots_s"]])
+    assert a.size == b_.size
+    if a.size:
+        dist = np.abs(a[:, None] - b_[None, :]).min(axis=1)
+        assert np.all(dist <= 1e-6 * np.maximum(1.0, np.abs(a)))
+
+
+def test_unknown_solver():
+    with pytest.raises(ParameterError, match="solver must be one of"):
+        matignon_test("s + 1", solver="magic")
 
 
 def test_degree_limit_falls_back_to_argument_principle():
