@@ -332,5 +332,6 @@ def step_response(num, den, t_end, dt, method="fast"):
 
     t_end, dt, n = _check_time(t_end, dt)
     method = str(method)
-    t = np.arange(n + 1) * dt
+    # linspace puts t_end exactly at the end; its spacing t_end/n equals dt to 1e-9
+    t = np.linspace(0.0, t_end, n + 1)
     return forced_response(num, den, t, np.ones(n + 1), method=method)

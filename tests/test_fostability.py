@@ -3,6 +3,7 @@ numpy roots of the w-polynomial computed here, Routh-Hurwitz, and each other."""
 import math
 from fractions import Fraction as F
 
+import mpmath as mp
 import numpy as np
 import pytest
 from hypothesis import assume, given, settings
@@ -47,6 +48,27 @@ def test_sqrt_factored_closed_form(a, b):
     assert np.allclose(got, expected_s, rtol=1e-9)
     assert all(abs(z[1]) < 1e-9 for z in r.matignon["roots_s"])
     assert r.argument_principle["n_unstable"] == len(expected_s)
+
+
+@pytest.mark.parametrize("text", ["0.8s^2.2 + 0.5s^0.9 + 1", "1*s^1.3 + 44 s + 8000", "s^2.5 + 1",
+                                  "0.8 s^1.798 + 44 s + 8000", "s - 3s^0.5 + 2"])
+def test_reported_zeros_are_zeros_by_mpmath(text):
+    # every zero reported on the principal sheet makes P vanish, evaluated independently at
+    # 30 digits with mpmath's principal-branch power
+    from foanalysis.fopoly import parse_fo_poly
+
+    p = parse_fo_poly(text)
+    r = fo_stability(p)
+    assert r.matignon["roots_s"], "expected zeros on the principal sheet"
+    with mp.workdps(30):
+        for re_, im_ in r.matignon["roots_s"]:
+            z = mp.mpc(re_, im_)
+            val = sum(mp.mpf(c) * z ** (mp.mpf(o.numerator) / o.denominator) for o, c in p.terms)
+            scale = sum(abs(c) * abs(z) ** float(o) for o, c in p.terms)
+            assert abs(val) <= 1e-9 * scale
+            # and the verdict follows from the zeros' real parts
+            if re_ >= 0:
+                assert not r.stable
 
 
 def test_origin_and_axis_zeros_are_not_stable():
