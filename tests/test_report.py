@@ -35,8 +35,9 @@ def test_numbers_json_holds_claims_table(quick_report):
         assert set(c) >= {"claim", "paper", "ours", "holds", "reason"}
         assert c["holds"] in (True, False, None) and c["reason"]
     text = (quick_report / "index.md").read_text()
+    claims_part = text.split('<a id="claims"></a>')[1].split('<a id="regenerate"></a>')[0]
     # The claims table in index.md has one row per claim.
-    rows = [line for line in text.splitlines() if re.match(r"^\| \d+ \|", line)]
+    rows = [line for line in claims_part.splitlines() if re.match(r"^\| \d+ \|", line)]
     assert len(rows) == len(claims)
 
 

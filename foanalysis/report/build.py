@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 __all__ = ["Section", "ReportContext", "build_report", "SECTIONS"]
 
 # Section modules, in the order they appear in index.md.
-SECTIONS = ["frequency_section", "derivation_section", "stability_section"]
+SECTIONS = ["frequency_section", "derivation_section", "stability_section", "simulation_section"]
 
 
 @dataclass
@@ -27,20 +27,19 @@ class Section:
 
 @dataclass
 class ReportContext:
-    """What every section gets: the (temporary) output folder, the quick flag, a progress printer,
-    and a scratch dict through which later sections read earlier results."""
+    """What every section gets: the (temporary) output folder, the quick flag, a progress printer.
+    Sections are independent of each other, so they can be built in parallel."""
 
     folder: str
     quick: bool
     progress: object
-    shared: dict = field(default_factory=dict)
 
     def figure(self, fig, name, svg=False):
         """Save ``fig`` as ``figures/<name>.png`` (and .svg) deterministically; return the relative path."""
         os.makedirs(os.path.join(self.folder, "figures"), exist_ok=True)
         rel = f"figures/{name}.png"
         fig.savefig(os.path.join(self.folder, rel), dpi=110, metadata={"Software": None})
-        if svg:
+        if svg and not self.quick:  # vector copies only in the full report
             fig.savefig(os.path.join(self.folder, f"figures/{name}.svg"), metadata={"Date": None, "Creator": None})
         return rel
 
@@ -102,7 +101,21 @@ def _progress_printer(stream):
     return progress
 
 
-def build_report(out="reports", quick=False, progress=None, sections=None):
+def _build_section(name, folder, quick):
+    """Build one section in a worker process (progress lines go to that process's stderr)."""
+    import importlib
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    matplotlib.rcParams["svg.hashsalt"] = "foanalysis"
+    module = importlib.import_module(f"foanalysis.report.{name}")
+    progress = _progress_printer(sys.stderr)
+    progress(f"section: {module.TITLE}")
+    return module.build(ReportContext(folder=folder, quick=quick, progress=progress))
+
+
+def build_report(out="reports", quick=False, progress=None, sections=None, jobs=None):
     """Build the report into ``out`` atomically.
 
     Parameters
@@ -115,6 +128,10 @@ def build_report(out="reports", quick=False, progress=None, sections=None):
         Receives one-line progress messages (default: stderr with elapsed time).
     sections : list of str, optional
         Section module names (default :data:`SECTIONS`).
+    jobs : int, optional
+        Worker processes; sections are independent, so they run in parallel (default: up to 2,
+        one per core, when ``progress`` is the default printer; 1 otherwise).  The output does
+        not depend on it.
 
     Returns
     -------
@@ -128,6 +145,8 @@ def build_report(out="reports", quick=False, progress=None, sections=None):
     matplotlib.use("Agg")
     matplotlib.rcParams["svg.hashsalt"] = "foanalysis"  # deterministic SVG ids
 
+    if jobs is None:
+        jobs = min(2, os.cpu_count() or 1) if progress is None else 1
     progress = progress or _progress_printer(sys.stderr)
     out = os.path.abspath(out)
     parent = os.path.dirname(out)
@@ -135,12 +154,23 @@ def build_report(out="reports", quick=False, progress=None, sections=None):
     tmp = tempfile.mkdtemp(prefix=".report-", dir=parent)
     t0 = time.monotonic()
     try:
-        ctx = ReportContext(folder=tmp, quick=quick, progress=progress)
-        built = []
-        for name in sections or SECTIONS:
-            module = importlib.import_module(f"foanalysis.report.{name}")
-            progress(f"section: {module.TITLE}")
-            built.append(module.build(ctx))
+        names = list(sections or SECTIONS)
+        if jobs > 1 and len(names) > 1:
+            import multiprocessing
+            from concurrent.futures import ProcessPoolExecutor
+
+            # Slowest first (simulation, then the others), so two workers finish together.
+            order = sorted(names, key=lambda n: n not in ("simulation_section", "quadruped_section"))
+            with ProcessPoolExecutor(max_workers=jobs, mp_context=multiprocessing.get_context("spawn")) as pool:
+                futures = {n: pool.submit(_build_section, n, tmp, quick) for n in order}
+                built = [futures[n].result() for n in names]
+        else:
+            ctx = ReportContext(folder=tmp, quick=quick, progress=progress)
+            built = []
+            for name in names:
+                module = importlib.import_module(f"foanalysis.report.{name}")
+                progress(f"section: {module.TITLE}")
+                built.append(module.build(ctx))
         numbers = {
             "generator": "foanalysis report" + (" --quick" if quick else ""),
             "quick": quick,

@@ -42,7 +42,6 @@ def build(ctx):
     betas = [0.2, 0.5, 0.8] if ctx.quick else [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9]
     sig = np.linspace(0.0, 1.0, 51 if ctx.quick else 201)
     onsets, brackets = simulated_onsets(betas, sig, t_end=4.0 if ctx.quick else 8.0)
-    ctx.shared["onsets"] = onsets
     fig = plot_region(region, onsets=onsets)
     fig_rel = ctx.figure(fig, "stability_region_sigma_beta", svg=True)
     ctx.progress("  region over (T, sigma)")
