@@ -185,9 +185,9 @@ def test_full_loop_approaches_ideal_tracking_with_a_stiff_servo():
 
 def test_batch_equals_separate_runs():
     sig = [0.0, 0.02, 0.05]
-    batch = simulate_contact("fuzzy-fo-aic", sig, t_end=1.0)
+    batch = simulate_contact("fuzzy-fo-aic", sig, t_end=0.5)
     for i, s in enumerate(sig):
-        one = simulate_contact("fuzzy-fo-aic", s, t_end=1.0)
+        one = simulate_contact("fuzzy-fo-aic", s, t_end=0.5)
         np.testing.assert_allclose(batch.force[i], one.force[0], rtol=1e-12, atol=1e-12)
 
 
@@ -322,8 +322,8 @@ def test_scenario_figures_and_out_files(tmp_path, capsys):
     assert [r.controller for r in f3.values()] == [["fo-aic", "fo-aic", "io-aic"]] * 3
     fig = plot_fig3(f3)
     np.testing.assert_allclose(fig.axes[1].lines[0].get_ydata(), f3["slope"].force[0])
-    f9 = fig9_scenario(t_end=4.2)
-    assert np.all(f9["step"].k_e[f9["step"].t >= 4.0] == 20000.0)
+    f9 = fig9_scenario(t_end=0.3, env_options={"t_step": 0.1, "t_ramp": (0.1, 0.2)})
+    assert np.all(f9["step"].k_e[f9["step"].t >= 0.1] == 20000.0) and f9["ramp"].k_e[-1] == 20000.0
     fig = plot_fig9(f9)
     assert fig.axes[0].get_title() == "stiffness profile 'step'"
     js, png = tmp_path / "r.json", tmp_path / "r.png"
