@@ -51,6 +51,9 @@ def build(ctx):
     w0 = 50.0
     m50 = {a: float(effective_mass([w0], ImpedanceParams(alpha=a))[0]) for a in ALPHAS}
     b50 = {a: float(effective_damping([w0], ImpedanceParams(alpha=a))[0]) for a in ALPHAS}
+    loss = {a: abs(np.tan(a * np.pi / 2)) for a in ALPHAS}
+    # frequency where the FO damping terms of a = 1.1 and a = 1.9 are equal: w^0.8 = sin(0.55 pi)/sin(0.95 pi)
+    w_cross = float((np.sin(0.55 * np.pi) / np.sin(0.95 * np.pi)) ** (1 / 0.8))
     beta_err = {a: c.max_error()["beta_mapped"] for a, c in zip(ALPHAS, comps)}
     worst_beta = max(beta_err.values(), key=lambda e: e["mag_db"])
     eq10_err = default.max_error()["eq10_implied"]
@@ -64,6 +67,8 @@ def build(ctx):
         "beta_mapped_max_error_by_alpha": {str(a): e for a, e in beta_err.items()},
         "effective_mass_kg_at_50rad_s": {str(a): v for a, v in m50.items()},
         "effective_damping_Ns_per_m_at_50rad_s": {str(a): v for a, v in b50.items()},
+        "loss_factor_of_fo_term": {str(a): v for a, v in loss.items()},
+        "damping_crossover_rad_s_alpha_1.1_vs_1.9": w_cross,
         "eq10_over_eq9_gain_at_low_frequency": y10_low / y9_low,
         "error_atlas": atlas,
     }
@@ -75,10 +80,16 @@ def build(ctx):
               "as printed", "mass = -m_d w^(a-2) cos(a pi/2) [kg], damping = b_d + m_d w^(a-1) sin(a pi/2) [N s/m]",
               False, "Z maps position to force, so Re Z = k - m w^2 holds inertia and Im Z = b w holds damping; the print "
               "swaps them (its 'mass' has units N/m and is 0 at a = 2, where the mass must be m_d)."),
-        claim("Lowering the order lowers stored inertia and raises dissipation (Sec. 3.1)",
-              "qualitative", f"at 50 rad/s: mass {m50[1.9]:.3g} kg (a=1.9) -> {m50[1.1]:.3g} kg (a=1.1); "
-              f"damping {b50[1.9]:.3g} -> {b50[1.1]:.3g} N s/m", m50[1.1] < m50[1.9] and b50[1.1] > b50[1.9],
-              "Follows from the corrected effective mass and damping (figure above)."),
+        claim("Lowering the order lowers the inertia the FO term stores (Sec. 3.1)",
+              "qualitative", f"effective mass at 50 rad/s: {m50[1.9]:.3g} kg (a=1.9) -> {m50[1.1]:.3g} kg (a=1.1)",
+              m50[1.1] < m50[1.9], "Corrected effective mass -m_d w^(a-2) cos(a pi/2) falls with a at every w > 0 "
+              "(figure above)."),
+        claim("Lowering the order shifts the FO term towards energy dissipation (Sec. 3.1)", "qualitative",
+              f"loss factor |tan(a pi/2)| of m_d (jw)^a: {loss[1.9]:.3g} (a=1.9) -> {loss[1.1]:.3g} (a=1.1); but the "
+              f"absolute damping at 50 rad/s falls: {b50[1.9]:.3g} -> {b50[1.1]:.3g} N s/m", None,
+              "The dissipative share of the FO term grows as a decreases; its damping b_d + m_d w^(a-1) sin(a pi/2) "
+              f"grows only below about {w_cross:.3g} rad/s (a = 1.1 against 1.9), so 'more dissipation' holds in "
+              "relative terms, not in absolute damping at contact frequencies."),
         claim("Eq. 9 (beta-mapped) approximates the FO impedance (Sec. 3.2)", "an approximation, no error given",
               f"max error over {ERROR_BAND[0]:g}-{ERROR_BAND[1]:g} rad/s: {beta_err[1.3]['mag_db']:.2f} dB / "
               f"{beta_err[1.3]['phase_deg']:.1f} deg at a = 1.3; worst over a in {ALPHAS}: {worst_beta['mag_db']:.2f} dB",
