@@ -6,6 +6,7 @@ Usage::
     python benchmarks/run.py --quick    # fewer repeats, extrapolated slow baselines (< ~40 s)
     python benchmarks/run.py --json     # the table as one JSON document on stdout
     python benchmarks/run.py --only gl,step
+    python benchmarks/run.py --readme           # also write the table into benchmarks/README.md
     python benchmarks/run.py --blas-threads 0   # keep the environment's BLAS threading
 
 Each job is a module ``benchmarks/bench_<job>.py`` with ``run(quick=False)`` returning a list of
@@ -111,6 +112,8 @@ def main(argv=None):
     parser.add_argument("--quick", action="store_true", help="fewer repeats; slow baselines extrapolated")
     parser.add_argument("--json", action="store_true", help="print the table as one JSON document on stdout")
     parser.add_argument("--only", default=None, help="comma-separated job names (default: every bench_*.py)")
+    parser.add_argument("--readme", action="store_true",
+                        help="also write the table into benchmarks/README.md (between its table markers)")
     parser.add_argument("--blas-threads", type=int, default=1,
                         help="BLAS/OpenMP threads (default 1; 0 leaves the environment as it is)")
     args = parser.parse_args(argv)
@@ -138,7 +141,7 @@ def main(argv=None):
 
     meta = {
         "command": "python benchmarks/run.py" + (" --quick" if args.quick else "") + (" --json" if args.json else "")
-        + (f" --only {args.only}" if args.only else ""),
+        + (f" --only {args.only}" if args.only else "") + (" --readme" if args.readme else ""),
         "date_utc": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
         "python": platform.python_version(), "numpy": numpy.__version__, "cpus": os.cpu_count(),
         "machine": platform.machine(), "quick": args.quick, "total_s": time.perf_counter() - t0,
@@ -146,15 +149,49 @@ def main(argv=None):
         "blas_threads": {v: os.environ.get(v) for v in _THREAD_VARS},
         "ratio": "baseline_s / ours_s (> 1: ours faster); medians of interleaved repeats in one process",
     }
+    header = _header(meta)
+    table = format_table(rows)
+    if args.readme:
+        _write_readme(header, table)
     if args.json:
         from foanalysis.cli.common import emit_json
 
         emit_json({"meta": meta, "rows": rows})
     else:
-        print(f"{meta['command']}  ({meta['date_utc']}, python {meta['python']}, numpy {meta['numpy']}, "
-              f"{meta['cpus']} cpus, total {meta['total_s']:.0f} s)\n")
-        print(format_table(rows))
+        print(header + "\n")
+        print(table)
     return 0
+
+
+def _header(meta):
+    import importlib.metadata as md
+
+    def ver(name):
+        try:
+            return md.version(name)
+        except md.PackageNotFoundError:
+            return "absent"
+
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    return (f"Command: `{meta['command'].replace(' --readme', '')}`, {meta['date_utc']}, python {meta['python']}, "
+            f"numpy {meta['numpy']}, python-control {ver('control')}, differint {ver('differint')}, "
+            f"{meta['cpus']} cpus, BLAS threads {meta['blas_threads']['OPENBLAS_NUM_THREADS']}, "
+            f"load average at the end {load:.1f}, total {meta['total_s']:.0f} s.")
+
+
+_START, _END = "<!-- table:start -->", "<!-- table:end -->"
+
+
+def _write_readme(header, table):
+    path = os.path.join(HERE, "README.md")
+    with open(path, encoding="utf-8") as fh:
+        text = fh.read()
+    if _START not in text or _END not in text:
+        raise SystemExit(f"benchmarks/run.py: error: {path} has no {_START} ... {_END} markers")
+    head, rest = text.split(_START, 1)
+    _, tail = rest.split(_END, 1)
+    with open(path, "w", encoding="utf-8") as fh:
+        fh.write(f"{head}{_START}\n{header}\n\n{table}\n{_END}{tail}")
 
 
 if __name__ == "__main__":
