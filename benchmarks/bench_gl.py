@@ -68,12 +68,18 @@ def run(quick=False):
     # differint with an odd number of points: irfft of the default length drops one sample.
     odd = np.linspace(0.0, 1.0, 1001) ** 2
     odd_len = len(df.GL(ALPHA, odd, 0.0, 1.0, 1001))
+    # An array passed without num_points: the filter keeps the default 100 taps.
+    try:
+        df.GL(ALPHA, odd)
+        default_np = "works"
+    except Exception as exc:  # differint raises numpy's broadcast ValueError
+        default_np = f"fails ({type(exc).__name__})"
 
     note = (f"differint = circular convolution (rel. dev. from folded linear sum {circ_dev:.1e}); "
             f"{wrong} of {n} samples off by >10x our error (last-sample error {err_peer[-1]:.1e}, "
             f"ours {err_ours[-1]:.1e}; max differint error at t={t[np.argmax(err_peer)]:.3g}); "
             f"our observed order {order:.2f} (GL is O(h)); differint on 1001 points returns "
-            f"{odd_len} samples; zero-padding the input to 2N does not cure differint "
+            f"{odd_len} samples; an array without num_points {default_np}; zero-padding the input to 2N does not cure differint "
             f"(its filter grows to 2N taps): max error {err_pad:.1e}, {med_pad['pad'] * 1e3:.1f} ms")
     return [make_row("gl_derivative D^0.5 t^2", n, "gl_derivative (FFT, zero-padded)", "differint.GL",
                      med["ours"], med["differint"], float(err_ours.max()), float(err_peer.max()),
