@@ -11,7 +11,7 @@ Definitions (forces positive in compression, ``d = f - f_d``):
 * ``diverged``: the run was stopped because the state left the physical range (see
   :mod:`.loop`); ``contact_lost``: the force fell to zero after contact was made (f > 1 N);
   ``oscillating``: sustained oscillation in the steady window -- a peak-to-peak deviation above
-  ``osc_tol`` (1 N) with at least 6 crossings of its mean (faster than the 0.25 Hz stiffness
+  ``osc_tol`` (0.2 N) with at least 6 crossings of its mean (faster than the 0.25 Hz stiffness
   ripple of the paper environment, which is not instability) that does not decay by more than
   half from the previous window.
 * ``growth_rate``: ``log(A_2/A_1)/dt`` for the max deviation from the mean in the last two
@@ -37,7 +37,7 @@ def _window_stats(d, mask):
 
 
 def force_metrics(t, force, f_d, diverged=None, transient_window=2.0, ss_window=2.0,
-                  settle_tol=None, osc_tol=1.0):
+                  settle_tol=None, osc_tol=0.2):
     """Compute the metrics of the module docstring.
 
     Parameters
