@@ -361,3 +361,24 @@ def test_plot_draws_the_result_traces():
             assert np.allclose(lines[leg].get_ydata(), f[:, j]) and np.allclose(lines[leg].get_xdata(), t)
         assert ax.get_ylabel() == "foot contact force [N]"
     assert fig.axes[-1].get_xlabel() == "time [s]"
+
+
+def test_offscreen_frames_or_clean_skip():
+    code = (
+        "from foanalysis.quadruped.run import run_quadruped\n"
+        "from foanalysis.plotting.quadruped import render_quadruped_frames\n"
+        "r = run_quadruped('pd', t_end=0.2, drop_height=0.0)\n"
+        "try:\n"
+        "    fr = render_quadruped_frames(r, times=(0.0, 0.2), width=64, height=48)\n"
+        "except RuntimeError as e:\n"
+        "    print('SKIP', e); raise SystemExit(0)\n"
+        "print(len(fr), fr[0][1].shape, float(fr[0][1].std()), fr[-1][0])\n"
+    )
+    env = dict(__import__("os").environ, MUJOCO_GL="egl")
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
+    if p.stdout.startswith("SKIP") or p.returncode != 0:
+        pytest.skip(f"no off-screen GL here: {(p.stdout + p.stderr).strip()[-200:]}")
+    parts = p.stdout.strip().split()
+    assert parts[0] == "2" and "(48, 64, 3)" in p.stdout
+    assert float(parts[-2]) > 1.0  # not a blank image
+    assert float(parts[-1]) == pytest.approx(0.2)

@@ -39,13 +39,19 @@ def register(sub):
     p.add_argument("--output-dt", type=float, default=0.004,
                    help="sample period of the output traces in s (default 0.004)")
     p.add_argument("--out", metavar="FILE", help="write the runs as JSON, or the figure (.png/.pdf/.svg)")
+    p.add_argument("--frames", metavar="DIR",
+                   help="write a few off-screen MuJoCo renders per run to DIR (skipped if no EGL/OSMesa)")
     p.add_argument("--json", action="store_true", help="print the runs as one JSON document")
     p.set_defaults(func=run)
 
 
 def run(args):
     import json
+    import os
     import warnings
+
+    if args.frames:
+        os.environ.setdefault("MUJOCO_GL", "egl")  # read when MuJoCo is first imported
 
     from ..errors import ParameterError, StabilityWarning, check_range
     from ..quadruped.run import check_scenario, run_quadruped
@@ -78,11 +84,35 @@ def run(args):
             with open(args.out, "w", encoding="utf-8") as fh:
                 json.dump(to_jsonable(docs), fh, allow_nan=False)
         info(f"wrote {args.out}")
+    if args.frames:
+        _write_frames(results, args.frames)
     if args.json:
         emit_json(docs)
         return 0
     _print_table(results)
     return 0
+
+
+def _write_frames(results, folder):
+    import os
+    import warnings
+
+    from ..plotting.quadruped import render_quadruped_frames
+    from .common import info
+
+    os.makedirs(folder, exist_ok=True)
+    for r in results:
+        try:
+            frames = render_quadruped_frames(r)
+        except RuntimeError as exc:
+            warnings.warn(f"frames skipped: {exc}")
+            return
+        from matplotlib.image import imsave
+
+        for t, img in frames:
+            path = os.path.join(folder, f"{r.controller}_t{t:06.3f}.png")
+            imsave(path, img)
+        info(f"wrote {len(frames)} frames of {r.controller} to {folder}")
 
 
 def _fmt(v, spec=".1f"):

@@ -44,6 +44,8 @@ class QuadrupedResult:
         Trunk x, z (m) and pitch (rad).
     metrics : dict
     settings : dict
+    qpos : ndarray, shape (n_ctrl, nq)
+        MuJoCo ``qpos`` at the end of every control period (for rendering frames).
     """
 
     controller: str
@@ -53,6 +55,7 @@ class QuadrupedResult:
     trunk: np.ndarray
     metrics: dict
     settings: dict = field(default_factory=dict)
+    qpos: np.ndarray = None
 
     @property
     def normal_forces(self):
@@ -214,6 +217,7 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
     tau_rec = np.zeros((n, 4, 2))
     trunk_rec = np.zeros((n, 3))
     footz_rec = np.zeros((n, 4))
+    qpos_rec = np.zeros((n_ctrl, model.nq))
     imp = None
     if controller == "fo":
         cls = FOImpedance if direct else FOAdmittance
@@ -273,6 +277,7 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
             footz_rec[i] = data.site_xpos[idx.foot_site, 2]  # kinematics of the step's start
             trunk_rec[i, 1] += trunk_z0
             i += 1
+        qpos_rec[k] = data.qpos
         reason = _fall_reason(model, data, idx, trunk_rec[i - 1])
         if reason:
             fell, fall_time, fall_reason = True, float(data.time), reason
@@ -302,7 +307,8 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
         rows += contact_sensitivity(controller, timeconsts=[float(v) for v in sensitivity],
                                     dampratios=(float(solref[1]),), **kw)
         metrics["contact_sensitivity"] = rows
-    return QuadrupedResult(controller, t_rec, f_rec, tau_rec, trunk_rec, metrics, settings)
+    return QuadrupedResult(controller, t_rec, f_rec, tau_rec, trunk_rec, metrics, settings,
+                           qpos_rec[: i // n_sub])
 
 
 def _fo_torques(model, data, idx, imp, p_ref, v_ref, jac):
