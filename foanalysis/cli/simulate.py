@@ -49,13 +49,13 @@ def register(sub):
     w.add_argument("--range", nargs=2, type=float, metavar=("A", "B"), default=None,
                    help="sweep range (default 0 0.4 for sigma, 0.05 0.95 for beta)")
     w.add_argument("--points", type=int, default=41, help="number of values (default 41)")
-    w.add_argument("--controller", dest="sw_controller", default="fo-aic", help="adaptive controller (default fo-aic)")
-    w.add_argument("--realisation", dest="sw_realisation", default="eq10", help="FO realisation (default eq10)")
-    w.add_argument("--environment", dest="sw_environment", default="constant",
+    w.add_argument("--controller", dest="sw_controller", metavar="CONTROLLER", default="fo-aic", help="adaptive controller (default fo-aic)")
+    w.add_argument("--realisation", dest="sw_realisation", metavar="REALISATION", default="eq10", help="FO realisation (default eq10)")
+    w.add_argument("--environment", dest="sw_environment", metavar="ENVIRONMENT", default="constant",
                    help="stiffness profile (default constant k_e = 8000, as the bounds assume)")
-    w.add_argument("--sigma", dest="sw_sigma", type=float, default=0.05, help="sigma for a beta sweep")
+    w.add_argument("--sigma", dest="sw_sigma", metavar="SIGMA", type=float, default=0.05, help="sigma for a beta sweep")
     w.add_argument("--beta", type=float, default=0.3, help="beta for a sigma sweep (default 0.3)")
-    w.add_argument("--t-end", dest="sw_t_end", type=float, default=10.0, help="duration of each run (default 10)")
+    w.add_argument("--t-end", dest="sw_t_end", metavar="T_END", type=float, default=10.0, help="duration of each run (default 10)")
     w.add_argument("--out", dest="sw_out", metavar="FILE", help="write the figure or the JSON (.json)")
     w.add_argument("--json", dest="sw_json", action="store_true", help="print one JSON document")
     w.set_defaults(func=run)
@@ -94,9 +94,10 @@ def _run_sweep(args):
                           realisation=args.sw_realisation, sigma=args.sw_sigma, beta=args.beta,
                           environment=args.sw_environment, t_end=args.sw_t_end)
     doc = res.as_dict()
-    if args.sw_out:
-        _write_out(args.sw_out, doc, lambda: plot_sweep(res))
-    if args.sw_json:
+    out = args.sw_out or args.out  # --out/--json may also be given before "sweep"
+    if out:
+        _write_out(out, doc, lambda: plot_sweep(res))
+    if args.sw_json or args.json:
         emit_json(doc)
         return 0
     pr = res.predicted
