@@ -73,6 +73,7 @@ _LAZY = {
     "QuadrupedResult": "quadruped.run",
     "contact_sensitivity": "quadruped.run",
     "plot_quadruped_forces": "plotting.quadruped",
+    "render_quadruped_frames": "plotting.quadruped",
 }
 
 __all__ = sorted(_LAZY) + ["__version__"]

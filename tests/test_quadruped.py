@@ -382,3 +382,52 @@ def test_offscreen_frames_or_clean_skip():
     assert parts[0] == "2" and "(48, 64, 3)" in p.stdout
     assert float(parts[-2]) > 1.0  # not a blank image
     assert float(parts[-1]) == pytest.approx(0.2)
+
+
+def _zoh_mass_loop_radius(M, h=0.004, m_d=1.0, b_d=50.0, k_d=1000.0):
+    # exact ZOH discretisation of M x'' = F with F_k = -(m_d (x_k - 2x_{k-1} + x_{k-2})/h^2 + b_d v_k + k_d x_k)
+    F = -np.array([m_d / h**2 + k_d, b_d, -2 * m_d / h**2, m_d / h**2])
+    A = np.zeros((4, 4))
+    A[0] = np.array([1, h, 0, 0]) + h * h / (2 * M) * F
+    A[1] = np.array([0, 1, 0, 0]) + h / M * F
+    A[2, 0] = A[3, 2] = 1.0
+    return np.max(np.abs(np.linalg.eigvals(A)))
+
+
+def _simulate_mass(M, alpha, n=1500, h=0.004):
+    imp = FOImpedance(alpha=alpha, h=h, n_steps=n, n_channels=1)
+    x, v = 0.01, 0.0
+    for _ in range(n):
+        f = imp.force([x], [v])[0]
+        x, v = x + h * v + h * h / (2 * M) * f, v + h / M * f
+        if abs(x) > 1e3:
+            return math.inf
+    return abs(x)
+
+
+def test_direct_impedance_needs_a_heavy_foot_at_4ms():
+    # threshold from the exact discrete loop (alpha = 2), then the GL implementation on both sides of it
+    lo, hi = 0.01, 5.0
+    for _ in range(60):
+        mid = math.sqrt(lo * hi)
+        lo, hi = (lo, mid) if _zoh_mass_loop_radius(mid) < 1 else (mid, hi)
+    assert hi == pytest.approx(0.567, abs=2e-3)
+    with np.errstate(all="ignore"):
+        assert _simulate_mass(0.8 * hi, 2.0) == math.inf
+        assert _simulate_mass(1.25 * hi, 2.0) < 1e-6
+        # alpha = 1.7 tolerates a lighter foot, but not 0.1 kg; the paper's foot needs m_d << 1
+        assert _simulate_mass(0.1, 1.7) == math.inf and _simulate_mass(0.2, 1.7) < 1e-6
+    m = load_model(servos=False)
+    d = mujoco.MjData(m)
+    idx = leg_index(m)
+    d.qpos[idx.qpos] = leg_ik(np.array([0.0, -0.3]))
+    mujoco.mj_forward(m, d)
+    Mfull = np.zeros((m.nv, m.nv))
+    try:
+        mujoco.mj_fullM(m, d, Mfull)  # MuJoCo >= 4
+    except TypeError:
+        mujoco.mj_fullM(m, Mfull, d.qM)  # MuJoCo 3
+    jac = np.zeros((3, m.nv))
+    mujoco.mj_jacSite(m, d, jac, None, idx.foot_site[0])
+    lam = np.linalg.eigvalsh(np.linalg.inv(jac[[0, 2]] @ np.linalg.solve(Mfull, jac[[0, 2]].T)))
+    assert lam[0] < 0.567 < 1.0  # the lightest foot direction is below the alpha = 2 threshold

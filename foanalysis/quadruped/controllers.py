@@ -14,13 +14,15 @@ derivative (eq. 1-2) over the 4 ms control samples, full memory, lower terminal 
 * **admittance** (position-based impedance, the paper's own architecture: Sec. 2.2, Fig. 1 and
   the "hierarchical separation between position control and impedance control" of Sec. 3.4;
   default).  The measured ground force on the foot ``f`` drives a compliant offset ``d`` of the
-  foot reference, ``m_d D^alpha d + b_d D d + k_d d = f`` (:class:`FOAdmittance`, solved
-  implicitly at each sample), and the joint PD below tracks ``p_ref + d``.
+  foot reference, ``m_d D^alpha d + b_d D d + k_d d = f - f_d`` (:class:`FOAdmittance`, solved
+  implicitly at each sample; ``f_d`` the desired force of eq. 4, here the weight share of the
+  legs scheduled in stance), and the joint PD below tracks ``p_ref + d``.
 * **direct** (force-based): ``F = -(m_d D^alpha e + b_d de/dt + k_d e)`` on the foot error
   ``e = p_foot - p_ref``, ``tau = J^T F`` with MuJoCo's foot Jacobian (:class:`FOImpedance`).
-  With the paper's ``m_d = 1`` this diverges at touch-down on the Sec. 4.2 leg: sampled at 4 ms,
-  feeding back ``m_d D^alpha e`` is stable only when the foot's own inertia exceeds a fraction of
-  ``m_d`` (measured in the tests), and the foot's operational inertia is only 0.21-0.79 kg.
+  With the paper's ``m_d = 1`` this diverges on the Sec. 4.2 leg: sampled at 4 ms (zero-order
+  hold), a point mass M under this law is stable only for M > 0.567 kg at alpha = 2 (spectral
+  radius of the exact discrete loop) and M > ~0.139 kg at alpha = 1.7 (simulation), while the
+  foot's operational inertia is only 0.21-0.79 kg (MuJoCo, stance pose) and lower in swing.
 
 For alpha = 2 the GL weights are (1, -2, 1): ``D^2`` is the backward second difference and both
 realisations are the integer-order impedance ``m_d s^2 + b_d s + k_d``.
@@ -120,16 +122,10 @@ class FOImpedance(_GLImpedance):
         self._n += 1
         return past + self._w_rev[-1] * e
 
-    def force(self, e, edot, on_velocity=False):
-        """Commanded force ``-(m_d D^alpha e + b_d edot + k_d e)`` per channel.
-
-        With ``on_velocity`` the FO term is computed as ``D^(alpha-1)`` of the measured
-        ``edot`` (equal to ``D^alpha e`` for ``e(0) = 0``; the instance must then have been built
-        with order ``alpha - 1``... see :class:`FOImpedance` notes).
-        """
+    def force(self, e, edot):
+        """Commanded force ``-(m_d D^alpha e + b_d edot + k_d e)`` per channel."""
         e, edot = self._vec(e), self._vec(edot)
-        fo = self.frac_derivative(edot if on_velocity else e)
-        return -(self.m_d * fo + self.b_d * edot + self.k_d * e)
+        return -(self.m_d * self.frac_derivative(e) + self.b_d * edot + self.k_d * e)
 
 
 class FOAdmittance(_GLImpedance):
