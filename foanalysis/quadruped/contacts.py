@@ -8,7 +8,10 @@ MuJoCo's own per-body totals ``cfrc_ext`` and with the weight of a standing robo
 """
 import numpy as np
 
-__all__ = ["foot_forces", "foot_lookup"]
+__all__ = ["foot_forces", "foot_lookup", "fall_reason", "FALL_HEIGHT", "FALL_PITCH"]
+
+FALL_HEIGHT = 0.12  # trunk centre below this height (m) = fallen
+FALL_PITCH = 1.0  # |pitch| above this (rad) = fallen
 
 
 def foot_lookup(model, foot_geoms):
@@ -61,3 +64,19 @@ def foot_forces(model, data, foot_geoms, trunk_geom, out=None, buf=None, lut=Non
         if feet[i, 0] >= 0:
             forces[feet[i, 0]] -= fw
     return forces, trunk_contact
+
+
+def fall_reason(model, data, idx, trunk_state):
+    """Why the robot counts as fallen (a short text), or None: MuJoCo instability, trunk below
+    FALL_HEIGHT, |pitch| above FALL_PITCH, or a trunk contact.  ``trunk_state`` = (x, z, pitch)."""
+    import mujoco
+
+    if not np.all(np.isfinite(data.qacc)) or data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number > 0:
+        return "simulation unstable (MuJoCo bad qacc)"
+    if trunk_state[1] < FALL_HEIGHT:
+        return f"trunk below {FALL_HEIGHT} m"
+    if abs(trunk_state[2]) > FALL_PITCH:
+        return f"|pitch| above {FALL_PITCH} rad"
+    if data.ncon and np.any(data.contact.geom[: data.ncon] == idx.trunk_geom):
+        return "trunk touched the ground"
+    return None

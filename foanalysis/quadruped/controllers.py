@@ -42,7 +42,8 @@ import numpy as np
 from ..errors import ParameterError, check_int, check_positive, check_range
 from ..fractional import gl_weights
 
-__all__ = ["PD_KP", "PD_KD", "FO_PARAMS", "FOImpedance", "FOAdmittance", "sampled_pd_torque"]
+__all__ = ["PD_KP", "PD_KD", "FO_PARAMS", "FOImpedance", "FOAdmittance", "sampled_pd_torque",
+           "direct_fo_torques"]
 
 PD_KP = 1.0e3
 PD_KD = 1.0e2
@@ -150,3 +151,29 @@ class FOAdmittance(_GLImpedance):
         self._hist[self._n] = d
         self._n += 1
         return d
+
+
+def direct_fo_torques(model, data, idx, imp, p_ref, v_ref, jac):
+    """FO impedance at the four feet -> joint torques ``tau = J^T F`` (world frame, MuJoCo Jacobian)."""
+    import mujoco
+
+    # positions/Jacobians at the current state (mj_step leaves kinematics one step old)
+    mujoco.mj_kinematics(model, data)
+    mujoco.mj_comPos(model, data)
+    R = data.xmat[idx.trunk_body].reshape(3, 3)
+    hips = data.xpos[idx.trunk_body] + idx.hip_offset @ R.T  # hip positions, world frame
+    e = np.empty((4, 2))
+    edot = np.empty((4, 2))
+    jacs = np.empty((4, 3, 2))
+    qd = data.qvel[idx.dof]
+    for j in range(4):  # four feet: per-foot MuJoCo Jacobian call
+        mujoco.mj_jacSite(model, data, jac, None, idx.foot_site[j])
+        jacs[j] = jac[:, idx.dof[j]]
+    rel_w = data.site_xpos[idx.foot_site] - hips  # foot relative to hip, world frame
+    rel_b = rel_w @ R  # = R^T rel_w per row: hip frame
+    vel_b = np.einsum("lij,lj->li", jacs, qd) @ R  # relative velocity from the leg joints only
+    e[:] = rel_b[:, [0, 2]] - p_ref
+    edot[:] = vel_b[:, [0, 2]] - v_ref
+    F_b = imp.force(e.ravel(), edot.ravel()).reshape(4, 2)
+    F_w = np.stack((F_b[:, 0], np.zeros(4), F_b[:, 1]), axis=1) @ R.T  # R F_b per row
+    return np.einsum("lij,li->lj", jacs, F_w)

@@ -8,7 +8,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import ParameterError, check_int, check_positive, check_range
-from .controllers import FO_PARAMS, PD_KD, PD_KP, FOAdmittance, FOImpedance, sampled_pd_torque
+from .contacts import fall_reason, foot_forces, foot_lookup
+from .controllers import FO_PARAMS, PD_KD, PD_KP, FOAdmittance, FOImpedance, direct_fo_torques, sampled_pd_torque
 from .gait import TrotGait
 from .metrics import landing_metrics, torque_metrics, walking_metrics
 from .model import DIMS, LEGS, leg_ik, leg_index, load_model
@@ -22,8 +23,6 @@ PAPER_CLAIMS = {
     "pd": {"walking_peak_N": "about 70", "landing": "landing oscillation not damped"},
     "fo": {"walking_peak_N": "below 50", "landing": "landing oscillation not damped"},
 }
-_FALL_HEIGHT = 0.12  # trunk centre below this height (m) = fallen
-_FALL_PITCH = 1.0  # |pitch| above this (rad) = fallen
 
 
 @dataclass
@@ -228,8 +227,7 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
     i_last = 0
     jac = np.zeros((3, model.nv))
     buf = np.zeros(6)
-    fell, fall_time, fall_reason, i = False, None, None, 0
-    from .contacts import foot_forces, foot_lookup
+    fell, fall_time, why, i = False, None, None, 0
 
     # references on the whole control grid at once (they do not depend on the state)
     t_ctrl = np.arange(n_ctrl) * control_period
@@ -267,7 +265,7 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
             else:
                 data.ctrl[idx.motor] = sampled_pd_torque(q, qd, q_ref, qd_ref, kp, kd)
         else:
-            data.ctrl[idx.motor] = _fo_torques(model, data, idx, imp, p_ref, v_ref, jac)
+            data.ctrl[idx.motor] = direct_fo_torques(model, data, idx, imp, p_ref, v_ref, jac)
         for _ in range(n_sub):
             mujoco.mj_step(model, data)
             t_rec[i] = data.time
@@ -278,9 +276,9 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
             trunk_rec[i, 1] += trunk_z0
             i += 1
         qpos_rec[k] = data.qpos
-        reason = _fall_reason(model, data, idx, trunk_rec[i - 1])
+        reason = fall_reason(model, data, idx, trunk_rec[i - 1])
         if reason:
-            fell, fall_time, fall_reason = True, float(data.time), reason
+            fell, fall_time, why = True, float(data.time), reason
             break
     t_rec, f_rec, tau_rec, trunk_rec, footz_rec = t_rec[:i], f_rec[:i], tau_rec[:i], trunk_rec[:i], footz_rec[:i]
     settings = {
@@ -298,7 +296,7 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
         "planar_constraint": "trunk restricted to x, z, pitch (no roll, yaw or lateral motion)",
     }
     metrics = _metrics(t_rec, f_rec, tau_rec, trunk_rec, footz_rec, gait, weight, timestep, controller)
-    metrics.update({"fell": fell, "fall_time_s": fall_time, "fall_reason": fall_reason})
+    metrics.update({"fell": fell, "fall_time_s": fall_time, "fall_reason": why})
     if len(sensitivity):
         kw = dict(t_end=t_end, drop_height=drop_height, gait=gait, solimp=solimp, timestep=timestep,
                   control_period=control_period, fo_params=fo_params, pd_gains=pd_gains, pd_mode=pd_mode,
@@ -309,47 +307,6 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
         metrics["contact_sensitivity"] = rows
     return QuadrupedResult(controller, t_rec, f_rec, tau_rec, trunk_rec, metrics, settings,
                            qpos_rec[: i // n_sub])
-
-
-def _fo_torques(model, data, idx, imp, p_ref, v_ref, jac):
-    """FO impedance at the four feet -> joint torques ``tau = J^T F`` (world frame, MuJoCo Jacobian)."""
-    import mujoco
-
-    # positions/Jacobians at the current state (mj_step leaves kinematics one step old)
-    mujoco.mj_kinematics(model, data)
-    mujoco.mj_comPos(model, data)
-    R = data.xmat[idx.trunk_body].reshape(3, 3)
-    hips = data.xpos[idx.lower_body * 0 + idx.trunk_body] + (R @ idx.hip_offset.T).T
-    e = np.empty((4, 2))
-    edot = np.empty((4, 2))
-    jacs = np.empty((4, 3, 2))
-    qd = data.qvel[idx.dof]
-    for j in range(4):  # four feet: per-foot MuJoCo Jacobian call
-        mujoco.mj_jacSite(model, data, jac, None, idx.foot_site[j])
-        jacs[j] = jac[:, idx.dof[j]]
-    rel_w = data.site_xpos[idx.foot_site] - hips  # foot relative to hip, world frame
-    rel_b = rel_w @ R  # = R^T rel_w per row: hip frame
-    vel_b = np.einsum("lij,lj->li", jacs, qd) @ R  # relative velocity from the leg joints only
-    e[:] = rel_b[:, [0, 2]] - p_ref
-    edot[:] = vel_b[:, [0, 2]] - v_ref
-    F_b = imp.force(e.ravel(), edot.ravel()).reshape(4, 2)
-    F_w = np.stack((F_b[:, 0], np.zeros(4), F_b[:, 1]), axis=1) @ R.T  # R F_b per row
-    return np.einsum("lij,li->lj", jacs, F_w)
-
-
-def _fall_reason(model, data, idx, trunk_state):
-    import mujoco
-
-    if not np.all(np.isfinite(data.qacc)) or data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number > 0:
-        return "simulation unstable (MuJoCo bad qacc)"
-    if trunk_state[1] < _FALL_HEIGHT:
-        return f"trunk below {_FALL_HEIGHT} m"
-    if abs(trunk_state[2]) > _FALL_PITCH:
-        return f"|pitch| above {_FALL_PITCH} rad"
-    for c in range(data.ncon):
-        if idx.trunk_geom in (data.contact[c].geom1, data.contact[c].geom2):
-            return "trunk touched the ground"
-    return None
 
 
 def _metrics(t, f, tau, trunk, foot_z, gait, weight, dt, controller):
