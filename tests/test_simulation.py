@@ -201,9 +201,16 @@ def test_unilateral_contact_force_never_negative_and_divergence_is_clean():
     assert np.all(np.isfinite(d["force"])) and len(d["t"]) == len(d["force"])
 
 
-def test_stability_warning_above_the_corrected_bound():
-    with pytest.warns(StabilityWarning, match=r"sigma=0.3 for fo-aic is at or above the corrected bound 0.2009"):
-        simulate_contact("fo-aic", 0.3, realisation="eq10", t_end=0.1)
+def test_stability_warning_above_the_exact_bound():
+    stability = pytest.importorskip("foanalysis.stability")
+    crit = stability.critical_sigma(0.3, 0.004, 1.0, 44.0, 8000.0)
+    with pytest.warns(StabilityWarning, match=rf"sigma=0.195 for fo-aic \(eq10\) is at or above the exact "
+                                              rf"sampled-data bound {crit:.4g} .*corrected derivation 0.2009"):
+        simulate_contact("fo-aic", 0.195, realisation="eq10", t_end=0.1)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", StabilityWarning)
+        simulate_contact("fo-aic", 0.185, realisation="eq10", t_end=0.1)  # below the exact bound: silent
+        simulate_contact("fo-aic", 0.3, realisation="gl", t_end=0.1)  # the eq. 10 bounds do not apply to GL
 
 
 def test_compare_controllers_runs_the_six_in_one_batch():

@@ -37,23 +37,31 @@ def _group(controller, sigma, alpha, k_d, realisation):
 
 
 def _warn_bounds(groups, params, scenario):
+    """Warn when an eq. 10 FO-AIC run is predicted unstable by the exact sampled-data bound.
+
+    The bounds (printed eq. 20, corrected derivation, exact ZOH) are derived for the eq. 10 filter
+    with ideal tracking and constant ``k_e`` (the mean stiffness is used); they say nothing about
+    the GL, Oustaloup or beta-mapped realisations, so those runs are not warned about.
+    """
+    from ..stability import critical_sigma
+
     for g in groups:
         spec = get_controller(g.controller)
-        if not (spec.adaptive and spec.fractional):
+        if not (spec.adaptive and spec.fractional and g.realisation == "eq10"):
             continue
         beta = g.alpha - 1.0
-        ok = (beta > 0) & (beta < 1)
-        if not ok.any():
-            continue
-        derived = sigma_bound_derived(beta[ok], scenario.T, params.m_d, params.b_d)
-        printed = sigma_bound_printed(beta[ok], scenario.T, params.m_d, params.b_d)
-        over = g.sigma[ok] >= derived
+        exact = np.asarray(critical_sigma(beta, scenario.T, params.m_d, params.b_d, scenario.k_e), dtype=float)
+        derived = sigma_bound_derived(beta, scenario.T, params.m_d, params.b_d)
+        printed = sigma_bound_printed(beta, scenario.T, params.m_d, params.b_d)
+        exact, derived, printed = np.broadcast_arrays(exact, derived, printed)
+        over = g.sigma >= exact
         if over.any():
             i = int(np.argmax(over))
             warnings.warn(
-                f"sigma={g.sigma[ok][i]:g} for {spec.name} is at or above the corrected bound "
-                f"{derived[i]:.4g} (eq. 20 as printed: {printed[i]:.4g}) for beta={beta[ok][i]:g}, "
-                f"T={scenario.T:g}; the loop is predicted unstable", StabilityWarning, stacklevel=3)
+                f"sigma={g.sigma[i]:g} for {spec.name} (eq10) is at or above the exact sampled-data bound "
+                f"{exact[i]:.4g} (k_e={scenario.k_e:g}; corrected derivation {derived[i]:.4g}, eq. 20 as printed "
+                f"{printed[i]:.4g}) for beta={beta[i]:g}, T={scenario.T:g}; the loop is predicted unstable",
+                StabilityWarning, stacklevel=3)
 
 
 def simulate_contact(controller="fo-aic", sigma=0.05, realisation="gl", environment="paper", force="step",
@@ -98,7 +106,8 @@ def simulate_contact(controller="fo-aic", sigma=0.05, realisation="gl", environm
     Warns
     -----
     StabilityWarning
-        If sigma of an FO adaptive controller is at or above the corrected bound (eq. 20 derived).
+        If sigma of an FO adaptive controller realised by eq. 10 is at or above the exact sampled-data
+        bound of :func:`foanalysis.stability.critical_sigma` (mean ``k_e``).
     """
     params = ImpedanceParams() if params is None else params
     scenario = ContactScenario() if scenario is None else scenario
