@@ -289,6 +289,7 @@ def test_walking_metrics_steps_and_touchdown_speed_on_synthetic_signals():
     ({"controller": "lqr"}, r"controller must be one of 'pd', 'fo', got 'lqr'"),
     ({"t_end": 0.0}, r"t_end must be in \(0, 60\] s, got 0"),
     ({"t_end": 100.0}, r"t_end must be in \(0, 60\] s, got 100"),
+    ({"t_end": 0.001}, r"t_end must be in \[0.004, 60\] s \(at least one control period\), got 0.001"),
     ({"drop_height": -0.1}, r"drop_height must be in \[0, 0.5\] m, got -0.1"),
     ({"control_period": 0.0035}, r"control_period must be a multiple of timestep=0.001, got 0.0035"),
     ({"solref": (0.001, 1.0)}, r"solref timeconst must be in \[0.002, inf\)"),
@@ -337,6 +338,7 @@ def test_cli_json_is_one_document_per_run():
 @pytest.mark.parametrize("args, match", [
     (("--t-end", "-1"), "t_end must be in"),
     (("--drop-height", "2"), "drop_height must be in"),
+    (("--t-end", "0.001"), "t_end must be in [0.004, 60] s"),
     (("--solref", "0.01"), "--solref must have 2 values"),
     (("--solref", "a,b"), "--solref must be a comma-separated list"),
     (("--controller", "lqr"), "invalid choice"),

@@ -91,9 +91,11 @@ class QuadrupedResult:
         }
 
 
-def check_scenario(t_end, drop_height):
-    """Validate ``t_end`` in (0, 60] s and ``drop_height`` in [0, 0.5] m; return them as floats."""
+def check_scenario(t_end, drop_height, control_period=0.004):
+    """Validate ``t_end`` in [control_period, 60] s and ``drop_height`` in [0, 0.5] m; return floats."""
     t_end = check_range("t_end", t_end, 0.0, 60.0, hi_open=False, why="s")
+    if t_end < control_period:
+        raise ParameterError(f"t_end must be in [{control_period:g}, 60] s (at least one control period), got {t_end:g}")
     drop_height = check_range("drop_height", drop_height, 0.0, 0.5, lo_open=False, hi_open=False, why="m")
     return t_end, drop_height
 
@@ -105,12 +107,12 @@ def _validate(controller, t_end, drop_height, timestep, control_period, pd_mode,
         raise ParameterError(f"fo_form must be one of 'admittance', 'direct', got {fo_form!r}")
     if pd_mode not in ("servo", "sampled"):
         raise ParameterError(f"pd_mode must be one of 'servo', 'sampled', got {pd_mode!r}")
-    t_end, drop_height = check_scenario(t_end, drop_height)
     timestep = check_range("timestep", timestep, 0.0, 0.002, hi_open=False, why="s")
     control_period = check_range("control_period", control_period, 0.0, 0.02, hi_open=False, why="s")
     n_sub = int(round(control_period / timestep))
     if n_sub < 1 or abs(n_sub * timestep - control_period) > 1e-9:
         raise ParameterError(f"control_period must be a multiple of timestep={timestep:g}, got {control_period:g}")
+    t_end, drop_height = check_scenario(t_end, drop_height, control_period)
     return t_end, drop_height, timestep, control_period, n_sub
 
 
