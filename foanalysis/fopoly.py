@@ -12,7 +12,7 @@ Syntax
 * a term is ``[coef][*]s[^order]`` or a constant ``coef``; ``coef`` is a decimal number with
   an optional exponent (``1e-3``); a bare ``s`` is ``s^1``, a constant is ``s^0``;
 * ``order`` is an unsigned decimal (``2``, ``1.798``, ``.5``, ``1e-3``), optionally in
-  parentheses; ``**`` is accepted for ``^``;
+  parentheses, where an exact ratio is also accepted (``s^(1/3)``); ``**`` is accepted for ``^``;
 * like orders are merged; orders are kept EXACT as :class:`fractions.Fraction` from their
   decimal text (``1.798 -> 899/500``), so the commensurate base order is an exact gcd.
 
@@ -254,11 +254,19 @@ def _parse_order(sc):
     if got is None:
         sc.fail("an order (a non-negative decimal number)")
     text, start = got
+    order = Fraction(text)
     if paren:
+        if sc.peek() == "/":  # exact rational order, e.g. s^(1/3)
+            sc.pos += 1
+            den = sc.number()
+            if den is None or Fraction(den[0]) == 0:
+                if den is not None:
+                    sc.pos = den[1]  # point at the zero, not past it
+                sc.fail("a non-zero denominator after '/'")
+            order = order / Fraction(den[0])
         if sc.peek() != ")":
             sc.fail("')'")
         sc.pos += 1
-    order = Fraction(text)
     if order > _MAX_ORDER:
         raise ParseError(f"order {text} at position {start + 1} is above the limit {_MAX_ORDER}")
     return order

@@ -27,6 +27,8 @@ PARSE_TABLE = [
     ("s^0", [(F(0), 1.0)]),
     ("s - s^1.0 + 4", [(F(0), 4.0)]),
     ("5", [(F(0), 5.0)]),
+    ("s^(1/3) + 2", [(F(1, 3), 1.0), (F(0), 2.0)]),
+    ("s^(2.5/5)", [(F(1, 2), 1.0)]),
 ]
 
 
@@ -56,6 +58,8 @@ BAD_TABLE = [
     ("1.2.3", "position 4"),
     ("s^2 + + 1", "position 7"),
     ("s^(2", "position 5"),
+    ("s^(1/0)", "position 6"),
+    ("s^(1/)", "position 6"),
     ("s^2 s", "position 5"),
     ("inf s", "position 1"),
     ("nan", "position 1"),
@@ -183,4 +187,5 @@ def test_as_dict_exact_orders():
 def test_str_of_non_terminating_order():
     p = FOPoly.from_terms([(F(1, 3), 1.0), (0, -2.0)])
     assert str(p) == "s^(1/3) - 2"
+    assert parse_fo_poly(str(p)) == p
     assert math.isclose(float(p.orders[0]), 1 / 3)
