@@ -52,6 +52,31 @@ def test_step_against_mittag_leffler(alpha):
     assert err < 2.0 * dt
 
 
+def mittag_leffler2(alpha, beta, z, dps=40):
+    """Two-parameter E_{alpha,beta}(z) = sum z^k / Gamma(alpha k + beta)."""
+    with mp.workdps(dps):
+        z = mp.mpf(z)
+        total, k = mp.mpf(0), 0
+        while True:
+            term = z**k / mp.gamma(alpha * k + beta)
+            total += term
+            k += 1
+            if k > 10 and abs(term) < mp.mpf(10) ** (-dps + 5):
+                return float(total)
+
+
+@pytest.mark.parametrize("alpha, beta", [(1.5, 0.5), (1.3, 0.9), (0.8, 0.3)])
+def test_fractional_numerator_against_two_parameter_mittag_leffler(alpha, beta):
+    # step of s^beta / (s^alpha + 1) = L^-1[s^(beta-1) / (s^alpha + 1)]
+    #                                = t^(alpha-beta) E_{alpha, alpha-beta+1}(-t^alpha)
+    dt = 1e-3
+    t, y = step_response(f"s^{beta}", f"s^{alpha} + 1", 3.0, dt)
+    ref = np.array([p ** (alpha - beta) * mittag_leffler2(alpha, alpha - beta + 1, -(p**alpha))
+                    for p in PROBE])
+    idx = [round(p / dt) for p in PROBE]
+    assert np.max(np.abs(y[idx] - ref)) < dt  # measured ~0.5 dt: first order
+
+
 @pytest.mark.parametrize("alpha", [0.5, 1.3, 1.8])
 def test_observed_order_is_one(alpha):
     errs = []
