@@ -67,15 +67,24 @@ class FOStabilityResult:
 
     def as_dict(self):
         q = self.commensurate_order
+        mat = self.matignon or {}
         return {
             "polynomial": str(self.poly),
             "stable": bool(self.stable),
             "commensurate_order": None if q is None else float(q),
             "commensurate_order_exact": None if q is None else str(q),
             "method": self.method,
+            # Matignon's evidence at the top level: roots in w = s^q_test, |arg| vs q_test pi/2
+            "test_order": mat.get("test_order_float"),
+            "threshold_rad": mat.get("threshold_rad"),
+            "roots_w": mat.get("roots_w"),
+            "abs_arg_rad": mat.get("abs_arg_rad"),
+            "roots_s": mat.get("roots_s"),
+            "second_method": "argument-principle",
+            "second_method_stable": bool(self.argument_principle.get("stable")),
+            "methods_agree": self.agree,
             "matignon": self.matignon,
             "argument_principle": self.argument_principle,
-            "methods_agree": self.agree,
         }
 
 
@@ -237,7 +246,12 @@ def matignon_test(poly, max_degree=MAX_DEGREE, solver="auto"):
     marginal = zero | (np.abs(ang - thr) <= tol)
     order = np.argsort(np.where(zero, -1.0, ang), kind="stable")
     listed = order if n <= _LIST_ALL else order[(sheet | zero)[order]]
-    s_roots = np.abs(roots[sheet]) ** (1 / float(qt)) * np.exp(1j * np.angle(roots[sheet]) / float(qt))
+    # s = w^(1/q); |s| may exceed the float range for fine q (|w| = 3, q = 1/1000): inf then
+    with np.errstate(over="ignore", invalid="ignore"):
+        mag = np.exp(np.log(np.abs(roots[sheet])) / float(qt))
+        arg_s = np.angle(roots[sheet]) / float(qt)
+        s_roots = (np.where(np.cos(arg_s) == 0, 0.0, mag * np.cos(arg_s))
+                   + 1j * np.where(np.sin(arg_s) == 0, 0.0, mag * np.sin(arg_s)))
     out.update(
         stable=bool(not unstable.any()),
         n_unstable=int(unstable.sum()),

@@ -186,12 +186,13 @@ def test_aberth_against_companion_eigenvalues(n, m, b, c):
     assert sparse["root_solver"].startswith("Aberth") and dense["root_solver"].startswith("companion")
     assert dense["n_unstable"] == sparse["n_unstable"]
     assert dense["stable"] == sparse["stable"]
-    a = np.array([complex(*z) for z in dense["roots_s"]])
-    b_ = np.array([complex(*z) for z in sparse["roots_s"]])
+    # compare in w (s = w^1000 can exceed the float range)
+    a = np.array([complex(*z) for z in dense["roots_w"]])
+    b_ = np.array([complex(*z) for z in sparse["roots_w"]])
     assert a.size == b_.size
     if a.size:
         dist = np.abs(a[:, None] - b_[None, :]).min(axis=1)
-        assert np.all(dist <= 1e-6 * np.maximum(1.0, np.abs(a)))
+        assert np.all(dist <= 1e-8 * np.maximum(1.0, np.abs(a)))
 
 
 def test_unknown_solver():
@@ -238,6 +239,10 @@ def test_as_dict_keys_and_json():
     assert d["commensurate_order"] == 0.1 and d["commensurate_order_exact"] == "1/10"
     assert d["method"] == "matignon" and isinstance(d["stable"], bool)
     assert d["matignon"]["degree_w"] == 22
+    assert len(d["roots_w"]) == 22 and len(d["abs_arg_rad"]) == 22
+    assert math.isclose(d["threshold_rad"], 0.1 * math.pi / 2)
+    assert min(d["abs_arg_rad"]) > d["threshold_rad"]  # Matignon's condition, re-checked here
+    assert d["second_method"] == "argument-principle" and d["second_method_stable"] is True
     assert d["argument_principle"]["stable"] == d["stable"]
     json.dumps(d, allow_nan=False)
 
