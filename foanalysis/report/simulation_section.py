@@ -85,7 +85,7 @@ def build(ctx):
         pv = PAPER_NUMBERS[c]["figure_7_overshoot_N"]
         claims.append(claim(f"Fig. 7 overshoot of {c}", f"~{pv:g} N", f"{over[c]:.2f} N", _close(over[c], pv),
                             f"within max({ABS_TOL_N:g} N, {REL_TOL:.0%}) counts as agreement; k_d = {DEFAULT_K_D:g} N/m "
-                            "for the -IC controllers, GL realisation, approach at the documented speed."))
+                            "for the -IC controllers, GL realisation, the robot starting at rest on the surface."))
     for c in ("io-ic", "fo-ic"):
         claims.append(claim(f"Fig. 8 steady-state error of {c}", "0.2-0.3 N", f"{sse[c]:.3g} N at k_d = {DEFAULT_K_D:g}",
                             0.2 <= sse[c] <= 0.3,
