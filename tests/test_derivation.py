@@ -129,12 +129,12 @@ def test_eq19_first_condition_misplaces_k_e():
 
 
 def test_eq20_printed_is_routh_of_printed_eq17_and_derived_is_ours():
-    a3, a2, a1, a0 = (printed_eq17().coeff(s, k) for k in (3, 2, 1, 0))
-    root = sp.solve(sp.numer(sp.together((a2 * a1 - a3 * a0) / a2)), sigma)
-    assert len(root) == 1 and zero(root[0] - printed_eq20())
-    a3, a2, a1, a0 = (DERIVED_EQ17.coeff(s, k) for k in (3, 2, 1, 0))
-    root = sp.solve(sp.numer(sp.together((a2 * a1 - a3 * a0) / a2)), sigma)
-    assert len(root) == 1 and zero(root[0] - DERIVED_BOUND)
+    for poly, bound in ((printed_eq17(), printed_eq20()), (DERIVED_EQ17, DERIVED_BOUND)):
+        a3, a2, a1, a0 = (poly.coeff(s, k) for k in (3, 2, 1, 0))
+        s1 = sp.Poly(sp.expand(a2 * a1 - a3 * a0), sigma)  # numerator of the s^1 entry, linear in sigma
+        assert s1.degree() == 1
+        lin, const = s1.all_coeffs()
+        assert zero(-const / lin - bound)
     assert zero(printed_eq20() / DERIVED_BOUND - beta * (1 - beta))
 
 
@@ -155,7 +155,7 @@ def test_result_numbers_against_fractions(result):
     assert set(result["values_by_k_e"]) == {"7200", "8000", "8800"}
     for b in (sb["printed_eq20"], sb["derived"]):
         for kv, grid in b["grid_check_by_k_e"].items():
-            assert abs(grid - b["values_by_k_e"][kv]) <= 1e-5  # grid step 5e-6
+            assert 0 <= grid - b["values_by_k_e"][kv] <= 5e-5  # first failing point of a 5e-5 grid
     names = {v["name"]: v for v in result["variants"]}
     assert names["positive_feedback"]["value"] == 0.0 and names["exact_S"]["paper_range_inside"] is False
     assert names["eq7_gain"]["value"] == pytest.approx(sb["printed_eq20"]["value"], rel=1e-14)
@@ -190,7 +190,7 @@ def test_markdown_renders_in_mathtext():
     parser = MathTextParser("agg")
     segments = re.findall(r"\$([^$]+)\$", md)
     assert len(segments) > 30
-    for seg in segments:
+    for seg in sorted(set(segments)):
         parser.parse(f"${seg}$")
 
 

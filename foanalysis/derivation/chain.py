@@ -5,6 +5,8 @@ environment ``f_e = -k_e e``, adaptive law eq. 11 at sample period ``T`` with ``
 paper's approximation ``S = sum_{n>=1} e^{-nTs} ~ (1 - Ts)/(Ts)``.  Sign convention: see
 :mod:`foanalysis.derivation.model` (``e_f = f_e - f_d``, ``c = f_d - f_e``).
 """
+import functools
+
 import sympy as sp
 
 from ..symbolic import routh_table
@@ -171,6 +173,7 @@ def _eq11():
                 "same sign as k_e. rho(0) = 0 makes the accumulated sum finite.", kind="definition")
 
 
+@functools.lru_cache(maxsize=None)  # pure; reused by later steps
 def _eq12_derived():
     ehat = lambda x: e(x) + dp(x)
     expr = M * sp.diff(ehat(t), t, 2) + B * (sp.diff(ehat(t), t) + _law()) - e_f(t)
@@ -186,6 +189,7 @@ def _eq12():
                 "Exact: B rho(t) = B rho(t-T) + sigma c(t-T) because B sigma beta(1-beta)/b_d = sigma.")
 
 
+@functools.lru_cache(maxsize=None)  # pure; reused by later steps
 def _eq13_derived():
     expr = k_e * _eq12_derived()
     return sp.expand(expr.subs(e(t), -f_e(t) / k_e).doit())
@@ -214,6 +218,7 @@ def _eq14():
                 "\\dot{\\ddot f}_e on the right-hand side stand for the derivatives of hat f_e.")
 
 
+@functools.lru_cache(maxsize=None)  # pure; reused by later steps
 def _eq15_expr(N, e_f_sign=-1):
     """Eq. 14 with c, r and rho(t-T) expanded over N samples; ``e_f = e_f_sign * c``."""
     expr = _eq13_derived().subs(dp(t), fh(t) / k_e).doit()

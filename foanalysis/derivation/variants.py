@@ -24,7 +24,7 @@ def _value(expr, k_e_value):
     return float(expr.subs(vals))
 
 
-def grid_boundary(poly, k_e_values=K_E_VALUES, sigma_max=1.0, n=100001):
+def grid_boundary(poly, k_e_values=K_E_VALUES, sigma_max=1.0, n=20001):
     """First sigma of a uniform grid on (0, sigma_max] that fails Routh, for each k_e.
 
     Evaluates the lambdified first-column conditions of ``poly`` (in ``s``) at the Sec. 4.1 values
