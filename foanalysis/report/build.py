@@ -10,7 +10,8 @@ from dataclasses import dataclass, field
 __all__ = ["Section", "ReportContext", "build_report", "SECTIONS"]
 
 # Section modules, in the order they appear in index.md.
-SECTIONS = ["frequency_section", "derivation_section", "stability_section", "simulation_section"]
+SECTIONS = ["frequency_section", "derivation_section", "stability_section", "simulation_section",
+            "quadruped_section"]
 
 
 @dataclass
