@@ -59,7 +59,7 @@ def _claims_table(claims):
     return "\n".join(rows)
 
 
-def _render(sections, quick, seconds):
+def _render(sections, quick):
     claims = [c for s in sections for c in s.claims]
     held = sum(c["holds"] is True for c in claims)
     failed = sum(c["holds"] is False for c in claims)
@@ -88,7 +88,8 @@ def _render(sections, quick, seconds):
     for s in sections:
         for cmd, what in s.regenerate:
             lines.append(f"- {what}: `{cmd}`")
-    lines += ["", f"_Report built in {seconds:.0f} s{' (quick mode: coarser grids)' if quick else ''}._", ""]
+    if quick:
+        lines += ["", "_Quick mode: coarser grids and shorter runs._", ""]
     return "\n".join(lines)
 
 
@@ -184,12 +185,12 @@ def build_report(out="reports", quick=False, progress=None, sections=None, jobs=
             json.dump(to_jsonable(numbers), fh, indent=1, sort_keys=False, allow_nan=False)
             fh.write("\n")
         with open(os.path.join(tmp, "index.md"), "w") as fh:
-            fh.write(_render(built, quick, time.monotonic() - t0))
+            fh.write(_render(built, quick))
         _swap_into_place(tmp, out)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
-    progress(f"wrote {out}/index.md")
+    progress(f"wrote {out}/index.md in {time.monotonic() - t0:.0f} s")
     return numbers
 
 
