@@ -13,7 +13,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-mujoco = pytest.importorskip("mujoco")
+import mujoco  # noqa: E402  (a dependency: never skip)
 
 from foanalysis.errors import ParameterError  # noqa: E402
 from foanalysis.quadruped.contacts import foot_forces  # noqa: E402

@@ -91,7 +91,7 @@ def test_zoh_filters_against_closed_form_step_responses(beta):
 
 
 def test_eq9_and_eq10_are_different_filters():
-    sp = pytest.importorskip("sympy")
+    import sympy as sp
     s, m, b, be = sp.symbols("s m_d b_d beta", positive=True)
     y9 = be / (m * s**2 + b * s) + (1 - be) / (b * s)
     y10 = 1 / (m / be * s**2 + b / (be * (1 - be)) * s)
@@ -144,7 +144,7 @@ def test_eq10_loop_reproduces_exact_discrete_model(sigma):
 
 @pytest.mark.parametrize("sigma", [0.12, 0.2, 0.21])
 def test_simulated_growth_rate_matches_spectral_radius(sigma):
-    stability = pytest.importorskip("foanalysis.stability")
+    from foanalysis import stability
     rho = stability.spectral_radius(sigma, 0.3, 0.004, 1.0, 44.0, 8000.0)
     res = simulate_contact("fo-aic", sigma, realisation="eq10", environment="constant", t_end=4.0,
                            ideal_tracking=True, friction=False, unilateral=False)
@@ -202,7 +202,7 @@ def test_unilateral_contact_force_never_negative_and_divergence_is_clean():
 
 
 def test_stability_warning_above_the_exact_bound():
-    stability = pytest.importorskip("foanalysis.stability")
+    from foanalysis import stability
     crit = stability.critical_sigma(0.3, 0.004, 1.0, 44.0, 8000.0)
     with pytest.warns(StabilityWarning, match=rf"sigma=0.195 for fo-aic \(eq10\) is at or above the exact "
                                               rf"sampled-data bound {crit:.4g} .*corrected derivation 0.2009"):

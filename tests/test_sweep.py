@@ -7,7 +7,7 @@ import pytest
 from foanalysis.errors import ParameterError
 from foanalysis.simulation import sweep_stability
 
-stability = pytest.importorskip("foanalysis.stability")
+from foanalysis import stability  # noqa: E402
 
 
 def test_sigma_sweep_brackets_the_exact_critical_sigma():
