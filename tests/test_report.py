@@ -94,3 +94,9 @@ def test_report_bad_section_is_one_line_error(capsys, tmp_path):
     err = capsys.readouterr().err
     assert code == 2 and "only must name sections" in err and len(err.strip().splitlines()) == 1
     assert build_mod.SECTIONS[0] == "frequency_section"
+
+
+def test_unwritable_destination_is_one_line_error(capsys):
+    code = main(["report", "--quick", "--out", "/proc/no-such-dir/reports"])
+    err = capsys.readouterr().err
+    assert code == 2 and err.startswith("foanalysis report: error:") and len(err.strip().splitlines()) == 1

@@ -60,4 +60,8 @@ def main(argv=None):
         return 2
     except BrokenPipeError:
         return 0
+    except OSError as exc:
+        # Files the user named (an output path that cannot be written, a missing folder).
+        sys.stderr.write(f"foanalysis {args.job}: error: {exc.strerror or exc}: {exc.filename or ''}\n")
+        return 2
     return 0 if code is None else int(code)
