@@ -92,3 +92,10 @@ def test_import_is_light():
             "print(','.join(heavy))")
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert proc.returncode == 0 and proc.stdout.strip() == ""
+
+
+def test_every_public_name_resolves():
+    import foanalysis
+
+    for name in foanalysis.__all__:
+        assert getattr(foanalysis, name) is not None, name
