@@ -111,12 +111,15 @@ def _conv(a, b, n):
     """First ``n`` samples of the linear convolution ``a * b`` (zero-padded FFT)."""
     import numpy as np
 
+    from scipy.fft import irfft, next_fast_len, rfft
+
     a = a[:n]
     b = b[:n]
-    if a.size * b.size <= 4096:
+    # Direct convolution beats an FFT for short blocks (measured crossover near 2^15 products).
+    if a.size * b.size <= _DIRECT:
         return np.convolve(a, b)[:n]
-    size = 1 << (a.size + b.size - 2).bit_length()
-    return np.fft.irfft(np.fft.rfft(a, size) * np.fft.rfft(b, size), size)[:n]
+    size = next_fast_len(a.size + b.size - 1, real=True)
+    return irfft(rfft(a, size) * rfft(b, size), size)[:n]
 
 
 def series_inverse(a, n):
@@ -134,14 +137,16 @@ def series_inverse(a, n):
     return toeplitz_solve(np.asarray(a, dtype=float), d)
 
 
-_LEAF = 64
+_LEAF = 128
+_DIRECT = 65536  # direct convolution below this many products (faster than an FFT there)
 
 
 def toeplitz_solve(A, r):
     """Solve the lower-triangular Toeplitz system ``A * y = r`` (``y_n`` from ``r_0..r_n``).
 
     Divide and conquer: solve the first half, subtract its effect on the second half with
-    one FFT convolution, solve the second half; blocks of 64 samples are solved densely.
+    one convolution (FFT for long blocks), solve the second half; blocks of 128 samples are
+    solved densely.
     O(N log^2 N) work, and round-off behaves like forward substitution (each ``y_n`` is
     computed from its own residual), unlike power-series Newton inversion.
 
@@ -156,6 +161,7 @@ def toeplitz_solve(A, r):
     ndarray, shape (N,)
     """
     import numpy as np
+    from scipy.fft import irfft, next_fast_len, rfft
     from scipy.linalg import solve_triangular, toeplitz
 
     r = np.array(r, dtype=float)
@@ -164,6 +170,17 @@ def toeplitz_solve(A, r):
     leaf = min(_LEAF, n)
     T = toeplitz(A[:leaf], np.zeros(leaf))  # every leaf block has the same matrix
     y = np.zeros(n)
+    spectra = {}  # block length -> (FFT size, rfft of A[:length]): A's part is reused at every level
+
+    def correction(length, yb):
+        # first `length` samples of A[:length] * yb; only the tail beyond len(yb) is used
+        if length * yb.size <= _DIRECT:
+            return np.convolve(A[:length], yb)[:length]
+        if length not in spectra:
+            size = next_fast_len(length + yb.size - 1, real=True)
+            spectra[length] = (size, rfft(A[:length], size))
+        size, fa = spectra[length]
+        return irfft(fa * rfft(yb, size), size)[:length]
 
     def solve(lo, hi):
         if hi - lo <= leaf:
@@ -173,7 +190,7 @@ def toeplitz_solve(A, r):
         mid = (lo + hi) // 2
         solve(lo, mid)
         # effect of y[lo:mid] on r[mid:hi]: sum_j A[k - j] y[j]
-        r[mid:hi] -= _conv(A[: hi - lo], y[lo:mid], hi - lo)[mid - lo:]
+        r[mid:hi] -= correction(hi - lo, y[lo:mid])[mid - lo:]
         solve(mid, hi)
 
     solve(0, n)

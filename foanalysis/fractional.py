@@ -248,10 +248,21 @@ def zpk_response(zeros, poles, gain, omega):
     Products of first-order factors keep full accuracy where expanded polynomial
     coefficients of high order would not.
     """
-    s = 1j * np.asarray(omega, dtype=float)[..., None]
-    num = np.prod(s - np.asarray(zeros)[None, :], axis=-1) if len(zeros) else 1.0
-    den = np.prod(s - np.asarray(poles)[None, :], axis=-1) if len(poles) else 1.0
-    return gain * num / den * np.ones(s.shape[:-1])
+    s = 1j * np.asarray(omega, dtype=float)
+    out = np.full(s.shape, complex(gain))
+    zeros, poles = np.asarray(zeros), np.asarray(poles)
+    # Factors taken a few at a time, each product vectorised over the grid: multiplications
+    # inside a chunk, one complex division per chunk (bounded range, no overflow).
+    chunk = 8
+    for i in range(0, max(zeros.size, poles.size), chunk):
+        num = np.ones_like(out)
+        den = np.ones_like(out)
+        for z in zeros[i:i + chunk]:
+            num *= s - z
+        for p in poles[i:i + chunk]:
+            den *= s - p
+        out *= num / den
+    return out
 
 
 def _tf_name(kind, r):
