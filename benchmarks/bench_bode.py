@@ -107,7 +107,7 @@ def run(quick=False):
         note = (f"{type(tf).__name__} of degree {len(p)}; the same product taken pair by pair (loop over the "
                 f"{len(p)} zero/pole pairs, vectorised over omega) takes {med['pairs'] * 1e3:.1f} ms, "
                 f"ratio {med['control'] / med['pairs']:.2f}x against control "
-                f"(rel. err {_rel(res['pairs'][check], exact):.1e}): a candidate fix for zpk_response")
+                f"(rel. err {_rel(res['pairs'][check], exact):.1e}); zpk_response now multiplies chunks of 8 factors")
         rows.append(make_row(f"Bode of Oustaloup s^{R} (N={order})", n, "zpk_response", "control.frequency_response (TF)",
                              med["ours"], med["control"], _rel(res["ours"][check], exact), _rel(peer[check], exact),
                              "max rel. error vs mpmath product of the same zpk (200 points)", target=1.0, note=note))
