@@ -100,3 +100,20 @@ def test_unwritable_destination_is_one_line_error(capsys):
     code = main(["report", "--quick", "--out", "/proc/no-such-dir/reports"])
     err = capsys.readouterr().err
     assert code == 2 and err.startswith("foanalysis report: error:") and len(err.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("make", ["folder_with_user_files", "file"])
+def test_destination_with_user_data_is_refused_and_untouched(tmp_path, make):
+    out = tmp_path / "dest"
+    if make == "file":
+        out.write_text("user data")
+    else:
+        out.mkdir()
+        (out / "keep.txt").write_text("user data")
+    from foanalysis.errors import ParameterError
+
+    with pytest.raises(ParameterError, match="out must be"):
+        build_report(str(out), quick=True, progress=lambda m: None, sections=["frequency_section"])
+    kept = out if make == "file" else out / "keep.txt"
+    assert kept.read_text() == "user data"
+    assert sorted(os.listdir(tmp_path)) == ["dest"]

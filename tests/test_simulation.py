@@ -338,3 +338,38 @@ def test_scenario_figures_and_out_files(tmp_path, capsys):
     assert main(["simulate", "--t-end", "0.2", "--out", str(png)]) == 0
     assert json.loads(js.read_text())[0]["controller"] == "fo-aic"
     assert png.read_bytes()[:4] == b"\x89PNG"
+
+
+@pytest.mark.parametrize("kw,match", [
+    (dict(T=0.5, t_end=1.0), r"T must be in \(0, 0.02\]"),
+    (dict(T=0.003, t_end=1.0), "whole number of sample periods"),
+])
+def test_sample_period_checked_against_plant_and_duration(kw, match):
+    from foanalysis.errors import ParameterError
+    from foanalysis.simulation import simulate_contact
+
+    with pytest.raises(ParameterError, match=match):
+        simulate_contact("fo-aic", 0.05, **kw)
+
+
+def test_diverged_run_warns_and_has_no_settling_or_steady_metrics():
+    from foanalysis.errors import StabilityWarning
+    from foanalysis.simulation import simulate_contact
+
+    with pytest.warns(StabilityWarning, match="diverged"):
+        res = simulate_contact("io-aic", sigma=5.0, t_end=1.0)
+    assert not np.isnan(res.t_diverged[0])
+    assert np.isnan(res.metrics["settling_time_s"][0]) and np.isnan(res.metrics["steady_state_error_N"][0])
+    assert not res.metrics["stable"][0]
+
+
+def test_settling_needs_a_dwell_in_band():
+    from foanalysis.simulation.metrics import force_metrics
+
+    t = np.linspace(0.0, 4.0, 1001)
+    f = np.full((1, t.size), 30.0)
+    f[0, -3] = 40.0  # out of band two samples before the end: not settled
+    assert np.isnan(force_metrics(t, f, 30.0)["settling_time_s"][0])
+    f[0, -3] = 30.0
+    f[0, 100] = 40.0  # out of band early, then 3 s in band: settled right after it
+    assert force_metrics(t, f, 30.0)["settling_time_s"][0] == pytest.approx(t[101])

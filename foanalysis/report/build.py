@@ -151,9 +151,11 @@ def build_report(out="reports", quick=False, progress=None, sections=None, jobs=
         jobs = min(2, os.cpu_count() or 1) if progress is None else 1
     progress = progress or _progress_printer(sys.stderr)
     out = os.path.abspath(out)
+    check_destination(out)
     parent = os.path.dirname(out)
     os.makedirs(parent, exist_ok=True)
     tmp = tempfile.mkdtemp(prefix=".report-", dir=parent)
+    os.chmod(tmp, 0o755)  # mkdtemp makes it private; a report is meant to be read
     t0 = time.monotonic()
     try:
         names = list(sections or SECTIONS)
@@ -192,6 +194,29 @@ def build_report(out="reports", quick=False, progress=None, sections=None, jobs=
         raise
     progress(f"wrote {out}/index.md in {time.monotonic() - t0:.0f} s")
     return numbers
+
+
+# What a previous report folder may hold; anything else in the destination is the user's.
+REPORT_ENTRIES = {"index.md", "numbers.json", "figures"}
+
+
+def check_destination(out):
+    """Raise ParameterError unless ``out`` is missing, empty, or a previous report.
+
+    The report replaces its destination folder as a whole; refusing any other folder (or a
+    file) makes sure nothing the user had is lost.
+    """
+    from ..errors import ParameterError
+
+    if not os.path.lexists(out):
+        return
+    if not os.path.isdir(out) or os.path.islink(out):
+        raise ParameterError(f"out must be a folder for the report (missing, empty, or a previous report), "
+                             f"got an existing file {out!r}")
+    foreign = sorted(set(os.listdir(out)) - REPORT_ENTRIES)
+    if foreign:
+        raise ParameterError(f"out must be missing, empty or a previous report folder, got {out!r} holding "
+                             f"{', '.join(foreign[:3])}{' ...' if len(foreign) > 3 else ''}; choose another --out")
 
 
 def _swap_into_place(tmp, out):

@@ -64,6 +64,18 @@ def _warn_bounds(groups, params, scenario):
                 StabilityWarning, stacklevel=3)
 
 
+def _warn_diverged(result):
+    """One StabilityWarning line naming the runs that diverged (they end cleanly, flagged)."""
+    bad = np.flatnonzero(~np.isnan(result.t_diverged))
+    if bad.size:
+        names = ", ".join(f"{result.controller[i]} (sigma={result.sigma_param[i]:g}) at t={result.t_diverged[i]:.3g} s"
+                          for i in bad[:4])
+        more = f" and {bad.size - 4} more" if bad.size > 4 else ""
+        warnings.warn(f"{bad.size} of {len(result)} runs diverged and were stopped: {names}{more}",
+                      StabilityWarning, stacklevel=3)
+    return result
+
+
 def simulate_contact(controller="fo-aic", sigma=0.05, realisation="gl", environment="paper", force="step",
                      t_end=10.0, alpha=None, k_d=DEFAULT_K_D, params=None, scenario=None, T=None, **options):
     """Simulate one controller of Sec. 4.1 for one parameter set or a batch.
@@ -117,8 +129,8 @@ def simulate_contact(controller="fo-aic", sigma=0.05, realisation="gl", environm
     alpha = params.alpha if alpha is None else alpha
     groups = [_group(controller, sigma, alpha, k_d, realisation)]
     _warn_bounds(groups, params, scenario)
-    return simulate_batch(groups, params=params, scenario=scenario, environment=environment, force=force,
-                          t_end=t_end, **options)
+    return _warn_diverged(simulate_batch(groups, params=params, scenario=scenario, environment=environment,
+                                         force=force, t_end=t_end, **options))
 
 
 def compare_controllers(sigma=0.05, realisation="gl", environment="paper", force="step", t_end=10.0,
@@ -137,8 +149,8 @@ def compare_controllers(sigma=0.05, realisation="gl", environment="paper", force
     alpha = params.alpha if alpha is None else alpha
     groups = [_group(c, sigma, alpha, k_d, realisation) for c in controllers]
     _warn_bounds(groups, params, scenario)
-    return simulate_batch(groups, params=params, scenario=scenario, environment=environment, force=force,
-                          t_end=t_end, **options)
+    return _warn_diverged(simulate_batch(groups, params=params, scenario=scenario, environment=environment,
+                                         force=force, t_end=t_end, **options))
 
 
 def kd_sweep(k_d_values=(50.0, 100.0, 250.0, DEFAULT_K_D, 1000.0, 2000.0), t_end=10.0, realisation="gl", **options):

@@ -172,6 +172,9 @@ def _rk4(x, v, u, ts, h, accel, k_e_fun):
     return x + h / 6.0 * (v + 2 * v2 + 2 * v3 + v4), v + h / 6.0 * (a1 + 2 * a2 + 2 * a3 + a4)
 
 
+T_MAX = 0.02  # s, largest controller period the plant integration is made for
+
+
 def simulate_batch(groups, params=None, scenario=None, environment="paper", force="step", t_end=10.0,
                    inner=None, approach=None, ideal_tracking=False, friction=True, unilateral=True,
                    memory=None, fuzzy_options=None, env_options=None, force_options=None,
@@ -214,9 +217,16 @@ def simulate_batch(groups, params=None, scenario=None, environment="paper", forc
     approach = Approach() if approach is None else approach
     t_end = check_positive("t_end", t_end)
     T = check_positive("T", sc.T)
+    if T > T_MAX:
+        # The plant takes 8 RK4 substeps per period against a stiff inner servo (600 rad/s):
+        # beyond T_MAX the substep leaves RK4's stability region.
+        raise ParameterError(f"T must be in (0, {T_MAX:g}] s for the contact simulator, got {T:g}")
     n = int(round(t_end / T))
     if n < 1:
         raise ParameterError(f"t_end must be at least one sample period T={T:g}, got {t_end:g}")
+    if abs(n * T - t_end) > 1e-9 * max(1.0, t_end):
+        raise ParameterError(f"t_end must be a whole number of sample periods T={T:g}, got t_end={t_end:g} "
+                             f"(t_end/T = {t_end / T:.6g})")
     t = np.arange(n + 1) * T
     k_e_fun = stiffness_profile(environment, k_mean=sc.k_e, k_amplitude=sc.k_e_amplitude, **(env_options or {}))
     f_d = force_profile(force, F_d=sc.F_d, **(force_options or {}))(t)

@@ -5,9 +5,10 @@ Definitions (forces positive in compression, ``d = f - f_d``):
 * ``peak_N``: maximum contact force over the run.
 * ``overshoot_N``: ``max(d, 0)`` over the contact transient ``[0, transient_window]`` (2 s).
 * ``settling_time_s``: first time after which ``f`` stays within ``settle_tol`` (2 % of the mean
-  desired force) of its own steady value (mean over the steady window); NaN if it never settles.
+  desired force) of its own steady value (mean over the steady window), for at least 0.5 s (or the
+  steady window if shorter) before the end; NaN if it never settles or the run diverged.
 * ``steady_state_error_N``: RMS of ``d`` over the steady window, the last ``ss_window`` seconds
-  (2 s; the last half of the run if that is shorter).
+  (2 s; the last half of the run if that is shorter); NaN for a diverged run.
 * ``diverged``: the run was stopped because the state left the physical range (see
   :mod:`.loop`); ``contact_lost``: the force fell to zero after contact was made (f > 1 N);
   ``oscillating``: sustained oscillation in the steady window -- a peak-to-peak deviation above
@@ -76,7 +77,11 @@ def force_metrics(t, force, f_d, diverged=None, transient_window=2.0, ss_window=
     last_out = f.shape[1] - 1 - np.argmax(outside[:, ::-1], axis=-1)
     settled_idx = np.where(any_out, last_out + 1, 0)
     settling = np.where(settled_idx < f.shape[1], t[np.minimum(settled_idx, f.shape[1] - 1)], np.nan)
-    settling = np.where(outside[:, -1], np.nan, settling)
+    # Settled only with a dwell in band before the end (one sample in band is not settling),
+    # and never for a diverged run (its trace is frozen at the stop).
+    dwell = min(0.5, w)
+    settling = np.where(outside[:, -1] | (t_end - settling < dwell - 1e-12) | diverged, np.nan, settling)
+    sse = np.where(diverged, np.nan, sse)
 
     made = f > 1.0
     first = np.where(np.any(made, axis=-1), np.argmax(made, axis=-1), f.shape[1])
