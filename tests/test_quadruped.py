@@ -433,3 +433,21 @@ def test_direct_impedance_needs_a_heavy_foot_at_4ms():
     mujoco.mj_jacSite(m, d, jac, None, idx.foot_site[0])
     lam = np.linalg.eigvalsh(np.linalg.inv(jac[[0, 2]] @ np.linalg.solve(Mfull, jac[[0, 2]].T)))
     assert lam[0] < 0.567 < 1.0  # the lightest foot direction is below the alpha = 2 threshold
+
+
+def test_walking_steps_follow_gait_cycles_and_bounces_are_counted():
+    # Two 0.5 s cycles; leg FL bounces twice in its first stance (3 episodes), all legs one stance per cycle.
+    dt = 1e-3
+    t = np.arange(0.0, 1.0 + dt / 2, dt)
+    fz = np.zeros((t.size, 4))
+    for j in range(4):
+        for c, peak in enumerate((50.0 + 10 * j, 80.0 + 10 * j)):
+            on = (t >= c * 0.5 + 0.1) & (t < c * 0.5 + 0.3)
+            fz[on, j] = peak
+    bounce = (t >= 0.15) & (t < 0.17) | (t >= 0.2) & (t < 0.22)
+    fz[bounce, 0] = 0.0
+    wm = walking_metrics(t, fz, 0.0, dt, period=0.5)
+    assert wm["walking_steps"] == 8
+    assert wm["walking_step_peaks_N"]["FL"] == [50.0, 80.0]
+    assert wm["walking_step_peak_mean_N"] == pytest.approx(np.mean([50, 60, 70, 80, 80, 90, 100, 110]))
+    assert wm["walking_contact_episodes_per_step"] == pytest.approx(10 / 8)

@@ -18,6 +18,12 @@ def quick_report(tmp_path_factory):
     return out
 
 
+def test_every_relative_link_resolves(quick_report):
+    text = (quick_report / "index.md").read_text()
+    for rel in re.findall(r"\]\(((?!#|https?:)[^)]+)\)", text):
+        assert (quick_report / rel).is_file(), rel
+
+
 def test_every_linked_figure_exists(quick_report):
     text = (quick_report / "index.md").read_text()
     links = re.findall(r"!\[([^\]]*)\]\(([^)]+)\)", text)
@@ -32,8 +38,9 @@ def test_numbers_json_holds_claims_table(quick_report):
     claims = numbers["claims"]
     assert len(claims) >= 5
     for c in claims:
-        assert set(c) >= {"claim", "paper", "ours", "holds", "reason"}
+        assert set(c) >= {"claim", "paper", "ours", "holds", "verdict", "reason"}
         assert c["holds"] in (True, False, None) and c["reason"]
+        assert c["verdict"] == {True: "holds", False: "does not hold", None: "partly"}[c["holds"]]
     text = (quick_report / "index.md").read_text()
     claims_part = text.split('<a id="claims"></a>')[1].split('<a id="regenerate"></a>')[0]
     # The claims table in index.md has one row per claim.

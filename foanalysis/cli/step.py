@@ -45,7 +45,9 @@ def run(args):
                 json.dump(to_jsonable(doc), fh)
         info(f"wrote {args.out}")
     if args.json:
-        emit_json(doc)
+        # exactly the documented shape {"t": [...], "y": [...]}; the scheme goes to stderr
+        info(f"step response of ({res.num}) / ({res.den}): {doc['scheme']}, dt = {res.dt:g} s, method {res.method}")
+        emit_json({"t": doc["t"], "y": doc["y"]})
         return 0
     t, y = res
     print(f"step response of ({res.num}) / ({res.den})")

@@ -77,11 +77,15 @@ def landing_metrics(t, fz, weight, t_walk, dt):
     }
 
 
-def walking_metrics(t, fz, t_from, dt, foot_z=None):
+def walking_metrics(t, fz, t_from, dt, foot_z=None, period=None):
     """Per-leg, per-step peaks of the normal force for ``t >= t_from`` (full-amplitude trot).
 
-    With ``foot_z`` (foot-centre heights, shape like ``fz``) the downward foot speed just before
-    each touch-down is reported too (mean over the steps): an impact peak grows with it.
+    A step is one stance of one leg.  With the gait ``period`` the steps are the gait cycles
+    (each leg has one stance per cycle): the step peak is the leg's maximum over each whole cycle,
+    and the contact episodes inside a stance (a foot bouncing) are counted separately
+    (``walking_contact_episodes_per_step``).  Without it, each contact episode (gaps under 10 ms
+    merged) is a step.  With ``foot_z`` (foot-centre heights, shape like ``fz``) the downward foot
+    speed just before each touch-down is reported too (mean over the episodes).
     """
     win = t >= t_from
     if not win.any():
@@ -97,8 +101,21 @@ def walking_metrics(t, fz, t_from, dt, foot_z=None):
         steps[leg] = [float(seg[a:b, j].max()) for a, b in eps]
         if zw is not None:
             speeds += [float((zw[a - 3, j] - zw[a - 1, j]) / (2 * dt)) for a, _ in eps]
-    allp = np.array([p for v in steps.values() for p in v])
+    n_episodes = sum(len(v) for v in steps.values())
     extra = {}
+    if period is not None:
+        # one stance per leg per gait cycle: the peak over each whole cycle inside the window
+        tw = t[win]
+        n_cyc = int(np.floor((tw[-1] - t_from + dt / 2) / period))
+        if n_cyc >= 1:
+            k = np.floor((tw - t_from) / period).astype(int)
+            inside = k < n_cyc
+            peaks = np.full((n_cyc, len(LEGS)), -np.inf)
+            np.maximum.at(peaks, k[inside], seg[inside])
+            steps = {leg: [float(v) for v in peaks[:, j] if v > CONTACT_THRESHOLD_N] for j, leg in enumerate(LEGS)}
+        n_steps = sum(len(v) for v in steps.values())
+        extra["walking_contact_episodes_per_step"] = n_episodes / n_steps if n_steps else None
+    allp = np.array([p for v in steps.values() for p in v])
     if zw is not None:
         extra["walking_touchdown_speed_mean_m_per_s"] = float(np.mean(speeds)) if speeds else None
     return extra | {

@@ -322,7 +322,7 @@ def _metrics(t, f, tau, trunk, foot_z, gait, weight, dt, controller):
         "walking_from_s": t_full,
     }
     m.update(landing_metrics(t, fz, weight, gait.t_walk, dt))
-    m.update(walking_metrics(t, fz, t_full, dt, foot_z=foot_z))
+    m.update(walking_metrics(t, fz, t_full, dt, foot_z=foot_z, period=gait.period))
     m.update(torque_metrics(t, tau, t_full, dt))
     walk = t >= t_full
     if walk.sum() > 1:

@@ -36,7 +36,10 @@ class ReportContext:
     progress: object
 
     def figure(self, fig, name, svg=False):
-        """Save ``fig`` as ``figures/<name>.png`` (and .svg) deterministically; return the relative path."""
+        """Save ``fig`` as ``figures/<name>.png`` deterministically; return the relative path.
+
+        With ``svg`` (full report only) a vector copy ``figures/<name>.svg`` is written too; link it
+        with :meth:`svg_link`."""
         os.makedirs(os.path.join(self.folder, "figures"), exist_ok=True)
         rel = f"figures/{name}.png"
         fig.savefig(os.path.join(self.folder, rel), dpi=110, metadata={"Software": None})
@@ -44,14 +47,22 @@ class ReportContext:
             fig.savefig(os.path.join(self.folder, f"figures/{name}.svg"), metadata={"Date": None, "Creator": None})
         return rel
 
+    def svg_link(self, rel_png):
+        """Markdown link to the vector copy of a figure, or '' in quick mode (not written there)."""
+        return "" if self.quick else f"(vector version: [{rel_png[:-4]}.svg]({rel_png[:-4]}.svg))"
+
 
 def claim(claim, paper, ours, holds, reason):
-    """One row of the claims table (``holds``: True, False, or None for 'partly / undecided')."""
-    return {"claim": claim, "paper": paper, "ours": ours, "holds": holds, "reason": reason}
+    """One row of the claims table (``holds``: True, False, or None for 'partly'; ``verdict`` says it in words)."""
+    holds = None if holds is None else bool(holds)
+    return {"claim": claim, "paper": paper, "ours": ours, "holds": holds, "verdict": VERDICT[holds], "reason": reason}
+
+
+VERDICT = {True: "holds", False: "does not hold", None: "partly"}
 
 
 def _claims_table(claims):
-    mark = {True: "holds", False: "does not hold", None: "partly"}
+    mark = VERDICT
     rows = ["| # | claim | paper | ours | verdict | reason |", "|---|---|---|---|---|---|"]
     for i, c in enumerate(claims, 1):
         cells = [str(i), c["claim"], str(c["paper"]), str(c["ours"]), mark[c["holds"]], c["reason"]]

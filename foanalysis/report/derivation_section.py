@@ -55,7 +55,10 @@ k_e = 7200, 8000, 8800 in `numbers.json`). The paper's range {lo:g}..{hi:g} is
               "The paper's chosen sigma_max = 0.05 exceeds its own printed bound; it is inside the corrected bound "
               f"{sb['derived']['value']:.4g}."),
     ]
+    # Eq. 8 and eq. 10 are claims of the frequency section, eq. 20 is the claim above: not listed twice.
     for e in result["errata"]:
+        if e["equation"] in ("8", "10", "20"):
+            continue
         claims.append(claim(f"Eq. {e['equation']} as printed", str(e["printed"])[:120], str(e["correct"])[:120], False,
                             str(e["evidence"])[:300]))
     numbers = {k: result[k] for k in ("conventions", "assumptions", "parameters", "paper_sigma_range", "sigma_bound",

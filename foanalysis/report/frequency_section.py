@@ -109,6 +109,7 @@ beta-mapped model (eq. 9) and the filter that eq. 10 implies, at the default par
 Errors are over {ERROR_BAND[0]:g}-{ERROR_BAND[1]:g} rad/s.
 
 ![Bode of the exact FO admittance against every approximation at alpha = 1.3: look at the two error panels, where the eq. 10 filter departs by tens of dB and the beta-mapped model by a few dB and degrees while both Oustaloup filters stay near 0 inside the dashed band edges]({fig_default})
+{ctx.svg_link(fig_default)}
 
 {_table(default)}
 

@@ -72,6 +72,7 @@ show how the bound moves; the paper's S ~ (1 - Ts)/(Ts) is the backward-Euler ma
 {chr(10).join(rows)}
 
 ![Stability region over (sigma, beta) at T = 4 ms, m_d = 1, b_d = 44, k_e = 8000: colour is the exact spectral radius (stable below 1); compare the printed eq. 20 boundary (dotted) with the derived (dashed) and exact (solid) ones, and the simulated onsets (markers) found by batched time-domain sweeps]({fig_rel})
+{ctx.svg_link(fig_rel)}
 
 Simulated onsets: batched sigma sweeps of the time-domain loop (eq. 10 realisation, ideal tracking, constant
 k_e = 8000, sweep step {sig[1] - sig[0]:.3g}), a run counted unstable when its force deviation grows.
