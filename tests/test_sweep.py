@@ -74,3 +74,19 @@ def test_cli_sweep_bad_range(capsys):
 
     assert main(["simulate", "sweep", "--range", "0.3", "0.1"]) == 2
     assert "range must be A B with B > A" in capsys.readouterr().err
+
+
+def test_sweep_rejects_non_adaptive_controller():
+    from foanalysis.errors import ParameterError
+    from foanalysis.simulation import sweep_stability
+
+    with pytest.raises(ParameterError, match="controller must be an adaptive one"):
+        sweep_stability("sigma", [0.0, 0.1], controller="io-ic", t_end=1.0)
+
+
+def test_cli_unknown_defuzz_is_one_line_exit_2(capsys):
+    from foanalysis.cli import main
+
+    assert main(["simulate", "--defuzz", "foo", "--t-end", "0.1"]) == 2
+    err = capsys.readouterr().err
+    assert "defuzz must be one of centroid, weighted" in err and len(err.strip().splitlines()) == 1

@@ -111,6 +111,9 @@ def _run_sweep(args):
     return 0
 
 
+DEFUZZ = ("centroid", "weighted")
+
+
 def run(args):
     if getattr(args, "action", None) == "sweep":
         return _run_sweep(args)
@@ -118,6 +121,9 @@ def run(args):
     from ..errors import ParameterError
     from ..params import ContactScenario
     from ..plotting.simulation import plot_contact_force
+
+    if args.defuzz not in DEFUZZ:
+        raise ParameterError(f"defuzz must be one of {', '.join(DEFUZZ)}, got {args.defuzz!r}")
     from ..simulation import CONTROLLER_NAMES, PAPER_NUMBERS, compare_controllers
     from ..simulation.loop import InnerLoop  # noqa: F401  (documented defaults)
     from .common import emit_json

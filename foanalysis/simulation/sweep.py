@@ -105,6 +105,11 @@ def sweep_stability(param="sigma", values=None, controller="fo-aic", realisation
 
     params = ImpedanceParams() if params is None else params
     sc = ContactScenario() if scenario is None else scenario
+    from .controllers import get_controller
+
+    if not get_controller(controller).adaptive:
+        raise ParameterError(f"controller must be an adaptive one (io-aic, fuzzy-io-aic, fo-aic, fuzzy-fo-aic) for a "
+                             f"stability sweep (sigma has no effect otherwise), got {controller!r}")
     if param not in SWEEP_PARAMS:
         raise ParameterError(f"param must be one of {', '.join(SWEEP_PARAMS)}, got {param!r}")
     beta = params.alpha - 1.0 if beta is None else check_real("beta", beta)
