@@ -197,6 +197,14 @@ def compare_bode(params=None, omega=None, band=(1e-2, 1e3), order=5, error_band=
     order = check_int("order", order, lo=1, hi=200)
     if error_band is None:
         error_band = (float(omega.min()), float(omega.max()))
+    else:
+        lo, hi = (check_positive("error_band", error_band[0]), check_positive("error_band", error_band[1]))
+        if lo >= hi:
+            raise ParameterError(f"error_band (lo, hi) must have lo < hi, got lo={lo:g} >= hi={hi:g}")
+        if not np.any((omega >= lo) & (omega <= hi)):
+            raise ParameterError(f"error_band must contain at least one grid frequency, got {lo:g}-{hi:g} rad/s "
+                                 f"for a grid of {omega.min():g}-{omega.max():g} rad/s")
+        error_band = (lo, hi)
     tol_db = check_positive("tol_db", tol_db)
     tol_deg = check_positive("tol_deg", tol_deg)
 

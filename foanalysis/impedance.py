@@ -228,15 +228,62 @@ class ApproximateAdmittance:
         return control.zpk(self.zeros, self.poles, self.gain, name=self.name)
 
 
-def _sections_ss(zeros, poles, gain):
-    """Biproper filter ``gain prod (s - z)/(s - p)`` as a cascade of first-order state-space sections."""
-    import control
+def _admittance_poles(zeros, poles, gain, n, p, newton_steps=4):
+    """Roots of ``f(s) = b_d (s + rho) + m_d s^n G_f(s)``: the poles of the approximated admittance.
 
-    sys = control.ss([], [], [], [[gain]])
-    for z, p in zip(zeros, poles):
-        # (s - z)/(s - p) = 1 + (p - z)/(s - p): a well-conditioned first-order section.
-        sys = control.series(sys, control.ss([[p]], [[1.0]], [[p - z]], [[1.0]]))
-    return sys
+    ``G_f = gain prod (s - z_i)/(s - p_i)`` (biproper, distinct poles) is written in partial
+    fractions ``gain (1 + sum r_i/(s - p_i))`` with residues taken as products of ratios, so
+    ``f(s) = c1 s + c0 + sum w_i/(s - p_i)``; its roots are the eigenvalues of the arrowhead matrix
+    ``[[diag(p), u], [v^T, -c0/c1]]`` with ``u_i v_i = -w_i/c1`` (balanced).  Each root is then
+    polished by Newton steps on ``f`` evaluated in product form.  This stays accurate for wide bands
+    and N = 20 where the eigenvalues of a cascaded state-space realisation do not.
+    """
+    z = np.asarray(zeros, dtype=complex)
+    q = np.asarray(poles, dtype=complex)
+    m = q.size
+    # r_i = (p_i - z_i) prod_{j != i} (p_i - z_j)/(p_i - p_j): ratios of neighbours stay O(1).
+    diff_z = q[:, None] - z[None, :]
+    diff_p = q[:, None] - q[None, :]
+    np.fill_diagonal(diff_p, 1.0)
+    ratio = diff_z / diff_p
+    r = np.prod(ratio, axis=1)
+    mk = p.m_d * gain
+    if n == 0:
+        c1, c0, w = p.b_d, p.b_d * p.rho + mk, mk * r
+    else:  # s G_f = gain (s + sum r_i) + gain sum r_i p_i/(s - p_i)
+        c1, c0, w = p.b_d + mk, p.b_d * p.rho + mk * np.sum(r), mk * r * q
+    scale = np.sqrt(np.abs(w / c1))
+    u = scale
+    v = np.where(scale > 0, -(w / c1) / np.where(scale > 0, scale, 1.0), 0.0)
+    arrow = np.zeros((m + 1, m + 1), dtype=complex)
+    arrow[np.arange(m), np.arange(m)] = q
+    arrow[:m, m] = u
+    arrow[m, :m] = v
+    arrow[m, m] = -c0 / c1
+    roots = np.linalg.eigvals(arrow)
+
+    def f_and_df(s):
+        # f and f' in product form: G_f and its log-derivative sum 1/(s - z) - 1/(s - p)
+        g = gain * np.prod((s[:, None] - z[None, :]) / (s[:, None] - q[None, :]), axis=1)
+        dlog = np.sum(1.0 / (s[:, None] - z[None, :]), axis=1) - np.sum(1.0 / (s[:, None] - q[None, :]), axis=1)
+        sn = s**n
+        f = p.b_d * (s + p.rho) + p.m_d * sn * g
+        df = p.b_d + p.m_d * (n * s ** (n - 1) * g if n else 0.0) + p.m_d * sn * g * dlog
+        return f, df
+
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for _ in range(newton_steps):
+            f, df = f_and_df(roots)
+            step = np.where(np.isfinite(f / df) & (roots != 0), f / df, 0.0)
+            # accept a step only if it stays near the root (no jump to a neighbour)
+            ok = np.abs(step) < 0.1 * np.maximum(np.abs(roots), 1e-300)
+            roots = np.where(ok, roots - step, roots)
+    # conjugate pairs and real roots cleaned of round-off imaginary parts
+    roots = np.where(np.abs(roots.imag) <= 1e-12 * np.abs(roots), roots.real, roots)
+    # f(0) = 0 exactly when rho = 0 and s^n G_f vanishes at 0: that root is the origin, not round-off.
+    if p.rho == 0.0 and (n >= 1 or np.any(z == 0)):
+        roots[np.argmin(np.abs(roots))] = 0.0
+    return np.sort_complex(roots)
 
 
 def approximate_admittance(params=None, method="oustaloup", wb=1e-2, wh=1e3, N=5, b=10.0, d=9.0):
@@ -255,11 +302,11 @@ def approximate_admittance(params=None, method="oustaloup", wb=1e-2, wh=1e3, N=5
     Returns
     -------
     ApproximateAdmittance
-        Zeros/poles/gain of ``Y ~ 1/(m_d G(s) + b_d (s + rho))``.  The poles are computed as the
-        eigenvalues of a state-space realisation built from first-order sections (not by rooting a
-        high-degree polynomial), so N = 20 keeps full accuracy.
+        Zeros/poles/gain of ``Y ~ 1/(m_d G(s) + b_d (s + rho))``.  The poles are not found by
+        rooting a high-degree polynomial: they are the eigenvalues of a balanced arrowhead matrix built
+        from the partial fractions of the filter, polished by Newton steps, so N = 20 on wide bands
+        keeps full accuracy (see :func:`_admittance_poles`).
     """
-    import control
 
     p = _params(params)
     check_range("alpha", p.alpha, 0, 2, why="for the Oustaloup-approximated admittance")
@@ -271,17 +318,7 @@ def approximate_admittance(params=None, method="oustaloup", wb=1e-2, wh=1e3, N=5
         raise ParameterError(f"method must be one of 'oustaloup', 'refined_oustaloup', got {method!r}")
     n_int, _ = split_order(p.alpha)
     frac_zeros = fz[: len(fp)] if n_int >= 0 else fz
-    # Minimal realisations (no cancelling modes at s = 0), n = floor(alpha):
-    #   n = 0: Y = 1/(b_d s + b_d rho + m_d G_f)   = feedback(1/s, rho + (m_d/b_d) G_f) / b_d
-    #   n = 1: Y = 1/(s (b_d + m_d G_f) + b_d rho)  = feedback(series(feedback(1/b_d, m_d G_f), 1/s), b_d rho)
-    gf = _sections_ss(frac_zeros, fp, fk)
-    integ = control.ss([[0.0]], [[1.0]], [[1.0]], [[0.0]])
-    if n_int == 0:
-        closed = (1.0 / p.b_d) * control.feedback(integ, p.rho + (p.m_d / p.b_d) * gf)
-    else:
-        inner = control.feedback(control.ss([], [], [], [[1.0 / p.b_d]]), p.m_d * gf)
-        closed = control.feedback(control.series(inner, integ), p.b_d * p.rho)
-    poles = np.linalg.eigvals(closed.A)
+    poles = _admittance_poles(frac_zeros, fp, fk, n_int, p)
     zeros = np.asarray(fp, dtype=complex)
     # Gain from one exact evaluation in the middle of the band.
     w0 = math.sqrt(wb * wh)

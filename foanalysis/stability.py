@@ -383,10 +383,13 @@ def critical_sigma(beta, T, m_d, b_d, k_e, method="zoh", update="previous"):
         qq = -0.5 * (A1 + np.copysign(sq, A1))  # cancellation-free quadratic roots
         for r in (qq / A2, A0 / qq):
             b3, b1, b0 = u[3] + r * w[3], u[1] + r * w[1], u[0] + r * w[0]
-            # cos(theta) = (b0 - b1 + 2 b3) / (2 b3) must be inside (-1, 1); the margin rejects
+            # cos(theta) = (b0 - b1 + 2 b3) / (2 b3) must be inside (-1, 1); a margin rejects
             # the double root at z = -1 that Tustin with the current-sample update approaches as
             # sigma -> inf, where rounding would otherwise produce a spurious crossing.
-            valid = np.abs(b0 - b1 + 2 * b3) < 2 * (1 - 1e-9) * np.abs(b3)
+            # The margin is on the z = -1 side only: near z = +1 (tiny beta) cos(theta) -> 1 is a
+            # genuine crossing.
+            cos_t = (b0 - b1 + 2 * b3) / (2 * b3)
+            valid = (cos_t < 1.0) & (cos_t > -(1 - 1e-9))
             cands.append(np.where(valid, r, np.nan))
     cands = np.stack(cands, axis=-1)
     cands = np.where(np.isfinite(cands) & (cands > 0) & (cands <= SIGMA_MAX), cands, np.inf)

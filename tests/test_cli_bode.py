@@ -99,3 +99,19 @@ def test_every_public_name_resolves():
 
     for name in foanalysis.__all__:
         assert getattr(foanalysis, name) is not None, name
+
+
+@pytest.mark.parametrize("band,match", [
+    (["10", "1"], "lo < hi"), (["1e8", "1e9"], "at least one grid frequency"),
+    (["nan", "1"], "error_band must be finite"), (["-1", "10"], "error_band must be in"),
+])
+def test_bode_error_band_validated(capsys, band, match):
+    code, out, err = _run(capsys, "bode", "--no-plot", "--json", "--error-band", *band)
+    assert code == 2 and out == "" and match in err and len(err.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("out,match", [("x.txt", "must end in .png, .svg or .pdf"),
+                                       ("/no-such-dir/x.png", "existing writable folder")])
+def test_bode_bad_out_fails_before_any_work(capsys, out, match):
+    code, stdout, err = _run(capsys, "bode", "--out", out)
+    assert code == 2 and stdout == "" and match in err and len(err.strip().splitlines()) == 1

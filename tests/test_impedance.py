@@ -21,6 +21,7 @@ from foanalysis.impedance import (
     paper_effective_mass,
 )
 from foanalysis.params import ImpedanceParams
+from foanalysis.fractional import zpk_response
 
 W = np.logspace(-2, 4, 61)
 
@@ -156,3 +157,39 @@ def test_alpha_out_of_range_for_bode_and_beta_models():
         ImpedanceParams(alpha=2.4)
     with pytest.raises(ParameterError, match=r"alpha must be in \(1, 2\)"):
         beta_mapped_admittance(ImpedanceParams(alpha=0.8))
+
+
+def _mp_admittance_poles(alpha, method, wb, wh, N, rho=0.0, dps=50):
+    """Roots of b_d (s + rho) prod(s - p) + m_d k prod(s - z) at high precision (independent oracle)."""
+    from foanalysis.fractional import oustaloup_zpk, refined_oustaloup_zpk
+
+    p = ImpedanceParams(alpha=alpha, rho=rho)
+    fz, fp, fk = (oustaloup_zpk if method == "oustaloup" else refined_oustaloup_zpk)(alpha, wb, wh, N)
+    with mp.workdps(dps):
+        s = mp.mpf
+        A = [s(p.b_d)]
+        for r in list(np.real(fp)) + [-rho]:
+            A = [a - s(float(r)) * b for a, b in zip(A + [s(0)], [s(0)] + A)]
+        B = [s(p.m_d) * s(fk)]
+        for r in np.real(fz):
+            B = [a - s(float(r)) * b for a, b in zip(B + [s(0)], [s(0)] + B)]
+        n = max(len(A), len(B))
+        D = [x + y for x, y in zip([s(0)] * (n - len(A)) + A, [s(0)] * (n - len(B)) + B)]
+        roots = mp.polyroots(D, maxsteps=200, extraprec=200)
+    return np.sort_complex(np.array([complex(r) for r in roots]))
+
+
+@pytest.mark.parametrize("alpha,method,wb,wh,N,rho", [
+    (0.7, "refined_oustaloup", 1e-4, 1e4, 20, 0.0),
+    (0.6, "refined_oustaloup", 1e-2, 1e3, 10, 0.0),
+    (1.3, "oustaloup", 1e-4, 1e4, 20, 0.0),
+    (1.3, "refined_oustaloup", 1e-4, 1e4, 20, 2.0),
+])
+def test_approximate_admittance_poles_against_mpmath_roots(alpha, method, wb, wh, N, rho):
+    A = approximate_admittance(ImpedanceParams(alpha=alpha, rho=rho), method, wb, wh, N)
+    ref = _mp_admittance_poles(alpha, method, wb, wh, N, rho)
+    assert A.poles.size == ref.size
+    assert np.all(A.poles.real <= 0.0)  # the admittance of a passive FO impedance has no RHP pole
+    np.testing.assert_allclose(A.poles, ref, rtol=1e-9, atol=1e-12 * wb)
+    w = np.logspace(np.log10(wb), np.log10(wh), 200)
+    np.testing.assert_allclose(zpk_response(A.zeros, A.poles, A.gain, w), A.response(w), rtol=1e-8)

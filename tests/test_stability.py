@@ -394,3 +394,16 @@ def test_paper_approximation_is_the_backward_euler_loop():
     from foanalysis.bounds import sigma_bound_derived
 
     assert critical_sigma(*_args(p), method="backward_euler") > float(sigma_bound_derived(*_args(p)[:4]))
+
+
+@pytest.mark.parametrize("beta", [1e-9, 1e-6, 1e-3])
+def test_critical_sigma_at_tiny_beta_matches_bisection_of_the_spectral_radius(beta):
+    # A crossing near z = +1 (cos theta -> 1) must not be rejected as round-off.
+    from foanalysis.stability import critical_sigma, spectral_radius
+
+    lo, hi = 0.0, 1.0
+    assert spectral_radius(hi, beta, 0.004, 1.0, 44.0, 8000.0) > 1.0
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if spectral_radius(mid, beta, 0.004, 1.0, 44.0, 8000.0) < 1.0 else (lo, mid)
+    assert float(critical_sigma(beta, 0.004, 1.0, 44.0, 8000.0)) == pytest.approx(0.5 * (lo + hi), rel=1e-6)

@@ -47,6 +47,20 @@ def _table(comp):
     return "\n".join(lines)
 
 
+def _check_out(path):
+    """Fail before any work on an output path that cannot be written (one line, exit 2)."""
+    import os
+
+    from ..errors import ParameterError
+
+    ext = os.path.splitext(path)[1].lower()
+    if ext not in (".png", ".svg", ".pdf"):
+        raise ParameterError(f"out must end in .png, .svg or .pdf, got {path!r}")
+    folder = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(folder) or not os.access(folder, os.W_OK):
+        raise ParameterError(f"out must be in an existing writable folder, got {path!r}")
+
+
 def run(args):
     import numpy as np
 
@@ -54,6 +68,8 @@ def run(args):
     from ..frequency import compare_bode, frequency_grid
     from ..params import ImpedanceParams
 
+    if not args.no_plot:
+        _check_out(args.out)
     alphas = parse_float_list("alpha", args.alpha)
     for a in alphas:
         if not 0 < a < 2:

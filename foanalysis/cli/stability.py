@@ -148,6 +148,15 @@ def _run_bounds(args):
            "the true Laurent series is 1/(Ts) - 1/2 + Ts/12 - ... (Tustin keeps the -1/2)"}
     if args.sigma is not None:
         doc["at_sigma"] = _at_sigma(args.sigma, bounds)
+    doc["notes"] = ["a bound of 0 means no sigma > 0 is stable (the loop is unstable already as sigma -> 0+); "
+                    "null (JSON) / inf (text) means no loss of stability up to sigma = 1e6"]
+    if d["sampled_exact"] == 0.0:
+        import warnings
+
+        from ..errors import StabilityWarning
+
+        warnings.warn("the exact sampled-data loop (zoh) is unstable for every sigma > 0 at these parameters "
+                      "(sampled_exact = 0)", StabilityWarning)
     (sys.stderr if args.json else sys.stdout).write(_bounds_text(doc) + "\n")
     if args.out:
         from ..plotting.stability import plot_region
