@@ -33,7 +33,7 @@ def plot_bode_comparison(comparisons, fig=None, models=None):
     if not isinstance(comparisons, (list, tuple)):
         comparisons = [comparisons]
     if fig is None:
-        fig = Figure(figsize=(8, 10), layout="constrained")
+        fig = Figure(figsize=(8 if len(comparisons) == 1 else 10.5, 10), layout="constrained")
     ax_mag, ax_ph, ax_emag, ax_eph = fig.subplots(4, 1, sharex=True)
     colours = ["C0", "C1", "C2", "C3", "C4", "C5", "C6", "C7"]
     for i, comp in enumerate(comparisons):
@@ -58,10 +58,14 @@ def plot_bode_comparison(comparisons, fig=None, models=None):
     ax_emag.set_ylabel("magnitude error (dB)")
     ax_eph.set_ylabel("phase error (deg)")
     ax_eph.set_xlabel("frequency (rad/s)")
-    ax_mag.set_title("Admittance Y = 1/(m_d s^alpha + b_d (s + rho)): exact vs approximations "
-                     f"(band {comparisons[0].band[0]:g}-{comparisons[0].band[1]:g} rad/s, N={comparisons[0].order})",
-                     fontsize=9)
-    ax_mag.legend(fontsize=6, ncol=2)
+    fig.suptitle("Admittance Y = 1/(m_d s^alpha + b_d (s + rho)): exact vs approximations "
+                 f"(Oustaloup band {comparisons[0].band[0]:g}-{comparisons[0].band[1]:g} rad/s, N={comparisons[0].order})",
+                 fontsize=9)
+    if len(comparisons) > 1:  # many entries: beside the axes, not over the curves
+        handles, labels = ax_mag.get_legend_handles_labels()
+        fig.legend(handles, labels, fontsize=6, loc="outside right upper")
+    else:
+        ax_mag.legend(fontsize=6, ncol=2)
     for ax in (ax_mag, ax_ph, ax_emag, ax_eph):
         ax.grid(True, which="both", alpha=0.3)
     return fig
