@@ -36,7 +36,7 @@ def build(ctx):
     cmp = compare_controllers(sigma=0.05, t_end=10.0)
     fig7 = ctx.figure(plot_contact_force(cmp, window=(0.0, 1.5), title="Fig. 7 analogue: contact transient"), "fig7_transient")
     fig8 = ctx.figure(plot_force_error(cmp, window=(8.0, 10.0), title="Fig. 8 analogue: steady-state tracking"), "fig8_steady")
-    met = {c: {k: float(v[i]) if np.ndim(v[i]) == 0 else v[i] for k, v in cmp.metrics.items()}
+    met = {c: {k: v[i].item() if np.ndim(v[i]) == 0 else v[i] for k, v in cmp.metrics.items()}
            for i, c in enumerate(cmp.controller)}
     ctx.progress("  Fig. 3 (orders, three force profiles)")
     f3 = fig3_scenario(t_end=2.0 if ctx.quick else 5.0)
