@@ -14,6 +14,7 @@ from .params import ImpedanceParams
 __all__ = ["MODELS", "ModelResponse", "BodeComparison", "frequency_grid", "compare_bode", "error_atlas"]
 
 MODELS = ("exact", "oustaloup", "refined_oustaloup", "beta_mapped", "eq10_implied")
+OMEGA_RANGE = (1e-30, 1e30)  # rad/s: keeps every model finite in double precision
 
 
 @dataclass
@@ -191,6 +192,10 @@ def compare_bode(params=None, omega=None, band=(1e-2, 1e3), order=5, error_band=
     if omega.size == 0 or not np.all(np.isfinite(omega)) or np.any(omega <= 0):
         bad = omega[~(np.isfinite(omega) & (omega > 0))] if omega.size else omega
         raise ParameterError(f"omega must be finite frequencies in (0, inf) rad/s, got {bad[:3].tolist()}")
+    if np.any((omega < OMEGA_RANGE[0]) | (omega > OMEGA_RANGE[1])):
+        # beyond this w^alpha and the filter products leave double precision (NaN, not numbers)
+        bad = omega[(omega < OMEGA_RANGE[0]) | (omega > OMEGA_RANGE[1])]
+        raise ParameterError(f"omega must be in [{OMEGA_RANGE[0]:g}, {OMEGA_RANGE[1]:g}] rad/s, got {bad[:3].tolist()}")
     wb, wh = (check_positive("wb", band[0]), check_positive("wh", band[1]))
     if wb >= wh:
         raise ParameterError(f"band (wb, wh) must have wb < wh, got wb={wb:g} >= wh={wh:g}")

@@ -115,3 +115,11 @@ def test_bode_error_band_validated(capsys, band, match):
 def test_bode_bad_out_fails_before_any_work(capsys, out, match):
     code, stdout, err = _run(capsys, "bode", "--out", out)
     assert code == 2 and stdout == "" and match in err and len(err.strip().splitlines()) == 1
+
+
+def test_bode_extreme_frequencies(capsys):
+    code, out, err = _run(capsys, "bode", "--no-plot", "--json", "--omega", "1e-30,1e30")
+    doc = json.loads(out)
+    assert code == 0 and all(v is not None for m in doc["models"].values() for v in m["mag_db"])
+    code, out, err = _run(capsys, "bode", "--no-plot", "--json", "--omega", "1e-300,1")
+    assert code == 2 and "omega must be in [1e-30, 1e+30]" in err

@@ -77,7 +77,8 @@ def register(sub):
     f = jobs.add_parser(
         "fo", help="exact stability test of an FO pseudo-polynomial (Matignon + argument principle)",
         description='Stability of P(s) = sum a_k s^alpha_k, e.g. "0.8s^2.2 + 0.5s^0.9 + 1" (a bare s is s^1, '
-        "a constant is s^0). Put -- before a polynomial that starts with a minus sign.",
+        "a constant is s^0; orders are non-negative, integer or decimal, kept exact). Put -- before a "
+        "polynomial that starts with a minus sign.",
     )
     f.add_argument("poly", help='FO pseudo-polynomial, e.g. "m s^1.3 + 44 s + 8000"')
     _add_shared(f, suppress=True)
