@@ -28,6 +28,16 @@ def _label(result, i, by="controller"):
     return _LABEL.get(result.controller[i], result.controller[i])
 
 
+def _finish_time_axes(ax, ylabel, title):
+    """Labels, title, legend and grid shared by the force-against-time panels."""
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel(ylabel)
+    if title:
+        ax.set_title(title)
+    ax.legend(fontsize=7, ncol=2)
+    ax.grid(True, alpha=0.3)
+
+
 def plot_contact_force(result, ax=None, window=None, runs=None, by="controller", title=None):
     """Contact force against time for the selected runs, with the desired force (Fig. 7 style).
 
@@ -52,12 +62,7 @@ def plot_contact_force(result, ax=None, window=None, runs=None, by="controller",
     for i in range(len(result)) if runs is None else runs:
         ax.plot(t[sel], result.force[i, sel], lw=1.2, label=_label(result, i, by))
     ax.plot(t[sel], result.f_d[sel], "k--", lw=1.0, label="f_d")
-    ax.set_xlabel("t [s]")
-    ax.set_ylabel("contact force f_e [N]")
-    if title:
-        ax.set_title(title)
-    ax.legend(fontsize=7, ncol=2)
-    ax.grid(True, alpha=0.3)
+    _finish_time_axes(ax, "contact force f_e [N]", title)
     return fig
 
 
@@ -71,12 +76,7 @@ def plot_force_error(result, ax=None, window=None, runs=None, by="controller", t
     for i in range(len(result)) if runs is None else runs:
         ax.plot(t[sel], result.force[i, sel] - result.f_d[sel], lw=1.0, label=_label(result, i, by))
     ax.axhline(0.0, color="k", lw=0.8)
-    ax.set_xlabel("t [s]")
-    ax.set_ylabel("f_e - f_d [N]")
-    if title:
-        ax.set_title(title)
-    ax.legend(fontsize=7, ncol=2)
-    ax.grid(True, alpha=0.3)
+    _finish_time_axes(ax, "f_e - f_d [N]", title)
     return fig
 
 
