@@ -20,8 +20,8 @@ def time_once(fn):
     return time.perf_counter() - t0, out
 
 
-def side_by_side(contenders, repeats, warmup=True):
-    """Median wall time of each callable, measured interleaved.
+def side_by_side(contenders, repeats, warmup=True, stat="median"):
+    """Median (or best) wall time of each callable, measured interleaved.
 
     Parameters
     ----------
@@ -33,11 +33,14 @@ def side_by_side(contenders, repeats, warmup=True):
     warmup : bool or collection of str
         One untimed call each first (imports, caches, FFT plans); a collection names the
         contenders to warm up (skip a long batch whose first call is as warm as the next).
+    stat : {"median", "min"}
+        The statistic returned; ``"min"`` (best of the repeats) estimates the intrinsic cost when
+        background load only ever adds time (used for small overheads on a shared machine).
 
     Returns
     -------
     medians : dict of str -> float
-        Median seconds per call.
+        Median (or best) seconds per call.
     results : dict of str -> object
         The result of the last call of each contender (for accuracy checks).
     """
@@ -53,7 +56,8 @@ def side_by_side(contenders, repeats, warmup=True):
             if i < reps[n]:
                 dt, results[n] = time_once(contenders[n])
                 times[n].append(dt)
-    return {n: statistics.median(times[n]) for n in names}, results
+    pick = {"median": statistics.median, "min": min}[stat]
+    return {n: pick(times[n]) for n in names}, results
 
 
 def make_row(job, size, ours, baseline, ours_s, baseline_s, our_err=None, peer_err=None, err_kind="",

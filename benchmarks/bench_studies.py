@@ -6,7 +6,10 @@ scaling from 1 to 2 Dask workers.
   baseline: ``foanalysis.studies.compute_chunk`` = one ``simulate_batch`` / ``spectral_radius`` +
   ``critical_sigma`` call) and (b) by ``run_study`` into a fresh zarr store, serially and on a
   1-worker local Dask cluster (processes; startup not timed).  ``ratio = kernel / study`` (1 = no
-  overhead; target >= 0.91, i.e. overhead under 10 %).
+  overhead; target >= 0.91, i.e. overhead under 10 %).  Two rows each: the kernel timed in separate
+  runs (best of the repeats, interleaved), and the kernel seconds inside the study's own run (timed
+  around ``compute_chunk`` serially, the workers' compute intervals on Dask): on a shared machine the
+  second is the one that load drifting between runs cannot move.
 * scaling row: the contact study on a local cluster of 1 and of 2 single-threaded worker
   processes (``ratio = t_1 / t_2``, target >= 1.7).  The machine is shared: the note gives the
   load average before and after, which bounds what 2 cores can show.
@@ -56,17 +59,42 @@ def _direct(study):
 
 
 def _study(desc, client=None):
+    """Wall time of ``run_study`` into a fresh store, its results, and the seconds its chunks spent
+    in the batched kernel in that same run (serial: timed around ``compute_chunk``; on Dask: the
+    workers' "compute" intervals from the task stream)."""
     import numpy as np
-    from foanalysis.studies import open_results, run_study
+    from foanalysis.studies import execute, open_results, run_study
 
     tmp = tempfile.mkdtemp(prefix="bench_study_")
+    inner = [0.0]
+    plain = execute.compute_chunk
+
+    def timed(*args):
+        t = time.perf_counter()
+        try:
+            return plain(*args)
+        finally:
+            inner[0] += time.perf_counter() - t
+
     try:
-        t0 = time.perf_counter()
-        run_study(desc, os.path.join(tmp, "s"), scheduler="serial", client=client, progress=False)
-        dt = time.perf_counter() - t0
+        if client is None:
+            execute.compute_chunk = timed
+            t0 = time.perf_counter()
+            run_study(desc, os.path.join(tmp, "s"), scheduler="serial", progress=False)
+            dt = time.perf_counter() - t0
+        else:
+            from distributed import get_task_stream
+
+            with get_task_stream(client) as ts:
+                t0 = time.perf_counter()
+                run_study(desc, os.path.join(tmp, "s"), client=client, progress=False)
+                dt = time.perf_counter() - t0
+            inner[0] = sum(ss["stop"] - ss["start"] for task in ts.data for ss in task["startstops"]
+                           if ss["action"] == "compute")
         ds = open_results(os.path.join(tmp, "s"))
-        return dt, {o: np.asarray(ds[o].values) for o in desc["outputs"]}
+        return dt, {o: np.asarray(ds[o].values) for o in desc["outputs"]}, inner[0]
     finally:
+        execute.compute_chunk = plain
         shutil.rmtree(tmp, ignore_errors=True)
 
 
@@ -88,12 +116,44 @@ def _cluster(n):
     return cluster, client
 
 
+def _overhead_rows(label, st, desc, reps, baseline, client=None, where="serial"):
+    """Two rows for one study: against the kernel timed separately (best of ``reps`` interleaved),
+    and against the kernel seconds inside the same run (immune to load that drifts between runs)."""
+    runs = []
+
+    def study():
+        dt, out, inner = _study(desc, client)
+        runs.append((dt, inner))
+        return out
+
+    best, res = side_by_side({"kernel": lambda: _direct(st), "study": study}, reps, warmup=False, stat="min")
+    P = st.points
+    err = _diff(res["study"], res["kernel"][1])
+    t_in, k_in = min(runs)
+    share = k_in / t_in
+    shares = ", ".join(f"{k / t:.3f}" for t, k in runs)
+    rows = [make_row(f"study {label}: per-point cost vs the batched kernel ({where})", f"{P} points",
+                     f"run_study, {where} (per point)", "the kernel per chunk, called directly (per point)",
+                     best["study"] / P, best["kernel"] / P, err, None,
+                     "max |study - kernel| over all points and outputs", target=0.91,
+                     note=(f"best of {reps} interleaved: kernel {best['kernel']:.3f} s, study {best['study']:.3f} s "
+                           "(separate runs: load that changes between them moves this ratio both ways)")),
+            make_row(f"study {label}: kernel share of the study's own wall time ({where})", f"{P} points",
+                     f"run_study, {where} (per point)", f"{baseline} inside that run (per point)",
+                     t_in / P, k_in / P, err, None, "max |study - kernel| over all points and outputs",
+                     target=0.91,
+                     note=(f"the same runs: wall {t_in:.3f} s, of which {k_in:.3f} s in the kernel; the rest is the "
+                           f"study's own cost (chunk columns, store creation, zarr writes, scheduling); kernel share "
+                           f"per run {shares}"))]
+    return rows
+
+
 def run(quick=False):
     from foanalysis.studies import Study
 
     rows = []
     load0 = os.getloadavg()
-    reps = 1 if quick else 2
+    reps = 2 if quick else 3
     # warm-up: imports of xarray/zarr/dask and the kernels' first calls are not a per-point cost
     _study(_contact(8, 1, 0.2))
     _study(_stability(1000, 1) | {"outputs": ["stable"]})
@@ -102,41 +162,19 @@ def run(quick=False):
     t_end = 2.0 if quick else 4.0
     desc = _contact(256, chunks, t_end)
     st = Study.from_dict(desc)
-    med, res = side_by_side({"kernel": lambda: _direct(st), "study": lambda: _study(desc)}, reps, warmup=False)
-    ref, got_serial = res["kernel"][1], res["study"][1]
-    t_direct, t_serial = med["kernel"], med["study"]
+    kernel = "simulate_batch + metrics per chunk"
+    rows += _overhead_rows("contact", st, desc, reps, kernel)
     cluster, client = _cluster(1)
     try:
-        med1, res1 = side_by_side({"kernel": lambda: _direct(st), "study": lambda: _study(desc, client)}, reps,
-                                  warmup=False)
+        rows += _overhead_rows("contact", st, desc, reps, kernel, client, "Dask, 1 worker process")
     finally:
         client.close()
         cluster.close()
-    P = st.points
-    note = (f"{P} contact runs of {t_end:g} s (FO-AIC, GL), {chunks} x 8 x {st.samples} grid x sample, "
-            f"chunks of 256 (the study's choice for this analysis); medians of {reps} interleaved: kernel "
-            f"{t_direct:.2f} s, study {t_serial:.2f} s")
-    rows.append(make_row("study contact: per-point cost vs the batched kernel", f"{P} points",
-                         "run_study, serial (per point)", "simulate_batch per chunk, direct (per point)",
-                         t_serial / P, t_direct / P, _diff(got_serial, ref), None,
-                         "max |study - kernel| over all points and outputs", target=0.91, note=note))
-    rows.append(make_row("study contact: per-point cost on Dask (1 worker process)", f"{P} points",
-                         "run_study, LocalCluster 1 worker (per point)", "simulate_batch per chunk, direct (per point)",
-                         med1["study"] / P, med1["kernel"] / P, _diff(res1["study"][1], ref), None,
-                         "max |study - kernel| over all points and outputs", target=0.91,
-                         note=(f"same points and chunks; kernel in this process {med1['kernel']:.2f} s, study on "
-                               f"the worker {med1['study']:.2f} s; cluster startup not timed")))
     # ---------------------------------------------------------------- stability: overhead
     sdesc = _stability(200_000, 2 if quick else 5)
     sdesc["outputs"] = ["stable", "spectral_radius", "critical_sigma", "sigma_margin"]
     sst = Study.from_dict(sdesc)
-    meds, ress = side_by_side({"kernel": lambda: _direct(sst), "study": lambda: _study(sdesc)}, reps, warmup=False)
-    rows.append(make_row("study stability: per-point cost vs the batched kernel", f"{sst.points} points",
-                         "run_study, serial (per point)", "spectral_radius + critical_sigma per chunk (per point)",
-                         meds["study"] / sst.points, meds["kernel"] / sst.points,
-                         _diff(ress["study"][1], ress["kernel"][1]), None, "max |study - kernel|", target=0.91,
-                         note=(f"chunks of 200000 points; medians of {reps} interleaved: kernel {meds['kernel']:.2f} s, "
-                               f"study {meds['study']:.2f} s (4 outputs written to zarr per chunk)")))
+    rows += _overhead_rows("stability", sst, sdesc, reps, "spectral_radius + critical_sigma per chunk")
     # ---------------------------------------------------------------- scaling 1 -> 2 workers
     sc_desc = _contact(256, 8 if quick else 16, t_end)
     times = {}
