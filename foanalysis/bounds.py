@@ -20,9 +20,10 @@ Variants (other choices the paper leaves open):
 """
 import numpy as np
 
-from .errors import ParameterError
+from .errors import broadcast_shape, check_array, check_int
 
 __all__ = [
+    "check_loop_params",
     "sigma_bound_printed",
     "sigma_bound_derived",
     "sigma_bound_laurent",
@@ -32,25 +33,27 @@ __all__ = [
 ]
 
 
-def _arrays(**values):
-    """Convert to float arrays; each must be finite and > 0, and beta in (0, 1)."""
-    out = []
-    for name, v in values.items():
-        try:
-            a = np.asarray(v, dtype=float)
-        except (TypeError, ValueError):
-            raise ParameterError(f"{name} must be a real number or array, got {v!r}") from None
-        if not np.all(np.isfinite(a)):
-            raise ParameterError(f"{name} must be finite, got {v!r}")
-        if name == "beta":
-            if np.any((a <= 0) | (a >= 1)):
-                raise ParameterError(f"beta must be in (0, 1) (beta = alpha - 1), got {v!r}")
-        elif name == "sigma":
-            if np.any(a < 0):
-                raise ParameterError(f"sigma must be in [0, inf), got {v!r}")
-        elif np.any(a <= 0):
-            raise ParameterError(f"{name} must be in (0, inf), got {v!r}")
-        out.append(a)
+def check_loop_params(beta, T, m_d, b_d, k_e=None):
+    """Validate the loop parameters of eq. 10-11 as float arrays (not broadcast).
+
+    ``beta`` in (0, 1), ``T``, ``m_d``, ``b_d`` and ``k_e`` (when given) finite and > 0; scalars
+    or arrays.  Shared by the bounds here and :func:`foanalysis.stability.validate_model_args`.
+
+    Returns
+    -------
+    list of numpy.ndarray
+        ``[beta, T, m_d, b_d]``, then ``k_e`` if it was given.
+
+    Raises
+    ------
+    ParameterError
+        Naming the parameter, its first bad value and the allowed range, or the parameters
+        whose shapes do not broadcast together.
+    """
+    named = [("T", T), ("m_d", m_d), ("b_d", b_d)] + ([("k_e", k_e)] if k_e is not None else [])
+    out = [check_array("beta", beta, 0, 1, why="(beta = alpha - 1 of eq. 9)")]
+    out += [check_array(name, v, lo=0) for name, v in named]
+    broadcast_shape(**dict(zip(["beta"] + [n for n, _ in named], out)))
     return out
 
 
@@ -65,7 +68,7 @@ def sigma_bound_printed(beta, T, m_d, b_d):
     ParameterError
         Non-finite or non-positive values, or beta outside (0, 1).
     """
-    beta, T, m_d, b_d = _arrays(beta=beta, T=T, m_d=m_d, b_d=b_d)
+    beta, T, m_d, b_d = check_loop_params(beta, T, m_d, b_d)
     return b_d * T * beta * (1 - beta) / ((1 - beta) * m_d + b_d * T)
 
 
@@ -76,7 +79,7 @@ def sigma_bound_derived(beta, T, m_d, b_d):
     + beta(1-beta) sigma k_e``; Routh gives ``0 < sigma < b_d T / ((1-beta) m_d + b_d T)``
     (independent of k_e; 0.2009 at the Sec. 4.1 values).  Vectorised.
     """
-    beta, T, m_d, b_d = _arrays(beta=beta, T=T, m_d=m_d, b_d=b_d)
+    beta, T, m_d, b_d = check_loop_params(beta, T, m_d, b_d)
     return b_d * T / ((1 - beta) * m_d + b_d * T) + 0.0 * beta
 
 
@@ -86,7 +89,7 @@ def sigma_bound_laurent(beta, T, m_d, b_d):
     Characteristic polynomial ``(1-beta) m_d T s^3 + b_d T s^2 + beta(1-beta) k_e T (1 - sigma/2) s
     + beta(1-beta) sigma k_e``; 0.2234 at the Sec. 4.1 values.  Vectorised.
     """
-    beta, T, m_d, b_d = _arrays(beta=beta, T=T, m_d=m_d, b_d=b_d)
+    beta, T, m_d, b_d = check_loop_params(beta, T, m_d, b_d)
     return b_d * T / ((1 - beta) * m_d + 0.5 * b_d * T) + 0.0 * beta
 
 
@@ -96,7 +99,7 @@ def sigma_bound_integral_law(beta, T, m_d, b_d):
     Characteristic polynomial ``(1-beta) m_d T s^3 + b_d T s^2 + beta(1-beta) k_e T s + beta(1-beta) sigma k_e``;
     Routh gives ``sigma < b_d T / ((1-beta) m_d)`` (0.2514 at the Sec. 4.1 values).  Vectorised.
     """
-    beta, T, m_d, b_d = _arrays(beta=beta, T=T, m_d=m_d, b_d=b_d)
+    beta, T, m_d, b_d = check_loop_params(beta, T, m_d, b_d)
     return b_d * T / ((1 - beta) * m_d) + 0.0 * beta
 
 
@@ -106,7 +109,7 @@ def sigma_bound_eq19_as_printed(beta, T, m_d, b_d, k_e):
     The print drops k_e from the ``b_d T^2`` term, so this bound (6.6e-6 at the Sec. 4.1 values) depends on k_e
     and is dimensionally inconsistent; shown only to document the misprint.  Vectorised.
     """
-    beta, T, m_d, b_d, k_e = _arrays(beta=beta, T=T, m_d=m_d, b_d=b_d, k_e=k_e)
+    beta, T, m_d, b_d, k_e = check_loop_params(beta, T, m_d, b_d, k_e)
     return b_d * T * beta * (1 - beta) / ((1 - beta) * m_d * k_e + b_d * T)
 
 
@@ -120,9 +123,10 @@ def exact_s_root_shift(sigma, beta, T, m_d, b_d, k_e, k=1):
     ``w_k^2 > beta k_e / m_d``: the continuous-time delay-difference model (a neutral equation) is not
     asymptotically stable for any sigma > 0.  Vectorised over all arguments.
     """
-    sigma, beta, T, m_d, b_d, k_e = _arrays(sigma=sigma, beta=beta, T=T, m_d=m_d, b_d=b_d, k_e=k_e)
-    if int(k) != k or k < 1:
-        raise ParameterError(f"k must be an integer in [1, inf], got {k!r}")
+    sigma = check_array("sigma", sigma, lo=0, lo_open=False)
+    beta, T, m_d, b_d, k_e = check_loop_params(beta, T, m_d, b_d, k_e)
+    broadcast_shape(sigma=sigma, beta=beta, T=T, m_d=m_d, b_d=b_d, k_e=k_e)
+    k = check_int("k", k, lo=1)
     K = beta * (1 - beta) * k_e
     w = 2 * np.pi * k / T
     P = (1 - beta) * m_d * (1j * w) ** 2 + b_d * 1j * w + K

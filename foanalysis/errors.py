@@ -11,12 +11,20 @@ __all__ = [
     "FOAnalysisError",
     "ParameterError",
     "ParseError",
+    "ConsistencyError",
     "StabilityWarning",
+    "require",
     "check_real",
     "check_positive",
     "check_range",
     "check_int",
     "check_real_array",
+    "check_array",
+    "check_pair",
+    "interval_text",
+    "check_batch",
+    "broadcast_shape",
+    "broadcast_batches",
 ]
 
 
@@ -32,8 +40,46 @@ class ParseError(FOAnalysisError, ValueError):
     """A text input (an FO polynomial, a list of numbers) cannot be parsed."""
 
 
+class ConsistencyError(RuntimeError):
+    """An internal check failed: a derived identity or a stored value does not hold.
+
+    A bug (or a broken dependency), never the user's input, so it is not a
+    :class:`FOAnalysisError`: the CLI shows its traceback and exits with code 1.
+    """
+
+
 class StabilityWarning(UserWarning):
     """A legal setting that the analysis predicts to be unstable."""
+
+
+def require(condition, what):
+    """Raise :class:`ConsistencyError` saying ``what`` failed unless ``condition`` holds.
+
+    The runtime checks of the derivation use this instead of ``assert``, which ``python -O``
+    strips.
+
+    Parameters
+    ----------
+    condition : bool
+        The check.
+    what : str
+        What was checked (the identity or value), for the message.
+
+    Raises
+    ------
+    ConsistencyError
+        If ``condition`` is false.
+
+    Examples
+    --------
+    >>> require(1 + 1 == 2, "arithmetic")
+    >>> require(False, "eq. 0: 1 = 2")
+    Traceback (most recent call last):
+    ...
+    foanalysis.errors.ConsistencyError: internal check failed: eq. 0: 1 = 2
+    """
+    if not condition:
+        raise ConsistencyError(f"internal check failed: {what}")
 
 
 def check_real(name, value):
@@ -68,26 +114,42 @@ def check_real(name, value):
 
 def check_positive(name, value, allow_zero=False):
     """Return ``value`` as a float if it is > 0 (or >= 0 with ``allow_zero``)."""
-    value = check_real(name, value)
-    if value < 0 or (value == 0 and not allow_zero):
-        rng = "[0, inf)" if allow_zero else "(0, inf)"
-        raise ParameterError(f"{name} must be in {rng}, got {value:g}")
-    return value
+    return check_range(name, value, 0, None, lo_open=not allow_zero)
+
+
+def interval_text(lo, hi, lo_open=True, hi_open=True):
+    """``(lo, hi]``-style text of an interval, as the messages write it; ``None`` is an open infinite end.
+
+    Examples
+    --------
+    >>> interval_text(0, None, lo_open=False), interval_text(1, 2, hi_open=False)
+    ('[0, inf)', '(1, 2]')
+    """
+    left = "(-inf" if lo is None else f"{'(' if lo_open else '['}{lo:g}"
+    right = "inf)" if hi is None else f"{hi:g}{')' if hi_open else ']'}"
+    return f"{left}, {right}"
+
+
+def _inside(value, lo, hi, lo_open, hi_open):
+    """Elementwise: is ``value`` (float or ndarray) inside the interval?"""
+    ok = True
+    if lo is not None:
+        ok = (value > lo) if lo_open else (value >= lo)
+    if hi is not None:
+        ok = ok & ((value < hi) if hi_open else (value <= hi))
+    return ok
 
 
 def check_range(name, value, lo, hi, lo_open=True, hi_open=True, why=""):
     """Return ``value`` as a float if it lies in the interval (lo, hi).
 
-    ``lo_open``/``hi_open`` choose open or closed ends; ``why`` is appended to the
-    message (for example ``"for the FO impedance"``).
+    ``lo_open``/``hi_open`` choose open or closed ends (``None`` is an open infinite end);
+    ``why`` is appended to the message (for example ``"for the FO impedance"``).
     """
     value = check_real(name, value)
-    bad_lo = value <= lo if lo_open else value < lo
-    bad_hi = value >= hi if hi_open else value > hi
-    if bad_lo or bad_hi:
-        rng = f"{'(' if lo_open else '['}{lo:g}, {hi:g}{')' if hi_open else ']'}"
+    if not _inside(value, lo, hi, lo_open, hi_open):
         suffix = f" {why}" if why else ""
-        raise ParameterError(f"{name} must be in {rng}{suffix}, got {value:g}")
+        raise ParameterError(f"{name} must be in {interval_text(lo, hi, lo_open, hi_open)}{suffix}, got {value:g}")
     return value
 
 
@@ -106,29 +168,176 @@ def check_int(name, value, lo=None, hi=None):
     return value
 
 
+def check_pair(name, value):
+    """Return the two items of a pair such as a band ``(wb, wh)`` or a range ``(lo, hi)``.
+
+    Only the shape is checked here; each caller checks the two numbers (their range, their order)
+    with its own message.
+
+    Raises
+    ------
+    ParameterError
+        If ``value`` is not a sequence of exactly two items (a string is not).
+
+    Examples
+    --------
+    >>> check_pair("band", [1e-3, 1e3])
+    (0.001, 1000.0)
+    """
+    if isinstance(value, (str, bytes, dict)) or not hasattr(value, "__len__") or len(value) != 2:
+        raise ParameterError(f"{name} must be two numbers (lo, hi), got {value!r}")
+    return value[0], value[1]
+
+
 def check_real_array(name, value, ndim=None):
     """Return ``value`` as a finite real float ndarray, or raise :class:`ParameterError`.
 
     Complex values with a non-zero imaginary part (it would be silently dropped), strings,
-    booleans, objects and NaN/inf are refused, naming ``name``.
+    booleans, objects and NaN/inf are refused, naming ``name``.  Same as :func:`check_array`
+    without a range.
+    """
+    return check_array(name, value, ndim=ndim)
+
+
+def check_array(name, value, lo=None, hi=None, lo_open=True, hi_open=True, why="", ndim=None):
+    """Return a scalar or array ``value`` as a finite real float ndarray inside an interval.
+
+    The array counterpart of :func:`check_real` and :func:`check_range`: every element must
+    be finite and inside ``lo``/``hi`` (``None`` for no bound; ``lo_open``/``hi_open`` and
+    ``why`` as in :func:`check_range`).  The message names the first bad element, so a
+    scalar and an array with that element in it read the same.
+
+    Parameters
+    ----------
+    name : str
+        Parameter name used in the message.
+    value : float or array_like
+        Value to check (a scalar gives a 0-d array).
+    lo, hi : float or None
+        Interval ends; ``None`` is an open infinite end.
+    lo_open, hi_open : bool
+        Whether each end is excluded.
+    why : str
+        Appended to the range in the message.
+    ndim : int, optional
+        Required number of dimensions.
+
+    Returns
+    -------
+    numpy.ndarray
+        The values as floats (a new array only where a conversion was needed).
+
+    Raises
+    ------
+    ParameterError
+        If ``value`` is not made of real numbers (strings, booleans, objects, complex
+        numbers with a non-zero imaginary part), has the wrong ``ndim``, or an element is
+        NaN/inf or outside the interval.
+
+    Examples
+    --------
+    >>> check_array("T", [0.004, 0.01], lo=0).tolist()
+    [0.004, 0.01]
+    >>> check_array("beta", [0.3, 1.2], 0, 1)
+    Traceback (most recent call last):
+    ...
+    foanalysis.errors.ParameterError: beta must be in (0, 1), got 1.2
     """
     import numpy as np
 
     try:
         arr = np.asarray(value)
-    except (TypeError, ValueError):
-        raise ParameterError(f"{name} must be an array of real numbers, got {type(value).__name__}") from None
+    except (TypeError, ValueError):  # ragged nesting
+        raise ParameterError(f"{name} must be an array of real numbers, got {value!r}") from None
+    what = "a real number" if arr.ndim == 0 else "an array of real numbers"
     if arr.dtype.kind == "c":
         if np.any(arr.imag != 0):
             raise ParameterError(f"{name} must be real numbers, got complex values "
                                  f"(e.g. {complex(arr[arr.imag != 0].ravel()[0])})")
         arr = arr.real
-    if arr.dtype.kind not in "biuf" or arr.dtype.kind == "b":
+    if arr.dtype.kind not in "iuf":
         shown = arr.ravel()[0] if arr.size else value
-        raise ParameterError(f"{name} must be an array of real numbers, got {shown!r} ({arr.dtype})")
-    arr = arr.astype(float)
+        raise ParameterError(f"{name} must be {what}, got {shown!r} ({arr.dtype})")
+    arr = arr.astype(float, copy=False)
     if ndim is not None and arr.ndim != ndim:
         raise ParameterError(f"{name} must be a {ndim}-D array, got shape {arr.shape}")
-    if not np.all(np.isfinite(arr)):
-        raise ParameterError(f"{name} must be finite, got {arr[~np.isfinite(arr)][:3].tolist()}")
+    bad = ~np.isfinite(arr)
+    if lo is not None or hi is not None:
+        bad |= ~_inside(arr, lo, hi, lo_open, hi_open)
+    if np.any(bad):
+        # the scalar validators word the message, so it is the same for a scalar and an array
+        check_range(name, float(arr[bad].flat[0]), lo, hi, lo_open, hi_open, why)
     return arr
+
+
+def check_batch(name, value, lo=None, hi=None, lo_open=True, hi_open=True, why=""):
+    """A parameter batch: a number or a non-empty list of numbers as a 1-D float array.
+
+    Checked as by :func:`check_array` (same arguments); a scalar becomes a batch of one.
+    Combine several batches with :func:`broadcast_batches`.
+
+    Raises
+    ------
+    ParameterError
+        If the batch is empty or an element is bad (see :func:`check_array`).
+
+    Examples
+    --------
+    >>> check_batch("sigma", 0.05, lo=0, lo_open=False).tolist()
+    [0.05]
+    """
+    import numpy as np
+
+    arr = np.atleast_1d(check_array(name, value, lo, hi, lo_open, hi_open, why)).ravel()
+    if arr.size == 0:
+        raise ParameterError(f"{name} must be a number or a non-empty list of numbers, got {value!r}")
+    return arr
+
+
+def broadcast_shape(**arrays):
+    """The shape that named arrays broadcast to; the error names them and their shapes.
+
+    Raises
+    ------
+    ParameterError
+        If the shapes cannot be broadcast together.
+
+    Examples
+    --------
+    >>> broadcast_shape(sigma=[0.01, 0.05], beta=0.3)
+    (2,)
+    >>> broadcast_shape(sigma=[0.01, 0.05], beta=[0.2, 0.3, 0.4])
+    Traceback (most recent call last):
+    ...
+    foanalysis.errors.ParameterError: sigma, beta must have shapes that broadcast together, got sigma (2,), beta (3,)
+    """
+    import numpy as np
+
+    shapes = {n: np.shape(a) for n, a in arrays.items()}
+    try:
+        return np.broadcast_shapes(*shapes.values())
+    except ValueError:
+        arrays_only = {n: sh for n, sh in shapes.items() if sh}  # scalars broadcast with anything
+        listed = ", ".join(f"{n} {sh}" for n, sh in arrays_only.items())
+        raise ParameterError(f"{', '.join(arrays_only)} must have shapes that broadcast together, "
+                             f"got {listed}") from None
+
+
+def broadcast_batches(**arrays):
+    """Broadcast named, already checked arrays to one shape (see :func:`broadcast_shape`).
+
+    Returns
+    -------
+    list of numpy.ndarray
+        The broadcast arrays (writable float copies), in the order given; a
+        :class:`ParameterError` if their shapes do not broadcast.
+
+    Examples
+    --------
+    >>> [a.tolist() for a in broadcast_batches(sigma=[0.01, 0.05], alpha=[1.3])]
+    [[0.01, 0.05], [1.3, 1.3]]
+    """
+    import numpy as np
+
+    shape = broadcast_shape(**arrays)
+    return [np.broadcast_to(np.asarray(a, dtype=float), shape).copy() for a in arrays.values()]

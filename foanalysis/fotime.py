@@ -41,7 +41,7 @@ import math
 import warnings
 from dataclasses import dataclass
 
-from .errors import ParameterError, ParseError, StabilityWarning, check_int, check_positive
+from .errors import ParameterError, ParseError, StabilityWarning, check_array, check_int, check_positive
 from .fopoly import FOPoly, parse_fo_poly
 
 __all__ = ["MAX_SAMPLES", "causal_convolve", "check_time", "FOTimeResponse", "step_response", "forced_response", "gl_system_sequence",
@@ -344,8 +344,8 @@ def forced_response(num, den, t, u, method="fast"):
     import numpy as np
 
     nump, denp = _check_system(num, den)
-    t = np.asarray(t, dtype=float)
-    u = np.asarray(u, dtype=float)
+    t = check_array("t", t)
+    u = check_array("u", u)
     if t.ndim != 1 or t.size < 2:
         raise ParameterError(f"t must be a 1-D array of at least 2 times, got shape {t.shape}")
     if u.shape != t.shape:

@@ -8,14 +8,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .errors import ParameterError, check_int, check_positive, check_range
+from .errors import ParameterError, check_int, check_pair, check_positive, check_range
 from .limits import MAX_GRID_POINTS
 from .params import ImpedanceParams
+from .systems.frequency import OMEGA_RANGE, check_omega
 
 __all__ = ["MODELS", "ModelResponse", "BodeComparison", "frequency_grid", "compare_bode", "error_atlas"]
 
 MODELS = ("exact", "oustaloup", "refined_oustaloup", "beta_mapped", "eq10_implied")
-OMEGA_RANGE = (1e-30, 1e30)  # rad/s: keeps every model finite in double precision
 
 
 @dataclass
@@ -181,24 +181,15 @@ def compare_bode(params=None, omega=None, band=(1e-2, 1e3), order=5, error_band=
     ParameterError
         On ``alpha`` outside (0, 2), a bad band, order, or grid.
     """
-    from .fractional import zpk_response
+    from .fractional import check_band, zpk_response
     from .impedance import approximate_admittance, beta_mapped_admittance, eq10_admittance, fo_admittance_system
 
     p = ImpedanceParams() if params is None else params
     check_range("alpha", p.alpha, 0, 2, why="for bode")
     if omega is None:
         omega = frequency_grid()
-    omega = np.asarray(omega, dtype=float).ravel()
-    if omega.size == 0 or not np.all(np.isfinite(omega)) or np.any(omega <= 0):
-        bad = omega[~(np.isfinite(omega) & (omega > 0))] if omega.size else omega
-        raise ParameterError(f"omega must be finite frequencies in (0, inf) rad/s, got {bad[:3].tolist()}")
-    if np.any((omega < OMEGA_RANGE[0]) | (omega > OMEGA_RANGE[1])):
-        # beyond this w^alpha and the filter products leave double precision (NaN, not numbers)
-        bad = omega[(omega < OMEGA_RANGE[0]) | (omega > OMEGA_RANGE[1])]
-        raise ParameterError(f"omega must be in [{OMEGA_RANGE[0]:g}, {OMEGA_RANGE[1]:g}] rad/s, got {bad[:3].tolist()}")
-    wb, wh = (check_positive("wb", band[0]), check_positive("wh", band[1]))
-    if wb >= wh:
-        raise ParameterError(f"band (wb, wh) must have wb < wh, got wb={wb:g} >= wh={wh:g}")
+    omega = check_omega(omega)
+    wb, wh = check_band(*check_pair("band", band))
     if wb < OMEGA_RANGE[0] or wh > OMEGA_RANGE[1]:
         # beyond, the filter's 2N+1 zero/pole products leave double precision
         raise ParameterError(f"band (wb, wh) must lie within [{OMEGA_RANGE[0]:g}, {OMEGA_RANGE[1]:g}] rad/s, "

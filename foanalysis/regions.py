@@ -16,8 +16,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .bounds import sigma_bound_derived, sigma_bound_printed
-from .errors import ParameterError, check_int, check_real
-from .stability import METHODS, UPDATES, _as_output, _mass_damping, critical_sigma, spectral_radius
+from .errors import ParameterError, check_int, check_pair, check_real
+from .stability import METHODS, UPDATES, as_output, critical_sigma, mass_damping, spectral_radius
 from .stability import validate_model_args
 
 __all__ = [
@@ -30,6 +30,7 @@ __all__ = [
     "s_domain_bounds",
     "sigma_bounds",
     "stability_region",
+    "variant_key",
 ]
 
 VARIABLES = ("sigma", "beta", "T", "m_d", "b_d", "k_e")
@@ -55,7 +56,20 @@ UNITS = {
 BOUND_NAMES = ("printed_eq20", "derived", "sampled_exact")
 
 
-def _variant_key(method, update):
+def variant_key(method, update):
+    """The key of one discretisation in the bound and radius tables: ``"tustin"``, ``"zoh_current"``, ...
+
+    Parameters
+    ----------
+    method : str
+        One of :data:`foanalysis.stability.METHODS`.
+    update : str
+        One of :data:`foanalysis.stability.UPDATES`; ``"previous"`` (eq. 11 as printed) adds no suffix.
+
+    Returns
+    -------
+    str
+    """
     return method if update == "previous" else f"{method}_current"
 
 
@@ -79,11 +93,11 @@ def s_domain_bounds(beta, T, m_d, b_d):
         ``{"backward_euler_paper": ..., "tustin": ..., "forward_euler_continuous": ...}``.
     """
     beta, T, m_d, b_d = validate_model_args(beta, T, m_d, b_d, 1.0)[:4]
-    M, B = _mass_damping(beta, m_d, b_d)
+    M, B = mass_damping(beta, m_d, b_d)
     return {
-        "backward_euler_paper": _as_output(sigma_bound_derived(beta, T, m_d, b_d)),
-        "tustin": _as_output(B * T / (M + 0.5 * B * T)),
-        "forward_euler_continuous": _as_output(B * T / M),
+        "backward_euler_paper": as_output(sigma_bound_derived(beta, T, m_d, b_d)),
+        "tustin": as_output(B * T / (M + 0.5 * B * T)),
+        "forward_euler_continuous": as_output(B * T / M),
     }
 
 
@@ -144,7 +158,7 @@ def sigma_bounds(beta=0.3, T=0.004, m_d=1.0, b_d=44.0, k_e=8000.0):
     validate_model_args(*vals)
     beta, T, m_d, b_d, k_e = vals
     by = {
-        _variant_key(m, u): float(critical_sigma(beta, T, m_d, b_d, k_e, method=m, update=u))
+        variant_key(m, u): float(critical_sigma(beta, T, m_d, b_d, k_e, method=m, update=u))
         for u in UPDATES
         for m in METHODS
     }
@@ -213,10 +227,7 @@ class StabilityRegion:
 def _axis(name, rng, n):
     if rng is None:
         rng = DEFAULT_RANGES[name]
-    try:
-        lo, hi = (check_real(f"{name} range", v) for v in rng)
-    except TypeError:
-        raise ParameterError(f"{name} range must be two numbers (lo, hi), got {rng!r}") from None
+    lo, hi = (check_real(f"{name} range", v) for v in check_pair(f"{name} range", rng))
     if not lo < hi:
         raise ParameterError(f"{name} range must have lo < hi, got ({lo:g}, {hi:g})")
     return np.linspace(lo, hi, n)

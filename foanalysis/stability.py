@@ -42,7 +42,8 @@ that of ``method="backward_euler", update="previous"`` written in ``w = (z - 1)/
 """
 import numpy as np
 
-from .errors import ParameterError, check_range, check_positive, check_real
+from .bounds import check_loop_params
+from .errors import ParameterError, broadcast_shape, check_array
 
 __all__ = [
     "METHODS",
@@ -54,6 +55,7 @@ __all__ = [
     "spectral_radius",
     "critical_sigma",
     "validate_model_args",
+    "mass_damping",
 ]
 
 METHODS = ("zoh", "tustin", "backward_euler", "forward_euler")
@@ -64,32 +66,6 @@ SIGMA_MAX = 1e6
 UPDATES = ("previous", "current")
 
 
-def _check_array(name, value, kind):
-    """Validate a scalar or array parameter; raise the usual one-line ParameterError."""
-    try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ParameterError(f"{name} must be a real number or array of real numbers, got {value!r}") from None
-    if kind == "real":
-        bad = ~np.isfinite(arr)
-    elif kind == "positive":
-        bad = ~(np.isfinite(arr) & (arr > 0))
-    elif kind == "unit":
-        bad = ~(np.isfinite(arr) & (arr > 0) & (arr < 1))
-    else:  # pragma: no cover - programming error
-        raise AssertionError(kind)
-    if np.any(bad):
-        first = arr[bad].flat[0]
-        # Re-use the scalar validators so every message has the same shape.
-        if kind == "real":
-            check_real(name, float(first))
-        elif kind == "positive":
-            check_positive(name, float(first))
-        else:
-            check_range(name, float(first), 0, 1, why="(beta = alpha - 1 of eq. 9)")
-    return arr
-
-
 def validate_model_args(beta, T, m_d, b_d, k_e, sigma=None, method="zoh", update="previous"):
     """Validate and convert the model parameters; return float arrays (sigma first if given).
 
@@ -97,26 +73,35 @@ def validate_model_args(beta, T, m_d, b_d, k_e, sigma=None, method="zoh", update
     ------
     ParameterError
         ``beta`` outside (0, 1), ``T``, ``m_d``, ``b_d`` or ``k_e`` not > 0, a NaN/inf anywhere,
-        or an unknown ``method``/``update``.
+        shapes that do not broadcast together, or an unknown ``method``/``update``.
     """
     if method not in METHODS:
         raise ParameterError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
     if update not in UPDATES:
         raise ParameterError(f"update must be one of {', '.join(UPDATES)}, got {update!r}")
-    out = [
-        _check_array("beta", beta, "unit"),
-        _check_array("T", T, "positive"),
-        _check_array("m_d", m_d, "positive"),
-        _check_array("b_d", b_d, "positive"),
-        _check_array("k_e", k_e, "positive"),
-    ]
+    out = check_loop_params(beta, T, m_d, b_d, k_e)
     if sigma is not None:
-        out.insert(0, _check_array("sigma", sigma, "real"))
+        out.insert(0, check_array("sigma", sigma))
+    names = ("sigma",) * (sigma is not None) + ("beta", "T", "m_d", "b_d", "k_e")
+    broadcast_shape(**dict(zip(names, out)))
     return out
 
 
-def _mass_damping(beta, m_d, b_d):
-    """Eq. 10 coefficients: M = m_d / beta, B = b_d / (beta (1 - beta))."""
+def mass_damping(beta, m_d, b_d):
+    """Effective mass and damping of the eq. 10 filter: ``M = m_d / beta``, ``B = b_d / (beta (1 - beta))``.
+
+    Parameters
+    ----------
+    beta : float or ndarray
+        ``alpha - 1`` (eq. 9), in (0, 1); not validated here (callers validate once).
+    m_d, b_d : float or ndarray
+        Desired mass and damping.
+
+    Returns
+    -------
+    tuple
+        ``(M, B)``, broadcast.
+    """
     return m_d / beta, b_d / (beta * (1.0 - beta))
 
 
@@ -158,7 +143,7 @@ def zoh_matrices(beta, T, m_d, b_d):
     ``b = (0, 1/M)``, in closed form (vectorised over broadcast parameters).
     """
     beta, T, m_d, b_d = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (beta, T, m_d, b_d)))
-    M, B = _mass_damping(beta, m_d, b_d)
+    M, B = mass_damping(beta, m_d, b_d)
     x = B / M * T
     f1 = _phi_series(x, 1)
     Phi = np.zeros(x.shape + (2, 2))
@@ -183,9 +168,9 @@ def state_matrix(sigma, beta, T, m_d, b_d, k_e, update="previous"):
         Force error sample used by the adaptive law (eq. 11 prints "previous").
     """
     sigma, beta, T, m_d, b_d, k_e = np.broadcast_arrays(
-        *validate_model_args(beta, T, m_d, b_d, k_e, sigma=sigma, update=update)
+        *validate_model_args(beta, T, m_d, b_d, k_e, sigma=check_array("sigma", sigma), update=update)
     )
-    M, B = _mass_damping(beta, m_d, b_d)
+    M, B = mass_damping(beta, m_d, b_d)
     Phi, Gamma = zoh_matrices(beta, T, m_d, b_d)
     kp = k_e * (1.0 + sigma) if update == "current" else k_e
     A = np.zeros(sigma.shape + (3, 3))
@@ -205,7 +190,7 @@ def _filter_parts(method, beta, T, m_d, b_d):
     (``q(1) ~ T``, ``N(1) ~ T^2``): in z the loop's roots cluster near 1 for small T and the
     z-coefficients cancel to leading order.
     """
-    M, B = _mass_damping(beta, m_d, b_d)
+    M, B = mass_damping(beta, m_d, b_d)
     zero = np.zeros_like(M)
     T2 = T**2
     if method == "zoh":
@@ -243,7 +228,7 @@ def _poly_parts(method, update, beta, T, m_d, b_d, k_e):
 
 def _y_coefficients(sigma, beta, T, m_d, b_d, k_e, method, update):
     sigma, beta, T, m_d, b_d, k_e = np.broadcast_arrays(
-        *validate_model_args(beta, T, m_d, b_d, k_e, sigma=sigma, method=method, update=update)
+        *validate_model_args(beta, T, m_d, b_d, k_e, sigma=check_array("sigma", sigma), method=method, update=update)
     )
     P0, P1 = _poly_parts(method, update, beta, T, m_d, b_d, k_e)
     return np.stack([a + sigma * b for a, b in zip(P0, P1)], axis=-1)
@@ -282,7 +267,8 @@ def _span(v):
     return f"{float(a):g}" if a.ndim == 0 else f"{np.nanmin(a):g}..{np.nanmax(a):g}"
 
 
-def _as_output(arr):
+def as_output(arr):
+    """A 0-d result as a Python float, any other as the array (what the public functions return)."""
     arr = np.asarray(arr)
     return float(arr) if arr.ndim == 0 else arr
 
@@ -330,7 +316,7 @@ def spectral_radius(sigma, beta, T, m_d, b_d, k_e, method="zoh", update="previou
         eig = np.linalg.eigvals(A)
     else:
         eig = 1.0 + _cubic_roots(_y_coefficients(sigma, beta, T, m_d, b_d, k_e, method, update))
-    return _as_output(np.max(np.abs(eig), axis=-1))
+    return as_output(np.max(np.abs(eig), axis=-1))
 
 
 def _bilinear(u, w, i, j):
@@ -412,4 +398,4 @@ def critical_sigma(beta, T, m_d, b_d, k_e, method="zoh", update="previous"):
     s = np.sign(g2)
     p_stable = (s * g0 > 0) & (s * (g0 - 2 * g1 + 4 * g2) > 0) & (s * (g0 - g1) < 0) & (s * (g0 - g1 + 2 * g2) > 0)
     crit = np.where(p_stable, crit, 0.0)
-    return _as_output(crit)
+    return as_output(crit)

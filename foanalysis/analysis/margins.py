@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import ParameterError, check_positive
+from ..errors import ParameterError, check_pair, check_positive
 
 __all__ = ["MarginsResult", "stability_margins"]
 
@@ -189,7 +189,7 @@ def stability_margins(L, omega_range=None):
     if omega_range is None:
         lo, hi = default_range(g)
     else:
-        lo, hi = (check_positive("omega_range", omega_range[0]), check_positive("omega_range", omega_range[1]))
+        lo, hi = (check_positive("omega_range", v) for v in check_pair("omega_range", omega_range))
         if lo >= hi:
             raise ParameterError(f"omega_range must have lo < hi, got {lo:g} >= {hi:g}")
         if lo < OMEGA_RANGE[0] or hi > OMEGA_RANGE[1]:

@@ -94,13 +94,13 @@ def _model(args):
 
 def _at_sigma(sigma, bounds):
     from ..errors import StabilityWarning, check_positive
-    from ..regions import _variant_key
+    from ..regions import variant_key
     from ..stability import METHODS, UPDATES, spectral_radius
 
     sigma = check_positive("sigma", sigma, allow_zero=True)
     p = bounds.params
     radius = {
-        _variant_key(m, u): float(spectral_radius(sigma, p["beta"], p["T"], p["m_d"], p["b_d"], p["k_e"], m, u))
+        variant_key(m, u): float(spectral_radius(sigma, p["beta"], p["T"], p["m_d"], p["b_d"], p["k_e"], m, u))
         for u in UPDATES
         for m in METHODS
     }

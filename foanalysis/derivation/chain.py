@@ -9,6 +9,7 @@ import functools
 
 import sympy as sp
 
+from ..errors import require
 from ..symbolic import routh_table
 from .model import SYM, Step, delay_sum, is_zero, laplace_image, same_equation
 from .prelim import admittance_eq9, admittance_eq10
@@ -65,7 +66,8 @@ def _interval(upper):
 def derived_routh_rows():
     """Routh rows of the corrected eq. 17 in readable form (checked against routh_table)."""
     table = routh_table(characteristic(S_PAPER), s).table
-    assert all(is_zero(sp.together(a - b)) for ra, rb in zip(table, DERIVED_ROWS) for a, b in zip(ra, rb))
+    require(all(is_zero(sp.together(a - b)) for ra, rb in zip(table, DERIVED_ROWS) for a, b in zip(ra, rb)),
+            "DERIVED_ROWS equal the Routh table of the corrected eq. 17")
     return [list(r) for r in DERIVED_ROWS]
 
 
@@ -79,7 +81,8 @@ def laurent_S_exact():
     E = sum(x ** k / sp.factorial(k) for k in range(1, 6))
     lead = 1 / x - sp.Rational(1, 2) + x / 12
     rem = sp.Poly(sp.expand((E * lead - 1) * x), x)  # times x: a polynomial
-    assert all(rem.coeff_monomial(x ** k) == 0 for k in range(0, 4))
+    require(all(rem.coeff_monomial(x ** k) == 0 for k in range(0, 4)),
+            "1/(Ts) - 1/2 + Ts/12 is the Laurent series of 1/(e^(Ts) - 1) to O(s^2)")
     return lead.subs(x, T * s)
 
 
@@ -131,13 +134,13 @@ def _eq10():
     parallel = is_zero(sp.together(Y9 - (beta / Z2 + (1 - beta) / Z1)))
     a = beta * Z1 / ((1 - beta) * Z2)
     gap = 2 + a + 1 / a  # Y9 / Y10: parallel over series admittance of the same two branches
-    assert is_zero(sp.together(Y9 / Y10 - gap))
+    require(is_zero(sp.together(Y9 / Y10 - gap)), "Y9 / Y10 = 2 + a + 1/a (eq. 9 over eq. 10)")
     lim1 = sp.limit(Y10, beta, 1)
     # Time-domain form of eq. 9 (rho constant): b_d (D + rho)(m_d D^2 + b_d(D + rho)) e = ((1-beta) m_d D^2 + b_d(D + rho)) e_f
     num9, den9 = sp.fraction(sp.cancel(sp.together(Y9)))
     # Readable form, checked: b_d (D + rho)(m_d D^2 + b_d (D + rho)) e = ((1-beta) m_d D^2 + b_d (D + rho)) e_f
     ode_num, ode_den = (1 - beta) * m_d * s ** 2 + b_d * (s + rho), b_d * (s + rho) * (m_d * s ** 2 + b_d * (s + rho))
-    assert is_zero(sp.together(num9 / den9 - ode_num / ode_den))
+    require(is_zero(sp.together(num9 / den9 - ode_num / ode_den)), "the time-domain form of eq. 9 equals Y9")
     step = Step("10", "time-domain FO impedance vs eq. 9", printed,
                 sp.Eq(sp.Symbol("E") * ode_den, sp.Symbol("E_f") * ode_num), False,
                 "Eq. 10 is NOT the time-domain form of eq. 9. With rho a constant compensation, eq. 10's admittance is "
@@ -253,7 +256,7 @@ def _eq16_derived():
     img = laplace_image(_eq15_expr(Nv), {c: C, r: R}, t, s, T)
     cC, cR = img.coeff(C), -img.coeff(R)
     S_N = sp.Add(*[sp.exp(-n * T * s) for n in range(1, Nv + 1)])
-    assert is_zero(sp.expand(cC.coeff(sigma) - k_e * S_N))  # the sigma term is exactly k_e sum e^{-nTs}
+    require(is_zero(sp.expand(cC.coeff(sigma) - k_e * S_N)), "the sigma term of eq. 16 is k_e sum e^(-nTs)")
     den = (cC.subs(sigma, 0) + sigma * k_e * S) * beta * (1 - beta)
     return sp.expand(cR * beta * (1 - beta)) / sp.expand(den)
 
@@ -281,7 +284,8 @@ def _eq16():
 def _eq17():
     printed = printed_eq17()
     derived = DERIVED_EQ17
-    assert is_zero(derived - characteristic(S_PAPER))
+    require(is_zero(derived - characteristic(S_PAPER)), "DERIVED_EQ17 equals the characteristic polynomial with "
+            "S = (1 - Ts)/(Ts)")
     diff = sp.factor(printed - derived)
     via_eq7 = is_zero(characteristic(S_PAPER, gain=sigma) - printed)
     series = laurent_S_exact()
@@ -321,11 +325,14 @@ def _eq19():
     for_printed17 = [fc[2], k_e * T * (beta * (1 - beta) - sigma), fc[3]]
     diff = sp.factor(sp.together(printed[0] - for_printed17[0]))
     correct1 = k_e * (b_d * T ** 2 * (beta * (1 - beta) - sigma) - (1 - beta) * m_d * T * sigma) / (b_d * T)
-    assert is_zero(sp.together(correct1 - for_printed17[0]))
+    require(is_zero(sp.together(correct1 - for_printed17[0])), "the s^1 entry of the Routh array of the printed "
+            "eq. 17")
     own = [is_zero(sp.together(a - b)) for a, b in zip(printed, for_printed17)]
     dfc = routh_table(characteristic(S_PAPER), s).first_column
     derived = [DERIVED_ROWS[2][0], DERIVED_EQ17.coeff(s, 1), DERIVED_ROWS[3][0]]
-    assert all(is_zero(sp.together(a - b)) for a, b in zip(derived, [dfc[2], characteristic(S_PAPER).coeff(s, 1), dfc[3]]))
+    require(all(is_zero(sp.together(a - b)) for a, b in
+                zip(derived, [dfc[2], characteristic(S_PAPER).coeff(s, 1), dfc[3]])),
+            "the eq. 19 conditions of the corrected eq. 17 equal its Routh first column")
     step = Step("19", "stability conditions", [_gt0(p) for p in printed], [_gt0(d) for d in derived], False,
                 f"Against the Routh array of the printed eq. 17, conditions 2-3 agree, condition 1 does not "
                 f"(per condition: {own}): the print drops k_e from the b_d T^2 term (printed - correct = "
@@ -344,9 +351,10 @@ def _eq20():
     printed = printed_eq20()
     (from_printed17,) = upper_bound(routh_table(printed_eq17(), s).first_column[2:3])
     derived = DERIVED_BOUND
-    assert is_zero(sp.together(derived - derived_bound()))
+    require(is_zero(sp.together(derived - derived_bound())), "DERIVED_BOUND equals the Routh bound of the corrected "
+            "eq. 17")
     ratio = beta * (1 - beta)
-    assert is_zero(sp.together(printed / derived - ratio))
+    require(is_zero(sp.together(printed / derived - ratio)), "printed eq. 20 / derived bound = beta (1 - beta)")
     step = Step("20", "bound on the update rate", _interval(printed), _interval(derived), False,
                 f"The printed bound is the correct Routh consequence of the printed eq. 17 "
                 f"({is_zero(sp.together(printed - from_printed17))}; k_e cancels) - not of eq. 19 as printed. From the "

@@ -5,6 +5,7 @@ entered verbatim and our own derivation beside it.
 """
 import sympy as sp
 
+from ..errors import require
 from .model import SYM, Step, is_zero, laplace_image
 
 __all__ = ["prelim_steps", "PRELIM", "eq1", "eq2", "eq3", "eq4", "eq5", "eq6", "eq7", "eq8", "eq9",
@@ -32,7 +33,7 @@ def eq1():
     ok = True
     for order in (1, 2):
         w = _recursion_weights(sp.Integer(order), order + 2)
-        assert all(wi == 0 for wi in w[order + 1:])  # integer order: the sum terminates
+        require(all(wi == 0 for wi in w[order + 1:]), f"the eq. 2 weights of order {order} end after {order + 1} terms")
         gl = sp.cancel(sum(wi * y.subs(t, t - i * h) for i, wi in enumerate(w)) / h ** order)
         ok &= is_zero(gl.subs(h, 0) - sp.diff(y, t, order))
     printed = sp.Limit(sp.Sum(_C[_i] * sp.Function("y")(t - _i * h), (_i, 0, sp.Symbol("N"))) / h ** alpha, h, 0)
@@ -121,7 +122,8 @@ def eq7():
     ok_form = is_zero(sp.cancel(derived - (-sigma * beta * (1 - beta) / b_d * S_exact * E_f).rewrite(sp.exp)))
     printed = -sigma / sp.Symbol("b") * E_f
     ratio = beta * (1 - beta) / (sp.exp(T * s) - 1)
-    assert is_zero(sp.cancel(derived / printed.subs(sp.Symbol("b"), b_d) - ratio))
+    require(is_zero(sp.cancel(derived / printed.subs(sp.Symbol("b"), b_d) - ratio)),
+            "the Laplace image of eq. 11 over eq. 7 is beta (1 - beta) / (e^(Ts) - 1)")
     step = Step("7", "adaptive compensation law vs eq. 11", printed, derived, False,
                 "'b' read as b_d. Same sign as eq. 11 under e_f = f_e - f_d (rho grows while the force is below the "
                 "desired one), but eq. 7 is not the law the analysis uses: the Laplace image of eq. 11 (shift theorem, "

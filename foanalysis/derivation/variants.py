@@ -7,6 +7,7 @@ closed forms of :mod:`foanalysis.bounds` are checked against these formulas in t
 import numpy as np
 import sympy as sp
 
+from ..errors import require
 from ..symbolic import routh_table
 from .chain import (DERIVED_BOUND, S_LAURENT, S_PAPER, characteristic, printed_eq17, printed_eq19, printed_eq20,
                     upper_bound)
@@ -74,26 +75,30 @@ def sigma_bounds():
     printed = bound_entry(printed_eq20(), "b_d*T*beta*(1 - beta)/((1 - beta)*m_d + b_d*T)", p17,
                           "eq. 20 as printed; the exact Routh bound of the printed eq. 17")
     d17 = characteristic(S_PAPER)
-    assert is_zero(sp.together(_poly_bound(d17) - DERIVED_BOUND))
+    require(is_zero(sp.together(_poly_bound(d17) - DERIVED_BOUND)), "the Routh bound of the corrected eq. 17 is "
+            "DERIVED_BOUND")
     derived = bound_entry(DERIVED_BOUND, "b_d*T/((1 - beta)*m_d + b_d*T)", d17,
                           "S ~ (1 - Ts)/(Ts) as in the paper, eq. 11 as printed, e_f = f_e - f_d (negative feedback)")
     variants = []
 
     p7 = characteristic(S_PAPER, gain=sigma)
     b7 = _poly_bound(p7)
-    assert is_zero(sp.together(b7 - printed_eq20())) and is_zero(p7 - p17)
+    require(is_zero(sp.together(b7 - printed_eq20())) and is_zero(p7 - p17), "eq. 7's gain reproduces the printed "
+            "eq. 17 and eq. 20")
     variants.append(dict(name="eq7_gain", description="increment sigma c / b_d per sample (eq. 7's gain, no "
                          "beta(1-beta)); reproduces the printed eq. 17 and eq. 20 exactly",
                          **bound_entry(b7, "b_d*T*beta*(1 - beta)/((1 - beta)*m_d + b_d*T)", p7)))
     pl = characteristic(S_LAURENT)
     bl = _poly_bound(pl)
-    assert is_zero(sp.together(bl - b_d * T / ((1 - beta) * m_d + b_d * T / 2)))
+    require(is_zero(sp.together(bl - b_d * T / ((1 - beta) * m_d + b_d * T / 2))), "the Laurent-S bound is "
+            "b_d T / ((1 - beta) m_d + b_d T / 2)")
     variants.append(dict(name="laurent_S", description="S ~ 1/(Ts) - 1/2, the correct first two terms of the "
                          "Laurent series of 1/(e^(Ts) - 1) (the paper's (1-Ts)/(Ts) has constant term -1)",
                          **bound_entry(bl, "b_d*T/((1 - beta)*m_d + b_d*T/2)", pl)))
     pc = characteristic(1 / (T * s))
     bc = _poly_bound(pc)
-    assert is_zero(sp.together(bc - b_d * T / ((1 - beta) * m_d)))
+    require(is_zero(sp.together(bc - b_d * T / ((1 - beta) * m_d))), "the continuous-integral bound is "
+            "b_d T / ((1 - beta) m_d)")
     variants.append(dict(name="continuous_integral", description="continuous-time integral law "
                          "rho' = sigma beta(1-beta) c / (b_d T), i.e. S -> 1/(Ts)",
                          **bound_entry(bc, "b_d*T/((1 - beta)*m_d)", pc)))

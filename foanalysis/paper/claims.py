@@ -24,6 +24,8 @@ This module imports nothing heavy (no numpy), so ``import foanalysis`` stays fas
 import math
 from dataclasses import dataclass
 
+from ..errors import ParameterError
+
 __all__ = [
     "VERDICTS", "KINDS", "HOLDS", "PrintedValue", "PRINTED", "FIG7_OVERSHOOT_N", "FIG7_RANKING", "FIG7_WINDOW_S",
     "FIG8_WINDOW_S", "FIG3_CONTACT_S", "FIG3_TRACKING_S", "FIG9_STEP_S", "FIG9_SETTLE_UNTIL_S", "FIG9_RAMP_S",
@@ -243,13 +245,13 @@ def make_claim(claim, paper, ours, verdict, reason, *, kind="paper", source="", 
 
     Raises
     ------
-    ValueError
-        Unknown verdict or kind.
+    ParameterError
+        Unknown verdict or kind (a ``ValueError``).
     """
     if verdict not in VERDICTS:
-        raise ValueError(f"verdict must be one of {', '.join(VERDICTS)}, got {verdict!r}")
+        raise ParameterError(f"verdict must be one of {', '.join(VERDICTS)}, got {verdict!r}")
     if kind not in KINDS:
-        raise ValueError(f"kind must be one of {', '.join(KINDS)}, got {kind!r}")
+        raise ParameterError(f"kind must be one of {', '.join(KINDS)}, got {kind!r}")
     if key is None:
         key = "".join(ch if ch.isalnum() else "_" for ch in claim.lower()).strip("_")[:60]
     return {"claim": claim, "paper": paper, "ours": ours, "holds": HOLDS[verdict], "verdict": verdict,
@@ -269,14 +271,14 @@ def verdict_all(flags):
     """``"holds"`` if every flag is true, ``"does not hold"`` if none is, ``"partly"`` otherwise."""
     flags = [bool(f) for f in flags]
     if not flags:
-        raise ValueError("flags must not be empty")
+        raise ParameterError("flags must not be empty")
     return "holds" if all(flags) else ("does not hold" if not any(flags) else "partly")
 
 
 def verdict_fraction(n_ok, n):
     """``"holds"`` for ``n_ok == n``, ``"does not hold"`` for 0, ``"partly"`` in between."""
     if n <= 0 or not 0 <= n_ok <= n:
-        raise ValueError(f"need 0 <= n_ok <= n and n > 0, got n_ok={n_ok}, n={n}")
+        raise ParameterError(f"need 0 <= n_ok <= n and n > 0, got n_ok={n_ok}, n={n}")
     return "holds" if n_ok == n else ("does not hold" if n_ok == 0 else "partly")
 
 
@@ -297,7 +299,7 @@ def verdict_over_conditions(outcomes, what):
         else ``("inconclusive", "holds for <what> a, b; not for c")``.
     """
     if not outcomes:
-        raise ValueError("outcomes must not be empty")
+        raise ParameterError("outcomes must not be empty")
     yes = [k for k, v in outcomes.items() if v]
     no = [k for k, v in outcomes.items() if not v]
     if not no:
@@ -323,7 +325,7 @@ def verdict_param_interval(values, measured, printed, name, unit):
     """
     pts = sorted(zip(values, measured))
     if not pts:
-        raise ValueError("values must not be empty")
+        raise ParameterError("values must not be empty")
     lo_acc, hi_acc = printed.interval
     inside = []
     for (x0, y0), (x1, y1) in zip(pts, pts[1:]):

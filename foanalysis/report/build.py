@@ -7,7 +7,7 @@ import tempfile
 import time
 from dataclasses import dataclass, field
 
-from .manifest import (MANIFEST, OLD_PREFIX, TMP_PREFIX, _MARKER as _MARKER_NAME, check_destination,
+from .manifest import (MANIFEST, OLD_PREFIX, TMP_PREFIX, TMP_MARKER, check_destination,
                        mark_temporary, remove_stale_temporaries, write_manifest)
 
 __all__ = ["Section", "ReportContext", "build_report", "SECTIONS", "check_destination"]
@@ -156,7 +156,7 @@ def _progress_printer(stream):
     return progress
 
 
-def _build_section(name, folder, quick):
+def build_section(name, folder, quick):
     """Build one section in a worker process (progress lines go to that process's stderr)."""
     import importlib
 
@@ -238,7 +238,7 @@ def build_report(out="reports", quick=False, progress=None, sections=None, jobs=
             fh.write("\n")
         with open(os.path.join(tmp, "index.md"), "w") as fh:
             fh.write(_render(built, quick))
-        os.remove(os.path.join(tmp, _MARKER_NAME))
+        os.remove(os.path.join(tmp, TMP_MARKER))
         write_manifest(tmp)
         mark_temporary(tmp)  # still ours until the swap (not in the manifest)
         # The destination may have changed during the build (minutes): check it again, at the last moment.
@@ -284,7 +284,7 @@ def _swap_into_place(tmp, out):
                 os.rename(old, out)
                 old = None
             raise
-        os.remove(os.path.join(out, _MARKER_NAME))
+        os.remove(os.path.join(out, TMP_MARKER))
     finally:
         if previous is not None:
             signal.pthread_sigmask(signal.SIG_SETMASK, previous)

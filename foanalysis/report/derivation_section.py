@@ -1,6 +1,7 @@
 """Report section: the derivation of eq. 10-20, printed beside derived, the Routh table, the errata."""
 import re
 
+from ..errors import require
 from .build import Section
 
 TITLE = "Derivation of the stability analysis (eq. 1-20) and errata"
@@ -31,7 +32,8 @@ def build(ctx):
     differ = [s for s in result["steps"] if not s["agrees"]]
     ser = laurent_S()
     # the constant term of S is computed here, not copied: check the stored erratum against it
-    assert ser["exact"][1] == "-1/2" and ser["paper"][1] == "-1", ser
+    require(ser["exact"][1] == "-1/2" and ser["paper"][1] == "-1",
+            f"the constant terms of S are -1/2 (exact) and -1 (paper), got {ser}")
     md = f"""
 The chain eq. 1-20 is regenerated with sympy (`foanalysis derive`, scripts in `derivations/`): each printed equation
 is entered verbatim, our own is derived from the stated assumptions, and the two are compared exactly.

@@ -28,8 +28,8 @@ import json
 import os
 import shutil
 
-__all__ = ["MANIFEST", "TMP_PREFIX", "OLD_PREFIX", "write_manifest", "read_manifest", "check_destination",
-           "LEGACY_FIGURES", "remove_stale_temporaries", "mark_temporary", "sha256_file", "list_files"]
+__all__ = ["MANIFEST", "TMP_PREFIX", "OLD_PREFIX", "TMP_MARKER", "write_manifest", "read_manifest",
+           "check_destination", "LEGACY_FIGURES", "remove_stale_temporaries", "mark_temporary", "sha256_file", "list_files"]
 
 MANIFEST = "manifest.json"
 # Every figure a report wrote before manifests existed (git history of reports/figures).
@@ -40,7 +40,7 @@ LEGACY_FIGURES = frozenset(f"figures/{n}" for n in (
     "stability_region_sigma_beta.png", "stability_region_sigma_beta.svg"))
 TMP_PREFIX = ".report-"
 OLD_PREFIX = ".report-old-"
-_MARKER = ".foanalysis-report-tmp"
+TMP_MARKER = ".foanalysis-report-tmp"
 _FORMAT = 1
 
 
@@ -75,7 +75,7 @@ def list_files(folder):
 def write_manifest(folder):
     """Write ``folder/manifest.json`` listing every other file below ``folder`` with its SHA-256."""
     files, _ = list_files(folder)
-    entries = {rel: sha256_file(os.path.join(folder, rel)) for rel in files if rel not in (MANIFEST, _MARKER)}
+    entries = {rel: sha256_file(os.path.join(folder, rel)) for rel in files if rel not in (MANIFEST, TMP_MARKER)}
     doc = {"generator": "foanalysis report", "format": _FORMAT, "files": entries}
     with open(os.path.join(folder, MANIFEST), "w", encoding="utf-8") as fh:
         json.dump(doc, fh, indent=1, sort_keys=True)
@@ -175,7 +175,7 @@ def _check_legacy(out, files, dirs):
 
 def mark_temporary(folder):
     """Mark ``folder`` as a temporary folder of this process (see :func:`remove_stale_temporaries`)."""
-    with open(os.path.join(folder, _MARKER), "w", encoding="utf-8") as fh:
+    with open(os.path.join(folder, TMP_MARKER), "w", encoding="utf-8") as fh:
         fh.write(f"{os.getpid()}\n")
 
 
@@ -191,7 +191,7 @@ def _pid_alive(pid):
 
 def _owner(path, name):
     """Pid that owns a temporary folder: from its marker file, or from an old-folder name."""
-    marker = os.path.join(path, _MARKER)
+    marker = os.path.join(path, TMP_MARKER)
     try:
         with open(marker, encoding="utf-8") as fh:
             return int(fh.read().strip())

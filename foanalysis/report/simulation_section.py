@@ -44,7 +44,7 @@ def build(ctx):
     from ..paper.claims import fmt, make_claim
     from ..plotting.simulation import plot_fig3, plot_fig7, plot_fig8, plot_fig9, plot_sweep
     from ..simulation import compare_controllers, fig3_scenario, fig9_scenario, sweep_stability
-    from ..simulation.api import _group
+    from ..simulation.api import run_group
     from ..simulation.controllers import CONTROLLER_NAMES, DEFAULT_K_D
     from ..simulation.loop import simulate_batch
     from ..simulation.metrics import settle_after, window_stats
@@ -65,10 +65,10 @@ def build(ctx):
         blocks[r] = [(c, 0.05, r) for c in FO_NAMES]
     blocks["factor"] = [(c, 0.05 * factor, "gl") for c in ADAPTIVE]
     blocks["sigma"] = [(c, np.array(SIGMAS), "gl") for c in ADAPTIVE]
-    groups = [_group(c, s_, 1.3, DEFAULT_K_D, r) for b in blocks.values() for c, s_, r in b]
+    groups = [run_group(c, s_, 1.3, DEFAULT_K_D, r) for b in blocks.values() for c, s_, r in b]
     # and the k_d sweep of IO-IC / FO-IC (as foanalysis.simulation.kd_sweep builds it)
     kd_values = np.array(K_D_VALUES)
-    groups += [_group("io-ic", 0.0, 2.0, kd_values, "gl"), _group("fo-ic", 0.0, 1.3, kd_values, "gl")]
+    groups += [run_group("io-ic", 0.0, 2.0, kd_values, "gl"), run_group("fo-ic", 0.0, 1.3, kd_values, "gl")]
     allrun = simulate_batch(groups, t_end=t_end)
     parts, start = {}, 0
     for key, b in blocks.items():

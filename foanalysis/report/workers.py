@@ -87,9 +87,9 @@ def _main(argv):
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent reports Ctrl-C and kills us
     warnings.filterwarnings("ignore", category=RuntimeWarning)  # as in the CLI: numpy internals
     name, folder, quick, result = argv
-    from .build import _build_section
+    from .build import build_section
 
-    section = _build_section(name, folder, quick == "1")
+    section = build_section(name, folder, quick == "1")
     tmp = result + ".part"
     with open(tmp, "wb") as fh:
         pickle.dump(section, fh)

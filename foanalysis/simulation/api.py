@@ -5,35 +5,54 @@ import warnings
 import numpy as np
 
 from ..bounds import sigma_bound_derived, sigma_bound_printed
-from ..errors import ParameterError, StabilityWarning, check_positive
+from ..errors import ParameterError, StabilityWarning, broadcast_batches, check_batch, check_positive
 from ..params import ContactScenario, ImpedanceParams
 from .controllers import CONTROLLER_NAMES, DEFAULT_K_D, PAPER_NUMBERS, get_controller
 from .impedance_filters import REALISATIONS
 from .loop import RunGroup, simulate_batch
 
-__all__ = ["simulate_contact", "compare_controllers", "fig3_scenario", "fig9_scenario", "kd_sweep"]
+__all__ = ["run_group", "simulate_contact", "compare_controllers", "fig3_scenario", "fig9_scenario", "kd_sweep"]
 
 
-def _as_batch(name, value, lo=None):
-    arr = np.atleast_1d(np.asarray(value, dtype=float)).ravel()
-    if arr.size == 0:
-        raise ParameterError(f"{name} must be a number or a non-empty list of numbers, got {value!r}")
-    if not np.all(np.isfinite(arr)):
-        raise ParameterError(f"{name} must be finite, got {arr[~np.isfinite(arr)][0]}")
-    if lo is not None and np.any(arr < lo):
-        raise ParameterError(f"{name} must be in [{lo:g}, inf), got {arr[arr < lo][0]:g}")
-    return arr
+def run_group(controller, sigma, alpha, k_d, realisation):
+    """Validate one controller's parameter batch and return its :class:`RunGroup`.
 
+    Shared by the public entry points here, the sweeps, the studies and the report.
 
-def _group(controller, sigma, alpha, k_d, realisation):
+    Parameters
+    ----------
+    controller : str
+        One of :data:`foanalysis.simulation.CONTROLLER_NAMES`.
+    sigma : float or array_like
+        Update rate of eq. 11, >= 0.
+    alpha : float or array_like
+        FO order, in (1, 2] for the FO controllers.
+    k_d : float or array_like
+        Elastic term of the ``-ic`` controllers, >= 0.
+    realisation : str
+        One of :data:`foanalysis.simulation.impedance_filters.REALISATIONS`.
+
+    Returns
+    -------
+    RunGroup
+        ``sigma``, ``alpha`` and ``k_d`` broadcast to one 1-D batch.
+
+    Raises
+    ------
+    ParameterError
+        Unknown controller or realisation, a bad value, or batches that do not broadcast.
+    """
     spec = get_controller(controller)
     if realisation not in REALISATIONS:
         raise ParameterError(f"realisation must be one of {', '.join(REALISATIONS)}, got {realisation!r}")
-    s, a, kd = np.broadcast_arrays(_as_batch("sigma", sigma, 0.0), _as_batch("alpha", alpha),
-                                   _as_batch("k_d", k_d, 0.0))
-    if spec.fractional and (np.any(a <= 1.0) or np.any(a > 2.0)):
-        raise ParameterError(f"alpha must be in (1, 2] for the FO controllers, got {a[(a <= 1) | (a > 2)][0]:g}")
-    return RunGroup(spec.name, realisation, s.astype(float).copy(), a.astype(float).copy(), kd.astype(float).copy())
+    a_lo, a_hi, why = (1.0, 2.0, "for the FO controllers") if spec.fractional else (None, None, "")
+    s, a, kd = broadcast_batches(sigma=check_batch("sigma", sigma, lo=0.0, lo_open=False),
+                                 alpha=check_batch("alpha", alpha, a_lo, a_hi, hi_open=False, why=why),
+                                 k_d=check_batch("k_d", k_d, lo=0.0, lo_open=False))
+    return RunGroup(spec.name, realisation, s, a, kd)
+
+
+_group = run_group  # the old private name, used by tests
 
 
 def _warn_bounds(groups, params, scenario):
@@ -127,7 +146,7 @@ def simulate_contact(controller="fo-aic", sigma=0.05, realisation="gl", environm
         scenario = scenario.replace(T=check_positive("T", T))
     check_positive("t_end", t_end)
     alpha = params.alpha if alpha is None else alpha
-    groups = [_group(controller, sigma, alpha, k_d, realisation)]
+    groups = [run_group(controller, sigma, alpha, k_d, realisation)]
     _warn_bounds(groups, params, scenario)
     return _warn_diverged(simulate_batch(groups, params=params, scenario=scenario, environment=environment,
                                          force=force, t_end=t_end, **options))
@@ -147,7 +166,7 @@ def compare_controllers(sigma=0.05, realisation="gl", environment="paper", force
     scenario = ContactScenario() if scenario is None else scenario
     check_positive("t_end", t_end)
     alpha = params.alpha if alpha is None else alpha
-    groups = [_group(c, sigma, alpha, k_d, realisation) for c in controllers]
+    groups = [run_group(c, sigma, alpha, k_d, realisation) for c in controllers]
     _warn_bounds(groups, params, scenario)
     return _warn_diverged(simulate_batch(groups, params=params, scenario=scenario, environment=environment,
                                          force=force, t_end=t_end, **options))
@@ -158,8 +177,8 @@ def kd_sweep(k_d_values=(50.0, 100.0, 250.0, DEFAULT_K_D, 1000.0, 2000.0), t_end
 
     By eq. 4 (ideal tracking, constant ``k_e``) the steady error is ``-k_d F_d / (k_d + k_e)``.
     """
-    kd = _as_batch("k_d", k_d_values, 0.0)
-    groups = [_group("io-ic", 0.0, 2.0, kd, realisation), _group("fo-ic", 0.0, 1.3, kd, realisation)]
+    kd = check_batch("k_d", k_d_values, lo=0.0, lo_open=False)
+    groups = [run_group("io-ic", 0.0, 2.0, kd, realisation), run_group("fo-ic", 0.0, 1.3, kd, realisation)]
     return simulate_batch(groups, t_end=t_end, **options)
 
 
@@ -172,10 +191,10 @@ def fig3_scenario(orders=(1.1, 1.3, 1.5, 1.7, 1.9), sigma=0.05, t_end=5.0, reali
         ``{"step": ContactResult, "slope": ..., "sine": ...}``; in each result the first
         ``len(orders)`` runs are FO-AIC (one per order), the last is IO-AIC.
     """
-    a = _as_batch("orders", orders)
+    a = check_batch("orders", orders)
     out = {}
     for f in ("step", "slope", "sine"):
-        groups = [_group("fo-aic", sigma, a, 0.0, realisation), _group("io-aic", sigma, 2.0, 0.0, realisation)]
+        groups = [run_group("fo-aic", sigma, a, 0.0, realisation), run_group("io-aic", sigma, 2.0, 0.0, realisation)]
         out[f] = simulate_batch(groups, force=f, t_end=t_end, **options)
     return out
 
@@ -191,7 +210,7 @@ def fig9_scenario(sigma=0.05, t_end=10.0, realisation="gl", k_d=DEFAULT_K_D, **o
     names = ("io-ic", "fuzzy-io-aic", "fo-ic", "fuzzy-fo-aic")
     out = {}
     for env in ("step", "ramp"):
-        groups = [_group(c, sigma, 1.3, k_d, realisation) for c in names]
+        groups = [run_group(c, sigma, 1.3, k_d, realisation) for c in names]
         out[env] = simulate_batch(groups, environment=env, t_end=t_end, **options)
     return out
 

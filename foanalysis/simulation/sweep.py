@@ -14,10 +14,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..bounds import sigma_bound_derived, sigma_bound_printed
-from ..errors import ParameterError, check_int, check_positive, check_real
+from ..errors import ParameterError, check_batch, check_positive, check_real
 from ..limits import check_simulation, gl_window
 from ..params import ContactScenario, ImpedanceParams
-from .api import _group
+from .api import run_group
 from .loop import simulate_batch
 
 __all__ = ["SweepResult", "sweep_stability", "SWEEP_PARAMS"]
@@ -118,16 +118,13 @@ def sweep_stability(param="sigma", values=None, controller="fo-aic", realisation
     check_positive("t_end", t_end)
     if values is None:
         values = np.linspace(0.0, 0.4, 41) if param == "sigma" else np.linspace(0.05, 0.95, 19)
-    values = np.atleast_1d(np.asarray(values, dtype=float)).ravel()
-    if values.size == 0 or not np.all(np.isfinite(values)):
+    if isinstance(values, (list, tuple)) and not values or getattr(values, "size", 1) == 0:
         raise ParameterError(f"values must be a non-empty list of finite numbers, got {values!r}")
     if param == "sigma":
-        if np.any(values < 0):
-            raise ParameterError(f"sigma must be in [0, inf), got {values[values < 0][0]:g}")
+        values = check_batch("sigma", values, lo=0.0, lo_open=False)
         s_arr, b_arr = values, np.full(values.size, beta)
     else:
-        if np.any((values <= 0) | (values >= 1)):
-            raise ParameterError(f"beta must be in (0, 1), got {values[(values <= 0) | (values >= 1)][0]:g}")
+        values = check_batch("beta", values, 0.0, 1.0)
         s_arr, b_arr = np.full(values.size, sigma), values
     for m in modes:
         if m not in ("ideal", "full"):
@@ -138,7 +135,7 @@ def sweep_stability(param="sigma", values=None, controller="fo-aic", realisation
                      memory=gl_window(n_steps, options.get("memory")),
                      label=f"points = {values.size} {param} values x {len(modes)} modes ({', '.join(modes)}) of "
                      f"t_end = {t_end:g} s at T = {sc.T:g} s ({n_steps + 1} samples each)")
-    group = _group(controller, s_arr, 1.0 + b_arr, 0.0, realisation)
+    group = run_group(controller, s_arr, 1.0 + b_arr, 0.0, realisation)
     out = {}
     for m in modes:
         ideal = m == "ideal"

@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import ParameterError
+from ..errors import ParameterError, check_array, interval_text
 
 __all__ = ["Param", "Output", "Analysis", "ANALYSES", "get_analysis", "register_analysis"]
 
@@ -44,18 +44,14 @@ class Param:
 
     @property
     def range_text(self):
-        return f"{'(' if self.lo_open else '['}{self.lo:g}, {self.hi:g}{')' if self.hi_open else ']'}"
+        return interval_text(self.lo, self.hi, self.lo_open, self.hi_open)
 
     def check(self, values, where):
         """Raise ParameterError naming the parameter, the first bad value and the range."""
-        arr = np.asarray(values, dtype=float)
-        bad = ~np.isfinite(arr)
-        bad |= (arr <= self.lo) if self.lo_open else (arr < self.lo)
-        bad |= (arr >= self.hi) if self.hi_open else (arr > self.hi)
-        if np.any(bad):
-            first = float(arr[bad].flat[0])
-            raise ParameterError(f"{self.name} must be in {self.range_text}, got {first:g} ({where})")
-        return arr
+        try:
+            return check_array(self.name, values, self.lo, self.hi, self.lo_open, self.hi_open)
+        except ParameterError as exc:
+            raise ParameterError(f"{exc} ({where})") from None
 
 
 @dataclass(frozen=True)
@@ -182,11 +178,11 @@ _METRICS = ("peak_N", "overshoot_N", "settling_time_s", "steady_state_error_N", 
 
 def _contact_compute(options, c):
     from ..params import ContactScenario
-    from ..simulation.api import _group
+    from ..simulation.api import run_group
     from ..simulation.loop import simulate_batch
 
     scenario = ContactScenario(T=options["T"])
-    groups = [_group(options["controller"], c["sigma"], c["alpha"], c["k_d"], options["realisation"])]
+    groups = [run_group(options["controller"], c["sigma"], c["alpha"], c["k_d"], options["realisation"])]
     # Every per-run value is passed as a column, swept or not, so a point's result does not depend
     # on which of its parameters happened to be swept.
     res = simulate_batch(groups, scenario=scenario, environment=options["environment"], force=options["force"],

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import ParameterError, check_int
+from ..errors import ParameterError, check_int, check_pair
 
 __all__ = ["Approximation", "approximate", "pseudo_rational_roots", "zpk_to_ss", "METHODS"]
 
@@ -370,7 +370,7 @@ def approximate(system, method="oustaloup", band=(1e-2, 1e3), order=5, b=10.0, d
     g = as_fotf(system)
     from ..fractional import check_band
 
-    wb, wh = check_band(band[0], band[1])
+    wb, wh = check_band(*check_pair("band", band))
     order = check_int("order", order, lo=1, hi=50)
     if g.den.has_delay:
         raise ParameterError(f"{g} has delays inside the loop: approximate the open loop (with pade=N) "

@@ -222,7 +222,10 @@ class FOTF:
         """
         import numpy as np
 
-        arr = np.asarray(s, dtype=complex)
+        try:
+            arr = np.asarray(s, dtype=complex)
+        except (TypeError, ValueError):
+            raise ParameterError(f"s must be complex numbers, got {s!r}") from None
         out = _evaluate(self._num, self._den, arr)
         return complex(out) if arr.ndim == 0 else out
 

@@ -6,7 +6,7 @@ low-frequency asymptote ``arg(c_N / c_D) + (a_N - a_D) pi/2`` of the lowest-orde
 """
 import math
 
-from ..errors import ParameterError
+from ..errors import ParameterError, check_array
 
 __all__ = ["check_omega", "continuous_phase", "default_range", "OMEGA_RANGE"]
 
@@ -17,20 +17,11 @@ def check_omega(omega, name="omega"):
     """Frequencies as a 1-D float array, finite, > 0 and inside :data:`OMEGA_RANGE`."""
     import numpy as np
 
-    try:
-        w = np.asarray(omega, dtype=float).ravel()
-    except (TypeError, ValueError):
-        raise ParameterError(f"{name} must be real frequencies in rad/s, got {omega!r}") from None
+    w = np.ravel(check_array(name, omega, lo=0, why="rad/s"))
     if w.size == 0:
         raise ParameterError(f"{name} must hold at least one frequency")
-    bad = ~np.isfinite(w) | (w <= 0)
-    if bad.any():
-        raise ParameterError(f"{name} must be finite frequencies in (0, inf) rad/s, got {w[bad][:3].tolist()}")
-    out = (w < OMEGA_RANGE[0]) | (w > OMEGA_RANGE[1])
-    if out.any():
-        raise ParameterError(f"{name} must be in [{OMEGA_RANGE[0]:g}, {OMEGA_RANGE[1]:g}] rad/s, "
-                             f"got {w[out][:3].tolist()}")
-    return w
+    # beyond this w^alpha and the filter products leave double precision (NaN, not numbers)
+    return check_array(name, w, *OMEGA_RANGE, lo_open=False, hi_open=False, why="rad/s")
 
 
 def _low_asymptote_phase(g):
@@ -108,7 +99,7 @@ def default_range(g, decades=3.0):
     hold (below every corner, above every corner).
     """
     if g.is_zero:
-        from ..errors import ParameterError
+        from ..errors import ParameterError, check_array
 
         raise ParameterError("the zero system has no corner frequencies to choose a range from; give the "
                              "frequency range (--omega-range)")

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import ParameterError
+from ..errors import ParameterError, check_array
 
 __all__ = ["SystemTimeResponse", "system_response"]
 
@@ -189,10 +189,7 @@ def _stepped(g, t, kind, u, method):
     """Grunwald-Letnikov or Lubich time stepping on a uniform grid (delays as exact shifts)."""
     from ..fotime import forced_response
 
-    try:
-        t = np.asarray(t, dtype=float)
-    except (TypeError, ValueError):
-        raise ParameterError(f"t must be an array of times in s, got {t!r}") from None
+    t = check_array("t", t)
     if t.ndim != 1 or t.size < 2:
         raise ParameterError(f"t must be a 1-D array of at least 2 times, got shape {t.shape}")
     dt = float(t[1] - t[0])
@@ -215,7 +212,7 @@ def _stepped(g, t, kind, u, method):
         u = np.ones(t.size)
     elif u is None:
         raise ParameterError("forced_response needs the input samples u")
-    u = np.asarray(u, dtype=float)
+    u = check_array("u", u)
     den = g.den.to_fopoly()
     y = np.zeros(t.size)
     _check_grid(t, u)  # uniform, from 0, finite, bounded: for every method
