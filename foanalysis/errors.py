@@ -257,6 +257,7 @@ def check_array(name, value, lo=None, hi=None, lo_open=True, hi_open=True, why="
         arr = arr.real
     if arr.dtype.kind not in "iuf":
         shown = arr.ravel()[0] if arr.size else value
+        shown = shown.item() if isinstance(shown, np.generic) else shown  # repr as typed: 'a', not np.str_('a')
         raise ParameterError(f"{name} must be {what}, got {shown!r} ({arr.dtype})")
     arr = arr.astype(float, copy=False)
     if ndim is not None and arr.ndim != ndim:
@@ -317,7 +318,7 @@ def broadcast_shape(**arrays):
     try:
         return np.broadcast_shapes(*shapes.values())
     except ValueError:
-        arrays_only = {n: sh for n, sh in shapes.items() if sh}  # scalars broadcast with anything
+        arrays_only = {n: sh for n, sh in shapes.items() if any(d != 1 for d in sh)}  # size 1 fits any shape
         listed = ", ".join(f"{n} {sh}" for n, sh in arrays_only.items())
         raise ParameterError(f"{', '.join(arrays_only)} must have shapes that broadcast together, "
                              f"got {listed}") from None

@@ -267,3 +267,45 @@ def test_eq7_is_not_the_image_of_eq11():
     st = derivation_step("7")
     assert zero(sp.cancel(st.derived - image))
     assert not zero(sp.cancel(st.derived - st.printed.subs(sp.Symbol("b"), b_d)))
+
+
+# ---------------------------------------------------------------- runtime checks survive python -O
+def _break_derived_rows(monkeypatch):
+    """Plant an error in the stored readable Routh rows that eq. 18 checks against the computation."""
+    from foanalysis.derivation import chain
+
+    rows = [list(r) for r in chain.DERIVED_ROWS]
+    rows[2][0] = rows[2][0] + 1  # the s^1 entry, off by one
+    monkeypatch.setattr(chain, "DERIVED_ROWS", rows)
+    return chain
+
+
+def test_a_failed_derivation_check_raises_instead_of_asserting(monkeypatch):
+    from foanalysis.errors import ConsistencyError
+
+    chain = _break_derived_rows(monkeypatch)
+    with pytest.raises(ConsistencyError, match="DERIVED_ROWS equal the Routh table of the corrected eq. 17"):
+        chain.chain_steps()  # uncached: eq. 18 reaches the check
+
+
+def test_the_check_is_kept_under_python_O():
+    import subprocess
+    import sys
+
+    code = ("import foanalysis.derivation.chain as c\n"
+            "c.DERIVED_ROWS = [list(r) for r in c.DERIVED_ROWS]; c.DERIVED_ROWS[2][0] += 1\n"
+            "try:\n    c.derived_routh_rows()\nexcept Exception as e:\n    print(type(e).__name__)\n")
+    out = subprocess.run([sys.executable, "-O", "-c", code], capture_output=True, text=True, timeout=120)
+    assert out.stdout.strip() == "ConsistencyError", out.stderr
+
+
+def test_the_cli_shows_a_failed_check_as_an_internal_error_with_its_traceback(monkeypatch, capsys):
+    import foanalysis.derivation
+    from foanalysis.cli import main
+
+    chain = _break_derived_rows(monkeypatch)
+    monkeypatch.setattr(foanalysis.derivation, "derivation_result", lambda: chain.derived_routh_rows())
+    assert main(["derive"]) == 1
+    err = capsys.readouterr().err
+    assert "Traceback" in err and "ConsistencyError: internal check failed: DERIVED_ROWS" in err
+    assert "internal error (a bug, not your input)" in err.splitlines()[-1]
