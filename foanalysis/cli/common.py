@@ -1,34 +1,11 @@
 """Helpers shared by the CLI jobs: JSON output, stderr messages, list parsing, shared options."""
 import json
-import math
 import sys
+
+from ..jsonable import to_jsonable  # re-exported: it lived here first
 
 __all__ = ["emit_json", "info", "save_figure", "parse_float_list", "add_impedance_options", "to_jsonable", "check_output_path",
            "check_output_folder"]
-
-
-def to_jsonable(obj):
-    """Convert numpy arrays/scalars (and NaN/inf -> None) into plain JSON values."""
-    try:
-        import numpy as np
-    except ImportError:  # pragma: no cover
-        np = None
-    if isinstance(obj, dict):
-        return {str(k): to_jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [to_jsonable(v) for v in obj]
-    if np is not None:
-        if isinstance(obj, np.ndarray):
-            return to_jsonable(obj.tolist())
-        if isinstance(obj, np.bool_):
-            return bool(obj)
-        if isinstance(obj, np.integer):
-            return int(obj)
-        if isinstance(obj, np.floating):
-            obj = float(obj)
-    if isinstance(obj, float):
-        return obj if math.isfinite(obj) else None
-    return obj
 
 
 def emit_json(obj):

@@ -231,7 +231,7 @@ def build_report(out="reports", quick=False, progress=None, sections=None, jobs=
             "sections": {s.key: s.numbers for s in built},
             "claims": [c for s in built for c in s.claims],
         }
-        from ..cli.common import to_jsonable
+        from ..jsonable import to_jsonable
 
         with open(os.path.join(tmp, "numbers.json"), "w") as fh:
             json.dump(to_jsonable(numbers), fh, indent=1, sort_keys=False, allow_nan=False)
