@@ -2,7 +2,13 @@
 
 Every bad value raises an error that names the parameter, the value and the allowed
 range, so that the CLI can print it as one line (exit code 2).  Legal but unstable
-settings emit :class:`StabilityWarning` and still run.
+settings emit :class:`StabilityWarning` and still run.  A failed internal check raises
+:class:`ConsistencyError` (a bug: the CLI shows its traceback).
+
+This is the one module that validates values: scalars (``check_real``, ``check_range``,
+``check_int``), arrays (``check_array``), pairs (``check_pair``) and parameter batches
+(``check_batch``, ``broadcast_shape``, ``broadcast_batches``); the other modules call it, so
+a scalar and an array with the same bad element get the same message.
 """
 import math
 import numbers
@@ -225,7 +231,8 @@ def check_array(name, value, lo=None, hi=None, lo_open=True, hi_open=True, why="
     Returns
     -------
     numpy.ndarray
-        The values as floats (a new array only where a conversion was needed).
+        The values as floats; a float array given is returned itself, not copied (grids
+        can be large), so callers do not write into it.
 
     Raises
     ------

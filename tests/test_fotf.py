@@ -541,6 +541,12 @@ def test_zero_denominator_refused():
         fotf("1/(s - s)")
 
 
+@pytest.mark.parametrize("s", ["x", ["a", "b"], [1j, [2j, 3j]], {}])
+def test_evaluation_at_non_numbers_is_a_parameter_error(s):
+    with pytest.raises(ParameterError, match="s must be complex numbers, got"):
+        fotf("1/(s+1)")(s)
+
+
 @pytest.mark.parametrize("bad", [math.nan, math.inf, -math.inf])
 def test_nan_inf_coefficients_refused(bad):
     G = fotf("1/(s+1)")

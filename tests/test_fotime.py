@@ -203,6 +203,20 @@ def test_bad_time_arguments(kwargs, match):
         step_response("1", "s + 1", **kwargs)
 
 
+@pytest.mark.parametrize("u, match", [
+    ("x", r"u must be a real number, got 'x'"),
+    (["a"] * 11, r"u must be an array of real numbers, got 'a'"),
+    ([1.0, [2.0, 3.0]] + [0.0] * 9, r"u must be an array of real numbers, got \[1.0, \[2.0, 3.0\]"),
+    ([1j] * 11, r"u must be real numbers, got complex values"),
+])
+def test_non_numeric_inputs_are_parameter_errors(u, match):
+    # these reached numpy as a bare ValueError/TypeError before the one validator family
+    from foanalysis.fotime import forced_response
+
+    with pytest.raises(ParameterError, match=match):
+        forced_response("1", "s^1.3 + 1", np.linspace(0, 1, 11), u)
+
+
 def test_bad_systems():
     with pytest.raises(ParameterError, match="proper"):
         step_response("s^2", "s + 1", 1, 0.1)

@@ -118,7 +118,7 @@ def sweep_stability(param="sigma", values=None, controller="fo-aic", realisation
     check_positive("t_end", t_end)
     if values is None:
         values = np.linspace(0.0, 0.4, 41) if param == "sigma" else np.linspace(0.05, 0.95, 19)
-    if isinstance(values, (list, tuple)) and not values or getattr(values, "size", 1) == 0:
+    if (isinstance(values, (list, tuple)) and not values) or getattr(values, "size", 1) == 0:
         raise ParameterError(f"values must be a non-empty list of finite numbers, got {values!r}")
     if param == "sigma":
         values = check_batch("sigma", values, lo=0.0, lo_open=False)

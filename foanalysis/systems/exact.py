@@ -25,9 +25,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import ParameterError
+from ..errors import ParameterError, check_array
 
-__all__ = ["exact_response", "PoleCircle"]
+__all__ = ["exact_response", "PoleCircle", "check_times"]
 
 _A, _MU, _H = 1.3, 2.0, 1.3
 _N, _N_CHECK = 32, 20
@@ -282,6 +282,20 @@ def _initial_value(g, kind):
     return math.copysign(math.inf, cn / cd)  # impulse of relative degree < 1: t^(r-1) singular at 0
 
 
+def check_times(t):
+    """Times of an exact response: a non-empty 1-D array of finite times >= 0 s.
+
+    Raises
+    ------
+    ParameterError
+        Naming ``t``, the first bad time or the wrong shape.
+    """
+    t = check_array("t", t, lo=0, lo_open=False, why="s", ndim=1)
+    if t.size == 0:
+        raise ParameterError("t must be a non-empty 1-D array of times, got shape (0,)")
+    return t
+
+
 def exact_response(g, t, kind="step"):
     """Exact step or impulse response of ``g`` at times ``t`` (any order, not necessarily uniform).
 
@@ -303,14 +317,7 @@ def exact_response(g, t, kind="step"):
         Delays in the denominator, roots beyond the Matignon degree limit, improper systems,
         bad times.
     """
-    try:
-        t = np.asarray(t, dtype=float)
-    except (TypeError, ValueError):
-        raise ParameterError(f"t must be an array of times in s, got {t!r}") from None
-    if t.ndim != 1 or t.size == 0:
-        raise ParameterError(f"t must be a non-empty 1-D array of times, got shape {t.shape}")
-    if not np.all(np.isfinite(t)) or np.any(t < 0):
-        raise ParameterError("t must hold finite times >= 0 s")
+    t = check_times(t)
     if g.den.has_delay:
         raise ParameterError(f"exact responses of {g} are not supported: its denominator carries delays")
     if g.relative_degree < 0:

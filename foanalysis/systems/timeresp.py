@@ -288,17 +288,15 @@ EXACT_SCHEME = ("exact: inverse Laplace transform, poles on the principal sheet 
 
 
 def _exact(g, t, kind, u=None):
-    from .exact import exact_response
+    from .exact import check_times, exact_response
 
     if kind == "forced":
         # the free response (u = 0, initial conditions only) is exact; other inputs are convolutions
-        zero = u is not None and np.shape(u) == np.shape(t) and not np.any(np.asarray(u, dtype=float))
+        zero = u is not None and np.shape(u) == np.shape(t) and not np.any(check_array("u", u))
         if not zero:
             raise ParameterError("method='exact' gives step and impulse responses and the free response (u = 0 "
                                  "with ic=); for an arbitrary input use method='fast' or 'lubich2'/'lubich3'")
-        t = np.asarray(t, dtype=float)
-        if t.ndim != 1 or t.size == 0 or not np.all(np.isfinite(t)) or np.any(t < 0):
-            raise ParameterError("t must be a non-empty 1-D array of finite times >= 0 s")
+        t = check_times(t)
         return SystemTimeResponse(t, np.zeros(t.size), np.zeros(t.size), g, kind, "exact", EXACT_SCHEME,
                                   np.zeros(t.size))
     y, err = exact_response(g, t, kind)
