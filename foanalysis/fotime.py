@@ -44,8 +44,8 @@ from dataclasses import dataclass
 from .errors import ParameterError, ParseError, StabilityWarning, check_array, check_int, check_positive
 from .fopoly import FOPoly, parse_fo_poly
 
-__all__ = ["MAX_SAMPLES", "causal_convolve", "check_time", "FOTimeResponse", "step_response", "forced_response", "gl_system_sequence",
-           "series_inverse", "toeplitz_solve"]
+__all__ = ["MAX_SAMPLES", "causal_convolve", "check_time", "check_time_grid", "FOTimeResponse", "step_response",
+           "forced_response", "gl_system_sequence", "series_inverse", "toeplitz_solve"]
 
 MAX_SAMPLES = 20_000_000
 _MAX_SAMPLES = MAX_SAMPLES  # the name other modules used before it was public
@@ -310,6 +310,37 @@ def _solve(nump, denp, u, dt, method):
     return y
 
 
+def check_time_grid(t, u):
+    """Times and input samples of a time-stepped response, as float arrays.
+
+    ``t`` must be 1-D, uniformly spaced from 0, with 2 to :data:`MAX_SAMPLES` samples; ``u`` finite,
+    with the shape of ``t``.
+
+    Returns
+    -------
+    (numpy.ndarray, numpy.ndarray)
+        ``t`` and ``u``.
+
+    Raises
+    ------
+    ParameterError
+        Naming ``t`` or ``u`` and what is wrong.
+    """
+    import numpy as np
+
+    t, u = check_array("t", t), check_array("u", u)
+    if t.ndim != 1 or t.size < 2:
+        raise ParameterError(f"t must be a 1-D array of at least 2 times, got shape {t.shape}")
+    if t.size > MAX_SAMPLES:
+        raise ParameterError(f"t must have at most {MAX_SAMPLES} samples, got {t.size}")
+    if u.shape != t.shape:
+        raise ParameterError(f"u must have the shape of t {t.shape}, got {u.shape}")
+    dt = float(t[1] - t[0])
+    if t[0] != 0.0 or dt <= 0 or np.max(np.abs(np.diff(t) - dt)) > 1e-9 * max(dt, abs(t[-1])):
+        raise ParameterError("t must be uniformly spaced, increasing and start at 0")
+    return t, u
+
+
 def forced_response(num, den, t, u, method="fast"):
     """Response of ``num(s)/den(s)`` to samples ``u`` on a uniform grid ``t`` (zero ICs).
 
@@ -344,19 +375,8 @@ def forced_response(num, den, t, u, method="fast"):
     import numpy as np
 
     nump, denp = _check_system(num, den)
-    t = check_array("t", t)
-    u = check_array("u", u)
-    if t.ndim != 1 or t.size < 2:
-        raise ParameterError(f"t must be a 1-D array of at least 2 times, got shape {t.shape}")
-    if u.shape != t.shape:
-        raise ParameterError(f"u must have the shape of t {t.shape}, got {u.shape}")
-    if not (np.all(np.isfinite(t)) and np.all(np.isfinite(u))):
-        raise ParameterError("t and u must be finite, got NaN or inf")
-    if t.size > _MAX_SAMPLES:
-        raise ParameterError(f"t must have at most {_MAX_SAMPLES} samples, got {t.size}")
+    t, u = check_time_grid(t, u)
     dt = float(t[1] - t[0])
-    if t[0] != 0.0 or dt <= 0 or np.max(np.abs(np.diff(t) - dt)) > 1e-9 * max(dt, abs(t[-1])):
-        raise ParameterError("t must be uniformly spaced, increasing and start at 0")
     with np.errstate(all="ignore"):
         y = _solve(nump, denp, u, dt, method)  # first: its errors (dt, overflow) come before any warning
     _warn_if_unstable(denp)

@@ -187,7 +187,7 @@ def _ic_system(g, ic, form="caputo"):
 
 def _stepped(g, t, kind, u, method):
     """Grunwald-Letnikov or Lubich time stepping on a uniform grid (delays as exact shifts)."""
-    from ..fotime import forced_response
+    from ..fotime import check_time_grid, forced_response
 
     t = check_array("t", t)
     if t.ndim != 1 or t.size < 2:
@@ -212,10 +212,9 @@ def _stepped(g, t, kind, u, method):
         u = np.ones(t.size)
     elif u is None:
         raise ParameterError("forced_response needs the input samples u")
-    u = check_array("u", u)
     den = g.den.to_fopoly()
     y = np.zeros(t.size)
-    _check_grid(t, u)  # uniform, from 0, finite, bounded: for every method
+    t, u = check_time_grid(t, u)  # uniform, from 0, finite, bounded: for every method
     if lubich:
         _warn_unstable(g, kind)  # (the GL path warns inside fotime.forced_response)
     if g.is_zero:
@@ -244,20 +243,6 @@ def _stepped(g, t, kind, u, method):
         raise ParameterError(f"the {kind} response of {g} overflows on this grid (the system is unstable and "
                              "grows beyond the float range): shorten t")
     return SystemTimeResponse(t, y, u, g, kind, method, SCHEMES[method])
-
-
-def _check_grid(t, u):
-    from ..fotime import MAX_SAMPLES as _MAX_SAMPLES
-
-    if t.size > _MAX_SAMPLES:
-        raise ParameterError(f"t must have at most {_MAX_SAMPLES} samples, got {t.size}")
-    if u.shape != t.shape:
-        raise ParameterError(f"u must have the shape of t {t.shape}, got {u.shape}")
-    if not (np.all(np.isfinite(t)) and np.all(np.isfinite(u))):
-        raise ParameterError("t and u must be finite, got NaN or inf")
-    dt = float(t[1] - t[0])
-    if t[0] != 0.0 or dt <= 0 or np.max(np.abs(np.diff(t) - dt)) > 1e-9 * max(dt, abs(t[-1])):
-        raise ParameterError("t must be uniformly spaced, increasing and start at 0")
 
 
 def _fotf(num, den):
