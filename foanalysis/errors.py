@@ -24,6 +24,7 @@ __all__ = [
     "check_positive",
     "check_range",
     "check_int",
+    "check_fraction",
     "check_real_array",
     "check_array",
     "check_pair",
@@ -172,6 +173,39 @@ def check_int(name, value, lo=None, hi=None):
         hi_s = "inf" if hi is None else str(hi)
         raise ParameterError(f"{name} must be an integer in [{lo_s}, {hi_s}], got {value}")
     return value
+
+
+def check_fraction(name, value, lo=None, hi=None):
+    """Return a finite real number as an exact :class:`~fractions.Fraction`, optionally in ``[lo, hi]``.
+
+    Strings, ``Fraction`` and ``int`` are taken exactly; a float by its shortest decimal text
+    (``repr``), i.e. as the user typed it (``1.798 -> 899/500``), not by its binary expansion.
+    For the exact orders and delays of FO systems.
+
+    Raises
+    ------
+    ParameterError
+        If ``value`` is not a finite real number, or lies outside ``[lo, hi]``.
+
+    Examples
+    --------
+    >>> check_fraction("order", 1.798), check_fraction("delay", "0.3")
+    (Fraction(899, 500), Fraction(3, 10))
+    """
+    from fractions import Fraction
+
+    if isinstance(value, bool):
+        raise ParameterError(f"{name} must be a real number, got {value!r}")
+    if isinstance(value, numbers.Real) and not isinstance(value, (Fraction, numbers.Integral)):
+        value = repr(check_real(name, value))  # "finite" said here, the shortest text kept
+    try:
+        frac = Fraction(value.strip() if isinstance(value, str) else value)
+    except (TypeError, ValueError, ZeroDivisionError):
+        raise ParameterError(f"{name} must be a finite real number, got {value!r}") from None
+    if (lo is not None and frac < lo) or (hi is not None and frac > hi):
+        bounds = (None if b is None else float(b) for b in (lo, hi))
+        raise ParameterError(f"{name} must be in {interval_text(*bounds, False, False)}, got {float(frac):g}")
+    return frac
 
 
 def check_pair(name, value):

@@ -25,7 +25,7 @@ import sys
 from dataclasses import dataclass
 from fractions import Fraction
 
-from .errors import ParameterError, ParseError
+from .errors import ParameterError, ParseError, check_fraction
 
 __all__ = ["FOPoly", "parse_fo_poly", "exact_order", "fraction_gcd"]
 
@@ -50,24 +50,7 @@ def exact_order(value, name="order"):
     ParameterError
         If the value is not a finite real number in ``[0, 1000]``.
     """
-    if isinstance(value, bool):
-        raise ParameterError(f"{name} must be a real number, got {value!r}")
-    try:
-        if isinstance(value, (Fraction, numbers.Integral)):
-            frac = Fraction(value)
-        elif isinstance(value, str):
-            frac = Fraction(value.strip())
-        elif isinstance(value, numbers.Real):
-            if not math.isfinite(float(value)):
-                raise ParameterError(f"{name} must be finite, got {value}")
-            frac = Fraction(repr(float(value)))
-        else:
-            raise TypeError
-    except (TypeError, ValueError, ZeroDivisionError):
-        raise ParameterError(f"{name} must be a finite real number, got {value!r}") from None
-    if frac < 0 or frac > _MAX_ORDER:
-        raise ParameterError(f"{name} must be in [0, {_MAX_ORDER}], got {float(frac):g}")
-    return frac
+    return check_fraction(name, value, 0, _MAX_ORDER)
 
 
 def fraction_gcd(values):

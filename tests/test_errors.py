@@ -44,8 +44,11 @@ import numpy as np  # noqa: E402
 from hypothesis import given, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
 
+from fractions import Fraction  # noqa: E402
+
 from foanalysis.errors import (ConsistencyError, FOAnalysisError, broadcast_batches, broadcast_shape,  # noqa: E402
-                               check_array, check_batch, check_pair, check_real_array, interval_text, require)
+                               check_array, check_batch, check_fraction, check_pair, check_real_array, interval_text,
+                               require)
 
 ENDS = st.sampled_from([None, -1.0, 0.0, 0.5, 2.0])
 
@@ -170,3 +173,22 @@ def test_to_jsonable_moved_below_the_cli_and_is_still_importable_there():
     assert from_cli is to_jsonable
     assert to_jsonable({"a": np.array([1.0, np.inf]), 3: np.int64(2), "b": np.bool_(True)}) == \
         {"a": [1.0, None], "3": 2, "b": True}
+
+
+@pytest.mark.parametrize("value, expected", [
+    (1.798, Fraction(899, 500)), (0.1, Fraction(1, 10)), (" 2.2 ", Fraction(11, 5)), (Fraction(1, 3), Fraction(1, 3)),
+    (np.int64(3), Fraction(3)), (np.float64(0.3), Fraction(3, 10)), ("1/3", Fraction(1, 3)),
+])
+def test_check_fraction_takes_numbers_as_typed(value, expected):
+    # oracle: the exact decimal the user wrote, not the binary float (0.1 != 3602879701896397/2^55)
+    assert check_fraction("order", value) == expected
+
+
+@pytest.mark.parametrize("value, match", [
+    (math.nan, "order must be finite, got nan"), (True, "order must be a real number, got True"),
+    ("abc", "order must be a finite real number, got 'abc'"), (None, "order must be a finite real number"),
+    (1e4, r"order must be in \[0, 1000\], got 10000"), (-0.5, r"order must be in \[0, 1000\], got -0.5"),
+])
+def test_check_fraction_refuses(value, match):
+    with pytest.raises(ParameterError, match=match):
+        check_fraction("order", value, 0, 1000)

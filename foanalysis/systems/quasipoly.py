@@ -14,7 +14,7 @@ import numbers
 from dataclasses import dataclass
 from fractions import Fraction
 
-from ..errors import ParameterError
+from ..errors import ParameterError, check_fraction
 from ..fopoly import FOPoly, number_text as _num, order_text as _order_text
 
 __all__ = ["QuasiPoly", "exact_value"]
@@ -25,22 +25,11 @@ MAX_DELAY = Fraction(10**6)  # s
 
 
 def exact_value(value, name):
-    """A finite real number as an exact :class:`~fractions.Fraction` (floats by their shortest text)."""
-    if isinstance(value, bool):
-        raise ParameterError(f"{name} must be a real number, got {value!r}")
-    try:
-        if isinstance(value, (Fraction, numbers.Integral)):
-            return Fraction(value)
-        if isinstance(value, str):
-            return Fraction(value.strip())
-        if isinstance(value, numbers.Real):
-            v = float(value)
-            if not math.isfinite(v):
-                raise ParameterError(f"{name} must be finite, got {v}")
-            return Fraction(repr(v))
-    except (TypeError, ValueError, ZeroDivisionError):
-        pass
-    raise ParameterError(f"{name} must be a finite real number, got {value!r}")
+    """A finite real number as an exact :class:`~fractions.Fraction` (floats by their shortest text).
+
+    :func:`foanalysis.errors.check_fraction` with the arguments in this module's order.
+    """
+    return check_fraction(name, value)
 
 
 def _coefficient(value, where):
