@@ -19,13 +19,12 @@ Syntax
 Errors raise :class:`~foanalysis.errors.ParseError` giving the 1-based character position.
 """
 import math
-import numbers
 import re
 import sys
 from dataclasses import dataclass
 from fractions import Fraction
 
-from .errors import ParameterError, ParseError, check_fraction
+from .errors import ParameterError, ParseError, check_fraction, check_real
 
 __all__ = ["FOPoly", "parse_fo_poly", "exact_order", "fraction_gcd"]
 
@@ -96,11 +95,7 @@ class FOPoly:
                 raise ParameterError(f"terms must be (order, coefficient) pairs, got {pair!r}")
         for order, coef in pairs:
             o = exact_order(order)
-            if isinstance(coef, bool) or not isinstance(coef, numbers.Real):
-                raise ParameterError(f"coefficient of s^{o} must be a real number, got {coef!r}")
-            c = float(coef)
-            if not math.isfinite(c):
-                raise ParameterError(f"coefficient of s^{o} must be finite, got {c}")
+            c = check_real(f"coefficient of s^{o}", coef)
             merged[o] = merged.get(o, 0.0) + c
         terms = tuple((o, c) for o, c in sorted(merged.items(), reverse=True) if c != 0.0)
         if not terms:

@@ -9,12 +9,10 @@ collect exactly and the commensurate base order is an exact gcd; coefficients ar
 Orders may be negative inside a quasi-polynomial (``1 + 2 s^-0.5``); :class:`~foanalysis.systems.FOTF`
 cancels the common power of ``s`` so that every stored order is ``>= 0``.
 """
-import math
-import numbers
 from dataclasses import dataclass
 from fractions import Fraction
 
-from ..errors import ParameterError, check_fraction
+from ..errors import ParameterError, check_fraction, check_real
 from ..fopoly import FOPoly, number_text as _num, order_text as _order_text
 
 __all__ = ["QuasiPoly", "exact_value"]
@@ -30,15 +28,6 @@ def exact_value(value, name):
     :func:`foanalysis.errors.check_fraction` with the arguments in this module's order.
     """
     return check_fraction(name, value)
-
-
-def _coefficient(value, where):
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise ParameterError(f"coefficient of {where} must be a real number, got {value!r}")
-    c = float(value)
-    if not math.isfinite(c):
-        raise ParameterError(f"coefficient of {where} must be finite, got {c}")
-    return c
 
 
 @dataclass(frozen=True)
@@ -75,7 +64,7 @@ class QuasiPoly:
             if L > MAX_DELAY:
                 # beyond this the phase w L of any frequency of interest leaves double precision
                 raise ParameterError(f"delay must be in [0, {float(MAX_DELAY):g}] s, got {float(L):g}")
-            c = _coefficient(coef, f"s^{a}")
+            c = check_real(f"coefficient of s^{a}", coef)
             merged[(a, L)] = merged.get((a, L), 0.0) + c
         terms = tuple((a, L, c) for (a, L), c in sorted(merged.items(), key=lambda k: (-k[0][0], k[0][1]))
                       if c != 0.0)
