@@ -39,6 +39,15 @@ def check_loop_params(beta, T, m_d, b_d, k_e=None):
     ``beta`` in (0, 1), ``T``, ``m_d``, ``b_d`` and ``k_e`` (when given) finite and > 0; scalars
     or arrays.  Shared by the bounds here and :func:`foanalysis.stability.validate_model_args`.
 
+    Parameters
+    ----------
+    beta : float or array_like
+        ``alpha - 1`` (eq. 9), in (0, 1).
+    T, m_d, b_d : float or array_like
+        Sample period (s), desired mass and damping, > 0.
+    k_e : float or array_like, optional
+        Environment stiffness (N/m), > 0.
+
     Returns
     -------
     list of numpy.ndarray

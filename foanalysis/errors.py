@@ -127,6 +127,17 @@ def check_positive(name, value, allow_zero=False):
 def interval_text(lo, hi, lo_open=True, hi_open=True):
     """``(lo, hi]``-style text of an interval, as the messages write it; ``None`` is an open infinite end.
 
+    Parameters
+    ----------
+    lo, hi : float or None
+        The ends.
+    lo_open, hi_open : bool
+        Whether each end is excluded.
+
+    Returns
+    -------
+    str
+
     Examples
     --------
     >>> interval_text(0, None, lo_open=False), interval_text(1, 2, hi_open=False)
@@ -182,6 +193,19 @@ def check_fraction(name, value, lo=None, hi=None):
     (``repr``), i.e. as the user typed it (``1.798 -> 899/500``), not by its binary expansion.
     For the exact orders and delays of FO systems.
 
+    Parameters
+    ----------
+    name : str
+        Parameter name used in the message.
+    value : float, int, str or Fraction
+        The number.
+    lo, hi : Fraction or float, optional
+        Closed bounds.
+
+    Returns
+    -------
+    fractions.Fraction
+
     Raises
     ------
     ParameterError
@@ -213,6 +237,18 @@ def check_pair(name, value):
 
     Only the shape is checked here; each caller checks the two numbers (their range, their order)
     with its own message.
+
+    Parameters
+    ----------
+    name : str
+        Parameter name used in the message.
+    value : sequence
+        The pair.
+
+    Returns
+    -------
+    tuple
+        ``(value[0], value[1])``, unconverted.
 
     Raises
     ------
@@ -315,8 +351,22 @@ def check_array(name, value, lo=None, hi=None, lo_open=True, hi_open=True, why="
 def check_batch(name, value, lo=None, hi=None, lo_open=True, hi_open=True, why=""):
     """A parameter batch: a number or a non-empty list of numbers as a 1-D float array.
 
-    Checked as by :func:`check_array` (same arguments); a scalar becomes a batch of one.
-    Combine several batches with :func:`broadcast_batches`.
+    Checked as by :func:`check_array`; a scalar becomes a batch of one.  Combine several
+    batches with :func:`broadcast_batches`.
+
+    Parameters
+    ----------
+    name : str
+        Parameter name used in the message.
+    value : float or array_like
+        The batch.
+    lo, hi, lo_open, hi_open, why
+        The interval, as in :func:`check_array`.
+
+    Returns
+    -------
+    numpy.ndarray
+        1-D float array.
 
     Raises
     ------
@@ -338,6 +388,15 @@ def check_batch(name, value, lo=None, hi=None, lo_open=True, hi_open=True, why="
 
 def broadcast_shape(**arrays):
     """The shape that named arrays broadcast to; the error names them and their shapes.
+
+    Parameters
+    ----------
+    **arrays : array_like
+        The arrays (already checked), by parameter name.
+
+    Returns
+    -------
+    tuple of int
 
     Raises
     ------
@@ -367,6 +426,11 @@ def broadcast_shape(**arrays):
 
 def broadcast_batches(**arrays):
     """Broadcast named, already checked arrays to one shape (see :func:`broadcast_shape`).
+
+    Parameters
+    ----------
+    **arrays : array_like
+        The arrays, by parameter name.
 
     Returns
     -------

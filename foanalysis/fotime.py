@@ -313,8 +313,12 @@ def _solve(nump, denp, u, dt, method):
 def check_time_grid(t, u):
     """Times and input samples of a time-stepped response, as float arrays.
 
-    ``t`` must be 1-D, uniformly spaced from 0, with 2 to :data:`MAX_SAMPLES` samples; ``u`` finite,
-    with the shape of ``t``.
+    Parameters
+    ----------
+    t : array_like
+        Times in s: 1-D, uniformly spaced from 0, 2 to :data:`MAX_SAMPLES` samples.
+    u : array_like
+        Input samples, finite, with the shape of ``t``.
 
     Returns
     -------

@@ -268,7 +268,16 @@ def _span(v):
 
 
 def as_output(arr):
-    """A 0-d result as a Python float, any other as the array (what the public functions return)."""
+    """A 0-d result as a Python float, any other as the array (what the public functions return).
+
+    Parameters
+    ----------
+    arr : array_like
+
+    Returns
+    -------
+    float or numpy.ndarray
+    """
     arr = np.asarray(arr)
     return float(arr) if arr.ndim == 0 else arr
 

@@ -157,7 +157,21 @@ def _progress_printer(stream):
 
 
 def build_section(name, folder, quick):
-    """Build one section in a worker process (progress lines go to that process's stderr)."""
+    """Build one section in a worker process (progress lines go to that process's stderr).
+
+    Parameters
+    ----------
+    name : str
+        Module name of the section in :mod:`foanalysis.report`.
+    folder : str
+        Folder the section writes its figures to.
+    quick : bool
+        Coarse grids and shorter runs.
+
+    Returns
+    -------
+    Section
+    """
     import importlib
 
     import matplotlib

@@ -285,6 +285,15 @@ def _initial_value(g, kind):
 def check_times(t):
     """Times of an exact response: a non-empty 1-D array of finite times >= 0 s.
 
+    Parameters
+    ----------
+    t : array_like
+        Times in s.
+
+    Returns
+    -------
+    numpy.ndarray
+
     Raises
     ------
     ParameterError
