@@ -7,7 +7,7 @@ import tempfile
 import time
 from dataclasses import dataclass, field
 
-from .manifest import (MANIFEST, OLD_PREFIX, TMP_PREFIX, _MARKER as _MARKER_NAME, check_destination,
+from .manifest import (MANIFEST, OLD_PREFIX, TMP_PREFIX, TMP_MARKER, check_destination,
                        mark_temporary, remove_stale_temporaries, write_manifest)
 
 __all__ = ["Section", "ReportContext", "build_report", "SECTIONS", "check_destination"]
@@ -156,8 +156,22 @@ def _progress_printer(stream):
     return progress
 
 
-def _build_section(name, folder, quick):
-    """Build one section in a worker process (progress lines go to that process's stderr)."""
+def build_section(name, folder, quick):
+    """Build one section in a worker process (progress lines go to that process's stderr).
+
+    Parameters
+    ----------
+    name : str
+        Module name of the section in :mod:`foanalysis.report`.
+    folder : str
+        Folder the section writes its figures to.
+    quick : bool
+        Coarse grids and shorter runs.
+
+    Returns
+    -------
+    Section
+    """
     import importlib
 
     import matplotlib
@@ -231,14 +245,14 @@ def build_report(out="reports", quick=False, progress=None, sections=None, jobs=
             "sections": {s.key: s.numbers for s in built},
             "claims": [c for s in built for c in s.claims],
         }
-        from ..cli.common import to_jsonable
+        from ..jsonable import to_jsonable
 
         with open(os.path.join(tmp, "numbers.json"), "w") as fh:
             json.dump(to_jsonable(numbers), fh, indent=1, sort_keys=False, allow_nan=False)
             fh.write("\n")
         with open(os.path.join(tmp, "index.md"), "w") as fh:
             fh.write(_render(built, quick))
-        os.remove(os.path.join(tmp, _MARKER_NAME))
+        os.remove(os.path.join(tmp, TMP_MARKER))
         write_manifest(tmp)
         mark_temporary(tmp)  # still ours until the swap (not in the manifest)
         # The destination may have changed during the build (minutes): check it again, at the last moment.
@@ -284,7 +298,7 @@ def _swap_into_place(tmp, out):
                 os.rename(old, out)
                 old = None
             raise
-        os.remove(os.path.join(out, _MARKER_NAME))
+        os.remove(os.path.join(out, TMP_MARKER))
     finally:
         if previous is not None:
             signal.pthread_sigmask(signal.SIG_SETMASK, previous)

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import ParameterError
+from ..errors import ParameterError, check_array
 
 __all__ = ["SystemTimeResponse", "system_response"]
 
@@ -187,12 +187,9 @@ def _ic_system(g, ic, form="caputo"):
 
 def _stepped(g, t, kind, u, method):
     """Grunwald-Letnikov or Lubich time stepping on a uniform grid (delays as exact shifts)."""
-    from ..fotime import forced_response
+    from ..fotime import check_time_grid, forced_response
 
-    try:
-        t = np.asarray(t, dtype=float)
-    except (TypeError, ValueError):
-        raise ParameterError(f"t must be an array of times in s, got {t!r}") from None
+    t = check_array("t", t)
     if t.ndim != 1 or t.size < 2:
         raise ParameterError(f"t must be a 1-D array of at least 2 times, got shape {t.shape}")
     dt = float(t[1] - t[0])
@@ -215,10 +212,9 @@ def _stepped(g, t, kind, u, method):
         u = np.ones(t.size)
     elif u is None:
         raise ParameterError("forced_response needs the input samples u")
-    u = np.asarray(u, dtype=float)
     den = g.den.to_fopoly()
     y = np.zeros(t.size)
-    _check_grid(t, u)  # uniform, from 0, finite, bounded: for every method
+    t, u = check_time_grid(t, u)  # uniform, from 0, finite, bounded: for every method
     if lubich:
         _warn_unstable(g, kind)  # (the GL path warns inside fotime.forced_response)
     if g.is_zero:
@@ -249,20 +245,6 @@ def _stepped(g, t, kind, u, method):
     return SystemTimeResponse(t, y, u, g, kind, method, SCHEMES[method])
 
 
-def _check_grid(t, u):
-    from ..fotime import MAX_SAMPLES as _MAX_SAMPLES
-
-    if t.size > _MAX_SAMPLES:
-        raise ParameterError(f"t must have at most {_MAX_SAMPLES} samples, got {t.size}")
-    if u.shape != t.shape:
-        raise ParameterError(f"u must have the shape of t {t.shape}, got {u.shape}")
-    if not (np.all(np.isfinite(t)) and np.all(np.isfinite(u))):
-        raise ParameterError("t and u must be finite, got NaN or inf")
-    dt = float(t[1] - t[0])
-    if t[0] != 0.0 or dt <= 0 or np.max(np.abs(np.diff(t) - dt)) > 1e-9 * max(dt, abs(t[-1])):
-        raise ParameterError("t must be uniformly spaced, increasing and start at 0")
-
-
 def _fotf(num, den):
     from .fotf import FOTF
 
@@ -291,17 +273,15 @@ EXACT_SCHEME = ("exact: inverse Laplace transform, poles on the principal sheet 
 
 
 def _exact(g, t, kind, u=None):
-    from .exact import exact_response
+    from .exact import check_times, exact_response
 
     if kind == "forced":
         # the free response (u = 0, initial conditions only) is exact; other inputs are convolutions
-        zero = u is not None and np.shape(u) == np.shape(t) and not np.any(np.asarray(u, dtype=float))
+        zero = u is not None and np.shape(u) == np.shape(t) and not np.any(check_array("u", u))
         if not zero:
             raise ParameterError("method='exact' gives step and impulse responses and the free response (u = 0 "
                                  "with ic=); for an arbitrary input use method='fast' or 'lubich2'/'lubich3'")
-        t = np.asarray(t, dtype=float)
-        if t.ndim != 1 or t.size == 0 or not np.all(np.isfinite(t)) or np.any(t < 0):
-            raise ParameterError("t must be a non-empty 1-D array of finite times >= 0 s")
+        t = check_times(t)
         return SystemTimeResponse(t, np.zeros(t.size), np.zeros(t.size), g, kind, "exact", EXACT_SCHEME,
                                   np.zeros(t.size))
     y, err = exact_response(g, t, kind)
