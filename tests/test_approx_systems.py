@@ -208,6 +208,42 @@ def test_delay_with_odd_pade_order():
     assert ap.ss.nstates == len(ap.poles)
 
 
+@pytest.mark.parametrize("pade", [3, 5, 6])
+def test_delayed_integer_order_system_state_space(pade):
+    """exp(-s)/(s+1) with Pade zeros in the right half-plane: scipy's zpk2sos(analog=True) raised
+    IndexError on this set (and `foanalysis bode "exp(-s)/(s+1)"` with it); the state space must
+    equal pade(1, N)/(s+1) from python-control's own coefficients."""
+    ap = fotf("exp(-s)/(s+1)").approximation(band=(1e-2, 1e3), order=5, pade=pade)
+    num, den = control.pade(1.0, pade)
+    w = np.logspace(-2, 2, 41)
+    s = 1j * w
+    ref = np.polyval(num, s) / np.polyval(den, s) / (s + 1)
+    assert np.max(np.abs(ss_response(ap.ss, w) / ref - 1)) < 1e-10
+    assert ap.ss.nstates == pade + 1
+
+
+@pytest.mark.parametrize("nz, npole", [(0, 1), (1, 1), (3, 4), (5, 5), (4, 7), (7, 8)])
+def test_second_order_sections_multiply_back_to_the_polynomials(nz, npole):
+    from foanalysis.systems.approx import second_order_sections
+
+    rng = np.random.default_rng(nz * 10 + npole)
+
+    def roots(n):  # conjugate-symmetric, both half-planes, some real
+        c = rng.normal(size=n // 2) + 1j * rng.normal(size=n // 2) * 3
+        r = rng.normal(size=n - 2 * (n // 2)) * 2
+        return np.concatenate([c, np.conj(c), r]) if n else np.zeros(0, complex)
+
+    z, p = roots(nz), roots(npole)
+    secs = second_order_sections(z, p, 2.5)
+    assert all(len(np.trim_zeros(b, "f")) <= len(a) <= 3 and a[0] == 1 for b, a in secs)
+    num = np.ones(1)
+    den = np.ones(1)
+    for b, a in secs:
+        num, den = np.polymul(num, b), np.polymul(den, a)
+    assert np.allclose(num, 2.5 * np.real(np.poly(z)), rtol=1e-12, atol=1e-12)
+    assert np.allclose(den, np.real(np.poly(p)), rtol=1e-12, atol=1e-12)
+
+
 def test_approximation_bad_input():
     G = fotf("1/(s^1.5+1)")
     with pytest.raises(ParameterError, match="wb < wh"):

@@ -25,7 +25,8 @@ import numpy as np
 
 from ..errors import ParameterError, check_int, check_pair
 
-__all__ = ["Approximation", "approximate", "pseudo_rational_roots", "zpk_to_ss", "METHODS"]
+__all__ = ["Approximation", "approximate", "pseudo_rational_roots", "second_order_sections", "zpk_to_ss",
+           "METHODS"]
 
 METHODS = ("oustaloup", "refined_oustaloup")
 
@@ -230,8 +231,69 @@ def _vanishes_at_zero(groups, filters):
     return True
 
 
+def _factors(roots):
+    """Real polynomial factors of a conjugate-symmetric root set: ``(coefficients, roots)`` pairs,
+    one per conjugate pair (degree 2), per two adjacent real roots (degree 2) and at most one
+    leftover real root (degree 1)."""
+    r = np.asarray(roots, dtype=complex)
+    out = [(np.array([1.0, -2.0 * z.real, abs(z) ** 2]), np.array([z, np.conj(z)])) for z in r[r.imag > 0]]
+    real = np.sort(r[r.imag == 0].real)
+    for a, b in zip(real[0:-1:2], real[1::2]):
+        out.append((np.array([1.0, -(a + b), a * b]), np.array([a, b], dtype=complex)))
+    if real.size % 2:
+        out.append((np.array([1.0, -real[-1]]), real[-1:].astype(complex)))
+    return out
+
+
+def second_order_sections(zeros, poles, gain):
+    """Factor ``gain * prod(s - z) / prod(s - p)`` into proper real sections of degree <= 2.
+
+    Each pole factor (conjugate pair, two real poles, or one real pole) takes the nearest unused
+    zero factor of no higher degree; the sections run from the pole farthest from the imaginary
+    axis to the nearest (the ordering and nearest-zero pairing of scipy's ``zpk2sos``, written
+    here because ``zpk2sos(analog=True)`` fails on some sets of right-half-plane zeros, e.g. a
+    Pade delay with a real pole).  The gain sits in the first section.
+
+    Parameters
+    ----------
+    zeros, poles : array_like of complex
+        Conjugate-symmetric root sets, ``len(zeros) <= len(poles)``.
+    gain : float
+        The leading coefficient.
+
+    Returns
+    -------
+    list of (ndarray, ndarray)
+        ``(b, a)`` per section, highest power first, ``len(b) <= len(a)``; ``a`` monic.
+    """
+    pf = sorted(_factors(poles), key=lambda f: -np.min(np.abs(f[1].real)))
+    zf = _factors(zeros)
+    num = [None] * len(pf)
+    # degree-2 zero factors first (they need a degree-2 pole factor), then the degree-1 one
+    for k in sorted(range(len(zf)), key=lambda k: -zf[k][0].size):
+        c, zr = zf[k]
+        free = [i for i in range(len(pf)) if num[i] is None and pf[i][0].size >= c.size]
+        i = min(free, key=lambda i: np.min(np.abs(pf[i][1][:, None] - zr[None, :])))
+        num[i] = c
+    sections = [(np.ones(1) if b is None else b, a) for b, (a, _) in zip(num, pf)]
+    if sections:
+        sections[0] = (float(gain) * sections[0][0], sections[0][1])
+    return sections
+
+
 def zpk_to_ss(zeros, poles, gain):
     """A python-control ``StateSpace``: cascade of analog second-order sections, balanced.
+
+    Parameters
+    ----------
+    zeros, poles : array_like of complex
+        Conjugate-symmetric root sets.
+    gain : float
+        The leading coefficient of ``gain * prod(s - z) / prod(s - p)``.
+
+    Returns
+    -------
+    control.StateSpace
 
     Raises
     ------
@@ -240,7 +302,6 @@ def zpk_to_ss(zeros, poles, gain):
     """
     import control
     from scipy.linalg import matrix_balance
-    from scipy.signal import zpk2sos
 
     z, p = np.asarray(zeros, dtype=complex), np.asarray(poles, dtype=complex)
     if z.size > p.size:
@@ -248,15 +309,7 @@ def zpk_to_ss(zeros, poles, gain):
                              "system has no state-space realisation")
     if p.size == 0:
         return control.ss([], [], [], [[float(gain)]])
-    sos = zpk2sos(z, p, gain, analog=True)
-    blocks = []
-    for row in sos:
-        b, a = np.asarray(row[:3], dtype=float), np.asarray(row[3:], dtype=float)
-        # zpk2sos(analog=True) pads a first-order section as [0, b1, b2, 0, a1, a2]
-        lead = a[0] if a[0] != 0 else a[1]
-        a, b = np.trim_zeros(a / lead, "f"), b / lead
-        b = np.trim_zeros(b, "f") if np.any(b) else np.zeros(1)
-        blocks.append(control.tf2ss(control.tf(b, a)))
+    blocks = [control.tf2ss(control.tf(b, a)) for b, a in second_order_sections(z, p, gain)]
     sys = blocks[0]
     for blk in blocks[1:]:
         sys = control.series(sys, blk)
