@@ -4,8 +4,8 @@ Grid: ``omega = logspace(-3, 5, 10^5)`` rad/s (the Oustaloup band is 1e-2..1e3, 
 decade beyond it on each side).
 
 * approximate: Oustaloup's filter of ``s^0.3`` (N = 5, 11 zero/pole pairs; and N = 20, 41 pairs).
-  ours: ``foanalysis.fractional.zpk_response(*oustaloup_zpk(0.3, 1e-2, 1e3, N), omega)``;
-  peer: ``control.frequency_response(oustaloup(0.3, 1e-2, 1e3, N), omega)``, the same filter as a
+  ours: ``foanalysis.fractional.zpk_response(*oustaloup_zpk(0.3, (1e-2, 1e3), N), omega)``;
+  peer: ``control.frequency_response(oustaloup(0.3, (1e-2, 1e3), N), omega)``, the same filter as a
   ``control.TransferFunction`` (polynomial coefficients).  Exact: the same rational function
   (same float zeros, poles, gain) evaluated as a product in mpmath at 30 digits on 200 grid points.
 * exact FO admittance ``Y = 1 / (m_d (jw)^1.3 + b_d jw)`` (eq. 6, paper m_d = 1, b_d = 44, rho = 0):
@@ -94,8 +94,8 @@ def run(quick=False):
     reps = 5 if quick else 15
     rows = []
     for order in (5, 20):
-        z, p, k = oustaloup_zpk(R, *BAND, order)
-        tf = oustaloup(R, *BAND, order)
+        z, p, k = oustaloup_zpk(R, BAND, order)
+        tf = oustaloup(R, BAND, order)
         med, res = side_by_side(
             {"ours": lambda: zpk_response(z, p, k, omega),
              "control": lambda: control.frequency_response(tf, omega),
@@ -113,7 +113,7 @@ def run(quick=False):
                              "max rel. error vs mpmath product of the same zpk (200 points)", target=1.0, note=note))
 
     params = ImpedanceParams()
-    approx = approximate_admittance(params, "oustaloup", *BAND, 5)
+    approx = approximate_admittance(params, "oustaloup", BAND, 5)
     tf = approx.tf
     med, res = side_by_side(
         {"ours": lambda: fo_admittance(omega, params), "control": lambda: control.frequency_response(tf, omega)},

@@ -4,7 +4,9 @@ Conventions
 -----------
 * ``(j w)^alpha`` is taken on the principal branch: ``|w|^alpha exp(+-j alpha pi/2)`` with the
   sign of ``w`` (eq. 8).
-* Oustaloup filters use Oustaloup's ``2N+1`` zero/pole pairs, ``k = -N..N``:
+* Oustaloup filters (arguments ``band = (wb, wh)`` and ``order = N``, the names of
+  :meth:`foanalysis.systems.FOTF.approximate` and of FOMCON) use Oustaloup's ``2N+1`` zero/pole
+  pairs, ``k = -N..N``:
   ``w'_k = wb mu^((k+N+(1-r)/2)/(2N+1))`` (zeros), ``w_k = wb mu^((k+N+(1+r)/2)/(2N+1))``
   (poles), ``mu = wh/wb``, gain ``wh^r``, for the fractional part ``r`` in (0, 1).  The
   integer part of the order is split off exactly (``floor``): ``s^2.3 = s^2 * s^0.3`` and
@@ -19,6 +21,7 @@ import math
 
 import numpy as np
 
+from .deprecation import oustaloup_settings, renamed_kwargs
 from .errors import ParameterError, check_int, check_positive, check_real, check_real_array
 
 __all__ = [
@@ -89,11 +92,12 @@ def gl_weights(alpha, n):
     return np.concatenate(([1.0], np.cumprod(1.0 - (alpha + 1.0) / i)))
 
 
-def gl_derivative(y, alpha, h, memory=None):
+@renamed_kwargs(h="dt")
+def gl_derivative(y, alpha, dt, memory=None):
     """Grunwald-Letnikov derivative of order ``alpha`` at every sample (eq. 1), lower terminal t_0.
 
-    ``D^alpha y(t_n) ~ h^-alpha sum_{i=0}^{n} C_i^alpha y(t_{n-i})``, first-order accurate in
-    ``h`` for smooth ``y`` with ``y(t_0) = 0`` (O(h) in general).  Computed as a linear
+    ``D^alpha y(t_n) ~ dt^-alpha sum_{i=0}^{n} C_i^alpha y(t_{n-i})``, first-order accurate in
+    ``dt`` for smooth ``y`` with ``y(t_0) = 0`` (O(dt) in general).  Computed as a linear
     (zero-padded) FFT convolution: O(N log N), no wrap-around.
 
     Parameters
@@ -102,8 +106,8 @@ def gl_derivative(y, alpha, h, memory=None):
         Uniformly sampled signal, ``y[0]`` at the lower terminal.
     alpha : float
         Order.
-    h : float
-        Step, > 0.
+    dt : float
+        Sample step, > 0 (``h`` is its deprecated keyword spelling).
     memory : int, optional
         Short-memory window length L (samples): only the last L samples are kept in the sum
         (Podlubny's short-memory principle).  None (default) keeps the full memory.
@@ -126,14 +130,14 @@ def gl_derivative(y, alpha, h, memory=None):
     if y.ndim != 1 or y.size == 0:
         raise ParameterError(f"y must be a non-empty 1-D array, got shape {y.shape}")
     alpha = check_real("alpha", alpha)
-    h = check_positive("h", h)
+    dt = check_positive("dt", dt)
     n = y.size
     length = n if memory is None else min(n, check_int("memory", memory, lo=1))
     with np.errstate(over="ignore", under="ignore"):
-        scale = float(np.float64(h) ** -alpha)
+        scale = float(np.float64(dt) ** -alpha)
     if not (np.isfinite(scale) and scale > 0):
-        raise ParameterError(f"h = {h:g} with alpha = {alpha:g} makes h^-alpha {'overflow' if scale else 'underflow'} "
-                             "double precision; choose a step h with |alpha log10(h)| < 300")
+        raise ParameterError(f"dt = {dt:g} with alpha = {alpha:g} makes dt^-alpha {'overflow' if scale else 'underflow'} "
+                             "double precision; choose a step dt with |alpha log10(dt)| < 300")
     w = gl_weights(alpha, length)
     if n * length < 4096:
         conv = np.convolve(y, w)[:n]
@@ -142,8 +146,8 @@ def gl_derivative(y, alpha, h, memory=None):
     with np.errstate(over="ignore", invalid="ignore"):
         out = conv * scale
     if not np.all(np.isfinite(out)):
-        raise ParameterError(f"h = {h:g} with alpha = {alpha:g} makes the GL derivative overflow double precision "
-                             f"(|y| up to {np.abs(y).max():g} times h^-alpha = {scale:g}); choose a larger step h")
+        raise ParameterError(f"dt = {dt:g} with alpha = {alpha:g} makes the GL derivative overflow double precision "
+                             f"(|y| up to {np.abs(y).max():g} times dt^-alpha = {scale:g}); choose a larger step dt")
     return out
 
 
@@ -173,15 +177,15 @@ def check_band(wb, wh):
     return wb, wh
 
 
-def _check_band(wb, wh, N, max_n=MAX_N_ZPK):
-    wb, wh = check_band(wb, wh)
-    if max_n == MAX_N_TF and not isinstance(N, bool) and isinstance(N, (int, np.integer)) and N > MAX_N_TF:
+def _check_band(band, order, max_n=MAX_N_ZPK):
+    wb, wh = check_band(band[0], band[1])
+    if max_n == MAX_N_TF and not isinstance(order, bool) and isinstance(order, (int, np.integer)) and order > MAX_N_TF:
         raise ParameterError(
-            f"N must be an integer in [1, {MAX_N_TF}] for a TransferFunction, got {N}: beyond, the polynomial "
+            f"order must be an integer in [1, {MAX_N_TF}] for a TransferFunction, got {order}: beyond, the polynomial "
             f"coefficients of its {2 * MAX_N_TF + 1}+ sections lose the poles' accuracy (relative error 4e-6 at "
-            f"N = 30, 2e-2 at N = 40); use oustaloup_zpk / refined_oustaloup_zpk (accurate up to N = {MAX_N_ZPK})")
-    N = check_int("N", N, lo=1, hi=max_n)
-    return wb, wh, N
+            f"order 30, 2e-2 at order 40); use oustaloup_zpk / refined_oustaloup_zpk (accurate up to order {MAX_N_ZPK})")
+    order = check_int("order", order, lo=1, hi=max_n)
+    return wb, wh, order
 
 
 def _oustaloup_pairs(f, wb, wh, N):
@@ -201,17 +205,20 @@ def _with_integer_part(n, zeros, poles):
     return zeros, poles
 
 
-def oustaloup_zpk(r, wb, wh, N):
-    """Zeros, poles and gain of Oustaloup's approximation of ``s^r`` on ``(wb, wh)``.
+def oustaloup_zpk(r, band=(1e-2, 1e3), order=5, N=None, *, wb=None, wh=None):
+    """Zeros, poles and gain of Oustaloup's approximation of ``s^r`` on ``band = (wb, wh)``.
 
     Parameters
     ----------
     r : float
         Any real order; its integer part is exact (zeros/poles at 0).
-    wb, wh : float
-        Band edges in rad/s, ``0 < wb < wh``.
-    N : int
-        Order: ``2N+1`` zero/pole pairs, N >= 1.
+    band : (float, float)
+        Band edges ``(wb, wh)`` in rad/s, ``0 < wb < wh``.
+    order : int
+        Filter order ``N``: ``2N+1`` zero/pole pairs, >= 1.
+    N, wb, wh
+        Deprecated spellings of ``order`` and ``band`` (DeprecationWarning); the old positional
+        call ``oustaloup_zpk(r, wb, wh, N)`` still works.
 
     Returns
     -------
@@ -221,9 +228,16 @@ def oustaloup_zpk(r, wb, wh, N):
     Raises
     ------
     ParameterError
-        On ``wb >= wh``, ``N < 1``, or non-finite values.
+        On ``wb >= wh``, ``order < 1``, or non-finite values.
+
+    Examples
+    --------
+    >>> z, p, k = oustaloup_zpk(0.5, band=(1e-2, 1e2), order=3)
+    >>> z.size, p.size
+    (7, 7)
     """
-    wb, wh, N = _check_band(wb, wh, N)
+    band, order = oustaloup_settings(band, order, "oustaloup_zpk", wb=wb, wh=wh, N=N)
+    wb, wh, N = _check_band(band, order)
     n, f = split_order(r)
     if f == 0.0:
         zeros, poles, gain = np.empty(0), np.empty(0), 1.0
@@ -234,7 +248,8 @@ def oustaloup_zpk(r, wb, wh, N):
     return zeros, poles, float(gain)
 
 
-def refined_oustaloup_zpk(r, wb, wh, N, b=10.0, d=9.0, normalise=False):
+def refined_oustaloup_zpk(r, band=(1e-2, 1e3), order=5, N=None, b=10.0, d=9.0, normalise=False, *,
+                          wb=None, wh=None):
     """Zeros, poles and gain of the refined Oustaloup approximation of ``s^r`` (Xue et al. 2006).
 
     ``s^f ~ (d wh / b)^f (d s^2 + b wh s) / (d (1-f) s^2 + b wh s + d f) prod (s + w'_k)/(s + w_k)``
@@ -242,8 +257,8 @@ def refined_oustaloup_zpk(r, wb, wh, N, b=10.0, d=9.0, normalise=False):
 
     Parameters
     ----------
-    r, wb, wh, N
-        As in :func:`oustaloup_zpk`.
+    r, band, order
+        As in :func:`oustaloup_zpk` (``N``, ``wb``, ``wh``: deprecated spellings, as there).
     b, d : float
         Weights, > 0 (defaults 10 and 9).
     normalise : bool
@@ -254,7 +269,8 @@ def refined_oustaloup_zpk(r, wb, wh, N, b=10.0, d=9.0, normalise=False):
     zeros, poles : ndarray
     gain : float
     """
-    wb, wh, N = _check_band(wb, wh, N)
+    band, order = oustaloup_settings(band, order, "refined_oustaloup_zpk", wb=wb, wh=wh, N=N)
+    wb, wh, N = _check_band(band, order)
     b = check_positive("b", b)
     d = check_positive("d", d)
     n, f = split_order(r)
@@ -307,24 +323,29 @@ def _to_tf(zeros, poles, gain, name):
     return control.zpk(zeros, poles, gain, name=name)
 
 
-def oustaloup(r, wb=1e-2, wh=1e3, N=5):
+def oustaloup(r, band=(1e-2, 1e3), order=5, N=None, *, wb=None, wh=None):
     """Oustaloup's filter for ``s^r`` as a ``control.TransferFunction`` (see :func:`oustaloup_zpk`).
 
-    ``N`` is capped at :data:`MAX_N_TF` = 20 (ParameterError beyond): the TransferFunction keeps
+    ``order`` is capped at :data:`MAX_N_TF` = 20 (ParameterError beyond): the TransferFunction keeps
     polynomial coefficients, whose poles lose accuracy for more sections; the zero/pole form
-    :func:`oustaloup_zpk` stays accurate up to ``N = 1000``.
+    :func:`oustaloup_zpk` stays accurate up to order 1000.  ``N``, ``wb``, ``wh``: deprecated
+    spellings of ``order`` and ``band``.
 
     Examples
     --------
-    >>> G = oustaloup(0.5, 1e-2, 1e2, 4)
+    >>> G = oustaloup(0.5, band=(1e-2, 1e2), order=4)
     >>> bool(abs(abs(G(1j)) - 1.0) < 1e-2)
     True
     """
-    _check_band(wb, wh, N, max_n=MAX_N_TF)
-    return _to_tf(*oustaloup_zpk(r, wb, wh, N), name=_tf_name("oustaloup", r))
+    band, order = oustaloup_settings(band, order, "oustaloup", wb=wb, wh=wh, N=N)
+    _check_band(band, order, max_n=MAX_N_TF)
+    return _to_tf(*oustaloup_zpk(r, band, order), name=_tf_name("oustaloup", r))
 
 
-def refined_oustaloup(r, wb=1e-2, wh=1e3, N=5, b=10.0, d=9.0, normalise=False):
-    """Refined Oustaloup filter for ``s^r`` as a ``control.TransferFunction``."""
-    _check_band(wb, wh, N, max_n=MAX_N_TF)
-    return _to_tf(*refined_oustaloup_zpk(r, wb, wh, N, b, d, normalise), name=_tf_name("refined_oustaloup", r))
+def refined_oustaloup(r, band=(1e-2, 1e3), order=5, N=None, b=10.0, d=9.0, normalise=False, *, wb=None, wh=None):
+    """Refined Oustaloup filter for ``s^r`` as a ``control.TransferFunction`` (``band``, ``order`` as in
+    :func:`oustaloup`; ``N``, ``wb``, ``wh`` deprecated)."""
+    band, order = oustaloup_settings(band, order, "refined_oustaloup", wb=wb, wh=wh, N=N)
+    _check_band(band, order, max_n=MAX_N_TF)
+    return _to_tf(*refined_oustaloup_zpk(r, band, order, b=b, d=d, normalise=normalise),
+                  name=_tf_name("refined_oustaloup", r))

@@ -225,7 +225,7 @@ def compare_bode(params=None, omega=None, band=(1e-2, 1e3), order=5, error_band=
             phase = admittance.phase(omega)  # continuous, anchored at the low-frequency asymptote
             result.models["exact"] = _model("exact", exact, exact, phase)
             for method in ("oustaloup", "refined_oustaloup"):
-                approx = approximate_admittance(p, method, wb, wh, order, b, d)
+                approx = approximate_admittance(p, method, (wb, wh), order, b=b, d=d)
                 result.models[method] = _model(method, approx.response(omega), exact, phase)
             if 1.0 < p.alpha < 2.0:
                 for name, sys in (("beta_mapped", beta_mapped_admittance(p)), ("eq10_implied", eq10_admittance(p))):
@@ -305,7 +305,7 @@ def error_atlas(alphas, orders, band=(1e-2, 1e3), error_band=(1e-1, 1e2), points
         put("beta_mapped", slice(None), beta_mapped_admittance(p)(1j * omega) / exact)
         for i, N in enumerate(orders):
             for name in ("oustaloup", "refined_oustaloup"):
-                put(name, i, approximate_admittance(p, name, band[0], band[1], int(N)).response(omega) / exact)
+                put(name, i, approximate_admittance(p, name, band, int(N)).response(omega) / exact)
     return {
         "alpha": [float(a) for a in alphas],
         "order": [int(n) for n in orders],

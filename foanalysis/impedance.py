@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .deprecation import oustaloup_settings
 from .errors import ParameterError, check_range
 from .fractional import (
     oustaloup_zpk,
@@ -312,7 +313,8 @@ class ApproximateAdmittance:
         return control.zpk(self.zeros, self.poles, self.gain, name=self.name)
 
 
-def approximate_admittance(params=None, method="oustaloup", wb=1e-2, wh=1e3, N=5, b=10.0, d=9.0):
+def approximate_admittance(params=None, method="oustaloup", band=(1e-2, 1e3), order=5, N=None, b=10.0, d=9.0, *,
+                           wb=None, wh=None):
     """FO admittance with ``s^alpha`` replaced by an Oustaloup-type filter (eq. 6).
 
     Parameters
@@ -320,8 +322,13 @@ def approximate_admittance(params=None, method="oustaloup", wb=1e-2, wh=1e3, N=5
     params : ImpedanceParams, optional
         Paper defaults when omitted; ``alpha`` in (0, 2).
     method : {"oustaloup", "refined_oustaloup"}
-    wb, wh, N : float, float, int
-        Filter band and order (``2N+1`` zero/pole pairs).
+    band : (float, float)
+        Filter band ``(wb, wh)`` in rad/s.
+    order : int
+        Filter order ``N`` (``2N+1`` zero/pole pairs).
+    N, wb, wh
+        Deprecated spellings of ``order`` and ``band`` (DeprecationWarning; the old positional
+        call ``approximate_admittance(params, method, wb, wh, N)`` still works).
     b, d : float
         Weights of the refined filter.
 
@@ -337,13 +344,14 @@ def approximate_admittance(params=None, method="oustaloup", wb=1e-2, wh=1e3, N=5
 
     from .systems.approx import approximate
 
+    band, order = oustaloup_settings(band, order, "approximate_admittance", wb=wb, wh=wh, N=N)
     p = _params(params)
     check_range("alpha", p.alpha, 0, 2, why="for the Oustaloup-approximated admittance")
     if method == "oustaloup":
-        filter_zpk = oustaloup_zpk(p.alpha, wb, wh, N)
+        filter_zpk = oustaloup_zpk(p.alpha, band, order)
     elif method == "refined_oustaloup":
-        filter_zpk = refined_oustaloup_zpk(p.alpha, wb, wh, N, b, d)
+        filter_zpk = refined_oustaloup_zpk(p.alpha, band, order, b=b, d=d)
     else:
         raise ParameterError(f"method must be one of 'oustaloup', 'refined_oustaloup', got {method!r}")
-    ap = approximate(fo_admittance_system(p), method=method, band=(wb, wh), order=N, b=b, d=d)
+    ap = approximate(fo_admittance_system(p), method=method, band=band, order=order, b=b, d=d)
     return ApproximateAdmittance(f"Y_{method}", ap.zeros, ap.poles, ap.gain, filter_zpk, p)

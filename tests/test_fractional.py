@@ -81,12 +81,23 @@ def test_gl_short_memory_window():
     assert short[50] == pytest.approx(np.sum(gl_weights(0.5, 10)))
 
 
-@pytest.mark.parametrize("bad", [dict(h=0), dict(h=-1), dict(y=[1.0, np.nan]), dict(y=[])])
-def test_gl_derivative_bad_input(bad):
-    kw = dict(y=[1.0, 2.0], alpha=0.5, h=0.1)
+@pytest.mark.parametrize("bad,match", [(dict(dt=0), r"dt must be in \(0, inf\), got 0"),
+                                       (dict(dt=-1), r"dt must be in \(0, inf\), got -1"),
+                                       (dict(y=[1.0, np.nan]), "y must be finite"), (dict(y=[]), "y must be")])
+def test_gl_derivative_bad_input(bad, match):
+    kw = dict(y=[1.0, 2.0], alpha=0.5, dt=0.1)
     kw.update(bad)
-    with pytest.raises(ParameterError):
+    with pytest.raises(ParameterError, match=match):
         gl_derivative(**kw)
+
+
+def test_gl_derivative_old_keyword_h_warns_and_agrees():
+    y = np.linspace(0.0, 1.0, 11)
+    with pytest.warns(DeprecationWarning, match="'h' is deprecated, use 'dt'"):
+        old = gl_derivative(y, 0.5, h=0.1)
+    np.testing.assert_array_equal(old, gl_derivative(y, 0.5, dt=0.1))
+    with pytest.raises(TypeError, match="both 'h'"):
+        gl_derivative(y, 0.5, h=0.1, dt=0.1)
 
 
 def _oustaloup_mp(r, wb, wh, N, s):
@@ -102,7 +113,7 @@ def _oustaloup_mp(r, wb, wh, N, s):
 
 @pytest.mark.parametrize("r,N", [(0.3, 3), (0.5, 5), (0.9, 8), (0.3, 20)])
 def test_oustaloup_matches_mpmath_product(r, N):
-    z, p, k = oustaloup_zpk(r, 1e-2, 1e3, N)
+    z, p, k = oustaloup_zpk(r, (1e-2, 1e3), N)
     assert len(z) == len(p) == 2 * N + 1
     w = np.logspace(-4, 5, 37)
     got = zpk_response(z, p, k, w)
@@ -113,14 +124,14 @@ def test_oustaloup_matches_mpmath_product(r, N):
 @pytest.mark.parametrize("r", [1.3, 2.5, -0.3, -1.6])
 def test_integer_part_split_exactly(r):
     n, f = split_order(r)
-    z, p, k = oustaloup_zpk(r, 1e-2, 1e3, 4)
-    zf, pf, kf = oustaloup_zpk(f, 1e-2, 1e3, 4)
+    z, p, k = oustaloup_zpk(r, (1e-2, 1e3), 4)
+    zf, pf, kf = oustaloup_zpk(f, (1e-2, 1e3), 4)
     w = np.logspace(-1, 2, 7)
     np.testing.assert_allclose(zpk_response(z, p, k, w), (1j * w) ** n * zpk_response(zf, pf, kf, w), rtol=1e-12)
 
 
 def test_integer_order_is_exact():
-    z, p, k = oustaloup_zpk(2.0, 1e-2, 1e3, 4)
+    z, p, k = oustaloup_zpk(2.0, (1e-2, 1e3), 4)
     assert z.tolist() == [0.0, 0.0] and p.size == 0 and k == 1.0
 
 
@@ -129,11 +140,11 @@ def test_integer_order_is_exact():
 def test_zpk_against_polynomial_form(builder, N):
     import control
 
-    z, p, k = builder(0.3, 1e-3, 1e3, N)
+    z, p, k = builder(0.3, (1e-3, 1e3), N)
     w = np.logspace(-4, 4, 41)
     tf = control.tf(np.real(k * np.poly(z)), np.real(np.poly(p)))
     np.testing.assert_allclose(tf(1j * w), zpk_response(z, p, k, w), rtol=1e-8)
-    G = (oustaloup if builder is oustaloup_zpk else refined_oustaloup)(0.3, 1e-3, 1e3, N)
+    G = (oustaloup if builder is oustaloup_zpk else refined_oustaloup)(0.3, (1e-3, 1e3), N)
     assert isinstance(G, control.TransferFunction)
     np.testing.assert_allclose(G(1j * w), zpk_response(z, p, k, w), rtol=1e-8)
 
@@ -143,7 +154,7 @@ def test_zpk_against_polynomial_form(builder, N):
 def test_oustaloup_error_bounded_inside_band(r, N, lo, decades):
     # Property: inside the band, a decade in from each edge, the filter tracks s^r closely.
     wb, wh = 10.0**lo, 10.0 ** (lo + decades)
-    z, p, k = oustaloup_zpk(r, wb, wh, N)
+    z, p, k = oustaloup_zpk(r, (wb, wh), N)
     w = np.logspace(lo + 1, lo + decades - 1, 60)
     ratio = zpk_response(z, p, k, w) / fractional_power(w, r)
     assert np.max(np.abs(20 * np.log10(np.abs(ratio)))) < 0.5
@@ -157,27 +168,46 @@ def test_oustaloup_error_bounded_inside_band(r, N, lo, decades):
 
 def test_refined_oustaloup_published_form_and_mid_band_bias():
     r, wb, wh, N, b, d = 0.3, 1e-2, 1e2, 5, 10.0, 9.0
-    z, p, k = refined_oustaloup_zpk(r, wb, wh, N, b, d)
+    z, p, k = refined_oustaloup_zpk(r, (wb, wh), N, b=b, d=d)
     s = 1j * np.logspace(-1, 1, 5)
-    zo, po, _ = oustaloup_zpk(r, wb, wh, N)
+    zo, po, _ = oustaloup_zpk(r, (wb, wh), N)
     published = (d * wh / b) ** r * (d * s**2 + b * wh * s) / (d * (1 - r) * s**2 + b * wh * s + d * r) \
         * zpk_response(zo, po, 1.0, s.imag)
     np.testing.assert_allclose(zpk_response(z, p, k, s.imag), published, rtol=1e-12)
     # Mid-band gain bias 20 r log10(d/b) dB of the published gain; normalise=True removes it.
     bias = 20 * np.log10(abs(zpk_response(z, p, k, [1.0])[0]))
     assert bias == pytest.approx(20 * r * np.log10(d / b), abs=0.02)
-    zn, pn, kn = refined_oustaloup_zpk(r, wb, wh, N, b, d, normalise=True)
+    zn, pn, kn = refined_oustaloup_zpk(r, (wb, wh), N, b=b, d=d, normalise=True)
     assert abs(20 * np.log10(abs(zpk_response(zn, pn, kn, [1.0])[0]))) < 0.02
 
 
 @pytest.mark.parametrize("kw,match", [
-    (dict(wb=10, wh=1), "wb < wh"),
-    (dict(N=0), r"N must be an integer in \[1"),
-    (dict(wb=-1), r"wb must be in \(0, inf\)"),
+    (dict(band=(10, 1)), "wb < wh"),
+    (dict(order=0), r"order must be an integer in \[1"),
+    (dict(band=(-1, 1e2)), r"wb must be in \(0, inf\)"),
+    (dict(band=5.0 + 0j), r"band must be a pair"),
     (dict(r=math.nan), "r must be finite"),
 ])
 def test_oustaloup_bad_input(kw, match):
-    args = dict(r=0.5, wb=1e-2, wh=1e2, N=3)
+    args = dict(r=0.5, band=(1e-2, 1e2), order=3)
     args.update(kw)
     with pytest.raises(ParameterError, match=match):
         oustaloup_zpk(**args)
+
+
+@pytest.mark.parametrize("func", ["oustaloup_zpk", "refined_oustaloup_zpk", "oustaloup", "refined_oustaloup"])
+def test_oustaloup_old_spellings_warn_and_give_the_same_filter(func):
+    import foanalysis.fractional as F
+
+    f = getattr(F, func)
+    new = f(0.4, band=(1e-2, 1e2), order=3)
+    for call in (lambda: f(0.4, 1e-2, 1e2, 3),                      # the old positional form
+                 lambda: f(0.4, wb=1e-2, wh=1e2, N=3),               # the old keywords
+                 lambda: f(0.4, (1e-2, 1e2), N=3)):
+        with pytest.warns(DeprecationWarning, match="deprecated"):
+            old = call()
+        if isinstance(new, tuple):
+            for a, b in zip(old, new):
+                np.testing.assert_array_equal(a, b)
+        else:
+            assert old(2j) == new(2j)

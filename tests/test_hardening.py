@@ -392,7 +392,7 @@ def test_gl_derivative_validates_its_inputs():
     from foanalysis import gl_derivative
 
     t = np.linspace(0.0, 1.0, 11)
-    with pytest.raises(ParameterError, match=r"h = 1e-300 with alpha = 1.5"):
+    with pytest.raises(ParameterError, match=r"dt = 1e-300 with alpha = 1.5"):
         gl_derivative(t, 1.5, 1e-300)  # h^-alpha = 1e450
     with pytest.raises(ParameterError, match="overflow"):
         gl_derivative(t * 1e300, 1.5, 1e-10)
@@ -420,15 +420,15 @@ def test_step_response_names_the_bad_argument(num, den, exc, match):
 def test_oustaloup_transfer_function_order_is_capped_and_zpk_stays_accurate():
     from foanalysis.fractional import oustaloup, oustaloup_zpk, zpk_response
 
-    with pytest.raises(ParameterError, match=r"N must be an integer in \[1, 20\] for a TransferFunction"):
-        oustaloup(0.5, 1e-2, 1e3, 30)
-    with pytest.raises(ParameterError, match=r"N must be an integer in \[1, 1000\]"):
-        oustaloup_zpk(0.5, 1e-2, 1e3, 5000)
+    with pytest.raises(ParameterError, match=r"order must be an integer in \[1, 20\] for a TransferFunction"):
+        oustaloup(0.5, (1e-2, 1e3), 30)
+    with pytest.raises(ParameterError, match=r"order must be an integer in \[1, 1000\]"):
+        oustaloup_zpk(0.5, (1e-2, 1e3), 5000)
     # the zero/pole form keeps its accuracy at large N: against the exact (jw)^0.5 four decades
     # inside the band, N = 200 is as good as N = 10 (what is left, ~5e-4, is the band edges' effect)
     w = np.logspace(-1, 1, 30)
     exact = w**0.5 * np.exp(1j * math.pi / 4)
-    err = {n: np.max(np.abs(zpk_response(*oustaloup_zpk(0.5, 1e-4, 1e4, n), w) / exact - 1)) for n in (10, 200)}
+    err = {n: np.max(np.abs(zpk_response(*oustaloup_zpk(0.5, (1e-4, 1e4), n), w) / exact - 1)) for n in (10, 200)}
     assert err[200] < 1e-3 and err[200] < 1.1 * err[10]
 
 

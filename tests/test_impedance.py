@@ -102,7 +102,7 @@ def test_eq9_and_eq10_closed_forms():
 @pytest.mark.parametrize("alpha,rho,N", [(1.3, 0.0, 5), (1.3, 2.0, 20), (1.9, 0.0, 20), (0.6, 1.5, 8)])
 def test_approximate_admittance_zpk_matches_substitution(method, alpha, rho, N):
     p = ImpedanceParams(alpha=alpha, rho=rho)
-    A = approximate_admittance(p, method, 1e-2, 1e3, N)
+    A = approximate_admittance(p, method, (1e-2, 1e3), N)
     direct = A.response(W)
     np.testing.assert_allclose(A.tf(1j * W), direct, rtol=1e-6)
     # In the band the approximation follows the exact admittance.
@@ -164,7 +164,7 @@ def _mp_admittance_poles(alpha, method, wb, wh, N, rho=0.0, dps=50):
     from foanalysis.fractional import oustaloup_zpk, refined_oustaloup_zpk
 
     p = ImpedanceParams(alpha=alpha, rho=rho)
-    fz, fp, fk = (oustaloup_zpk if method == "oustaloup" else refined_oustaloup_zpk)(alpha, wb, wh, N)
+    fz, fp, fk = (oustaloup_zpk if method == "oustaloup" else refined_oustaloup_zpk)(alpha, (wb, wh), N)
     with mp.workdps(dps):
         s = mp.mpf
         A = [s(p.b_d)]
@@ -186,7 +186,7 @@ def _mp_admittance_poles(alpha, method, wb, wh, N, rho=0.0, dps=50):
     (1.3, "refined_oustaloup", 1e-4, 1e4, 20, 2.0),
 ])
 def test_approximate_admittance_poles_against_mpmath_roots(alpha, method, wb, wh, N, rho):
-    A = approximate_admittance(ImpedanceParams(alpha=alpha, rho=rho), method, wb, wh, N)
+    A = approximate_admittance(ImpedanceParams(alpha=alpha, rho=rho), method, (wb, wh), N)
     ref = _mp_admittance_poles(alpha, method, wb, wh, N, rho)
     assert A.poles.size == ref.size
     assert np.all(A.poles.real <= 0.0)  # the admittance of a passive FO impedance has no RHP pole

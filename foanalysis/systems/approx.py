@@ -35,12 +35,10 @@ def _filters(method, band, order, b, d):
 
     if method not in METHODS:
         raise ParameterError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
-    wb, wh = band
-
     def build(f):
         if method == "oustaloup":
-            return oustaloup_zpk(float(f), wb, wh, order)
-        return refined_oustaloup_zpk(float(f), wb, wh, order, b, d)
+            return oustaloup_zpk(float(f), band, order)
+        return refined_oustaloup_zpk(float(f), band, order, b=b, d=d)
 
     return build
 

@@ -1,0 +1,81 @@
+"""Old spellings of renamed parameters, kept working with a :class:`DeprecationWarning`.
+
+The toolkit uses one name per idea (README, "Names"): ``dt`` for a sample period, ``band`` and
+``order`` for an Oustaloup filter, ``beta_mapped`` and ``eq10`` for the integer-order models of
+eq. 9 and eq. 10.  Spellings a user could already depend on (keyword arguments, realisation
+names, JSON keys) stay accepted through the helpers here, so every alias warns the same way.
+"""
+import functools
+import warnings
+
+__all__ = ["warn_renamed", "renamed_kwargs", "oustaloup_settings", "REALISATION_ALIASES", "realisation_name"]
+
+# old realisation name -> current name
+REALISATION_ALIASES = {"beta": "beta_mapped"}
+
+
+def warn_renamed(old, new, where, stacklevel=3):
+    """Emit the one DeprecationWarning text of a renamed name: ``old`` is now ``new`` in ``where``."""
+    warnings.warn(f"{where}: {old!r} is deprecated, use {new!r}", DeprecationWarning, stacklevel=stacklevel)
+
+
+def renamed_kwargs(**renames):
+    """Decorator: accept the old keyword ``old=`` for the parameter now called ``renames[old]``.
+
+    Positional calls are unaffected (the position did not change).  Passing both spellings is a
+    :class:`TypeError`, as for any duplicated argument.
+    """
+
+    def wrap(func):
+        @functools.wraps(func)
+        def inner(*args, **kwargs):
+            for old, new in renames.items():
+                if old in kwargs:
+                    if new in kwargs:
+                        raise TypeError(f"{func.__name__}() got both {old!r} (deprecated) and {new!r}")
+                    warn_renamed(old, new, f"{func.__name__}()")
+                    kwargs[new] = kwargs.pop(old)
+            return func(*args, **kwargs)
+
+        return inner
+
+    return wrap
+
+
+def oustaloup_settings(band, order, where, wb=None, wh=None, N=None):
+    """Resolve an Oustaloup filter's ``band``/``order`` against the old ``wb``, ``wh``, ``N``.
+
+    The old call ``f(r, wb, wh, N)`` passed the band edges positionally; a scalar ``band`` is read
+    as that form (``band = wb``, ``order = wh``, ``N``) with a warning.
+
+    Returns
+    -------
+    (tuple, object)
+        ``((wb, wh), order)``, not yet validated (the caller's validator names the bad value).
+    """
+    import numbers
+
+    if isinstance(band, numbers.Real):  # the old positional form f(r, wb, wh, N)
+        warn_renamed("positional wb, wh, N", "band=(wb, wh), order=N", f"{where}()", stacklevel=4)
+        band, order, N = (band, order), (5 if N is None else N), None
+    if wb is not None or wh is not None:
+        warn_renamed("wb, wh", "band=(wb, wh)", f"{where}()", stacklevel=4)
+        band = (band[0] if wb is None else wb, band[1] if wh is None else wh)
+    if N is not None:
+        warn_renamed("N", "order", f"{where}()", stacklevel=4)
+        order = N
+    try:
+        lo, hi = band
+    except (TypeError, ValueError):
+        from .errors import ParameterError
+
+        raise ParameterError(f"band must be a pair (wb, wh) of frequencies in rad/s, got {band!r}") from None
+    return (lo, hi), order
+
+
+def realisation_name(name, where="realisation"):
+    """The current name of a simulation realisation (``"beta"`` -> ``"beta_mapped"``, with a warning)."""
+    if name in REALISATION_ALIASES:
+        warn_renamed(name, REALISATION_ALIASES[name], where, stacklevel=4)
+        return REALISATION_ALIASES[name]
+    return name
