@@ -17,9 +17,13 @@ Variants (other choices the paper leaves open):
 * ``sigma_bound_eq19_as_printed``: what eq. 19's first condition gives if taken literally;
 * ``exact_s_root_shift``: with the exact ``S = 1/(e^{Ts} - 1)`` the characteristic quasi-polynomial
   has a root chain near ``s = 2 pi j k / T``; its real part is > 0 for every sigma > 0.
+
+The formulas keep the paper's symbol ``T`` for the sample period; the functions take it as ``dt``
+(the toolkit's one name for a sample period; the keyword ``T`` is deprecated).
 """
 import numpy as np
 
+from .deprecation import renamed_kwargs
 from .errors import ParameterError
 
 __all__ = [
@@ -54,7 +58,8 @@ def _arrays(**values):
     return out
 
 
-def sigma_bound_printed(beta, T, m_d, b_d):
+@renamed_kwargs(T="dt")
+def sigma_bound_printed(beta, dt, m_d, b_d):
     """Upper bound on sigma as printed in eq. 20: ``b_d T beta (1-beta) / ((1-beta) m_d + b_d T)``.
 
     It is the correct Routh consequence of the printed eq. 17 (whose sigma term lacks the
@@ -65,52 +70,57 @@ def sigma_bound_printed(beta, T, m_d, b_d):
     ParameterError
         Non-finite or non-positive values, or beta outside (0, 1).
     """
-    beta, T, m_d, b_d = _arrays(beta=beta, T=T, m_d=m_d, b_d=b_d)
+    beta, T, m_d, b_d = _arrays(beta=beta, dt=dt, m_d=m_d, b_d=b_d)
     return b_d * T * beta * (1 - beta) / ((1 - beta) * m_d + b_d * T)
 
 
-def sigma_bound_derived(beta, T, m_d, b_d):
+@renamed_kwargs(T="dt")
+def sigma_bound_derived(beta, dt, m_d, b_d):
     """Upper bound on sigma from the corrected derivation with the paper's ``S ~ (1 - Ts)/(Ts)``.
 
     Characteristic polynomial ``(1-beta) m_d T s^3 + b_d T s^2 + beta(1-beta) k_e T (1-sigma) s
     + beta(1-beta) sigma k_e``; Routh gives ``0 < sigma < b_d T / ((1-beta) m_d + b_d T)``
     (independent of k_e; 0.2009 at the Sec. 4.1 values).  Vectorised.
     """
-    beta, T, m_d, b_d = _arrays(beta=beta, T=T, m_d=m_d, b_d=b_d)
+    beta, T, m_d, b_d = _arrays(beta=beta, dt=dt, m_d=m_d, b_d=b_d)
     return b_d * T / ((1 - beta) * m_d + b_d * T) + 0.0 * beta
 
 
-def sigma_bound_laurent(beta, T, m_d, b_d):
+@renamed_kwargs(T="dt")
+def sigma_bound_laurent(beta, dt, m_d, b_d):
     """Bound with ``S ~ 1/(Ts) - 1/2`` (Laurent series of ``1/(e^{Ts}-1)``): ``b_d T / ((1-beta) m_d + b_d T / 2)``.
 
     Characteristic polynomial ``(1-beta) m_d T s^3 + b_d T s^2 + beta(1-beta) k_e T (1 - sigma/2) s
     + beta(1-beta) sigma k_e``; 0.2234 at the Sec. 4.1 values.  Vectorised.
     """
-    beta, T, m_d, b_d = _arrays(beta=beta, T=T, m_d=m_d, b_d=b_d)
+    beta, T, m_d, b_d = _arrays(beta=beta, dt=dt, m_d=m_d, b_d=b_d)
     return b_d * T / ((1 - beta) * m_d + 0.5 * b_d * T) + 0.0 * beta
 
 
-def sigma_bound_integral_law(beta, T, m_d, b_d):
+@renamed_kwargs(T="dt")
+def sigma_bound_integral_law(beta, dt, m_d, b_d):
     """Bound for the continuous-time integral law ``rho' = sigma beta(1-beta) c / (b_d T)`` (``S -> 1/(Ts)``).
 
     Characteristic polynomial ``(1-beta) m_d T s^3 + b_d T s^2 + beta(1-beta) k_e T s + beta(1-beta) sigma k_e``;
     Routh gives ``sigma < b_d T / ((1-beta) m_d)`` (0.2514 at the Sec. 4.1 values).  Vectorised.
     """
-    beta, T, m_d, b_d = _arrays(beta=beta, T=T, m_d=m_d, b_d=b_d)
+    beta, T, m_d, b_d = _arrays(beta=beta, dt=dt, m_d=m_d, b_d=b_d)
     return b_d * T / ((1 - beta) * m_d) + 0.0 * beta
 
 
-def sigma_bound_eq19_as_printed(beta, T, m_d, b_d, k_e):
+@renamed_kwargs(T="dt")
+def sigma_bound_eq19_as_printed(beta, dt, m_d, b_d, k_e):
     """What eq. 19's first condition gives if read literally: ``b_d T beta(1-beta) / ((1-beta) m_d k_e + b_d T)``.
 
     The print drops k_e from the ``b_d T^2`` term, so this bound (6.6e-6 at the Sec. 4.1 values) depends on k_e
     and is dimensionally inconsistent; shown only to document the misprint.  Vectorised.
     """
-    beta, T, m_d, b_d, k_e = _arrays(beta=beta, T=T, m_d=m_d, b_d=b_d, k_e=k_e)
+    beta, T, m_d, b_d, k_e = _arrays(beta=beta, dt=dt, m_d=m_d, b_d=b_d, k_e=k_e)
     return b_d * T * beta * (1 - beta) / ((1 - beta) * m_d * k_e + b_d * T)
 
 
-def exact_s_root_shift(sigma, beta, T, m_d, b_d, k_e, k=1):
+@renamed_kwargs(T="dt")
+def exact_s_root_shift(sigma, beta, dt, m_d, b_d, k_e, k=1):
     """First-order real part of the root near ``s = 2 pi j k / T`` with the exact ``S = 1/(e^{Ts}-1)``.
 
     The characteristic equation ``P(s) (e^{Ts} - 1) + sigma K = 0`` (``P = (1-beta) m_d s^2 + b_d s + K``,
@@ -120,7 +130,7 @@ def exact_s_root_shift(sigma, beta, T, m_d, b_d, k_e, k=1):
     ``w_k^2 > beta k_e / m_d``: the continuous-time delay-difference model (a neutral equation) is not
     asymptotically stable for any sigma > 0.  Vectorised over all arguments.
     """
-    sigma, beta, T, m_d, b_d, k_e = _arrays(sigma=sigma, beta=beta, T=T, m_d=m_d, b_d=b_d, k_e=k_e)
+    sigma, beta, T, m_d, b_d, k_e = _arrays(sigma=sigma, beta=beta, dt=dt, m_d=m_d, b_d=b_d, k_e=k_e)
     if int(k) != k or k < 1:
         raise ParameterError(f"k must be an integer in [1, inf], got {k!r}")
     K = beta * (1 - beta) * k_e

@@ -8,10 +8,43 @@ names, JSON keys) stay accepted through the helpers here, so every alias warns t
 import functools
 import warnings
 
-__all__ = ["warn_renamed", "renamed_kwargs", "oustaloup_settings", "REALISATION_ALIASES", "realisation_name"]
+__all__ = ["warn_renamed", "renamed_kwargs", "oustaloup_settings", "REALISATION_ALIASES", "MODEL_ALIASES",
+           "realisation_name", "AliasDict", "with_old_keys"]
 
-# old realisation name -> current name
+# old name -> current name: simulation realisations, frequency-comparison models
 REALISATION_ALIASES = {"beta": "beta_mapped"}
+MODEL_ALIASES = {"eq10_implied": "eq10"}
+
+
+class AliasDict(dict):
+    """A dict keyed by current names that still answers an old key (with a DeprecationWarning).
+
+    Iteration, ``len`` and ``in`` see the current keys only; ``d[old]`` and ``d.get(old)`` warn
+    and return ``d[new]``.
+    """
+
+    def __init__(self, data=(), aliases=None):
+        super().__init__(data)
+        self.aliases = dict(aliases or {})
+
+    def __missing__(self, key):
+        if key in self.aliases and self.aliases[key] in self:
+            warn_renamed(key, self.aliases[key], "key", stacklevel=3)
+            return self[self.aliases[key]]
+        raise KeyError(key)
+
+    def get(self, key, default=None):
+        try:
+            return self[key]
+        except KeyError:
+            return default
+
+
+def with_old_keys(mapping, aliases):
+    """A plain dict with each deprecated key beside its current one (same value), for JSON readers."""
+    out = dict(mapping)
+    out.update({old: mapping[new] for old, new in aliases.items() if new in mapping})
+    return out
 
 
 def warn_renamed(old, new, where, stacklevel=3):

@@ -3,18 +3,24 @@
 All responses are of the admittance ``Y = 1/Z`` (eq. 6), frequencies in rad/s.  The phase error
 is ``arg(Y_approx / Y_exact)`` in degrees (wrap-free), the magnitude error
 ``20 log10 |Y_approx / Y_exact|`` in dB.
+
+Model names are those of :mod:`foanalysis.impedance` (``beta_mapped_admittance``,
+``eq10_admittance``) and of the simulator's realisations: ``beta_mapped`` (eq. 9) and ``eq10``.
+The old key ``eq10_implied`` still answers (DeprecationWarning) and ``as_dict`` (the JSON of
+``foanalysis bode``) carries it beside ``eq10``, as a deprecated key.
 """
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from .deprecation import MODEL_ALIASES, AliasDict, with_old_keys
 from .errors import ParameterError, check_int, check_positive, check_range
 from .limits import MAX_GRID_POINTS
 from .params import ImpedanceParams
 
 __all__ = ["MODELS", "ModelResponse", "BodeComparison", "frequency_grid", "compare_bode", "error_atlas"]
 
-MODELS = ("exact", "oustaloup", "refined_oustaloup", "beta_mapped", "eq10_implied")
+MODELS = ("exact", "oustaloup", "refined_oustaloup", "beta_mapped", "eq10")
 OMEGA_RANGE = (1e-30, 1e30)  # rad/s: keeps every model finite in double precision
 
 
@@ -46,6 +52,7 @@ class BodeComparison:
     error_band : (float, float)
         Frequencies over which max/RMS errors are taken (default: the whole grid).
     models : dict of ModelResponse
+        Keyed by :data:`MODELS` (``models["eq10_implied"]``: deprecated, warns).
     notes : list of str
         Models left out and why.
     """
@@ -57,7 +64,7 @@ class BodeComparison:
     error_band: tuple
     tol_db: float
     tol_deg: float
-    models: dict = field(default_factory=dict)
+    models: dict = field(default_factory=lambda: AliasDict(aliases=MODEL_ALIASES))
     notes: list = field(default_factory=list)
 
     def _mask(self):
@@ -67,23 +74,23 @@ class BodeComparison:
     def max_error(self):
         """``{model: {"mag_db": max |err|, "phase_deg": max |err|}}`` over the error band."""
         m = self._mask()
-        return {
+        return AliasDict({
             k: {"mag_db": float(np.max(np.abs(v.mag_err_db[m]))), "phase_deg": float(np.max(np.abs(v.phase_err_deg[m])))}
             for k, v in self.models.items()
             if k != "exact" and m.any()
-        }
+        }, MODEL_ALIASES)
 
     def rms_error(self):
         """``{model: {"mag_db": rms, "phase_deg": rms}}`` over the error band."""
         m = self._mask()
-        return {
+        return AliasDict({
             k: {
                 "mag_db": float(np.sqrt(np.mean(v.mag_err_db[m] ** 2))),
                 "phase_deg": float(np.sqrt(np.mean(v.phase_err_deg[m] ** 2))),
             }
             for k, v in self.models.items()
             if k != "exact" and m.any()
-        }
+        }, MODEL_ALIASES)
 
     def within_tolerance(self):
         """Widest contiguous grid range (sorted in frequency) where both errors stay within tolerance.
@@ -92,7 +99,7 @@ class BodeComparison:
         """
         order = np.argsort(self.omega)
         w = self.omega[order]
-        out = {}
+        out = AliasDict(aliases=MODEL_ALIASES)
         for k, v in self.models.items():
             if k == "exact":
                 continue
@@ -108,7 +115,8 @@ class BodeComparison:
         return out
 
     def as_dict(self):
-        """The document ``foanalysis bode --json`` prints for one alpha."""
+        """The document ``foanalysis bode --json`` prints for one alpha (``eq10_implied``: a deprecated
+        key beside ``eq10`` in ``models``, ``max_error``, ``rms_error``, ``within_tolerance``)."""
         return {
             "alpha": self.params.alpha,
             "params": self.params.as_dict(),
@@ -117,10 +125,11 @@ class BodeComparison:
             "error_band": list(self.error_band),
             "tolerance": {"mag_db": self.tol_db, "phase_deg": self.tol_deg},
             "omega": self.omega.tolist(),
-            "models": {k: {"mag_db": v.mag_db.tolist(), "phase_deg": v.phase_deg.tolist()} for k, v in self.models.items()},
-            "max_error": self.max_error(),
-            "rms_error": self.rms_error(),
-            "within_tolerance": self.within_tolerance(),
+            "models": with_old_keys({k: {"mag_db": v.mag_db.tolist(), "phase_deg": v.phase_deg.tolist()}
+                                     for k, v in self.models.items()}, MODEL_ALIASES),
+            "max_error": with_old_keys(self.max_error(), MODEL_ALIASES),
+            "rms_error": with_old_keys(self.rms_error(), MODEL_ALIASES),
+            "within_tolerance": with_old_keys(self.within_tolerance(), MODEL_ALIASES),
             "notes": list(self.notes),
         }
 
@@ -174,7 +183,7 @@ def compare_bode(params=None, omega=None, band=(1e-2, 1e3), order=5, error_band=
     -------
     BodeComparison
         Models ``exact``, ``oustaloup``, ``refined_oustaloup`` and, for ``1 < alpha < 2``,
-        ``beta_mapped`` (eq. 9) and ``eq10_implied`` (eq. 10).
+        ``beta_mapped`` (eq. 9) and ``eq10`` (eq. 10; ``eq10_implied`` is its deprecated key).
 
     Raises
     ------
@@ -228,7 +237,7 @@ def compare_bode(params=None, omega=None, band=(1e-2, 1e3), order=5, error_band=
                 approx = approximate_admittance(p, method, (wb, wh), order, b=b, d=d)
                 result.models[method] = _model(method, approx.response(omega), exact, phase)
             if 1.0 < p.alpha < 2.0:
-                for name, sys in (("beta_mapped", beta_mapped_admittance(p)), ("eq10_implied", eq10_admittance(p))):
+                for name, sys in (("beta_mapped", beta_mapped_admittance(p)), ("eq10", eq10_admittance(p))):
                     z, pl, k = sys.zeros(), sys.poles(), _tf_gain(sys)
                     result.models[name] = _model(name, zpk_response(z, pl, k, omega), exact, phase)
     except (np.linalg.LinAlgError, ValueError, ZeroDivisionError, OverflowError) as exc:
@@ -240,7 +249,7 @@ def compare_bode(params=None, omega=None, band=(1e-2, 1e3), order=5, error_band=
             raise _overflow_error(p, wb, wh, order, model=name)
     if not 1.0 < p.alpha < 2.0:
         result.notes.append(
-            f"beta_mapped (eq. 9) and eq10_implied (eq. 10) exist only for 1 < alpha < 2; left out at alpha = {p.alpha:g}"
+            f"beta_mapped (eq. 9) and eq10 (eq. 10) exist only for 1 < alpha < 2; left out at alpha = {p.alpha:g}"
         )
     return result
 

@@ -92,16 +92,18 @@ def fo_admittance_system(params=None):
     return FOTF.from_terms(num=[(1.0, 0)], den=[(p.m_d, p.alpha), (p.b_d, 1), (p.b_d * p.rho, 0)], name="Y_fo")
 
 
-def contact_loop(params=None, k_e=8000.0):
+def contact_loop(params=None, k_e=None):
     """Closed contact loop under ideal position tracking, ``k_e Y / (1 + k_e Y)`` (Sec. 3.3), as an FOTF.
 
     Force to desired force: ``k_e / (m_d s^alpha + b_d (s + rho) + k_e)``.  Its stability is that of the
-    characteristic pseudo-polynomial ``m_d s^alpha + b_d s + b_d rho + k_e`` (Matignon).
+    characteristic pseudo-polynomial ``m_d s^alpha + b_d s + b_d rho + k_e`` (Matignon).  ``k_e``
+    defaults to the scenario's mean stiffness (:data:`foanalysis.params.PAPER_SCENARIO`, 8000 N/m).
     """
     from .errors import check_positive
+    from .params import PAPER_SCENARIO
     from .systems import feedback
 
-    k_e = check_positive("k_e", k_e)
+    k_e = check_positive("k_e", PAPER_SCENARIO.k_e if k_e is None else k_e)
     loop = feedback(k_e * fo_admittance_system(params), 1)
     loop.name = "T_contact"
     return loop

@@ -121,12 +121,12 @@ def gl_window(n_steps, memory):
     return memory
 
 
-def check_simulation(n_steps, runs, T, t_end, gl_runs=0, memory=None, label=None):
+def check_simulation(n_steps, runs, dt, t_end, gl_runs=0, memory=None, label=None):
     """Refuse a contact simulation whose traces or time loop exceed the budgets.
 
-    ``n_steps = t_end / T`` samples, ``runs`` batch members of which ``gl_runs`` use the GL
+    ``n_steps = t_end / dt`` samples, ``runs`` batch members of which ``gl_runs`` use the GL
     filter with window ``memory`` (None = full); ``label`` names what sizes the work in the
-    message (default: t_end, T and the number of runs).
+    message (default: t_end, dt and the number of runs).
     """
     samples = float(n_steps) + 1.0
     window = samples if memory is None else min(samples, float(memory))
@@ -135,8 +135,8 @@ def check_simulation(n_steps, runs, T, t_end, gl_runs=0, memory=None, label=None
     # GL history sums: sum over k of min(k, window) terms per GL run
     seconds += _GL_SECONDS_PER_TERM * gl_runs * window * (samples - window / 2.0)
     nbytes += 8.0 * gl_runs * window
-    check_cost(label or f"t_end = {t_end:g} s at T = {T:g} s ({samples:.3g} samples) for {runs} run(s)", nbytes, seconds,
-               hint="shorten t_end, lengthen T or run fewer values")
+    check_cost(label or f"t_end = {t_end:g} s at dt = {dt:g} s ({samples:.3g} samples) for {runs} run(s)", nbytes, seconds,
+               hint="shorten t_end, lengthen dt or run fewer values")
 
 
 def check_plot_points(name, points, limit=MAX_PLOT_POINTS, bytes_per_point=3000.0, without=MAX_GRID_POINTS):

@@ -3,12 +3,22 @@
 Units are SI throughout: masses in kg, impedance mass ``m_d`` in N s^2/m (for
 ``alpha`` other than 2 its unit is N s^alpha/m, see :mod:`foanalysis.impedance`),
 damping in N s/m, stiffness in N/m, times in s, forces in N.
+
+These two parameter sets are the one source of the paper's values: every module that needs a
+default (the simulator, the stability bounds and regions, the CLI, the studies, the report) reads
+:data:`PAPER_DEFAULT` and :data:`PAPER_SCENARIO` instead of writing the numbers again.
 """
+import functools
 from dataclasses import dataclass, asdict, replace
 
-from .errors import check_positive, check_range, check_real
+from .deprecation import warn_renamed
+from .errors import ParameterError, check_positive, check_range, check_real
 
 __all__ = ["ImpedanceParams", "ContactScenario", "PAPER_DEFAULT", "PAPER_SCENARIO"]
+
+# b_d^2 / (4 m_d) at the paper's m_d = 1, b_d = 44: the critically damped IO impedance m_d s^2 + b_d s + k_d
+# (the paper states no k_d for Sec. 4.1; this is our choice, see foanalysis.simulation.controllers).
+_K_D_CRITICAL = 44.0**2 / 4.0
 
 
 @dataclass(frozen=True)
@@ -27,8 +37,12 @@ class ImpedanceParams:
     rho : float
         Constant damping compensation used for frequency responses (eq. 6); 0 by default.
     k_d : float
-        Desired stiffness of the non-adaptive controllers (eq. 3), >= 0.  The paper gives
-        none for Sec. 4.1; 0 means no elastic term.
+        Desired stiffness of the non-adaptive controllers IO-IC and FO-IC (eq. 3, eq. 6 with
+        ``k_d``), >= 0; the simulator reads it.  The paper gives none for Sec. 4.1: the default is
+        the critically damped ``b_d^2/(4 m_d) = 484`` N/m of the default ``m_d``, ``b_d`` (a fixed
+        number, not recomputed when ``m_d``/``b_d`` change); 0 means no elastic term.  The FO
+        impedance of eq. 6 (:func:`foanalysis.impedance.fo_impedance_system`) has no ``k_d``;
+        :func:`foanalysis.impedance.io_admittance` (eq. 3) includes it.
 
     Raises
     ------
@@ -40,7 +54,7 @@ class ImpedanceParams:
     b_d: float = 44.0
     alpha: float = 1.3
     rho: float = 0.0
-    k_d: float = 0.0
+    k_d: float = _K_D_CRITICAL
 
     def __post_init__(self):
         object.__setattr__(self, "m_d", check_positive("m_d", self.m_d))
@@ -51,8 +65,14 @@ class ImpedanceParams:
 
     @property
     def beta(self):
-        """The paper's percentage factor ``beta = alpha - 1`` (Sec. 3.2)."""
-        return self.alpha - 1.0
+        """The paper's percentage factor ``beta = alpha - 1`` (Sec. 3.2), on the decimal value.
+
+        ``alpha = 1.3`` gives ``beta = 0.3`` exactly (the float ``1.3 - 1.0`` is
+        0.30000000000000004): the value a user writes as ``--beta 0.3``.
+        """
+        from decimal import Decimal
+
+        return float(Decimal(repr(self.alpha)) - 1)
 
     def replace(self, **changes):
         """Return a copy with ``changes`` applied (validated again)."""
@@ -74,8 +94,9 @@ class ContactScenario:
         Model (estimated) mass, 1 kg.
     c_v, F_c : float
         Viscous (1 N s/m) and Coulomb (3 N) friction, ``F_f = -sign(v)(c_v |v| + F_c)``.
-    T : float
-        Controller sample period, 4 ms.
+    dt : float
+        Controller sample period, 4 ms (the paper's ``T`` of eq. 10-20; ``T`` is accepted as a
+        deprecated keyword and attribute).
     k_e : float
         Mean environment stiffness, 8000 N/m (``k_e(t) = 8000 + 800 sin(pi t / 2)``).
     k_e_amplitude : float
@@ -83,14 +104,16 @@ class ContactScenario:
     F_d : float
         Desired force step, 30 N.
     sigma_min, sigma_max : float
-        Range of the update rate ``sigma``: [0, 0.05].
+        Range of the update rate ``sigma``: [0, 0.05] (Sec. 4.1).  ``sigma_max`` is the default
+        ``sigma`` of the simulations (the constant rate of IO-AIC/FO-AIC, the top of the fuzzy
+        schedule); ``sigma_min`` is the bottom of the fuzzy schedule (Table 1's NB maps to it).
     """
 
     m: float = 0.8
     m_hat: float = 1.0
     c_v: float = 1.0
     F_c: float = 3.0
-    T: float = 0.004
+    dt: float = 0.004
     k_e: float = 8000.0
     k_e_amplitude: float = 800.0
     F_d: float = 30.0
@@ -98,22 +121,49 @@ class ContactScenario:
     sigma_max: float = 0.05
 
     def __post_init__(self):
-        for name in ("m", "m_hat", "T", "k_e"):
+        for name in ("m", "m_hat", "dt", "k_e"):
             object.__setattr__(self, name, check_positive(name, getattr(self, name)))
         for name in ("c_v", "F_c", "k_e_amplitude", "sigma_min", "sigma_max"):
             object.__setattr__(self, name, check_positive(name, getattr(self, name), allow_zero=True))
         object.__setattr__(self, "F_d", check_real("F_d", self.F_d))
         if self.sigma_min > self.sigma_max:
-            raise_range = f"[0, sigma_max={self.sigma_max:g}]"
-            from .errors import ParameterError
-            raise ParameterError(f"sigma_min must be in {raise_range}, got {self.sigma_min:g}")
+            raise ParameterError(f"sigma_min must be in [0, sigma_max={self.sigma_max:g}], got {self.sigma_min:g}")
+
+    @property
+    def T(self):
+        """Deprecated spelling of :attr:`dt`."""
+        warn_renamed("T", "dt", "ContactScenario", stacklevel=2)
+        return self.dt
 
     def replace(self, **changes):
-        """Return a copy with ``changes`` applied (validated again)."""
+        """Return a copy with ``changes`` applied (validated again; ``T`` is a deprecated ``dt``)."""
+        if "T" in changes:
+            warn_renamed("T", "dt", "ContactScenario.replace()")
+            changes["dt"] = changes.pop("T")
         return replace(self, **changes)
 
     def as_dict(self):
         return asdict(self)
+
+
+def _accept_old_T(cls):
+    """Let ``ContactScenario(T=...)`` keep working (DeprecationWarning) beside the field ``dt``."""
+    init = cls.__init__
+
+    @functools.wraps(init)
+    def __init__(self, *args, **kwargs):
+        if "T" in kwargs:
+            if "dt" in kwargs:
+                raise TypeError("ContactScenario() got both 'T' (deprecated) and 'dt'")
+            warn_renamed("T", "dt", "ContactScenario()")
+            kwargs["dt"] = kwargs.pop("T")
+        init(self, *args, **kwargs)
+
+    cls.__init__ = __init__
+    return cls
+
+
+ContactScenario = _accept_old_T(ContactScenario)
 
 
 PAPER_DEFAULT = ImpedanceParams()

@@ -9,14 +9,18 @@ Three answers to "how large may sigma be?" (sign conventions: :mod:`foanalysis.s
 
 :func:`sigma_bounds` gathers them with every discretisation variant; :func:`stability_region`
 evaluates them and the exact spectral radius on a grid over any two of
-``sigma, beta, T, m_d, b_d, k_e`` (batched eigenvalues, no loop over grid points).
+``sigma, beta, dt, m_d, b_d, k_e`` (batched eigenvalues, no loop over grid points).  ``dt`` is the
+sample period, the paper's ``T`` (kept in the formulas); ``T`` is accepted as a deprecated name of
+the variable and keyword, and JSON documents carry ``"T"`` beside ``"dt"`` (deprecated).
 """
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from .bounds import sigma_bound_derived, sigma_bound_printed
+from .deprecation import renamed_kwargs, warn_renamed
 from .errors import ParameterError, check_int, check_real
+from .params import PAPER_DEFAULT, PAPER_SCENARIO
 from .stability import METHODS, UPDATES, _as_output, _mass_damping, critical_sigma, spectral_radius
 from .stability import validate_model_args
 
@@ -32,14 +36,15 @@ __all__ = [
     "stability_region",
 ]
 
-VARIABLES = ("sigma", "beta", "T", "m_d", "b_d", "k_e")
-# Paper Sec. 4.1 (sigma: the top of the paper's range 0 <= sigma <= 0.05).
-DEFAULTS = {"sigma": 0.05, "beta": 0.3, "T": 0.004, "m_d": 1.0, "b_d": 44.0, "k_e": 8000.0}
+VARIABLES = ("sigma", "beta", "dt", "m_d", "b_d", "k_e")
+# Paper Sec. 4.1, from the parameter sets (sigma: the top of the paper's range 0 <= sigma <= 0.05).
+DEFAULTS = {"sigma": PAPER_SCENARIO.sigma_max, "beta": PAPER_DEFAULT.beta, "dt": PAPER_SCENARIO.dt,
+            "m_d": PAPER_DEFAULT.m_d, "b_d": PAPER_DEFAULT.b_d, "k_e": PAPER_SCENARIO.k_e}
 # Default axis ranges of a region; they bracket the paper's values and the exact bound there.
 DEFAULT_RANGES = {
     "sigma": (0.0, 0.5),
     "beta": (0.02, 0.98),
-    "T": (0.0005, 0.02),
+    "dt": (0.0005, 0.02),
     "m_d": (0.1, 5.0),
     "b_d": (5.0, 200.0),
     "k_e": (500.0, 50000.0),
@@ -47,7 +52,7 @@ DEFAULT_RANGES = {
 UNITS = {
     "sigma": "update rate sigma (-)",
     "beta": "beta = alpha - 1 (-)",
-    "T": "sample period T (s)",
+    "dt": "sample period dt (s)",
     "m_d": "m_d (N s^2/m)",
     "b_d": "b_d (N s/m)",
     "k_e": "k_e (N/m)",
@@ -59,7 +64,8 @@ def _variant_key(method, update):
     return method if update == "previous" else f"{method}_current"
 
 
-def s_domain_bounds(beta, T, m_d, b_d):
+@renamed_kwargs(T="dt")
+def s_domain_bounds(beta, dt, m_d, b_d):
     """Routh bounds of the continuous approximations ``S(s) ~ 1/(Ts) + kappa`` of eq. 16.
 
     With ``M s^2 + B s + k_e (1 + sigma S) = 0`` (``M = m_d/beta``, ``B = b_d/(beta(1-beta))``)
@@ -78,7 +84,7 @@ def s_domain_bounds(beta, T, m_d, b_d):
     dict
         ``{"backward_euler_paper": ..., "tustin": ..., "forward_euler_continuous": ...}``.
     """
-    beta, T, m_d, b_d = validate_model_args(beta, T, m_d, b_d, 1.0)[:4]
+    beta, T, m_d, b_d = validate_model_args(beta, dt, m_d, b_d, 1.0)[:4]
     M, B = _mass_damping(beta, m_d, b_d)
     return {
         "backward_euler_paper": _as_output(sigma_bound_derived(beta, T, m_d, b_d)),
@@ -104,7 +110,7 @@ class SigmaBounds:
 
     def as_dict(self):
         return {
-            "params": dict(self.params),
+            "params": {**self.params, "T": self.params["dt"]},  # "T": deprecated spelling of "dt"
             "printed_eq20": self.printed_eq20,
             "derived": self.derived,
             "sampled_exact": self.sampled_exact,
@@ -113,13 +119,16 @@ class SigmaBounds:
         }
 
 
-def sigma_bounds(beta=0.3, T=0.004, m_d=1.0, b_d=44.0, k_e=8000.0):
+@renamed_kwargs(T="dt")
+def sigma_bounds(beta=DEFAULTS["beta"], dt=DEFAULTS["dt"], m_d=DEFAULTS["m_d"], b_d=DEFAULTS["b_d"],
+                 k_e=DEFAULTS["k_e"]):
     """All bounds on sigma for one parameter set (eq. 20, corrected eq. 20, exact sampled-data).
 
     Parameters
     ----------
-    beta, T, m_d, b_d, k_e : float
-        Paper Sec. 4.1 values by default.
+    beta, dt, m_d, b_d, k_e : float
+        Paper Sec. 4.1 values by default (:data:`DEFAULTS`); ``dt`` is the sample period (``T``:
+        deprecated keyword).
 
     Returns
     -------
@@ -132,7 +141,7 @@ def sigma_bounds(beta=0.3, T=0.004, m_d=1.0, b_d=44.0, k_e=8000.0):
     Raises
     ------
     ParameterError
-        beta outside (0, 1), T, m_d, b_d or k_e not > 0, or a value not finite.
+        beta outside (0, 1), dt, m_d, b_d or k_e not > 0, or a value not finite.
 
     Examples
     --------
@@ -140,7 +149,7 @@ def sigma_bounds(beta=0.3, T=0.004, m_d=1.0, b_d=44.0, k_e=8000.0):
     >>> round(b.printed_eq20, 4), round(b.derived, 4), round(b.sampled_exact, 4)
     (0.0422, 0.2009, 0.1901)
     """
-    vals = [check_real(n, v) for n, v in zip(("beta", "T", "m_d", "b_d", "k_e"), (beta, T, m_d, b_d, k_e))]
+    vals = [check_real(n, v) for n, v in zip(("beta", "dt", "m_d", "b_d", "k_e"), (beta, dt, m_d, b_d, k_e))]
     validate_model_args(*vals)
     beta, T, m_d, b_d, k_e = vals
     by = {
@@ -149,7 +158,7 @@ def sigma_bounds(beta=0.3, T=0.004, m_d=1.0, b_d=44.0, k_e=8000.0):
         for m in METHODS
     }
     return SigmaBounds(
-        params={"beta": beta, "T": T, "m_d": m_d, "b_d": b_d, "k_e": k_e},
+        params={"beta": beta, "dt": T, "m_d": m_d, "b_d": b_d, "k_e": k_e},
         printed_eq20=float(sigma_bound_printed(beta, T, m_d, b_d)),
         derived=float(sigma_bound_derived(beta, T, m_d, b_d)),
         sampled_exact=by["zoh"],
@@ -222,6 +231,14 @@ def _axis(name, rng, n):
     return np.linspace(lo, hi, n)
 
 
+def _variable(name, where):
+    """A region variable's current name (``T`` -> ``dt``, with a DeprecationWarning)."""
+    if name == "T":
+        warn_renamed("T", "dt", where, stacklevel=4)
+        return "dt"
+    return name
+
+
 def stability_region(x="sigma", y="beta", x_range=None, y_range=None, points=200,
                      method="zoh", update="previous", **fixed):
     """Exact spectral radius and the sigma bounds on a grid over two parameters.
@@ -229,10 +246,10 @@ def stability_region(x="sigma", y="beta", x_range=None, y_range=None, points=200
     Parameters
     ----------
     x, y : str
-        Two different names from ``sigma, beta, T, m_d, b_d, k_e``.
+        Two different names from ``sigma, beta, dt, m_d, b_d, k_e`` (``T``: deprecated name of ``dt``).
     x_range, y_range : (float, float), optional
         Axis limits; defaults in :data:`DEFAULT_RANGES` (sigma 0-0.5, beta 0.02-0.98,
-        T 0.5-20 ms, m_d 0.1-5, b_d 5-200 N s/m, k_e 500-50000 N/m).
+        dt 0.5-20 ms, m_d 0.1-5, b_d 5-200 N s/m, k_e 500-50000 N/m).
     points : int or (int, int)
         Grid points per axis (``(nx, ny)``), 2 to 2000.
     method, update : str
@@ -251,6 +268,12 @@ def stability_region(x="sigma", y="beta", x_range=None, y_range=None, points=200
         Unknown or equal axis names, a bad range or point count, unknown fixed parameters, or
         grid values outside a parameter's domain (e.g. a beta range leaving (0, 1)).
     """
+    x, y = (_variable(x, "stability_region(x)"), _variable(y, "stability_region(y)"))
+    if "T" in fixed:
+        warn_renamed("T", "dt", "stability_region()")
+        if "dt" in fixed:
+            raise TypeError("stability_region() got both 'T' (deprecated) and 'dt'")
+        fixed["dt"] = fixed.pop("T")
     for role, name in (("x", x), ("y", y)):
         if name not in VARIABLES:
             raise ParameterError(f"{role} must be one of {', '.join(VARIABLES)}, got {name!r}")
@@ -267,7 +290,7 @@ def stability_region(x="sigma", y="beta", x_range=None, y_range=None, points=200
     values = {k: check_real(k, fixed.get(k, DEFAULTS[k])) for k in VARIABLES if k not in (x, y)}
     grid = dict(values)
     grid[x], grid[y] = np.meshgrid(xs, ys)  # shapes (ny, nx)
-    args = [grid[k] for k in ("beta", "T", "m_d", "b_d", "k_e")]
+    args = [grid[k] for k in ("beta", "dt", "m_d", "b_d", "k_e")]
     shape = (ny, nx)
     rad = spectral_radius(grid["sigma"], *args, method=method, update=update)
     bounds = {

@@ -14,7 +14,8 @@ and the adaptive law as eq. 11 prints it (``update="previous"``)::
     rho_k = rho_{k-1} + sigma beta (1 - beta) c_{k-1} / b_d = rho_{k-1} + (sigma / B) c_{k-1}.
 
 With ``update="current"`` the law uses ``c_k`` instead (no one-sample delay).  The force error
-and ``rho`` are held over each period ``T`` (zero-order hold) and the filter is integrated
+and ``rho`` are held over each period ``T`` (zero-order hold; the argument ``dt`` of the
+functions, the toolkit's one name for a sample period) and the filter is integrated
 exactly (matrix exponential), so the loop is a linear autonomous discrete system; a constant
 ``f_d`` only shifts its equilibrium.  Its state is ``x_k = (e_k, e'_k, r_k)`` with ``r_k`` the
 value of ``rho`` that is already known at sample k (``rho_k`` for "previous", ``rho_{k-1}`` for
@@ -42,6 +43,7 @@ that of ``method="backward_euler", update="previous"`` written in ``w = (z - 1)/
 """
 import numpy as np
 
+from .deprecation import renamed_kwargs
 from .errors import ParameterError, check_range, check_positive, check_real
 
 __all__ = [
@@ -90,13 +92,14 @@ def _check_array(name, value, kind):
     return arr
 
 
-def validate_model_args(beta, T, m_d, b_d, k_e, sigma=None, method="zoh", update="previous"):
+@renamed_kwargs(T="dt")
+def validate_model_args(beta, dt, m_d, b_d, k_e, sigma=None, method="zoh", update="previous"):
     """Validate and convert the model parameters; return float arrays (sigma first if given).
 
     Raises
     ------
     ParameterError
-        ``beta`` outside (0, 1), ``T``, ``m_d``, ``b_d`` or ``k_e`` not > 0, a NaN/inf anywhere,
+        ``beta`` outside (0, 1), ``dt``, ``m_d``, ``b_d`` or ``k_e`` not > 0, a NaN/inf anywhere,
         or an unknown ``method``/``update``.
     """
     if method not in METHODS:
@@ -105,7 +108,7 @@ def validate_model_args(beta, T, m_d, b_d, k_e, sigma=None, method="zoh", update
         raise ParameterError(f"update must be one of {', '.join(UPDATES)}, got {update!r}")
     out = [
         _check_array("beta", beta, "unit"),
-        _check_array("T", T, "positive"),
+        _check_array("dt", dt, "positive"),
         _check_array("m_d", m_d, "positive"),
         _check_array("b_d", b_d, "positive"),
         _check_array("k_e", k_e, "positive"),
@@ -149,7 +152,8 @@ def _phi_series(x, kind):
     return np.where(small, series, direct)
 
 
-def zoh_matrices(beta, T, m_d, b_d):
+@renamed_kwargs(T="dt")
+def zoh_matrices(beta, dt, m_d, b_d):
     """Exact ZOH discretisation of the eq. 10 filter ``M e'' + B e' = u`` over one period.
 
     Returns ``(Phi, Gamma)`` with shapes ``(..., 2, 2)`` and ``(..., 2)`` such that
@@ -157,7 +161,7 @@ def zoh_matrices(beta, T, m_d, b_d):
     ``Phi = expm(A T)``, ``Gamma = int_0^T expm(A t) dt b`` with ``A = [[0, 1], [0, -B/M]]``,
     ``b = (0, 1/M)``, in closed form (vectorised over broadcast parameters).
     """
-    beta, T, m_d, b_d = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (beta, T, m_d, b_d)))
+    beta, T, m_d, b_d = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (beta, dt, m_d, b_d)))
     M, B = _mass_damping(beta, m_d, b_d)
     x = B / M * T
     f1 = _phi_series(x, 1)
@@ -169,7 +173,8 @@ def zoh_matrices(beta, T, m_d, b_d):
     return Phi, Gamma
 
 
-def state_matrix(sigma, beta, T, m_d, b_d, k_e, update="previous"):
+@renamed_kwargs(T="dt")
+def state_matrix(sigma, beta, dt, m_d, b_d, k_e, update="previous"):
     """Discrete state matrix of the exact ZOH loop, shape ``(..., 3, 3)`` (eq. 10-11).
 
     State ``x_k = (e_k, e'_k, r_k)``: ``u_k = -k_e (1 + sigma [update == "current"]) e_k - B r_k``,
@@ -177,13 +182,13 @@ def state_matrix(sigma, beta, T, m_d, b_d, k_e, update="previous"):
 
     Parameters
     ----------
-    sigma, beta, T, m_d, b_d, k_e : float or array_like
-        Broadcast together; validated.
+    sigma, beta, dt, m_d, b_d, k_e : float or array_like
+        Broadcast together; validated (``dt`` is the sample period, the paper's ``T``).
     update : {"previous", "current"}
         Force error sample used by the adaptive law (eq. 11 prints "previous").
     """
     sigma, beta, T, m_d, b_d, k_e = np.broadcast_arrays(
-        *validate_model_args(beta, T, m_d, b_d, k_e, sigma=sigma, update=update)
+        *validate_model_args(beta, dt, m_d, b_d, k_e, sigma=sigma, update=update)
     )
     M, B = _mass_damping(beta, m_d, b_d)
     Phi, Gamma = zoh_matrices(beta, T, m_d, b_d)
@@ -249,13 +254,14 @@ def _y_coefficients(sigma, beta, T, m_d, b_d, k_e, method, update):
     return np.stack([a + sigma * b for a, b in zip(P0, P1)], axis=-1)
 
 
-def characteristic_polynomial(sigma, beta, T, m_d, b_d, k_e, method="zoh", update="previous"):
+@renamed_kwargs(T="dt")
+def characteristic_polynomial(sigma, beta, dt, m_d, b_d, k_e, method="zoh", update="previous"):
     """Coefficients ``(c3, c2, c1, c0)`` of the loop's characteristic polynomial in z, shape ``(..., 4)``.
 
     ``P(z) = (z - 1)^2 q(z) + k_e N(z) ((z - 1) + sigma d(z))`` (see the module docstring);
     the scale is arbitrary (``c3 = 1`` for "zoh").
     """
-    b3, b2, b1, b0 = np.moveaxis(_y_coefficients(sigma, beta, T, m_d, b_d, k_e, method, update), -1, 0)
+    b3, b2, b1, b0 = np.moveaxis(_y_coefficients(sigma, beta, dt, m_d, b_d, k_e, method, update), -1, 0)
     # P = sum b_i (z - 1)^i
     return np.stack([b3, b2 - 3 * b3, b1 - 2 * b2 + 3 * b3, b0 - b1 + b2 - b3], axis=-1)
 
@@ -287,7 +293,8 @@ def _as_output(arr):
     return float(arr) if arr.ndim == 0 else arr
 
 
-def spectral_radius(sigma, beta, T, m_d, b_d, k_e, method="zoh", update="previous"):
+@renamed_kwargs(T="dt")
+def spectral_radius(sigma, beta, dt, m_d, b_d, k_e, method="zoh", update="previous"):
     """Spectral radius of the sampled adaptive impedance loop (eq. 10-11); < 1 means stable.
 
     Parameters
@@ -296,8 +303,9 @@ def spectral_radius(sigma, beta, T, m_d, b_d, k_e, method="zoh", update="previou
         Update rate of eq. 11 (any real; ``sigma < 0`` is the opposite sign of the law).
     beta : float or array_like
         Percentage factor of eq. 9, in (0, 1).
-    T, m_d, b_d, k_e : float or array_like
-        Sample period (s), desired mass, desired damping (N s/m), environment stiffness (N/m), > 0.
+    dt, m_d, b_d, k_e : float or array_like
+        Sample period (s; the paper's ``T``, a deprecated keyword), desired mass, desired damping
+        (N s/m), environment stiffness (N/m), > 0.
     method : {"zoh", "tustin", "backward_euler", "forward_euler"}
         Discretisation of the filter; "zoh" is exact (state matrix, batched ``eigvals``), the
         others use the roots of the characteristic polynomial (batched companion ``eigvals``).
@@ -321,15 +329,15 @@ def spectral_radius(sigma, beta, T, m_d, b_d, k_e, method="zoh", update="previou
     """
     if method == "zoh":
         with np.errstate(all="ignore"):
-            A = state_matrix(sigma, beta, T, m_d, b_d, k_e, update=update)
+            A = state_matrix(sigma, beta, dt, m_d, b_d, k_e, update=update)
         if not np.all(np.isfinite(A)):
             values = ", ".join(f"{n} = {_span(v)}" for n, v in
-                               zip(("sigma", "beta", "T", "m_d", "b_d", "k_e"), (sigma, beta, T, m_d, b_d, k_e)))
+                               zip(("sigma", "beta", "dt", "m_d", "b_d", "k_e"), (sigma, beta, dt, m_d, b_d, k_e)))
             raise ParameterError(f"{values} make the sampled-data state matrix overflow double precision (inf or "
-                                 "NaN); keep T, m_d, b_d, k_e and sigma within physical magnitudes")
+                                 "NaN); keep dt, m_d, b_d, k_e and sigma within physical magnitudes")
         eig = np.linalg.eigvals(A)
     else:
-        eig = 1.0 + _cubic_roots(_y_coefficients(sigma, beta, T, m_d, b_d, k_e, method, update))
+        eig = 1.0 + _cubic_roots(_y_coefficients(sigma, beta, dt, m_d, b_d, k_e, method, update))
     return _as_output(np.max(np.abs(eig), axis=-1))
 
 
@@ -338,7 +346,8 @@ def _bilinear(u, w, i, j):
     return u[i] * u[j], u[i] * w[j] + w[i] * u[j], w[i] * w[j]
 
 
-def critical_sigma(beta, T, m_d, b_d, k_e, method="zoh", update="previous"):
+@renamed_kwargs(T="dt")
+def critical_sigma(beta, dt, m_d, b_d, k_e, method="zoh", update="previous"):
     """Exact critical update rate: the loop is stable for ``0 < sigma < critical_sigma``.
 
     The characteristic polynomial is affine in sigma, ``P = P0 + sigma P1``; in ``y = z - 1``,
@@ -353,7 +362,7 @@ def critical_sigma(beta, T, m_d, b_d, k_e, method="zoh", update="previous"):
 
     Parameters
     ----------
-    beta, T, m_d, b_d, k_e : float or array_like
+    beta, dt, m_d, b_d, k_e : float or array_like
         As in :func:`spectral_radius`; broadcast together.
     method, update : str
         As in :func:`spectral_radius`.
@@ -370,7 +379,7 @@ def critical_sigma(beta, T, m_d, b_d, k_e, method="zoh", update="previous"):
     0.1901
     """
     beta, T, m_d, b_d, k_e = np.broadcast_arrays(
-        *validate_model_args(beta, T, m_d, b_d, k_e, method=method, update=update)
+        *validate_model_args(beta, dt, m_d, b_d, k_e, method=method, update=update)
     )
     u, w = _poly_parts(method, update, beta, T, m_d, b_d, k_e)
     # index 0..3 = b3..b0; alias for readability

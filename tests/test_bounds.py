@@ -14,7 +14,7 @@ from foanalysis.derivation.model import SYM
 from foanalysis.errors import ParameterError
 
 beta, T, m_d, b_d, k_e, sigma, s = (SYM[k] for k in ("beta", "T", "m_d", "b_d", "k_e", "sigma", "s"))
-DEF = dict(beta=0.3, T=0.004, m_d=1.0, b_d=44.0)
+DEF = dict(beta=0.3, dt=0.004, m_d=1.0, b_d=44.0)
 
 
 def test_default_values_against_exact_fractions():
@@ -30,7 +30,7 @@ def test_default_values_against_exact_fractions():
 
 def _grid(n=64, seed=3):
     rng = np.random.default_rng(seed)
-    return dict(beta=rng.uniform(0.05, 0.95, n), T=rng.uniform(1e-4, 1e-2, n), m_d=rng.uniform(0.2, 5, n),
+    return dict(beta=rng.uniform(0.05, 0.95, n), dt=rng.uniform(1e-4, 1e-2, n), m_d=rng.uniform(0.2, 5, n),
                 b_d=rng.uniform(5, 200, n)), rng.uniform(500, 50000, n)
 
 
@@ -42,7 +42,7 @@ def _grid(n=64, seed=3):
 ])
 def test_closed_forms_match_sympy_formulas(func, expr):
     g, _ = _grid()
-    ref = sp.lambdify((beta, T, m_d, b_d), expr, "numpy")(g["beta"], g["T"], g["m_d"], g["b_d"])
+    ref = sp.lambdify((beta, T, m_d, b_d), expr, "numpy")(g["beta"], g["dt"], g["m_d"], g["b_d"])
     np.testing.assert_allclose(func(**g), ref, rtol=1e-13)
 
 
@@ -66,7 +66,7 @@ def test_bound_separates_stable_from_unstable_roots(func, poly):
     g, kes = _grid()
     bound = func(**g)
     for factor, stable in ((0.98, True), (1.02, False)):
-        vals = (bound * factor, g["beta"], g["T"], g["m_d"], g["b_d"], kes)
+        vals = (bound * factor, g["beta"], g["dt"], g["m_d"], g["b_d"], kes)
         maxre = _max_real_part(poly, vals)
         assert np.all(maxre < 0) if stable else np.all(maxre > 0)
 
@@ -99,11 +99,11 @@ def test_exact_s_root_shift_matches_mpmath_root(sig, k):
 
 
 @pytest.mark.parametrize("kwargs, match", [
-    (dict(beta=1.2, T=0.004, m_d=1, b_d=44), r"beta must be in \(0, 1\)"),
-    (dict(beta=0.0, T=0.004, m_d=1, b_d=44), r"beta must be in \(0, 1\)"),
-    (dict(beta=0.3, T=-1, m_d=1, b_d=44), r"T must be in \(0, inf\)"),
-    (dict(beta=0.3, T=0.004, m_d=float("nan"), b_d=44), r"m_d must be finite"),
-    (dict(beta=0.3, T=0.004, m_d=1, b_d="x"), r"b_d must be a real number"),
+    (dict(beta=1.2, dt=0.004, m_d=1, b_d=44), r"beta must be in \(0, 1\)"),
+    (dict(beta=0.0, dt=0.004, m_d=1, b_d=44), r"beta must be in \(0, 1\)"),
+    (dict(beta=0.3, dt=-1, m_d=1, b_d=44), r"dt must be in \(0, inf\)"),
+    (dict(beta=0.3, dt=0.004, m_d=float("nan"), b_d=44), r"m_d must be finite"),
+    (dict(beta=0.3, dt=0.004, m_d=1, b_d="x"), r"b_d must be a real number"),
 ])
 def test_bad_inputs(kwargs, match):
     with pytest.raises(ParameterError, match=match):

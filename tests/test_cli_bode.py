@@ -23,7 +23,7 @@ def test_bode_json_shape_and_values(capsys, tmp_path):
     assert code == 0
     doc = json.loads(out)
     assert doc["omega"] == [100.0, 1.0, 10.0]
-    assert set(doc["models"]) == {"exact", "oustaloup", "refined_oustaloup", "beta_mapped", "eq10_implied"}
+    assert set(doc["models"]) == {"exact", "oustaloup", "refined_oustaloup", "beta_mapped", "eq10", "eq10_implied"}
     exact = fo_admittance(np.array(doc["omega"]), ImpedanceParams())
     np.testing.assert_allclose(doc["models"]["exact"]["mag_db"], 20 * np.log10(np.abs(exact)), rtol=1e-12)
     np.testing.assert_allclose(doc["models"]["exact"]["phase_deg"], np.degrees(np.angle(exact)), rtol=1e-12)

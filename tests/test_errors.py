@@ -29,7 +29,7 @@ def test_paper_defaults_sec_4_1():
     p, s = ImpedanceParams(), ContactScenario()
     assert (p.m_d, p.b_d, p.alpha) == (1.0, 44.0, 1.3)
     assert p.beta == pytest.approx(0.3)
-    assert (s.m, s.m_hat, s.c_v, s.F_c, s.T, s.k_e, s.F_d) == (0.8, 1.0, 1.0, 3.0, 0.004, 8000.0, 30.0)
+    assert (s.m, s.m_hat, s.c_v, s.F_c, s.dt, s.k_e, s.F_d) == (0.8, 1.0, 1.0, 3.0, 0.004, 8000.0, 30.0)
     assert (s.sigma_min, s.sigma_max) == (0.0, 0.05)
 
 

@@ -58,7 +58,7 @@ REFUSED = [
     (("stability", "fo", "s^1e-400 + 1"), "stability", "s^1e-400"),
     (("stability", "fo", "1e-400 s + 1"), "stability", "underflows"),
     (("stability", "fo", "s^1.0000000000001 + s + 1"), "stability", "must differ by at least"),
-    (("simulate", "--T", "1e-9"), "simulate", "1e+10 samples"),
+    (("simulate", "--dt", "1e-9"), "simulate", "1e+10 samples"),
     (("simulate", "--t-end", "1e6"), "simulate", "2.5e+08 samples"),
     (("simulate", "sweep", "--points", "10000000"), "simulate", "points = 10000000 sigma values x 2 modes"),
     (("bode", "--points", "10000000", "--out", "bode_test_unused.png"), "bode", "at most 100000 with the figure"),

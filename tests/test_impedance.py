@@ -67,7 +67,7 @@ def test_effective_mass_damping_limits():
 @pytest.mark.parametrize("order,alpha", [(2, 2.0), (1, 1.0)])
 def test_alpha_limits_recover_integer_order(order, alpha):
     p = ImpedanceParams(alpha=alpha, rho=1.2)
-    io = io_admittance(ImpedanceParams(alpha=1.3, rho=1.2), order=2)
+    io = io_admittance(ImpedanceParams(alpha=1.3, rho=1.2, k_d=0.0), order=2)  # eq. 5: no elastic term
     if order == 1:
         expected = 1.0 / ((p.m_d + p.b_d) * 1j * W + p.b_d * p.rho)
     else:
@@ -121,7 +121,7 @@ def test_compare_bode_errors_and_grid_order():
     omega = np.array([100.0, 1.0, 10.0])
     comp = compare_bode(ImpedanceParams(alpha=1.5), omega)
     assert comp.omega.tolist() == [100.0, 1.0, 10.0]
-    assert set(comp.models) == {"exact", "oustaloup", "refined_oustaloup", "beta_mapped", "eq10_implied"}
+    assert set(comp.models) == {"exact", "oustaloup", "refined_oustaloup", "beta_mapped", "eq10"}
     exact = fo_admittance(omega, ImpedanceParams(alpha=1.5))
     b9 = beta_mapped_admittance(ImpedanceParams(alpha=1.5))(1j * omega)
     err = 20 * np.log10(np.abs(b9 / exact))

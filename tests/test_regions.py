@@ -19,7 +19,7 @@ from foanalysis.plotting.stability import plot_region
 from foanalysis.regions import DEFAULT_RANGES, UNITS, VARIABLES, s_domain_bounds, sigma_bounds, stability_region
 from foanalysis.stability import critical_sigma, spectral_radius
 
-PAPER = dict(beta=0.3, T=0.004, m_d=1.0, b_d=44.0, k_e=8000.0)
+PAPER = dict(beta=0.3, dt=0.004, m_d=1.0, b_d=44.0, k_e=8000.0)
 
 
 def _frac(p):
@@ -29,11 +29,11 @@ def _frac(p):
 # --------------------------------------------------------------------------------------------
 # sigma_bounds / s_domain_bounds
 # --------------------------------------------------------------------------------------------
-@pytest.mark.parametrize("p", [PAPER, dict(beta=0.7, T=0.001, m_d=2.0, b_d=10.0, k_e=20000.0)])
+@pytest.mark.parametrize("p", [PAPER, dict(beta=0.7, dt=0.001, m_d=2.0, b_d=10.0, k_e=20000.0)])
 def test_sigma_bounds_closed_forms_and_exact(p):
     f = _frac(p)
-    printed = f["b_d"] * f["T"] * f["beta"] * (1 - f["beta"]) / ((1 - f["beta"]) * f["m_d"] + f["b_d"] * f["T"])
-    derived = f["b_d"] * f["T"] / ((1 - f["beta"]) * f["m_d"] + f["b_d"] * f["T"])
+    printed = f["b_d"] * f["dt"] * f["beta"] * (1 - f["beta"]) / ((1 - f["beta"]) * f["m_d"] + f["b_d"] * f["dt"])
+    derived = f["b_d"] * f["dt"] / ((1 - f["beta"]) * f["m_d"] + f["b_d"] * f["dt"])
     b = sigma_bounds(**p)
     assert b.printed_eq20 == pytest.approx(float(printed), rel=1e-14)
     assert b.derived == pytest.approx(float(derived), rel=1e-14)
@@ -61,22 +61,22 @@ def test_paper_numbers():
     ("tustin", lambda s, T: 1 / (T * s) - sp.Rational(1, 2)),
     ("forward_euler_continuous", lambda s, T: 1 / (T * s)),
 ])
-@pytest.mark.parametrize("p", [PAPER, dict(beta=0.6, T=0.01, m_d=3.0, b_d=20.0, k_e=1e4)])
+@pytest.mark.parametrize("p", [PAPER, dict(beta=0.6, dt=0.01, m_d=3.0, b_d=20.0, k_e=1e4)])
 def test_s_domain_bounds_against_roots(key, S, p):
     # independent: numerator of M s^2 + B s + k_e (1 + sigma S(s)), roots by numpy
     s, sig = sp.symbols("s sigma")
     f = {k: sp.nsimplify(v) for k, v in p.items()}
     M, B = f["m_d"] / f["beta"], f["b_d"] / (f["beta"] * (1 - f["beta"]))
-    num = sp.fraction(sp.together(M * s**2 + B * s + f["k_e"] * (1 + sig * S(s, f["T"]))))[0]
-    bound = s_domain_bounds(p["beta"], p["T"], p["m_d"], p["b_d"])[key]
+    num = sp.fraction(sp.together(M * s**2 + B * s + f["k_e"] * (1 + sig * S(s, f["dt"]))))[0]
+    bound = s_domain_bounds(p["beta"], p["dt"], p["m_d"], p["b_d"])[key]
     for factor, stable in ((1 - 1e-6, True), (1 + 1e-6, False)):
         coeffs = [float(c) for c in sp.Poly(num.subs(sig, bound * factor), s).all_coeffs()]
         assert (np.max(np.roots(coeffs).real) < 0) == stable
 
 
 def test_sigma_bounds_bad_input():
-    with pytest.raises(ParameterError, match=r"T must be in \(0, inf\), got -1"):
-        sigma_bounds(T=-1)
+    with pytest.raises(ParameterError, match=r"dt must be in \(0, inf\), got -1"):
+        sigma_bounds(dt=-1)
     with pytest.raises(ParameterError, match=r"beta must be in \(0, 1\).*got 1"):
         sigma_bounds(beta=1.0)
     with pytest.raises(ParameterError, match=r"k_e must be a real number"):
@@ -95,7 +95,7 @@ def test_region_defaults(paper_region):
     r = paper_region
     assert r.spectral_radius.shape == (200, 200)
     assert (r.x[0], r.x[-1]) == DEFAULT_RANGES["sigma"] and (r.y[0], r.y[-1]) == DEFAULT_RANGES["beta"]
-    assert r.fixed == {"T": 0.004, "m_d": 1.0, "b_d": 44.0, "k_e": 8000.0}
+    assert r.fixed == {"dt": 0.004, "m_d": 1.0, "b_d": 44.0, "k_e": 8000.0}
 
 
 def test_region_grid_matches_exact_bound(paper_region):
@@ -123,14 +123,14 @@ def test_region_bounds_equal_pointwise_bounds(paper_region):
         assert r.margins["derived"][i, j] == pytest.approx(b.derived - r.x[j], abs=1e-15)
 
 
-@pytest.mark.parametrize("x,y", [("T", "beta"), ("k_e", "T"), ("b_d", "m_d"), ("beta", "sigma")])
+@pytest.mark.parametrize("x,y", [("dt", "beta"), ("k_e", "dt"), ("b_d", "m_d"), ("beta", "sigma")])
 def test_region_other_axes(x, y):
     r = stability_region(x, y, points=(40, 30), k_e=12000.0) if "k_e" not in (x, y) else \
         stability_region(x, y, points=(40, 30))
     assert r.spectral_radius.shape == (30, 40)
     X, Y = np.meshgrid(r.x, r.y)
     grid = {x: X, y: Y, **r.fixed}
-    ref = spectral_radius(grid["sigma"], grid["beta"], grid["T"], grid["m_d"], grid["b_d"], grid["k_e"])
+    ref = spectral_radius(grid["sigma"], grid["beta"], grid["dt"], grid["m_d"], grid["b_d"], grid["k_e"])
     np.testing.assert_array_equal(r.spectral_radius, ref)
     m = r.margins["sampled_exact"]
     sig = np.broadcast_to(grid["sigma"], m.shape)
@@ -151,7 +151,7 @@ def test_region_json_ready(paper_region):
 
 
 @pytest.mark.parametrize("kwargs,match", [
-    (dict(x="alpha"), r"x must be one of sigma, beta, T, m_d, b_d, k_e, got 'alpha'"),
+    (dict(x="alpha"), r"x must be one of sigma, beta, dt, m_d, b_d, k_e, got 'alpha'"),
     (dict(x="beta", y="beta"), r"x and y must be different parameters, got 'beta' twice"),
     (dict(points=1), r"points must be an integer in \[2, 2000\], got 1"),
     (dict(points=2.5), r"points must be an integer, got 2.5"),
@@ -159,7 +159,7 @@ def test_region_json_ready(paper_region):
     (dict(x_range=(0.0, float("inf"))), r"sigma range must be finite, got inf"),
     (dict(y_range=(0.0, 0.5)), r"beta must be in \(0, 1\).*got 0"),
     (dict(gamma=1.0), r"unknown fixed parameter 'gamma'"),
-    (dict(T=0.0), r"T must be in \(0, inf\), got 0"),
+    (dict(dt=0.0), r"dt must be in \(0, inf\), got 0"),
 ])
 def test_region_bad_input(kwargs, match):
     with pytest.raises(ParameterError, match=match):
@@ -224,12 +224,12 @@ def _run(capsys, argv):
 
 
 def test_cli_bounds_json(capsys):
-    code, out, err = _run(capsys, ["stability", "--beta", "0.3", "--T", "0.004", "--m-d", "1", "--b-d", "44",
+    code, out, err = _run(capsys, ["stability", "--beta", "0.3", "--dt", "0.004", "--m-d", "1", "--b-d", "44",
                                    "--k-e", "8000", "--json"])
     assert code == 0
     doc = json.loads(out)
     b = sigma_bounds(**PAPER)
-    assert doc["params"] == PAPER
+    assert doc["params"] == {**PAPER, "T": PAPER["dt"]}  # "T": the deprecated key, kept beside "dt"
     sb = doc["sigma_bound"]
     assert (sb["printed_eq20"], sb["derived"], sb["sampled_exact"]) == (b.printed_eq20, b.derived, b.sampled_exact)
     assert sb["by_discretisation"] == b.by_discretisation
@@ -267,11 +267,11 @@ def test_at_sigma_emits_stability_warning():
 
 
 @pytest.mark.parametrize("argv", [
-    ["stability", "--beta", "0.5", "--k-e", "20000", "region", "--x", "T", "--y", "sigma", "--points", "8",
+    ["stability", "--beta", "0.5", "--k-e", "20000", "region", "--x", "dt", "--y", "sigma", "--points", "8",
      "--no-plot", "--json"],
-    ["stability", "region", "--x", "T", "--y", "sigma", "--points", "8", "--beta", "0.5", "--k-e", "20000",
+    ["stability", "region", "--x", "dt", "--y", "sigma", "--points", "8", "--beta", "0.5", "--k-e", "20000",
      "--no-plot", "--json"],
-    ["stability", "--json", "region", "--beta", "0.5", "--x", "T", "--y", "sigma", "--points", "8", "--no-plot",
+    ["stability", "--json", "region", "--beta", "0.5", "--x", "dt", "--y", "sigma", "--points", "8", "--no-plot",
      "--k-e", "20000"],
 ])
 def test_cli_region_options_before_or_after(capsys, argv):
@@ -279,7 +279,7 @@ def test_cli_region_options_before_or_after(capsys, argv):
     assert code == 0
     doc = json.loads(out)
     assert doc["params"] == {"beta": 0.5, "m_d": 1.0, "b_d": 44.0, "k_e": 20000.0}
-    ref = stability_region("T", "sigma", points=8, beta=0.5, k_e=20000.0)
+    ref = stability_region("dt", "sigma", points=8, beta=0.5, k_e=20000.0)
     np.testing.assert_array_equal(np.array(doc["region"]["spectral_radius"]), ref.spectral_radius)
     assert doc["out"] is None
 
@@ -301,9 +301,9 @@ def test_cli_fo_wiring(capsys):
 
 
 @pytest.mark.parametrize("argv,match", [
-    (["stability", "--T", "0"], r"T must be in \(0, inf\), got 0"),
+    (["stability", "--dt", "0"], r"dt must be in \(0, inf\), got 0"),
     (["stability", "--beta", "1.5", "--json"], r"beta must be in \(0, 1\)"),
-    (["stability", "region", "--T", "-1", "--no-plot"], r"T must be in \(0, inf\), got -1"),
+    (["stability", "region", "--dt", "-1", "--no-plot"], r"dt must be in \(0, inf\), got -1"),
     (["stability", "--sigma", "nan"], r"sigma must be finite"),
     (["stability", "--sigma", "-0.1"], r"sigma must be in \[0, inf\), got -0.1"),
     (["stability", "region", "--x", "sigma", "--y", "sigma"], r"x and y must be different"),

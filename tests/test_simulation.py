@@ -86,7 +86,7 @@ def test_zoh_filters_against_closed_form_step_responses(beta):
     np.testing.assert_allclose(io, ramp(m, b, t), rtol=1e-9, atol=1e-14)
     _, e10 = _open_loop_step("eq10", m, b, 0.0, 1.0 + beta, T, 1.0)
     np.testing.assert_allclose(e10, ramp(m / beta, b / (beta * (1 - beta)), t), rtol=1e-9, atol=1e-14)
-    _, e9 = _open_loop_step("beta", m, b, 0.0, 1.0 + beta, T, 1.0)
+    _, e9 = _open_loop_step("beta_mapped", m, b, 0.0, 1.0 + beta, T, 1.0)
     np.testing.assert_allclose(e9, beta * ramp(m, b, t) + (1 - beta) * t / b, rtol=1e-9, atol=1e-14)
 
 
@@ -156,7 +156,7 @@ def test_simulated_growth_rate_matches_spectral_radius(sigma):
 
 # ---------------------------------------------------------------- steady states, limits
 @pytest.mark.parametrize("controller, realisation", [("io-ic", "gl"), ("fo-ic", "gl"), ("fo-ic", "oustaloup"),
-                                                     ("fo-ic", "beta")])
+                                                     ("fo-ic", "beta_mapped")])
 @pytest.mark.parametrize("k_d", [100.0, 2000.0])
 def test_ic_steady_state_is_eq4(controller, realisation, k_d):
     # eq. 4 with ideal tracking and the reference on the surface: f_ss = k_e F_d / (k_e + k_d)
@@ -260,11 +260,11 @@ def test_metrics_on_synthetic_traces():
 # ---------------------------------------------------------------- bad input
 @pytest.mark.parametrize("kwargs, match", [
     ({"sigma": -0.01}, r"sigma must be in \[0, inf\), got -0.01"),
-    ({"T": 0.0}, r"T must be in \(0, inf\), got 0"),
-    ({"T": -1e-3}, r"T must be in \(0, inf\), got -0.001"),
+    ({"dt": 0.0}, r"dt must be in \(0, inf\), got 0"),
+    ({"dt": -1e-3}, r"dt must be in \(0, inf\), got -0.001"),
     ({"t_end": 0.0}, r"t_end must be in \(0, inf\), got 0"),
     ({"controller": "pid"}, r"controller must be one of io-ic, io-aic, fuzzy-io-aic, fo-ic, fo-aic, fuzzy-fo-aic, got 'pid'"),
-    ({"realisation": "tustin"}, r"realisation must be one of gl, oustaloup, beta, eq10, lubich2, lubich3, got 'tustin'"),
+    ({"realisation": "tustin"}, r"realisation must be one of gl, oustaloup, beta_mapped, eq10, lubich2, lubich3, got 'tustin'"),
     ({"environment": "wall"}, r"environment must be one of paper, step, ramp, constant, got 'wall'"),
     ({"force": "pulse"}, r"force must be one of step, slope, sine, got 'pulse'"),
     ({"alpha": 2.5}, r"alpha must be in \(1, 2\] for the FO controllers, got 2.5"),
@@ -293,7 +293,7 @@ def test_cli_json_all(capsys):
 @pytest.mark.parametrize("argv, match", [
     (["--controller", "nope"], "controller must be one of"),
     (["--sigma", "-1"], r"sigma must be in \[0, inf\), got -1"),
-    (["--T", "0"], r"T must be in \(0, inf\), got 0"),
+    (["--dt", "0"], r"dt must be in \(0, inf\), got 0"),
     (["--t-end", "-2"], r"t_end must be in \(0, inf\), got -2"),
 ])
 def test_cli_bad_input_one_line_exit_2(capsys, argv, match):
@@ -345,8 +345,8 @@ def test_scenario_figures_and_out_files(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("kw,match", [
-    (dict(T=0.5, t_end=1.0), r"T must be in \(0, 0.02\]"),
-    (dict(T=0.003, t_end=1.0), "whole number of sample periods"),
+    (dict(dt=0.5, t_end=1.0), r"dt must be in \(0, 0.02\]"),
+    (dict(dt=0.003, t_end=1.0), "whole number of sample periods dt=0.003"),
 ])
 def test_sample_period_checked_against_plant_and_duration(kw, match):
     from foanalysis.errors import ParameterError

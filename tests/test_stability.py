@@ -24,18 +24,18 @@ from foanalysis.stability import (
     zoh_matrices,
 )
 
-PAPER = dict(beta=0.3, T=0.004, m_d=1.0, b_d=44.0, k_e=8000.0)
+PAPER = dict(beta=0.3, dt=0.004, m_d=1.0, b_d=44.0, k_e=8000.0)
 CASES = [
     PAPER,
-    dict(beta=0.7, T=0.001, m_d=2.0, b_d=10.0, k_e=20000.0),
-    dict(beta=0.1, T=0.01, m_d=0.5, b_d=100.0, k_e=3000.0),
-    dict(beta=0.5, T=0.002, m_d=1.0, b_d=44.0, k_e=50000.0),
+    dict(beta=0.7, dt=0.001, m_d=2.0, b_d=10.0, k_e=20000.0),
+    dict(beta=0.1, dt=0.01, m_d=0.5, b_d=100.0, k_e=3000.0),
+    dict(beta=0.5, dt=0.002, m_d=1.0, b_d=44.0, k_e=50000.0),
 ]
 VARIANTS = [(m, u) for m in METHODS for u in UPDATES]
 
 
 def _args(p):
-    return p["beta"], p["T"], p["m_d"], p["b_d"], p["k_e"]
+    return p["beta"], p["dt"], p["m_d"], p["b_d"], p["k_e"]
 
 
 # --------------------------------------------------------------------------------------------
@@ -45,7 +45,7 @@ def simulate(sigma, p, method, update, steps=3000, substeps=10):
     """Return |e_k| of the perturbation loop (f_d = 0) from e_0 = 1e-3, e'_0 = 0, rho = 0."""
     M = p["m_d"] / p["beta"]
     B = p["b_d"] / (p["beta"] * (1 - p["beta"]))
-    T, ke = p["T"], p["k_e"]
+    T, ke = p["dt"], p["k_e"]
     g = sigma / B  # eq. 11: rho_k = rho_{k-1} + sigma beta (1-beta) c / b_d
     e, v, rho, c_prev = 1e-3, 0.0, 0.0, 0.0
     out = np.empty(steps)
@@ -270,7 +270,7 @@ def test_tustin_previous_equals_routh_bound_of_tustin_approximation(case):
     # M T s^3 + B T s^2 + k_e T (1 - sigma/2) s + sigma k_e gives sigma < B T / (M + B T / 2).
     p = CASES[case]
     M, B = p["m_d"] / p["beta"], p["b_d"] / (p["beta"] * (1 - p["beta"]))
-    assert critical_sigma(*_args(p), method="tustin") == pytest.approx(B * p["T"] / (M + B * p["T"] / 2), rel=1e-9)
+    assert critical_sigma(*_args(p), method="tustin") == pytest.approx(B * p["dt"] / (M + B * p["dt"] / 2), rel=1e-9)
 
 
 @pytest.mark.parametrize("method,update", VARIANTS)
@@ -280,7 +280,7 @@ def test_small_T_limit_is_the_continuous_integral_law_bound(method, update):
     p = dict(PAPER)
     errs = []
     for T in (1e-3, 1e-4, 1e-5, 1e-6):
-        p["T"] = T
+        p["dt"] = T
         limit = p["b_d"] * T / ((1 - p["beta"]) * p["m_d"])
         errs.append(abs(critical_sigma(*_args(p), method=method, update=update) / limit - 1))
     assert errs[-1] < 2e-4
@@ -340,18 +340,18 @@ def test_broadcasting_equals_pointwise():
 # Bad input
 # --------------------------------------------------------------------------------------------
 @pytest.mark.parametrize("kwargs,match", [
-    (dict(T=0.0), r"T must be in \(0, inf\), got 0"),
-    (dict(T=-1e-3), r"T must be in \(0, inf\)"),
+    (dict(dt=0.0), r"dt must be in \(0, inf\), got 0"),
+    (dict(dt=-1e-3), r"dt must be in \(0, inf\)"),
     (dict(beta=0.0), r"beta must be in \(0, 1\)"),
     (dict(beta=1.0), r"beta must be in \(0, 1\).*got 1"),
     (dict(beta=1.7), r"beta must be in \(0, 1\).*got 1.7"),
     (dict(m_d=0.0), r"m_d must be in \(0, inf\)"),
     (dict(b_d=-44.0), r"b_d must be in \(0, inf\)"),
     (dict(k_e=0.0), r"k_e must be in \(0, inf\)"),
-    (dict(T=float("nan")), r"T must be finite, got nan"),
+    (dict(dt=float("nan")), r"dt must be finite, got nan"),
     (dict(k_e=float("inf")), r"k_e must be finite, got inf"),
     (dict(beta=[0.3, 1.2]), r"beta must be in \(0, 1\).*got 1.2"),
-    (dict(T="abc"), r"T must be a real number"),
+    (dict(dt="abc"), r"dt must be a real number"),
 ])
 def test_bad_parameters(kwargs, match):
     p = dict(PAPER, **kwargs)

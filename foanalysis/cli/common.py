@@ -4,7 +4,7 @@ import math
 import sys
 
 __all__ = ["emit_json", "info", "save_figure", "parse_float_list", "add_impedance_options", "to_jsonable", "check_output_path",
-           "check_output_folder"]
+           "check_output_folder", "add_deprecated_alias", "deprecation_note"]
 
 
 def to_jsonable(obj):
@@ -70,10 +70,30 @@ def parse_float_list(name, text):
     return out
 
 
+def deprecation_note(old, new):
+    """One line on stderr for a deprecated spelling the CLI still accepts (the run goes on)."""
+    sys.stderr.write(f"warning: {old} is deprecated, use {new}\n")
+
+
+def add_deprecated_alias(parser, old, new, dest, **kwargs):
+    """Add the flag ``old`` as a hidden alias of ``new`` (same ``dest``): it works and notes its deprecation."""
+    import argparse
+
+    class _Alias(argparse.Action):
+        def __call__(self, parser_, namespace, values, option_string=None):
+            deprecation_note(option_string, new)
+            setattr(namespace, self.dest, values)
+
+    kwargs.pop("default", None)  # the new flag holds the default; the alias must not overwrite it
+    parser.add_argument(old, dest=dest, action=_Alias, help=argparse.SUPPRESS, default=argparse.SUPPRESS, **kwargs)
+
+
 def add_impedance_options(parser, defaults=None):
-    """Add --m-d, --b-d options (paper Sec. 4.1 defaults)."""
-    parser.add_argument("--m-d", type=float, default=1.0, help="desired mass m_d (default 1)")
-    parser.add_argument("--b-d", type=float, default=44.0, help="desired damping b_d in N s/m (default 44)")
+    """Add --m-d, --b-d options (paper Sec. 4.1 defaults, from foanalysis.params)."""
+    from ..params import PAPER_DEFAULT as P
+
+    parser.add_argument("--m-d", type=float, default=P.m_d, help=f"desired mass m_d (default {P.m_d:g})")
+    parser.add_argument("--b-d", type=float, default=P.b_d, help=f"desired damping b_d in N s/m (default {P.b_d:g})")
 
 
 def check_output_path(name, path, suffixes):

@@ -1,6 +1,6 @@
 """`foanalysis simulate`: the contact simulation of Sec. 4.1 and batched stability sweeps.
 
-    foanalysis simulate --controller fo-aic --sigma 0.05 [--realisation gl|lubich2|lubich3|oustaloup|beta|eq10]
+    foanalysis simulate --controller fo-aic --sigma 0.05 [--realisation gl|lubich2|lubich3|oustaloup|beta_mapped|eq10]
                         [--environment paper|step|ramp] [--force step|slope|sine] [--t-end 10]
                         [--out FILE] [--json]
     foanalysis simulate --controller all ...          (the six controllers, Fig. 7/8)
@@ -10,10 +10,17 @@
 positive), ``sigma``, ``metrics``, ``paper``); for ``sweep`` one object with the swept values,
 the simulated stability per mode and the printed/derived/exact bounds.  ``--out`` writes the
 figure (.png/.pdf/.svg) or the JSON document (.json).
+
+Deprecated spellings that still work (a note on stderr): ``--T`` (now ``--dt``), ``--realisation beta``
+(now ``beta_mapped``).
 """
+from ..params import PAPER_DEFAULT, PAPER_SCENARIO
+from .common import add_deprecated_alias, deprecation_note
 
 __all__ = ["register", "run"]
 
+# the controller names of foanalysis.simulation.controllers.CONTROLLER_NAMES (a test keeps them equal):
+# the parser is built without importing numpy
 _CONTROLLERS = ("io-ic", "io-aic", "fuzzy-io-aic", "fo-ic", "fo-aic", "fuzzy-fo-aic")
 
 
@@ -22,24 +29,28 @@ def register(sub):
         "simulate",
         help="time-domain contact simulation of Sec. 4.1 (six controllers) and stability sweeps",
         description="1-DOF contact simulation of Sec. 4.1 (m = 0.8 kg, m_hat = 1 kg, friction, "
-        "unilateral spring k_e(t), T = 4 ms). Sub-job 'sweep' runs batched stability sweeps.",
+        "unilateral spring k_e(t), dt = 4 ms). Sub-job 'sweep' runs batched stability sweeps.",
     )
     p.add_argument("--controller", default=None,
                    help=f"one of {', '.join(_CONTROLLERS)} or 'all' (default fo-aic)")
     p.add_argument("--sigma", type=float, default=None,
-                   help="update rate of eq. 11, >= 0; sigma_max for the fuzzy controllers (default 0.05)")
+                   help=f"update rate of eq. 11, >= 0; sigma_max for the fuzzy controllers "
+                   f"(default {PAPER_SCENARIO.sigma_max:g})")
     p.add_argument("--realisation", default=None,
                    help="FO realisation: gl (the paper's GL scheme), lubich2, lubich3 (Lubich BDF-2/3 weights), "
-                   "oustaloup, beta, eq10 (default gl)")
+                   "oustaloup, beta_mapped (eq. 9), eq10 (default gl)")
     p.add_argument("--environment", default=None,
                    help="stiffness profile: paper, step, ramp, constant (default paper)")
     p.add_argument("--force", default="step", help="desired force: step, slope, sine (default step)")
     p.add_argument("--t-end", type=float, default=None,
-                   help="duration in s, a whole number of periods T; at most ~1e6 samples (default 10)")
-    p.add_argument("--T", type=float, default=None, help="controller sample period in s, (0, 0.02] (default 0.004)")
-    p.add_argument("--alpha", type=float, default=1.3, help="FO order in (1, 2] (default 1.3, beta = 0.3)")
-    p.add_argument("--k-d", type=float, default=484.0,
-                   help="elastic term of IO-IC/FO-IC in N/m (default b_d^2/(4 m_d) = 484)")
+                   help="duration in s, a whole number of periods dt; at most ~1e6 samples (default 10)")
+    p.add_argument("--dt", type=float, default=None,
+                   help=f"controller sample period in s, (0, 0.02] (default {PAPER_SCENARIO.dt:g}; --T: deprecated)")
+    add_deprecated_alias(p, "--T", "--dt", dest="dt", type=float)
+    p.add_argument("--alpha", type=float, default=None,
+                   help=f"FO order in (1, 2] (default {PAPER_DEFAULT.alpha:g}, beta = {PAPER_DEFAULT.beta:g})")
+    p.add_argument("--k-d", type=float, default=None,
+                   help=f"elastic term of IO-IC/FO-IC in N/m (default b_d^2/(4 m_d) = {PAPER_DEFAULT.k_d:g})")
     p.add_argument("--memory", type=int, default=None,
                    help="GL short-memory window in samples, >= 1 (default: full memory up to 50000 samples, "
                    "a 50000-sample window beyond)")
@@ -54,7 +65,7 @@ def register(sub):
     s = p.add_subparsers(dest="action", metavar="[sweep]", title="optional sub-job")
     w = s.add_parser("sweep", help="batched stability sweep against the printed/derived/exact bounds",
                      description="Batched stability sweep of sigma (or beta) against the printed, derived and "
-                     "exact bounds. --controller, --realisation, --environment, --sigma, --t-end, --T, --memory, "
+                     "exact bounds. --controller, --realisation, --environment, --sigma, --t-end, --dt, --memory, "
                      "--out and --json may also be given before 'sweep'; other simulation options are refused.")
     w.add_argument("--param", default="sigma", help="sigma or beta (default sigma)")
     w.add_argument("--range", nargs=2, type=float, metavar=("A", "B"), default=None,
@@ -64,12 +75,13 @@ def register(sub):
     w.add_argument("--controller", dest="sw_controller", metavar="CONTROLLER", default=None,
                    help="adaptive controller: io-aic, fuzzy-io-aic, fo-aic, fuzzy-fo-aic (default fo-aic)")
     w.add_argument("--realisation", dest="sw_realisation", metavar="REALISATION", default=None,
-                   help="FO realisation: gl, oustaloup, beta, eq10 (default eq10)")
+                   help="FO realisation: gl, lubich2, lubich3, oustaloup, beta_mapped, eq10 (default eq10)")
     w.add_argument("--environment", dest="sw_environment", metavar="ENVIRONMENT", default=None,
-                   help="stiffness profile (default constant k_e = 8000, as the bounds assume)")
+                   help=f"stiffness profile (default constant k_e = {PAPER_SCENARIO.k_e:g}, as the bounds assume)")
     w.add_argument("--sigma", dest="sw_sigma", metavar="SIGMA", type=float, default=None,
-                   help="sigma for a beta sweep (default 0.05)")
-    w.add_argument("--beta", type=float, default=0.3, help="beta for a sigma sweep, in (0, 1) (default 0.3)")
+                   help=f"sigma for a beta sweep (default {PAPER_SCENARIO.sigma_max:g})")
+    w.add_argument("--beta", type=float, default=PAPER_DEFAULT.beta,
+                   help=f"beta for a sigma sweep, in (0, 1) (default {PAPER_DEFAULT.beta:g})")
     w.add_argument("--t-end", dest="sw_t_end", metavar="T_END", type=float, default=None,
                    help="duration of each run in s (default 10)")
     w.add_argument("--out", dest="sw_out", metavar="FILE", help="write the figure or the JSON (.json)")
@@ -100,13 +112,23 @@ def _write_out(path, doc, figure):
 
 # top-level option -> (sweep option, sweep default); given on both sides with different values is an error
 _SHARED = {"controller": ("sw_controller", "fo-aic"), "realisation": ("sw_realisation", "eq10"),
-           "environment": ("sw_environment", "constant"), "sigma": ("sw_sigma", 0.05),
+           "environment": ("sw_environment", "constant"), "sigma": ("sw_sigma", PAPER_SCENARIO.sigma_max),
            "t_end": ("sw_t_end", 10.0)}
 # top-level options a sweep does not use, with their parser defaults
-_NOT_FOR_SWEEP = {"force": "step", "alpha": 1.3, "k_d": 484.0, "ideal_tracking": False, "no_friction": False,
+_NOT_FOR_SWEEP = {"force": "step", "alpha": None, "k_d": None, "ideal_tracking": False, "no_friction": False,
                   "defuzz": "centroid"}
-_DEFAULTS = {"controller": "fo-aic", "sigma": 0.05, "realisation": "gl", "environment": "paper", "t_end": 10.0,
-             "T": 0.004}
+_DEFAULTS = {"controller": "fo-aic", "sigma": PAPER_SCENARIO.sigma_max, "realisation": "gl", "environment": "paper",
+             "t_end": 10.0, "dt": PAPER_SCENARIO.dt}
+
+
+def _realisation(name):
+    """The current realisation name; the deprecated ``beta`` works with a note on stderr."""
+    from ..deprecation import REALISATION_ALIASES
+
+    if name in REALISATION_ALIASES:
+        deprecation_note(f"--realisation {name}", f"--realisation {REALISATION_ALIASES[name]}")
+        return REALISATION_ALIASES[name]
+    return name
 
 
 def _merge_sweep_options(args):
@@ -145,11 +167,11 @@ def _run_sweep(args):
     out = args.sw_out or args.out  # --out/--json may also be given before "sweep"
     if out:
         _check_out(out)
-    T = args.T if args.T is not None else _DEFAULTS["T"]
+    dt = args.dt if args.dt is not None else _DEFAULTS["dt"]
     opts = {} if args.memory is None else {"memory": args.memory}
     res = sweep_stability(args.param, np.linspace(a, b, n), controller=args.sw_controller,
-                          realisation=args.sw_realisation, sigma=args.sw_sigma, beta=args.beta,
-                          environment=args.sw_environment, t_end=args.sw_t_end, scenario=ContactScenario(T=T),
+                          realisation=_realisation(args.sw_realisation), sigma=args.sw_sigma, beta=args.beta,
+                          environment=args.sw_environment, t_end=args.sw_t_end, scenario=ContactScenario(dt=dt),
                           **opts)
     doc = res.as_dict()
     if out:
@@ -196,13 +218,14 @@ def run(args):
         raise ParameterError(f"environment must be one of paper, step, ramp, constant, got {args.environment!r}")
     if not args.sigma >= 0:
         raise ParameterError(f"sigma must be in [0, inf), got {args.sigma:g}")
-    if not args.T > 0:
-        raise ParameterError(f"T must be in (0, inf), got {args.T:g}")
+    if not args.dt > 0:
+        raise ParameterError(f"dt must be in (0, inf), got {args.dt:g}")
     if not args.t_end > 0:
         raise ParameterError(f"t_end must be in (0, inf), got {args.t_end:g}")
     if args.out:
         _check_out(args.out)
-    scenario = ContactScenario(T=args.T)
+    scenario = ContactScenario(dt=args.dt)
+    args.realisation = _realisation(args.realisation)
     res = compare_controllers(sigma=args.sigma, realisation=args.realisation, environment=args.environment,
                               force=args.force, t_end=args.t_end, controllers=names, alpha=args.alpha,
                               k_d=args.k_d, scenario=scenario, memory=args.memory,
@@ -216,7 +239,7 @@ def run(args):
         emit_json(doc)
         return 0
     print(f"contact simulation, environment {args.environment}, force {args.force}, sigma {args.sigma:g}, "
-          f"realisation {args.realisation}, t_end {args.t_end:g} s, T {args.T:g} s")
+          f"realisation {args.realisation}, t_end {args.t_end:g} s, dt {args.dt:g} s")
     print(f"  {'controller':14s} {'peak N':>8s} {'overshoot N':>12s} {'settle s':>9s} {'ss err N':>9s} "
           f"{'stable':>7s}  paper (Fig. 7 overshoot, Fig. 8 error)")
     for d in doc:

@@ -9,19 +9,21 @@ import argparse
 import sys
 import warnings
 
-from .common import emit_json, info, save_figure
+from ..params import PAPER_DEFAULT, PAPER_SCENARIO
+from .common import add_deprecated_alias, deprecation_note, emit_json, info, save_figure
 
 __all__ = ["register", "run"]
 
 _REGION_DEFAULT_OUT = "stability_region.png"
 # Copies of foanalysis.regions.VARIABLES / DEFAULT_RANGES (a test keeps them equal): the parser
-# is built without importing numpy.
-_VARIABLES = ("sigma", "beta", "T", "m_d", "b_d", "k_e")
-_RANGES_HELP = "sigma 0..0.5, beta 0.02..0.98, T 0.0005..0.02, m_d 0.1..5, b_d 5..200, k_e 500..50000"
+# is built without importing numpy.  "T" is the deprecated name of "dt" (still accepted, with a note).
+_VARIABLES = ("sigma", "beta", "dt", "m_d", "b_d", "k_e")
+_RANGES_HELP = "sigma 0..0.5, beta 0.02..0.98, dt 0.0005..0.02, m_d 0.1..5, b_d 5..200, k_e 500..50000"
 
 
 # Defaults of the model options (an axis of a region given a value different from these is a conflict).
-_MODEL_DEFAULTS = {"sigma": None, "beta": 0.3, "T": 0.004, "m_d": 1.0, "b_d": 44.0, "k_e": 8000.0}
+_MODEL_DEFAULTS = {"sigma": None, "beta": PAPER_DEFAULT.beta, "dt": PAPER_SCENARIO.dt, "m_d": PAPER_DEFAULT.m_d,
+                   "b_d": PAPER_DEFAULT.b_d, "k_e": PAPER_SCENARIO.k_e}
 
 
 def _add_shared(p, suppress):
@@ -34,11 +36,14 @@ def _add_shared(p, suppress):
     g.add_argument("--sigma", type=float, default=d(None),
                    help="update rate sigma of eq. 11: evaluated against the bounds (warns above one); "
                    "the fixed value of a region whose axes do not include sigma (default 0.05 there)")
-    g.add_argument("--beta", type=float, default=d(_MODEL_DEFAULTS["beta"]), help="beta = alpha - 1 in (0, 1) (default 0.3)")
-    g.add_argument("--T", type=float, default=d(_MODEL_DEFAULTS["T"]), help="sample period T in s (default 0.004)")
-    g.add_argument("--m-d", type=float, default=d(_MODEL_DEFAULTS["m_d"]), help="desired mass m_d (default 1)")
-    g.add_argument("--b-d", type=float, default=d(_MODEL_DEFAULTS["b_d"]), help="desired damping b_d in N s/m (default 44)")
-    g.add_argument("--k-e", type=float, default=d(_MODEL_DEFAULTS["k_e"]), help="environment stiffness k_e in N/m (default 8000)")
+    m = _MODEL_DEFAULTS
+    g.add_argument("--beta", type=float, default=d(m["beta"]), help=f"beta = alpha - 1 in (0, 1) (default {m['beta']:g})")
+    g.add_argument("--dt", type=float, default=d(m["dt"]),
+                   help=f"sample period in s, the paper's T (default {m['dt']:g}; --T: deprecated)")
+    add_deprecated_alias(g, "--T", "--dt", dest="dt", type=float)
+    g.add_argument("--m-d", type=float, default=d(m["m_d"]), help=f"desired mass m_d (default {m['m_d']:g})")
+    g.add_argument("--b-d", type=float, default=d(m["b_d"]), help=f"desired damping b_d in N s/m (default {m['b_d']:g})")
+    g.add_argument("--k-e", type=float, default=d(m["k_e"]), help=f"environment stiffness k_e in N/m (default {m['k_e']:g})")
     p.add_argument("--json", action="store_true", default=d(False),
                    help="print the numbers as one JSON document on stdout (text goes to stderr)")
     p.add_argument("--out", default=d(None),
@@ -61,12 +66,14 @@ def register(sub):
     ranges = _RANGES_HELP
     r = jobs.add_parser(
         "region", help="stability region over two parameters, with the three boundaries",
-        description="Exact spectral radius on a grid over two of sigma, beta, T, m_d, b_d, k_e (the others "
+        description="Exact spectral radius on a grid over two of sigma, beta, dt, m_d, b_d, k_e (the others "
         "fixed by the model options), with the boundaries of the printed eq. 20, the corrected derivation "
         f"and the exact sampled-data analysis. Default ranges: {ranges}.",
     )
-    r.add_argument("--x", default="sigma", choices=_VARIABLES, help="x-axis parameter (default sigma)")
-    r.add_argument("--y", default="beta", choices=_VARIABLES, help="y-axis parameter (default beta)")
+    r.add_argument("--x", default="sigma", choices=_VARIABLES + ("T",), metavar="{" + ",".join(_VARIABLES) + "}",
+                   help="x-axis parameter (default sigma)")
+    r.add_argument("--y", default="beta", choices=_VARIABLES + ("T",), metavar="{" + ",".join(_VARIABLES) + "}",
+                   help="y-axis parameter (default beta)")
     r.add_argument("--x-range", nargs=2, type=float, metavar=("A", "B"), default=None,
                    help="x-axis limits (default: the parameter's range above)")
     r.add_argument("--y-range", nargs=2, type=float, metavar=("C", "D"), default=None,
@@ -89,7 +96,12 @@ def register(sub):
 
 
 def _model(args):
-    return {"beta": args.beta, "T": args.T, "m_d": args.m_d, "b_d": args.b_d, "k_e": args.k_e}
+    return {"beta": args.beta, "dt": args.dt, "m_d": args.m_d, "b_d": args.b_d, "k_e": args.k_e}
+
+
+def _with_old_keys(params):
+    """A JSON ``params`` object with the deprecated key ``"T"`` beside ``"dt"`` (for existing readers)."""
+    return {**params, "T": params["dt"]} if "dt" in params else dict(params)
 
 
 def _at_sigma(sigma, bounds):
@@ -100,7 +112,7 @@ def _at_sigma(sigma, bounds):
     sigma = check_positive("sigma", sigma, allow_zero=True)
     p = bounds.params
     radius = {
-        _variant_key(m, u): float(spectral_radius(sigma, p["beta"], p["T"], p["m_d"], p["b_d"], p["k_e"], m, u))
+        _variant_key(m, u): float(spectral_radius(sigma, p["beta"], p["dt"], p["m_d"], p["b_d"], p["k_e"], m, u))
         for u in UPDATES
         for m in METHODS
     }
@@ -174,6 +186,10 @@ def _run_region(args):
     from ..regions import stability_region
     from .common import check_output_path
 
+    for role in ("x", "y"):
+        if getattr(args, role) == "T":
+            deprecation_note(f"--{role} T", f"--{role} dt")
+            setattr(args, role, "dt")
     given = dict(_model(args), sigma=args.sigma)
     for axis in (args.x, args.y):
         if given.get(axis) is not None and given[axis] != _MODEL_DEFAULTS.get(axis):
@@ -203,7 +219,7 @@ def _run_region(args):
         out = args.out or _REGION_DEFAULT_OUT
         save_figure(plot_region(res), out)
     if args.json:
-        emit_json({"params": res.fixed, "region": res.as_dict(), "out": out})
+        emit_json({"params": _with_old_keys(res.fixed), "region": res.as_dict(), "out": out})
     return 0
 
 

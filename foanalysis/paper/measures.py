@@ -14,11 +14,14 @@ import math
 
 import numpy as np
 
+from ..deprecation import renamed_kwargs
+from ..params import PAPER_DEFAULT as _P, PAPER_SCENARIO as _S
+
 __all__ = ["contact_phase_margin", "ordering_ranges", "phase_approach", "w_plane_explanation", "laurent_S",
            "exact_bound_by_law", "eq8_identity_error"]
 
 
-def contact_phase_margin(alphas, m_d=1.0, b_d=44.0, k_e=8000.0, omega=None):
+def contact_phase_margin(alphas, m_d=_P.m_d, b_d=_P.b_d, k_e=_S.k_e, omega=None):
     """Phase margin of the position-based contact loop ``L(jw) = k_e Y(jw)`` for each order.
 
     Under ideal tracking the environment ``f_e = -k_e e`` closes the loop around the admittance
@@ -114,7 +117,8 @@ def phase_approach(alpha, omega_top, m_d=1.0, b_d=44.0, within_deg=5.0):
             "reached_at_rad_s": math.exp(hi), "within_deg": within_deg}
 
 
-def w_plane_explanation(sigma, beta=0.3, T=0.004, m_d=1.0, b_d=44.0, k_e=8000.0):
+@renamed_kwargs(T="dt")
+def w_plane_explanation(sigma, beta=_P.beta, dt=_S.dt, m_d=_P.m_d, b_d=_P.b_d, k_e=_S.k_e):
     """Roots of the corrected eq. 17 at ``sigma``, judged by Routh and by the backward-Euler map.
 
     The corrected eq. 17 ``(1-beta) m_d T w^3 + b_d T w^2 + beta(1-beta) k_e T (1-sigma) w +
@@ -122,7 +126,8 @@ def w_plane_explanation(sigma, beta=0.3, T=0.004, m_d=1.0, b_d=44.0, k_e=8000.0)
     whose filter is discretised by backward Euler (:mod:`foanalysis.stability`).  Routh asks for
     ``Re w < 0``; the discrete loop is stable iff ``|z| = 1/|1 - wT| < 1``, i.e. ``|1 - wT| > 1``, a
     region that contains the left half-plane and more.  Between the two bounds a root has
-    ``Re w > 0`` and ``|1 - wT| > 1``: unstable by Routh, stable as a sampled loop.
+    ``Re w > 0`` and ``|1 - wT| > 1``: unstable by Routh, stable as a sampled loop.  ``dt`` is the
+    sample period ``T`` (``T``: deprecated keyword); the defaults are the Sec. 4.1 parameter sets.
 
     Returns
     -------
@@ -131,11 +136,11 @@ def w_plane_explanation(sigma, beta=0.3, T=0.004, m_d=1.0, b_d=44.0, k_e=8000.0)
         ``backward_euler_stable``.
     """
     g = beta * (1.0 - beta) * k_e
-    coeffs = [(1.0 - beta) * m_d * T, b_d * T, g * T * (1.0 - sigma), g * sigma]
+    coeffs = [(1.0 - beta) * m_d * dt, b_d * dt, g * dt * (1.0 - sigma), g * sigma]
     r = np.roots(coeffs)
     return {"sigma": float(sigma), "roots": [complex(x) for x in r], "max_real": float(np.max(r.real)),
-            "min_abs_1_minus_wT": float(np.min(np.abs(1.0 - r * T))),
-            "routh_stable": bool(np.all(r.real < 0)), "backward_euler_stable": bool(np.all(np.abs(1.0 - r * T) > 1.0))}
+            "min_abs_1_minus_wT": float(np.min(np.abs(1.0 - r * dt))),
+            "routh_stable": bool(np.all(r.real < 0)), "backward_euler_stable": bool(np.all(np.abs(1.0 - r * dt) > 1.0))}
 
 
 def laurent_S(order=2):
@@ -150,7 +155,8 @@ def laurent_S(order=2):
     return {"exact": coeffs, "paper": [str(paper.coeff(x, -1)), str(paper.coeff(x, 0))]}
 
 
-def exact_bound_by_law(beta=0.3, T=0.004, m_d=1.0, b_d=44.0, k_e=8000.0):
+@renamed_kwargs(T="dt")
+def exact_bound_by_law(beta=_P.beta, dt=_S.dt, m_d=_P.m_d, b_d=_P.b_d, k_e=_S.k_e):
     """Exact sampled-data bound on sigma of the eq. 10 loop under each adaptive law the paper prints.
 
     * ``"eq11"``: ``rho_k = rho_{k-1} + sigma beta(1-beta) c_{k-1}/b_d`` (eq. 11, with the factor);
@@ -165,11 +171,11 @@ def exact_bound_by_law(beta=0.3, T=0.004, m_d=1.0, b_d=44.0, k_e=8000.0):
     """
     from ..stability import critical_sigma
 
-    crit = float(np.asarray(critical_sigma(beta, T, m_d, b_d, k_e)))
+    crit = float(np.asarray(critical_sigma(beta, dt, m_d, b_d, k_e)))
     return {"eq11": crit, "eq7_gain": crit * beta * (1.0 - beta)}
 
 
-def eq8_identity_error(omega, m_d=1.0, b_d=44.0, alpha=1.3, rho=0.0):
+def eq8_identity_error(omega, m_d=_P.m_d, b_d=_P.b_d, alpha=_P.alpha, rho=_P.rho):
     """Largest relative difference between eq. 8 as printed and ``m_d (jw)^alpha + b_d (jw + rho)`` (eq. 6).
 
     Eq. 8: ``Z = m_d w^alpha cos(alpha pi/2) + b_d (jw + rho) + j m_d w^alpha sin(alpha pi/2)``; the reference

@@ -11,7 +11,7 @@ MODEL_STYLE = {
     "refined_oustaloup": dict(ls=(0, (1, 1.5)), lw=1.8, color="tab:green", marker="^", markevery=0.07, ms=4,
                               label="refined Oustaloup"),
     "beta_mapped": dict(ls="-.", lw=1.6, color="tab:orange", label="beta-mapped (eq. 9)"),
-    "eq10_implied": dict(ls=(0, (5, 1, 1, 1, 1, 1)), lw=1.4, color="tab:red", label="eq. 10 filter"),
+    "eq10": dict(ls=(0, (5, 1, 1, 1, 1, 1)), lw=1.4, color="tab:red", label="eq. 10 filter"),
 }
 ORDER_COLOURS = ["tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown", "tab:pink", "tab:cyan"]
 

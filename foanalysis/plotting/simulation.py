@@ -9,8 +9,7 @@ import numpy as np
 __all__ = ["CONTROLLER_STYLE", "plot_contact_force", "plot_force_error", "plot_fig3", "plot_fig7", "plot_fig8",
            "plot_fig9", "plot_sweep"]
 
-_LABEL = {"io-ic": "IO-IC", "io-aic": "IO-AIC", "fuzzy-io-aic": "Fuzzy-IO-AIC", "fo-ic": "FO-IC",
-          "fo-aic": "FO-AIC", "fuzzy-fo-aic": "Fuzzy-FO-AIC"}
+
 # One colour per controller; IO solid, FO dashed with sparse markers, so curves that lie on top of each
 # other stay distinguishable.
 CONTROLLER_STYLE = {
@@ -35,8 +34,16 @@ def _new_axes(ax, n=1, figsize=(7.0, 4.0)):
 
 def _label(result, i, by="controller"):
     if by == "alpha":
-        return f"{_LABEL.get(result.controller[i], result.controller[i])} alpha={result.alpha[i]:g}"
-    return _LABEL.get(result.controller[i], result.controller[i])
+        return f"{_controller_label(result.controller[i])} alpha={result.alpha[i]:g}"
+    return _controller_label(result.controller[i])
+
+
+def _controller_label(name):
+    """The paper's label of a controller (``fo-aic`` -> ``FO-AIC``), from its one definition."""
+    from ..simulation.controllers import CONTROLLERS
+
+    spec = CONTROLLERS.get(name)
+    return spec.label if spec is not None else name
 
 
 def _finish_time_axes(ax, ylabel, title, legend=True):

@@ -1,6 +1,7 @@
 """Report section: the FO impedance against its approximations (Fig. 2 analogue, error atlas, eq. 8-10)."""
 import numpy as np
 
+from ..deprecation import MODEL_ALIASES, with_old_keys
 from .build import Section
 
 TITLE = "FO impedance against its approximations (eq. 6-10, Fig. 2)"
@@ -82,9 +83,9 @@ def build(ctx):
     # "approximates": judged with the table's 1 dB / 5 deg over the error band (the paper states no accuracy)
     beta_ok = default.within_tolerance()["beta_mapped"]
     beta_verdict = verdict_band_coverage(beta_ok, ERROR_BAND)
-    eq10_err = default.max_error()["eq10_implied"]
+    eq10_err = default.max_error()["eq10"]
     y9_low = abs(default.models["beta_mapped"].response[0])
-    y10_low = abs(default.models["eq10_implied"].response[0])
+    y10_low = abs(default.models["eq10"].response[0])
     # Fig. 2: how near the exact phase comes to -90 alpha at the top of the plotted range
     w_top = float(np.max(omega))
     approach = {a: phase_approach(a, w_top) for a in ALPHAS}
@@ -116,8 +117,10 @@ def build(ctx):
     numbers = {
         "band": list(BAND), "error_band": list(ERROR_BAND), "order": 5,
         "grid": {"omega_min": OMEGA_RANGE[0], "omega_max": OMEGA_RANGE[1], "points": points},
-        "default_alpha_1.3": {"max_error": default.max_error(), "rms_error": default.rms_error(),
-                              "within_tolerance": default.within_tolerance()},
+        # "eq10_implied": the deprecated key of "eq10", kept beside it for readers of numbers.json
+        "default_alpha_1.3": {"max_error": with_old_keys(default.max_error(), MODEL_ALIASES),
+                              "rms_error": with_old_keys(default.rms_error(), MODEL_ALIASES),
+                              "within_tolerance": with_old_keys(default.within_tolerance(), MODEL_ALIASES)},
         "beta_mapped_max_error_by_alpha": {str(a): e for a, e in beta_err.items()},
         "effective_mass_kg_at_50rad_s": {str(a): v for a, v in m50.items()},
         "effective_damping_Ns_per_m_at_50rad_s": {str(a): v for a, v in b50.items()},

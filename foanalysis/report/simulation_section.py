@@ -4,16 +4,18 @@ Runs the simulations, renders tables and figures; every verdict comes from :mod:
 """
 import numpy as np
 
+from ..deprecation import REALISATION_ALIASES, with_old_keys
+from ..params import PAPER_DEFAULT, PAPER_SCENARIO
 from .build import Section
 
 TITLE = "Contact simulations of Sec. 4.1 (Fig. 3, 7, 8, 9)"
 
 FO_NAMES = ("fo-ic", "fo-aic", "fuzzy-fo-aic")
 ADAPTIVE = ("io-aic", "fuzzy-io-aic", "fo-aic", "fuzzy-fo-aic")
-REALISATION_LABEL = {"gl": "GL operator", "oustaloup": "Oustaloup", "beta": "beta-mapped (eq. 9)",
+REALISATION_LABEL = {"gl": "GL operator", "oustaloup": "Oustaloup", "beta_mapped": "beta-mapped (eq. 9)",
                      "eq10": "eq. 10 filter"}
 SIGMAS = (0.01, 0.02, 0.03, 0.04, 0.05)  # the paper's range 0 <= sigma <= 0.05, sampled
-K_D_VALUES = (25.0, 50.0, 75.0, 100.0, 150.0, 250.0, 484.0, 1000.0, 2000.0)
+K_D_VALUES = (25.0, 50.0, 75.0, 100.0, 150.0, 250.0, PAPER_DEFAULT.k_d, 1000.0, 2000.0)
 
 
 def law_of(controller, realisation):
@@ -45,7 +47,7 @@ def build(ctx):
     from ..plotting.simulation import plot_fig3, plot_fig7, plot_fig8, plot_fig9, plot_sweep
     from ..simulation import compare_controllers, fig3_scenario, fig9_scenario, sweep_stability
     from ..simulation.api import _group
-    from ..simulation.controllers import CONTROLLER_NAMES, DEFAULT_K_D
+    from ..simulation.controllers import CONTROLLER_NAMES
     from ..simulation.loop import simulate_batch
     from ..simulation.metrics import settle_after, window_stats
 
@@ -54,21 +56,21 @@ def build(ctx):
     ss_win = (t_end - 2.0, t_end) if ctx.quick else P.FIG8_WINDOW_S
     f3_end = 2.0 if ctx.quick else P.FIG3_TRACKING_S[1]
     track_win = (P.FIG3_TRACKING_S[0], f3_end)
-    beta = 0.3
+    alpha, beta, sigma, DEFAULT_K_D = PAPER_DEFAULT.alpha, PAPER_DEFAULT.beta, PAPER_SCENARIO.sigma_max, PAPER_DEFAULT.k_d
     factor = beta * (1.0 - beta)
     ctx.progress("  six controllers (Fig. 7/8) under every realisation and both laws, over sigma, and the k_d sweep: one batch")
     # One batch (one loop over time) for every run in the paper environment with the step force:
     # the six controllers (GL), the FO ones under the other realisations, the adaptive ones with the
     # eq. 11 factor, and the adaptive ones over the paper's sigma range.
-    blocks = {"gl": [(c, 0.05, "gl") for c in CONTROLLER_NAMES]}
-    for r in ("oustaloup", "beta", "eq10"):
-        blocks[r] = [(c, 0.05, r) for c in FO_NAMES]
-    blocks["factor"] = [(c, 0.05 * factor, "gl") for c in ADAPTIVE]
+    blocks = {"gl": [(c, sigma, "gl") for c in CONTROLLER_NAMES]}
+    for r in ("oustaloup", "beta_mapped", "eq10"):
+        blocks[r] = [(c, sigma, r) for c in FO_NAMES]
+    blocks["factor"] = [(c, sigma * factor, "gl") for c in ADAPTIVE]
     blocks["sigma"] = [(c, np.array(SIGMAS), "gl") for c in ADAPTIVE]
-    groups = [_group(c, s_, 1.3, DEFAULT_K_D, r) for b in blocks.values() for c, s_, r in b]
+    groups = [_group(c, s_, alpha, DEFAULT_K_D, r) for b in blocks.values() for c, s_, r in b]
     # and the k_d sweep of IO-IC / FO-IC (as foanalysis.simulation.kd_sweep builds it)
     kd_values = np.array(K_D_VALUES)
-    groups += [_group("io-ic", 0.0, 2.0, kd_values, "gl"), _group("fo-ic", 0.0, 1.3, kd_values, "gl")]
+    groups += [_group("io-ic", 0.0, 2.0, kd_values, "gl"), _group("fo-ic", 0.0, alpha, kd_values, "gl")]
     allrun = simulate_batch(groups, t_end=t_end)
     parts, start = {}, 0
     for key, b in blocks.items():
@@ -80,7 +82,7 @@ def build(ctx):
     names = list(cmp.controller)
     met = {c: {k: v[i].item() if np.ndim(v[i]) == 0 else v[i] for k, v in cmp.metrics.items()}
            for i, c in enumerate(names)}
-    by_real = {"gl": cmp, **{r: parts[r] for r in ("oustaloup", "beta", "eq10")}}
+    by_real = {"gl": cmp, **{r: parts[r] for r in ("oustaloup", "beta_mapped", "eq10")}}
     with_factor = parts["factor"]
     sig_runs = parts["sigma"]
     ctx.progress("  Fig. 3 (orders, three force profiles)")
@@ -88,7 +90,7 @@ def build(ctx):
     ctx.progress("  Fig. 9 (stiffness step at 4 s, rise 6-8 s)")
     f9 = fig9_scenario(t_end=P.FIG9_RAMP_S[1] if ctx.quick else 10.0)
     ctx.progress("  FO controllers at alpha = 2 (the GL scheme of the FO rows, integer order)")
-    gl2 = compare_controllers(sigma=0.05, t_end=3.0, alpha=2.0, controllers=FO_NAMES)
+    gl2 = compare_controllers(sigma=sigma, t_end=3.0, alpha=2.0, controllers=FO_NAMES)
     over2 = _per_run(gl2, "overshoot_N")
     ctx.progress("  sigma sweeps of FO-AIC: eq. 10 filter and GL operator (ideal tracking and full plant)")
     sweep_t = 4.0 if ctx.quick else 8.0
@@ -405,7 +407,7 @@ compensation force `w` = (damping of the filter) x rho. For the eq. 10 filter (d
 exactly, with the factor beta(1-beta); for the IO filter and the GL, Oustaloup and beta-mapped FO filters (damping
 b_d) it is `rho += sigma c / b_d`, the gain of eq. 7 sampled, without the factor. The paper prints both laws and does
 not say which its simulations use, so the verdicts below try both (the eq. 11 runs use sigma beta(1-beta) =
-{0.05 * factor:g} in the force-unit law, which is exactly eq. 11 with sigma = 0.05).
+{sigma * factor:g} in the force-unit law, which is exactly eq. 11 with sigma = 0.05).
 
 {chr(10).join(rows)}
 
@@ -457,10 +459,12 @@ the discretisation. The slope profile of Fig. 3 adds 4 N/s to the 30 N step; its
         "fig9_peak_to_peak_after_6s_N": p2p, "fig9_peak_to_peak_last_0.5s_N": resid,
         "k_d_sweep": [{"controller": c, "k_d": k, "overshoot_N": o, "steady_state_error_N": e}
                       for c, d in kd_rows_data.items() for k, o, e in zip(d["k_d"], d["overshoot_N"], d["steady_rms_N"])],
-        "by_realisation": {r: {"overshoot_N": real_over[r], "steady": real_steady[r],
-                               "adaptive_law": law_of("fo-aic", r)} for r in by_real},
+        # "beta": the deprecated key of "beta_mapped", kept beside it for readers of numbers.json
+        "by_realisation": with_old_keys(
+            {r: {"overshoot_N": real_over[r], "steady": real_steady[r], "adaptive_law": law_of("fo-aic", r)}
+             for r in by_real}, REALISATION_ALIASES),
         "adaptive_law": {c: law_of(c, "gl") for c in names},
-        "with_eq11_factor": {"sigma_force_units": 0.05 * factor, "overshoot_N": fac_over, "steady": fac_steady},
+        "with_eq11_factor": {"sigma_force_units": sigma * factor, "overshoot_N": fac_over, "steady": fac_steady},
         "sigma_sweep_paper_range": {"sigma": list(SIGMAS), "overshoot_N": sig_over, "steady_rms_N": sig_err},
         "sigma_sweep": {m: {"first_unstable": d["first_unstable"], "last_stable": d["last_stable"]}
                         for m, d in sw.modes.items()},
@@ -476,8 +480,8 @@ the discretisation. The slope profile of Fig. 3 adds 4 N/s to the 30 N step; its
     regenerate = [(f"foanalysis simulate --controller all --t-end {t_end:g} --out fig7.png --json",
                    "Fig. 7/8 analogues and the first table (six controllers, GL operator)"),
                   (f"foanalysis simulate --controller all --t-end {t_end:g} --realisation eq10 --out fig7_eq10.png --json",
-                   "the FO rows under another realisation (gl, oustaloup, beta, eq10)"),
-                  (f"foanalysis simulate --controller io-aic --t-end {t_end:g} --sigma {0.05 * factor:g} --json",
+                   "the FO rows under another realisation (gl, oustaloup, beta_mapped, eq10)"),
+                  (f"foanalysis simulate --controller io-aic --t-end {t_end:g} --sigma {sigma * factor:g} --json",
                    "an adaptive row with the eq. 11 factor (sigma beta(1-beta) in the force-unit law)"),
                   (f"foanalysis simulate --controller io-ic --t-end {t_end:g} --k-d 100 --json", "one row of the k_d table"),
                   (f"foanalysis simulate --controller fo-aic --force sine --t-end {f3_end:g} --out fo_aic_sine.png",

@@ -1,6 +1,7 @@
 """Report section: exact sampled-data stability, the region over (sigma, beta), simulated onsets on it."""
 import numpy as np
 
+from ..params import PAPER_DEFAULT, PAPER_SCENARIO
 from .build import Section
 
 TITLE = "Exact stability: sampled-data loop, regions, simulated onsets"
@@ -49,9 +50,9 @@ def build(ctx):
     fig = plot_region(region, onsets=onsets, operating_point=(SIGMA_RANGE[1], 0.3), operating_label=op_label)
     fig_rel = ctx.figure(fig, "stability_region_sigma_beta", svg=True)
     ctx.progress("  region over (T, sigma)")
-    region_T = stability_region("T", "sigma", x_range=(0.0005, 0.02), y_range=(0.0, 1.0),
+    region_T = stability_region("dt", "sigma", x_range=(0.0005, 0.02), y_range=(0.0, 1.0),
                                 points=60 if ctx.quick else 150)
-    fig_T = ctx.figure(plot_region(region_T, operating_point=(0.004, SIGMA_RANGE[1]), operating_label=op_label),
+    fig_T = ctx.figure(plot_region(region_T, operating_point=(PAPER_SCENARIO.dt, SIGMA_RANGE[1]), operating_label=op_label),
                        "stability_region_T_sigma")
 
     exact = bd["sampled_exact"]
@@ -61,7 +62,7 @@ def build(ctx):
     ratio_T = T_ex / T_pr
     dev_T = np.abs(T_de / T_ex - 1.0)
     by_law = exact_bound_by_law()
-    s_dom = s_domain_bounds(0.3, 0.004, 1.0, 44.0)
+    s_dom = s_domain_bounds(PAPER_DEFAULT.beta, PAPER_SCENARIO.dt, PAPER_DEFAULT.m_d, PAPER_DEFAULT.b_d)
     disc = bd["by_discretisation"]
     # Why the bound of the backward-Euler loop exceeds the Routh bound of the same substitution: a sigma between them
     mid = 0.5 * (bd["derived"] + disc["backward_euler"])

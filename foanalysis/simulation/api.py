@@ -5,9 +5,10 @@ import warnings
 import numpy as np
 
 from ..bounds import sigma_bound_derived, sigma_bound_printed
+from ..deprecation import realisation_name, renamed_kwargs
 from ..errors import ParameterError, StabilityWarning, check_positive
 from ..params import ContactScenario, ImpedanceParams
-from .controllers import CONTROLLER_NAMES, DEFAULT_K_D, PAPER_NUMBERS, get_controller
+from .controllers import CONTROLLER_NAMES, PAPER_NUMBERS, get_controller
 from .impedance_filters import REALISATIONS
 from .loop import RunGroup, simulate_batch
 
@@ -27,6 +28,7 @@ def _as_batch(name, value, lo=None):
 
 def _group(controller, sigma, alpha, k_d, realisation):
     spec = get_controller(controller)
+    realisation = realisation_name(realisation)
     if realisation not in REALISATIONS:
         raise ParameterError(f"realisation must be one of {', '.join(REALISATIONS)}, got {realisation!r}")
     s, a, kd = np.broadcast_arrays(_as_batch("sigma", sigma, 0.0), _as_batch("alpha", alpha),
@@ -50,9 +52,9 @@ def _warn_bounds(groups, params, scenario):
         if not (spec.adaptive and spec.fractional and g.realisation == "eq10"):
             continue
         beta = g.alpha - 1.0
-        exact = np.asarray(critical_sigma(beta, scenario.T, params.m_d, params.b_d, scenario.k_e), dtype=float)
-        derived = sigma_bound_derived(beta, scenario.T, params.m_d, params.b_d)
-        printed = sigma_bound_printed(beta, scenario.T, params.m_d, params.b_d)
+        exact = np.asarray(critical_sigma(beta, scenario.dt, params.m_d, params.b_d, scenario.k_e), dtype=float)
+        derived = sigma_bound_derived(beta, scenario.dt, params.m_d, params.b_d)
+        printed = sigma_bound_printed(beta, scenario.dt, params.m_d, params.b_d)
         exact, derived, printed = np.broadcast_arrays(exact, derived, printed)
         over = g.sigma >= exact
         if over.any():
@@ -60,7 +62,7 @@ def _warn_bounds(groups, params, scenario):
             warnings.warn(
                 f"sigma={g.sigma[i]:g} for {spec.name} (eq10) is at or above the exact sampled-data bound "
                 f"{exact[i]:.4g} (k_e={scenario.k_e:g}; corrected derivation {derived[i]:.4g}, eq. 20 as printed "
-                f"{printed[i]:.4g}) for beta={beta[i]:g}, T={scenario.T:g}; the loop is predicted unstable",
+                f"{printed[i]:.4g}) for beta={beta[i]:g}, dt={scenario.dt:g}; the loop is predicted unstable",
                 StabilityWarning, stacklevel=3)
 
 
@@ -76,8 +78,17 @@ def _warn_diverged(result):
     return result
 
 
-def simulate_contact(controller="fo-aic", sigma=0.05, realisation="gl", environment="paper", force="step",
-                     t_end=10.0, alpha=None, k_d=DEFAULT_K_D, params=None, scenario=None, T=None, **options):
+def _defaults(params, scenario, sigma, alpha, k_d):
+    """The parameter sets (paper's when None) and the per-run values they supply when not given."""
+    params = ImpedanceParams() if params is None else params
+    scenario = ContactScenario() if scenario is None else scenario
+    return (params, scenario, scenario.sigma_max if sigma is None else sigma,
+            params.alpha if alpha is None else alpha, params.k_d if k_d is None else k_d)
+
+
+@renamed_kwargs(T="dt")
+def simulate_contact(controller="fo-aic", sigma=None, realisation="gl", environment="paper", force="step",
+                     t_end=10.0, alpha=None, k_d=None, params=None, scenario=None, dt=None, **options):
     """Simulate one controller of Sec. 4.1 for one parameter set or a batch.
 
     Parameters
@@ -85,23 +96,24 @@ def simulate_contact(controller="fo-aic", sigma=0.05, realisation="gl", environm
     controller : str
         One of :data:`foanalysis.simulation.CONTROLLER_NAMES` (``io-ic``, ``io-aic``,
         ``fuzzy-io-aic``, ``fo-ic``, ``fo-aic``, ``fuzzy-fo-aic``).
-    sigma : float or array_like
+    sigma : float or array_like, optional
         Update rate of eq. 11 (``sigma_max`` for the fuzzy controllers), >= 0; ignored by the
         ``-ic`` controllers.  Arrays make a batch (broadcast with ``alpha`` and ``k_d``).
-    realisation : {"gl", "oustaloup", "beta", "eq10"}
-        FO impedance realisation (FO controllers only).
+        Default ``scenario.sigma_max`` (0.05).
+    realisation : {"gl", "lubich2", "lubich3", "oustaloup", "beta_mapped", "eq10"}
+        FO impedance realisation (FO controllers only; ``"beta"``: deprecated name of ``"beta_mapped"``).
     environment : {"paper", "step", "ramp", "constant"}
     force : {"step", "slope", "sine"}
     t_end : float
         Duration in s, > 0.
     alpha : float or array_like, optional
         FO order (default ``params.alpha`` = 1.3, ``beta = 0.3``).
-    k_d : float or array_like
-        Elastic term of the ``-ic`` controllers, default ``b_d^2/(4 m_d) = 484 N/m``.
+    k_d : float or array_like, optional
+        Elastic term of the ``-ic`` controllers, default ``params.k_d`` (484 N/m).
     params : ImpedanceParams, optional
     scenario : ContactScenario, optional
-    T : float, optional
-        Sample period override (> 0).
+    dt : float, optional
+        Sample period override (> 0); ``T`` is its deprecated keyword.
     **options
         Passed to :func:`foanalysis.simulation.loop.simulate_batch` (``inner``, ``approach``,
         ``ideal_tracking``, ``friction``, ``unilateral``, ``memory``, ``fuzzy_options``, ...).
@@ -113,7 +125,7 @@ def simulate_contact(controller="fo-aic", sigma=0.05, realisation="gl", environm
     Raises
     ------
     ParameterError
-        Negative sigma, T <= 0, t_end <= 0, unknown controller/realisation/profile.
+        Negative sigma, dt <= 0, t_end <= 0, unknown controller/realisation/profile.
 
     Warns
     -----
@@ -121,78 +133,85 @@ def simulate_contact(controller="fo-aic", sigma=0.05, realisation="gl", environm
         If sigma of an FO adaptive controller realised by eq. 10 is at or above the exact sampled-data
         bound of :func:`foanalysis.stability.critical_sigma` (mean ``k_e``).
     """
-    params = ImpedanceParams() if params is None else params
-    scenario = ContactScenario() if scenario is None else scenario
-    if T is not None:
-        scenario = scenario.replace(T=check_positive("T", T))
+    params, scenario, sigma, alpha, k_d = _defaults(params, scenario, sigma, alpha, k_d)
+    if dt is not None:
+        scenario = scenario.replace(dt=check_positive("dt", dt))
     check_positive("t_end", t_end)
-    alpha = params.alpha if alpha is None else alpha
     groups = [_group(controller, sigma, alpha, k_d, realisation)]
     _warn_bounds(groups, params, scenario)
     return _warn_diverged(simulate_batch(groups, params=params, scenario=scenario, environment=environment,
                                          force=force, t_end=t_end, **options))
 
 
-def compare_controllers(sigma=0.05, realisation="gl", environment="paper", force="step", t_end=10.0,
-                        controllers=CONTROLLER_NAMES, alpha=None, k_d=DEFAULT_K_D, params=None, scenario=None,
+def compare_controllers(sigma=None, realisation="gl", environment="paper", force="step", t_end=10.0,
+                        controllers=CONTROLLER_NAMES, alpha=None, k_d=None, params=None, scenario=None,
                         **options):
     """Run the six controllers in one batch (Fig. 7 transient, Fig. 8 steady state).
 
     ``sigma`` is the constant update rate of IO-AIC/FO-AIC and ``sigma_max`` of the fuzzy ones
-    (paper: 0.05, the top of its range ``0 <= sigma <= 0.05``).  Returns a
+    (default ``scenario.sigma_max``, the paper's 0.05, the top of its range ``0 <= sigma <= 0.05``);
+    ``alpha`` and ``k_d`` default to ``params.alpha``, ``params.k_d``.  Returns a
     :class:`ContactResult` with one run per controller, in the order of ``controllers``; the
     paper's printed numbers are in :data:`foanalysis.simulation.PAPER_NUMBERS`.
     """
-    params = ImpedanceParams() if params is None else params
-    scenario = ContactScenario() if scenario is None else scenario
+    params, scenario, sigma, alpha, k_d = _defaults(params, scenario, sigma, alpha, k_d)
     check_positive("t_end", t_end)
-    alpha = params.alpha if alpha is None else alpha
     groups = [_group(c, sigma, alpha, k_d, realisation) for c in controllers]
     _warn_bounds(groups, params, scenario)
     return _warn_diverged(simulate_batch(groups, params=params, scenario=scenario, environment=environment,
                                          force=force, t_end=t_end, **options))
 
 
-def kd_sweep(k_d_values=(50.0, 100.0, 250.0, DEFAULT_K_D, 1000.0, 2000.0), t_end=10.0, realisation="gl", **options):
+def kd_sweep(k_d_values=None, t_end=10.0, realisation="gl", params=None, **options):
     """IO-IC and FO-IC for several ``k_d`` in one batch: how overshoot and steady error move with ``k_d``.
 
-    By eq. 4 (ideal tracking, constant ``k_e``) the steady error is ``-k_d F_d / (k_d + k_e)``.
+    ``k_d_values`` default ``(50, 100, 250, params.k_d, 1000, 2000)`` N/m; FO-IC runs at
+    ``params.alpha``.  By eq. 4 (ideal tracking, constant ``k_e``) the steady error is
+    ``-k_d F_d / (k_d + k_e)``.
     """
-    kd = _as_batch("k_d", k_d_values, 0.0)
-    groups = [_group("io-ic", 0.0, 2.0, kd, realisation), _group("fo-ic", 0.0, 1.3, kd, realisation)]
-    return simulate_batch(groups, t_end=t_end, **options)
+    params = ImpedanceParams() if params is None else params
+    kd = _as_batch("k_d", (50.0, 100.0, 250.0, params.k_d, 1000.0, 2000.0) if k_d_values is None else k_d_values, 0.0)
+    groups = [_group("io-ic", 0.0, 2.0, kd, realisation), _group("fo-ic", 0.0, params.alpha, kd, realisation)]
+    return simulate_batch(groups, params=params, t_end=t_end, **options)
 
 
-def fig3_scenario(orders=(1.1, 1.3, 1.5, 1.7, 1.9), sigma=0.05, t_end=5.0, realisation="gl", **options):
+def fig3_scenario(orders=(1.1, 1.3, 1.5, 1.7, 1.9), sigma=None, t_end=5.0, realisation="gl", params=None,
+                  scenario=None, **options):
     """Fig. 3: FO-AIC for several orders and IO-AIC, for constant, slope and sine desired force.
 
     Returns
     -------
     dict
         ``{"step": ContactResult, "slope": ..., "sine": ...}``; in each result the first
-        ``len(orders)`` runs are FO-AIC (one per order), the last is IO-AIC.
+        ``len(orders)`` runs are FO-AIC (one per order), the last is IO-AIC.  ``sigma`` defaults to
+    ``scenario.sigma_max``.
     """
+    params, scenario, sigma, _, _ = _defaults(params, scenario, sigma, None, None)
     a = _as_batch("orders", orders)
     out = {}
     for f in ("step", "slope", "sine"):
         groups = [_group("fo-aic", sigma, a, 0.0, realisation), _group("io-aic", sigma, 2.0, 0.0, realisation)]
-        out[f] = simulate_batch(groups, force=f, t_end=t_end, **options)
+        out[f] = simulate_batch(groups, params=params, scenario=scenario, force=f, t_end=t_end, **options)
     return out
 
 
-def fig9_scenario(sigma=0.05, t_end=10.0, realisation="gl", k_d=DEFAULT_K_D, **options):
+def fig9_scenario(sigma=None, t_end=10.0, realisation="gl", k_d=None, params=None, scenario=None, alpha=None,
+                  **options):
     """Fig. 9: IO-IC, Fuzzy-IO-AIC, FO-IC, Fuzzy-FO-AIC with the stiffness step at 4 s and the rise over 6-8 s.
+
+    ``sigma``, ``alpha``, ``k_d`` default to ``scenario.sigma_max``, ``params.alpha``, ``params.k_d``.
 
     Returns
     -------
     dict
         ``{"step": ContactResult, "ramp": ContactResult}``.
     """
+    params, scenario, sigma, alpha, k_d = _defaults(params, scenario, sigma, alpha, k_d)
     names = ("io-ic", "fuzzy-io-aic", "fo-ic", "fuzzy-fo-aic")
     out = {}
     for env in ("step", "ramp"):
-        groups = [_group(c, sigma, 1.3, k_d, realisation) for c in names]
-        out[env] = simulate_batch(groups, environment=env, t_end=t_end, **options)
+        groups = [_group(c, sigma, alpha, k_d, realisation) for c in names]
+        out[env] = simulate_batch(groups, params=params, scenario=scenario, environment=env, t_end=t_end, **options)
     return out
 
 

@@ -13,16 +13,18 @@ force ``w = b_eff rho``:
 * ``fuzzy-``: the same law with ``sigma_k`` from the Table-1 scheduler, ``sigma_max`` = ``--sigma``.
 
 The paper gives no ``k_d``; our default is the critically damped choice ``k_d = b_d^2/(4 m_d)``
-(484 N/m for ``m_d = 1, b_d = 44``), see :data:`DEFAULT_K_D`.
+(484 N/m for ``m_d = 1, b_d = 44``), held by :attr:`foanalysis.params.ImpedanceParams.k_d`;
+:data:`DEFAULT_K_D` is that value (kept for users of the name).
 """
 from dataclasses import dataclass
 
 from ..errors import ParameterError
+from ..params import PAPER_DEFAULT
 
 __all__ = ["ControllerSpec", "CONTROLLERS", "CONTROLLER_NAMES", "get_controller", "PAPER_NUMBERS",
            "DEFAULT_K_D"]
 
-DEFAULT_K_D = 44.0**2 / 4.0  # b_d^2 / (4 m_d): critically damped IO impedance m_d s^2 + b_d s + k_d
+DEFAULT_K_D = PAPER_DEFAULT.k_d  # b_d^2 / (4 m_d): critically damped IO impedance m_d s^2 + b_d s + k_d
 
 
 @dataclass(frozen=True)

@@ -24,6 +24,7 @@ The paper gives no numbers for its slope and sine; these are documented choices.
 import numpy as np
 
 from ..errors import ParameterError, check_positive, check_real
+from ..params import PAPER_SCENARIO
 
 __all__ = [
     "STIFFNESS_PROFILES",
@@ -36,7 +37,7 @@ STIFFNESS_PROFILES = ("paper", "step", "ramp", "constant")
 FORCE_PROFILES = ("step", "slope", "sine")
 
 
-def stiffness_profile(name="paper", k_mean=8000.0, k_amplitude=800.0, k_high=20000.0,
+def stiffness_profile(name="paper", k_mean=PAPER_SCENARIO.k_e, k_amplitude=PAPER_SCENARIO.k_e_amplitude, k_high=20000.0,
                       t_step=4.0, t_ramp=(6.0, 8.0)):
     """Return ``k_e(t)`` for a named profile (vectorised in ``t``).
 
@@ -85,7 +86,7 @@ def stiffness_profile(name="paper", k_mean=8000.0, k_amplitude=800.0, k_high=200
     raise ParameterError(f"environment must be one of {', '.join(STIFFNESS_PROFILES)}, got {name!r}")
 
 
-def force_profile(name="step", F_d=30.0, slope_rate=4.0, sine_amplitude=5.0, sine_freq=0.5):
+def force_profile(name="step", F_d=PAPER_SCENARIO.F_d, slope_rate=4.0, sine_amplitude=5.0, sine_freq=0.5):
     """Return the desired force ``f_d(t)`` in N (positive = compression), vectorised in ``t``.
 
     Parameters

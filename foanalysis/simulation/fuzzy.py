@@ -13,8 +13,10 @@ Choices the paper leaves open (documented, not tuned):
   negative sets onto negative update rates, i.e. positive feedback.  Table 1 gives NB for large
   errors (contact transient) and PB near zero error (steady tracking), matching Sec. 2.2's "low
   update rate at contact, high in steady state", so we map NB..PB affinely onto
-  ``[0, sigma_max]``: ``sigma = sigma_max (sigma* + 10) / 20`` (i.e. ``Q_sigma = sigma_max/10`` of
-  eq. 22 applied to ``(sigma* + 10)/2``); sigma is clipped into ``[0, sigma_max]``.
+  ``[sigma_min, sigma_max]`` (Sec. 4.1's range, ``[0, 0.05]``):
+  ``sigma = sigma_min + (sigma_max - sigma_min) (sigma* + 10) / 20`` (with ``sigma_min = 0``,
+  ``Q_sigma = sigma_max/10`` of eq. 22 applied to ``(sigma* + 10)/2``); sigma is clipped into
+  ``[sigma_min, sigma_max]``.
 * **Defuzzification.**  ``"centroid"`` (default): Mamdani min implication, max aggregation, centre
   of gravity of the aggregated set on a grid of ``n_grid`` points -- what the text says
   ("center of gravity").  ``"weighted"``: eq. 21 as printed, a weighted average of the output-set
@@ -51,12 +53,12 @@ def memberships(x):
 
 
 class FuzzyScheduler:
-    """Table-1 scheduler ``sigma(e_f, de_f)`` in ``[0, sigma_max]`` (Sec. 3.4).
+    """Table-1 scheduler ``sigma(e_f, de_f)`` in ``[sigma_min, sigma_max]`` (Sec. 3.4).
 
     Parameters
     ----------
     sigma_max : float
-        Upper update rate (``--sigma`` of the fuzzy controllers), >= 0.
+        Upper update rate (``--sigma`` of the fuzzy controllers), >= ``sigma_min``.
     X_ef : float
         Force-error scale in N (default 30).
     X_def : float
@@ -65,6 +67,9 @@ class FuzzyScheduler:
         Centre of gravity (default) or eq. 21 weighted average.
     n_grid : int
         Points of the output universe for the centroid (default 201).
+    sigma_min : float
+        Lower update rate, the image of NB, in [0, sigma_max] (default 0;
+        :attr:`foanalysis.params.ContactScenario.sigma_min` in the simulator).
 
     Examples
     --------
@@ -73,8 +78,11 @@ class FuzzyScheduler:
     0.0472
     """
 
-    def __init__(self, sigma_max, X_ef=30.0, X_def=300.0, defuzz="centroid", n_grid=201):
+    def __init__(self, sigma_max, X_ef=30.0, X_def=300.0, defuzz="centroid", n_grid=201, sigma_min=0.0):
         self.sigma_max = check_positive("sigma_max", sigma_max, allow_zero=True)
+        self.sigma_min = check_positive("sigma_min", sigma_min, allow_zero=True)
+        if self.sigma_min > self.sigma_max:
+            raise ParameterError(f"sigma_min must be in [0, sigma_max={self.sigma_max:g}], got {self.sigma_min:g}")
         self.X_ef = check_positive("X_ef", X_ef)
         self.X_def = check_positive("X_def", X_def)
         if defuzz not in ("centroid", "weighted"):
@@ -111,6 +119,7 @@ class FuzzyScheduler:
         return moment / area
 
     def __call__(self, e_f, de_f):
-        """``sigma`` in ``[0, sigma_max]`` (eq. 22-23 with the affine map of the module docstring)."""
+        """``sigma`` in ``[sigma_min, sigma_max]`` (eq. 22-23 with the affine map of the module docstring)."""
         s_star = self.crisp(e_f, de_f)
-        return np.clip(self.sigma_max * (s_star + 10.0) / 20.0, 0.0, self.sigma_max)
+        lo, hi = self.sigma_min, self.sigma_max
+        return np.clip(lo + (hi - lo) * (s_star + 10.0) / 20.0, lo, hi)

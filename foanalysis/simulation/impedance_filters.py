@@ -12,8 +12,9 @@ Realisations (``kind``)
 ``io``         ``m_d e'' + b_d e' + k_d e = u`` (eq. 3; eq. 5 with ``k_d = 0``), exact ZOH.
 ``eq10``       ``(m_d/beta) e'' + b_d/(beta(1-beta)) e' + k_d e = u`` (eq. 10; ``k_d`` term added
                for FO-IC), exact ZOH.  This is the filter the paper's stability derivation assumes.
-``beta``       eq. 9: ``e = [beta/(m_d s^2 + b_d s + k_d) + (1-beta)/(b_d s + k_d)] u``, two parallel
-               branches, exact ZOH.  (Eq. 9 and eq. 10 are different filters: see the tests.)
+``beta_mapped`` eq. 9: ``e = [beta/(m_d s^2 + b_d s + k_d) + (1-beta)/(b_d s + k_d)] u``, two parallel
+               branches, exact ZOH.  (Eq. 9 and eq. 10 are different filters: see the tests.)  The
+               old name ``beta`` is accepted with a DeprecationWarning.
 ``oustaloup``  ``m_d s^alpha e = m_d s^(alpha-1) (s e)`` with ``s^(alpha-1)`` replaced by Oustaloup's
                filter (``foanalysis.fractional.oustaloup_zpk``), realised as a chain of first-order
                sections ``(s - z)/(s - p)`` (bidiagonal state matrix, never polynomial
@@ -29,12 +30,13 @@ Realisations (``kind``)
 """
 import numpy as np
 
+from ..deprecation import oustaloup_settings, realisation_name, renamed_kwargs
 from ..errors import ParameterError, check_int, check_positive
 from ..fractional import gl_weights, oustaloup_zpk
 
 __all__ = ["REALISATIONS", "LinearFilter", "GLFilter", "make_filter", "zoh_discretise"]
 
-REALISATIONS = ("gl", "oustaloup", "beta", "eq10", "lubich2", "lubich3")
+REALISATIONS = ("gl", "oustaloup", "beta_mapped", "eq10", "lubich2", "lubich3")
 
 
 def zoh_discretise(A, Bu, T):
@@ -127,11 +129,11 @@ def _beta_mapped(m_d, b_d, k_d, beta):
     return A, Bu, np.array([1.0, 0.0, 1.0])
 
 
-def _oustaloup(m_d, b_d, k_d, alpha, band, N):
+def _oustaloup(m_d, b_d, k_d, alpha, band, order):
     """State (e, xi_1..xi_n): xi' = A_o xi + 1 v, s^f v ~ g (v + d . xi), v = e'."""
     nb = m_d.shape[0]
     uniq, inv = np.unique(alpha, return_inverse=True)
-    zpk = [oustaloup_zpk(a - 1.0, band[0], band[1], N) for a in uniq]  # one filter per distinct order
+    zpk = [oustaloup_zpk(a - 1.0, band, order) for a in uniq]  # one filter per distinct order
     p = np.stack([z[1] for z in zpk])[inv]                # (B, n) poles
     d = p - np.stack([z[0] for z in zpk])[inv]            # (B, n) p - z of each section
     g = np.array([z[2] for z in zpk])[inv]                # (B,)
@@ -152,25 +154,26 @@ def _oustaloup(m_d, b_d, k_d, alpha, band, N):
     return A, Bu, C
 
 
-def make_filter(kind, m_d, b_d, k_d, alpha, T, n_steps, memory=None, band=(1e-2, 1e3), N=5):
+@renamed_kwargs(T="dt")
+def make_filter(kind, m_d, b_d, k_d, alpha, dt, n_steps, memory=None, band=(1e-2, 1e3), order=5, N=None):
     """Build a batched impedance filter.
 
     Parameters
     ----------
-    kind : {"io", "gl", "lubich2", "lubich3", "oustaloup", "beta", "eq10"}
-        Realisation (module docstring).
+    kind : {"io", "gl", "lubich2", "lubich3", "oustaloup", "beta_mapped", "eq10"}
+        Realisation (module docstring; ``"beta"`` is the deprecated name of ``"beta_mapped"``).
     m_d, b_d, k_d, alpha : ndarray, shape (B,)
         Impedance parameters per batch member; ``beta = alpha - 1``.
-    T : float
-        Sample period.
+    dt : float
+        Sample period (``T``: deprecated keyword).
     n_steps : int
         Number of samples to be simulated (GL history length).
     memory : int, optional
         GL short-memory window in samples (None = full memory).
     band : (float, float)
         Oustaloup band ``(wb, wh)`` in rad/s; default (1e-2, 1e3) (Nyquist is pi/T = 785 rad/s).
-    N : int
-        Oustaloup order (2N+1 sections).
+    order : int
+        Oustaloup order N (2N+1 sections); ``N`` is its deprecated spelling.
 
     Returns
     -------
@@ -181,21 +184,23 @@ def make_filter(kind, m_d, b_d, k_d, alpha, T, n_steps, memory=None, band=(1e-2,
     ParameterError
         Unknown ``kind``, or ``alpha`` outside (1, 2) for the beta-based forms.
     """
-    T = check_positive("T", T)
+    T = check_positive("dt", dt)
+    kind = realisation_name(kind, "make_filter(kind)")
+    band, order = oustaloup_settings(band, order, "make_filter", N=N)
     m_d, b_d, k_d, alpha = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (m_d, b_d, k_d, alpha)))
     m_d, b_d, k_d, alpha = (np.atleast_1d(v).astype(float) for v in (m_d, b_d, k_d, alpha))
     if kind == "io":
         return LinearFilter(*_two_state(m_d, b_d, k_d), T)
     if kind in ("gl", "lubich2", "lubich3"):
         return GLFilter(m_d, b_d, k_d, alpha, T, n_steps, memory, scheme=kind)
-    if kind in ("beta", "eq10", "oustaloup"):
+    if kind in ("beta_mapped", "eq10", "oustaloup"):
         if np.any(alpha <= 1.0) or np.any(alpha >= 2.0):
             bad = alpha[(alpha <= 1.0) | (alpha >= 2.0)][0]
             raise ParameterError(f"alpha must be in (1, 2) for the {kind} realisation (beta = alpha - 1 in (0, 1)), got {bad:g}")
         beta = alpha - 1.0
         if kind == "eq10":
             return LinearFilter(*_two_state(m_d / beta, b_d / (beta * (1.0 - beta)), k_d), T)
-        if kind == "beta":
+        if kind == "beta_mapped":
             return LinearFilter(*_beta_mapped(m_d, b_d, k_d, beta), T)
-        return LinearFilter(*_oustaloup(m_d, b_d, k_d, alpha, band, N), T)
+        return LinearFilter(*_oustaloup(m_d, b_d, k_d, alpha, band, order), T)
     raise ParameterError(f"realisation must be one of io, {', '.join(REALISATIONS)}, got {kind!r}")

@@ -9,7 +9,7 @@ Model (SI units, ``x`` towards the environment, surface at ``x_e = 0``)
 * Environment: unilateral spring, ``f_e = k_e(t) max(x, 0)`` (compression positive);
   ``k_e(t)`` from :mod:`.environment`, evaluated at every RK4 stage.
 * Plant integration: ``n_sub = 8`` fixed RK4 substeps per controller period (0.5 ms); the servo
-  force is held over each substep, the impedance command is updated every ``T = 4 ms``.
+  force is held over each substep, the impedance command is updated every ``dt = 4 ms``.
 * Inner position controller (our choice; the paper assumes "stable tracking"): a joint servo running
   at the substep rate ``n_sub / T`` (2 kHz), mass-scaled PD with velocity feed-forward and force
   compensation, ``u = m_hat (k_p (x_ref - x) + k_v (v_ref - v)) + f_e`` with the model mass
@@ -34,10 +34,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..deprecation import oustaloup_settings, realisation_name
 from ..errors import ParameterError, check_int, check_positive
 from ..limits import check_simulation, gl_window
 from ..params import ContactScenario, ImpedanceParams
-from .controllers import DEFAULT_K_D, get_controller
+from .controllers import get_controller
 from .environment import force_profile, stiffness_profile
 from .fuzzy import FuzzyScheduler
 from .impedance_filters import make_filter
@@ -202,7 +203,7 @@ T_MAX = 0.02  # s, largest controller period the plant integration is made for
 def simulate_batch(groups, params=None, scenario=None, environment="paper", force="step", t_end=10.0,
                    inner=None, approach=None, ideal_tracking=False, friction=True, unilateral=True,
                    memory=None, fuzzy_options=None, env_options=None, force_options=None,
-                   oustaloup_band=(1e-2, 1e3), oustaloup_N=5, per_run=None):
+                   band=(1e-2, 1e3), order=5, per_run=None, oustaloup_band=None, oustaloup_N=None):
     """Simulate all ``groups`` in one batch (one Python loop over time, numpy over the batch).
 
     Parameters
@@ -212,11 +213,12 @@ def simulate_batch(groups, params=None, scenario=None, environment="paper", forc
     params : ImpedanceParams, optional
         ``m_d``, ``b_d`` (paper: 1, 44).
     scenario : ContactScenario, optional
-        ``m``, ``m_hat``, ``c_v``, ``F_c``, ``T``, ``k_e``, ``k_e_amplitude``, ``F_d``.
+        ``m``, ``m_hat``, ``c_v``, ``F_c``, ``dt``, ``k_e``, ``k_e_amplitude``, ``F_d``, and
+        ``sigma_min``, the bottom of the fuzzy schedule (its top is each group's ``sigma``).
     environment, force : str
         Profiles of :mod:`.environment`.
     t_end : float
-        Duration in s (> 0); ``round(t_end/T) + 1`` samples.
+        Duration in s (> 0); ``round(t_end/dt) + 1`` samples.
     inner : InnerLoop, optional
     approach : Approach, optional
     ideal_tracking : bool
@@ -230,6 +232,9 @@ def simulate_batch(groups, params=None, scenario=None, environment="paper", forc
         GL short-memory window (samples); None = full memory.
     fuzzy_options : dict, optional
         Keyword arguments of :class:`.FuzzyScheduler` (``X_ef``, ``X_def``, ``defuzz``).
+    band, order : (float, float), int
+        Oustaloup filter of the ``oustaloup`` realisation: band ``(wb, wh)`` in rad/s and order
+        (``2 order + 1`` sections).  ``oustaloup_band``, ``oustaloup_N``: deprecated spellings.
     per_run : dict of array_like, optional
         Values that differ between runs, one per run of the whole batch (groups concatenated):
         keys of :data:`PER_RUN_KEYS` (``m_d``, ``b_d``, ``m``, ``m_hat``, ``c_v``, ``F_c``, ``k_e``),
@@ -245,18 +250,21 @@ def simulate_batch(groups, params=None, scenario=None, environment="paper", forc
     sc = ContactScenario() if scenario is None else scenario
     inner = InnerLoop() if inner is None else inner
     approach = Approach() if approach is None else approach
+    band, order = oustaloup_settings(band, order, "simulate_batch", wb=None if oustaloup_band is None else
+                                     oustaloup_band[0], wh=None if oustaloup_band is None else oustaloup_band[1],
+                                     N=oustaloup_N)
     t_end = check_positive("t_end", t_end)
-    T = check_positive("T", sc.T)
+    T = check_positive("dt", sc.dt)
     if T > T_MAX:
         # The plant takes 8 RK4 substeps per period against a stiff inner servo (600 rad/s):
         # beyond T_MAX the substep leaves RK4's stability region.
-        raise ParameterError(f"T must be in (0, {T_MAX:g}] s for the contact simulator, got {T:g}")
+        raise ParameterError(f"dt must be in (0, {T_MAX:g}] s for the contact simulator, got {T:g}")
     n = int(round(t_end / T))
     if n < 1:
-        raise ParameterError(f"t_end must be at least one sample period T={T:g}, got {t_end:g}")
+        raise ParameterError(f"t_end must be at least one sample period dt={T:g}, got {t_end:g}")
     if abs(n * T - t_end) > 1e-9 * max(1.0, t_end):
-        raise ParameterError(f"t_end must be a whole number of sample periods T={T:g}, got t_end={t_end:g} "
-                             f"(t_end/T = {t_end / T:.6g})")
+        raise ParameterError(f"t_end must be a whole number of sample periods dt={T:g}, got t_end={t_end:g} "
+                             f"(t_end/dt = {t_end / T:.6g})")
     gl_runs = sum(len(g) for g in groups if get_controller(g.controller).fractional
                   and g.realisation in ("gl", "lubich2", "lubich3"))  # the memory-sum (convolution) filters
     window = gl_window(n, memory) if gl_runs else memory
@@ -277,20 +285,24 @@ def simulate_batch(groups, params=None, scenario=None, environment="paper", forc
     for g in groups:
         spec = get_controller(g.controller)
         nb = len(g)
-        kind = g.realisation if spec.fractional else "io"
+        kind = realisation_name(g.realisation) if spec.fractional else "io"
         alpha = g.alpha if spec.fractional else np.full(nb, 2.0)
         k_d = g.k_d if spec.elastic else np.zeros(nb)
         sl = slice(start, start + nb)
         md_g = col["m_d"][sl] if np.ndim(col["m_d"]) else col["m_d"]
         bd_g = col["b_d"][sl] if np.ndim(col["b_d"]) else col["b_d"]
         filters.append(make_filter(kind, md_g, bd_g, k_d, alpha, T, n, memory=memory,
-                                   band=oustaloup_band, N=oustaloup_N))
+                                   band=band, order=order))
         slices.append(slice(start, start + nb))
         start += nb
         names += [spec.name] * nb
         reals += [kind] * nb
         adaptive.append(spec.adaptive)
-        # one unit scheduler per group: sigma = sigma_max * s(e_f, de_f), so the batch needs no loop over sigma_max
+        # one unit scheduler per group: sigma = sigma_min + (sigma_max - sigma_min) s(e_f, de_f) with s in [0, 1],
+        # so the batch needs no loop over sigma_max
+        if spec.fuzzy and np.any(g.sigma < sc.sigma_min):
+            raise ParameterError(f"sigma must be in [sigma_min={sc.sigma_min:g}, inf) for {spec.name} (the top of its "
+                                 f"fuzzy schedule), got {g.sigma[g.sigma < sc.sigma_min][0]:g}")
         sched.append(FuzzyScheduler(1.0, **fuzzy_options) if spec.fuzzy else None)
     B = start
     sigma_param = np.concatenate([g.sigma for g in groups])
@@ -354,7 +366,7 @@ def simulate_batch(groups, params=None, scenario=None, environment="paper", forc
                 sig[sl] = g.sigma
             else:
                 de = np.zeros(len(g)) if ef_prev is None else (ef[sl] - ef_prev[sl]) / T
-                sig[sl] = g.sigma * s_obj(ef[sl], de)
+                sig[sl] = sc.sigma_min + (g.sigma - sc.sigma_min) * s_obj(ef[sl], de)
         # eq. 11 in force units: w_k = w_{k-1} + sigma_{k-1} c_{k-1}
         w = np.where(adaptive_mask & alive, w + sig_prev * c_prev, w)
         force_tr[:, k] = np.where(alive, fe, force_tr[:, k - 1] if k else 0.0)
@@ -392,11 +404,12 @@ def simulate_batch(groups, params=None, scenario=None, environment="paper", forc
     diverged = ~np.isnan(t_div)
     metrics = force_metrics(t, force_tr, f_d, diverged=diverged)
     settings = {
-        "environment": environment, "force": force, "t_end": t_end, "T": T, "ideal_tracking": ideal_tracking,
+        # "T" and scenario["T"]: deprecated spellings of "dt", kept for JSON readers
+        "environment": environment, "force": force, "t_end": t_end, "dt": T, "T": T, "ideal_tracking": ideal_tracking,
         "friction": friction, "unilateral": unilateral, "memory": memory,
         "inner": {"kp": kp, "kv": kv, "force_compensation": inner.force_compensation, "n_sub": n_sub, "v_s": v_s},
         "approach": {"gap": approach.gap, "speed": approach.speed},
-        "impedance": {"m_d": p.m_d, "b_d": p.b_d}, "scenario": sc.as_dict(),
+        "impedance": {"m_d": p.m_d, "b_d": p.b_d}, "scenario": {**sc.as_dict(), "T": sc.dt},
         "per_run": sorted(per_run or ()),
         "fuzzy": {"X_ef": 30.0, "X_def": 300.0, "defuzz": "centroid", **fuzzy_options},
     }

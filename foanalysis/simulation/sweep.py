@@ -74,7 +74,7 @@ def _bracket(values, unstable):
     return float(v[i]), (float(v[i - 1]) if i > 0 else None)
 
 
-def sweep_stability(param="sigma", values=None, controller="fo-aic", realisation="eq10", sigma=0.05,
+def sweep_stability(param="sigma", values=None, controller="fo-aic", realisation="eq10", sigma=None,
                     beta=None, environment="constant", t_end=10.0, modes=("ideal", "full"), params=None,
                     scenario=None, **options):
     """Sweep ``sigma`` (or ``beta``) in one batch per mode and set the simulated loss of stability
@@ -91,7 +91,8 @@ def sweep_stability(param="sigma", values=None, controller="fo-aic", realisation
     realisation : str
         FO realisation (default ``eq10``, the filter of the bounds).
     sigma, beta : float
-        The fixed parameter of the other kind (beta default ``params.alpha - 1`` = 0.3).
+        The fixed parameter of the other kind (sigma default ``scenario.sigma_max`` = 0.05, beta
+        default ``params.alpha - 1`` = 0.3).
     environment : str
         Default ``constant`` (``k_e = scenario.k_e``), as the bounds assume.
     t_end : float
@@ -114,7 +115,7 @@ def sweep_stability(param="sigma", values=None, controller="fo-aic", realisation
     if param not in SWEEP_PARAMS:
         raise ParameterError(f"param must be one of {', '.join(SWEEP_PARAMS)}, got {param!r}")
     beta = params.alpha - 1.0 if beta is None else check_real("beta", beta)
-    sigma = check_positive("sigma", sigma, allow_zero=True)
+    sigma = check_positive("sigma", sc.sigma_max if sigma is None else sigma, allow_zero=True)
     check_positive("t_end", t_end)
     if values is None:
         values = np.linspace(0.0, 0.4, 41) if param == "sigma" else np.linspace(0.05, 0.95, 19)
@@ -132,12 +133,12 @@ def sweep_stability(param="sigma", values=None, controller="fo-aic", realisation
     for m in modes:
         if m not in ("ideal", "full"):
             raise ParameterError(f"modes must be ideal and/or full, got {m!r}")
-    n_steps = int(round(t_end / sc.T))
-    check_simulation(n_steps, values.size * len(modes), sc.T, t_end,
+    n_steps = int(round(t_end / sc.dt))
+    check_simulation(n_steps, values.size * len(modes), sc.dt, t_end,
                      gl_runs=values.size * len(modes) if realisation in ("gl", "lubich2", "lubich3") else 0,
                      memory=gl_window(n_steps, options.get("memory")),
                      label=f"points = {values.size} {param} values x {len(modes)} modes ({', '.join(modes)}) of "
-                     f"t_end = {t_end:g} s at T = {sc.T:g} s ({n_steps + 1} samples each)")
+                     f"t_end = {t_end:g} s at dt = {sc.dt:g} s ({n_steps + 1} samples each)")
     group = _group(controller, s_arr, 1.0 + b_arr, 0.0, realisation)
     out = {}
     for m in modes:
@@ -151,7 +152,7 @@ def sweep_stability(param="sigma", values=None, controller="fo-aic", realisation
         first, last = _bracket(values, unst)
         out[m] = {"stable": ~unst, "growth_rate": res.metrics["growth_rate"], "diverged": res.metrics["diverged"],
                   "contact_lost": res.metrics["contact_lost"], "first_unstable": first, "last_stable": last}
-    T, m_d, b_d, k_e = sc.T, params.m_d, params.b_d, sc.k_e
+    T, m_d, b_d, k_e = sc.dt, params.m_d, params.b_d, sc.k_e
     pb = b_arr if param == "beta" else beta
     rho = np.asarray(spectral_radius(s_arr, b_arr, T, m_d, b_d, k_e), dtype=float)
     predicted = {
@@ -162,7 +163,8 @@ def sweep_stability(param="sigma", values=None, controller="fo-aic", realisation
         "exact": critical_sigma(pb, T, m_d, b_d, k_e),
         "k_e": k_e,
     }
-    fixed = {"controller": controller, "realisation": realisation, "environment": environment,
-             "t_end": t_end, "T": T, "m_d": m_d, "b_d": b_d, "k_e": k_e,
+    # "T": deprecated spelling of "dt", kept for JSON readers
+    fixed = {"controller": controller, "realisation": group.realisation, "environment": environment,
+             "t_end": t_end, "dt": T, "T": T, "m_d": m_d, "b_d": b_d, "k_e": k_e,
              ("beta" if param == "sigma" else "sigma"): (beta if param == "sigma" else sigma)}
     return SweepResult(param, values, fixed, out, predicted)

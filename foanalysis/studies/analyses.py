@@ -26,6 +26,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import ParameterError
+from ..params import PAPER_DEFAULT as _P, PAPER_SCENARIO as _S
 
 __all__ = ["Param", "Output", "Analysis", "ANALYSES", "get_analysis", "register_analysis"]
 
@@ -151,12 +152,12 @@ _STABILITY = Analysis(
     name="stability",
     doc="exact sampled-data stability of eq. 10-11 and the sigma bounds",
     params={p.name: p for p in (
-        Param("sigma", 0.05, -1e6, 1e6, lo_open=False, hi_open=False, doc="update rate of eq. 11"),
-        Param("alpha", 1.3, 1.0, 2.0, doc="FO order, beta = alpha - 1 in (0, 1)"),
-        Param("T", 0.004, 0.0, doc="sample period, s"),
-        Param("m_d", 1.0, 0.0, doc="desired mass"),
-        Param("b_d", 44.0, 0.0, doc="desired damping, N s/m"),
-        Param("k_e", 8000.0, 0.0, doc="environment stiffness, N/m"),
+        Param("sigma", _S.sigma_max, -1e6, 1e6, lo_open=False, hi_open=False, doc="update rate of eq. 11"),
+        Param("alpha", _P.alpha, 1.0, 2.0, doc="FO order, beta = alpha - 1 in (0, 1)"),
+        Param("T", _S.dt, 0.0, doc="sample period, s"),
+        Param("m_d", _P.m_d, 0.0, doc="desired mass"),
+        Param("b_d", _P.b_d, 0.0, doc="desired damping, N s/m"),
+        Param("k_e", _S.k_e, 0.0, doc="environment stiffness, N/m"),
     )},
     options={"method": ("zoh", _choice("method", ("zoh", "tustin", "backward_euler", "forward_euler"))),
              "update": ("previous", _choice("update", ("previous", "current")))},
@@ -185,7 +186,7 @@ def _contact_compute(options, c):
     from ..simulation.api import _group
     from ..simulation.loop import simulate_batch
 
-    scenario = ContactScenario(T=options["T"])
+    scenario = ContactScenario(dt=options["T"])
     groups = [_group(options["controller"], c["sigma"], c["alpha"], c["k_d"], options["realisation"])]
     # Every per-run value is passed as a column, swept or not, so a point's result does not depend
     # on which of its parameters happened to be swept.
@@ -221,25 +222,27 @@ _CONTACT = Analysis(
     name="contact",
     doc="contact simulation of Sec. 4.1 and its force metrics",
     params={p.name: p for p in (
-        Param("sigma", 0.05, 0.0, lo_open=False, doc="update rate of eq. 11 (sigma_max for fuzzy)"),
-        Param("alpha", 1.3, 1.0, 2.0, hi_open=False, doc="FO order"),
-        Param("k_d", 484.0, 0.0, lo_open=False, doc="elastic term of the -ic controllers, N/m"),
-        Param("m_d", 1.0, 0.0, doc="desired mass"),
-        Param("b_d", 44.0, 0.0, doc="desired damping, N s/m"),
-        Param("k_e", 8000.0, 0.0, doc="mean environment stiffness, N/m (scales the profile)"),
-        Param("m", 0.8, 0.0, doc="true robot mass, kg"),
-        Param("m_hat", 1.0, 0.0, doc="model mass of the inner servo, kg"),
-        Param("c_v", 1.0, 0.0, lo_open=False, doc="viscous friction, N s/m"),
-        Param("F_c", 3.0, 0.0, lo_open=False, doc="Coulomb friction, N"),
+        Param("sigma", _S.sigma_max, 0.0, lo_open=False, doc="update rate of eq. 11 (sigma_max for fuzzy)"),
+        Param("alpha", _P.alpha, 1.0, 2.0, hi_open=False, doc="FO order"),
+        Param("k_d", _P.k_d, 0.0, lo_open=False, doc="elastic term of the -ic controllers, N/m"),
+        Param("m_d", _P.m_d, 0.0, doc="desired mass"),
+        Param("b_d", _P.b_d, 0.0, doc="desired damping, N s/m"),
+        Param("k_e", _S.k_e, 0.0, doc="mean environment stiffness, N/m (scales the profile)"),
+        Param("m", _S.m, 0.0, doc="true robot mass, kg"),
+        Param("m_hat", _S.m_hat, 0.0, doc="model mass of the inner servo, kg"),
+        Param("c_v", _S.c_v, 0.0, lo_open=False, doc="viscous friction, N s/m"),
+        Param("F_c", _S.F_c, 0.0, lo_open=False, doc="Coulomb friction, N"),
     )},
     options={
         "controller": ("fo-aic", _choice("controller", ("io-ic", "io-aic", "fuzzy-io-aic", "fo-ic", "fo-aic",
                                                         "fuzzy-fo-aic"))),
-        "realisation": ("gl", _choice("realisation", ("gl", "oustaloup", "beta", "eq10", "lubich2", "lubich3"))),
+        # "beta": the deprecated name of "beta_mapped" (accepted, with a DeprecationWarning from the simulator)
+        "realisation": ("gl", _choice("realisation", ("gl", "oustaloup", "beta_mapped", "eq10", "lubich2", "lubich3",
+                                                      "beta"))),
         "environment": ("paper", _choice("environment", ("paper", "step", "ramp", "constant"))),
         "force": ("step", _choice("force", ("step", "slope", "sine"))),
         "t_end": (4.0, _positive("t_end")),
-        "T": (0.004, _positive("T")),
+        "T": (_S.dt, _positive("T")),
         "memory": (None, _positive("memory", allow_none=True, integer=True)),
     },
     outputs={o.name: o for o in (
@@ -285,10 +288,10 @@ _MARGINS = Analysis(
     name="margins",
     doc="margins and sensitivity peaks of the contact open loop k_e / (m_d s^alpha + b_d s)",
     params={p.name: p for p in (
-        Param("alpha", 1.3, 0.0, 2.0, hi_open=False, doc="FO order"),
-        Param("m_d", 1.0, 0.0, doc="desired mass"),
-        Param("b_d", 44.0, 0.0, doc="desired damping, N s/m"),
-        Param("k_e", 8000.0, 0.0, doc="environment stiffness, N/m"),
+        Param("alpha", _P.alpha, 0.0, 2.0, hi_open=False, doc="FO order"),
+        Param("m_d", _P.m_d, 0.0, doc="desired mass"),
+        Param("b_d", _P.b_d, 0.0, doc="desired damping, N s/m"),
+        Param("k_e", _S.k_e, 0.0, doc="environment stiffness, N/m"),
     )},
     options={},
     outputs={o.name: o for o in (

@@ -1,0 +1,122 @@
+"""The parameter sets of foanalysis.params are the one source: every field changes what it should.
+
+Each test changes one field of ``ImpedanceParams`` / ``ContactScenario`` away from the paper's value
+and checks the simulated (or computed) result against a closed form or a hand derivation, so a
+module that ignores the field (or writes its own constant) fails here.
+"""
+import numpy as np
+import pytest
+
+from foanalysis.errors import ParameterError
+from foanalysis.params import PAPER_DEFAULT, PAPER_SCENARIO, ContactScenario, ImpedanceParams
+from foanalysis.simulation import compare_controllers, fig9_scenario, kd_sweep, simulate_contact
+
+_IDEAL = dict(environment="constant", ideal_tracking=True, friction=False)
+
+
+def _eq4_force(k_d, k_e=8000.0, F_d=30.0):
+    """Eq. 4 (ideal tracking, constant k_e, reference on the surface): f_ss = k_e F_d / (k_e + k_d)."""
+    return k_e * F_d / (k_e + k_d)
+
+
+def test_paper_default_k_d_is_the_critically_damped_value():
+    # b_d^2 / (4 m_d): the double root of m_d s^2 + b_d s + k_d, the paper's m_d = 1, b_d = 44
+    assert PAPER_DEFAULT.k_d == 44.0**2 / 4.0 == 484.0
+    disc = PAPER_DEFAULT.b_d**2 - 4 * PAPER_DEFAULT.m_d * PAPER_DEFAULT.k_d
+    assert disc == 0.0
+
+
+@pytest.mark.parametrize("controller", ["io-ic", "fo-ic"])
+@pytest.mark.parametrize("k_d", [150.0, 3000.0])
+def test_params_k_d_reaches_the_simulator(controller, k_d):
+    res = simulate_contact(controller, params=ImpedanceParams(k_d=k_d), t_end=6.0, **_IDEAL)
+    assert res.k_d[0] == k_d
+    assert res.force[0, -1] == pytest.approx(_eq4_force(k_d), rel=1e-4)
+
+
+def test_explicit_k_d_overrides_params_and_defaults_to_484():
+    default = simulate_contact("io-ic", t_end=6.0, **_IDEAL)
+    assert default.k_d[0] == 484.0 and default.force[0, -1] == pytest.approx(_eq4_force(484.0), rel=1e-4)
+    res = simulate_contact("io-ic", k_d=1000.0, params=ImpedanceParams(k_d=150.0), t_end=6.0, **_IDEAL)
+    assert res.force[0, -1] == pytest.approx(_eq4_force(1000.0), rel=1e-4)
+
+
+def test_compare_controllers_reads_k_d_and_alpha_from_params():
+    res = compare_controllers(controllers=("io-ic", "fo-ic"), params=ImpedanceParams(k_d=250.0, alpha=1.6),
+                              t_end=6.0, **_IDEAL)
+    np.testing.assert_array_equal(res.k_d, [250.0, 250.0])
+    assert list(res.alpha) == [2.0, 1.6]
+    np.testing.assert_allclose(res.force[:, -1], _eq4_force(250.0), rtol=1e-4)
+
+
+def test_kd_sweep_and_fig9_read_alpha_and_k_d_from_params():
+    p = ImpedanceParams(alpha=1.6, k_d=200.0)
+    res = kd_sweep((100.0, 2000.0), params=p, t_end=6.0, **_IDEAL)
+    assert list(res.alpha) == [2.0, 2.0, 1.6, 1.6]
+    np.testing.assert_allclose(res.force[:, -1], _eq4_force(res.k_d), rtol=1e-4)
+    # default sweep values include params.k_d
+    assert 200.0 in kd_sweep(params=p, t_end=0.04, **_IDEAL).k_d
+    out = fig9_scenario(params=p, t_end=0.04)
+    for r in out.values():
+        assert r.controller == ["io-ic", "fuzzy-io-aic", "fo-ic", "fuzzy-fo-aic"]
+        assert list(r.alpha) == [2.0, 2.0, 1.6, 1.6]
+        assert list(r.k_d) == [200.0, 0.0, 200.0, 0.0]  # only the -ic controllers carry k_d
+
+
+def test_sigma_max_is_the_default_update_rate():
+    res = simulate_contact("fo-aic", scenario=ContactScenario(sigma_max=0.03), t_end=0.2)
+    assert res.sigma_param[0] == 0.03
+    assert np.all(res.sigma[0] == 0.03)
+    assert simulate_contact("fo-aic", t_end=0.04).sigma_param[0] == PAPER_SCENARIO.sigma_max == 0.05
+
+
+def test_sigma_min_and_sigma_max_bound_the_fuzzy_schedule():
+    lo, hi = 0.02, 0.04
+    res = simulate_contact("fuzzy-fo-aic", scenario=ContactScenario(sigma_min=lo, sigma_max=hi), t_end=2.0)
+    s = res.sigma[0]
+    assert np.all((s >= lo) & (s <= hi)) and s.min() < lo + 0.2 * (hi - lo) and s.max() > hi - 0.2 * (hi - lo)
+    # first sample by hand: at rest on the surface e_f = 0 - 30 N -> x = -10 (NB alone), de_f = 0 (ZO alone);
+    # Table 1 row NB, column ZO concludes PM; the centroid of PM is its centre 20/3 (up to the 201-point
+    # grid), mapped by sigma = lo + (hi - lo)(s* + 10)/20 = lo + (hi - lo) 5/6
+    assert s[0] == pytest.approx(lo + (hi - lo) * 5.0 / 6.0, abs=1e-4 * (hi - lo))
+    # the same run with sigma_min = 0: the first sample is hi * 5/6
+    s0 = simulate_contact("fuzzy-fo-aic", scenario=ContactScenario(sigma_max=hi), t_end=0.04).sigma[0]
+    assert s0[0] == pytest.approx(hi * 5.0 / 6.0, abs=1e-4 * hi)
+
+
+def test_fuzzy_sigma_below_sigma_min_is_refused():
+    with pytest.raises(ParameterError, match=r"sigma must be in \[sigma_min=0.02, inf\) for fuzzy-fo-aic.*got 0.01"):
+        simulate_contact("fuzzy-fo-aic", 0.01, scenario=ContactScenario(sigma_min=0.02), t_end=0.04)
+
+
+def test_scenario_dt_reaches_the_simulator():
+    res = simulate_contact("fo-aic", scenario=ContactScenario(dt=0.002), t_end=0.02)
+    np.testing.assert_allclose(np.diff(res.t), 0.002)
+    assert res.settings["dt"] == 0.002 and res.settings["scenario"]["dt"] == 0.002
+
+
+def test_defaults_elsewhere_are_read_from_the_parameter_sets():
+    from foanalysis.cli.simulate import _CONTROLLERS
+    from foanalysis.cli.stability import _MODEL_DEFAULTS
+    from foanalysis.regions import DEFAULTS, sigma_bounds
+    from foanalysis.simulation.controllers import CONTROLLER_NAMES, DEFAULT_K_D
+
+    expected = {"sigma": PAPER_SCENARIO.sigma_max, "beta": PAPER_DEFAULT.beta, "dt": PAPER_SCENARIO.dt,
+                "m_d": PAPER_DEFAULT.m_d, "b_d": PAPER_DEFAULT.b_d, "k_e": PAPER_SCENARIO.k_e}
+    assert DEFAULTS == expected
+    assert {k: v for k, v in _MODEL_DEFAULTS.items() if k != "sigma"} == {k: v for k, v in expected.items()
+                                                                          if k != "sigma"}
+    assert DEFAULT_K_D == PAPER_DEFAULT.k_d
+    assert _CONTROLLERS == CONTROLLER_NAMES
+    b = sigma_bounds()
+    assert b.params == {"beta": PAPER_DEFAULT.beta, "dt": PAPER_SCENARIO.dt, "m_d": 1.0, "b_d": 44.0, "k_e": 8000.0}
+
+
+def test_plot_labels_are_the_controller_specs_labels():
+    from foanalysis.plotting.simulation import plot_contact_force
+    from foanalysis.simulation.controllers import CONTROLLERS
+
+    res = compare_controllers(t_end=0.04)
+    fig = plot_contact_force(res)
+    labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    assert labels[:len(res)] == [CONTROLLERS[c].label for c in res.controller]  # then the f_d line
