@@ -65,8 +65,8 @@ def renamed_kwargs(**renames):
             for old, new in renames.items():
                 if old in kwargs:
                     if new in kwargs:
-                        raise TypeError(f"{func.__name__}() got both {old!r} (deprecated) and {new!r}")
-                    warn_renamed(old, new, f"{func.__name__}()")
+                        raise TypeError(f"{func.__qualname__}() got both {old!r} (deprecated) and {new!r}")
+                    warn_renamed(old, new, f"{func.__qualname__}()")
                     kwargs[new] = kwargs.pop(old)
             return func(*args, **kwargs)
 

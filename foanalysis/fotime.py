@@ -41,6 +41,7 @@ import math
 import warnings
 from dataclasses import dataclass
 
+from .deprecation import renamed_kwargs
 from .errors import ParameterError, ParseError, StabilityWarning, check_int, check_positive
 from .fopoly import FOPoly, parse_fo_poly
 
@@ -86,16 +87,17 @@ class FOTimeResponse:
                 "overflow_at": self.overflow_at}
 
 
-def gl_system_sequence(poly, n, h):
-    """The GL convolution sequence ``sum_k a_k h^-alpha_k C^{alpha_k}_i``, i < n, of a pseudo-polynomial.
+@renamed_kwargs(h="dt")
+def gl_system_sequence(poly, n, dt):
+    """The GL convolution sequence ``sum_k a_k dt^-alpha_k C^{alpha_k}_i``, i < n, of a pseudo-polynomial.
 
     Parameters
     ----------
     poly : str or FOPoly
     n : int
         Length.
-    h : float
-        Step, > 0.
+    dt : float
+        Step, > 0 (``h``: deprecated keyword).
 
     Returns
     -------
@@ -107,10 +109,10 @@ def gl_system_sequence(poly, n, h):
 
     p = parse_fo_poly(poly)
     with np.errstate(over="ignore", invalid="ignore"):
-        seq = system_sequence([(c, float(o)) for o, c in p.terms], n, h, "gl")[0]
+        seq = system_sequence([(c, float(o)) for o, c in p.terms], n, dt, "gl")[0]
     if not np.all(np.isfinite(seq)):
-        o, c = p.terms[0] if h < 1 else p.terms[-1]  # dt^-order overflows at the highest (lowest) order
-        raise ParameterError(f"dt = {h:g} with the term {c:g} s^{float(o):g} of {p} makes {c:g} dt^-{float(o):g} "
+        o, c = p.terms[0] if dt < 1 else p.terms[-1]  # dt^-order overflows at the highest (lowest) order
+        raise ParameterError(f"dt = {dt:g} with the term {c:g} s^{float(o):g} of {p} makes {c:g} dt^-{float(o):g} "
                              "overflow double precision; choose another dt or lower orders")
     return seq
 

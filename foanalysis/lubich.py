@@ -25,6 +25,7 @@ import math
 
 import numpy as np
 
+from .deprecation import renamed_kwargs
 from .errors import ParameterError, check_int
 
 __all__ = ["lubich_weights", "lubich_system_sequence", "lubich_solve", "STARTING_CORRECTION", "ORDERS"]
@@ -87,17 +88,20 @@ def _conv_complex(q, n):
     return ifft(fft(q, size) * fft(np.conj(q), size))[:n].real
 
 
-def lubich_system_sequence(poly, n, h, order):
-    """``sum_k a_k h^-alpha_k w_i^{(alpha_k)}``, i < n: the Toeplitz column of a pseudo-polynomial."""
+@renamed_kwargs(h="dt")
+def lubich_system_sequence(poly, n, dt, order):
+    """``sum_k a_k dt^-alpha_k w_i^{(alpha_k)}``, i < n: the Toeplitz column of a pseudo-polynomial
+    (``h``: deprecated keyword of the step ``dt``)."""
     from .fopoly import parse_fo_poly
     from .online import system_sequence
 
     p = parse_fo_poly(poly)
-    return system_sequence([(c, float(o)) for o, c in p.terms], n, h, f"lubich{order}")[0]
+    return system_sequence([(c, float(o)) for o, c in p.terms], n, dt, f"lubich{order}")[0]
 
 
-def lubich_solve(num, den, u, h, order):
-    """Samples ``y_1 .. y_M`` of ``num/den`` driven by ``u_0 .. u_M`` (``u_0`` the value at t = 0+).
+@renamed_kwargs(h="dt")
+def lubich_solve(num, den, u, dt, order):
+    """Samples ``y_1 .. y_M`` of ``num/den`` driven by ``u_0 .. u_M`` (``u_0`` the value at t = 0+), step ``dt``.
 
     Convolution quadrature with the starting correction of the module docstring; ``y_0`` is not
     computed here (it is the initial value).
@@ -113,9 +117,9 @@ def lubich_solve(num, den, u, h, order):
     for j, a in enumerate(STARTING_CORRECTION[order], start=1):
         if j <= m:
             f[j - 1] += a * u[0]
-    A = lubich_system_sequence(den, m, h, order)
+    A = lubich_system_sequence(den, m, dt, order)
     if A[0] == 0.0 or not np.isfinite(A[0]):
-        raise ParameterError(f"step h = {h:g} makes the leading coefficient of den vanish; choose another step")
-    B = lubich_system_sequence(num, m, h, order)
+        raise ParameterError(f"step dt = {dt:g} makes the leading coefficient of den vanish; choose another step")
+    B = lubich_system_sequence(num, m, dt, order)
     scale = A[0]
     return toeplitz_solve(A / scale, _conv(B / scale, f, m))

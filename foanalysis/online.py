@@ -17,6 +17,7 @@ channel (or one row shared by all).
 """
 import numpy as np
 
+from .deprecation import renamed_kwargs
 from .errors import ParameterError, check_int
 
 __all__ = ["OnlineToeplitz", "system_sequence", "SCHEMES"]
@@ -35,8 +36,9 @@ def _weights(order, n, scheme):
     raise ParameterError(f"scheme must be one of {', '.join(SCHEMES)}, got {scheme!r}")
 
 
-def system_sequence(terms, n, h, scheme="gl"):
-    """``A_i = sum_k c_k h^-a_k w_i^{(a_k)}``, i < n, batched over channels.
+@renamed_kwargs(h="dt")
+def system_sequence(terms, n, dt, scheme="gl"):
+    """``A_i = sum_k c_k dt^-a_k w_i^{(a_k)}``, i < n, batched over channels.
 
     Parameters
     ----------
@@ -45,8 +47,8 @@ def system_sequence(terms, n, h, scheme="gl"):
         (distinct orders are weighted once each).
     n : int
         Length of the sequence.
-    h : float
-        Step, > 0.
+    dt : float
+        Step, > 0 (``h``: deprecated keyword).
     scheme : {"gl", "lubich1", "lubich2", "lubich3"}
 
     Returns
@@ -61,7 +63,7 @@ def system_sequence(terms, n, h, scheme="gl"):
         coef, order = np.broadcast_arrays(coef, order)
         uniq, inv = np.unique(order, return_inverse=True)
         table = np.stack([_weights(float(a), n, scheme) for a in uniq])  # one weight row per order
-        part = (coef * h ** (-order))[:, None] * table[inv]
+        part = (coef * dt ** (-order))[:, None] * table[inv]
         rows = part if rows is None else rows + part
     return rows
 

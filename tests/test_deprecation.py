@@ -175,3 +175,32 @@ def test_cli_sweep_json_keeps_the_T_key(capsys):
     assert code == 0
     fixed = json.loads(out)["fixed"]
     assert fixed["dt"] == fixed["T"] == 0.004
+
+
+def test_quadruped_fo_impedance_h_and_control_period_are_deprecated_dt():
+    from foanalysis.quadruped.controllers import FO_PARAMS, FOImpedance
+    from foanalysis.quadruped.run import check_scenario
+    from foanalysis.params import QUADRUPED_IMPEDANCE
+
+    assert FO_PARAMS == {"m_d": 1.0, "b_d": 50.0, "k_d": 1000.0, "alpha": 1.7}  # Sec. 4.2
+    assert QUADRUPED_IMPEDANCE.alpha == FO_PARAMS["alpha"]
+    old = _same_warning(lambda: FOImpedance(h=0.01, n_steps=5, n_channels=1))
+    new = FOImpedance(dt=0.01, n_steps=5, n_channels=1)
+    assert old.dt == new.dt == 0.01
+    e = np.linspace(0.0, 1.0, 5)
+    np.testing.assert_array_equal([old.force(x, 0.0) for x in e], [new.force(x, 0.0) for x in e])
+    assert _same_warning(lambda: check_scenario(1.0, 0.1, control_period=0.01)) == check_scenario(1.0, 0.1, dt=0.01)
+
+
+@pytest.mark.parametrize("module,name,args", [
+    ("foanalysis.online", "system_sequence", ([(2.0, 0.5), (1.0, 0.0)], 6)),
+    ("foanalysis.fotime", "gl_system_sequence", ("s^0.5 + 1", 6)),
+    ("foanalysis.lubich", "lubich_system_sequence", ("s^0.5 + 1", 6)),
+])
+def test_time_stepping_kernels_take_h_as_a_deprecated_dt(module, name, args):
+    import importlib
+
+    f = getattr(importlib.import_module(module), name)
+    extra = {"order": 2} if name.startswith("lubich") else {}
+    old = _same_warning(lambda: f(*args, h=0.1, **extra))
+    np.testing.assert_array_equal(old, f(*args, dt=0.1, **extra))

@@ -142,7 +142,7 @@ def test_decimation_preserves_peaks():
 # ---------------------------------------------------------------- FO machinery
 @pytest.mark.parametrize("h", [1e-2, 1e-3])
 def test_gl_order_two_is_exact_second_difference(h):
-    imp = FOImpedance(alpha=2.0, h=h, n_steps=50, n_channels=1)
+    imp = FOImpedance(alpha=2.0, dt=h, n_steps=50, n_channels=1)
     t = np.arange(50) * h
     d2 = np.array([imp.frac_derivative([ti * ti])[0] for ti in t])
     assert np.allclose(d2[2:], 2.0, rtol=1e-9)  # D^2 t^2 = 2 once the three-point stencil is full
@@ -154,7 +154,7 @@ def test_gl_fractional_derivative_of_t_squared_converges():
     errs = []
     for h in (1e-2, 5e-3, 2.5e-3):
         n = int(round(1.0 / h)) + 1
-        imp = FOImpedance(alpha=1.7, h=h, n_steps=n, n_channels=1)
+        imp = FOImpedance(alpha=1.7, dt=h, n_steps=n, n_channels=1)
         vals = [imp.frac_derivative([(i * h) ** 2])[0] for i in range(n)]
         errs.append(abs(vals[-1] - exact))
     assert errs[-1] < 1e-2 * exact
@@ -165,8 +165,8 @@ def test_impedance_alpha_two_is_integer_order_law():
     h, m_d, b_d, k_d = 0.004, 1.0, 50.0, 1000.0
     rng = np.random.default_rng(1)
     e, ed = rng.normal(size=(30, 8)), rng.normal(size=(30, 8))
-    io = FOImpedance(m_d, b_d, k_d, 2.0, h=h, n_steps=30)
-    near = FOImpedance(m_d, b_d, k_d, 2.0 - 1e-7, h=h, n_steps=30)
+    io = FOImpedance(m_d, b_d, k_d, 2.0, dt=h, n_steps=30)
+    near = FOImpedance(m_d, b_d, k_d, 2.0 - 1e-7, dt=h, n_steps=30)
     f_io = np.array([io.force(e[n], ed[n]) for n in range(30)])
     f_near = np.array([near.force(e[n], ed[n]) for n in range(30)])
     e_pad = np.vstack((np.zeros((2, 8)), e))
@@ -183,7 +183,7 @@ def test_admittance_step_matches_inverse_laplace(alpha):
     exact = [float(mp.invertlaplace(lambda s: 1 / (s * (m_d * s**alpha + b_d * s + k_d)), t, method="talbot"))
              for t in ts]
     n = int(round(0.2 / h)) + 1
-    adm = FOAdmittance(m_d, b_d, k_d, alpha, h=h, n_steps=n, n_channels=1)
+    adm = FOAdmittance(m_d, b_d, k_d, alpha, dt=h, n_steps=n, n_channels=1)
     d = np.array([adm.displacement([1.0])[0] for _ in range(n)])
     got = [d[int(round(t / h))] for t in ts]
     assert np.allclose(got, exact, atol=2e-6)  # first-order scheme: 0.2 % of the final value 1/k_d
@@ -193,7 +193,7 @@ def test_admittance_alpha_to_two_is_continuous():
     n = 400
     ys = {}
     for a in (2.0, 2.0 - 1e-6, 1.999):
-        adm = FOAdmittance(alpha=a, h=0.004, n_steps=n, n_channels=1)
+        adm = FOAdmittance(alpha=a, dt=0.004, n_steps=n, n_channels=1)
         ys[a] = np.array([adm.displacement([math.sin(0.05 * i)])[0] for i in range(n)])
     assert np.allclose(ys[2.0 - 1e-6], ys[2.0], atol=1e-9)
     assert np.max(np.abs(ys[1.999] - ys[2.0])) < 2e-3 * np.max(np.abs(ys[2.0]))
@@ -202,7 +202,7 @@ def test_admittance_alpha_to_two_is_continuous():
 def test_short_memory_window_matches_truncated_sum():
     L, n = 5, 20
     x = np.linspace(0, 1, n) ** 2
-    full = FOImpedance(alpha=1.7, h=0.01, n_steps=n, n_channels=1, memory=L)
+    full = FOImpedance(alpha=1.7, dt=0.01, n_steps=n, n_channels=1, memory=L)
     got = np.array([full.frac_derivative([v])[0] for v in x])
     w = np.concatenate(([1.0], np.cumprod(1 - 2.7 / np.arange(1, L))))  # eq. 2 by hand
     ref = np.array([sum(w[i] * x[k - i] for i in range(min(L, k + 1))) for k in range(n)]) / 0.01**1.7
@@ -291,7 +291,7 @@ def test_walking_metrics_steps_and_touchdown_speed_on_synthetic_signals():
     ({"t_end": 100.0}, r"t_end must be in \(0, 60\] s, got 100"),
     ({"t_end": 0.001}, r"t_end must be in \[0.004, 60\] s \(at least one control period\), got 0.001"),
     ({"drop_height": -0.1}, r"drop_height must be in \[0, 0.5\] m, got -0.1"),
-    ({"control_period": 0.0035}, r"control_period must be a multiple of timestep=0.001, got 0.0035"),
+    ({"dt": 0.0035}, r"dt must be a multiple of timestep=0.001, got 0.0035"),
     ({"solref": (0.001, 1.0)}, r"solref timeconst must be in \[0.002, inf\)"),
     ({"fo_params": {"alpha": 2.5}}, r"alpha must be in \(1, 2\] for the FO impedance, got 2.5"),
     ({"fo_params": {"beta": 0.7}}, r"fo_params keys must be in"),
@@ -402,7 +402,7 @@ def _zoh_mass_loop_radius(M, h=0.004, m_d=1.0, b_d=50.0, k_d=1000.0):
 
 
 def _simulate_mass(M, alpha, n=1500, h=0.004):
-    imp = FOImpedance(alpha=alpha, h=h, n_steps=n, n_channels=1)
+    imp = FOImpedance(alpha=alpha, dt=h, n_steps=n, n_channels=1)
     x, v = 0.01, 0.0
     for _ in range(n):
         f = imp.force([x], [v])[0]

@@ -86,7 +86,7 @@ def render_quadruped_frames(result, times=(0.0, 0.15, 1.0, 2.0, 3.0), width=480,
         return []
     model = load_model()
     data = mujoco.MjData(model)
-    dt = result.settings["control_period"]
+    dt = result.settings["dt"]
     try:
         renderer = mujoco.Renderer(model, height, width)
     except Exception as exc:  # no GL platform: report it as one clear error

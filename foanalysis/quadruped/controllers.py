@@ -39,14 +39,16 @@ above the explicit-damping limit 2 (``pd_mode="sampled"`` in :func:`~.run.run_qu
 """
 import numpy as np
 
+from ..deprecation import renamed_kwargs
 from ..errors import ParameterError, check_int, check_positive, check_range
+from ..params import PAPER_SCENARIO, QUADRUPED_IMPEDANCE
 
 __all__ = ["PD_KP", "PD_KD", "FO_PARAMS", "FOImpedance", "FOAdmittance", "sampled_pd_torque",
            "direct_fo_torques"]
 
 PD_KP = 1.0e3
 PD_KD = 1.0e2
-FO_PARAMS = {"m_d": 1.0, "b_d": 50.0, "k_d": 1000.0, "alpha": 1.7}
+FO_PARAMS = {k: getattr(QUADRUPED_IMPEDANCE, k) for k in ("m_d", "b_d", "k_d", "alpha")}  # Sec. 4.2
 
 
 def sampled_pd_torque(q, qd, q_ref, qd_ref, kp=PD_KP, kd=PD_KD):
@@ -57,13 +59,14 @@ def sampled_pd_torque(q, qd, q_ref, qd_ref, kp=PD_KP, kd=PD_KD):
 class _GLImpedance:
     """Shared state: validated parameters and the online GL kernel (:mod:`foanalysis.online`)."""
 
-    def __init__(self, m_d=1.0, b_d=50.0, k_d=1000.0, alpha=1.7, h=0.004, n_steps=2500, n_channels=8,
-                 memory=None):
+    @renamed_kwargs(h="dt")
+    def __init__(self, m_d=FO_PARAMS["m_d"], b_d=FO_PARAMS["b_d"], k_d=FO_PARAMS["k_d"], alpha=FO_PARAMS["alpha"],
+                 dt=PAPER_SCENARIO.dt, n_steps=2500, n_channels=8, memory=None):
         self.m_d = check_positive("m_d", m_d)
         self.b_d = check_positive("b_d", b_d, allow_zero=True)
         self.k_d = check_positive("k_d", k_d, allow_zero=True)
         self.alpha = check_range("alpha", alpha, 1.0, 2.0, hi_open=False, why="for the FO impedance")
-        self.h = check_positive("h", h)
+        self.dt = check_positive("dt", dt)
         self.n_steps = check_int("n_steps", n_steps, lo=1)
         self.n_channels = check_int("n_channels", n_channels, lo=1)
         self.memory = None if memory is None else check_int("memory", memory, lo=2)
@@ -73,7 +76,7 @@ class _GLImpedance:
     def _kernel(self, terms):
         from ..online import OnlineToeplitz, system_sequence
 
-        A = system_sequence(terms, self._n_w, self.h, "gl")[0]
+        A = system_sequence(terms, self._n_w, self.dt, "gl")[0]
         return OnlineToeplitz(A, self.n_steps, channels=self.n_channels)
 
     def _vec(self, x):
@@ -87,11 +90,11 @@ class FOImpedance(_GLImpedance):
     ----------
     m_d, b_d, k_d : float
         Desired mass (N s^alpha/m, > 0), damping (N s/m, >= 0), stiffness (N/m, >= 0).
-        Paper Sec. 4.2: 1, 50, 1000.
+        Paper Sec. 4.2: 1, 50, 1000 (:data:`foanalysis.params.QUADRUPED_IMPEDANCE`).
     alpha : float
         Order in (1, 2]; 2 is the integer-order impedance.  Paper: 1.7 (printed "beta").
-    h : float
-        Sample period (s), > 0; paper: 4 ms.
+    dt : float
+        Sample period (s), > 0; paper: 4 ms (``h``: deprecated keyword).
     n_steps : int
         Maximum number of samples (sizes the full-memory history), >= 1.
     n_channels : int

@@ -7,7 +7,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..deprecation import renamed_kwargs
 from ..errors import ParameterError, check_int, check_positive, check_range
+from ..params import PAPER_SCENARIO
 from .contacts import fall_reason, foot_forces, foot_lookup
 from .controllers import FO_PARAMS, PD_KD, PD_KP, FOAdmittance, FOImpedance, direct_fo_torques, sampled_pd_torque
 from .gait import TrotGait
@@ -96,16 +98,17 @@ class QuadrupedResult:
         }
 
 
-def check_scenario(t_end, drop_height, control_period=0.004):
-    """Validate ``t_end`` in [control_period, 60] s and ``drop_height`` in [0, 0.5] m; return floats."""
+@renamed_kwargs(control_period="dt")
+def check_scenario(t_end, drop_height, dt=PAPER_SCENARIO.dt):
+    """Validate ``t_end`` in [dt, 60] s and ``drop_height`` in [0, 0.5] m; return floats."""
     t_end = check_range("t_end", t_end, 0.0, 60.0, hi_open=False, why="s")
-    if t_end < control_period:
-        raise ParameterError(f"t_end must be in [{control_period:g}, 60] s (at least one control period), got {t_end:g}")
+    if t_end < dt:
+        raise ParameterError(f"t_end must be in [{dt:g}, 60] s (at least one control period), got {t_end:g}")
     drop_height = check_range("drop_height", drop_height, 0.0, 0.5, lo_open=False, hi_open=False, why="m")
     return t_end, drop_height
 
 
-def _validate(controller, t_end, drop_height, timestep, control_period, pd_mode, fo_form):
+def _validate(controller, t_end, drop_height, timestep, dt, pd_mode, fo_form):
     if controller not in ("pd", "fo"):
         raise ParameterError(f"controller must be one of 'pd', 'fo', got {controller!r}")
     if fo_form not in ("admittance", "direct"):
@@ -113,16 +116,17 @@ def _validate(controller, t_end, drop_height, timestep, control_period, pd_mode,
     if pd_mode not in ("servo", "sampled"):
         raise ParameterError(f"pd_mode must be one of 'servo', 'sampled', got {pd_mode!r}")
     timestep = check_range("timestep", timestep, 0.0, 0.002, hi_open=False, why="s")
-    control_period = check_range("control_period", control_period, 0.0, 0.02, hi_open=False, why="s")
-    n_sub = int(round(control_period / timestep))
-    if n_sub < 1 or abs(n_sub * timestep - control_period) > 1e-9:
-        raise ParameterError(f"control_period must be a multiple of timestep={timestep:g}, got {control_period:g}")
-    t_end, drop_height = check_scenario(t_end, drop_height, control_period)
-    return t_end, drop_height, timestep, control_period, n_sub
+    dt = check_range("dt", dt, 0.0, 0.02, hi_open=False, why="s")
+    n_sub = int(round(dt / timestep))
+    if n_sub < 1 or abs(n_sub * timestep - dt) > 1e-9:
+        raise ParameterError(f"dt must be a multiple of timestep={timestep:g}, got {dt:g}")
+    t_end, drop_height = check_scenario(t_end, drop_height, dt)
+    return t_end, drop_height, timestep, dt, n_sub
 
 
+@renamed_kwargs(control_period="dt")
 def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, solref=DEFAULT_SOLREF,
-                  solimp=DEFAULT_SOLIMP, timestep=0.001, control_period=0.004, fo_params=None,
+                  solimp=DEFAULT_SOLIMP, timestep=0.001, dt=PAPER_SCENARIO.dt, fo_params=None,
                   pd_gains=(PD_KP, PD_KD), pd_mode="servo", fo_form="admittance", force_filter_tau=0.006, memory=None,
                   sensitivity=()):
     """Drop the quadruped, let it settle, trot; record the foot contact forces (Sec. 4.2, Fig. 11).
@@ -142,9 +146,10 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
     solref, solimp : sequence
         MuJoCo soft-contact settings (see :func:`~foanalysis.quadruped.model.load_model`).
     timestep : float
-        Physics step (s), default 1 ms.
-    control_period : float
+        Physics step (s) of MuJoCo (its own name, ``opt.timestep``), default 1 ms.
+    dt : float
         Controller sample period (s), a multiple of ``timestep``; default 4 ms (Sec. 4.1).
+        ``control_period`` is its deprecated keyword (and a deprecated key of ``settings``).
     fo_params : dict, optional
         Overrides of ``m_d, b_d, k_d, alpha`` for the FO impedance.
     pd_gains : (kp, kd)
@@ -187,7 +192,7 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
     import mujoco
 
     t_end, drop_height, timestep, control_period, n_sub = _validate(
-        controller, t_end, drop_height, timestep, control_period, pd_mode, fo_form)
+        controller, t_end, drop_height, timestep, dt, pd_mode, fo_form)
     gait = TrotGait() if gait is None else gait
     if not isinstance(gait, TrotGait):
         raise ParameterError(f"gait must be a TrotGait, got {type(gait).__name__}")
@@ -227,7 +232,7 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
     imp = None
     if controller == "fo":
         cls = FOImpedance if direct else FOAdmittance
-        imp = cls(**fo, h=control_period, n_steps=max(n_ctrl, 1), n_channels=8, memory=memory)
+        imp = cls(**fo, dt=control_period, n_steps=max(n_ctrl, 1), n_channels=8, memory=memory)
     f_filt = np.zeros((4, 3))
     weight = DIMS.total_mass * -model.opt.gravity[2]
     lp_gain = 1.0 - np.exp(-control_period / force_filter_tau) if force_filter_tau > 0 else 1.0
@@ -290,7 +295,8 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
     t_rec, f_rec, tau_rec, trunk_rec, footz_rec = t_rec[:i], f_rec[:i], tau_rec[:i], trunk_rec[:i], footz_rec[:i]
     settings = {
         "controller": controller, "t_end": t_end, "drop_height_m": drop_height, "timestep": timestep,
-        "control_period": control_period, "solref": list(map(float, solref)),
+        "dt": control_period, "control_period": control_period,  # "control_period": deprecated key of "dt"
+        "solref": list(map(float, solref)),
         "solimp": list(map(float, solimp)), "integrator": "implicitfast",
         "pd": {"kp": kp, "kd": kd, "mode": pd_mode} if controller == "pd" else None,
         "fo": dict(fo, form=fo_form, pd_inner_loop={"kp": kp, "kd": kd} if not direct else None,
@@ -306,7 +312,7 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
     metrics.update({"fell": fell, "fall_time_s": fall_time, "fall_reason": why})
     if len(sensitivity):
         kw = dict(t_end=t_end, drop_height=drop_height, gait=gait, solimp=solimp, timestep=timestep,
-                  control_period=control_period, fo_params=fo_params, pd_gains=pd_gains, pd_mode=pd_mode,
+                  dt=control_period, fo_params=fo_params, pd_gains=pd_gains, pd_mode=pd_mode,
                   fo_form=fo_form, force_filter_tau=force_filter_tau, memory=memory)
         rows = [_sens_row(solref, metrics)]
         rows += contact_sensitivity(controller, timeconsts=[float(v) for v in sensitivity],
