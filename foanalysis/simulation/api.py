@@ -116,7 +116,8 @@ def simulate_contact(controller="fo-aic", sigma=None, realisation="gl", environm
         Sample period override (> 0); ``T`` is its deprecated keyword.
     **options
         Passed to :func:`foanalysis.simulation.loop.simulate_batch` (``inner``, ``approach``,
-        ``ideal_tracking``, ``friction``, ``unilateral``, ``memory``, ``fuzzy_options``, ...).
+        ``ideal_tracking``, ``friction``, ``unilateral``, ``memory``, ``fuzzy_options``, the
+        Oustaloup ``band`` and ``order`` of the ``oustaloup`` realisation, ...).
 
     Returns
     -------

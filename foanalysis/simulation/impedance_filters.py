@@ -39,14 +39,16 @@ __all__ = ["REALISATIONS", "LinearFilter", "GLFilter", "make_filter", "zoh_discr
 REALISATIONS = ("gl", "oustaloup", "beta_mapped", "eq10", "lubich2", "lubich3")
 
 
-def zoh_discretise(A, Bu, T):
-    """Exact zero-order-hold discretisation, batched: ``Phi = e^{AT}``, ``Gamma = int_0^T e^{As} ds Bu``.
+@renamed_kwargs(T="dt")
+def zoh_discretise(A, Bu, dt):
+    """Exact zero-order-hold discretisation, batched: ``Phi = e^{A dt}``, ``Gamma = int_0^dt e^{As} ds Bu``.
 
     Parameters
     ----------
     A : ndarray, shape (B, n, n)
     Bu : ndarray, shape (B, n)
-    T : float
+    dt : float
+        Sample period (``T``: deprecated keyword).
 
     Returns
     -------
@@ -57,8 +59,8 @@ def zoh_discretise(A, Bu, T):
 
     nb, n, _ = A.shape
     aug = np.zeros((nb, n + 1, n + 1))
-    aug[:, :n, :n] = A * T
-    aug[:, :n, n] = Bu * T
+    aug[:, :n, :n] = A * dt
+    aug[:, :n, n] = Bu * dt
     E = expm(aug)  # batched over the leading axis
     return E[:, :n, :n], E[:, :n, n]
 
@@ -66,8 +68,9 @@ def zoh_discretise(A, Bu, T):
 class LinearFilter:
     """A batched linear filter ``x' = A x + Bu u``, ``e = C x``, discretised exactly (ZOH)."""
 
-    def __init__(self, A, Bu, C, T):
-        self.Phi, self.Gamma = zoh_discretise(A, Bu, T)
+    @renamed_kwargs(T="dt")
+    def __init__(self, A, Bu, C, dt):
+        self.Phi, self.Gamma = zoh_discretise(A, Bu, dt)
         self.C = np.broadcast_to(np.asarray(C, dtype=float), Bu.shape).copy()
         self.x = np.zeros(Bu.shape)
 
@@ -90,11 +93,12 @@ class GLFilter:
     known in advance).  Each update solves for the newest sample.
     """
 
-    def __init__(self, m_d, b_d, k_d, alpha, T, n_steps, memory=None, scheme="gl"):
+    @renamed_kwargs(T="dt")
+    def __init__(self, m_d, b_d, k_d, alpha, dt, n_steps, memory=None, scheme="gl"):
         from ..online import OnlineToeplitz, system_sequence
 
         length = n_steps + 2 if memory is None else min(n_steps + 2, check_int("memory", memory, lo=1) + 1)
-        A = system_sequence([(m_d, alpha), (b_d, 1.0), (k_d, 0.0)], length, T, scheme)
+        A = system_sequence([(m_d, alpha), (b_d, 1.0), (k_d, 0.0)], length, dt, scheme)
         if A.shape[0] != m_d.shape[0]:
             A = np.repeat(A, m_d.shape[0], axis=0)
         self.kernel = OnlineToeplitz(A, n_steps + 1)
