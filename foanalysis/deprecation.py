@@ -8,7 +8,7 @@ names, JSON keys) stay accepted through the helpers here, so every alias warns t
 import functools
 import warnings
 
-__all__ = ["warn_renamed", "renamed_kwargs", "oustaloup_settings", "REALISATION_ALIASES", "MODEL_ALIASES",
+__all__ = ["warn_renamed", "renamed_kwargs", "pop_renamed", "oustaloup_settings", "REALISATION_ALIASES", "MODEL_ALIASES",
            "realisation_name", "AliasDict", "with_old_keys"]
 
 # old name -> current name: simulation realisations, frequency-comparison models
@@ -73,6 +73,17 @@ def renamed_kwargs(**renames):
         return inner
 
     return wrap
+
+
+def pop_renamed(kwargs, old, new, value, where):
+    """``value``, or ``kwargs.pop(old)`` with a warning: for functions that take ``**options`` and whose
+    own warnings must point at the caller (a decorator would add a frame to their ``stacklevel``)."""
+    if old not in kwargs:
+        return value
+    if value is not None:
+        raise TypeError(f"{where}() got both {old!r} (deprecated) and {new!r}")
+    warn_renamed(old, new, f"{where}()", stacklevel=4)
+    return kwargs.pop(old)
 
 
 def oustaloup_settings(band, order, where, wb=None, wh=None, N=None):

@@ -204,3 +204,15 @@ def test_time_stepping_kernels_take_h_as_a_deprecated_dt(module, name, args):
     extra = {"order": 2} if name.startswith("lubich") else {}
     old = _same_warning(lambda: f(*args, h=0.1, **extra))
     np.testing.assert_array_equal(old, f(*args, dt=0.1, **extra))
+
+
+def test_warnings_of_simulate_contact_still_point_at_the_caller():
+    from foanalysis.errors import StabilityWarning
+    from foanalysis.simulation import simulate_contact
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        simulate_contact("fo-aic", 0.25, realisation="eq10", t_end=0.04, T=0.004)
+    kinds = {w.category for w in caught}
+    assert {DeprecationWarning, StabilityWarning} <= kinds
+    assert all(w.filename == __file__ for w in caught if w.category in (DeprecationWarning, StabilityWarning))

@@ -5,7 +5,7 @@ import warnings
 import numpy as np
 
 from ..bounds import sigma_bound_derived, sigma_bound_printed
-from ..deprecation import realisation_name, renamed_kwargs
+from ..deprecation import pop_renamed, realisation_name
 from ..errors import ParameterError, StabilityWarning, check_positive
 from ..params import ContactScenario, ImpedanceParams
 from .controllers import CONTROLLER_NAMES, PAPER_NUMBERS, get_controller
@@ -86,7 +86,6 @@ def _defaults(params, scenario, sigma, alpha, k_d):
             params.alpha if alpha is None else alpha, params.k_d if k_d is None else k_d)
 
 
-@renamed_kwargs(T="dt")
 def simulate_contact(controller="fo-aic", sigma=None, realisation="gl", environment="paper", force="step",
                      t_end=10.0, alpha=None, k_d=None, params=None, scenario=None, dt=None, **options):
     """Simulate one controller of Sec. 4.1 for one parameter set or a batch.
@@ -134,6 +133,7 @@ def simulate_contact(controller="fo-aic", sigma=None, realisation="gl", environm
         If sigma of an FO adaptive controller realised by eq. 10 is at or above the exact sampled-data
         bound of :func:`foanalysis.stability.critical_sigma` (mean ``k_e``).
     """
+    dt = pop_renamed(options, "T", "dt", dt, "simulate_contact")  # not a decorator: warnings below keep their caller
     params, scenario, sigma, alpha, k_d = _defaults(params, scenario, sigma, alpha, k_d)
     if dt is not None:
         scenario = scenario.replace(dt=check_positive("dt", dt))
