@@ -57,6 +57,20 @@ def test_single_rule_centroid_closed_form():
     assert FuzzyScheduler(1.0, defuzz="weighted")(0.0, 0.0) == pytest.approx(1.0)
 
 
+def test_sigma_min_lifts_the_bottom_of_the_schedule_affinely():
+    # by hand: ZO x ZO fires PB alone, centroid 80/9 on [-10, 10] -> (80/9 + 10)/20 = 17/18 of the range;
+    # NB x ZO (e_f = -X_ef) fires PM alone, centroid 20/3 -> 5/6 of the range; both mapped onto [lo, hi]
+    lo, hi = 0.01, 0.05
+    s = FuzzyScheduler(hi, sigma_min=lo)
+    assert s(0.0, 0.0) == pytest.approx(lo + (hi - lo) * 17.0 / 18.0, abs=1e-4 * (hi - lo))
+    assert s(-30.0, 0.0) == pytest.approx(lo + (hi - lo) * 5.0 / 6.0, abs=1e-4 * (hi - lo))
+    grid = np.linspace(-60.0, 60.0, 25)
+    out = s(grid[:, None], 10 * grid[None, :])
+    assert out.min() >= lo and out.max() <= hi
+    # sigma_min = 0 is the scheduler of before (exactly)
+    np.testing.assert_array_equal(FuzzyScheduler(hi, sigma_min=0.0)(grid, grid), FuzzyScheduler(hi)(grid, grid))
+
+
 def _skfuzzy_centroid(x, dx, n_grid=201):
     import skfuzzy as fuzz
 
@@ -107,6 +121,8 @@ def test_vectorised_equals_scalar():
     ({"sigma_max": 0.05, "X_ef": 0.0}, r"X_ef must be in \(0, inf\), got 0"),
     ({"sigma_max": 0.05, "defuzz": "mom"}, r"defuzz must be one of centroid, weighted, got 'mom'"),
     ({"sigma_max": 0.05, "n_grid": 2}, r"n_grid must be an integer in \[3, inf\], got 2"),
+    ({"sigma_max": 0.05, "sigma_min": 0.06}, r"sigma_min must be in \[0, sigma_max=0.05\], got 0.06"),
+    ({"sigma_max": 0.05, "sigma_min": -0.01}, r"sigma_min must be in \[0, inf\), got -0.01"),
 ])
 def test_bad_input(kwargs, match):
     with pytest.raises(ParameterError, match=match):

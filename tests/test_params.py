@@ -87,6 +87,8 @@ def test_sigma_min_and_sigma_max_bound_the_fuzzy_schedule():
 def test_fuzzy_sigma_below_sigma_min_is_refused():
     with pytest.raises(ParameterError, match=r"sigma must be in \[sigma_min=0.02, inf\) for fuzzy-fo-aic.*got 0.01"):
         simulate_contact("fuzzy-fo-aic", 0.01, scenario=ContactScenario(sigma_min=0.02), t_end=0.04)
+    with pytest.raises(ParameterError, match="fuzzy_options must not hold sigma_min"):
+        simulate_contact("fuzzy-fo-aic", fuzzy_options={"sigma_min": 0.01}, t_end=0.04)
 
 
 def test_scenario_dt_reaches_the_simulator():

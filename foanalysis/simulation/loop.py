@@ -250,9 +250,8 @@ def simulate_batch(groups, params=None, scenario=None, environment="paper", forc
     sc = ContactScenario() if scenario is None else scenario
     inner = InnerLoop() if inner is None else inner
     approach = Approach() if approach is None else approach
-    band, order = oustaloup_settings(band, order, "simulate_batch", wb=None if oustaloup_band is None else
-                                     oustaloup_band[0], wh=None if oustaloup_band is None else oustaloup_band[1],
-                                     N=oustaloup_N)
+    old_band = (None, None) if oustaloup_band is None else oustaloup_band  # deprecated spellings
+    band, order = oustaloup_settings(band, order, "simulate_batch", wb=old_band[0], wh=old_band[1], N=oustaloup_N)
     t_end = check_positive("t_end", t_end)
     T = check_positive("dt", sc.dt)
     if T > T_MAX:
@@ -277,6 +276,9 @@ def simulate_batch(groups, params=None, scenario=None, environment="paper", forc
     k_e_fun = stiffness_profile(environment, k_mean=sc.k_e, k_amplitude=sc.k_e_amplitude, **(env_options or {}))
     f_d = force_profile(force, F_d=sc.F_d, **(force_options or {}))(t)
     fuzzy_options = fuzzy_options or {}
+    if "sigma_min" in fuzzy_options:
+        raise ParameterError("fuzzy_options must not hold sigma_min: the simulator takes it from scenario.sigma_min "
+                             f"(got sigma_min={fuzzy_options['sigma_min']!r})")
 
     col = _per_run_columns(per_run, sum(len(g) for g in groups), p, sc)
     filters, slices, names, reals, start = [], [], [], [], 0
