@@ -84,7 +84,7 @@ def run(args):
         check_plot_points("points", args.points if args.omega is None else 0)
     if args.system is not None:
         return _run_system(args)
-    alphas = parse_float_list("alpha", "1.3" if args.alpha is None else args.alpha)
+    alphas = parse_float_list("alpha", repr(ImpedanceParams().alpha) if args.alpha is None else args.alpha)
     for a in alphas:
         if not 0 < a < 2:
             raise ParameterError(f"alpha must be in (0, 2) for bode, got {a:g}")
@@ -131,7 +131,9 @@ def _run_system(args):
 
     if args.alpha is not None:
         raise ParameterError("--alpha selects the paper's admittance; it cannot be combined with a SYSTEM")
-    for flag, value, default in (("--m-d", args.m_d, 1.0), ("--b-d", args.b_d, 44.0), ("--rho", args.rho, 0.0)):
+    from ..params import PAPER_DEFAULT as P
+
+    for flag, value, default in (("--m-d", args.m_d, P.m_d), ("--b-d", args.b_d, P.b_d), ("--rho", args.rho, P.rho)):
         if value != default:
             raise ParameterError(f"{flag} belongs to the paper's admittance; it has no meaning with a SYSTEM")
     g = fotf(args.system)

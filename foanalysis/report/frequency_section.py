@@ -92,7 +92,7 @@ def build(ctx):
     flat = [a for a in ALPHAS if approach[a]["within_at_top"]]
     not_flat = [a for a in ALPHAS if not approach[a]["within_at_top"]]
     # "lower order is more stable": phase margin of the contact loop k_e Y(jw), alpha = 2 included
-    pm = contact_phase_margin(ALPHAS + [2.0], k_e=8000.0)
+    pm = contact_phase_margin(ALPHAS + [2.0])  # k_e of the scenario (8000 N/m)
     pm_seq = [pm[a]["phase_margin_deg"] for a in ALPHAS + [2.0]]
     pm_verdict, _ = verdict_monotonic({"phase margin": pm_seq}, increasing=False)
 
