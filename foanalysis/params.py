@@ -35,7 +35,9 @@ class ImpedanceParams:
         Fractional order, in (0, 2]; the paper uses (1, 2), 1.3 by default
         (``beta = alpha - 1 = 0.3``, Sec. 4.1).
     rho : float
-        Constant damping compensation used for frequency responses (eq. 6); 0 by default.
+        Constant damping compensation used for frequency responses (eq. 6); 0 by default.  The
+        contact simulator does not use it (its adaptive controllers start from ``rho = 0``) and
+        warns when it is not 0.
     k_d : float
         Desired stiffness of the non-adaptive controllers IO-IC and FO-IC (eq. 3, eq. 6 with
         ``k_d``), >= 0; the simulator reads it.  The paper gives none for Sec. 4.1: the default is

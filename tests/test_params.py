@@ -122,3 +122,40 @@ def test_plot_labels_are_the_controller_specs_labels():
     fig = plot_contact_force(res)
     labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
     assert labels[:len(res)] == [CONTROLLERS[c].label for c in res.controller]  # then the f_d line
+
+
+@pytest.mark.parametrize("field,value", [("F_d", 20.0), ("k_e", 12000.0)])
+def test_scenario_force_and_stiffness_reach_the_simulator(field, value):
+    # eq. 4 again, with the changed field: f_ss = k_e F_d / (k_e + k_d)
+    sc = ContactScenario(**{field: value})
+    res = simulate_contact("io-ic", scenario=sc, t_end=6.0, **_IDEAL)
+    assert res.force[0, -1] == pytest.approx(_eq4_force(484.0, k_e=sc.k_e, F_d=sc.F_d), rel=1e-4)
+
+
+def test_scenario_stiffness_ripple_reaches_the_simulator():
+    res = simulate_contact("fo-aic", scenario=ContactScenario(k_e=9000.0, k_e_amplitude=300.0), t_end=3.0)
+    # k_e(t) = k_e + A sin(pi t / 2) (Sec. 4.1): 9300 at t = 1 s, 8700 at t = 3 s
+    np.testing.assert_allclose(res.k_e[[0, 250, 750]], [9000.0, 9300.0, 8700.0], rtol=1e-12)
+
+
+@pytest.mark.parametrize("field,value", [("m", 1.2), ("m_hat", 0.7), ("c_v", 20.0), ("F_c", 10.0)])
+def test_plant_fields_change_the_full_plant_run(field, value):
+    # no closed form through the servo and friction: the field must at least change the run
+    base = simulate_contact("fo-aic", t_end=0.4)
+    res = simulate_contact("fo-aic", scenario=ContactScenario(**{field: value}), t_end=0.4)
+    assert np.max(np.abs(res.force - base.force)) > 1e-3
+
+
+@pytest.mark.parametrize("field,value", [("m_d", 3.0), ("b_d", 120.0)])
+def test_impedance_mass_and_damping_reach_the_simulator(field, value):
+    # the IO-IC filter m_d e'' + b_d e' + k_d e = e_f against k_e: a damping ratio
+    # b_d / (2 sqrt(m_d (k_d + k_e))) that falls with m_d and rises with b_d moves the overshoot that way
+    base = simulate_contact("io-ic", t_end=2.0, **_IDEAL).metrics["overshoot_N"][0]
+    res = simulate_contact("io-ic", params=ImpedanceParams(**{field: value}), t_end=2.0, **_IDEAL)
+    over = res.metrics["overshoot_N"][0]
+    assert (over > base) if field == "m_d" else (over < base)
+
+
+def test_rho_is_not_used_by_the_simulator_and_says_so():
+    with pytest.warns(UserWarning, match="rho = 1 is not used by the contact simulator"):
+        simulate_contact("fo-aic", params=ImpedanceParams(rho=1.0), t_end=0.04)

@@ -248,6 +248,11 @@ def simulate_batch(groups, params=None, scenario=None, environment="paper", forc
     """
     p = ImpedanceParams() if params is None else params
     sc = ContactScenario() if scenario is None else scenario
+    if p.rho != 0.0:
+        # rho of eq. 6 is a constant of the frequency responses; here it is the adaptive state of eq. 11
+        warnings.warn(f"params.rho = {p.rho:g} is not used by the contact simulator: the adaptive controllers start "
+                      "from rho = 0 and the -ic ones have none (rho is the constant of eq. 6's frequency responses)",
+                      UserWarning, stacklevel=2)
     inner = InnerLoop() if inner is None else inner
     approach = Approach() if approach is None else approach
     old_band = (None, None) if oustaloup_band is None else oustaloup_band  # deprecated spellings
