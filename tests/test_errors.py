@@ -29,7 +29,7 @@ def test_paper_defaults_sec_4_1():
     p, s = ImpedanceParams(), ContactScenario()
     assert (p.m_d, p.b_d, p.alpha) == (1.0, 44.0, 1.3)
     assert p.beta == pytest.approx(0.3)
-    assert (s.m, s.m_hat, s.c_v, s.F_c, s.T, s.k_e, s.F_d) == (0.8, 1.0, 1.0, 3.0, 0.004, 8000.0, 30.0)
+    assert (s.m, s.m_hat, s.c_v, s.F_c, s.dt, s.k_e, s.F_d) == (0.8, 1.0, 1.0, 3.0, 0.004, 8000.0, 30.0)
     assert (s.sigma_min, s.sigma_max) == (0.0, 0.05)
 
 
@@ -147,7 +147,7 @@ def test_loop_parameters_are_validated_once_for_bounds_and_stability():
             call([0.3, 1.2])
     with pytest.raises(ParameterError, match=r"sigma, beta must have shapes that broadcast together"):
         spectral_radius([0.1, 0.2], [0.3, 0.4, 0.5], 0.004, 1, 44, 8e3)
-    with pytest.raises(ParameterError, match=r"beta, T must have shapes that broadcast together"):
+    with pytest.raises(ParameterError, match=r"beta, dt must have shapes that broadcast together"):
         sigma_bound_derived([0.3, 0.4, 0.5], [0.004, 0.01], 1, 44)
     with pytest.raises(ParameterError, match=r"sigma must be a real number, got None"):
         spectral_radius(None, 0.3, 0.004, 1, 44, 8e3)
