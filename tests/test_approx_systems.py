@@ -15,7 +15,6 @@ import pytest
 from foanalysis.errors import ParameterError
 from foanalysis.systems import feedback, fotf
 
-mp.mp.dps = 30
 M = mp.mpf
 
 

@@ -65,7 +65,7 @@ def _max_real_part(poly, values):
 def test_bound_separates_stable_from_unstable_roots(func, poly):
     g, kes = _grid()
     bound = func(**g)
-    for factor, stable in ((0.98, True), (1.02, False)):
+    for factor, stable in ((1 - 1e-6, True), (1 + 1e-6, False)):
         vals = (bound * factor, g["beta"], g["T"], g["m_d"], g["b_d"], kes)
         maxre = _max_real_part(poly, vals)
         assert np.all(maxre < 0) if stable else np.all(maxre > 0)

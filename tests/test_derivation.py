@@ -69,16 +69,31 @@ def test_eq4_steady_state_by_direct_algebra(steps):
     assert zero(steps["4"].derived.subs(SYM["k_d"], kd) - ess)
 
 
-def test_eq8_identity_numerically_on_principal_branch():
+def test_eq8_identity_numerically_on_principal_branch(steps):
+    # the derivation's printed and derived eq. 8, and the package's Z(jw) and effective mass/damping,
+    # against eq. 8 as printed and (jw)^alpha evaluated here by numpy (principal branch)
+    from foanalysis.impedance import effective_damping, effective_mass, fo_impedance
+    from foanalysis.params import ImpedanceParams
+
     rng = np.random.default_rng(0)
-    w, a, md, bd, r = rng.uniform(0.1, 50, 30), rng.uniform(1, 2, 30), 1.3, 44.0, 0.7
-    printed = md * w ** a * np.cos(a * np.pi / 2) + bd * (1j * w + r) + 1j * md * w ** a * np.sin(a * np.pi / 2)
-    exact = md * (1j * w) ** a + bd * (1j * w + r)
-    np.testing.assert_allclose(printed, exact, rtol=1e-12)
-    # effective mass/damping: Z = -m_eff w^2 + j b_eff w + b_d rho
-    m_eff = -md * w ** (a - 2) * np.cos(a * np.pi / 2)
-    b_eff = bd + md * w ** (a - 1) * np.sin(a * np.pi / 2)
-    np.testing.assert_allclose(-m_eff * w ** 2 + 1j * b_eff * w + bd * r, exact, rtol=1e-12)
+    w, md, bd, r = rng.uniform(0.1, 50, 30), 1.3, 44.0, 0.7
+    omega = SYM["omega"]
+    for a in rng.uniform(1, 2, 4):
+        printed = md * w ** a * np.cos(a * np.pi / 2) + bd * (1j * w + r) + 1j * md * w ** a * np.sin(a * np.pi / 2)
+        exact = md * (1j * w) ** a + bd * (1j * w + r)
+        np.testing.assert_allclose(printed, exact, rtol=1e-12)
+        pt = {m_d: md, b_d: bd, rho: r, alpha: a}
+        for form in (steps["8"].printed, steps["8"].derived):
+            f = sp.lambdify(omega, form.subs(pt), "numpy")
+            np.testing.assert_allclose(f(w), exact, rtol=1e-12)
+        p = ImpedanceParams(m_d=md, b_d=bd, alpha=a, rho=r)
+        np.testing.assert_allclose(fo_impedance(w, p), exact, rtol=1e-12)
+        # effective mass/damping: Z = -m_eff w^2 + j b_eff w + b_d rho
+        m_eff = -md * w ** (a - 2) * np.cos(a * np.pi / 2)
+        b_eff = bd + md * w ** (a - 1) * np.sin(a * np.pi / 2)
+        np.testing.assert_allclose(effective_mass(w, p), m_eff, rtol=1e-12)
+        np.testing.assert_allclose(effective_damping(w, p), b_eff, rtol=1e-12)
+        np.testing.assert_allclose(-m_eff * w ** 2 + 1j * b_eff * w + bd * r, exact, rtol=1e-12)
 
 
 def test_eq9_and_eq10_are_parallel_and_series_connections():
@@ -139,11 +154,20 @@ def test_eq20_printed_is_routh_of_printed_eq17_and_derived_is_ours():
 
 
 def test_exact_S_series_shows_paper_approximation_constant_is_wrong():
-    # mpmath oracle: S_exact - (1/x - 1/2) -> x/12 as x = Ts -> 0; the paper's S_paper - S_exact -> -1/2
-    for x in (1e-2, 1e-3):
-        exact = 1 / mp.expm1(mp.mpf(x))
-        assert float((exact - (1 / mp.mpf(x) - 0.5)) / x) == pytest.approx(1 / 12, rel=1e-2)
-        assert float((1 - mp.mpf(x)) / x - exact) == pytest.approx(-0.5, abs=1e-2)
+    # mpmath oracle 1/expm1(x), x = Ts, against the derivation's S_EXACT, its Laurent series and the
+    # paper's S: S_exact - (1/x - 1/2 + x/12) = -x^3/720 + O(x^5); S_paper - S_exact -> -1/2
+    from foanalysis.derivation.chain import S_EXACT, laurent_S_exact
+
+    lead = laurent_S_exact()
+    for x in ("1e-2", "1e-3"):
+        pt = {T: 1, s: sp.Rational(x)}
+        q = sp.Rational(lead.subs(pt))  # exact rational value of the series at x
+        with mp.workdps(40):
+            exact = 1 / mp.expm1(mp.mpf(x))
+            remainder = float((exact - mp.mpf(q.p) / q.q) / mp.mpf(x) ** 3)
+        assert float(S_EXACT.subs(pt).evalf(30)) == pytest.approx(float(exact), rel=1e-12)
+        assert remainder == pytest.approx(-1 / 720, rel=1e-2)
+        assert float(S_PAPER.subs(pt)) - float(exact) == pytest.approx(-0.5, abs=1e-2)
 
 
 def test_result_numbers_against_fractions(result):

@@ -72,12 +72,21 @@ def test_reported_zeros_are_zeros_by_mpmath(text):
 
 
 def test_origin_and_axis_zeros_are_not_stable():
-    r = fo_stability("s^2 + 3 s")  # zero at s = 0
+    # s (s + 3): one zero at s = 0 (counted as unstable by both methods) and one at -3
+    r = fo_stability("s^2 + 3 s")
     assert not r.stable and r.argument_principle["zero_at_origin"]
+    assert r.argument_principle["n_unstable"] == 1 and r.argument_principle["stable"] is False
+    assert r.matignon["n_unstable"] == 1 and r.agree
+    # s^0.5 (s^1.2 + 2): the zero at the branch point and the two zeros of s^1.2 = -2, which lie
+    # at |arg s| = pi/1.2 > pi/2 (stable): one unstable zero for the argument principle (Matignon
+    # counts the branch point once per power of w = s^0.1 in s^0.5 = w^5)
+    r = fo_stability("s^1.7 + 2 s^0.5")
+    assert r.argument_principle["n_unstable"] == 1 and r.argument_principle["stable"] is False
+    assert r.matignon["n_unstable"] == 5 and not r.stable and r.agree
     r = fo_stability("s^2 + 1")  # zeros at +-j
     assert not r.stable and r.matignon["marginal"] and r.argument_principle["on_axis"]
     r = fo_stability("s^1.5")  # only the branch point
-    assert not r.stable and not r.argument_principle["stable"]
+    assert not r.stable and not r.argument_principle["stable"] and r.argument_principle["n_unstable"] == 1
 
 
 def test_constant_is_stable_without_order():

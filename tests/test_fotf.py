@@ -18,7 +18,6 @@ import pytest
 from foanalysis.errors import ParameterError, ParseError
 from foanalysis.systems import FOTF, feedback, fotf, parallel, series
 
-mp.mp.dps = 30
 M = mp.mpf
 J = mp.mpc(0, 1)
 

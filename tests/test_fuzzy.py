@@ -50,6 +50,25 @@ def test_rule_firing_by_hand():
     assert ws.crisp(0.0, 150.0) == pytest.approx(10.0 / 3.0, abs=1e-12)
 
 
+@pytest.mark.parametrize("x, dx, fired, by_hand", [
+    # x = 1: ZO 0.7, PS 0.3; dx = -8: NB 0.4, NM 0.6.  Table 1: (ZO,NB) -> NM, (ZO,NM) -> ZO,
+    # (PS,NB) -> NM, (PS,NM) -> NM.  Eq. 21: (0.28 + 0.12 + 0.18) (-20/3) / 1 = -58/15
+    # (the min t-norm would give (0.4 + 0.3 + 0.3) (-20/3) / 1.6 = -25/6).
+    (1.0, -8.0, {("ZO", "NB"): 0.28, ("ZO", "NM"): 0.42, ("PS", "NB"): 0.12, ("PS", "NM"): 0.18}, -58.0 / 15.0),
+    # x = 1: ZO 0.7, PS 0.3; dx = 2: ZO 0.4, PS 0.6.  (ZO,ZO) -> PB 10, (ZO,PS) -> PM 20/3,
+    # (PS,ZO) -> PS 10/3, (PS,PS) -> NS -10/3: 0.28*10 + 0.42*20/3 + 0.12*10/3 - 0.18*10/3 = 5.4
+    # (min: (0.4*10 + 0.6*20/3 + 0.3*10/3 - 0.3*10/3) / 1.6 = 5).
+    (1.0, 2.0, {("ZO", "ZO"): 0.28, ("ZO", "PS"): 0.42, ("PS", "ZO"): 0.12, ("PS", "PS"): 0.18}, 5.4),
+])
+def test_weighted_rule_eq21_with_fractional_grades_by_hand(x, dx, fired, by_hand):
+    s = FuzzyScheduler(0.05, X_ef=10.0, X_def=10.0, defuzz="weighted")  # inputs are fuzzy-universe values
+    w = s.firing(x, dx)
+    got = {(LABELS[i], LABELS[j]): round(float(w[i, j]), 12) for i, j in zip(*np.nonzero(w > 1e-12))}
+    assert got == pytest.approx(fired, abs=1e-12)
+    assert s.crisp(x, dx) == pytest.approx(by_hand, abs=1e-12)
+    assert s(x, dx) == pytest.approx(0.05 * (by_hand + 10.0) / 20.0, abs=1e-14)  # eq. 22-23, affine map
+
+
 def test_single_rule_centroid_closed_form():
     # ZO x ZO fires PB alone at 1: the PB set on [20/3, 10] is a right triangle, centroid 10 - (10/3)/3
     s = FuzzyScheduler(1.0)

@@ -105,10 +105,9 @@ def test_approximate_admittance_zpk_matches_substitution(method, alpha, rho, N):
     A = approximate_admittance(p, method, 1e-2, 1e3, N)
     direct = A.response(W)
     np.testing.assert_allclose(A.tf(1j * W), direct, rtol=1e-6)
-    # In the band the approximation follows the exact admittance.
-    inner = (W > 1e-1) & (W < 1e2)
-    ratio = direct[inner] / fo_admittance(W[inner], p)
-    assert np.max(np.abs(20 * np.log10(np.abs(ratio)))) < 0.6
+    # The admittance of the published filter (mpmath, from the formula) at every frequency, not
+    # only in band and not within a dB tolerance.
+    np.testing.assert_allclose(direct, _mp_admittance_response(alpha, method, 1e-2, 1e3, N, rho, W), rtol=1e-9)
 
 
 def test_frd_is_named_and_consistent():
@@ -159,22 +158,64 @@ def test_alpha_out_of_range_for_bode_and_beta_models():
         beta_mapped_admittance(ImpedanceParams(alpha=0.8))
 
 
-def _mp_admittance_poles(alpha, method, wb, wh, N, rho=0.0, dps=50):
-    """Roots of b_d (s + rho) prod(s - p) + m_d k prod(s - z) at high precision (independent oracle)."""
-    from foanalysis.fractional import oustaloup_zpk, refined_oustaloup_zpk
+def _mp_poly_mul(a, b):
+    """Product of two coefficient lists (highest power first)."""
+    out = [mp.mpf(0)] * (len(a) + len(b) - 1)
+    for i, x in enumerate(a):
+        for j, y in enumerate(b):
+            out[i + j] += x * y
+    return out
 
+
+def _mp_poly_add(a, b):
+    n = max(len(a), len(b))
+    return [x + y for x, y in zip([mp.mpf(0)] * (n - len(a)) + a, [mp.mpf(0)] * (n - len(b)) + b)]
+
+
+def _published_filter(alpha, method, wb, wh, N, b=10, d=9):
+    """Numerator and denominator coefficients of the published approximation of ``s^alpha``.
+
+    Oustaloup (1991/2000): ``s^g ~ wh^g prod_{k=-N}^{N} (s + w'_k)/(s + w_k)``, ``w'_k = wb (wh/wb)^
+    ((k + N + (1 - g)/2)/(2N + 1))``, ``w_k = wb (wh/wb)^((k + N + (1 + g)/2)/(2N + 1))``; refined
+    (Xue, Zhao and Chen 2006): the same product times ``(d wh/b)^g (d s^2 + b wh s)/(d (1 - g) s^2 +
+    b wh s + d g)`` with the ``wh^g`` left out.  The integer part ``floor(alpha)`` is ``s^n`` exactly.
+    Written from the papers' formulas at the working precision (not the package's filter).
+    """
+    n = math.floor(alpha)
+    g = mp.mpf(alpha) - n
+    wb, wh = mp.mpf(wb), mp.mpf(wh)
+    num, den = [mp.mpf(1)], [mp.mpf(1)]
+    for k in range(-N, N + 1):
+        num = _mp_poly_mul(num, [mp.mpf(1), wb * (wh / wb) ** ((k + N + (1 - g) / 2) / (2 * N + 1))])
+        den = _mp_poly_mul(den, [mp.mpf(1), wb * (wh / wb) ** ((k + N + (1 + g) / 2) / (2 * N + 1))])
+    if method == "oustaloup":
+        num = [wh ** g * c for c in num]
+    else:
+        num = _mp_poly_mul([(d * wh / b) ** g * c for c in num], [mp.mpf(d), b * wh, mp.mpf(0)])
+        den = _mp_poly_mul(den, [d * (1 - g), b * wh, d * g])
+    return num + [mp.mpf(0)] * n, den
+
+
+def _mp_admittance(alpha, method, wb, wh, N, rho=0.0, dps=50):
+    """``Y ~ 1/(m_d G(s) + b_d (s + rho))`` with the published filter ``G = num/den``: ``(den, D)``
+    with ``D = m_d num + b_d (s + rho) den`` (its roots are the poles), at ``dps`` digits."""
     p = ImpedanceParams(alpha=alpha, rho=rho)
-    fz, fp, fk = (oustaloup_zpk if method == "oustaloup" else refined_oustaloup_zpk)(alpha, wb, wh, N)
     with mp.workdps(dps):
-        s = mp.mpf
-        A = [s(p.b_d)]
-        for r in list(np.real(fp)) + [-rho]:
-            A = [a - s(float(r)) * b for a, b in zip(A + [s(0)], [s(0)] + A)]
-        B = [s(p.m_d) * s(fk)]
-        for r in np.real(fz):
-            B = [a - s(float(r)) * b for a, b in zip(B + [s(0)], [s(0)] + B)]
-        n = max(len(A), len(B))
-        D = [x + y for x, y in zip([s(0)] * (n - len(A)) + A, [s(0)] * (n - len(B)) + B)]
+        num, den = _published_filter(alpha, method, wb, wh, N)
+        D = _mp_poly_add([mp.mpf(p.m_d) * c for c in num], _mp_poly_mul([mp.mpf(p.b_d), mp.mpf(p.b_d) * rho], den))
+    return den, D
+
+
+def _mp_admittance_response(alpha, method, wb, wh, N, rho, omega, dps=30):
+    with mp.workdps(dps):
+        den, D = _mp_admittance(alpha, method, wb, wh, N, rho, dps)
+        return np.array([complex(mp.polyval(den, 1j * mp.mpf(w)) / mp.polyval(D, 1j * mp.mpf(w))) for w in omega])
+
+
+def _mp_admittance_poles(alpha, method, wb, wh, N, rho=0.0, dps=50):
+    """Roots of ``m_d num + b_d (s + rho) den`` at high precision (independent oracle)."""
+    with mp.workdps(dps):
+        _, D = _mp_admittance(alpha, method, wb, wh, N, rho, dps)
         roots = mp.polyroots(D, maxsteps=200, extraprec=200)
     return np.sort_complex(np.array([complex(r) for r in roots]))
 

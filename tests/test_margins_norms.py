@@ -18,7 +18,6 @@ from foanalysis.analysis import h2_norm, hinf_norm, stability_margins, system_no
 from foanalysis.errors import ParameterError
 from foanalysis.systems import feedback, fotf
 
-mp.mp.dps = 30
 M = mp.mpf
 J = mp.mpc(0, 1)
 REL = 1e-9

@@ -90,17 +90,6 @@ def test_zoh_filters_against_closed_form_step_responses(beta):
     np.testing.assert_allclose(e9, beta * ramp(m, b, t) + (1 - beta) * t / b, rtol=1e-9, atol=1e-14)
 
 
-def test_eq9_and_eq10_are_different_filters():
-    import sympy as sp
-    s, m, b, be = sp.symbols("s m_d b_d beta", positive=True)
-    y9 = be / (m * s**2 + b * s) + (1 - be) / (b * s)
-    y10 = 1 / (m / be * s**2 + b / (be * (1 - be)) * s)
-    assert sp.simplify(y9 - y10) != 0
-    # low frequency: eq. 9 is a damper 1/(b s); eq. 10 is beta(1-beta)/(b s)
-    assert sp.limit(s * y9, s, 0) == 1 / b
-    assert sp.simplify(sp.limit(s * y10, s, 0) - be * (1 - be) / b) == 0
-
-
 def test_zoh_discretise_matches_scalar_closed_form():
     a, T = -3.0, 0.1
     Phi, Gam = zoh_discretise(np.array([[[a]]]), np.array([[2.0]]), T)
