@@ -34,8 +34,10 @@ from fractions import Fraction
 
 from .errors import ParameterError, check_int
 from .fopoly import FOPoly, parse_fo_poly
+from .results import DictAccess
 
-__all__ = ["FOStabilityResult", "fo_stability", "matignon_test", "argument_principle_test"]
+__all__ = ["FOStabilityResult", "MatignonResult", "ArgumentPrincipleResult", "fo_stability", "matignon_test",
+           "argument_principle_test"]
 
 # Relative angle tolerance for "on the boundary |arg w| = q pi/2" (marginal stability).
 _ANGLE_TOL = 1e-9
@@ -54,27 +56,156 @@ _ABERTH_WORK = 2_000_000
 _LIST_ALL = 64
 
 
+@dataclass(frozen=True)
+class MatignonResult(DictAccess):
+    """Evidence of :func:`matignon_test` (method 1 of the module docstring).
+
+    Attributes
+    ----------
+    applicable : bool
+        False when the test was not attempted (degree or cost limits) or did not converge;
+        then ``note`` says why and the verdict fields are None.
+    base_order : str
+        The exact base order ``q = gcd(alpha_k)`` as a fraction, "0" for a constant.
+    base_order_float : float
+    test_order : str
+        The ``q`` of the theorem, ``<= 1`` (``q / ceil(q)`` for ``q > 1``).
+    test_order_float : float
+    degree_w : int
+        Degree of ``Q`` in ``w = s^test_order``.
+    threshold_rad : float
+        ``test_order pi/2``: a root with ``|arg w|`` at or below it is unstable.
+    note : str
+        Why the test did not apply, or a remark ("constant: no zeros").
+    root_solver : str
+        Companion eigenvalues or Aberth-Ehrlich.
+    stable : bool
+    n_unstable : int
+        Roots in ``w`` with ``|arg w| <= threshold`` (those at ``w = 0`` included, once per power).
+    marginal : bool
+        A root on the threshold (or at the origin).
+    min_margin_rad : float
+        Smallest ``|arg w| - threshold``.
+    roots_w : list of [re, im]
+        By increasing ``|arg|`` (all up to degree 64, else those on the principal sheet).
+    abs_arg_rad : list of float
+    roots_listed : str
+    roots_s : list of [re, im]
+        The zeros of ``P`` on the principal sheet, by decreasing real part.
+
+    Indexing it like the dict :func:`matignon_test` returned before (``m["n_unstable"]``) still
+    works and emits a ``DeprecationWarning``.
+    """
+
+    applicable: bool
+    base_order: str = None
+    base_order_float: float = None
+    test_order: str = None
+    test_order_float: float = None
+    degree_w: int = None
+    threshold_rad: float = None
+    note: str = None
+    root_solver: str = None
+    stable: bool = None
+    n_unstable: int = None
+    marginal: bool = None
+    min_margin_rad: float = None
+    roots_w: list = None
+    abs_arg_rad: list = None
+    roots_listed: str = None
+    roots_s: list = None
+
+    # A constant polynomial lists its keys in this order (the JSON of a constant, unchanged).
+    _CONSTANT_KEYS = ("applicable", "stable", "base_order", "degree_w", "n_unstable", "marginal", "roots_w",
+                      "abs_arg_rad", "roots_s", "note")
+
+    def as_dict(self):
+        """The keys that apply (None values are left out), in the order of the JSON of ``stability fo``."""
+        names = self._CONSTANT_KEYS if self.degree_w == 0 else self.__dataclass_fields__
+        return {k: getattr(self, k) for k in names if getattr(self, k) is not None}
+
+
+@dataclass(frozen=True)
+class ArgumentPrincipleResult(DictAccess):
+    """Evidence of :func:`argument_principle_test` (method 2 of the module docstring).
+
+    Attributes
+    ----------
+    stable : bool
+    n_unstable : int or None
+        Zeros in ``|arg s| <= pi/2`` with multiplicity, a zero at ``s = 0`` counted once; None if a
+        zero sits on the imaginary axis, where the count is ambiguous.
+    zero_at_origin : bool
+        A factor ``s^alpha_min`` with ``alpha_min > 0`` (the branch point is a zero).
+    on_axis : bool
+        A zero on the imaginary axis (the phase jumps by ~pi).
+    winding_count : float
+        The unrounded ``Z``.
+    omega_range : list of float or None
+        ``[log10 w_lo, log10 w_hi]`` of the axis scanned; None for a monomial (nothing scanned).
+    n_points : int
+        Frequency points used.
+    omega_range_is : str
+        The unit of ``omega_range``, ``"log10(rad/s)"`` (listed only with a range).
+
+    Indexing it like the dict :func:`argument_principle_test` returned before
+    (``a["n_unstable"]``) still works and emits a ``DeprecationWarning``.
+    """
+
+    stable: bool
+    n_unstable: object
+    zero_at_origin: bool
+    on_axis: bool
+    winding_count: float
+    omega_range: list
+    n_points: int
+    omega_range_is: str = "log10(rad/s)"
+
+    def as_dict(self):
+        """The JSON keys of ``stability fo`` (``omega_range_is`` only when there is a range)."""
+        d = {"stable": self.stable, "n_unstable": self.n_unstable, "zero_at_origin": self.zero_at_origin,
+             "on_axis": self.on_axis, "winding_count": self.winding_count, "omega_range": self.omega_range}
+        if self.omega_range is not None:
+            d["omega_range_is"] = self.omega_range_is
+        d["n_points"] = self.n_points
+        return d
+
+
 @dataclass
 class FOStabilityResult:
-    """Verdict of :func:`fo_stability`; ``as_dict()`` gives plain JSON-ready data."""
+    """Verdict of :func:`fo_stability`; ``as_dict()`` gives plain JSON-ready data.
+
+    Attributes
+    ----------
+    poly : FOPoly
+    stable : bool
+    method : {"matignon", "argument-principle"}
+        The method whose verdict ``stable`` is.
+    commensurate_order : Fraction or None
+        The exact base order (None for a constant).
+    matignon : MatignonResult
+    argument_principle : ArgumentPrincipleResult
+    """
 
     poly: FOPoly
     stable: bool
     method: str
     commensurate_order: Fraction = None
-    matignon: dict = None
-    argument_principle: dict = field(default_factory=dict)
+    matignon: MatignonResult = None
+    argument_principle: ArgumentPrincipleResult = None
 
     @property
     def agree(self):
         """True/False if both methods ran and agree/disagree; None if only one ran."""
-        if self.matignon is None or not self.matignon.get("applicable"):
+        if self.matignon is None or not self.matignon.applicable:
             return None
-        return bool(self.matignon["stable"] == self.argument_principle["stable"])
+        return bool(self.matignon.stable == self.argument_principle.stable)
 
     def as_dict(self):
+        """The ``foanalysis stability fo --json`` document."""
         q = self.commensurate_order
-        mat = self.matignon or {}
+        mat = {} if self.matignon is None else self.matignon.as_dict()
+        ap = {} if self.argument_principle is None else self.argument_principle.as_dict()
         return {
             "polynomial": str(self.poly),
             "stable": bool(self.stable),
@@ -88,10 +219,10 @@ class FOStabilityResult:
             "abs_arg_rad": mat.get("abs_arg_rad"),
             "roots_s": mat.get("roots_s"),
             "second_method": "argument-principle",
-            "second_method_stable": bool(self.argument_principle.get("stable")),
+            "second_method_stable": bool(ap.get("stable")),
             "methods_agree": self.agree,
-            "matignon": self.matignon,
-            "argument_principle": self.argument_principle,
+            "matignon": None if self.matignon is None else mat,
+            "argument_principle": ap,
         }
 
 
@@ -199,7 +330,7 @@ def matignon_test(poly, max_degree=MAX_DEGREE, solver="auto"):
 
     Returns
     -------
-    dict
+    MatignonResult
         ``applicable``, ``stable``, ``base_order`` (exact gcd), ``test_order`` (the ``q`` of the
         theorem, ``<= 1``), ``degree_w``, ``threshold_rad`` (``q pi/2``), ``roots_w``
         (``[re, im]``, by increasing ``|arg|``), ``abs_arg_rad``, ``roots_s`` (the zeros of ``P``
@@ -211,9 +342,8 @@ def matignon_test(poly, max_degree=MAX_DEGREE, solver="auto"):
     max_degree = check_int("max_degree", max_degree, lo=1)
     q = p.commensurate_order()
     if q == 0:
-        return {"applicable": True, "stable": True, "base_order": "0", "degree_w": 0,
-                "n_unstable": 0, "marginal": False, "roots_w": [], "abs_arg_rad": [],
-                "roots_s": [], "note": "constant: no zeros"}
+        return MatignonResult(applicable=True, stable=True, base_order="0", degree_w=0, n_unstable=0,
+                              marginal=False, roots_w=[], abs_arg_rad=[], roots_s=[], note="constant: no zeros")
     m = math.ceil(q) if q > 1 else 1
     qt = q / m
     degs = [int(o / qt) for o in p.orders]
@@ -223,7 +353,7 @@ def matignon_test(poly, max_degree=MAX_DEGREE, solver="auto"):
            "threshold_rad": float(qt) * math.pi / 2}
     if n > max_degree:
         out["note"] = f"degree {n} in w exceeds max_degree={max_degree}; not attempted"
-        return out
+        return MatignonResult(**out)
     low = degs[-1]  # w^low factors out: exact zero roots (s = 0)
     sdeg = [d - low for d in degs]
     if solver not in ("auto", "dense", "aberth"):
@@ -240,7 +370,7 @@ def matignon_test(poly, max_degree=MAX_DEGREE, solver="auto"):
                        f"~{(n - low) ** 3:.2g} flops and {8 * (n - low) ** 2 / 2**20:.0f} MiB (limit degree "
                        f"{_DENSE_MAX}), Aberth ~{200 * (n - low) * (n - low + k_terms):.2g} operations (limit "
                        f"{_SPARSE_TERMS} terms); not attempted")
-            return out
+            return MatignonResult(**out)
     if solver == "aberth" and (n - low) * k_terms > _ABERTH_WORK:
         raise ParameterError(f"solver='aberth' on degree {n - low} with {k_terms} terms would need "
                              f"{(n - low) * k_terms:.3g} values per sweep (limit {_ABERTH_WORK:.3g}); use 'auto'")
@@ -266,7 +396,7 @@ def matignon_test(poly, max_degree=MAX_DEGREE, solver="auto"):
         solver = "Aberth-Ehrlich on the sparse polynomial"
         if not converged:
             out.update(applicable=False, note="Aberth iteration did not converge")
-            return out
+            return MatignonResult(**out)
     roots = np.concatenate((nz, np.zeros(low, dtype=complex)))
     out["root_solver"] = solver
     ang = np.abs(np.angle(roots))
@@ -296,7 +426,7 @@ def matignon_test(poly, max_degree=MAX_DEGREE, solver="auto"):
         roots_listed="all" if n <= _LIST_ALL else "principal sheet (|arg w| < q pi) only",
         roots_s=[[float(z.real), float(z.imag)] for z in s_roots[np.argsort(-s_roots.real)]],
     )
-    return out
+    return MatignonResult(**out)
 
 
 # Work limits of the argument principle: the grid starts at 200 points per decade of w but at
@@ -386,22 +516,33 @@ def _axis_phase(orders, coefs, log_lo, log_hi, tol=math.pi / 4, max_rounds=60):
 def argument_principle_test(poly):
     """Argument-principle test on the principal branch (method 2; any real orders).
 
+    Parameters
+    ----------
+    poly : str or FOPoly or sequence of (order, coefficient)
+        The pseudo-polynomial ``P``; any real orders.
+
     Returns
     -------
-    dict
+    ArgumentPrincipleResult
         ``stable``, ``n_unstable`` (zeros in ``|arg s| <= pi/2`` with multiplicity, a zero at
         ``s = 0`` included; None if a zero sits on the imaginary axis, where the count is
         ambiguous), ``zero_at_origin``, ``on_axis``, ``winding_count`` (the unrounded ``Z``),
         ``omega_range``, ``n_points``.
+
+    Raises
+    ------
+    ParseError
+        On an unparsable polynomial.
+    ParameterError
+        If the phase turns too often for the frequency-point limit.
     """
     p = parse_fo_poly(poly)
     amin = p.orders[-1]
     # Split off s^amin: it has no zero on the sheet except at the branch point s = 0.
     red = FOPoly(tuple((o - amin, c) for o, c in p.terms))
     if len(red.terms) == 1:
-        return {"stable": amin == 0, "n_unstable": 0 if amin == 0 else 1,
-                "zero_at_origin": amin > 0, "on_axis": False, "winding_count": 0.0,
-                "omega_range": None, "n_points": 0}
+        return ArgumentPrincipleResult(stable=amin == 0, n_unstable=0 if amin == 0 else 1, zero_at_origin=amin > 0,
+                                       on_axis=False, winding_count=0.0, omega_range=None, n_points=0)
     orders = [float(o) for o in red.orders]
     coefs = list(red.coefficients)
     k = len(orders) - 1
@@ -426,10 +567,10 @@ def argument_principle_test(poly):
     if not on_axis and abs(z - n_rhp) > 1e-6:  # pragma: no cover - a missed phase step
         raise ParameterError(f"argument principle did not close (winding {z:.6f}); polynomial {p}")
     n_unstable = None if on_axis else n_rhp + (1 if amin > 0 else 0)
-    return {"stable": bool(not on_axis and n_unstable == 0), "n_unstable": n_unstable,
-            "zero_at_origin": bool(amin > 0), "on_axis": on_axis, "winding_count": float(z),
-            "omega_range": [float(log_lo / math.log(10)), float(log_hi / math.log(10))],
-            "omega_range_is": "log10(rad/s)", "n_points": int(lw.size)}
+    return ArgumentPrincipleResult(stable=bool(not on_axis and n_unstable == 0), n_unstable=n_unstable,
+                                   zero_at_origin=bool(amin > 0), on_axis=on_axis, winding_count=float(z),
+                                   omega_range=[float(log_lo / math.log(10)), float(log_hi / math.log(10))],
+                                   n_points=int(lw.size))
 
 
 def fo_stability(poly, max_degree=MAX_DEGREE):
@@ -460,17 +601,17 @@ def fo_stability(poly, max_degree=MAX_DEGREE):
     >>> r = fo_stability("0.8s^2.2 + 0.5s^0.9 + 1")
     >>> r.commensurate_order
     Fraction(1, 10)
-    >>> r.stable == r.argument_principle["stable"]
+    >>> r.stable == r.argument_principle.stable
     True
     """
     p = parse_fo_poly(poly)
     mat = matignon_test(p, max_degree=max_degree)
     arg = argument_principle_test(p)
     q = p.commensurate_order()
-    if mat.get("applicable"):
-        stable, method = mat["stable"], "matignon"
+    if mat.applicable:
+        stable, method = mat.stable, "matignon"
     else:
-        stable, method = arg["stable"], "argument-principle"
+        stable, method = arg.stable, "argument-principle"
     return FOStabilityResult(poly=p, stable=bool(stable), method=method,
                              commensurate_order=None if q == 0 else q,
                              matignon=mat, argument_principle=arg)

@@ -43,6 +43,7 @@ from dataclasses import dataclass
 
 from .errors import ParameterError, ParseError, StabilityWarning, check_int, check_positive
 from .fopoly import FOPoly, parse_fo_poly
+from .results import delegate_plot
 
 __all__ = ["MAX_SAMPLES", "causal_convolve", "check_time", "FOTimeResponse", "step_response", "forced_response", "gl_system_sequence",
            "series_inverse", "toeplitz_solve"]
@@ -84,6 +85,8 @@ class FOTimeResponse:
                 "dt": self.dt, "method": self.method,
                 "scheme": "Grunwald-Letnikov, full memory, first order in dt",
                 "overflow_at": self.overflow_at}
+
+    plot = delegate_plot("systems.plot_time_response")
 
 
 def gl_system_sequence(poly, n, h):
@@ -261,12 +264,12 @@ def _warn_if_unstable(denp):
     from .fostability import argument_principle_test
 
     ap = argument_principle_test(denp)
-    if not ap["stable"]:
-        if ap["n_unstable"] is None:
+    if not ap.stable:
+        if ap.n_unstable is None:
             where = "a zero on the imaginary axis"
         else:
-            where = f"{ap['n_unstable']} zero(s) with Re s >= 0"
-            if ap["zero_at_origin"]:
+            where = f"{ap.n_unstable} zero(s) with Re s >= 0"
+            if ap.zero_at_origin:
                 where += " (one at the branch point s = 0)"
         warnings.warn(f"den = {denp} has {where} (argument principle): the response does not "
                       "settle", StabilityWarning, stacklevel=3)

@@ -11,8 +11,9 @@ import numpy as np
 from .errors import ParameterError, check_int, check_positive, check_range
 from .limits import MAX_GRID_POINTS
 from .params import ImpedanceParams
+from .results import DictAccess, delegate_plot
 
-__all__ = ["MODELS", "ModelResponse", "BodeComparison", "frequency_grid", "compare_bode", "error_atlas"]
+__all__ = ["MODELS", "ModelResponse", "BodeComparison", "ErrorAtlas", "frequency_grid", "compare_bode", "error_atlas"]
 
 MODELS = ("exact", "oustaloup", "refined_oustaloup", "beta_mapped", "eq10_implied")
 OMEGA_RANGE = (1e-30, 1e30)  # rad/s: keeps every model finite in double precision
@@ -123,6 +124,44 @@ class BodeComparison:
             "within_tolerance": self.within_tolerance(),
             "notes": list(self.notes),
         }
+
+    plot = delegate_plot("bode.plot_bode_comparison")
+
+
+@dataclass(frozen=True)
+class ErrorAtlas(DictAccess):
+    """Result of :func:`error_atlas`: max error of each approximation against alpha and N.
+
+    Attributes
+    ----------
+    alpha : list of float
+        The orders, one column each.
+    order : list of int
+        The Oustaloup orders N, one row each.
+    band : list of float
+        Filter band ``[wb, wh]`` in rad/s.
+    error_band : list of float
+        Frequencies ``[lo, hi]`` over which the max error is taken.
+    models : dict
+        ``{name: {"mag_db": rows, "phase_deg": rows}}``, nested lists of shape
+        ``(len(order), len(alpha))``; the beta-mapped model does not depend on N.
+
+    Indexing it like the dict :func:`error_atlas` returned before (``atlas["models"]``) still
+    works and emits a ``DeprecationWarning``.
+    """
+
+    alpha: list
+    order: list
+    band: list
+    error_band: list
+    models: dict
+
+    def as_dict(self):
+        """The plain data (the ``error_atlas`` entry of the report's numbers.json)."""
+        return {"alpha": list(self.alpha), "order": list(self.order), "band": list(self.band),
+                "error_band": list(self.error_band), "models": self.models}
+
+    plot = delegate_plot("bode.plot_error_atlas")
 
 
 def frequency_grid(omega_min=1e-2, omega_max=1e4, points=400):
@@ -281,10 +320,10 @@ def error_atlas(alphas, orders, band=(1e-2, 1e3), error_band=(1e-1, 1e2), points
 
     Returns
     -------
-    dict
-        ``{"alpha": [...], "order": [...], "band": [...], "error_band": [...],
-        "models": {name: {"mag_db": [[...]], "phase_deg": [[...]]}}}``, arrays of shape
-        ``(len(orders), len(alphas))``; the beta-mapped model does not depend on N.
+    ErrorAtlas
+        ``alpha``, ``order``, ``band``, ``error_band`` and ``models`` (``{name: {"mag_db",
+        "phase_deg"}}``, nested lists of shape ``(len(orders), len(alphas))``); the beta-mapped model
+        does not depend on N.  ``.plot()`` draws it.
     """
     from .impedance import approximate_admittance, beta_mapped_admittance, fo_admittance
 
@@ -306,10 +345,10 @@ def error_atlas(alphas, orders, band=(1e-2, 1e3), error_band=(1e-1, 1e2), points
         for i, N in enumerate(orders):
             for name in ("oustaloup", "refined_oustaloup"):
                 put(name, i, approximate_admittance(p, name, band[0], band[1], int(N)).response(omega) / exact)
-    return {
-        "alpha": [float(a) for a in alphas],
-        "order": [int(n) for n in orders],
-        "band": [float(band[0]), float(band[1])],
-        "error_band": [float(error_band[0]), float(error_band[1])],
-        "models": {n: {k: v.tolist() for k, v in d.items()} for n, d in out.items()},
-    }
+    return ErrorAtlas(
+        alpha=[float(a) for a in alphas],
+        order=[int(n) for n in orders],
+        band=[float(band[0]), float(band[1])],
+        error_band=[float(error_band[0]), float(error_band[1])],
+        models={n: {k: v.tolist() for k, v in d.items()} for n, d in out.items()},
+    )

@@ -17,6 +17,7 @@ import numpy as np
 
 from .bounds import sigma_bound_derived, sigma_bound_printed
 from .errors import ParameterError, check_int, check_real
+from .results import DictAccess, delegate_plot
 from .stability import METHODS, UPDATES, _as_output, _mass_damping, critical_sigma, spectral_radius
 from .stability import validate_model_args
 
@@ -26,6 +27,7 @@ __all__ = [
     "DEFAULT_RANGES",
     "UNITS",
     "SigmaBounds",
+    "SDomainBounds",
     "StabilityRegion",
     "s_domain_bounds",
     "sigma_bounds",
@@ -73,18 +75,57 @@ def s_domain_bounds(beta, T, m_d, b_d):
     * ``kappa = 0`` (forward-Euler map, the continuous integral law ``rho' = sigma c / (B T)``,
       the ``T -> 0`` limit of every sampled model): ``B T / M = b_d T / ((1 - beta) m_d)``.
 
+    Paper: eq. 16, eq. 17, eq. 20
+
+    Parameters
+    ----------
+    beta : float or array_like
+        ``alpha - 1``, in (0, 1).
+    T : float or array_like
+        Sample period in s, > 0.
+    m_d, b_d : float or array_like
+        Desired mass and damping, > 0.
+
     Returns
     -------
-    dict
-        ``{"backward_euler_paper": ..., "tustin": ..., "forward_euler_continuous": ...}``.
+    SDomainBounds
+        ``backward_euler_paper``, ``tustin``, ``forward_euler_continuous`` (floats, or arrays of
+        the broadcast shape of the inputs).
     """
     beta, T, m_d, b_d = validate_model_args(beta, T, m_d, b_d, 1.0)[:4]
     M, B = _mass_damping(beta, m_d, b_d)
-    return {
-        "backward_euler_paper": _as_output(sigma_bound_derived(beta, T, m_d, b_d)),
-        "tustin": _as_output(B * T / (M + 0.5 * B * T)),
-        "forward_euler_continuous": _as_output(B * T / M),
-    }
+    return SDomainBounds(
+        backward_euler_paper=_as_output(sigma_bound_derived(beta, T, m_d, b_d)),
+        tustin=_as_output(B * T / (M + 0.5 * B * T)),
+        forward_euler_continuous=_as_output(B * T / M),
+    )
+
+
+@dataclass(frozen=True)
+class SDomainBounds(DictAccess):
+    """Routh bounds on sigma of the three continuous approximations of ``S`` (:func:`s_domain_bounds`).
+
+    Attributes
+    ----------
+    backward_euler_paper : float or ndarray
+        ``kappa = -1``, the paper's ``S ~ (1 - Ts)/(Ts)``: ``B T / (M + B T)``.
+    tustin : float or ndarray
+        ``kappa = -1/2``: ``B T / (M + B T / 2)``.
+    forward_euler_continuous : float or ndarray
+        ``kappa = 0``, the continuous integral law: ``B T / M``.
+
+    Indexing it like the dict :func:`s_domain_bounds` returned before (``b["tustin"]``) still
+    works and emits a ``DeprecationWarning``.
+    """
+
+    backward_euler_paper: object
+    tustin: object
+    forward_euler_continuous: object
+
+    def as_dict(self):
+        """``{"backward_euler_paper", "tustin", "forward_euler_continuous"}`` (the JSON keys)."""
+        return {"backward_euler_paper": self.backward_euler_paper, "tustin": self.tustin,
+                "forward_euler_continuous": self.forward_euler_continuous}
 
 
 @dataclass(frozen=True)
@@ -154,7 +195,7 @@ def sigma_bounds(beta=0.3, T=0.004, m_d=1.0, b_d=44.0, k_e=8000.0):
         derived=float(sigma_bound_derived(beta, T, m_d, b_d)),
         sampled_exact=by["zoh"],
         by_discretisation=by,
-        s_domain={k: float(v) for k, v in s_domain_bounds(beta, T, m_d, b_d).items()},
+        s_domain={k: float(v) for k, v in s_domain_bounds(beta, T, m_d, b_d).as_dict().items()},
     )
 
 
@@ -208,6 +249,8 @@ class StabilityRegion:
             "spectral_radius": self.spectral_radius,
             "bounds": dict(self.bounds),
         }
+
+    plot = delegate_plot("stability.plot_region")
 
 
 def _axis(name, rng, n):

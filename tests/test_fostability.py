@@ -31,8 +31,8 @@ def test_s_alpha_plus_1_stable_iff_alpha_below_2(alpha):
     assert r.stable is (a < 2)
     assert r.commensurate_order == F(alpha)
     n = _unstable_count_s_alpha_plus_1(a)
-    assert r.matignon["n_unstable"] == n
-    assert r.argument_principle["n_unstable"] == n
+    assert r.matignon.n_unstable == n
+    assert r.argument_principle.n_unstable == n
     assert r.agree
 
 
@@ -44,10 +44,10 @@ def test_sqrt_factored_closed_form(a, b):
     assert r.commensurate_order == F(1, 2)
     expected_s = sorted(x * x for x in (a, b) if x < 0)
     assert r.stable is (not expected_s)
-    got = sorted(z[0] for z in r.matignon["roots_s"])
+    got = sorted(z[0] for z in r.matignon.roots_s)
     assert np.allclose(got, expected_s, rtol=1e-9)
-    assert all(abs(z[1]) < 1e-9 for z in r.matignon["roots_s"])
-    assert r.argument_principle["n_unstable"] == len(expected_s)
+    assert all(abs(z[1]) < 1e-9 for z in r.matignon.roots_s)
+    assert r.argument_principle.n_unstable == len(expected_s)
 
 
 @pytest.mark.parametrize("text", ["0.8s^2.2 + 0.5s^0.9 + 1", "1*s^1.3 + 44 s + 8000", "s^2.5 + 1",
@@ -59,9 +59,9 @@ def test_reported_zeros_are_zeros_by_mpmath(text):
 
     p = parse_fo_poly(text)
     r = fo_stability(p)
-    assert r.matignon["roots_s"], "expected zeros on the principal sheet"
+    assert r.matignon.roots_s, "expected zeros on the principal sheet"
     with mp.workdps(30):
-        for re_, im_ in r.matignon["roots_s"]:
+        for re_, im_ in r.matignon.roots_s:
             z = mp.mpc(re_, im_)
             val = sum(mp.mpf(c) * z ** (mp.mpf(o.numerator) / o.denominator) for o, c in p.terms)
             scale = sum(abs(c) * abs(z) ** float(o) for o, c in p.terms)
@@ -74,19 +74,19 @@ def test_reported_zeros_are_zeros_by_mpmath(text):
 def test_origin_and_axis_zeros_are_not_stable():
     # s (s + 3): one zero at s = 0 (counted as unstable by both methods) and one at -3
     r = fo_stability("s^2 + 3 s")
-    assert not r.stable and r.argument_principle["zero_at_origin"]
-    assert r.argument_principle["n_unstable"] == 1 and r.argument_principle["stable"] is False
-    assert r.matignon["n_unstable"] == 1 and r.agree
+    assert not r.stable and r.argument_principle.zero_at_origin
+    assert r.argument_principle.n_unstable == 1 and r.argument_principle.stable is False
+    assert r.matignon.n_unstable == 1 and r.agree
     # s^0.5 (s^1.2 + 2): the zero at the branch point and the two zeros of s^1.2 = -2, which lie
     # at |arg s| = pi/1.2 > pi/2 (stable): one unstable zero for the argument principle (Matignon
     # counts the branch point once per power of w = s^0.1 in s^0.5 = w^5)
     r = fo_stability("s^1.7 + 2 s^0.5")
-    assert r.argument_principle["n_unstable"] == 1 and r.argument_principle["stable"] is False
-    assert r.matignon["n_unstable"] == 5 and not r.stable and r.agree
+    assert r.argument_principle.n_unstable == 1 and r.argument_principle.stable is False
+    assert r.matignon.n_unstable == 5 and not r.stable and r.agree
     r = fo_stability("s^2 + 1")  # zeros at +-j
-    assert not r.stable and r.matignon["marginal"] and r.argument_principle["on_axis"]
+    assert not r.stable and r.matignon.marginal and r.argument_principle.on_axis
     r = fo_stability("s^1.5")  # only the branch point
-    assert not r.stable and not r.argument_principle["stable"] and r.argument_principle["n_unstable"] == 1
+    assert not r.stable and not r.argument_principle.stable and r.argument_principle.n_unstable == 1
 
 
 def test_constant_is_stable_without_order():
@@ -98,10 +98,10 @@ def test_matignon_roots_in_w_and_angles():
     # s^1.5 + 1 = w^3 + 1 with w = s^0.5 (test order 3/4 after splitting q = 3/2 by m = 2:
     # w = s^(3/4), w^2 + 1): roots +-j, |arg| = pi/2 against 3 pi / 8.
     m = matignon_test("s^1.5 + 1")
-    assert m["test_order"] == "3/4" and m["degree_w"] == 2
-    assert math.isclose(m["threshold_rad"], 3 * math.pi / 8)
-    assert np.allclose(sorted(m["abs_arg_rad"]), [math.pi / 2] * 2)
-    assert m["stable"] and m["min_margin_rad"] > 0
+    assert m.test_order == "3/4" and m.degree_w == 2
+    assert math.isclose(m.threshold_rad, 3 * math.pi / 8)
+    assert np.allclose(sorted(m.abs_arg_rad), [math.pi / 2] * 2)
+    assert m.stable and m.min_margin_rad > 0
 
 
 def _routh_stable(c):
@@ -133,8 +133,8 @@ def test_integer_orders_against_numpy_roots_and_routh(coefs):
     poly = FOPoly.from_terms([(n - i, float(c)) for i, c in enumerate(coefs)])
     r = fo_stability(poly)
     assert r.stable is expected
-    assert r.argument_principle["stable"] is expected
-    assert r.matignon["n_unstable"] == int(np.sum(roots.real > 0))
+    assert r.argument_principle.stable is expected
+    assert r.matignon.n_unstable == int(np.sum(roots.real > 0))
 
 
 @settings(max_examples=60, deadline=None)
@@ -153,8 +153,8 @@ def test_both_methods_agree_on_random_commensurate(den, coefs):
     poly = FOPoly.from_terms([((n - i) * q, c) for i, c in enumerate(coefs)])
     r = fo_stability(poly)
     assume(r.commensurate_order == q)  # an all-even pattern would have a coarser base order
-    assert r.matignon["n_unstable"] == n_unstable
-    assert r.argument_principle["n_unstable"] == n_unstable
+    assert r.matignon.n_unstable == n_unstable
+    assert r.argument_principle.n_unstable == n_unstable
     assert r.stable is (n_unstable == 0) and r.agree
 
 
@@ -168,7 +168,7 @@ def test_paper_characteristic_polynomials():
 def test_fine_base_order_both_methods():
     # q = 1/1000 -> degree 1001 in w; the argument principle does not depend on the degree
     r = fo_stability("s^1.001 - 0.3 s^0.5 + 1")
-    assert r.commensurate_order == F(1, 1000) and r.matignon["degree_w"] == 1001
+    assert r.commensurate_order == F(1, 1000) and r.matignon.degree_w == 1001
     assert r.agree
     # a nearby coarse polynomial has the same verdict (continuity of the zeros in the order)
     assert fo_stability("s - 0.3 s^0.5 + 1").stable is r.stable
@@ -178,8 +178,8 @@ def test_fine_base_order_paper_like():
     # q = 1/1000, degree 2200 in w (sparse Aberth path); s^2.2 is beyond alpha = 2 but the
     # s^0.901 term is not enough: two zeros in the right half-plane by both methods
     r = fo_stability("0.8 s^2.2 - 0.5s^0.901 + s^0.001 + 1")
-    assert r.matignon["degree_w"] == 2200 and "Aberth" in r.matignon["root_solver"]
-    assert r.matignon["n_unstable"] == r.argument_principle["n_unstable"] == 2
+    assert r.matignon.degree_w == 2200 and "Aberth" in r.matignon.root_solver
+    assert r.matignon.n_unstable == r.argument_principle.n_unstable == 2
 
 
 @settings(max_examples=20, deadline=None)
@@ -192,12 +192,12 @@ def test_aberth_against_companion_eigenvalues(n, m, b, c):
     assume(poly.commensurate_order() == F(1, 1000))
     dense = matignon_test(poly, solver="dense")
     sparse = matignon_test(poly, solver="aberth")
-    assert sparse["root_solver"].startswith("Aberth") and dense["root_solver"].startswith("companion")
-    assert dense["n_unstable"] == sparse["n_unstable"]
-    assert dense["stable"] == sparse["stable"]
+    assert sparse.root_solver.startswith("Aberth") and dense.root_solver.startswith("companion")
+    assert dense.n_unstable == sparse.n_unstable
+    assert dense.stable == sparse.stable
     # compare in w (s = w^1000 can exceed the float range)
-    a = np.array([complex(*z) for z in dense["roots_w"]])
-    b_ = np.array([complex(*z) for z in sparse["roots_w"]])
+    a = np.array([complex(*z) for z in dense.roots_w])
+    b_ = np.array([complex(*z) for z in sparse.roots_w])
     assert a.size == b_.size
     if a.size:
         dist = np.abs(a[:, None] - b_[None, :]).min(axis=1)
@@ -211,7 +211,7 @@ def test_unknown_solver():
 
 def test_degree_limit_falls_back_to_argument_principle():
     r = fo_stability("s^1.001 - 0.3 s^0.5 + 1", max_degree=100)
-    assert r.method == "argument-principle" and not r.matignon["applicable"] and r.agree is None
+    assert r.method == "argument-principle" and not r.matignon.applicable and r.agree is None
 
 
 @pytest.mark.parametrize("alpha", [math.sqrt(2), math.e, math.pi / 2, 2 * math.pi / 3 + 1])
@@ -220,7 +220,7 @@ def test_float_order_single_term(alpha):
     # order is that order itself.  Oracle: the closed-form zero count of s^alpha + 1.
     r = fo_stability([(alpha, 1.0), (0, 1.0)])
     n = _unstable_count_s_alpha_plus_1(alpha)
-    assert r.matignon["n_unstable"] == n == r.argument_principle["n_unstable"]
+    assert r.matignon.n_unstable == n == r.argument_principle.n_unstable
     assert r.stable is (alpha < 2)
 
 
@@ -234,10 +234,10 @@ def test_non_commensurate_against_nearby_commensurate(a, b, c, a2, b2):
     # attempted) against orders rounded to 0.01 (Matignon, degree ~ 300): the zeros move
     # continuously with the orders, so the counts must match (margins checked to be large).
     r1 = fo_stability([(a, 1.0), (b, c), (0, 1.0)])
-    assert r1.method == "argument-principle" and r1.matignon["applicable"] is False
+    assert r1.method == "argument-principle" and r1.matignon.applicable is False
     r2 = fo_stability(FOPoly.from_terms([(a2, 1.0), (b2, c), (0, 1.0)]))
-    assert r2.method == "matignon" and abs(r2.matignon["min_margin_rad"]) > 1e-3
-    assert r1.argument_principle["n_unstable"] == r2.matignon["n_unstable"]
+    assert r2.method == "matignon" and abs(r2.matignon.min_margin_rad) > 1e-3
+    assert r1.argument_principle.n_unstable == r2.matignon.n_unstable
     assert r1.stable is r2.stable
 
 
@@ -259,3 +259,26 @@ def test_as_dict_keys_and_json():
 def test_parse_error_propagates():
     with pytest.raises(ParseError, match="position 3"):
         fo_stability("s^^2")
+
+
+def test_dict_access_of_the_results_is_deprecated_but_works():
+    # the dicts matignon_test / argument_principle_test returned before: same keys and values
+    r = fo_stability("s^2 + 3 s")
+    for res in (r.matignon, r.argument_principle, matignon_test("s^2 + 3 s"), argument_principle_test("s^2 + 3 s")):
+        with pytest.warns(DeprecationWarning, match=r"result\['n_unstable'\] is deprecated; use result.n_unstable"):
+            assert res["n_unstable"] == res.n_unstable == 1
+        with pytest.warns(DeprecationWarning):
+            assert res.get("stable") is False and res.get("nope", 3) == 3
+        with pytest.warns(DeprecationWarning):
+            assert "zero_at_origin" in res or "marginal" in res
+        with pytest.raises(KeyError), pytest.warns(DeprecationWarning):
+            res["nope"]
+    assert list(r.argument_principle.as_dict()) == ["stable", "n_unstable", "zero_at_origin", "on_axis",
+                                                     "winding_count", "omega_range", "omega_range_is", "n_points"]
+    # a monomial scans nothing: no range, so no unit of the range
+    assert "omega_range_is" not in argument_principle_test("s^1.5").as_dict()
+    # a constant keeps its short list of keys; a test not attempted lists why and no verdict
+    assert list(matignon_test("5").as_dict()) == ["applicable", "stable", "base_order", "degree_w", "n_unstable",
+                                                  "marginal", "roots_w", "abs_arg_rad", "roots_s", "note"]
+    skipped = matignon_test("s^1.3 + s^0.1 + 1", max_degree=5).as_dict()
+    assert skipped["applicable"] is False and "not attempted" in skipped["note"] and "stable" not in skipped

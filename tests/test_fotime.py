@@ -186,6 +186,10 @@ def test_grid_and_unpacking():
     assert t[0] == 0.0 and abs(t[-1] - 5.0) < 1e-12
     d = res.as_dict()
     assert d["den"] == "s^1.3 + 1" and d["method"] == "fast"
+    ax = res.plot().axes[0]  # FOTimeResponse.plot -> plotting.systems.plot_time_response
+    np.testing.assert_array_equal(ax.lines[0].get_xdata(), t)
+    np.testing.assert_array_equal(ax.lines[0].get_ydata(), y)
+    assert ax.get_title() == "response of (1) / (s^1.3 + 1) (fast)"
 
 
 @pytest.mark.parametrize("kwargs, match", [

@@ -140,6 +140,47 @@ def test_within_tolerance_range():
     assert lo <= 1e-1 and 1e2 <= hi <= 1e5
 
 
+def test_compare_bode_plot_method_draws_the_comparison():
+    comp = compare_bode(ImpedanceParams(alpha=1.5), frequency_grid(1e-1, 1e2, 30))
+    fig = comp.plot(models=("exact", "beta_mapped"))  # BodeComparison.plot -> plot_bode_comparison
+    curves = {ln.get_label(): ln for ln in fig.axes[0].get_lines()}
+    exact = [ln for lab, ln in curves.items() if "exact" in lab][0]
+    np.testing.assert_allclose(exact.get_ydata(), 20 * np.log10(np.abs(fo_admittance(comp.omega, comp.params))))
+
+
+def test_error_atlas_against_closed_forms_and_the_published_filters():
+    from foanalysis.frequency import ErrorAtlas, error_atlas
+
+    alphas, orders, eb = [1.3, 1.6], [3], (1e-1, 1e2)
+    atlas = error_atlas(alphas, orders, band=(1e-2, 1e3), error_band=eb, points=15)
+    assert isinstance(atlas, ErrorAtlas) and atlas.alpha == alphas and atlas.order == orders
+    w = np.logspace(-1, 2, 15)
+    for j, a in enumerate(alphas):
+        be, s = a - 1, 1j * w
+        exact = 1 / (s ** a + 44.0 * s)  # m_d = 1, b_d = 44, rho = 0
+        eq9 = be / (s**2 + 44.0 * s) + (1 - be) / (44.0 * s)
+        assert atlas.models["beta_mapped"]["mag_db"][0][j] == pytest.approx(
+            np.max(np.abs(20 * np.log10(np.abs(eq9 / exact)))), rel=1e-9)
+        assert atlas.models["beta_mapped"]["phase_deg"][0][j] == pytest.approx(
+            np.max(np.abs(np.degrees(np.angle(eq9 / exact)))), rel=1e-9)
+        for method in ("oustaloup", "refined_oustaloup"):
+            ratio = _mp_admittance_response(a, method, 1e-2, 1e3, 3, 0.0, w) / exact
+            assert atlas.models[method]["mag_db"][0][j] == pytest.approx(
+                np.max(np.abs(20 * np.log10(np.abs(ratio)))), rel=1e-6, abs=1e-9)
+    # the old dict access still works, with a DeprecationWarning; as_dict() is the old dict
+    with pytest.warns(DeprecationWarning, match=r"ErrorAtlas is a result object.*use result.models"):
+        assert atlas["models"] is atlas.models
+    assert list(atlas.as_dict()) == ["alpha", "order", "band", "error_band", "models"]
+    # .plot() delegates to plotting.bode.plot_error_atlas: one magnitude and one phase map per model
+    fig = atlas.plot()
+    titles = [ax.get_title() for ax in fig.axes if ax.get_title()]
+    assert titles == [f"{n}: {q}" for q in ("magnitude (dB)", "phase (deg)")
+                      for n in ("oustaloup", "refined_oustaloup", "beta_mapped")]
+    mesh = fig.axes[0].collections[0]
+    np.testing.assert_allclose(np.asarray(mesh.get_array()).ravel(),
+                               np.log10(np.asarray(atlas.models["oustaloup"]["mag_db"])).ravel())
+
+
 @pytest.mark.parametrize("kw,match", [
     (dict(band=(10, 1)), "wb < wh"),
     (dict(order=0), "order"),

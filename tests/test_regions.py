@@ -68,7 +68,7 @@ def test_s_domain_bounds_against_roots(key, S, p):
     f = {k: sp.nsimplify(v) for k, v in p.items()}
     M, B = f["m_d"] / f["beta"], f["b_d"] / (f["beta"] * (1 - f["beta"]))
     num = sp.fraction(sp.together(M * s**2 + B * s + f["k_e"] * (1 + sig * S(s, f["T"]))))[0]
-    bound = s_domain_bounds(p["beta"], p["T"], p["m_d"], p["b_d"])[key]
+    bound = getattr(s_domain_bounds(p["beta"], p["T"], p["m_d"], p["b_d"]), key)
     for factor, stable in ((1 - 1e-6, True), (1 + 1e-6, False)):
         coeffs = [float(c) for c in sp.Poly(num.subs(sig, bound * factor), s).all_coeffs()]
         assert (np.max(np.roots(coeffs).real) < 0) == stable
@@ -214,6 +214,14 @@ def test_plot_region_into_given_axes_and_boundary_outside():
     assert labels[0] == "exact sampled-data (outside the plot)"
 
 
+def test_region_plot_method_delegates_to_plot_region(paper_region):
+    fig = paper_region.plot(operating_point=(0.05, 0.3), operating_label="operating point")
+    ax = fig.axes[0]
+    assert ax.get_xlabel() == UNITS["sigma"] and ax.get_ylabel() == UNITS["beta"]
+    star = [ln for ln in ax.get_lines() if ln.get_label() == "operating point"][0]
+    assert list(star.get_xdata()) == [0.05]
+
+
 # --------------------------------------------------------------------------------------------
 # CLI
 # --------------------------------------------------------------------------------------------
@@ -337,3 +345,12 @@ def test_cli_parser_is_light():
             "print([m for m in ('numpy', 'scipy', 'sympy', 'matplotlib', 'control') if m in sys.modules])")
     res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert res.stdout.strip() == "[]"
+
+
+def test_s_domain_bounds_is_a_result_whose_dict_access_warns():
+    b = s_domain_bounds(PAPER["beta"], PAPER["T"], PAPER["m_d"], PAPER["b_d"])
+    assert list(b.as_dict()) == ["backward_euler_paper", "tustin", "forward_euler_continuous"]
+    with pytest.warns(DeprecationWarning, match=r"SDomainBounds is a result object.*use result.tustin"):
+        assert b["tustin"] == b.tustin
+    with pytest.warns(DeprecationWarning):
+        assert dict(b.items()) == b.as_dict() and list(b.keys()) == list(b.as_dict())

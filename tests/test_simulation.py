@@ -306,6 +306,10 @@ def test_figure_is_drawn_from_the_result():
     fig2 = plot_force_error(res, window=(0.2, 0.5))
     sel = (res.t >= 0.2) & (res.t <= 0.5)
     np.testing.assert_allclose(fig2.axes[0].lines[0].get_ydata(), res.force[0, sel] - 30.0)
+    # the result's own .plot() draws the same figure (python-control's habit)
+    ax3 = res.plot(window=(0.2, 0.5)).axes[0]
+    np.testing.assert_allclose(ax3.lines[1].get_ydata(), res.force[1, sel])
+    assert ax3.get_ylabel() == "contact force f_e [N]"
 
 
 def test_scenario_figures_and_out_files(tmp_path, capsys):

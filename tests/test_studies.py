@@ -373,6 +373,10 @@ def test_stability_map_and_histogram(tmp_path):
     assert h.counts.sum() == stable.size and h.nan == 0
     fig = plot_study_histogram(h)
     assert fig.axes[0].get_xlabel() == "spectral_radius"
+    # the results' own .plot() delegates to the same functions
+    ax = m.plot().axes[0]
+    np.testing.assert_array_equal(np.asarray(ax.collections[0].get_array()).reshape(m.values.shape), m.values)
+    assert h.plot().axes[0].get_xlabel() == "spectral_radius"
     with pytest.raises(ParameterError, match="map x must be one of the grid parameters alpha, sigma, got 'k_e'"):
         stability_map(str(tmp_path / "s"), "k_e", "alpha")
     with pytest.raises(ParameterError, match="reduce must be one of mean, min, max, got 'median'"):

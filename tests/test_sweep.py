@@ -43,6 +43,13 @@ def test_beta_sweep_follows_the_exact_bound():
 def test_full_loop_sweep_runs_batched_and_flags_instability():
     res = sweep_stability("sigma", [0.05, 0.4], t_end=3.0, modes=("full",))
     assert list(res.modes["full"]["stable"]) == [True, False]
+    ax = res.plot().axes[0]  # SweepResult.plot -> plotting.simulation.plot_sweep
+    assert ax.get_xlabel() == "sigma"
+    marks = [ln for ln in ax.get_lines() if ln.get_label() == "diverged, stopped (full)"]
+    if marks:  # the unstable run was stopped: marked at its sigma
+        assert list(marks[0].get_xdata()) == [0.4]
+    np.testing.assert_allclose(
+        [ln for ln in ax.get_lines() if ln.get_color() == "k"][0].get_ydata(), res.predicted["growth_rate"])
 
 
 @pytest.mark.parametrize("kwargs, match", [

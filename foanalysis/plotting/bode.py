@@ -107,31 +107,44 @@ def plot_bode_comparison(comparisons, fig=None, models=None, reference=None, tit
 
 
 def plot_error_atlas(atlas, fig=None):
-    """Max error against alpha and N for each approximation (heat maps), from an atlas dict.
+    """Max error against alpha and N for each approximation (heat maps).
 
-    ``atlas = {"alpha": [...], "order": [...], "models": {name: {"mag_db": 2-D, "phase_deg": 2-D}},
-    "band": [lo, hi]}`` with arrays of shape (len(order), len(alpha)); models that do not depend on
-    N (beta-mapped) are shown as one row repeated.
+    Parameters
+    ----------
+    atlas : ErrorAtlas or dict
+        From :func:`foanalysis.frequency.error_atlas`; a dict with its keys (``alpha``, ``order``,
+        ``band``, ``error_band``, ``models``) is accepted too.  Models that do not depend on N
+        (beta-mapped) are shown as one row repeated.
+    fig : matplotlib.figure.Figure, optional
+        Drawn into; a new Figure is made when omitted.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
     """
     from matplotlib.figure import Figure
 
-    names = list(atlas["models"])
+    if isinstance(atlas, dict):
+        from ..frequency import ErrorAtlas
+
+        atlas = ErrorAtlas(**atlas)
+    names = list(atlas.models)
     if fig is None:
         fig = Figure(figsize=(3.2 * len(names), 5.5), layout="constrained")
     axes = fig.subplots(2, len(names), squeeze=False)
-    alpha, order = np.asarray(atlas["alpha"]), np.asarray(atlas["order"])
+    alpha, order = np.asarray(atlas.alpha), np.asarray(atlas.order)
     for j, name in enumerate(names):
         for i, key in enumerate(("mag_db", "phase_deg")):
             ax = axes[i, j]
-            data = np.asarray(atlas["models"][name][key], dtype=float)
+            data = np.asarray(atlas.models[name][key], dtype=float)
             mesh = ax.pcolormesh(alpha, order, np.log10(np.maximum(data, 1e-6)), shading="nearest", cmap="viridis")
             cb = fig.colorbar(mesh, ax=ax)
             cb.set_label(f"log10 max |{key.replace('_', ' ')} error|", fontsize=7)
             ax.set_xlabel("alpha")
             ax.set_ylabel("order N")
             ax.set_title(f"{name}: {'magnitude (dB)' if i == 0 else 'phase (deg)'}", fontsize=8)
-    fig.suptitle(f"Max error over {atlas['error_band'][0]:g}-{atlas['error_band'][1]:g} rad/s "
-                 f"(filter band {atlas['band'][0]:g}-{atlas['band'][1]:g} rad/s)", fontsize=9)
+    fig.suptitle(f"Max error over {atlas.error_band[0]:g}-{atlas.error_band[1]:g} rad/s "
+                 f"(filter band {atlas.band[0]:g}-{atlas.band[1]:g} rad/s)", fontsize=9)
     return fig
 
 

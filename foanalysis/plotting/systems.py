@@ -73,7 +73,20 @@ def plot_nyquist(nyq, ax=None):
 
 
 def plot_time_response(res, ax=None):
-    """``y(t)`` of a :class:`~foanalysis.systems.timeresp.SystemTimeResponse`."""
+    """``y(t)`` of a time response.
+
+    Parameters
+    ----------
+    res : SystemTimeResponse or FOTimeResponse
+        From :mod:`foanalysis.systems.timeresp` (titled with its kind and system) or
+        :func:`foanalysis.fotime.step_response` / ``forced_response`` (titled ``num / den``).
+    ax : matplotlib.axes.Axes, optional
+        Drawn into; a new Figure is made when omitted.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     from matplotlib.figure import Figure
 
     fig = None
@@ -83,6 +96,10 @@ def plot_time_response(res, ax=None):
     ax.plot(np.asarray(res.t), np.asarray(res.y), color="C0")
     ax.set_xlabel("time (s)")
     ax.set_ylabel("y")
-    ax.set_title(f"{res.kind} response of {res.system}", fontsize="medium")
+    if hasattr(res, "system"):
+        title = f"{res.kind} response of {res.system}"
+    else:  # FOTimeResponse: a num/den pair and an input
+        title = f"response of ({res.num}) / ({res.den}) ({res.method})"
+    ax.set_title(title, fontsize="medium")
     ax.grid(True, alpha=0.3)
     return fig if fig is not None else ax.figure

@@ -129,7 +129,7 @@ def build(ctx):
         "eq10_over_eq9_gain_at_low_frequency": y10_low / y9_low,
         "fig2_phase_approach": {str(a): v for a, v in approach.items()},
         "contact_phase_margin_deg": {str(a): v for a, v in pm.items()},
-        "error_atlas": atlas,
+        "error_atlas": atlas.as_dict(),
     }
     src8 = "eq. 8, Sec. 3.1"
     eq8_err = max(eq8_identity_error(omega, alpha=a) for a in ALPHAS)

@@ -67,8 +67,8 @@ def build(ctx):
     mid = 0.5 * (bd["derived"] + disc["backward_euler"])
     wpl = w_plane_explanation(mid)
     ser = laurent_S()
-    tustin_rel = "equals" if abs(disc["tustin"] - s_dom["tustin"]) <= 1e-6 * s_dom["tustin"] else "differs from"
-    fe_rel = "is below" if disc["forward_euler"] < s_dom["forward_euler_continuous"] else "is not below"
+    tustin_rel = "equals" if abs(disc["tustin"] - s_dom.tustin) <= 1e-6 * s_dom.tustin else "differs from"
+    fe_rel = "is below" if disc["forward_euler"] < s_dom.forward_euler_continuous else "is not below"
     rows = ["| model | sigma bound | contains 0.05 |", "|---|---|---|"]
     rows += [f"| {k} | {v:.4g} | {'yes' if v > 0.05 else 'no'} |" for k, v in
              [("printed eq. 20", bd["printed_eq20"]), ("derived (corrected eq. 17-20)", bd["derived"]),
@@ -104,9 +104,9 @@ because two different things are called "discretising the loop":
 - *Substituting an approximation of S = 1/(e^(Ts) - 1) into the transfer function and applying Routh* (the paper's
   route) keeps the filter continuous and asks for roots in the left half s-plane. With S ~ 1/(Ts) + kappa the bound is
   b_d T/((1-beta) m_d - kappa b_d T) (`foanalysis.regions.s_domain_bounds`): kappa = -1, the paper's
-  (1 - Ts)/(Ts), gives {fmt(s_dom['backward_euler_paper'], 4)}; kappa = -1/2, the true constant term of the Laurent
+  (1 - Ts)/(Ts), gives {fmt(s_dom.backward_euler_paper, 4)}; kappa = -1/2, the true constant term of the Laurent
   series {' + '.join(f'({c}) x^{k}' for c, k in zip(ser['exact'], (-1, 0, 1)))} (x = Ts), gives
-  {fmt(s_dom['tustin'], 4)}; kappa = 0 (a continuous integral law) gives {fmt(s_dom['forward_euler_continuous'], 4)}.
+  {fmt(s_dom.tustin, 4)}; kappa = 0 (a continuous integral law) gives {fmt(s_dom.forward_euler_continuous, 4)}.
 - *Discretising the filter as a sampled state-space system with the input held* (the `discretisation:` rows) asks for
   eigenvalues inside the unit circle. For the bilinear (Tustin) map the two questions coincide, because it maps the left
   half-plane onto the unit disc: tustin = {fmt(disc['tustin'], 4)} {tustin_rel} the kappa = -1/2 Routh bound. For backward
@@ -116,7 +116,7 @@ because two different things are called "discretising the loop":
   has Re w = {fmt(wpl['max_real'], 3)} 1/s > 0 (Routh: unstable) while min |1 - wT| = {fmt(wpl['min_abs_1_minus_wT'], 4)} > 1
   (sampled loop: stable). Forward Euler (z = 1 + wT) makes the loop stable only inside the disc |1 + wT| < 1, which
   lies within the left half-plane, so its bound ({fmt(disc['forward_euler'], 4)}) {fe_rel} the Routh bound of its own
-  substitution (kappa = 0, {fmt(s_dom['forward_euler_continuous'], 4)}). The exact (zoh) loop, {fmt(exact, 4)}, is none of these; the
+  substitution (kappa = 0, {fmt(s_dom.forward_euler_continuous, 4)}). The exact (zoh) loop, {fmt(exact, 4)}, is none of these; the
   `_current` rows update rho from the current sample instead of the previous one (eq. 11 prints the previous one).
 
 ![Stability region over (sigma, beta) at T = 4 ms, m_d = 1, b_d = 44, k_e = 8000: colour is the exact spectral radius (stable below 1); at beta = 0.3 the printed eq. 20 boundary (gold, black-cased) is at sigma = {fmt(bd['printed_eq20'], 3)}, the derived (dashed) at {fmt(bd['derived'], 3)} and the exact (solid) at {fmt(exact, 3)}; the star is the operating point sigma = 0.05, beta = 0.3, {'outside' if bd['printed_eq20'] < 0.05 else 'inside'} the printed bound and {'inside' if exact > 0.05 else 'outside'} the exact one; circles are the simulated onsets of batched time-domain sweeps]({fig_rel})
@@ -176,7 +176,7 @@ sweep step (near the bound the growth per sample tends to 0, so a finite run can
         f"{fmt(wpl['min_abs_1_minus_wT'], 4)}", "holds" if (not wpl["routh_stable"] and wpl["backward_euler_stable"])
         else "does not hold", "Roots of the corrected eq. 17 between the two bounds: unstable by Routh, stable as a "
         "sampled loop.", kind="toolkit"))
-    numbers = {"sigma_bounds": bd, "exact_bound_by_law": by_law, "s_domain_bounds": s_dom,
+    numbers = {"sigma_bounds": bd, "exact_bound_by_law": by_law, "s_domain_bounds": s_dom.as_dict(),
                "w_plane_check": {k: v for k, v in wpl.items() if k != "roots"},
                "laurent_S": ser,
                "onsets": [{"sigma": s, "beta": b} for s, b in onsets], "brackets": brackets,

@@ -37,6 +37,7 @@ import numpy as np
 from ..errors import ParameterError, check_int, check_positive
 from ..limits import check_simulation, gl_window
 from ..params import ContactScenario, ImpedanceParams
+from ..results import delegate_plot
 from .controllers import DEFAULT_K_D, get_controller
 from .environment import force_profile, stiffness_profile
 from .fuzzy import FuzzyScheduler
@@ -163,6 +164,8 @@ class ContactResult:
             "k_d": self.k_d, "t_diverged": self.t_diverged, "metrics": self.metrics,
             "settings": self.settings,
         }
+
+    plot = delegate_plot("simulation.plot_contact_force")
 
 
 def _rk4(x, v, u, ts, h, accel, k_e_fun):

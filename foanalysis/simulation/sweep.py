@@ -17,6 +17,7 @@ from ..bounds import sigma_bound_derived, sigma_bound_printed
 from ..errors import ParameterError, check_int, check_positive, check_real
 from ..limits import check_simulation, gl_window
 from ..params import ContactScenario, ImpedanceParams
+from ..results import delegate_plot
 from .api import _group
 from .loop import simulate_batch
 
@@ -54,6 +55,8 @@ class SweepResult:
     def as_dict(self):
         return {"param": self.param, "values": self.values, "fixed": self.fixed, "modes": self.modes,
                 "predicted": self.predicted}
+
+    plot = delegate_plot("simulation.plot_sweep")
 
 
 def _unstable(metrics, result, count_contact_loss=True):

@@ -9,6 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ParameterError
+from ..results import delegate_plot
 from . import store
 from .analyses import get_analysis
 from .execute import chunk_blocks
@@ -147,6 +148,8 @@ class StudyMap:
     reduce: str
     reduced_over: tuple
 
+    plot = delegate_plot("studies.plot_study_map")
+
 
 def stability_map(folder, x, y, var="stable", reduce="mean"):
     """A map of ``var`` over two grid parameters, the other dims reduced by min, max or mean.
@@ -190,6 +193,8 @@ class StudyHistogram:
     edges: np.ndarray
     counts: np.ndarray
     nan: int
+
+    plot = delegate_plot("studies.plot_study_histogram")
 
 
 def histogram(folder, var, bins=30):

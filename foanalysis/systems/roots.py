@@ -57,7 +57,7 @@ def system_stability(g):
         # Matignon up to degree 300 in w = s^q (companion eigenvalues); beyond, the argument
         # principle alone decides (exact as well, and its cost does not grow with the degree)
         r = fo_stability(den, max_degree=300)
-        n = r.matignon.get("n_unstable") if r.method == "matignon" else r.argument_principle.get("n_unstable")
+        n = r.matignon.n_unstable if r.method == "matignon" else r.argument_principle.n_unstable
         return SystemStability(bool(r.stable), r.method, n, r.as_dict())
     ap = delay_argument_principle(g.den)
     return SystemStability(bool(ap["stable"]), "argument-principle (delays)", ap["n_unstable"], ap)
@@ -80,10 +80,10 @@ def system_roots(poly, which, g, max_degree=2000):
         return np.zeros(0, dtype=complex)
     p = poly.to_fopoly()
     mat = matignon_test(p, max_degree=max_degree)
-    if not mat.get("applicable"):
-        raise ParameterError(f"roots of {which} = {p} need degree {mat.get('degree_w')} in w = s^q "
-                             f"(q = {mat.get('base_order')}); the limit is {max_degree}")
-    roots = np.array([complex(r, i) for r, i in mat["roots_s"]], dtype=complex)
+    if not mat.applicable:
+        raise ParameterError(f"roots of {which} = {p} need degree {mat.degree_w} in w = s^q "
+                             f"(q = {mat.base_order}); the limit is {max_degree}")
+    roots = np.array([complex(r, i) for r, i in mat.roots_s], dtype=complex)
     a0 = p.orders[-1]
     if a0 > 0:
         k = int(a0) if a0.denominator == 1 else 1
