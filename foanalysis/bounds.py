@@ -60,6 +60,8 @@ def sigma_bound_printed(beta, T, m_d, b_d):
     It is the correct Routh consequence of the printed eq. 17 (whose sigma term lacks the
     factor ``beta(1-beta)`` of eq. 11); 0.04219 at the Sec. 4.1 values.  Vectorised (broadcasting).
 
+    Paper: eq. 20
+
     Raises
     ------
     ParameterError
@@ -75,6 +77,8 @@ def sigma_bound_derived(beta, T, m_d, b_d):
     Characteristic polynomial ``(1-beta) m_d T s^3 + b_d T s^2 + beta(1-beta) k_e T (1-sigma) s
     + beta(1-beta) sigma k_e``; Routh gives ``0 < sigma < b_d T / ((1-beta) m_d + b_d T)``
     (independent of k_e; 0.2009 at the Sec. 4.1 values).  Vectorised.
+
+    Paper: eq. 17, eq. 20
     """
     beta, T, m_d, b_d = _arrays(beta=beta, T=T, m_d=m_d, b_d=b_d)
     return b_d * T / ((1 - beta) * m_d + b_d * T) + 0.0 * beta
@@ -85,6 +89,8 @@ def sigma_bound_laurent(beta, T, m_d, b_d):
 
     Characteristic polynomial ``(1-beta) m_d T s^3 + b_d T s^2 + beta(1-beta) k_e T (1 - sigma/2) s
     + beta(1-beta) sigma k_e``; 0.2234 at the Sec. 4.1 values.  Vectorised.
+
+    Paper: eq. 17
     """
     beta, T, m_d, b_d = _arrays(beta=beta, T=T, m_d=m_d, b_d=b_d)
     return b_d * T / ((1 - beta) * m_d + 0.5 * b_d * T) + 0.0 * beta
@@ -95,6 +101,8 @@ def sigma_bound_integral_law(beta, T, m_d, b_d):
 
     Characteristic polynomial ``(1-beta) m_d T s^3 + b_d T s^2 + beta(1-beta) k_e T s + beta(1-beta) sigma k_e``;
     Routh gives ``sigma < b_d T / ((1-beta) m_d)`` (0.2514 at the Sec. 4.1 values).  Vectorised.
+
+    Paper: eq. 17
     """
     beta, T, m_d, b_d = _arrays(beta=beta, T=T, m_d=m_d, b_d=b_d)
     return b_d * T / ((1 - beta) * m_d) + 0.0 * beta
@@ -105,6 +113,8 @@ def sigma_bound_eq19_as_printed(beta, T, m_d, b_d, k_e):
 
     The print drops k_e from the ``b_d T^2`` term, so this bound (6.6e-6 at the Sec. 4.1 values) depends on k_e
     and is dimensionally inconsistent; shown only to document the misprint.  Vectorised.
+
+    Paper: eq. 19
     """
     beta, T, m_d, b_d, k_e = _arrays(beta=beta, T=T, m_d=m_d, b_d=b_d, k_e=k_e)
     return b_d * T * beta * (1 - beta) / ((1 - beta) * m_d * k_e + b_d * T)
@@ -119,6 +129,8 @@ def exact_s_root_shift(sigma, beta, T, m_d, b_d, k_e, k=1):
     ``sigma K ((1-beta) m_d w_k^2 - K) / (T |P(j w_k)|^2)`` is positive for every sigma > 0 as soon as
     ``w_k^2 > beta k_e / m_d``: the continuous-time delay-difference model (a neutral equation) is not
     asymptotically stable for any sigma > 0.  Vectorised over all arguments.
+
+    Paper: eq. 16
     """
     sigma, beta, T, m_d, b_d, k_e = _arrays(sigma=sigma, beta=beta, T=T, m_d=m_d, b_d=b_d, k_e=k_e)
     if int(k) != k or k < 1:

@@ -92,6 +92,8 @@ class FOTimeResponse:
 def gl_system_sequence(poly, n, h):
     """The GL convolution sequence ``sum_k a_k h^-alpha_k C^{alpha_k}_i``, i < n, of a pseudo-polynomial.
 
+    Paper: eq. 1, eq. 2
+
     Parameters
     ----------
     poly : str or FOPoly

@@ -68,6 +68,8 @@ def fractional_power(omega, alpha):
 def gl_weights(alpha, n):
     """Grunwald-Letnikov weights ``C_i^alpha = (-1)^i binom(alpha, i)``, i = 0..n-1 (eq. 2).
 
+    Paper: eq. 2
+
     Parameters
     ----------
     alpha : float
@@ -95,6 +97,8 @@ def gl_derivative(y, alpha, h, memory=None):
     ``D^alpha y(t_n) ~ h^-alpha sum_{i=0}^{n} C_i^alpha y(t_{n-i})``, first-order accurate in
     ``h`` for smooth ``y`` with ``y(t_0) = 0`` (O(h) in general).  Computed as a linear
     (zero-padded) FFT convolution: O(N log N), no wrap-around.
+
+    Paper: eq. 1, eq. 2
 
     Parameters
     ----------

@@ -191,6 +191,8 @@ def compare_bode(params=None, omega=None, band=(1e-2, 1e3), order=5, error_band=
                  b=10.0, d=9.0):
     """Compare the exact FO admittance with every approximation on one grid.
 
+    Paper: eq. 6, eq. 9, eq. 10, Fig. 2
+
     Parameters
     ----------
     params : ImpedanceParams, optional

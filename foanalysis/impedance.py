@@ -76,6 +76,8 @@ def fo_impedance_system(params=None):
 
     Position to force; improper (it is an impedance).  Every exact impedance/admittance response of
     the toolkit is evaluated from this one object.
+
+    Paper: eq. 6
     """
     from .systems import FOTF
 
@@ -84,7 +86,10 @@ def fo_impedance_system(params=None):
 
 
 def fo_admittance_system(params=None):
-    """The FO admittance ``Y(s) = 1 / (m_d s^alpha + b_d (s + rho))`` (eq. 6) as an FOTF (``"Y_fo"``)."""
+    """The FO admittance ``Y(s) = 1 / (m_d s^alpha + b_d (s + rho))`` (eq. 6) as an FOTF (``"Y_fo"``).
+
+    Paper: eq. 6
+    """
     from .systems import FOTF
 
     p = _params(params)
@@ -112,6 +117,8 @@ def fo_impedance(omega, params=None):
     ``omega`` is any finite real array; a negative frequency gives the complex conjugate
     (principal branch, ``Z(-jw) = conj Z(jw)``, as for every real system).
 
+    Paper: eq. 6, eq. 8
+
     Raises
     ------
     ParameterError
@@ -122,6 +129,8 @@ def fo_impedance(omega, params=None):
 
 def fo_admittance(omega, params=None):
     """Exact ``Y(jw) = 1 / Z(jw)`` (eq. 6); negative frequencies give the conjugate.
+
+    Paper: eq. 6
 
     Raises
     ------
@@ -177,6 +186,8 @@ def effective_mass(omega, params=None):
 
     From ``Re Z(jw) = -m_eff w^2 + b_d rho`` (eq. 8 read as a position-to-force impedance).
     Equals ``m_d`` at ``alpha = 2`` and 0 at ``alpha = 1``.
+
+    Paper: eq. 8
     """
     p = _params(params)
     w = _omega(omega, positive=True)
@@ -188,6 +199,8 @@ def effective_damping(omega, params=None):
 
     From ``Im Z(jw) = b_eff w`` (eq. 8).  Equals ``b_d`` at ``alpha = 2`` and ``b_d + m_d`` at
     ``alpha = 1``.
+
+    Paper: eq. 8
     """
     p = _params(params)
     w = _omega(omega, positive=True)
@@ -201,7 +214,10 @@ def effective_stiffness(omega, params=None):
 
 
 def paper_effective_mass(omega, params=None):
-    """The paper's reading of eq. 8: "effective mass" ``m_d w^alpha sin(alpha pi/2)`` (N/m, not kg)."""
+    """The paper's reading of eq. 8: "effective mass" ``m_d w^alpha sin(alpha pi/2)`` (N/m, not kg).
+
+    Paper: eq. 8
+    """
     p = _params(params)
     w = _omega(omega, positive=True)
     return p.m_d * w**p.alpha * math.sin(p.alpha * math.pi / 2.0)
@@ -211,6 +227,8 @@ def paper_effective_damping(omega, params=None):
     """The paper's reading of eq. 8: "effective damping" ``m_d w^alpha cos(alpha pi/2) + b_d (jw + rho)``.
 
     Complex-valued, as printed.
+
+    Paper: eq. 8
     """
     p = _params(params)
     w = _omega(omega, positive=True)
@@ -226,6 +244,8 @@ def beta_mapped_admittance(params=None):
     """The paper's beta-mapped admittance (eq. 9) as a ``control.TransferFunction``.
 
     ``Y_9(s) = beta / (m_d s^2 + b_d (s + rho)) + (1 - beta) / (b_d (s + rho))``, ``beta = alpha - 1``.
+
+    Paper: eq. 9
 
     Raises
     ------
@@ -249,6 +269,8 @@ def eq10_admittance(params=None):
     Eq. 10, ``e_f = (m_d/beta) e'' + b_d/(beta(1-beta)) (e' + rho)``, is one second-order filter:
     ``Y_10(s) = beta (1-beta) / ((1-beta) m_d s^2 + b_d (s + rho))``.  It is not eq. 9 (a parallel
     sum of two admittances); :mod:`foanalysis.frequency` shows the difference.
+
+    Paper: eq. 10
     """
     import control
 
@@ -263,6 +285,8 @@ def io_admittance(params=None, order=2):
     """Integer-order admittance ``1 / (m_d s^order + b_d (s + rho) + k_d)`` (eq. 3, 5).
 
     ``order`` is 1 or 2: the ``alpha -> 1`` and ``alpha -> 2`` limits of eq. 6 (with ``k_d = 0``).
+
+    Paper: eq. 3, eq. 5
     """
     import control
 
@@ -314,6 +338,8 @@ class ApproximateAdmittance:
 
 def approximate_admittance(params=None, method="oustaloup", wb=1e-2, wh=1e3, N=5, b=10.0, d=9.0):
     """FO admittance with ``s^alpha`` replaced by an Oustaloup-type filter (eq. 6).
+
+    Paper: eq. 6
 
     Parameters
     ----------

@@ -157,6 +157,8 @@ class SigmaBounds:
 def sigma_bounds(beta=0.3, T=0.004, m_d=1.0, b_d=44.0, k_e=8000.0):
     """All bounds on sigma for one parameter set (eq. 20, corrected eq. 20, exact sampled-data).
 
+    Paper: eq. 20
+
     Parameters
     ----------
     beta, T, m_d, b_d, k_e : float
@@ -268,6 +270,8 @@ def _axis(name, rng, n):
 def stability_region(x="sigma", y="beta", x_range=None, y_range=None, points=200,
                      method="zoh", update="previous", **fixed):
     """Exact spectral radius and the sigma bounds on a grid over two parameters.
+
+    Paper: eq. 20
 
     Parameters
     ----------

@@ -175,6 +175,8 @@ def state_matrix(sigma, beta, T, m_d, b_d, k_e, update="previous"):
     State ``x_k = (e_k, e'_k, r_k)``: ``u_k = -k_e (1 + sigma [update == "current"]) e_k - B r_k``,
     ``(e, e')_{k+1} = Phi (e, e')_k + Gamma u_k``, ``r_{k+1} = r_k + (sigma / B) k_e e_k``.
 
+    Paper: eq. 10, eq. 11
+
     Parameters
     ----------
     sigma, beta, T, m_d, b_d, k_e : float or array_like
@@ -254,6 +256,8 @@ def characteristic_polynomial(sigma, beta, T, m_d, b_d, k_e, method="zoh", updat
 
     ``P(z) = (z - 1)^2 q(z) + k_e N(z) ((z - 1) + sigma d(z))`` (see the module docstring);
     the scale is arbitrary (``c3 = 1`` for "zoh").
+
+    Paper: eq. 10, eq. 11
     """
     b3, b2, b1, b0 = np.moveaxis(_y_coefficients(sigma, beta, T, m_d, b_d, k_e, method, update), -1, 0)
     # P = sum b_i (z - 1)^i
@@ -289,6 +293,8 @@ def _as_output(arr):
 
 def spectral_radius(sigma, beta, T, m_d, b_d, k_e, method="zoh", update="previous"):
     """Spectral radius of the sampled adaptive impedance loop (eq. 10-11); < 1 means stable.
+
+    Paper: eq. 10, eq. 11
 
     Parameters
     ----------
@@ -350,6 +356,8 @@ def critical_sigma(beta, T, m_d, b_d, k_e, method="zoh", update="previous"):
     ``F = b1 b2 - b0 b3 - b1^2 + 2 b0 b1 - b0 b2 - b0^2 = 0`` with ``|b0 - b1 + 2 b3| < 2 |b3|``
     (quadratic in sigma; ``b1 b2 - b0 b3`` is the Routh term of the continuous limit).
     ``z = 1`` is a root only at ``sigma = 0``.
+
+    Paper: eq. 11, eq. 20
 
     Parameters
     ----------

@@ -189,6 +189,8 @@ class RouthResult:
 def routh_table(poly, s=None):
     """Routh array of a polynomial with symbolic or numeric coefficients (eq. 18).
 
+    Paper: eq. 18
+
     Parameters
     ----------
     poly : sequence or sympy.Expr
@@ -256,5 +258,7 @@ def routh_conditions(poly, s=None):
     """First-column conditions ``entry > 0`` of the Routh array of ``poly`` (eq. 19).
 
     Shorthand for ``routh_table(poly, s).conditions``; see :func:`routh_table`.
+
+    Paper: eq. 19
     """
     return routh_table(poly, s).conditions

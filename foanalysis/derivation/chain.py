@@ -36,6 +36,8 @@ def characteristic(S_expr=S, gain=sigma * beta * (1 - beta), sign=1):
     ``gain/b_d`` is the per-sample increment of ``rho`` per unit ``c`` (eq. 11: ``sigma beta(1-beta)``);
     ``sign = -1`` is the other sign convention (positive feedback).  Returns the numerator of
     ``(1-beta) m_d s^2 + b_d s + beta(1-beta) k_e + sign gain k_e S`` (expanded; exact S is kept).
+
+    Paper: eq. 16, eq. 17
     """
     den = (1 - beta) * m_d * s ** 2 + b_d * s + beta * (1 - beta) * k_e + sign * gain * k_e * S_expr
     if S_expr is S_EXACT:
@@ -63,7 +65,10 @@ def _interval(upper):
 
 
 def derived_routh_rows():
-    """Routh rows of the corrected eq. 17 in readable form (checked against routh_table)."""
+    """Routh rows of the corrected eq. 17 in readable form (checked against routh_table).
+
+    Paper: eq. 18
+    """
     table = routh_table(characteristic(S_PAPER), s).table
     assert all(is_zero(sp.together(a - b)) for ra, rb in zip(table, DERIVED_ROWS) for a, b in zip(ra, rb))
     return [list(r) for r in DERIVED_ROWS]
@@ -74,6 +79,8 @@ def laurent_S_exact():
 
     Check without ``series`` (slow): with ``x = Ts`` and the degree-5 Taylor polynomial ``E`` of
     ``e^x - 1``, ``E (1/x - 1/2 + x/12) - 1`` has no terms below ``x^3``.
+
+    Paper: eq. 17
     """
     x = sp.Symbol("x")
     E = sum(x ** k / sp.factorial(k) for k in range(1, 6))
@@ -84,11 +91,18 @@ def laurent_S_exact():
 
 
 def printed_eq17():
+    """Eq. 17 as printed: the characteristic polynomial after the paper's approximation of S.
+
+    Paper: eq. 17
+    """
     return (1 - beta) * m_d * T * s ** 3 + b_d * T * s ** 2 + k_e * T * (beta * (1 - beta) - sigma) * s + sigma * k_e
 
 
 def printed_eq18():
-    """Eq. 18 as printed; the two-line s^1 entry read as one fraction over b_d T (as in eq. 19)."""
+    """Eq. 18 as printed; the two-line s^1 entry read as one fraction over b_d T (as in eq. 19).
+
+    Paper: eq. 18
+    """
     a = beta * (1 - beta) - sigma
     return [[(1 - beta) * m_d * T, k_e * T * a],
             [b_d * T, sigma * k_e],
@@ -97,11 +111,19 @@ def printed_eq18():
 
 
 def printed_eq19():
+    """Eq. 19 as printed: the three Routh conditions (first condition with k_e as printed).
+
+    Paper: eq. 19
+    """
     a = beta * (1 - beta) - sigma
     return [(b_d * T ** 2 * a - (1 - beta) * m_d * T * sigma * k_e) / (b_d * T), k_e * T * a, sigma * k_e]
 
 
 def printed_eq20():
+    """Eq. 20 as printed: the upper bound on sigma.
+
+    Paper: eq. 20
+    """
     return b_d * T * beta * (1 - beta) / ((1 - beta) * m_d + b_d * T)
 
 
@@ -118,12 +140,19 @@ def upper_bound(first_column):
 
 
 def derived_bound():
-    """Our bound: Routh of the corrected eq. 17, ``b_d T / ((1-beta) m_d + b_d T)``."""
+    """Our bound: Routh of the corrected eq. 17, ``b_d T / ((1-beta) m_d + b_d T)``.
+
+    Paper: eq. 20
+    """
     (bound,) = [b for b in upper_bound(routh_table(characteristic(S_PAPER), s).first_column[2:3])]
     return bound
 
 
 def _eq10():
+    """Step of eq. 10: the time-domain adaptive FO impedance, and whether it is the time form of eq. 9.
+
+    Paper: eq. 10
+    """
     printed = sp.Eq(e_f(t), M * D(e, 2) + B * (D(e) + rho_f(t)))
     Y9, Y10 = admittance_eq9(), admittance_eq10()
     Z1, Z2 = b_d * (s + rho), m_d * s ** 2 + b_d * (s + rho)
@@ -160,11 +189,18 @@ def _eq10():
 
 
 def _law():
-    """rho(t) of eq. 11 (with the c notation of eq. 15)."""
+    """rho(t) of eq. 11 (with the c notation of eq. 15).
+
+    Paper: eq. 11
+    """
     return sigma * beta * (1 - beta) * (f_d(t - T) - f_e(t - T)) / b_d + rho_f(t - T)
 
 
 def _eq11():
+    """Step of eq. 11: the sampled adaptive law.
+
+    Paper: eq. 11
+    """
     printed = sp.Eq(rho_f(t), _law())
     derived = sp.Eq(rho_f(t), rho_f(t - T) + sigma * beta * (1 - beta) * c(t - T) / b_d)
     return Step("11", "adaptive law (sampled accumulation)", printed, derived, True,
@@ -181,6 +217,10 @@ def _eq12_derived():
 
 
 def _eq12():
+    """Step of eq. 12: eq. 10 with the estimated environment position substituted.
+
+    Paper: eq. 12
+    """
     lhs = M * D(e, 2) + B * D(e) - e_f(t) + B * rho_f(t - T) + sigma * (f_d(t - T) - f_e(t - T))
     rhs = -M * D(dp, 2) - B * D(dp)
     derived = _eq12_derived()
@@ -196,6 +236,10 @@ def _eq13_derived():
 
 
 def _eq13():
+    """Step of eq. 13: the elastic environment f_e = -k_e e brought in.
+
+    Paper: eq. 13
+    """
     lhs = (-M * D(f_e, 2) - B * D(f_e) - k_e * e_f(t) + B * k_e * rho_f(t - T)
            + sigma * k_e * (f_d(t - T) - f_e(t - T)))
     rhs = -k_e * (M * D(dp, 2) + B * D(dp))
@@ -206,6 +250,10 @@ def _eq13():
 
 
 def _eq14():
+    """Step of eq. 14: the desired-force terms added to both sides.
+
+    Paper: eq. 14
+    """
     # The print's \dot{\ddot f}_e / \ddot{\ddot f}_e on the right are read as the estimate hat f_e.
     lhs = (M * (D(f_d, 2) - D(f_e, 2)) + B * (D(f_d) - D(f_e)) - k_e * e_f(t) + B * k_e * rho_f(t - T)
            + sigma * k_e * (f_d(t - T) - f_e(t - T)))
@@ -230,6 +278,10 @@ def _eq15_expr(N, e_f_sign=-1):
 
 
 def _eq15():
+    """Step of eq. 15: the compensation expanded into the sum of delayed errors (the sign is forced).
+
+    Paper: eq. 15
+    """
     N = sp.Symbol("N", integer=True, positive=True)
     n = sp.Symbol("n", integer=True, positive=True)
     printed = sp.Eq(M * D(c, 2) + B * D(c) + k_e * c(t) + sigma * k_e * sp.Sum(c(t - n * T), (n, 1, N)),
@@ -259,6 +311,10 @@ def _eq16_derived():
 
 
 def _eq16():
+    """Step of eq. 16: the Laplace transform of eq. 15.
+
+    Paper: eq. 16
+    """
     N0 = (1 - beta) * m_d * s ** 2 + b_d * s
     printed = N0 / (N0 + k_e * beta * (1 - beta)) + sigma * k_e * beta * (1 - beta) * S
     derived = _eq16_derived()
@@ -279,6 +335,10 @@ def _eq16():
 
 
 def _eq17():
+    """Step of eq. 17: the characteristic equation with S ~ (1 - Ts)/(Ts).
+
+    Paper: eq. 17
+    """
     printed = printed_eq17()
     derived = DERIVED_EQ17
     assert is_zero(derived - characteristic(S_PAPER))
@@ -300,6 +360,10 @@ def _eq17():
 
 
 def _eq18():
+    """Step of eq. 18: the Routh table of eq. 17.
+
+    Paper: eq. 18
+    """
     ours_printed = routh_table(printed_eq17(), s).table
     same = all(is_zero(sp.together(a - b)) for ra, rb in zip(ours_printed, printed_eq18()) for a, b in zip(ra, rb))
     derived = routh_table(characteristic(S_PAPER), s)
@@ -316,6 +380,10 @@ def _eq18():
 
 
 def _eq19():
+    """Step of eq. 19: the Routh conditions.
+
+    Paper: eq. 19
+    """
     printed = printed_eq19()
     fc = routh_table(printed_eq17(), s).first_column
     for_printed17 = [fc[2], k_e * T * (beta * (1 - beta) - sigma), fc[3]]
@@ -341,6 +409,10 @@ def _eq19():
 
 
 def _eq20():
+    """Step of eq. 20: the bound on sigma.
+
+    Paper: eq. 20
+    """
     printed = printed_eq20()
     (from_printed17,) = upper_bound(routh_table(printed_eq17(), s).first_column[2:3])
     derived = DERIVED_BOUND

@@ -26,7 +26,10 @@ def _recursion_weights(a, n):
 
 
 def eq1():
-    """Eq. 1 (GL definition) with the eq. 2 weights reduces to y' and y'' for alpha = 1, 2."""
+    """Eq. 1 (GL definition) with the eq. 2 weights reduces to y' and y'' for alpha = 1, 2.
+
+    Paper: eq. 1
+    """
     # A quartic test function makes the truncated GL sum a polynomial in h: its h -> 0 limit is h = 0.
     y = t ** 4 - 3 * t ** 3 + 2 * t
     ok = True
@@ -44,7 +47,10 @@ def eq1():
 
 
 def eq2():
-    """Eq. 2: the recursion gives C_i = (-1)^i binom(alpha, i) for symbolic alpha."""
+    """Eq. 2: the recursion gives C_i = (-1)^i binom(alpha, i) for symbolic alpha.
+
+    Paper: eq. 2
+    """
     n = 12
     w = _recursion_weights(alpha, n)
     ok = all(is_zero(w[i] - (-1) ** i * sp.expand_func(sp.binomial(alpha, i))) for i in range(n + 1))
@@ -63,7 +69,10 @@ def eq2():
 
 
 def eq3():
-    """Eq. 3: second-order IO impedance (definition, used by eq. 4)."""
+    """Eq. 3: second-order IO impedance (definition, used by eq. 4).
+
+    Paper: eq. 3
+    """
     G = 1 / (m_d * s ** 2 + b_d * s + k_d)
     return Step("3", "IO impedance filter", G, G, True,
                 "Definition: the position correction E obeys (m_d s^2 + b_d s + k_d) E = -E_f (used in eq. 4).",
@@ -71,7 +80,10 @@ def eq3():
 
 
 def eq4():
-    """Eq. 4: steady-state force error of the IO impedance (k_d) in an elastic environment."""
+    """Eq. 4: steady-state force error of the IO impedance (k_d) in an elastic environment.
+
+    Paper: eq. 4
+    """
     x_r, x_e, f_d = sp.symbols("x_r x_e f_d", real=True)
     E, Fe = sp.symbols("E F_e")
     # Position-based impedance with ideal tracking: x = x_r + e; the filter of eq. 3 is driven by
@@ -93,7 +105,10 @@ def eq4():
 
 
 def eq5():
-    """Eq. 5: adaptive IO impedance (definition); alpha = 2 limit of eq. 6."""
+    """Eq. 5: adaptive IO impedance (definition); alpha = 2 limit of eq. 6.
+
+    Paper: eq. 5
+    """
     G = 1 / (m_d * s ** 2 + b_d * (s + rho))
     return Step("5", "adaptive IO impedance", G, G, True,
                 "Definition: the stiffness k_d of eq. 3 is replaced by the adaptive damping term b_d rho.",
@@ -101,7 +116,10 @@ def eq5():
 
 
 def eq6():
-    """Eq. 6: FO adaptive admittance; reduces to eq. 5 at alpha = 2."""
+    """Eq. 6: FO adaptive admittance; reduces to eq. 5 at alpha = 2.
+
+    Paper: eq. 6
+    """
     Y = 1 / (m_d * s ** alpha + b_d * (s + rho))
     ok = is_zero(Y.subs(alpha, 2) - 1 / (m_d * s ** 2 + b_d * (s + rho)))
     return Step("6", "FO adaptive admittance", Y, Y, ok,
@@ -109,7 +127,10 @@ def eq6():
 
 
 def eq7():
-    """Eq. 7: rho = -(sigma/b) e_f, against the Laplace image of the law actually used (eq. 11)."""
+    """Eq. 7: rho = -(sigma/b) e_f, against the Laplace image of the law actually used (eq. 11).
+
+    Paper: eq. 7
+    """
     T = SYM["T"]
     E_f, R, C = sp.symbols("E_f R C")
     rho_f, c = sp.Function("rho"), sp.Function("c")
@@ -138,7 +159,10 @@ def eq7():
 
 
 def eq8():
-    """Eq. 8: Z(j w) of the FO impedance; effective mass and damping of the text checked too."""
+    """Eq. 8: Z(j w) of the FO impedance; effective mass and damping of the text checked too.
+
+    Paper: eq. 8
+    """
     printed = (m_d * omega ** alpha * sp.cos(alpha * sp.pi / 2) + b_d * (sp.I * omega + rho)
                + sp.I * m_d * omega ** alpha * sp.sin(alpha * sp.pi / 2))
     derived = m_d * (sp.I * omega) ** alpha + b_d * (sp.I * omega + rho)
@@ -169,17 +193,26 @@ def eq8():
 
 
 def admittance_eq9(beta_=beta):
-    """Eq. 9: beta/(m_d s^2 + b_d(s+rho)) + (1-beta)/(b_d(s+rho)) (parallel admittances)."""
+    """Eq. 9: beta/(m_d s^2 + b_d(s+rho)) + (1-beta)/(b_d(s+rho)) (parallel admittances).
+
+    Paper: eq. 9
+    """
     return beta_ / (m_d * s ** 2 + b_d * (s + rho)) + (1 - beta_) / (b_d * (s + rho))
 
 
 def admittance_eq10(beta_=beta):
-    """Admittance e/e_f of eq. 10 with rho as a constant damping compensation."""
+    """Admittance e/e_f of eq. 10 with rho as a constant damping compensation.
+
+    Paper: eq. 10
+    """
     return 1 / (m_d / beta_ * s ** 2 + b_d / (beta_ * (1 - beta_)) * (s + rho))
 
 
 def eq9():
-    """Eq. 9: beta-mapped admittance; limits against the FO admittance of eq. 6."""
+    """Eq. 9: beta-mapped admittance; limits against the FO admittance of eq. 6.
+
+    Paper: eq. 9
+    """
     Y9 = admittance_eq9()
     derived = ((1 - beta) * m_d * s ** 2 + b_d * (s + rho)) / (b_d * (s + rho) * (m_d * s ** 2 + b_d * (s + rho)))
     ok = is_zero(sp.together(Y9 - derived))

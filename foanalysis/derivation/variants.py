@@ -63,6 +63,8 @@ def _poly_bound(poly):
 def sigma_bounds():
     """The printed and derived bounds, and the variants, as plain dicts (formulas + numbers).
 
+    Paper: eq. 16, eq. 17, eq. 20
+
     Returns
     -------
     dict

@@ -383,23 +383,34 @@ def eq4_steady_error(k_d, k_e, f_d=F_D_N):
 
     With the reference on the surface (``x = x_e``, ideal tracking), eq. 4 gives
     ``|e_fss| = k_d f_d / (k_d + k_e)`` (N).
+
+    Paper: eq. 4
     """
     return k_d * f_d / (k_d + k_e)
 
 
 def eq4_k_d_for_error(error, k_e, f_d=F_D_N):
-    """The ``k_d`` (N/m) for which eq. 4 gives the steady error ``error`` (N): ``e k_e / (f_d - e)``."""
+    """The ``k_d`` (N/m) for which eq. 4 gives the steady error ``error`` (N): ``e k_e / (f_d - e)``.
+
+    Paper: eq. 4
+    """
     return error * k_e / (f_d - error)
 
 
 def fig11_pd_peak_verdict(walking_step_peak_mean_N):
     """Fig. 11: "peak overshoot forces reaching approximately 70 N" under PD, judged on the mean
-    stance peak (one per stance and leg) with the tolerance of :data:`FIG11_PD`."""
+    stance peak (one per stance and leg) with the tolerance of :data:`FIG11_PD`.
+
+    Paper: Fig. 11
+    """
     return verdict_value(walking_step_peak_mean_N, FIG11_PD)
 
 
 def fig11_fo_peak_verdict(walking_peak_N):
-    """Fig. 11: "all peak forces remain below 50 N" under FO impedance (the largest walking peak)."""
+    """Fig. 11: "all peak forces remain below 50 N" under FO impedance (the largest walking peak).
+
+    Paper: Fig. 11
+    """
     if walking_peak_N is None or not math.isfinite(float(walking_peak_N)):
         return "inconclusive"
     return "holds" if float(walking_peak_N) < FIG11_FO_LIMIT_N else "does not hold"

@@ -26,6 +26,8 @@ def contact_phase_margin(alphas, m_d=1.0, b_d=44.0, k_e=8000.0, omega=None):
     characteristic equation is ``m_d s^alpha + b_d s + k_e = 0``.  The margin is
     ``180 + arg L(j w_c)`` at the crossover ``|L(j w_c)| = 1``.
 
+    Paper: Fig. 2
+
     Parameters
     ----------
     alphas : sequence of float
@@ -140,7 +142,10 @@ def w_plane_explanation(sigma, beta=0.3, T=0.004, m_d=1.0, b_d=44.0, k_e=8000.0)
 
 def laurent_S(order=2):
     """Laurent coefficients of ``1/(e^x - 1)`` at ``x = Ts = 0`` (sympy): ``[1, -1/2, 1/12, ...]`` for
-    ``x^-1, x^0, x^1, ...`` as exact strings, and the paper's ``(1 - x)/x`` coefficients ``[1, -1]``."""
+    ``x^-1, x^0, x^1, ...`` as exact strings, and the paper's ``(1 - x)/x`` coefficients ``[1, -1]``.
+
+    Paper: eq. 17
+    """
     import sympy as sp
 
     x = sp.Symbol("x")
@@ -158,6 +163,8 @@ def exact_bound_by_law(beta=0.3, T=0.004, m_d=1.0, b_d=44.0, k_e=8000.0):
       the printed eq. 17), i.e. eq. 11 with ``sigma / (beta(1-beta))``: its bound is the eq. 11 bound
       times ``beta(1-beta)``.
 
+    Paper: eq. 11, eq. 20
+
     Returns
     -------
     dict
@@ -174,6 +181,8 @@ def eq8_identity_error(omega, m_d=1.0, b_d=44.0, alpha=1.3, rho=0.0):
 
     Eq. 8: ``Z = m_d w^alpha cos(alpha pi/2) + b_d (jw + rho) + j m_d w^alpha sin(alpha pi/2)``; the reference
     uses the principal branch ``(jw)^alpha = exp(alpha log(jw))`` computed by numpy's complex power.
+
+    Paper: eq. 8
     """
     w = np.asarray(omega, dtype=float)
     ref = m_d * (1j * w) ** alpha + b_d * (1j * w + rho)

@@ -19,6 +19,8 @@ ORDER_COLOURS = ["tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple",
 def plot_bode_comparison(comparisons, fig=None, models=None, reference=None, title=None):
     """Magnitude, phase, and their errors against the exact response, for one or several alphas.
 
+    Paper: Fig. 2
+
     Parameters
     ----------
     comparisons : BodeComparison or list of BodeComparison
@@ -153,6 +155,8 @@ def plot_effective_parameters(data, fig=None):
 
     ``data = {"omega": [...], "alpha": [...], "mass": 2-D, "damping": 2-D, "paper_mass": 2-D}``
     (rows per alpha), as built by the report from :mod:`foanalysis.impedance`.
+
+    Paper: eq. 8
     """
     from matplotlib.figure import Figure
 

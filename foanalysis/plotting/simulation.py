@@ -94,7 +94,10 @@ def plot_force_error(result, ax=None, window=None, runs=None, by="controller", t
 
 
 def plot_fig7(result, window=(0.0, 1.5)):
-    """Fig. 7 analogue: contact force of every controller over the contact transient ``window``."""
+    """Fig. 7 analogue: contact force of every controller over the contact transient ``window``.
+
+    Paper: Fig. 7
+    """
     fig, (ax,) = _new_axes(None, figsize=(8.0, 4.6))
     plot_contact_force(result, ax=ax, window=window,
                        title=f"Fig. 7 analogue: contact transient, {window[0]:g}-{window[1]:g} s")
@@ -120,7 +123,10 @@ def plot_fig7(result, window=(0.0, 1.5)):
 
 def plot_fig8(result, window):
     """Fig. 8 analogue: the force error of each controller over ``window``, one panel each (own y scale),
-    so that errors of a few millinewtons are not hidden under offsets of a newton."""
+    so that errors of a few millinewtons are not hidden under offsets of a newton.
+
+    Paper: Fig. 8
+    """
     from matplotlib.figure import Figure
 
     n = len(result)
@@ -153,6 +159,8 @@ def plot_fig3(results, inset=None):
 
     ``inset = (t0, t1)`` adds a zoom panel on that time window (the contact transient, where the
     claim of Fig. 3 lives) beside every row.
+
+    Paper: Fig. 3
     """
     from matplotlib.figure import Figure
 
@@ -181,7 +189,10 @@ def plot_fig3(results, inset=None):
 
 def plot_fig9(results):
     """Fig. 9 analogue: ``{"step": r, "ramp": r}`` from ``fig9_scenario``: one panel per controller and
-    stiffness profile (columns), force against f_d, stiffness k_e on a twin axis."""
+    stiffness profile (columns), force against f_d, stiffness k_e on a twin axis.
+
+    Paper: Fig. 9
+    """
     from matplotlib.figure import Figure
 
     profiles = list(results)

@@ -80,6 +80,8 @@ def simulate_contact(controller="fo-aic", sigma=0.05, realisation="gl", environm
                      t_end=10.0, alpha=None, k_d=DEFAULT_K_D, params=None, scenario=None, T=None, **options):
     """Simulate one controller of Sec. 4.1 for one parameter set or a batch.
 
+    Paper: eq. 11, Fig. 6
+
     Parameters
     ----------
     controller : str
@@ -142,6 +144,8 @@ def compare_controllers(sigma=0.05, realisation="gl", environment="paper", force
     (paper: 0.05, the top of its range ``0 <= sigma <= 0.05``).  Returns a
     :class:`ContactResult` with one run per controller, in the order of ``controllers``; the
     paper's printed numbers are in :data:`foanalysis.simulation.PAPER_NUMBERS`.
+
+    Paper: Fig. 7, Fig. 8
     """
     params = ImpedanceParams() if params is None else params
     scenario = ContactScenario() if scenario is None else scenario
@@ -157,6 +161,8 @@ def kd_sweep(k_d_values=(50.0, 100.0, 250.0, DEFAULT_K_D, 1000.0, 2000.0), t_end
     """IO-IC and FO-IC for several ``k_d`` in one batch: how overshoot and steady error move with ``k_d``.
 
     By eq. 4 (ideal tracking, constant ``k_e``) the steady error is ``-k_d F_d / (k_d + k_e)``.
+
+    Paper: eq. 4
     """
     kd = _as_batch("k_d", k_d_values, 0.0)
     groups = [_group("io-ic", 0.0, 2.0, kd, realisation), _group("fo-ic", 0.0, 1.3, kd, realisation)]
@@ -165,6 +171,8 @@ def kd_sweep(k_d_values=(50.0, 100.0, 250.0, DEFAULT_K_D, 1000.0, 2000.0), t_end
 
 def fig3_scenario(orders=(1.1, 1.3, 1.5, 1.7, 1.9), sigma=0.05, t_end=5.0, realisation="gl", **options):
     """Fig. 3: FO-AIC for several orders and IO-AIC, for constant, slope and sine desired force.
+
+    Paper: Fig. 3
 
     Returns
     -------
@@ -182,6 +190,8 @@ def fig3_scenario(orders=(1.1, 1.3, 1.5, 1.7, 1.9), sigma=0.05, t_end=5.0, reali
 
 def fig9_scenario(sigma=0.05, t_end=10.0, realisation="gl", k_d=DEFAULT_K_D, **options):
     """Fig. 9: IO-IC, Fuzzy-IO-AIC, FO-IC, Fuzzy-FO-AIC with the stiffness step at 4 s and the rise over 6-8 s.
+
+    Paper: Fig. 9
 
     Returns
     -------

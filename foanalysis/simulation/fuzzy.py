@@ -45,13 +45,18 @@ _RULE_IDX = np.array([[LABELS.index(c) for c in row] for row in RULE_TABLE])
 
 
 def memberships(x):
-    """Grades of the seven triangular sets at ``x`` (clipped to [-10, 10]); shape ``x.shape + (7,)``."""
+    """Grades of the seven triangular sets at ``x`` (clipped to [-10, 10]); shape ``x.shape + (7,)``.
+
+    Paper: Fig. 4
+    """
     x = np.clip(np.asarray(x, dtype=float), -10.0, 10.0)
     return np.clip(1.0 - np.abs(x[..., None] - CENTRES) / _HALF_WIDTH, 0.0, 1.0)
 
 
 class FuzzyScheduler:
     """Table-1 scheduler ``sigma(e_f, de_f)`` in ``[0, sigma_max]`` (Sec. 3.4).
+
+    Paper: Table 1, eq. 21, eq. 22, eq. 23
 
     Parameters
     ----------
@@ -84,7 +89,10 @@ class FuzzyScheduler:
         self._out_mf = memberships(self.grid).T  # (7, n_grid)
 
     def firing(self, e_f, de_f):
-        """Rule strengths (min t-norm), shape ``(..., 7, 7)`` (rows e_f sets, columns de_f sets)."""
+        """Rule strengths (min t-norm), shape ``(..., 7, 7)`` (rows e_f sets, columns de_f sets).
+
+        Paper: Table 1
+        """
         mu_e = memberships(10.0 * np.asarray(e_f, dtype=float) / self.X_ef)
         mu_d = memberships(10.0 * np.asarray(de_f, dtype=float) / self.X_def)
         if self.defuzz == "weighted":
@@ -92,7 +100,10 @@ class FuzzyScheduler:
         return np.minimum(mu_e[..., :, None], mu_d[..., None, :])
 
     def crisp(self, e_f, de_f):
-        """Defuzzified output ``sigma*`` on the fuzzy universe [-10, 10]."""
+        """Defuzzified output ``sigma*`` on the fuzzy universe [-10, 10].
+
+        Paper: eq. 21
+        """
         w = self.firing(e_f, de_f)
         flat = w.reshape(w.shape[:-2] + (49,))
         if self.defuzz == "weighted":
@@ -111,6 +122,9 @@ class FuzzyScheduler:
         return moment / area
 
     def __call__(self, e_f, de_f):
-        """``sigma`` in ``[0, sigma_max]`` (eq. 22-23 with the affine map of the module docstring)."""
+        """``sigma`` in ``[0, sigma_max]`` (eq. 22-23 with the affine map of the module docstring).
+
+        Paper: eq. 22, eq. 23, Fig. 5
+        """
         s_star = self.crisp(e_f, de_f)
         return np.clip(self.sigma_max * (s_star + 10.0) / 20.0, 0.0, self.sigma_max)

@@ -86,6 +86,8 @@ class GLFilter:
     difference for ``e'`` (``scheme="gl"``, the paper's eq. 1-2, first order), or Lubich's BDF-p
     weights for both (``"lubich2"``, ``"lubich3"``; no starting correction online, the input is not
     known in advance).  Each update solves for the newest sample.
+
+    Paper: eq. 1, eq. 2, eq. 6
     """
 
     def __init__(self, m_d, b_d, k_d, alpha, T, n_steps, memory=None, scheme="gl"):
@@ -154,6 +156,8 @@ def _oustaloup(m_d, b_d, k_d, alpha, band, N):
 
 def make_filter(kind, m_d, b_d, k_d, alpha, T, n_steps, memory=None, band=(1e-2, 1e3), N=5):
     """Build a batched impedance filter.
+
+    Paper: eq. 1, eq. 2, eq. 3, eq. 9, eq. 10
 
     Parameters
     ----------

@@ -208,6 +208,8 @@ def simulate_batch(groups, params=None, scenario=None, environment="paper", forc
                    oustaloup_band=(1e-2, 1e3), oustaloup_N=5, per_run=None):
     """Simulate all ``groups`` in one batch (one Python loop over time, numpy over the batch).
 
+    Paper: eq. 7, eq. 11
+
     Parameters
     ----------
     groups : list of RunGroup
