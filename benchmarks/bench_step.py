@@ -2,7 +2,7 @@
 
 * ours: ``foanalysis.fotime.step_response(..., method="fast")`` (the default; at the time of
   writing a divide-and-conquer lower-triangular Toeplitz solve, halves coupled by FFT
-  convolutions, 64-sample leaves solved densely, O(N log^2 N));
+  convolutions, 128-sample leaves solved densely, O(N log^2 N));
 * baseline: the same function with ``method="recursive"``, the full-memory recursion
   ``y_n = (r_n - sum_{i>=1} A_i y_{n-i}) / A_0`` (O(N^2); each step is one BLAS dot over the
   whole history, i.e. already the fastest form of that recursion in numpy).

@@ -13,7 +13,7 @@ Solvers
 -------
 ``method="fast"`` (default)
     ``r = B * u`` by one FFT convolution, then ``A * y = r`` by divide and conquer (halves
-    coupled by FFT convolutions, 64-sample blocks solved densely): O(N log^2 N).  Newton
+    coupled by FFT convolutions, 128-sample blocks solved densely): O(N log^2 N).  Newton
     power-series inversion (O(N log N)) was rejected: numerically unstable for lightly
     damped systems (see :func:`series_inverse`).
 ``method="recursive"``
@@ -150,7 +150,7 @@ def series_inverse(a, n):
     return toeplitz_solve(np.asarray(a, dtype=float), d)
 
 
-_LEAF = 128
+_LEAF = 128  # samples per densely solved block (the module docstring and toeplitz_solve say so)
 _DIRECT = 65536  # direct convolution below this many products (faster than an FFT there)
 
 
@@ -328,7 +328,7 @@ def forced_response(num, den, t, u, method="fast"):
     u : array_like, shape (N,)
         Input samples ``u(t_n)`` (finite).
     method : {"fast", "recursive"}
-        O(N log N) Toeplitz solve (default) or the O(N^2) full-memory recursion.
+        O(N log^2 N) Toeplitz solve (default) or the O(N^2) full-memory recursion.
 
     Returns
     -------

@@ -273,3 +273,12 @@ def test_cli_bad_input_one_line_exit_2(argv, match):
     assert code == 2 and out == ""
     lines = err.strip().splitlines()
     assert len(lines) == 1 and match in lines[0]
+
+
+def test_docstrings_state_the_solver_as_it_is():
+    # the block size and the complexity class the docs give are the code's (they drifted once)
+    from foanalysis import fotime
+
+    assert f"{fotime._LEAF}-sample blocks solved densely): O(N log^2 N)" in fotime.__doc__
+    assert f"blocks of {fotime._LEAF} samples" in fotime.toeplitz_solve.__doc__
+    assert "O(N log^2 N) Toeplitz solve (default)" in fotime.forced_response.__doc__

@@ -15,7 +15,6 @@ from .model import DEFAULTS, K_E_VALUES, PAPER_SIGMA_RANGE, SYM, is_zero
 __all__ = ["sigma_bounds", "bound_entry", "grid_boundary"]
 
 m_d, b_d, k_e, T, sigma, beta, s = (SYM[k] for k in ("m_d", "b_d", "k_e", "T", "sigma", "beta", "s"))
-_ORDER = (beta, T, m_d, b_d, k_e)
 
 
 def _value(expr, k_e_value):
