@@ -52,7 +52,13 @@ class SystemBode:
         }
 
     def plot(self, **kw):
-        """Draw magnitude and phase (:func:`foanalysis.plotting.systems.plot_system_bode`)."""
+        """Draw magnitude and phase (:func:`foanalysis.plotting.systems.plot_system_bode`).
+
+        Parameters
+        ----------
+        **kw
+            Passed on to :func:`~foanalysis.plotting.systems.plot_system_bode` (``fig=``).
+        """
         from ..plotting.systems import plot_system_bode
 
         return plot_system_bode(self, **kw)
@@ -106,9 +112,18 @@ def system_bode(g, omega, approximations=(), band=(1e-2, 1e3), order=5):
 class NyquistResponse:
     """``L(j w)`` for ``w > 0`` (the ``w < 0`` branch is its conjugate) and the encirclements of -1.
 
-    ``encirclements`` is the net number of clockwise turns of ``L(j w)`` around -1 over
-    ``-inf < w < inf`` measured on the grid (None when the curve passes through -1 or ``L`` has a
-    pole on the axis, where the plain curve does not close).
+    Attributes
+    ----------
+    system : FOTF
+        The open loop ``L``.
+    omega : ndarray
+        Frequencies, rad/s, increasing.
+    response : ndarray of complex
+        ``L(j omega)``.
+    encirclements : int or None
+        The net number of clockwise turns of ``L(j w)`` around -1 over ``-inf < w < inf``
+        measured on the grid (None when the curve passes through -1 or ``L`` has a pole on the
+        axis, where the plain curve does not close).
     """
 
     system: object
@@ -121,13 +136,31 @@ class NyquistResponse:
                 "im": self.response.imag.tolist(), "encirclements_clockwise": self.encirclements}
 
     def plot(self, **kw):
+        """Draw the Nyquist curve (:func:`foanalysis.plotting.systems.plot_nyquist`).
+
+        Parameters
+        ----------
+        **kw
+            Passed on to :func:`~foanalysis.plotting.systems.plot_nyquist` (``ax=``).
+        """
         from ..plotting.systems import plot_nyquist
 
         return plot_nyquist(self, **kw)
 
 
 def nyquist_response(g, omega=None, points=2000):
-    """Nyquist data of the open loop ``g`` on ``omega`` (default: its corners widened by 3 decades)."""
+    """Nyquist data of the open loop ``g`` on ``omega`` (default: its corners widened by 3 decades).
+
+    Parameters
+    ----------
+    g : FOTF, str or python-control system
+        The open loop.
+    omega : array_like, optional
+        Frequencies in rad/s (> 0); default: ``points`` log-spaced over the corners of ``g``
+        widened by 3 decades.
+    points : int
+        Grid size when ``omega`` is omitted, 10 to 1 000 000.
+    """
     from ..errors import check_int
     from ..systems.fotf import as_fotf
     from ..systems.frequency import check_omega, default_range

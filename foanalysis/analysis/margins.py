@@ -35,7 +35,44 @@ _MAX_POINTS = 1_000_000
 
 @dataclass
 class MarginsResult:
-    """Result of :func:`stability_margins`; ``as_dict()`` is the ``margins --json`` document."""
+    """Result of :func:`stability_margins`; ``as_dict()`` is the ``margins --json`` document.
+
+    A margin that does not exist in the range is None, with the reason in ``reasons``.
+
+    Attributes
+    ----------
+    system : FOTF
+        The open loop ``L``.
+    stable : bool or None
+        Closed-loop stability of ``L / (1 + L)`` (None when undecided, a neutral loop).
+    gain_margin : float or None
+        The gain margin closest to 1 (python-control's choice), as a factor.
+    phase_margin_deg : float or None
+        The phase margin of smallest magnitude, degrees.
+    gain_crossover, phase_crossover : float or None
+        Frequencies (rad/s) of that phase margin (``|L| = 1``) and that gain margin (phase -180 deg).
+    delay_margin : float or None
+        The smallest extra delay (s) that turns a gain crossover onto -1 (stable loops only).
+    peak_sensitivity : float
+        ``Ms = max |1/(1 + L)|``.
+    peak_sensitivity_frequency : float or None
+        Where ``Ms`` is reached, rad/s.
+    peak_complementary_sensitivity : float
+        ``Mt = max |L/(1 + L)|``.
+    bandwidth : float or None
+        First frequency where ``|T|`` falls 3 dB below ``|T(0)|``, rad/s.
+    hinf_norm, h2_norm : float
+        Norms of the open loop ``L`` (:func:`foanalysis.analysis.norms.system_norms`; inf when
+        ``L`` is unstable).
+    gain_crossovers, phase_crossovers : list of float
+        Every crossover frequency found, rad/s.
+    gain_margins, phase_margins_deg, delay_margins : list of float
+        The margin at each crossover.
+    omega_range : (float, float)
+        Frequencies searched, rad/s.
+    reasons : dict
+        ``{name: why}`` for each margin that is None.
+    """
 
     system: object
     stable: object  # True, False, or None when undecided (a neutral loop)

@@ -25,7 +25,19 @@ __all__ = ["hinf_norm", "h2_norm", "system_norms", "NormResult", "peak_magnitude
 
 @dataclass
 class NormResult:
-    """``hinf`` (and ``peak_frequency``), ``h2``, each with the reason when infinite."""
+    """``hinf`` (and ``peak_frequency``), ``h2``, each with the reason when infinite.
+
+    Attributes
+    ----------
+    hinf : float
+        ``sup_w |G(j w)|`` (inf when unstable or improper).
+    peak_frequency : float or None
+        Where the supremum is reached, rad/s (None when it is not reached at a finite frequency).
+    h2 : float
+        ``sqrt((1/pi) int_0^inf |G(jw)|^2 dw)`` (inf when unstable or not strictly proper enough).
+    hinf_reason, h2_reason : str
+        Why the norm is infinite ("" when finite).
+    """
 
     hinf: float
     peak_frequency: object
@@ -73,6 +85,21 @@ def peak_magnitude(fun, lo, hi, seeds=(), per_decade=60, values=None, grid=None)
     """Global maximum of ``|fun(j w)|`` on ``[lo, hi]``: grid, then Brent on each local maximum.
 
     ``fun`` maps an array of ``w`` to complex values.  Returns ``(peak, w_peak)``.
+
+    Parameters
+    ----------
+    fun : callable
+        Maps an array of frequencies ``w`` (rad/s) to the complex values ``G(j w)``.
+    lo, hi : float
+        The interval searched, rad/s, ``0 < lo < hi``.
+    seeds : sequence of float
+        Frequencies added to the grid (near poles, where a narrow peak can hide).
+    per_decade : int
+        Grid points per decade when ``grid`` is omitted.
+    values : array_like, optional
+        ``fun`` already evaluated on ``grid`` (saves one evaluation).
+    grid : array_like, optional
+        The frequencies to start from instead of the log grid.
     """
     from scipy.optimize import minimize_scalar
 
@@ -187,7 +214,13 @@ def _h2(g, unstable):
 
 
 def system_norms(g):
-    """Both norms of ``g`` with their reasons (:class:`NormResult`)."""
+    """Both norms of ``g`` with their reasons (:class:`NormResult`).
+
+    Parameters
+    ----------
+    g : FOTF, str or python-control system
+        The system (anything :func:`~foanalysis.systems.fotf.as_fotf` takes).
+    """
     from ..systems.fotf import as_fotf
 
     g = as_fotf(g)
@@ -199,6 +232,11 @@ def system_norms(g):
 
 def hinf_norm(g):
     """H-infinity norm ``sup_w |G(j w)|`` of a stable FO system (inf when unstable or improper).
+
+    Parameters
+    ----------
+    g : FOTF, str or python-control system
+        The system (anything :func:`~foanalysis.systems.fotf.as_fotf` takes).
 
     Examples
     --------
@@ -214,6 +252,11 @@ def hinf_norm(g):
 
 def h2_norm(g):
     """H2 norm ``sqrt((1/pi) int_0^inf |G(jw)|^2 dw)`` (inf when unstable or not strictly proper enough).
+
+    Parameters
+    ----------
+    g : FOTF, str or python-control system
+        The system (anything :func:`~foanalysis.systems.fotf.as_fotf` takes).
 
     Examples
     --------

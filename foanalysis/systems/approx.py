@@ -132,6 +132,8 @@ def pseudo_rational_roots(poly, filters, newton_steps=4):
         Delay-free, orders >= 0.
     filters : dict
         ``{f: (zeros, poles, gain)}`` of the filter of ``s^f`` for every fractional part ``f``.
+    newton_steps : int
+        Newton polishing steps on the exact product form after the eigenvalues.
     """
     groups = _groups(poly)
     pi, p, w = _expand(groups, filters)
@@ -233,6 +235,13 @@ def _vanishes_at_zero(groups, filters):
 def zpk_to_ss(zeros, poles, gain):
     """A python-control ``StateSpace``: cascade of analog second-order sections, balanced.
 
+    Parameters
+    ----------
+    zeros, poles : array_like
+        Complex zeros and poles (conjugate pairs complete).
+    gain : float
+        High-frequency gain ``k`` of ``k prod(s - z) / prod(s - p)``.
+
     Raises
     ------
     ParameterError
@@ -285,6 +294,10 @@ class Approximation:
     gain : float
     ss : control.StateSpace
         Cascade of second-order sections, balanced (accurate at N = 20, wide bands).
+    filters : dict
+        ``{f: (zeros, poles, gain)}``: the filter of ``s^f`` for each fractional part ``f``.
+    pade : (ndarray, ndarray) or None
+        Numerator and denominator of the Pade approximation of the delay, if any.
     """
 
     system: object
@@ -306,7 +319,13 @@ class Approximation:
         return control.zpk(self.zeros, self.poles, self.gain)
 
     def response(self, omega):
-        """The approximation at ``j omega``: each ``s^f`` replaced by its filter, in product form."""
+        """The approximation at ``j omega``: each ``s^f`` replaced by its filter, in product form.
+
+        Parameters
+        ----------
+        omega : array_like
+            Frequencies in rad/s.
+        """
         w = np.asarray(omega, dtype=float)
         s = 1j * w
         g = self.system
@@ -319,7 +338,13 @@ class Approximation:
         return out
 
     def error(self, omega):
-        """Errors against the exact response: ``{"omega", "mag_db", "phase_deg", "max_mag_db", "max_phase_deg"}``."""
+        """Errors against the exact response: ``{"omega", "mag_db", "phase_deg", "max_mag_db", "max_phase_deg"}``.
+
+        Parameters
+        ----------
+        omega : array_like
+            Frequencies in rad/s, finite and > 0.
+        """
         from .frequency import check_omega
 
         w = check_omega(omega)

@@ -61,6 +61,17 @@ class PoleCircle:
     integral, for ``s`` outside the circle) and its inverse transform is
     ``L^-1[S](t) = sum_k w_k e^{z_k t}``: exact for a multiple pole and for distinct close poles, on
     either side of the inversion contour.
+
+    Attributes
+    ----------
+    centre : complex
+        Centre of the circle (the cluster's mean pole).
+    radius : float
+        Radius, enclosing the whole cluster and no other singularity.
+    z : ndarray of complex
+        Trapezoid nodes on the circle.
+    w : ndarray of complex
+        Weights ``F(z_k)(z_k - c)/n``.
     """
 
     centre: complex
@@ -69,6 +80,13 @@ class PoleCircle:
     w: np.ndarray
 
     def singular(self, s):
+        """The cluster's singular part ``S(s) = sum_k w_k / (s - z_k)``, shape (M,).
+
+        Parameters
+        ----------
+        s : ndarray of complex, shape (M,)
+            Points outside the circle.
+        """
         return (self.w[None, :] / (s[:, None] - self.z[None, :])).sum(axis=1)
 
 

@@ -219,6 +219,11 @@ class FOTF:
 
         Terms are combined in the log domain (the largest term scaled to 1), so high orders and
         large ``|s|`` neither overflow nor underflow.  Scalar in, complex out.
+
+        Parameters
+        ----------
+        s : complex or array_like of complex
+            Points on the principal sheet.
         """
         import numpy as np
 
@@ -227,7 +232,13 @@ class FOTF:
         return complex(out) if arr.ndim == 0 else out
 
     def freqresp(self, omega):
-        """``G(j omega)`` for real ``omega`` (rad/s; negative frequencies give the conjugate)."""
+        """``G(j omega)`` for real ``omega`` (rad/s; negative frequencies give the conjugate).
+
+        Parameters
+        ----------
+        omega : array_like
+            Real frequencies in rad/s.
+        """
         import numpy as np
 
         w = np.asarray(omega, dtype=float)
@@ -240,6 +251,8 @@ class FOTF:
         ----------
         omega : array_like
             Frequencies in rad/s, finite and > 0.
+        name : str, optional
+            Name of the ``FrequencyResponseData`` (default: the system's name).
         """
         import control
 
@@ -249,7 +262,15 @@ class FOTF:
         return control.FrequencyResponseData(self.freqresp(w), w, name=name or self.name)
 
     def phase(self, omega, deg=True):
-        """Continuous (unwrapped) phase on a grid, anchored to the exact low-frequency asymptote."""
+        """Continuous (unwrapped) phase on a grid, anchored to the exact low-frequency asymptote.
+
+        Parameters
+        ----------
+        omega : array_like
+            Frequencies in rad/s, > 0.
+        deg : bool
+            Degrees (default) or radians.
+        """
         from .frequency import continuous_phase
 
         return continuous_phase(self, omega, deg=deg)
@@ -325,7 +346,15 @@ class FOTF:
                           QuasiPoly.from_terms([(0, 0, 1.0)]))
 
     def feedback(self, other=1, sign=-1):
-        """Closed loop ``G / (1 - sign G H)`` (negative feedback by default), exactly."""
+        """Closed loop ``G / (1 - sign G H)`` (negative feedback by default), exactly.
+
+        Parameters
+        ----------
+        other : FOTF, str, number or python-control system
+            The feedback path ``H`` (default 1).
+        sign : {-1, 1}
+            -1 negative feedback (default), +1 positive.
+        """
         return feedback(self, other, sign)
 
     # --- text --------------------------------------------------------------------------------
@@ -371,11 +400,34 @@ class FOTF:
 
         See :func:`foanalysis.systems.approx.approximate`; ``.approximation(...)`` returns the
         full result (zeros, poles, gain, the error against the exact response).
+
+        Parameters
+        ----------
+        method : {"oustaloup", "refined_oustaloup"}
+            The filter of each ``s^a``.
+        band : (float, float)
+            Filter band ``(wb, wh)`` in rad/s.
+        order : int
+            ``N``: ``2N+1`` zero/pole pairs per fractional power.
+        **kw
+            Passed on to :func:`~foanalysis.systems.approx.approximate` (``b``, ``d``, ``pade``).
         """
         return self.approximation(method, band, order, **kw).ss
 
     def approximation(self, method="oustaloup", band=(1e-2, 1e3), order=5, **kw):
-        """:class:`~foanalysis.systems.approx.Approximation` of this system."""
+        """:class:`~foanalysis.systems.approx.Approximation` of this system.
+
+        Parameters
+        ----------
+        method : {"oustaloup", "refined_oustaloup"}
+            The filter of each ``s^a``.
+        band : (float, float)
+            Filter band ``(wb, wh)`` in rad/s.
+        order : int
+            ``N``: ``2N+1`` zero/pole pairs per fractional power.
+        **kw
+            Passed on to :func:`~foanalysis.systems.approx.approximate`.
+        """
         from .approx import approximate
 
         return approximate(self, method=method, band=band, order=order, **kw)
@@ -387,25 +439,68 @@ class FOTF:
         quadrature of order 1-3), "exact" (inverse Laplace, ~1e-14, any times >= 0, with
         ``.error_estimate``); ``ic``: initial conditions, Caputo (``y(0), y'(0)``) or with
         ``ic_form="rl"`` Riemann-Liouville (see :func:`foanalysis.systems.timeresp.system_response`).
+
+        Parameters
+        ----------
+        t : array_like
+            Times in s (uniform from 0 for the stepping methods, any times >= 0 for "exact").
+        method : str
+            "fast"/"gl", "recursive", "lubich1"-"lubich3" or "exact".
+        ic : sequence of float, optional
+            Initial conditions (zero when omitted).
+        ic_form : {"caputo", "rl"}
+            How ``ic`` is read: Caputo values ``y(0), y'(0), ...`` or Riemann-Liouville.
         """
         from .timeresp import system_response
 
         return system_response(self, t, "step", method=method, ic=ic, ic_form=ic_form)
 
     def impulse_response(self, t, method="fast", ic=None, ic_form="caputo"):
-        """Impulse response (strictly proper systems) at times ``t``; unpacks as ``t, y``."""
+        """Impulse response (strictly proper systems) at times ``t``; unpacks as ``t, y``.
+
+        Parameters
+        ----------
+        t : array_like
+            Times in s.
+        method : str
+            As in :meth:`step_response`.
+        ic : sequence of float, optional
+            Initial conditions.
+        ic_form : {"caputo", "rl"}
+            How ``ic`` is read.
+        """
         from .timeresp import system_response
 
         return system_response(self, t, "impulse", method=method, ic=ic, ic_form=ic_form)
 
     def forced_response(self, t, u, method="fast", ic=None, ic_form="caputo"):
-        """Response to input samples ``u`` on a uniform grid ``t``; unpacks as ``t, y``."""
+        """Response to input samples ``u`` on a uniform grid ``t``; unpacks as ``t, y``.
+
+        Parameters
+        ----------
+        t : array_like
+            Uniform times in s starting at 0.
+        u : array_like
+            Input samples ``u(t_n)``, same length as ``t``.
+        method : str
+            As in :meth:`step_response` (not "exact").
+        ic : sequence of float, optional
+            Initial conditions.
+        ic_form : {"caputo", "rl"}
+            How ``ic`` is read.
+        """
         from .timeresp import system_response
 
         return system_response(self, t, "forced", u=u, method=method, ic=ic, ic_form=ic_form)
 
     def margins(self, omega_range=None):
-        """:func:`foanalysis.analysis.margins.stability_margins` of this open loop."""
+        """:func:`foanalysis.analysis.margins.stability_margins` of this open loop.
+
+        Parameters
+        ----------
+        omega_range : (float, float), optional
+            Frequencies searched, rad/s (default: the corners widened by 3 decades).
+        """
         from ..analysis.margins import stability_margins
 
         return stability_margins(self, omega_range=omega_range)
@@ -439,7 +534,15 @@ def _text(x):
 
 
 def as_fotf(value, name="system"):
-    """``value`` as an :class:`FOTF` (numbers, strings, FOPoly, QuasiPoly, python-control systems)."""
+    """``value`` as an :class:`FOTF` (numbers, strings, FOPoly, QuasiPoly, python-control systems).
+
+    Parameters
+    ----------
+    value : FOTF, str, real number, FOPoly, QuasiPoly or python-control system
+        What to convert.
+    name : str
+        The parameter name used in the error message.
+    """
     g = _coerce(value)
     if g is NotImplemented:
         raise ParameterError(f"{name} must be a system (FOTF, string, real number or python-control "
@@ -495,7 +598,13 @@ def feedback(sys1, sys2=1, sign=-1):
 
 
 def series(*systems):
-    """Product ``sys1 sys2 ...`` (series connection)."""
+    """Product ``sys1 sys2 ...`` (series connection).
+
+    Parameters
+    ----------
+    *systems : FOTF, str, number or python-control system
+        At least one.
+    """
     if not systems:
         raise ParameterError("series needs at least one system")
     out = as_fotf(systems[0])
@@ -505,7 +614,13 @@ def series(*systems):
 
 
 def parallel(*systems):
-    """Sum ``sys1 + sys2 + ...`` (parallel connection)."""
+    """Sum ``sys1 + sys2 + ...`` (parallel connection).
+
+    Parameters
+    ----------
+    *systems : FOTF, str, number or python-control system
+        At least one.
+    """
     if not systems:
         raise ParameterError("parallel needs at least one system")
     out = as_fotf(systems[0])

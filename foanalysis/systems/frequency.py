@@ -14,7 +14,15 @@ OMEGA_RANGE = (1e-30, 1e30)  # rad/s: every term of a system with orders <= 10 s
 
 
 def check_omega(omega, name="omega"):
-    """Frequencies as a 1-D float array, finite, > 0 and inside :data:`OMEGA_RANGE`."""
+    """Frequencies as a 1-D float array, finite, > 0 and inside :data:`OMEGA_RANGE`.
+
+    Parameters
+    ----------
+    omega : array_like
+        The frequencies, rad/s.
+    name : str
+        Parameter name used in the error message.
+    """
     import numpy as np
 
     try:
@@ -52,6 +60,15 @@ def continuous_phase(g, omega, deg=True):
     grid (100 points per decade) from the low end of :func:`default_range`, where the exact
     low-frequency asymptote holds, through the samples, and shifted by a multiple of 360 deg onto
     that asymptote.  Samples must resolve phase steps below 180 deg.
+
+    Parameters
+    ----------
+    g : FOTF
+        The system.
+    omega : array_like
+        Frequencies in rad/s, > 0 (any order).
+    deg : bool
+        Degrees (default) or radians.
     """
     import numpy as np
 
@@ -106,6 +123,13 @@ def default_range(g, decades=3.0):
     Corners: where two terms of ``N`` (or of ``D``) are equal in size, ``1/L`` for each delay, and
     the gain crossings of the low- and high-frequency asymptotes of ``G`` where those asymptotes
     hold (below every corner, above every corner).
+
+    Parameters
+    ----------
+    g : FOTF
+        The system.
+    decades : float
+        How far the range extends beyond the outermost corners.
     """
     if g.is_zero:
         from ..errors import ParameterError

@@ -25,7 +25,15 @@ MAX_DELAY = Fraction(10**6)  # s
 
 
 def exact_value(value, name):
-    """A finite real number as an exact :class:`~fractions.Fraction` (floats by their shortest text)."""
+    """A finite real number as an exact :class:`~fractions.Fraction` (floats by their shortest text).
+
+    Parameters
+    ----------
+    value : int, float, Fraction or str
+        The number.
+    name : str
+        Parameter name used in the error message.
+    """
     if isinstance(value, bool):
         raise ParameterError(f"{name} must be a real number, got {value!r}")
     try:
@@ -58,6 +66,11 @@ class QuasiPoly:
 
     Build with :meth:`from_terms` (merges like terms, drops zeros, validates).  The empty sum is
     the zero quasi-polynomial.
+
+    Attributes
+    ----------
+    terms : tuple of (Fraction, Fraction, float)
+        ``(order, delay, coefficient)`` per term, exact orders and delays, sorted.
     """
 
     terms: tuple
@@ -162,7 +175,15 @@ class QuasiPoly:
         return QuasiPoly.from_terms(out)
 
     def shift(self, order=0, delay=0):
-        """Multiply by ``s^order exp(-delay s)`` (exact; a negative delay advances)."""
+        """Multiply by ``s^order exp(-delay s)`` (exact; a negative delay advances).
+
+        Parameters
+        ----------
+        order : number
+            Power of ``s`` multiplied in (exact).
+        delay : number
+            Delay in s multiplied in as ``exp(-delay s)``.
+        """
         return QuasiPoly(tuple((a + order, L + delay, c) for a, L, c in self.terms))
 
     # --- evaluation --------------------------------------------------------------------------
@@ -171,6 +192,13 @@ class QuasiPoly:
 
         Working with logs keeps ``s^1000`` and ``exp(-L s)`` at large ``|s|`` in range: callers
         subtract the largest real part before exponentiating.
+
+        Parameters
+        ----------
+        logs : ndarray of complex
+            ``log s`` (principal branch) at the points.
+        s : ndarray of complex
+            The points, same shape as ``logs``.
         """
         import numpy as np
 
@@ -182,7 +210,13 @@ class QuasiPoly:
         return e, np.sign(c)
 
     def __call__(self, s):
-        """``sum_k c_k s^{a_k} exp(-L_k s)`` on the principal branch, vectorised (may overflow)."""
+        """``sum_k c_k s^{a_k} exp(-L_k s)`` on the principal branch, vectorised (may overflow).
+
+        Parameters
+        ----------
+        s : complex or array_like of complex
+            Points on the principal sheet.
+        """
         import numpy as np
 
         s = np.asarray(s, dtype=complex)

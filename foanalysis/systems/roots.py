@@ -47,7 +47,13 @@ class SystemStability:
 
 
 def system_stability(g):
-    """Stability of the denominator of an :class:`~foanalysis.systems.FOTF` (see module doc)."""
+    """Stability of the denominator of an :class:`~foanalysis.systems.FOTF` (see module doc).
+
+    Parameters
+    ----------
+    g : FOTF
+        The system.
+    """
     if not g.den.has_delay:
         from ..fostability import fo_stability
 
@@ -68,6 +74,17 @@ def system_roots(poly, which, g, max_degree=2000):
 
     A zero at the branch point ``s = 0`` is listed ``a0`` times for an integer lowest order ``a0``
     and once for a fractional one.
+
+    Parameters
+    ----------
+    poly : QuasiPoly
+        The delay-free numerator or denominator.
+    which : {"num", "den"}
+        Which one it is (for the messages).
+    g : FOTF
+        The system (for the messages).
+    max_degree : int
+        Largest degree in ``w = s^q`` attempted.
     """
     import numpy as np
 
@@ -107,6 +124,15 @@ def _axis_terms(orders, delays, coefs, w):
 
 def delay_argument_principle(den, tol=math.pi / 4, max_rounds=60):
     """Count the zeros of a retarded quasi-polynomial in ``Re s >= 0`` (module docstring).
+
+    Parameters
+    ----------
+    den : QuasiPoly
+        The denominator (retarded: its highest order has no delay).
+    tol : float
+        Largest phase step (rad) between grid points before the grid is refined.
+    max_rounds : int
+        Refinement rounds at most.
 
     Returns
     -------

@@ -30,6 +30,8 @@ class SystemTimeResponse:
     kind : {"step", "impulse", "forced"}
     method : str
     scheme : str
+    error_estimate : ndarray or None
+        Pointwise error bound of the "exact" method (None for the stepping methods).
     """
 
     t: np.ndarray
@@ -55,7 +57,13 @@ class SystemTimeResponse:
                 "error_estimate": None if self.error_estimate is None else float(np.max(self.error_estimate))}
 
     def plot(self, ax=None):
-        """Draw ``y(t)`` (see :func:`foanalysis.plotting.systems.plot_time_response`)."""
+        """Draw ``y(t)`` (see :func:`foanalysis.plotting.systems.plot_time_response`).
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Drawn into; a new Figure is made when omitted.
+        """
         from ..plotting.systems import plot_time_response
 
         return plot_time_response(self, ax=ax)
