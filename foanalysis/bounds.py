@@ -62,6 +62,13 @@ def sigma_bound_printed(beta, T, m_d, b_d):
 
     Paper: eq. 20
 
+    Parameters
+    ----------
+    beta : float or array_like
+        Percentage factor of eq. 9, ``alpha - 1``, in (0, 1).
+    T, m_d, b_d : float or array_like
+        Sample period (s), desired mass, desired damping (N s/m), > 0.
+
     Raises
     ------
     ParameterError
@@ -79,6 +86,13 @@ def sigma_bound_derived(beta, T, m_d, b_d):
     (independent of k_e; 0.2009 at the Sec. 4.1 values).  Vectorised.
 
     Paper: eq. 17, eq. 20
+
+    Parameters
+    ----------
+    beta : float or array_like
+        Percentage factor of eq. 9, ``alpha - 1``, in (0, 1).
+    T, m_d, b_d : float or array_like
+        Sample period (s), desired mass, desired damping (N s/m), > 0.
     """
     beta, T, m_d, b_d = _arrays(beta=beta, T=T, m_d=m_d, b_d=b_d)
     return b_d * T / ((1 - beta) * m_d + b_d * T) + 0.0 * beta
@@ -91,6 +105,13 @@ def sigma_bound_laurent(beta, T, m_d, b_d):
     + beta(1-beta) sigma k_e``; 0.2234 at the Sec. 4.1 values.  Vectorised.
 
     Paper: eq. 17
+
+    Parameters
+    ----------
+    beta : float or array_like
+        Percentage factor of eq. 9, ``alpha - 1``, in (0, 1).
+    T, m_d, b_d : float or array_like
+        Sample period (s), desired mass, desired damping (N s/m), > 0.
     """
     beta, T, m_d, b_d = _arrays(beta=beta, T=T, m_d=m_d, b_d=b_d)
     return b_d * T / ((1 - beta) * m_d + 0.5 * b_d * T) + 0.0 * beta
@@ -103,6 +124,13 @@ def sigma_bound_integral_law(beta, T, m_d, b_d):
     Routh gives ``sigma < b_d T / ((1-beta) m_d)`` (0.2514 at the Sec. 4.1 values).  Vectorised.
 
     Paper: eq. 17
+
+    Parameters
+    ----------
+    beta : float or array_like
+        Percentage factor of eq. 9, ``alpha - 1``, in (0, 1).
+    T, m_d, b_d : float or array_like
+        Sample period (s), desired mass, desired damping (N s/m), > 0.
     """
     beta, T, m_d, b_d = _arrays(beta=beta, T=T, m_d=m_d, b_d=b_d)
     return b_d * T / ((1 - beta) * m_d) + 0.0 * beta
@@ -115,6 +143,13 @@ def sigma_bound_eq19_as_printed(beta, T, m_d, b_d, k_e):
     and is dimensionally inconsistent; shown only to document the misprint.  Vectorised.
 
     Paper: eq. 19
+
+    Parameters
+    ----------
+    beta : float or array_like
+        Percentage factor of eq. 9, ``alpha - 1``, in (0, 1).
+    T, m_d, b_d, k_e : float or array_like
+        Sample period (s), desired mass, desired damping (N s/m), environment stiffness (N/m), > 0.
     """
     beta, T, m_d, b_d, k_e = _arrays(beta=beta, T=T, m_d=m_d, b_d=b_d, k_e=k_e)
     return b_d * T * beta * (1 - beta) / ((1 - beta) * m_d * k_e + b_d * T)
@@ -131,6 +166,17 @@ def exact_s_root_shift(sigma, beta, T, m_d, b_d, k_e, k=1):
     asymptotically stable for any sigma > 0.  Vectorised over all arguments.
 
     Paper: eq. 16
+
+    Parameters
+    ----------
+    sigma : float or array_like
+        Update rate of eq. 11.
+    beta : float or array_like
+        Percentage factor of eq. 9, ``alpha - 1``, in (0, 1).
+    T, m_d, b_d, k_e : float or array_like
+        Sample period (s), desired mass, desired damping (N s/m), environment stiffness (N/m), > 0.
+    k : int
+        Which root ``s_k = 2 pi j k / T`` of the ``sigma = 0`` loop is followed, >= 1.
     """
     sigma, beta, T, m_d, b_d, k_e = _arrays(sigma=sigma, beta=beta, T=T, m_d=m_d, b_d=b_d, k_e=k_e)
     if int(k) != k or k < 1:

@@ -67,7 +67,17 @@ def check_real(name, value):
 
 
 def check_positive(name, value, allow_zero=False):
-    """Return ``value`` as a float if it is > 0 (or >= 0 with ``allow_zero``)."""
+    """Return ``value`` as a float if it is > 0 (or >= 0 with ``allow_zero``).
+
+    Parameters
+    ----------
+    name : str
+        The parameter's name, used in the error message.
+    value : object
+        The value to check.
+    allow_zero : bool
+        Accept 0 as well.
+    """
     value = check_real(name, value)
     if value < 0 or (value == 0 and not allow_zero):
         rng = "[0, inf)" if allow_zero else "(0, inf)"
@@ -80,6 +90,19 @@ def check_range(name, value, lo, hi, lo_open=True, hi_open=True, why=""):
 
     ``lo_open``/``hi_open`` choose open or closed ends; ``why`` is appended to the
     message (for example ``"for the FO impedance"``).
+
+    Parameters
+    ----------
+    name : str
+        The parameter's name, used in the error message.
+    value : object
+        The value to check.
+    lo, hi : float
+        The interval's ends.
+    lo_open, hi_open : bool
+        Open (default) or closed ends.
+    why : str
+        Appended to the message, e.g. ``"for the FO impedance"``.
     """
     value = check_real(name, value)
     bad_lo = value <= lo if lo_open else value < lo
@@ -92,7 +115,17 @@ def check_range(name, value, lo, hi, lo_open=True, hi_open=True, why=""):
 
 
 def check_int(name, value, lo=None, hi=None):
-    """Return ``value`` as an int in [lo, hi], or raise :class:`ParameterError`."""
+    """Return ``value`` as an int in [lo, hi], or raise :class:`ParameterError`.
+
+    Parameters
+    ----------
+    name : str
+        The parameter's name, used in the error message.
+    value : object
+        The value to check.
+    lo, hi : int, optional
+        Inclusive bounds (None: unbounded).
+    """
     if isinstance(value, bool) or not isinstance(value, numbers.Integral):
         if isinstance(value, numbers.Real) and float(value).is_integer():
             value = int(value)
@@ -111,6 +144,15 @@ def check_real_array(name, value, ndim=None):
 
     Complex values with a non-zero imaginary part (it would be silently dropped), strings,
     booleans, objects and NaN/inf are refused, naming ``name``.
+
+    Parameters
+    ----------
+    name : str
+        The parameter's name, used in the error message.
+    value : array_like
+        The values to check.
+    ndim : int, optional
+        Required number of dimensions.
     """
     import numpy as np
 

@@ -45,6 +45,13 @@ def exact_order(value, name="order"):
     decimal text (``repr``), i.e. as the user typed it (``1.798 -> 899/500``), not by its
     binary expansion.
 
+    Parameters
+    ----------
+    value : int, float, Fraction or str
+        The order, >= 0.
+    name : str
+        The parameter's name, used in the error message.
+
     Raises
     ------
     ParameterError
@@ -71,7 +78,13 @@ def exact_order(value, name="order"):
 
 
 def fraction_gcd(values):
-    """Exact gcd of non-negative fractions (``gcd(11/5, 9/10) = 1/10``); 0 if all are 0."""
+    """Exact gcd of non-negative fractions (``gcd(11/5, 9/10) = 1/10``); 0 if all are 0.
+
+    Parameters
+    ----------
+    values : iterable of Fraction
+        Non-negative fractions.
+    """
     g = Fraction(0)
     for v in values:
         # gcd(a/b, c/d) = gcd(ad, cb) / (bd), reduced by Fraction.
@@ -153,6 +166,11 @@ class FOPoly:
         """Evaluate ``P(s)`` on the principal branch ``s^a = |s|^a e^{j a arg s}``, vectorised.
 
         ``arg s`` in ``(-pi, pi]``; ``0^0 = 1``.
+
+        Parameters
+        ----------
+        s : complex or array_like of complex
+            The points.
         """
         import numpy as np
 

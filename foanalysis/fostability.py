@@ -60,6 +60,9 @@ _LIST_ALL = 64
 class MatignonResult(DictAccess):
     """Evidence of :func:`matignon_test` (method 1 of the module docstring).
 
+    Indexing it like the dict :func:`matignon_test` returned before (``m["n_unstable"]``) still
+    works and emits a ``DeprecationWarning``.
+
     Attributes
     ----------
     applicable : bool
@@ -92,9 +95,6 @@ class MatignonResult(DictAccess):
     roots_listed : str
     roots_s : list of [re, im]
         The zeros of ``P`` on the principal sheet, by decreasing real part.
-
-    Indexing it like the dict :func:`matignon_test` returned before (``m["n_unstable"]``) still
-    works and emits a ``DeprecationWarning``.
     """
 
     applicable: bool
@@ -129,6 +129,9 @@ class MatignonResult(DictAccess):
 class ArgumentPrincipleResult(DictAccess):
     """Evidence of :func:`argument_principle_test` (method 2 of the module docstring).
 
+    Indexing it like the dict :func:`argument_principle_test` returned before
+    (``a["n_unstable"]``) still works and emits a ``DeprecationWarning``.
+
     Attributes
     ----------
     stable : bool
@@ -147,9 +150,6 @@ class ArgumentPrincipleResult(DictAccess):
         Frequency points used.
     omega_range_is : str
         The unit of ``omega_range``, ``"log10(rad/s)"`` (listed only with a range).
-
-    Indexing it like the dict :func:`argument_principle_test` returned before
-    (``a["n_unstable"]``) still works and emits a ``DeprecationWarning``.
     """
 
     stable: bool

@@ -64,6 +64,8 @@ class FOTimeResponse:
     num, den : FOPoly
     dt : float
     method : str
+    overflow_at : float or None
+        Time (s) from which ``y`` left double precision (NaN there), or None.
     """
 
     t: object
@@ -121,7 +123,15 @@ def gl_system_sequence(poly, n, h):
 
 
 def causal_convolve(a, b, n):
-    """First ``n`` samples of the linear convolution ``a * b`` (zero-padded FFT)."""
+    """First ``n`` samples of the linear convolution ``a * b`` (zero-padded FFT).
+
+    Parameters
+    ----------
+    a, b : ndarray
+        The sequences.
+    n : int
+        Samples kept.
+    """
     import numpy as np
 
     from scipy.fft import irfft, next_fast_len, rfft
@@ -142,6 +152,13 @@ def series_inverse(a, n):
     ``g <- g (2 - a g)`` was tried first and is numerically unstable here: with FFT products,
     its error is multiplied by ``||g||_1`` at every doubling, and for lightly damped FO
     systems ``||g||_1 ~ 1e6`` -- it diverged for ``s^2 + 0.2 s + 1`` at 1000 samples).
+
+    Parameters
+    ----------
+    a : array_like
+        Coefficients of ``a(x)``, ``a[0] != 0``.
+    n : int
+        Coefficients wanted.
     """
     import numpy as np
 
@@ -224,6 +241,15 @@ def _recursive_solve(A, r):
 
 
 def check_time(t_end, dt):
+    """Validate a time grid ``0, dt, ..., t_end`` and return ``(t_end, dt, n)`` with ``n`` steps.
+
+    Parameters
+    ----------
+    t_end : float
+        Final time in s, > 0.
+    dt : float
+        Step in s, in (0, t_end]; ``t_end / dt`` must be an integer (to 1e-9).
+    """
     t_end = check_positive("t_end", t_end)
     dt = check_positive("dt", dt)
     if dt > t_end:

@@ -152,7 +152,13 @@ def gl_derivative(y, alpha, h, memory=None):
 
 
 def split_order(r):
-    """Split ``r`` into ``(n, f)`` with integer ``n = floor(r)`` and ``f = r - n`` in [0, 1)."""
+    """Split ``r`` into ``(n, f)`` with integer ``n = floor(r)`` and ``f = r - n`` in [0, 1).
+
+    Parameters
+    ----------
+    r : float
+        Any real order.
+    """
     r = check_real("r", r)
     n = math.floor(r)
     f = r - n
@@ -169,7 +175,13 @@ MAX_N_TF = 20
 
 
 def check_band(wb, wh):
-    """A filter band ``0 < wb < wh`` (rad/s) as floats, or a ParameterError naming it."""
+    """A filter band ``0 < wb < wh`` (rad/s) as floats, or a ParameterError naming it.
+
+    Parameters
+    ----------
+    wb, wh : float
+        Band edges in rad/s.
+    """
     wb = check_positive("wb", wb)
     wh = check_positive("wh", wh)
     if wb >= wh:
@@ -282,6 +294,15 @@ def zpk_response(zeros, poles, gain, omega):
 
     Products of first-order factors keep full accuracy where expanded polynomial
     coefficients of high order would not.
+
+    Parameters
+    ----------
+    zeros, poles : array_like
+        Complex zeros and poles.
+    gain : float
+        The gain.
+    omega : array_like
+        Frequencies in rad/s.
     """
     s = 1j * np.asarray(omega, dtype=float)
     out = np.full(s.shape, complex(gain))
@@ -318,6 +339,15 @@ def oustaloup(r, wb=1e-2, wh=1e3, N=5):
     polynomial coefficients, whose poles lose accuracy for more sections; the zero/pole form
     :func:`oustaloup_zpk` stays accurate up to ``N = 1000``.
 
+    Parameters
+    ----------
+    r : float
+        Any real order; its integer part is exact.
+    wb, wh : float
+        Band edges in rad/s, ``0 < wb < wh``.
+    N : int
+        Order: ``2N+1`` zero/pole pairs, 1 to :data:`MAX_N_TF`.
+
     Examples
     --------
     >>> G = oustaloup(0.5, 1e-2, 1e2, 4)
@@ -329,6 +359,20 @@ def oustaloup(r, wb=1e-2, wh=1e3, N=5):
 
 
 def refined_oustaloup(r, wb=1e-2, wh=1e3, N=5, b=10.0, d=9.0, normalise=False):
-    """Refined Oustaloup filter for ``s^r`` as a ``control.TransferFunction``."""
+    """Refined Oustaloup filter for ``s^r`` as a ``control.TransferFunction``.
+
+    Parameters
+    ----------
+    r : float
+        Any real order; its integer part is exact.
+    wb, wh : float
+        Band edges in rad/s, ``0 < wb < wh``.
+    N : int
+        Order: ``2N+1`` zero/pole pairs, 1 to :data:`MAX_N_TF`.
+    b, d : float
+        Weights, > 0 (Xue et al.: 10 and 9).
+    normalise : bool
+        Scale the gain by ``(b/d)^f`` so the mid-band gain is exact.
+    """
     _check_band(wb, wh, N, max_n=MAX_N_TF)
     return _to_tf(*refined_oustaloup_zpk(r, wb, wh, N, b, d, normalise), name=_tf_name("refined_oustaloup", r))

@@ -21,7 +21,19 @@ OMEGA_RANGE = (1e-30, 1e30)  # rad/s: keeps every model finite in double precisi
 
 @dataclass
 class ModelResponse:
-    """One model on the grid: complex response, magnitude (dB), phase (deg), errors against exact."""
+    """One model on the grid: complex response, magnitude (dB), phase (deg), errors against exact.
+
+    Attributes
+    ----------
+    name : str
+        One of :data:`MODELS`.
+    response : ndarray of complex
+        The admittance on the grid.
+    mag_db, phase_deg : ndarray
+        ``20 log10 |Y|`` and the phase in degrees.
+    mag_err_db, phase_err_deg : ndarray
+        ``20 log10 |Y / Y_exact|`` and ``arg(Y / Y_exact)`` in degrees.
+    """
 
     name: str
     response: np.ndarray
@@ -49,6 +61,8 @@ class BodeComparison:
     models : dict of ModelResponse
     notes : list of str
         Models left out and why.
+    tol_db, tol_deg : float
+        Magnitude and phase tolerances of :meth:`within_tolerance`.
     """
 
     params: ImpedanceParams
@@ -132,6 +146,9 @@ class BodeComparison:
 class ErrorAtlas(DictAccess):
     """Result of :func:`error_atlas`: max error of each approximation against alpha and N.
 
+    Indexing it like the dict :func:`error_atlas` returned before (``atlas["models"]``) still
+    works and emits a ``DeprecationWarning``.
+
     Attributes
     ----------
     alpha : list of float
@@ -145,9 +162,6 @@ class ErrorAtlas(DictAccess):
     models : dict
         ``{name: {"mag_db": rows, "phase_deg": rows}}``, nested lists of shape
         ``(len(order), len(alpha))``; the beta-mapped model does not depend on N.
-
-    Indexing it like the dict :func:`error_atlas` returned before (``atlas["models"]``) still
-    works and emits a ``DeprecationWarning``.
     """
 
     alpha: list
@@ -165,7 +179,15 @@ class ErrorAtlas(DictAccess):
 
 
 def frequency_grid(omega_min=1e-2, omega_max=1e4, points=400):
-    """Logarithmic grid of ``points`` frequencies in [omega_min, omega_max] rad/s, validated."""
+    """Logarithmic grid of ``points`` frequencies in [omega_min, omega_max] rad/s, validated.
+
+    Parameters
+    ----------
+    omega_min, omega_max : float
+        Ends of the grid in rad/s, ``0 < omega_min < omega_max``.
+    points : int
+        Number of points, 2 to :data:`~foanalysis.limits.MAX_GRID_POINTS`.
+    """
     omega_min = check_positive("omega_min", omega_min)
     omega_max = check_positive("omega_max", omega_max)
     if omega_min >= omega_max:

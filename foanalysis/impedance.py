@@ -78,6 +78,11 @@ def fo_impedance_system(params=None):
     the toolkit is evaluated from this one object.
 
     Paper: eq. 6
+
+    Parameters
+    ----------
+    params : ImpedanceParams, optional
+        ``m_d, b_d, alpha, rho`` (and ``k_d``); the paper's defaults when omitted.
     """
     from .systems import FOTF
 
@@ -89,6 +94,11 @@ def fo_admittance_system(params=None):
     """The FO admittance ``Y(s) = 1 / (m_d s^alpha + b_d (s + rho))`` (eq. 6) as an FOTF (``"Y_fo"``).
 
     Paper: eq. 6
+
+    Parameters
+    ----------
+    params : ImpedanceParams, optional
+        ``m_d, b_d, alpha, rho`` (and ``k_d``); the paper's defaults when omitted.
     """
     from .systems import FOTF
 
@@ -101,6 +111,13 @@ def contact_loop(params=None, k_e=8000.0):
 
     Force to desired force: ``k_e / (m_d s^alpha + b_d (s + rho) + k_e)``.  Its stability is that of the
     characteristic pseudo-polynomial ``m_d s^alpha + b_d s + b_d rho + k_e`` (Matignon).
+
+    Parameters
+    ----------
+    params : ImpedanceParams, optional
+        ``m_d, b_d, alpha, rho`` (and ``k_d``); the paper's defaults when omitted.
+    k_e : float
+        Environment stiffness in N/m, > 0.
     """
     from .errors import check_positive
     from .systems import feedback
@@ -119,6 +136,13 @@ def fo_impedance(omega, params=None):
 
     Paper: eq. 6, eq. 8
 
+    Parameters
+    ----------
+    omega : array_like
+        Frequencies in rad/s, > 0.
+    params : ImpedanceParams, optional
+        ``m_d, b_d, alpha, rho`` (and ``k_d``); the paper's defaults when omitted.
+
     Raises
     ------
     ParameterError
@@ -131,6 +155,13 @@ def fo_admittance(omega, params=None):
     """Exact ``Y(jw) = 1 / Z(jw)`` (eq. 6); negative frequencies give the conjugate.
 
     Paper: eq. 6
+
+    Parameters
+    ----------
+    omega : array_like
+        Frequencies in rad/s, > 0.
+    params : ImpedanceParams, optional
+        ``m_d, b_d, alpha, rho`` (and ``k_d``); the paper's defaults when omitted.
 
     Raises
     ------
@@ -157,6 +188,13 @@ def fo_impedance_response(omega, params=None):
     """Exact FO impedance as a named ``control.FrequencyResponseData`` (``"Z_fo"``).
 
     ``omega`` must be finite frequencies in (0, inf) rad/s (ParameterError otherwise).
+
+    Parameters
+    ----------
+    omega : array_like
+        Frequencies in rad/s, > 0.
+    params : ImpedanceParams, optional
+        ``m_d, b_d, alpha, rho`` (and ``k_d``); the paper's defaults when omitted.
     """
     _omega(omega, positive=True)
     return _frd(fo_impedance(omega, params), omega, "Z_fo")
@@ -164,6 +202,13 @@ def fo_impedance_response(omega, params=None):
 
 def fo_admittance_response(omega, params=None):
     """Exact FO admittance as a named ``control.FrequencyResponseData`` (``"Y_fo"``).
+
+    Parameters
+    ----------
+    omega : array_like
+        Frequencies in rad/s, > 0.
+    params : ImpedanceParams, optional
+        ``m_d, b_d, alpha, rho`` (and ``k_d``); the paper's defaults when omitted.
 
     Examples
     --------
@@ -188,6 +233,13 @@ def effective_mass(omega, params=None):
     Equals ``m_d`` at ``alpha = 2`` and 0 at ``alpha = 1``.
 
     Paper: eq. 8
+
+    Parameters
+    ----------
+    omega : array_like
+        Frequencies in rad/s, > 0.
+    params : ImpedanceParams, optional
+        ``m_d, b_d, alpha, rho`` (and ``k_d``); the paper's defaults when omitted.
     """
     p = _params(params)
     w = _omega(omega, positive=True)
@@ -201,6 +253,13 @@ def effective_damping(omega, params=None):
     ``alpha = 1``.
 
     Paper: eq. 8
+
+    Parameters
+    ----------
+    omega : array_like
+        Frequencies in rad/s, > 0.
+    params : ImpedanceParams, optional
+        ``m_d, b_d, alpha, rho`` (and ``k_d``); the paper's defaults when omitted.
     """
     p = _params(params)
     w = _omega(omega, positive=True)
@@ -208,7 +267,15 @@ def effective_damping(omega, params=None):
 
 
 def effective_stiffness(omega, params=None):
-    """Stiffness-like constant term ``b_d rho`` of ``Re Z`` in N/m (independent of w)."""
+    """Stiffness-like constant term ``b_d rho`` of ``Re Z`` in N/m (independent of w).
+
+    Parameters
+    ----------
+    omega : array_like
+        Frequencies in rad/s, > 0.
+    params : ImpedanceParams, optional
+        ``m_d, b_d, alpha, rho`` (and ``k_d``); the paper's defaults when omitted.
+    """
     p = _params(params)
     return p.b_d * p.rho + 0.0 * np.asarray(omega, dtype=float)
 
@@ -217,6 +284,13 @@ def paper_effective_mass(omega, params=None):
     """The paper's reading of eq. 8: "effective mass" ``m_d w^alpha sin(alpha pi/2)`` (N/m, not kg).
 
     Paper: eq. 8
+
+    Parameters
+    ----------
+    omega : array_like
+        Frequencies in rad/s, > 0.
+    params : ImpedanceParams, optional
+        ``m_d, b_d, alpha, rho`` (and ``k_d``); the paper's defaults when omitted.
     """
     p = _params(params)
     w = _omega(omega, positive=True)
@@ -229,6 +303,13 @@ def paper_effective_damping(omega, params=None):
     Complex-valued, as printed.
 
     Paper: eq. 8
+
+    Parameters
+    ----------
+    omega : array_like
+        Frequencies in rad/s, > 0.
+    params : ImpedanceParams, optional
+        ``m_d, b_d, alpha, rho`` (and ``k_d``); the paper's defaults when omitted.
     """
     p = _params(params)
     w = _omega(omega, positive=True)
@@ -246,6 +327,11 @@ def beta_mapped_admittance(params=None):
     ``Y_9(s) = beta / (m_d s^2 + b_d (s + rho)) + (1 - beta) / (b_d (s + rho))``, ``beta = alpha - 1``.
 
     Paper: eq. 9
+
+    Parameters
+    ----------
+    params : ImpedanceParams, optional
+        ``m_d, b_d, alpha, rho`` (and ``k_d``); the paper's defaults when omitted.
 
     Raises
     ------
@@ -271,6 +357,11 @@ def eq10_admittance(params=None):
     sum of two admittances); :mod:`foanalysis.frequency` shows the difference.
 
     Paper: eq. 10
+
+    Parameters
+    ----------
+    params : ImpedanceParams, optional
+        ``m_d, b_d, alpha, rho`` (and ``k_d``); the paper's defaults when omitted.
     """
     import control
 
@@ -287,6 +378,13 @@ def io_admittance(params=None, order=2):
     ``order`` is 1 or 2: the ``alpha -> 1`` and ``alpha -> 2`` limits of eq. 6 (with ``k_d = 0``).
 
     Paper: eq. 3, eq. 5
+
+    Parameters
+    ----------
+    params : ImpedanceParams, optional
+        ``m_d, b_d, alpha, rho`` (and ``k_d``); the paper's defaults when omitted.
+    order : {1, 2}
+        The power of ``s`` of the mass term.
     """
     import control
 
@@ -313,6 +411,8 @@ class ApproximateAdmittance:
     gain : float
     filter_zpk : tuple
         The ``(zeros, poles, gain)`` of the filter of ``s^alpha`` that was substituted.
+    params : ImpedanceParams
+        The impedance parameters the admittance was built from.
     """
 
     name: str
@@ -323,7 +423,13 @@ class ApproximateAdmittance:
     params: ImpedanceParams
 
     def response(self, omega):
-        """``1 / (m_d G(jw) + b_d (jw + rho))`` evaluated by direct substitution (full accuracy)."""
+        """``1 / (m_d G(jw) + b_d (jw + rho))`` evaluated by direct substitution (full accuracy).
+
+        Parameters
+        ----------
+        omega : array_like
+            Frequencies in rad/s.
+        """
         w = np.asarray(omega, dtype=float)
         g = zpk_response(*self.filter_zpk, w)
         return 1.0 / (self.params.m_d * g + self.params.b_d * (1j * w + self.params.rho))

@@ -71,7 +71,13 @@ def _env_float(name, default):
 
 
 def describe_bytes(n):
-    """``1.5 GiB``, ``300 MiB``, ``12 KiB``."""
+    """``1.5 GiB``, ``300 MiB``, ``12 KiB``.
+
+    Parameters
+    ----------
+    n : float
+        A number of bytes.
+    """
     n = float(n)
     for unit, size in (("TiB", 2**40), ("GiB", 2**30), ("MiB", 2**20), ("KiB", 2**10)):
         if n >= size:
@@ -80,7 +86,13 @@ def describe_bytes(n):
 
 
 def describe_seconds(s):
-    """``40 s``, ``12 min``, ``28 h``, ``3.2e+04 days``."""
+    """``40 s``, ``12 min``, ``28 h``, ``3.2e+04 days``.
+
+    Parameters
+    ----------
+    s : float
+        A duration in seconds.
+    """
     s = float(s)
     if s < 120:
         return f"{s:.2g} s"
@@ -115,7 +127,15 @@ def check_cost(what, nbytes=0.0, seconds=0.0, hint=""):
 
 def gl_window(n_steps, memory):
     """Short-memory window for a GL filter over ``n_steps`` samples: ``memory`` as given, or
-    :data:`GL_AUTO_WINDOW` for a full-memory request longer than that (else None = full)."""
+    :data:`GL_AUTO_WINDOW` for a full-memory request longer than that (else None = full).
+
+    Parameters
+    ----------
+    n_steps : int
+        Samples to be simulated.
+    memory : int or None
+        The requested window (None: full memory).
+    """
     if memory is None and n_steps > GL_AUTO_WINDOW:
         return GL_AUTO_WINDOW
     return memory
@@ -127,6 +147,21 @@ def check_simulation(n_steps, runs, T, t_end, gl_runs=0, memory=None, label=None
     ``n_steps = t_end / T`` samples, ``runs`` batch members of which ``gl_runs`` use the GL
     filter with window ``memory`` (None = full); ``label`` names what sizes the work in the
     message (default: t_end, T and the number of runs).
+
+    Parameters
+    ----------
+    n_steps : int
+        Samples per run, ``t_end / T``.
+    runs : int
+        Batch members.
+    T, t_end : float
+        Sample period and final time, s (for the message).
+    gl_runs : int
+        Batch members that use the GL filter.
+    memory : int, optional
+        Their short-memory window in samples (None: full memory).
+    label : str, optional
+        What sizes the work, for the message (default: t_end, T and the runs).
     """
     samples = float(n_steps) + 1.0
     window = samples if memory is None else min(samples, float(memory))
@@ -141,7 +176,21 @@ def check_simulation(n_steps, runs, T, t_end, gl_runs=0, memory=None, label=None
 
 def check_plot_points(name, points, limit=MAX_PLOT_POINTS, bytes_per_point=3000.0, without=MAX_GRID_POINTS):
     """Refuse a figure of more than ``limit`` points (per line, or per axis of a region) before any
-    work; ``bytes_per_point`` estimates the figure's memory, ``without`` the limit with --no-plot."""
+    work; ``bytes_per_point`` estimates the figure's memory, ``without`` the limit with --no-plot.
+
+    Parameters
+    ----------
+    name : str
+        What is counted (for the message).
+    points : int
+        Points per line, or per axis of a region.
+    limit : int
+        Largest number allowed with the figure.
+    bytes_per_point : float
+        Estimated figure memory per point.
+    without : int
+        The limit without the figure (``--no-plot``), named in the message.
+    """
     if points > limit:
         raise ParameterError(
             f"{name} must be at most {limit} with the figure, got {points} (the figure would need "

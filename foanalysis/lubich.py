@@ -88,7 +88,19 @@ def _conv_complex(q, n):
 
 
 def lubich_system_sequence(poly, n, h, order):
-    """``sum_k a_k h^-alpha_k w_i^{(alpha_k)}``, i < n: the Toeplitz column of a pseudo-polynomial."""
+    """``sum_k a_k h^-alpha_k w_i^{(alpha_k)}``, i < n: the Toeplitz column of a pseudo-polynomial.
+
+    Parameters
+    ----------
+    poly : str or FOPoly
+        The pseudo-polynomial.
+    n : int
+        Length of the column.
+    h : float
+        Step in s, > 0.
+    order : {1, 2, 3}
+        BDF order of the convolution quadrature.
+    """
     from .fopoly import parse_fo_poly
     from .online import system_sequence
 
@@ -101,6 +113,17 @@ def lubich_solve(num, den, u, h, order):
 
     Convolution quadrature with the starting correction of the module docstring; ``y_0`` is not
     computed here (it is the initial value).
+
+    Parameters
+    ----------
+    num, den : str or FOPoly
+        Numerator and denominator pseudo-polynomials.
+    u : array_like
+        Input samples ``u_0 .. u_M``.
+    h : float
+        Step in s, > 0.
+    order : {1, 2, 3}
+        BDF order of the convolution quadrature.
     """
     from .fotime import causal_convolve as _conv, toeplitz_solve
 

@@ -117,13 +117,25 @@ class OnlineToeplitz:
         self.n += 1
 
     def solve(self, u):
-        """Implicit update: the new sample ``x_n = (u_n - past) / A_0``, pushed and returned."""
+        """Implicit update: the new sample ``x_n = (u_n - past) / A_0``, pushed and returned.
+
+        Parameters
+        ----------
+        u : array_like
+            The right-hand side ``u_n`` per channel.
+        """
         x = (np.asarray(u, dtype=float) - self.past()) / self.A0
         self._push(x)
         return x
 
     def apply(self, x):
-        """Explicit operator: push ``x_n`` and return ``sum_{i>=0} A_i x_{n-i}``."""
+        """Explicit operator: push ``x_n`` and return ``sum_{i>=0} A_i x_{n-i}``.
+
+        Parameters
+        ----------
+        x : array_like
+            The new sample ``x_n`` per channel.
+        """
         x = np.asarray(x, dtype=float).reshape(self.channels)
         out = self.past() + self.A0 * x
         self._push(x)

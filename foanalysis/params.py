@@ -55,7 +55,13 @@ class ImpedanceParams:
         return self.alpha - 1.0
 
     def replace(self, **changes):
-        """Return a copy with ``changes`` applied (validated again)."""
+        """Return a copy with ``changes`` applied (validated again).
+
+        Parameters
+        ----------
+        **changes
+            Fields to change, e.g. ``alpha=1.5``.
+        """
         return replace(self, **changes)
 
     def as_dict(self):
@@ -109,7 +115,13 @@ class ContactScenario:
             raise ParameterError(f"sigma_min must be in {raise_range}, got {self.sigma_min:g}")
 
     def replace(self, **changes):
-        """Return a copy with ``changes`` applied (validated again)."""
+        """Return a copy with ``changes`` applied (validated again).
+
+        Parameters
+        ----------
+        **changes
+            Fields to change, e.g. ``k_e=9000.0``.
+        """
         return replace(self, **changes)
 
     def as_dict(self):

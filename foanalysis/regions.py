@@ -105,6 +105,9 @@ def s_domain_bounds(beta, T, m_d, b_d):
 class SDomainBounds(DictAccess):
     """Routh bounds on sigma of the three continuous approximations of ``S`` (:func:`s_domain_bounds`).
 
+    Indexing it like the dict :func:`s_domain_bounds` returned before (``b["tustin"]``) still
+    works and emits a ``DeprecationWarning``.
+
     Attributes
     ----------
     backward_euler_paper : float or ndarray
@@ -113,9 +116,6 @@ class SDomainBounds(DictAccess):
         ``kappa = -1/2``: ``B T / (M + B T / 2)``.
     forward_euler_continuous : float or ndarray
         ``kappa = 0``, the continuous integral law: ``B T / M``.
-
-    Indexing it like the dict :func:`s_domain_bounds` returned before (``b["tustin"]``) still
-    works and emits a ``DeprecationWarning``.
     """
 
     backward_euler_paper: object
@@ -130,7 +130,19 @@ class SDomainBounds(DictAccess):
 
 @dataclass(frozen=True)
 class SigmaBounds:
-    """Upper bounds on sigma for one parameter set (see :func:`sigma_bounds`)."""
+    """Upper bounds on sigma for one parameter set (see :func:`sigma_bounds`).
+
+    Attributes
+    ----------
+    params : dict
+        ``beta, T, m_d, b_d, k_e``.
+    printed_eq20, derived, sampled_exact : float
+        Eq. 20 as printed, the corrected Routh bound, the exact critical sigma of the sampled loop.
+    by_discretisation : dict
+        ``{method or method_current: critical sigma}`` (see :func:`sigma_bounds`).
+    s_domain : dict
+        The :func:`s_domain_bounds` as floats.
+    """
 
     params: dict
     printed_eq20: float
@@ -140,7 +152,13 @@ class SigmaBounds:
     s_domain: dict
 
     def exceeded_by(self, sigma):
-        """Names of the bounds (printed_eq20, derived, sampled_exact) that ``sigma`` reaches."""
+        """Names of the bounds (printed_eq20, derived, sampled_exact) that ``sigma`` reaches.
+
+        Parameters
+        ----------
+        sigma : float
+            An update rate.
+        """
         return [n for n in BOUND_NAMES if sigma >= getattr(self, n)]
 
     def as_dict(self):

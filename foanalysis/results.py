@@ -73,7 +73,15 @@ class DictAccess:
         return self.as_dict()[key]
 
     def get(self, key, default=None):
-        """``as_dict().get(key, default)`` (deprecated: use the attribute)."""
+        """``as_dict().get(key, default)`` (deprecated: use the attribute).
+
+        Parameters
+        ----------
+        key : str
+            A key of ``as_dict()``.
+        default : object
+            Returned when the key is missing.
+        """
         self._warn(f"result.get({key!r})", f"result.{key}")
         return self.as_dict().get(key, default)
 

@@ -93,6 +93,19 @@ def _check_array(name, value, kind):
 def validate_model_args(beta, T, m_d, b_d, k_e, sigma=None, method="zoh", update="previous"):
     """Validate and convert the model parameters; return float arrays (sigma first if given).
 
+    Parameters
+    ----------
+    beta : float or array_like
+        Percentage factor of eq. 9, ``alpha - 1``, in (0, 1).
+    T, m_d, b_d, k_e : float or array_like
+        Sample period (s), desired mass, desired damping (N s/m), environment stiffness (N/m), > 0.
+    sigma : float or array_like, optional
+        Update rate, any real (checked finite).
+    method : {"zoh", "tustin", "backward_euler", "forward_euler"}
+        Discretisation of the eq. 10 filter ("zoh" is exact).
+    update : {"previous", "current"}
+        Force error sample in the adaptive law (eq. 11 prints "previous").
+
     Raises
     ------
     ParameterError
@@ -156,6 +169,13 @@ def zoh_matrices(beta, T, m_d, b_d):
     ``(e, e')_{k+1} = Phi (e, e')_k + Gamma u_k`` for ``u`` held constant on ``[kT, (k+1)T)``;
     ``Phi = expm(A T)``, ``Gamma = int_0^T expm(A t) dt b`` with ``A = [[0, 1], [0, -B/M]]``,
     ``b = (0, 1/M)``, in closed form (vectorised over broadcast parameters).
+
+    Parameters
+    ----------
+    beta : float or array_like
+        Percentage factor of eq. 9, ``alpha - 1``, in (0, 1).
+    T, m_d, b_d : float or array_like
+        Sample period (s), desired mass, desired damping (N s/m), > 0.
     """
     beta, T, m_d, b_d = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (beta, T, m_d, b_d)))
     M, B = _mass_damping(beta, m_d, b_d)
@@ -258,6 +278,19 @@ def characteristic_polynomial(sigma, beta, T, m_d, b_d, k_e, method="zoh", updat
     the scale is arbitrary (``c3 = 1`` for "zoh").
 
     Paper: eq. 10, eq. 11
+
+    Parameters
+    ----------
+    sigma : float or array_like
+        Update rate of eq. 11.
+    beta : float or array_like
+        Percentage factor of eq. 9, ``alpha - 1``, in (0, 1).
+    T, m_d, b_d, k_e : float or array_like
+        Sample period (s), desired mass, desired damping (N s/m), environment stiffness (N/m), > 0.
+    method : {"zoh", "tustin", "backward_euler", "forward_euler"}
+        Discretisation of the eq. 10 filter ("zoh" is exact).
+    update : {"previous", "current"}
+        Force error sample in the adaptive law (eq. 11 prints "previous").
     """
     b3, b2, b1, b0 = np.moveaxis(_y_coefficients(sigma, beta, T, m_d, b_d, k_e, method, update), -1, 0)
     # P = sum b_i (z - 1)^i

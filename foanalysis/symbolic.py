@@ -260,5 +260,12 @@ def routh_conditions(poly, s=None):
     Shorthand for ``routh_table(poly, s).conditions``; see :func:`routh_table`.
 
     Paper: eq. 19
+
+    Parameters
+    ----------
+    poly : sympy expression or sequence
+        The polynomial (or its coefficients, highest power first).
+    s : sympy.Symbol, optional
+        Its variable (found when omitted).
     """
     return routh_table(poly, s).conditions
