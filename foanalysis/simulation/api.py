@@ -146,6 +146,31 @@ def compare_controllers(sigma=0.05, realisation="gl", environment="paper", force
     paper's printed numbers are in :data:`foanalysis.simulation.PAPER_NUMBERS`.
 
     Paper: Fig. 7, Fig. 8
+
+    Parameters
+    ----------
+    sigma : float
+        Update rate of IO-AIC/FO-AIC and ``sigma_max`` of the fuzzy controllers, >= 0.
+    realisation : {"gl", "oustaloup", "beta", "eq10", "lubich2", "lubich3"}
+        FO impedance realisation (FO controllers only).
+    environment : {"paper", "step", "ramp", "constant"}
+        Stiffness profile (:mod:`foanalysis.simulation.environment`).
+    force : {"step", "slope", "sine"}
+        Desired-force profile.
+    t_end : float
+        Duration in s, > 0.
+    controllers : sequence of str
+        The controllers run, in this order (default: the six of the paper).
+    alpha : float, optional
+        FO order (default ``params.alpha``).
+    k_d : float
+        Elastic term of the ``-ic`` controllers in N/m.
+    params : ImpedanceParams, optional
+        ``m_d``, ``b_d``, ``alpha`` (paper defaults when omitted).
+    scenario : ContactScenario, optional
+        Robot, environment and sampling of Sec. 4.1 (defaults when omitted).
+    **options
+        Passed to :func:`foanalysis.simulation.loop.simulate_batch`.
     """
     params = ImpedanceParams() if params is None else params
     scenario = ContactScenario() if scenario is None else scenario
@@ -163,6 +188,17 @@ def kd_sweep(k_d_values=(50.0, 100.0, 250.0, DEFAULT_K_D, 1000.0, 2000.0), t_end
     By eq. 4 (ideal tracking, constant ``k_e``) the steady error is ``-k_d F_d / (k_d + k_e)``.
 
     Paper: eq. 4
+
+    Parameters
+    ----------
+    k_d_values : sequence of float
+        The elastic terms swept, N/m, >= 0.
+    t_end : float
+        Duration in s, > 0.
+    realisation : {"gl", "oustaloup", "beta", "eq10", "lubich2", "lubich3"}
+        FO impedance realisation (FO controllers only).
+    **options
+        Passed to :func:`foanalysis.simulation.loop.simulate_batch`.
     """
     kd = _as_batch("k_d", k_d_values, 0.0)
     groups = [_group("io-ic", 0.0, 2.0, kd, realisation), _group("fo-ic", 0.0, 1.3, kd, realisation)]
@@ -173,6 +209,19 @@ def fig3_scenario(orders=(1.1, 1.3, 1.5, 1.7, 1.9), sigma=0.05, t_end=5.0, reali
     """Fig. 3: FO-AIC for several orders and IO-AIC, for constant, slope and sine desired force.
 
     Paper: Fig. 3
+
+    Parameters
+    ----------
+    orders : sequence of float
+        The FO orders alpha of the FO-AIC runs.
+    sigma : float
+        Update rate, >= 0.
+    t_end : float
+        Duration in s, > 0.
+    realisation : {"gl", "oustaloup", "beta", "eq10", "lubich2", "lubich3"}
+        FO impedance realisation (FO controllers only).
+    **options
+        Passed to :func:`foanalysis.simulation.loop.simulate_batch`.
 
     Returns
     -------
@@ -193,6 +242,19 @@ def fig9_scenario(sigma=0.05, t_end=10.0, realisation="gl", k_d=DEFAULT_K_D, **o
 
     Paper: Fig. 9
 
+    Parameters
+    ----------
+    sigma : float
+        ``sigma_max`` of the fuzzy controllers, >= 0.
+    t_end : float
+        Duration in s, > 0.
+    realisation : {"gl", "oustaloup", "beta", "eq10", "lubich2", "lubich3"}
+        FO impedance realisation (FO controllers only).
+    k_d : float
+        Elastic term of IO-IC and FO-IC in N/m.
+    **options
+        Passed to :func:`foanalysis.simulation.loop.simulate_batch`.
+
     Returns
     -------
     dict
@@ -207,5 +269,11 @@ def fig9_scenario(sigma=0.05, t_end=10.0, realisation="gl", k_d=DEFAULT_K_D, **o
 
 
 def paper_numbers(controller):
-    """The paper's Fig. 7/8 numbers for ``controller`` (empty dict if none)."""
+    """The paper's Fig. 7/8 numbers for ``controller`` (empty dict if none).
+
+    Parameters
+    ----------
+    controller : str
+        A controller name (:data:`CONTROLLER_NAMES`).
+    """
     return dict(PAPER_NUMBERS.get(get_controller(controller).name, {}))

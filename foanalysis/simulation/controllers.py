@@ -27,7 +27,23 @@ DEFAULT_K_D = 44.0**2 / 4.0  # b_d^2 / (4 m_d): critically damped IO impedance m
 
 @dataclass(frozen=True)
 class ControllerSpec:
-    """What distinguishes the six controllers."""
+    """What distinguishes the six controllers.
+
+    Attributes
+    ----------
+    name : str
+        CLI name (``fo-aic``).
+    label : str
+        The paper's label (``FO-AIC``).
+    fractional : bool
+        FO impedance (else integer order).
+    adaptive : bool
+        Adaptive compensation of eq. 11 (else the elastic term ``k_d``).
+    fuzzy : bool
+        Update rate scheduled by Table 1.
+    equation : str
+        The paper's equations of the law, e.g. ``"eq. 6 + eq. 11"``.
+    """
 
     name: str
     label: str
@@ -67,6 +83,11 @@ PAPER_NUMBERS = _paper_numbers()
 
 def get_controller(name):
     """Return the :class:`ControllerSpec` for ``name`` (case-insensitive, ``_`` = ``-``).
+
+    Parameters
+    ----------
+    name : str
+        A controller name.
 
     Raises
     ------

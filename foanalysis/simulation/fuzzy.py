@@ -48,6 +48,11 @@ def memberships(x):
     """Grades of the seven triangular sets at ``x`` (clipped to [-10, 10]); shape ``x.shape + (7,)``.
 
     Paper: Fig. 4
+
+    Parameters
+    ----------
+    x : float or array_like
+        Points of the fuzzy universe.
     """
     x = np.clip(np.asarray(x, dtype=float), -10.0, 10.0)
     return np.clip(1.0 - np.abs(x[..., None] - CENTRES) / _HALF_WIDTH, 0.0, 1.0)
@@ -92,6 +97,13 @@ class FuzzyScheduler:
         """Rule strengths (min t-norm), shape ``(..., 7, 7)`` (rows e_f sets, columns de_f sets).
 
         Paper: Table 1
+
+        Parameters
+        ----------
+        e_f : float or array_like
+            Force error ``f_e - f_d`` in N.
+        de_f : float or array_like
+            Its rate in N/s (broadcast with ``e_f``).
         """
         mu_e = memberships(10.0 * np.asarray(e_f, dtype=float) / self.X_ef)
         mu_d = memberships(10.0 * np.asarray(de_f, dtype=float) / self.X_def)
@@ -103,6 +115,13 @@ class FuzzyScheduler:
         """Defuzzified output ``sigma*`` on the fuzzy universe [-10, 10].
 
         Paper: eq. 21
+
+        Parameters
+        ----------
+        e_f : float or array_like
+            Force error ``f_e - f_d`` in N.
+        de_f : float or array_like
+            Its rate in N/s (broadcast with ``e_f``).
         """
         w = self.firing(e_f, de_f)
         flat = w.reshape(w.shape[:-2] + (49,))
@@ -125,6 +144,13 @@ class FuzzyScheduler:
         """``sigma`` in ``[0, sigma_max]`` (eq. 22-23 with the affine map of the module docstring).
 
         Paper: eq. 22, eq. 23, Fig. 5
+
+        Parameters
+        ----------
+        e_f : float or array_like
+            Force error ``f_e - f_d`` in N.
+        de_f : float or array_like
+            Its rate in N/s (broadcast with ``e_f``).
         """
         s_star = self.crisp(e_f, de_f)
         return np.clip(self.sigma_max * (s_star + 10.0) / 20.0, 0.0, self.sigma_max)

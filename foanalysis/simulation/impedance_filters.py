@@ -62,7 +62,19 @@ def zoh_discretise(A, Bu, T):
 
 
 class LinearFilter:
-    """A batched linear filter ``x' = A x + Bu u``, ``e = C x``, discretised exactly (ZOH)."""
+    """A batched linear filter ``x' = A x + Bu u``, ``e = C x``, discretised exactly (ZOH).
+
+    Parameters
+    ----------
+    A : ndarray, shape (B, n, n)
+        State matrices.
+    Bu : ndarray, shape (B, n)
+        Input vectors.
+    C : array_like, shape (n,) or (B, n)
+        Output row ``e = C x``.
+    T : float
+        Sample period in s.
+    """
 
     def __init__(self, A, Bu, C, T):
         self.Phi, self.Gamma = zoh_discretise(A, Bu, T)
@@ -74,7 +86,13 @@ class LinearFilter:
         return np.einsum("bn,bn->b", self.C, self.x)
 
     def update(self, u):
-        """Advance one sample with ``u_k`` held over the period."""
+        """Advance one sample with ``u_k`` held over the period.
+
+        Parameters
+        ----------
+        u : ndarray, shape (B,)
+            The input ``u_k`` of each batch member.
+        """
         self.x = np.einsum("bij,bj->bi", self.Phi, self.x) + self.Gamma * u[:, None]
 
 
@@ -88,6 +106,19 @@ class GLFilter:
     known in advance).  Each update solves for the newest sample.
 
     Paper: eq. 1, eq. 2, eq. 6
+
+    Parameters
+    ----------
+    m_d, b_d, k_d, alpha : ndarray, shape (B,)
+        Impedance parameters per batch member.
+    T : float
+        Sample period in s.
+    n_steps : int
+        Samples to be simulated (history length).
+    memory : int, optional
+        Short-memory window in samples (None: full memory).
+    scheme : {"gl", "lubich2", "lubich3"}
+        Convolution weights of ``D^alpha`` and ``d/dt``.
     """
 
     def __init__(self, m_d, b_d, k_d, alpha, T, n_steps, memory=None, scheme="gl"):
@@ -104,6 +135,13 @@ class GLFilter:
         return self.e.copy()
 
     def update(self, u):
+        """Advance one sample: solve for the newest correction ``e_k+1`` with ``u_k``.
+
+        Parameters
+        ----------
+        u : ndarray, shape (B,)
+            The input ``u_k`` of each batch member.
+        """
         self.e = self.kernel.solve(u)
 
 

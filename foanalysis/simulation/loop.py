@@ -54,7 +54,21 @@ _X_MAX, _F_MAX = 1.0, 1e5
 
 @dataclass(frozen=True)
 class InnerLoop:
-    """Inner position controller and plant-integration settings (module docstring)."""
+    """Inner position controller and plant-integration settings (module docstring).
+
+    Attributes
+    ----------
+    kp : float
+        Position gain of the mass-scaled servo in s^-2, > 0.
+    kv : float
+        Velocity gain in s^-1, >= 0.
+    force_compensation : bool
+        Add the measured contact force to the servo force.
+    n_sub : int
+        RK4 substeps per controller period, >= 1.
+    v_s : float
+        Velocity scale of the regularised Coulomb friction ``tanh(v / v_s)`` in m/s, > 0.
+    """
 
     kp: float = 3.6e5
     kv: float = 1200.0
@@ -71,7 +85,15 @@ class InnerLoop:
 
 @dataclass(frozen=True)
 class Approach:
-    """Start of the run: the robot at ``x = -gap`` moving at ``speed`` towards the surface."""
+    """Start of the run: the robot at ``x = -gap`` moving at ``speed`` towards the surface.
+
+    Attributes
+    ----------
+    gap : float
+        Initial distance to the surface in m, >= 0.
+    speed : float
+        Approach speed in m/s, >= 0 (> 0 when ``gap > 0``).
+    """
 
     gap: float = 0.0
     speed: float = 0.0
@@ -85,7 +107,18 @@ class Approach:
 
 @dataclass
 class RunGroup:
-    """A block of the batch sharing one controller and one realisation."""
+    """A block of the batch sharing one controller and one realisation.
+
+    Attributes
+    ----------
+    controller : str
+        One of :data:`~foanalysis.simulation.controllers.CONTROLLER_NAMES`.
+    realisation : str
+        FO realisation (:data:`~foanalysis.simulation.impedance_filters.REALISATIONS`).
+    sigma, alpha, k_d : ndarray
+        Update rate (``sigma_max`` for the fuzzy controllers), FO order and elastic term per run,
+        one shape.
+    """
 
     controller: str
     realisation: str
@@ -137,7 +170,15 @@ class ContactResult:
         return self.force.shape[0]
 
     def run_dict(self, i, paper=None):
-        """One run as the JSON object of ``foanalysis simulate --json`` (diverged runs end at the stop)."""
+        """One run as the JSON object of ``foanalysis simulate --json`` (diverged runs end at the stop).
+
+        Parameters
+        ----------
+        i : int
+            The run.
+        paper : dict, optional
+            The paper's printed numbers for that run (:func:`paper_numbers`).
+        """
         n = self.t.size if np.isnan(self.t_diverged[i]) else int(np.searchsorted(self.t, self.t_diverged[i])) + 1
         m = {k: self.metrics[k][i] for k in ("peak_N", "overshoot_N", "settling_time_s",
                                               "steady_state_error_N", "stable")}
@@ -241,6 +282,14 @@ def simulate_batch(groups, params=None, scenario=None, environment="paper", forc
         each > 0 (``c_v``, ``F_c`` >= 0).  They override ``params``/``scenario`` for those runs;
         ``k_e`` scales the whole stiffness profile by ``k_e / scenario.k_e`` (ripple, steps and
         ramps keep their relative size).  ``ContactResult.k_e`` stays the trace of ``scenario``.
+    env_options : dict, optional
+        Keyword arguments of :func:`.environment.stiffness_profile` (``k_high``, ``t_step``, ``t_ramp``).
+    force_options : dict, optional
+        Keyword arguments of :func:`.environment.force_profile` (``slope_rate``, ``sine_amplitude``, ``sine_freq``).
+    oustaloup_band : (float, float)
+        Band ``(wb, wh)`` in rad/s of the ``oustaloup`` realisation.
+    oustaloup_N : int
+        Its order N (``2N+1`` sections).
 
     Returns
     -------

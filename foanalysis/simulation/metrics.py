@@ -124,6 +124,17 @@ def settle_after(t, dev, t0, t1, band, dwell=0.2):
 def window_stats(t, force, f_d, window):
     """RMS, peak and peak-to-peak of the force error ``f - f_d`` over ``window = (t0, t1)``, per run.
 
+    Parameters
+    ----------
+    t : ndarray, shape (N,)
+        Times in s.
+    force : ndarray, shape (B, N)
+        Contact force traces.
+    f_d : ndarray, shape (N,) or (B, N)
+        Desired force.
+    window : (float, float)
+        ``(t0, t1)`` in s.
+
     Returns
     -------
     dict of ndarray (B,)
@@ -173,6 +184,14 @@ def force_metrics(t, force, f_d, diverged=None, transient_window=2.0, ss_window=
     f_d : ndarray, shape (N,) or (B, N)
         Desired force.
     diverged : ndarray of bool, shape (B,), optional
+    transient_window : float
+        Length in s of the contact transient ``[0, transient_window]`` of the overshoot.
+    ss_window : float
+        Length in s of the steady window at the end (at most half the run).
+    settle_tol : float, optional
+        Settling band in N (default 2 % of the mean desired force).
+    osc_tol : float
+        Peak-to-peak deviation in N above which a steady window with 6 or more mean crossings is oscillating.
 
     Returns
     -------

@@ -100,6 +100,12 @@ def sweep_stability(param="sigma", values=None, controller="fo-aic", realisation
     t_end : float
         Duration of each run (> 0).
     modes : tuple of {"ideal", "full"}
+    params : ImpedanceParams, optional
+        ``m_d``, ``b_d``, ``alpha`` (paper defaults when omitted).
+    scenario : ContactScenario, optional
+        Robot, environment and sampling (defaults when omitted).
+    **options
+        Passed to :func:`foanalysis.simulation.loop.simulate_batch`.
 
     Returns
     -------
