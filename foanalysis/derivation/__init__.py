@@ -12,6 +12,11 @@ __all__ = ["derivation_result", "derivation_markdown", "derivation_steps", "deri
 def derivation_step(equation):
     """The :class:`~.model.Step` of one printed equation (``"1"`` .. ``"20"``), computed alone.
 
+    Parameters
+    ----------
+    equation : int or str
+        The paper's equation number, 1-20.
+
     Raises
     ------
     ParameterError

@@ -38,6 +38,15 @@ def characteristic(S_expr=S, gain=sigma * beta * (1 - beta), sign=1):
     ``(1-beta) m_d s^2 + b_d s + beta(1-beta) k_e + sign gain k_e S`` (expanded; exact S is kept).
 
     Paper: eq. 16, eq. 17
+
+    Parameters
+    ----------
+    S_expr : sympy expression
+        The approximation of ``S = sum_{n>=1} e^{-nTs}`` (``S_PAPER``, ``S_LAURENT``, ``S_EXACT``, ...).
+    gain : sympy expression
+        Per-sample increment of ``rho`` per unit ``c``, times ``b_d`` (eq. 11: ``sigma beta(1-beta)``).
+    sign : {1, -1}
+        1: eq. 11's sign convention (negative feedback); -1 the other (positive feedback).
     """
     den = (1 - beta) * m_d * s ** 2 + b_d * s + beta * (1 - beta) * k_e + sign * gain * k_e * S_expr
     if S_expr is S_EXACT:

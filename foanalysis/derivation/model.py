@@ -104,18 +104,42 @@ def _text(obj):
 
 
 def is_zero(expr):
-    """Exact zero test of a rational (or exp/ff-expanded) expression, without simplify."""
+    """Exact zero test of a rational (or exp/ff-expanded) expression, without simplify.
+
+    Parameters
+    ----------
+    expr : sympy expression
+        The expression tested.
+    """
     return sp.cancel(sp.expand(expr)) == 0
 
 
 def same_equation(a, b, *variables):
-    """True if ``a = 0`` and ``b = 0`` are the same equation: ``a/b`` free of ``variables``."""
+    """True if ``a = 0`` and ``b = 0`` are the same equation: ``a/b`` free of ``variables``.
+
+    Parameters
+    ----------
+    a, b : sympy.Eq or expression
+        The two equations (an expression is read as ``expr = 0``).
+    *variables : sympy.Symbol
+        Symbols the equations may be scaled by (a non-zero factor free of them is allowed).
+    """
     ratio = sp.cancel(sp.together(a / b))
     return ratio != 0 and not (ratio.free_symbols & set(variables))
 
 
 def delay_sum(fn, t, T, start, stop):
-    """``fn(t - start T) + ... + fn(t - stop T)`` written out (finite, since rho(0) = 0)."""
+    """``fn(t - start T) + ... + fn(t - stop T)`` written out (finite, since rho(0) = 0).
+
+    Parameters
+    ----------
+    fn : sympy.Function
+        The delayed function ``c``.
+    t, T : sympy.Symbol
+        Time and sample period.
+    start, stop : int
+        First and last delay index ``n`` of ``sum_n fn(t - n T)``.
+    """
     return sp.Add(*[fn(t - n * T) for n in range(start, stop + 1)])
 
 
@@ -125,6 +149,17 @@ def laplace_image(expr, funcs, t, s, T):
     ``funcs`` maps an undefined function (``c``) to the symbol of its image (``C``):
     ``d^k c/dt^k -> s^k C`` and ``c(t - nT) -> e^{-nTs} C``.  The mapping is the
     differentiation and shift theorems, applied term by term.
+
+    Parameters
+    ----------
+    expr : sympy expression
+        A linear expression in the functions of ``funcs``, their derivatives and delayed copies.
+    funcs : dict
+        ``{function: its Laplace image symbol}``.
+    t, s : sympy.Symbol
+        Time and Laplace variable.
+    T : sympy.Symbol
+        The sample period of the delays ``t - n T``.
     """
     reps = {}
     for d in expr.atoms(sp.Derivative):

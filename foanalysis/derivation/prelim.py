@@ -196,6 +196,11 @@ def admittance_eq9(beta_=beta):
     """Eq. 9: beta/(m_d s^2 + b_d(s+rho)) + (1-beta)/(b_d(s+rho)) (parallel admittances).
 
     Paper: eq. 9
+
+    Parameters
+    ----------
+    beta_ : sympy expression
+        The percentage factor (the symbol ``beta`` by default).
     """
     return beta_ / (m_d * s ** 2 + b_d * (s + rho)) + (1 - beta_) / (b_d * (s + rho))
 
@@ -204,6 +209,11 @@ def admittance_eq10(beta_=beta):
     """Admittance e/e_f of eq. 10 with rho as a constant damping compensation.
 
     Paper: eq. 10
+
+    Parameters
+    ----------
+    beta_ : sympy expression
+        The percentage factor (the symbol ``beta`` by default).
     """
     return 1 / (m_d / beta_ * s ** 2 + b_d / (beta_ * (1 - beta_)) * (s + rho))
 

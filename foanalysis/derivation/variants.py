@@ -29,6 +29,17 @@ def grid_boundary(poly, k_e_values=K_E_VALUES, sigma_max=1.0, n=20001):
     Evaluates the lambdified first-column conditions of ``poly`` (in ``s``) at the Sec. 4.1 values
     over the whole (k_e, sigma) grid at once; ``nan`` where no grid point fails.  This is an
     independent numeric check of each closed-form bound (grid step ``sigma_max/(n-1)``).
+
+    Parameters
+    ----------
+    poly : sympy expression
+        The characteristic polynomial in ``s``, with the Sec. 4.1 values apart from ``sigma`` and ``k_e``.
+    k_e_values : sequence of float
+        Stiffnesses, N/m.
+    sigma_max : float
+        Upper end of the sigma grid.
+    n : int
+        Grid points on ``[0, sigma_max]``.
     """
     res = routh_table(poly, s)
     f = res.evaluator([sigma, beta, T, m_d, b_d, k_e])
@@ -40,7 +51,19 @@ def grid_boundary(poly, k_e_values=K_E_VALUES, sigma_max=1.0, n=20001):
 
 
 def bound_entry(formula, text, poly=None, note=""):
-    """Dict with formula, value at defaults, values for k_e in K_E_VALUES and the 0..0.05 check."""
+    """Dict with formula, value at defaults, values for k_e in K_E_VALUES and the 0..0.05 check.
+
+    Parameters
+    ----------
+    formula : sympy expression or None
+        The bound (None: no bound exists).
+    text : str
+        The formula as text for the report.
+    poly : sympy expression, optional
+        The characteristic polynomial the bound comes from (for the grid check).
+    note : str
+        Remark shown beside the bound.
+    """
     by_k = {f"{kv:g}": _value(formula, kv) for kv in K_E_VALUES} if formula is not None else \
         {f"{kv:g}": 0.0 for kv in K_E_VALUES}
     value = by_k[f"{DEFAULTS['k_e']:g}"]

@@ -72,7 +72,13 @@ class PrintedValue:
         return (lo - self.tol, hi + self.tol)
 
     def accepts(self, measured):
-        """True when ``measured`` lies in :attr:`interval` (False for NaN or None)."""
+        """True when ``measured`` lies in :attr:`interval` (False for NaN or None).
+
+        Parameters
+        ----------
+        measured : float
+            Our number, in the printed value's unit.
+        """
         if measured is None or not math.isfinite(float(measured)):
             return False
         lo, hi = self.interval
@@ -151,7 +157,17 @@ LANDING_SETTLE_S = 1.0  # "not damped": not settled within the 1 s between landi
 
 def verdict_bound_accuracy(approx, exact, rel_tol=BOUND_REL_TOL):
     """An approximate sigma bound against the exact one: ``"holds"`` within ``rel_tol`` and on the safe side
-    (not above it), ``"partly"`` within ``rel_tol`` above it (optimistic), ``"does not hold"`` farther off."""
+    (not above it), ``"partly"`` within ``rel_tol`` above it (optimistic), ``"does not hold"`` farther off.
+
+    Parameters
+    ----------
+    approx : float
+        The approximate bound.
+    exact : float
+        The exact bound.
+    rel_tol : float
+        Relative tolerance of a match.
+    """
     rel = approx / exact - 1.0
     if abs(rel) > rel_tol:
         return "does not hold"
@@ -161,14 +177,30 @@ def verdict_bound_accuracy(approx, exact, rel_tol=BOUND_REL_TOL):
 def verdict_band_coverage(ok_range, band):
     """An approximation judged over a frequency band: ``"holds"`` when the range ``(lo, hi)`` where it is
     within tolerance covers ``band``, ``"partly"`` when it overlaps it, ``"does not hold"`` when it misses it
-    (or is None: nowhere within tolerance)."""
+    (or is None: nowhere within tolerance).
+
+    Parameters
+    ----------
+    ok_range : (float, float) or None
+        Where the approximation is within tolerance, rad/s.
+    band : (float, float)
+        The band it should cover, rad/s.
+    """
     if not ok_range or ok_range[1] < band[0] or ok_range[0] > band[1]:
         return "does not hold"
     return "holds" if ok_range[0] <= band[0] and ok_range[1] >= band[1] else "partly"
 
 
 def verdict_slight_gain(gains, band=SLIGHT_GAIN):
-    """``"holds"`` when every relative gain lies in ``band`` (slight but present), else ``"does not hold"``."""
+    """``"holds"`` when every relative gain lies in ``band`` (slight but present), else ``"does not hold"``.
+
+    Parameters
+    ----------
+    gains : sequence of float
+        Relative improvements measured.
+    band : (float, float)
+        What counts as "slight".
+    """
     return "holds" if all(band[0] <= g <= band[1] for g in gains) else "does not hold"
 
 
@@ -199,7 +231,15 @@ TEXT_ERRATA = [
 # ---------------------------------------------------------------------- formatting
 def fmt(x, digits=3):
     """A number rounded to its meaning: ``digits`` significant digits, no float noise (0.95, not
-    0.9500000000000001); ``"n/a"`` for None/NaN."""
+    0.9500000000000001); ``"n/a"`` for None/NaN.
+
+    Parameters
+    ----------
+    x : float or None
+        The number (None and NaN print as ``n/a``).
+    digits : int
+        Significant digits.
+    """
     if x is None:
         return "n/a"
     if isinstance(x, bool):
@@ -259,14 +299,28 @@ def make_claim(claim, paper, ours, verdict, reason, *, kind="paper", source="", 
 
 def verdict_value(measured, printed):
     """``"holds"`` if ``measured`` is inside the tolerance of ``printed`` (a :class:`PrintedValue`),
-    ``"inconclusive"`` if it is None/NaN (no measurement), else ``"does not hold"``."""
+    ``"inconclusive"`` if it is None/NaN (no measurement), else ``"does not hold"``.
+
+    Parameters
+    ----------
+    measured : float
+        Our number.
+    printed : PrintedValue
+        The paper's number with its tolerance.
+    """
     if measured is None or not math.isfinite(float(measured)):
         return "inconclusive"
     return "holds" if printed.accepts(measured) else "does not hold"
 
 
 def verdict_all(flags):
-    """``"holds"`` if every flag is true, ``"does not hold"`` if none is, ``"partly"`` otherwise."""
+    """``"holds"`` if every flag is true, ``"does not hold"`` if none is, ``"partly"`` otherwise.
+
+    Parameters
+    ----------
+    flags : iterable of bool
+        One per condition.
+    """
     flags = [bool(f) for f in flags]
     if not flags:
         raise ValueError("flags must not be empty")
@@ -274,7 +328,15 @@ def verdict_all(flags):
 
 
 def verdict_fraction(n_ok, n):
-    """``"holds"`` for ``n_ok == n``, ``"does not hold"`` for 0, ``"partly"`` in between."""
+    """``"holds"`` for ``n_ok == n``, ``"does not hold"`` for 0, ``"partly"`` in between.
+
+    Parameters
+    ----------
+    n_ok : int
+        Cases where the claim holds.
+    n : int
+        Cases checked.
+    """
     if n <= 0 or not 0 <= n_ok <= n:
         raise ValueError(f"need 0 <= n_ok <= n and n > 0, got n_ok={n_ok}, n={n}")
     return "holds" if n_ok == n else ("does not hold" if n_ok == 0 else "partly")
@@ -313,6 +375,17 @@ def verdict_param_interval(values, measured, printed, name, unit):
     ``measured`` is sampled at increasing ``values`` of the parameter; the accepted interval of
     ``printed`` is crossed by linear interpolation between the samples.
 
+    Parameters
+    ----------
+    values : sequence of float
+        The parameter values tried.
+    measured : sequence of float
+        Our number at each value.
+    printed : PrintedValue
+        The paper's number.
+    name, unit : str
+        The parameter's name and unit (for the reason).
+
     Returns
     -------
     (str, str or None, tuple or None)
@@ -349,6 +422,13 @@ def verdict_ranking(groups, values):
     Each adjacent pair of groups is in order when the smallest value of the higher group exceeds
     the largest of the lower one.  Returns ``(verdict, n_ordered, n_pairs)``:
     holds / partly / does not hold by :func:`verdict_fraction`.
+
+    Parameters
+    ----------
+    groups : sequence of sequence of str
+        The printed ranking, ties grouped.
+    values : dict
+        ``{name: our number}``.
     """
     pairs = list(zip(groups, groups[1:]))
     ok = sum(min(values[a] for a in g1) > max(values[b] for b in g2) for g1, g2 in pairs)
@@ -360,6 +440,15 @@ def verdict_monotonic(sequences, increasing=True, tol=0.0):
 
     ``sequences`` is ``label -> list of values`` ordered along the parameter.  Returns
     ``(verdict, failing_labels)`` with the verdict of :func:`verdict_all` over the sequences.
+
+    Parameters
+    ----------
+    sequences : iterable of sequence of float
+        Each one should be monotonic.
+    increasing : bool
+        Increasing (default) or decreasing.
+    tol : float
+        Step against the direction still accepted.
     """
     bad = []
     for label, seq in sequences.items():
@@ -370,7 +459,13 @@ def verdict_monotonic(sequences, increasing=True, tol=0.0):
 
 
 def count_verdicts(claims):
-    """``{kind: {verdict: n}}`` over the claims, every kind and verdict present (stable order)."""
+    """``{kind: {verdict: n}}`` over the claims, every kind and verdict present (stable order).
+
+    Parameters
+    ----------
+    claims : list of dict
+        Claims from :func:`make_claim`.
+    """
     out = {k: {v: 0 for v in VERDICTS} for k in KINDS}
     for c in claims:
         out[c.get("kind", "paper")][c["verdict"]] += 1
@@ -385,6 +480,15 @@ def eq4_steady_error(k_d, k_e, f_d=F_D_N):
     ``|e_fss| = k_d f_d / (k_d + k_e)`` (N).
 
     Paper: eq. 4
+
+    Parameters
+    ----------
+    k_d : float
+        Desired stiffness in N/m, >= 0.
+    k_e : float
+        Environment stiffness in N/m, > 0.
+    f_d : float
+        Desired force in N.
     """
     return k_d * f_d / (k_d + k_e)
 
@@ -393,6 +497,15 @@ def eq4_k_d_for_error(error, k_e, f_d=F_D_N):
     """The ``k_d`` (N/m) for which eq. 4 gives the steady error ``error`` (N): ``e k_e / (f_d - e)``.
 
     Paper: eq. 4
+
+    Parameters
+    ----------
+    error : float
+        The steady error in N.
+    k_e : float
+        Environment stiffness in N/m, > 0.
+    f_d : float
+        Desired force in N.
     """
     return error * k_e / (f_d - error)
 
@@ -402,6 +515,11 @@ def fig11_pd_peak_verdict(walking_step_peak_mean_N):
     stance peak (one per stance and leg) with the tolerance of :data:`FIG11_PD`.
 
     Paper: Fig. 11
+
+    Parameters
+    ----------
+    walking_step_peak_mean_N : float
+        Mean of the per-step walking peak forces under joint PD, N.
     """
     return verdict_value(walking_step_peak_mean_N, FIG11_PD)
 
@@ -410,6 +528,11 @@ def fig11_fo_peak_verdict(walking_peak_N):
     """Fig. 11: "all peak forces remain below 50 N" under FO impedance (the largest walking peak).
 
     Paper: Fig. 11
+
+    Parameters
+    ----------
+    walking_peak_N : float
+        Largest walking peak force under FO impedance, N.
     """
     if walking_peak_N is None or not math.isfinite(float(walking_peak_N)):
         return "inconclusive"

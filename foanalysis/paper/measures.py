@@ -59,6 +59,15 @@ def contact_phase_margin(alphas, m_d=1.0, b_d=44.0, k_e=8000.0, omega=None):
 def ordering_ranges(omega, alphas, curves):
     """Where curves ``curves[i](omega)`` are ordered by ``alphas[i]``.
 
+    Parameters
+    ----------
+    omega : ndarray
+        Frequencies in rad/s, increasing.
+    alphas : sequence of float
+        The orders, one curve each.
+    curves : ndarray, shape (len(alphas), len(omega))
+        The values compared across orders.
+
     Returns
     -------
     dict
@@ -91,6 +100,17 @@ def phase_approach(alpha, omega_top, m_d=1.0, b_d=44.0, within_deg=5.0):
 
     ``Y = 1/(m_d (jw)^alpha + b_d jw)`` tends to ``-90 alpha`` deg only where
     ``m_d w^alpha >> b_d w``, i.e. far above ``(b_d/m_d)^(1/(alpha-1))``.
+
+    Parameters
+    ----------
+    alpha : float
+        FO order.
+    omega_top : float
+        Top of the plotted range, rad/s.
+    m_d, b_d : float
+        Desired mass and damping.
+    within_deg : float
+        How near ``-90 alpha`` deg counts as there.
 
     Returns
     -------
@@ -126,6 +146,15 @@ def w_plane_explanation(sigma, beta=0.3, T=0.004, m_d=1.0, b_d=44.0, k_e=8000.0)
     region that contains the left half-plane and more.  Between the two bounds a root has
     ``Re w > 0`` and ``|1 - wT| > 1``: unstable by Routh, stable as a sampled loop.
 
+    Parameters
+    ----------
+    sigma : float
+        Update rate.
+    beta : float
+        ``alpha - 1``, in (0, 1).
+    T, m_d, b_d, k_e : float
+        Sample period (s), desired mass, damping, environment stiffness (N/m).
+
     Returns
     -------
     dict
@@ -145,6 +174,11 @@ def laurent_S(order=2):
     ``x^-1, x^0, x^1, ...`` as exact strings, and the paper's ``(1 - x)/x`` coefficients ``[1, -1]``.
 
     Paper: eq. 17
+
+    Parameters
+    ----------
+    order : int
+        Terms of the Laurent series of ``1/(e^x - 1)`` kept.
     """
     import sympy as sp
 
@@ -165,6 +199,13 @@ def exact_bound_by_law(beta=0.3, T=0.004, m_d=1.0, b_d=44.0, k_e=8000.0):
 
     Paper: eq. 11, eq. 20
 
+    Parameters
+    ----------
+    beta : float
+        ``alpha - 1``, in (0, 1).
+    T, m_d, b_d, k_e : float
+        Sample period (s), desired mass, damping, environment stiffness (N/m).
+
     Returns
     -------
     dict
@@ -183,6 +224,17 @@ def eq8_identity_error(omega, m_d=1.0, b_d=44.0, alpha=1.3, rho=0.0):
     uses the principal branch ``(jw)^alpha = exp(alpha log(jw))`` computed by numpy's complex power.
 
     Paper: eq. 8
+
+    Parameters
+    ----------
+    omega : array_like
+        Frequencies in rad/s, > 0.
+    m_d, b_d : float
+        Desired mass and damping.
+    alpha : float
+        FO order.
+    rho : float
+        Damping compensation.
     """
     w = np.asarray(omega, dtype=float)
     ref = m_d * (1j * w) ** alpha + b_d * (1j * w + rho)
