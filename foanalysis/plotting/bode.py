@@ -157,6 +157,13 @@ def plot_effective_parameters(data, fig=None):
     (rows per alpha), as built by the report from :mod:`foanalysis.impedance`.
 
     Paper: eq. 8
+
+    Parameters
+    ----------
+    data : dict
+        ``{"omega", "alpha", "mass", "damping", "paper_mass"}`` as above.
+    fig : matplotlib.figure.Figure, optional
+        Drawn into; a new Figure is made when omitted.
     """
     from matplotlib.figure import Figure
 

@@ -63,6 +63,8 @@ def plot_contact_force(result, ax=None, window=None, runs=None, by="controller",
         Run indices (default: all).
     by : {"controller", "alpha"}
         Legend text.
+    title : str, optional
+        Axes title.
 
     Returns
     -------
@@ -80,7 +82,23 @@ def plot_contact_force(result, ax=None, window=None, runs=None, by="controller",
 
 
 def plot_force_error(result, ax=None, window=None, runs=None, by="controller", title=None):
-    """Force tracking error ``f_e - f_d`` in a window (Fig. 8 style: the steady state)."""
+    """Force tracking error ``f_e - f_d`` in a window (Fig. 8 style: the steady state).
+
+    Parameters
+    ----------
+    result : ContactResult
+        The runs.
+    ax : matplotlib.axes.Axes, optional
+        Drawn into; a new Figure is made when omitted.
+    window : (float, float), optional
+        Time window in s (default: the last 2 s).
+    runs : sequence of int, optional
+        Run indices (default: all).
+    by : {"controller", "alpha"}
+        Legend text.
+    title : str, optional
+        Axes title.
+    """
     fig, (ax,) = _new_axes(ax)
     t = result.t
     if window is None:
@@ -97,6 +115,13 @@ def plot_fig7(result, window=(0.0, 1.5)):
     """Fig. 7 analogue: contact force of every controller over the contact transient ``window``.
 
     Paper: Fig. 7
+
+    Parameters
+    ----------
+    result : ContactResult
+        From :func:`~foanalysis.simulation.compare_controllers`.
+    window : (float, float)
+        The contact transient, s.
     """
     fig, (ax,) = _new_axes(None, figsize=(8.0, 4.6))
     plot_contact_force(result, ax=ax, window=window,
@@ -126,6 +151,13 @@ def plot_fig8(result, window):
     so that errors of a few millinewtons are not hidden under offsets of a newton.
 
     Paper: Fig. 8
+
+    Parameters
+    ----------
+    result : ContactResult
+        From :func:`~foanalysis.simulation.compare_controllers`.
+    window : (float, float)
+        The steady-state window, s.
     """
     from matplotlib.figure import Figure
 
@@ -161,6 +193,13 @@ def plot_fig3(results, inset=None):
     claim of Fig. 3 lives) beside every row.
 
     Paper: Fig. 3
+
+    Parameters
+    ----------
+    results : dict
+        ``{"step", "slope", "sine"}`` -> ContactResult, from :func:`~foanalysis.simulation.fig3_scenario`.
+    inset : (float, float), optional
+        Time window of the zoom panels, s.
     """
     from matplotlib.figure import Figure
 
@@ -192,6 +231,11 @@ def plot_fig9(results):
     stiffness profile (columns), force against f_d, stiffness k_e on a twin axis.
 
     Paper: Fig. 9
+
+    Parameters
+    ----------
+    results : dict
+        ``{"step", "ramp"}`` -> ContactResult, from :func:`~foanalysis.simulation.fig9_scenario`.
     """
     from matplotlib.figure import Figure
 
@@ -229,6 +273,15 @@ def plot_sweep(sweep, ax=None, title=None):
     diverged (and were stopped) are marked with a cross; unstable runs whose growth rate could not be
     measured (contact lost before the envelope could be fitted) are drawn as triangles on the upper
     edge of the axes.
+
+    Parameters
+    ----------
+    sweep : SweepResult
+        From :func:`~foanalysis.simulation.sweep_stability`.
+    ax : matplotlib.axes.Axes, optional
+        Drawn into; a new Figure is made when omitted.
+    title : str, optional
+        Axes title.
     """
     fig, (ax,) = _new_axes(ax, figsize=(8.0, 4.6))
     v = np.asarray(sweep.values)

@@ -33,7 +33,15 @@ def _is_log(v):
 
 
 def plot_study_map(m, ax=None):
-    """Draw a :class:`~foanalysis.studies.StudyMap` as a colour map (axes log where the grid is)."""
+    """Draw a :class:`~foanalysis.studies.StudyMap` as a colour map (axes log where the grid is).
+
+    Parameters
+    ----------
+    m : StudyMap
+        From :func:`~foanalysis.studies.summary.stability_map`.
+    ax : matplotlib.axes.Axes, optional
+        Drawn into; a new Figure is made when omitted.
+    """
     fig, ax = _fig_ax(ax)
     xl, yl = _is_log(m.x), _is_log(m.y)
     xe = np.exp(_edges(np.log(m.x))) if xl else _edges(m.x)
@@ -57,7 +65,15 @@ def plot_study_map(m, ax=None):
 
 
 def plot_study_histogram(h, ax=None):
-    """Draw a :class:`~foanalysis.studies.StudyHistogram` (bars over its edges)."""
+    """Draw a :class:`~foanalysis.studies.StudyHistogram` (bars over its edges).
+
+    Parameters
+    ----------
+    h : StudyHistogram
+        From :func:`~foanalysis.studies.summary.histogram`.
+    ax : matplotlib.axes.Axes, optional
+        Drawn into; a new Figure is made when omitted.
+    """
     fig, ax = _fig_ax(ax)
     ax.stairs(h.counts, h.edges, fill=True, alpha=0.7)
     ax.set_xlabel(h.var)

@@ -17,6 +17,13 @@ _APPROX_STYLE = {"oustaloup": dict(ls="--", color="C1", label="Oustaloup"),
 def plot_system_bode(bode, fig=None):
     """Magnitude and continuous phase of a :class:`~foanalysis.analysis.bode.SystemBode`.
 
+    Parameters
+    ----------
+    bode : SystemBode
+        From :func:`~foanalysis.analysis.bode.system_bode`.
+    fig : matplotlib.figure.Figure, optional
+        Drawn into; a new Figure is made when omitted.
+
     Returns
     -------
     matplotlib.figure.Figure
@@ -46,7 +53,15 @@ def plot_system_bode(bode, fig=None):
 
 def plot_nyquist(nyq, ax=None):
     """Nyquist curve of a :class:`~foanalysis.analysis.bode.NyquistResponse`: ``w > 0`` solid,
-    ``w < 0`` (the conjugate) dashed, the critical point -1 marked."""
+    ``w < 0`` (the conjugate) dashed, the critical point -1 marked.
+
+    Parameters
+    ----------
+    nyq : NyquistResponse
+        From :func:`~foanalysis.analysis.bode.nyquist_response`.
+    ax : matplotlib.axes.Axes, optional
+        Drawn into; a new Figure is made when omitted.
+    """
     from matplotlib.figure import Figure
 
     fig = None

@@ -32,7 +32,21 @@ __all__ = ["Param", "Output", "Analysis", "ANALYSES", "get_analysis", "register_
 
 @dataclass(frozen=True)
 class Param:
-    """A numeric parameter of an analysis: default and allowed interval."""
+    """A numeric parameter of an analysis: default and allowed interval.
+
+    Attributes
+    ----------
+    name : str
+        As written in a study description.
+    default : float
+        Value when the study neither fixes, sweeps nor samples it.
+    lo, hi : float
+        The allowed interval's ends.
+    lo_open, hi_open : bool
+        Open (default) or closed ends.
+    doc : str
+        One line for ``foanalysis study`` help and the errors.
+    """
 
     name: str
     default: float
@@ -47,7 +61,15 @@ class Param:
         return f"{'(' if self.lo_open else '['}{self.lo:g}, {self.hi:g}{')' if self.hi_open else ']'}"
 
     def check(self, values, where):
-        """Raise ParameterError naming the parameter, the first bad value and the range."""
+        """Raise ParameterError naming the parameter, the first bad value and the range.
+
+        Parameters
+        ----------
+        values : array_like
+            Values of the parameter.
+        where : str
+            Where they come from, for the message (e.g. ``"[grid]"``).
+        """
         arr = np.asarray(values, dtype=float)
         bad = ~np.isfinite(arr)
         bad |= (arr <= self.lo) if self.lo_open else (arr < self.lo)
@@ -60,7 +82,19 @@ class Param:
 
 @dataclass(frozen=True)
 class Output:
-    """An output of an analysis; ``worse`` says which direction is the worst case."""
+    """An output of an analysis; ``worse`` says which direction is the worst case.
+
+    Attributes
+    ----------
+    name : str
+        Variable name in the dataset.
+    worse : {"max", "min", ""}
+        Direction of the worst case ("" for none, e.g. a flag).
+    doc : str
+        One line of description.
+    flag : bool
+        A 0/1 output (summarised as a fraction).
+    """
 
     name: str
     worse: str = "max"  # "max", "min" or "" (no worst case, e.g. a flag)
@@ -75,7 +109,31 @@ class Analysis:
     ``compute(options, columns) -> {output: ndarray (B,)}``; ``cost(options) -> (s_per_point,
     s_per_chunk, bytes_per_point)`` is the estimate checked before a study starts (a rough
     model of this machine, not a promise); ``chunk_points`` the batch size that amortises the
-    kernel's fixed cost."""
+    kernel's fixed cost.
+
+    Attributes
+    ----------
+    name : str
+        The ``analysis = ...`` of a study description.
+    doc : str
+        One line of description.
+    params : dict
+        ``{name: Param}``: the numeric parameters that may be fixed, swept or sampled.
+    options : dict
+        ``{name: (default, check)}``: non-numeric options and their validators (or None).
+    outputs : dict
+        ``{name: Output}``.
+    compute : callable
+        The batched kernel ``compute(options, columns)``.
+    cost : callable
+        The cost model ``cost(options)``.
+    chunk_points : int
+        Default points per chunk.
+    batched : bool
+        The kernel takes a whole chunk at once (else one point per call).
+    default_outputs : tuple of str
+        Outputs kept when the study lists none (empty: all).
+    """
 
     name: str
     doc: str
@@ -89,6 +147,15 @@ class Analysis:
     default_outputs: tuple = field(default=())
 
     def check_option(self, name, value):
+        """The checked value of option ``name`` (ParameterError listing the options when unknown).
+
+        Parameters
+        ----------
+        name : str
+            An option of the analysis.
+        value : object
+            Its value.
+        """
         if name not in self.options:
             raise ParameterError(f"{name} is not an option of the {self.name} analysis; options: "
                                  f"{', '.join(self.options) or 'none'}")
@@ -309,7 +376,13 @@ ANALYSES = {a.name: a for a in (_STABILITY, _CONTACT, _MARGINS)}
 
 
 def get_analysis(name):
-    """The :class:`Analysis` called ``name``; ParameterError listing the known ones otherwise."""
+    """The :class:`Analysis` called ``name``; ParameterError listing the known ones otherwise.
+
+    Parameters
+    ----------
+    name : str
+        ``"stability"``, ``"contact"``, ``"margins"`` or a registered one.
+    """
     if name not in ANALYSES:
         raise ParameterError(f"analysis must be one of {', '.join(ANALYSES)}, got {name!r}")
     return ANALYSES[name]
@@ -317,6 +390,12 @@ def get_analysis(name):
 
 def register_analysis(analysis):
     """Add (or replace) an analysis; returns it.  Workers of a distributed cluster must import
-    the module that registers it (built-ins are always there)."""
+    the module that registers it (built-ins are always there).
+
+    Parameters
+    ----------
+    analysis : Analysis
+        The analysis, registered under its ``name``.
+    """
     ANALYSES[analysis.name] = analysis
     return analysis

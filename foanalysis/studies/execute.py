@@ -37,7 +37,33 @@ class StudyError(FOAnalysisError):
 
 @dataclass
 class RunResult:
-    """What one ``run_study`` call did."""
+    """What one ``run_study`` call did.
+
+    Attributes
+    ----------
+    folder : str
+        The study folder.
+    points : int
+        Points of the whole study.
+    chunks : int
+        Chunks of the whole study.
+    chunk_shape : tuple of int
+        Shape of a (full) chunk.
+    computed : list of int
+        Chunk ids computed by this call.
+    skipped : int
+        Chunks already done (resume).
+    failed : dict
+        ``{chunk id: error text}``.
+    retried : int
+        Chunk re-runs after a failure.
+    estimate : dict
+        The time and memory estimate checked before the start.
+    seconds : float
+        Wall time of this call.
+    scheduler : str
+        Where the chunks ran.
+    """
 
     folder: str
     points: int
@@ -58,7 +84,15 @@ class RunResult:
 
 # ------------------------------------------------------------------ chunks
 def plan_chunks(shape, target):
-    """Chunk shape for ``shape`` with at most ``target`` points: trailing dims whole first."""
+    """Chunk shape for ``shape`` with at most ``target`` points: trailing dims whole first.
+
+    Parameters
+    ----------
+    shape : tuple of int
+        The study's shape.
+    target : int
+        Points per chunk at most.
+    """
     target = max(1, int(target))
     cs = [1] * len(shape)
     prod = 1
@@ -92,7 +126,17 @@ def default_chunk_points(study, workers):
 
 
 def estimate(study, workers, chunk_points):
-    """Time (s) and memory (bytes) estimates of a study, from the analysis' cost model."""
+    """Time (s) and memory (bytes) estimates of a study, from the analysis' cost model.
+
+    Parameters
+    ----------
+    study : Study
+        The study.
+    workers : int
+        Workers the time is divided over.
+    chunk_points : int
+        Points per chunk.
+    """
     an = get_analysis(study.analysis)
     per_point, per_chunk, bytes_pp = an.cost(study.options)
     n_chunks = math.ceil(study.points / chunk_points)
@@ -138,7 +182,19 @@ def _check_estimate(study, est):
 def compute_chunk(analysis, options, columns, outputs):
     """One chunk: one call of the analysis' batched kernel; returns ``{output: ndarray}``.
 
-    A module-level function so that dask workers import it by name."""
+    A module-level function so that dask workers import it by name.
+
+    Parameters
+    ----------
+    analysis : str
+        The analysis' name.
+    options : dict
+        Its options.
+    columns : dict
+        ``{parameter: ndarray (B,)}`` of the chunk's points.
+    outputs : sequence of str
+        The outputs kept.
+    """
     import warnings
 
     an = get_analysis(analysis)
@@ -250,6 +306,8 @@ def run_study(study, out, scheduler=None, client=None, progress=True, stop_after
         Workers assumed by the estimate (default: those of the scheduler; cores for "serial").
     timeout : float
         Seconds to wait for a remote scheduler.
+    version : str, optional
+        Package version written into the record (default: ``foanalysis.__version__``).
 
     Returns
     -------

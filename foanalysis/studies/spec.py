@@ -137,7 +137,39 @@ def _draw(rng, dist, n):
 
 @dataclass
 class Study:
-    """A validated study (module docstring); build with :meth:`from_dict` or :func:`load_study`."""
+    """A validated study (module docstring); build with :meth:`from_dict` or :func:`load_study`.
+
+    Attributes
+    ----------
+    analysis : str
+        The analysis' name.
+    name : str
+        The study's name.
+    fixed : dict
+        Numeric parameters held constant.
+    options : dict
+        Analysis options (strings, ``t_end``, ...).
+    grid : dict
+        ``{name: ndarray}``: the swept values, one dimension each, in file order.
+    grid_spec : dict
+        ``{name: spec}``: the grid as written.
+    sample : dict
+        ``{name: distribution}``: the sampled parameters.
+    samples : int
+        Monte-Carlo sample count.
+    seed : int
+        Seed of the sampled parameters.
+    outputs : tuple of str
+        Outputs kept.
+    chunk_points : int or None
+        Points per chunk (None: chosen from the cost model).
+    retries : int
+        Re-runs of a failing chunk before it is reported.
+    max_hours : float
+        Refuse when the time estimate exceeds it.
+    max_memory_gb : float or None
+        Refuse above it (None: what the machine has free).
+    """
 
     analysis: str
     name: str = ""
@@ -251,7 +283,13 @@ class Study:
         return out
 
     def columns(self, block):
-        """Parameter columns (1-D, C order of the block) for the index block ``block`` (tuple of slices)."""
+        """Parameter columns (1-D, C order of the block) for the index block ``block`` (tuple of slices).
+
+        Parameters
+        ----------
+        block : tuple of slice
+            An index block of the study's shape.
+        """
         an = get_analysis(self.analysis)
         shape = tuple(s.stop - s.start for s in block)
         n = int(np.prod(shape, dtype=np.int64)) if shape else 1
@@ -296,6 +334,11 @@ class Study:
 
 def load_study(path):
     """Read and validate a study TOML file.
+
+    Parameters
+    ----------
+    path : str
+        A ``.toml`` study description.
 
     Raises
     ------

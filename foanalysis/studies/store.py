@@ -36,7 +36,13 @@ def _path(folder):
 
 
 def read_record(folder):
-    """The record of an existing study folder (dict) or None when there is none."""
+    """The record of an existing study folder (dict) or None when there is none.
+
+    Parameters
+    ----------
+    folder : str
+        A folder that may hold a study.
+    """
     p = os.path.join(folder, "study.json")
     if not os.path.exists(p) or not os.path.exists(_path(folder)):
         return None
@@ -45,7 +51,21 @@ def read_record(folder):
 
 
 def create_store(folder, study, cshape, n_chunks, record):
-    """Write the skeleton (coordinates, empty chunked outputs, attributes); no output data."""
+    """Write the skeleton (coordinates, empty chunked outputs, attributes); no output data.
+
+    Parameters
+    ----------
+    folder : str
+        The study folder (created).
+    study : Study
+        The study.
+    cshape : tuple of int
+        Chunk shape.
+    n_chunks : int
+        Number of chunks.
+    record : dict
+        The ``study.json`` record.
+    """
     import dask.array as da
     import xarray as xr
 
@@ -86,11 +106,32 @@ class Writer:
 
 
 def write_chunk(folder, cid, block, results, outputs):
+    """Write one chunk's outputs, then mark it done (:class:`Writer`).
+
+    Parameters
+    ----------
+    folder : str
+        A study folder written by :func:`~foanalysis.studies.run_study`.
+    cid : int
+        Chunk id.
+    block : tuple of slice
+        Its index block.
+    results : dict
+        ``{output: values}`` of the chunk.
+    outputs : sequence of str
+        The outputs written.
+    """
     Writer(folder).write(cid, block, results, outputs)
 
 
 def done_chunks(folder):
-    """Boolean array: which chunks are written."""
+    """Boolean array: which chunks are written.
+
+    Parameters
+    ----------
+    folder : str
+        A study folder written by :func:`~foanalysis.studies.run_study`.
+    """
     import zarr
 
     return np.asarray(zarr.open_group(_path(folder), mode="r")["chunk_done"][:]) == 1
@@ -98,6 +139,11 @@ def done_chunks(folder):
 
 def open_results(folder):
     """The study's dataset (lazy, dask-backed), with coordinates and attributes.
+
+    Parameters
+    ----------
+    folder : str
+        A study folder written by :func:`~foanalysis.studies.run_study`.
 
     Raises
     ------
@@ -113,6 +159,15 @@ def open_results(folder):
 
 
 def write_failed(folder, failed):
+    """Record the failed chunks in ``failed.json`` (removed when none failed).
+
+    Parameters
+    ----------
+    folder : str
+        A study folder written by :func:`~foanalysis.studies.run_study`.
+    failed : dict
+        ``{chunk id: error text}``.
+    """
     p = os.path.join(folder, "failed.json")
     if failed:
         with open(p, "w") as f:
@@ -122,6 +177,13 @@ def write_failed(folder, failed):
 
 
 def read_failed(folder):
+    """``{chunk id: error text}`` of the chunks that failed (empty when none).
+
+    Parameters
+    ----------
+    folder : str
+        A study folder written by :func:`~foanalysis.studies.run_study`.
+    """
     p = os.path.join(folder, "failed.json")
     if not os.path.exists(p):
         return {}

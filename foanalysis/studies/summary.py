@@ -20,7 +20,15 @@ REDUCTIONS = ("mean", "min", "max")
 
 
 def completed_mask(folder, ds=None):
-    """Boolean array over the study's shape: the points of finished chunks."""
+    """Boolean array over the study's shape: the points of finished chunks.
+
+    Parameters
+    ----------
+    folder : str
+        A study folder written by :func:`~foanalysis.studies.run_study`.
+    ds : xarray.Dataset, optional
+        Not used (the record and the chunk marks decide); kept for callers.
+    """
     rec = store.read_record(folder)
     shape = tuple(rec["shape"])
     done = store.done_chunks(folder)
@@ -73,6 +81,13 @@ def summarize(folder, sample_bins=4):
     value, and per quantile bin of a sampled parameter: ``stable_fraction`` and each metric's
     ``worst``, ``mean`` and ``p95``/``p05`` on the worse side), ``foanalysis_version``, ``seed``,
     ``fingerprint``.
+
+    Parameters
+    ----------
+    folder : str
+        A study folder written by :func:`~foanalysis.studies.run_study`.
+    sample_bins : int
+        Bins per sampled parameter of ``per_parameter``.
     """
     ds = store.open_results(folder)
     rec = store.read_record(folder)
@@ -137,7 +152,23 @@ def summarize(folder, sample_bins=4):
 
 @dataclass
 class StudyMap:
-    """``values[j, i]`` of ``var`` at ``(x[i], y[j])`` reduced over the other dims by ``reduce``."""
+    """``values[j, i]`` of ``var`` at ``(x[i], y[j])`` reduced over the other dims by ``reduce``.
+
+    Attributes
+    ----------
+    x_name, y_name : str
+        The two grid parameters.
+    x, y : ndarray
+        Their values.
+    values : ndarray, shape (len(y), len(x))
+        The reduced output (NaN where no point is finished).
+    var : str
+        The output mapped.
+    reduce : {"mean", "min", "max"}
+        The reduction over the other dimensions.
+    reduced_over : tuple of str
+        Those dimensions.
+    """
 
     x_name: str
     y_name: str
@@ -156,6 +187,17 @@ def stability_map(folder, x, y, var="stable", reduce="mean"):
 
     With ``var="stable"`` and ``reduce="mean"`` it is the stable fraction; ``"min"`` is "stable
     for every value of the others", ``"max"`` "stable for some".
+
+    Parameters
+    ----------
+    folder : str
+        A study folder written by :func:`~foanalysis.studies.run_study`.
+    x, y : str
+        Two different grid parameters.
+    var : str
+        An output (default ``stable``).
+    reduce : {"mean", "min", "max"}
+        How the other dimensions are reduced.
 
     Raises
     ------
@@ -187,7 +229,19 @@ def stability_map(folder, x, y, var="stable", reduce="mean"):
 
 @dataclass
 class StudyHistogram:
-    """Counts of ``var`` over the finished points (finite values), bin ``edges``; ``nan`` not counted."""
+    """Counts of ``var`` over the finished points (finite values), bin ``edges``; ``nan`` not counted.
+
+    Attributes
+    ----------
+    var : str
+        The output.
+    edges : ndarray
+        Bin edges.
+    counts : ndarray of int
+        Points per bin.
+    nan : int
+        Finished points whose value is not finite.
+    """
 
     var: str
     edges: np.ndarray
@@ -198,7 +252,17 @@ class StudyHistogram:
 
 
 def histogram(folder, var, bins=30):
-    """Histogram of an output over the finished points."""
+    """Histogram of an output over the finished points.
+
+    Parameters
+    ----------
+    folder : str
+        A study folder written by :func:`~foanalysis.studies.run_study`.
+    var : str
+        One of the study's outputs.
+    bins : int
+        Number of bins.
+    """
     ds = store.open_results(folder)
     rec = store.read_record(folder)
     if var not in rec["description"]["outputs"]:
