@@ -110,6 +110,11 @@ class FOPoly:
     def from_terms(cls, pairs):
         """Build from ``(order, coefficient)`` pairs; merges like orders and drops zeros.
 
+        Parameters
+        ----------
+        pairs : iterable of (order, coefficient)
+            Orders exact (:func:`exact_order`), coefficients finite reals.
+
         Raises
         ------
         ParameterError

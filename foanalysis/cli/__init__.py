@@ -108,6 +108,11 @@ def main(argv=None):
     Exit codes: 0 success, 2 a user error (one line on stderr: ours, with the parameter, the value
     and the allowed range), 130 interrupted (Ctrl-C, one line "interrupted"; 143 for SIGTERM),
     1 an internal error (its traceback and a line asking to report it).
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments (default ``sys.argv[1:]``).
     """
     _reopen_closed_streams()
     previous = _install_sigterm()

@@ -7,6 +7,13 @@ __all__ = ["register", "run", "save_figure", "check_out"]
 
 
 def register(sub):
+    """Add the ``bode`` subcommand and its options to ``sub``.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The subcommand parsers of the ``foanalysis`` parser.
+    """
     p = sub.add_parser(
         "bode",
         help="exact FO frequency response against its approximations, with error table and figure",
@@ -64,13 +71,26 @@ def _num(v, spec):
 
 
 def check_out(path):
-    """Fail before any work on an output path that cannot be written (one line, exit 2)."""
+    """Fail before any work on an output path that cannot be written (one line, exit 2).
+
+    Parameters
+    ----------
+    path : str
+        The ``--out`` file.
+    """
     from .common import check_output_path
 
     check_output_path("out", path, (".png", ".svg", ".pdf"))
 
 
 def run(args):
+    """Run ``foanalysis bode`` with the parsed ``args``; return the exit code.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+    """
     import numpy as np
 
     from ..errors import ParameterError

@@ -8,7 +8,13 @@ __all__ = ["emit_json", "info", "save_figure", "parse_float_list", "add_impedanc
 
 
 def to_jsonable(obj):
-    """Convert numpy arrays/scalars (and NaN/inf -> None) into plain JSON values."""
+    """Convert numpy arrays/scalars (and NaN/inf -> None) into plain JSON values.
+
+    Parameters
+    ----------
+    obj : object
+        Dicts, lists, tuples, numpy arrays and scalars, floats, strings, None (nested).
+    """
     try:
         import numpy as np
     except ImportError:  # pragma: no cover
@@ -32,13 +38,27 @@ def to_jsonable(obj):
 
 
 def emit_json(obj):
-    """Print ``obj`` as the one JSON document on stdout."""
+    """Print ``obj`` as the one JSON document on stdout.
+
+    Parameters
+    ----------
+    obj : object
+        Anything :func:`to_jsonable` takes.
+    """
     json.dump(to_jsonable(obj), sys.stdout, allow_nan=False)
     sys.stdout.write("\n")
 
 
 def save_figure(fig, path):
-    """Write ``fig`` to ``path`` (checked before the work by :func:`check_output_path`); one line on failure."""
+    """Write ``fig`` to ``path`` (checked before the work by :func:`check_output_path`); one line on failure.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure.
+    path : str
+        A ``.png``, ``.svg`` or ``.pdf`` file.
+    """
     from ..errors import ParameterError
 
     try:
@@ -49,12 +69,26 @@ def save_figure(fig, path):
 
 
 def info(msg):
-    """Print a progress/table line on stderr (stdout is reserved for --json)."""
+    """Print a progress/table line on stderr (stdout is reserved for --json).
+
+    Parameters
+    ----------
+    msg : str
+        One line.
+    """
     sys.stderr.write(f"{msg}\n")
 
 
 def parse_float_list(name, text):
-    """Parse ``"1.1,1.3"`` into floats; raise ParseError naming ``name`` on failure."""
+    """Parse ``"1.1,1.3"`` into floats; raise ParseError naming ``name`` on failure.
+
+    Parameters
+    ----------
+    name : str
+        The option's name, for the message.
+    text : str
+        Comma-separated numbers.
+    """
     from ..errors import ParseError, check_real
 
     items = [t for t in str(text).replace(" ", "").split(",") if t]
@@ -71,14 +105,32 @@ def parse_float_list(name, text):
 
 
 def add_impedance_options(parser, defaults=None):
-    """Add --m-d, --b-d options (paper Sec. 4.1 defaults)."""
+    """Add --m-d, --b-d options (paper Sec. 4.1 defaults).
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The subcommand's parser.
+    defaults : dict, optional
+        Not used (the paper's values are the defaults); kept for callers.
+    """
     parser.add_argument("--m-d", type=float, default=1.0, help="desired mass m_d (default 1)")
     parser.add_argument("--b-d", type=float, default=44.0, help="desired damping b_d in N s/m (default 44)")
 
 
 def check_output_path(name, path, suffixes):
     """Raise ParameterError unless ``path`` ends in one of ``suffixes`` and its folder exists and is
-    writable (checked before any work, so an error stays one line and costs nothing)."""
+    writable (checked before any work, so an error stays one line and costs nothing).
+
+    Parameters
+    ----------
+    name : str
+        The option's name, for the message.
+    path : str
+        The file.
+    suffixes : sequence of str
+        Accepted endings (lower case, e.g. ``(".png", ".svg")``; empty: any).
+    """
     import os
 
     from ..errors import ParameterError
@@ -106,7 +158,15 @@ def _can_write_in(folder):
 
 
 def check_output_folder(name, path):
-    """Raise ParameterError unless ``path`` is a writable folder or can be created as one."""
+    """Raise ParameterError unless ``path`` is a writable folder or can be created as one.
+
+    Parameters
+    ----------
+    name : str
+        The option's name, for the message.
+    path : str
+        The folder.
+    """
     import os
 
     from ..errors import ParameterError

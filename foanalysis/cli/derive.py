@@ -7,6 +7,13 @@ __all__ = ["register", "run"]
 
 
 def register(sub):
+    """Add the ``derive`` subcommand and its options to ``sub``.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The subcommand parsers of the ``foanalysis`` parser.
+    """
     p = sub.add_parser(
         "derive",
         help="symbolic derivation of eq. 1-20 (printed vs derived), Routh table, sigma bounds, errata",
@@ -50,6 +57,13 @@ def _text(res):
 
 
 def run(args):
+    """Run ``foanalysis derive`` with the parsed ``args``; return the exit code.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+    """
     from ..derivation import derivation_markdown, derivation_result
 
     if args.markdown:

@@ -12,6 +12,13 @@ SYSTEM_HELP = ("an FO system, e.g. \"2*exp(-0.3s)/(1.5s^0.8 + 1)\". Grammar: num
 
 
 def register(sub):
+    """Add the ``margins`` subcommand and its options to ``sub``.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The subcommand parsers of the ``foanalysis`` parser.
+    """
     p = sub.add_parser(
         "margins",
         help="stability margins of an FO open loop on its exact response",
@@ -39,6 +46,13 @@ def _fmt(x, unit=""):
 
 
 def run(args):
+    """Run ``foanalysis margins`` with the parsed ``args``; return the exit code.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+    """
     from ..analysis.margins import stability_margins
     from ..systems import fotf
     from .common import emit_json, info

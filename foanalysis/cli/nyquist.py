@@ -5,6 +5,13 @@ __all__ = ["register", "run"]
 
 
 def register(sub):
+    """Add the ``nyquist`` subcommand and its options to ``sub``.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The subcommand parsers of the ``foanalysis`` parser.
+    """
     p = sub.add_parser(
         "nyquist",
         help="Nyquist curve of an FO open loop (exact response), with the encirclements of -1",
@@ -22,6 +29,13 @@ def register(sub):
 
 
 def run(args):
+    """Run ``foanalysis nyquist`` with the parsed ``args``; return the exit code.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+    """
     import numpy as np
 
     from ..analysis.bode import nyquist_response

@@ -5,6 +5,13 @@ __all__ = ["register", "run"]
 
 
 def register(sub):
+    """Add the ``report`` subcommand and its options to ``sub``.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The subcommand parsers of the ``foanalysis`` parser.
+    """
     p = sub.add_parser(
         "report",
         help="write reports/: the paper's figures and claims reproduced and checked",
@@ -25,6 +32,13 @@ def argparse_hidden():
 
 
 def run(args):
+    """Run ``foanalysis report`` with the parsed ``args``; return the exit code.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+    """
     from ..report import build_report
     from ..report.build import SECTIONS
     from ..errors import ParameterError

@@ -18,6 +18,13 @@ _CONTROLLERS = ("io-ic", "io-aic", "fuzzy-io-aic", "fo-ic", "fo-aic", "fuzzy-fo-
 
 
 def register(sub):
+    """Add the ``simulate`` subcommand and its options to ``sub``.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The subcommand parsers of the ``foanalysis`` parser.
+    """
     p = sub.add_parser(
         "simulate",
         help="time-domain contact simulation of Sec. 4.1 (six controllers) and stability sweeps",
@@ -172,6 +179,13 @@ DEFUZZ = ("centroid", "weighted")
 
 
 def run(args):
+    """Run ``foanalysis simulate`` with the parsed ``args``; return the exit code.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+    """
     if getattr(args, "action", None) == "sweep":
         return _run_sweep(args)
     for key, value in _DEFAULTS.items():

@@ -47,6 +47,13 @@ def _add_shared(p, suppress):
 
 
 def register(sub):
+    """Add the ``stability`` subcommand and its options to ``sub``.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The subcommand parsers of the ``foanalysis`` parser.
+    """
     p = sub.add_parser(
         "stability",
         help="bounds on sigma (printed eq. 20, corrected, exact sampled-data), stability regions, FO test",
@@ -232,6 +239,13 @@ def _run_fo(args):
 
 
 def run(args):
+    """Run ``foanalysis stability`` with the parsed ``args``; return the exit code.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+    """
     job = getattr(args, "stability_job", None)
     if job == "region":
         return _run_region(args)

@@ -40,6 +40,13 @@ def _add_common(p, with_num_den):
 
 
 def register(sub):
+    """Add the ``step`` subcommand and its options to ``sub``.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The subcommand parsers of the ``foanalysis`` parser.
+    """
     p = sub.add_parser(
         "step",
         help="step response of an FO system (Grunwald-Letnikov, Lubich order 1-3, or exact)",
@@ -75,6 +82,13 @@ def _check_outputs(args):
 
 
 def run(args):
+    """Run ``foanalysis step`` with the parsed ``args``; return the exit code.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+    """
     from ..errors import ParameterError
 
     _check_outputs(args)
@@ -99,6 +113,13 @@ def run(args):
 
 
 def run_impulse(args):
+    """Run ``foanalysis impulse`` with the parsed ``args``; return the exit code.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+    """
     from ..errors import ParameterError
 
     if args.system is None:

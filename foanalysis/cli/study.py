@@ -21,6 +21,13 @@ __all__ = ["register", "run"]
 
 
 def register(sub):
+    """Add the ``study`` subcommand and its options to ``sub``.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The subcommand parsers of the ``foanalysis`` parser.
+    """
     p = sub.add_parser("study", help="design studies: any analysis over grids and samples, on Dask, resumable",
                        description="Run an analysis (stability, contact, margins) over parameter grids and "
                        "Monte-Carlo samples on Dask, store labelled results (xarray/zarr), summarise them.")
@@ -110,6 +117,13 @@ def _figures(folder, summary, map_arg, var, reduce):
 
 
 def run(args):
+    """Run ``foanalysis study`` with the parsed ``args``; return the exit code.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+    """
     if args.action is None:
         sys.stderr.write("foanalysis study: error: give an action: run FILE --out DIR, or show DIR\n")
         return 2

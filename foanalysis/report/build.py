@@ -27,7 +27,23 @@ SECTIONS = ["frequency_section", "derivation_section", "stability_section", "sim
 
 @dataclass
 class Section:
-    """One report section: markdown body, the numbers it states, its claims and figures."""
+    """One report section: markdown body, the numbers it states, its claims and figures.
+
+    Attributes
+    ----------
+    key : str
+        Its key in ``numbers.json``.
+    title : str
+        Heading.
+    markdown : str
+        Body.
+    numbers : dict
+        The numbers the section states.
+    claims : list of dict
+        Its claims (:func:`foanalysis.paper.claims.make_claim`).
+    regenerate : list of (str, str)
+        ``(command, what it regenerates)`` for the "How to regenerate" list.
+    """
 
     key: str
     title: str
@@ -40,7 +56,17 @@ class Section:
 @dataclass
 class ReportContext:
     """What every section gets: the (temporary) output folder, the quick flag, a progress printer.
-    Sections are independent of each other, so they can be built in parallel."""
+    Sections are independent of each other, so they can be built in parallel.
+
+    Attributes
+    ----------
+    folder : str
+        The temporary output folder.
+    quick : bool
+        Coarse grids and shorter runs (``--quick``).
+    progress : callable
+        ``progress(msg)`` prints a progress line.
+    """
 
     folder: str
     quick: bool
@@ -50,7 +76,17 @@ class ReportContext:
         """Save ``fig`` as ``figures/<name>.png`` deterministically; return the relative path.
 
         With ``svg`` (full report only) a vector copy ``figures/<name>.svg`` is written too; link it
-        with :meth:`svg_link`."""
+        with :meth:`svg_link`.
+
+        Parameters
+        ----------
+        fig : matplotlib.figure.Figure
+            The figure.
+        name : str
+            File name without extension.
+        svg : bool
+            Also write the vector copy (full report only).
+        """
         os.makedirs(os.path.join(self.folder, "figures"), exist_ok=True)
         rel = f"figures/{name}.png"
         fig.savefig(os.path.join(self.folder, rel), dpi=110, metadata={"Software": None})
@@ -59,7 +95,13 @@ class ReportContext:
         return rel
 
     def svg_link(self, rel_png):
-        """Markdown link to the vector copy of a figure, or '' in quick mode (not written there)."""
+        """Markdown link to the vector copy of a figure, or '' in quick mode (not written there).
+
+        Parameters
+        ----------
+        rel_png : str
+            The figure's relative path, as :meth:`figure` returned it.
+        """
         return "" if self.quick else f"(vector version: [{rel_png[:-4]}.svg]({rel_png[:-4]}.svg))"
 
 

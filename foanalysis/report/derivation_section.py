@@ -20,6 +20,13 @@ def _errata_table(errata):
 
 
 def build(ctx):
+    """Build the derivation section of the report.
+
+    Parameters
+    ----------
+    ctx : ReportContext
+        Output folder, quick flag and progress printer (:class:`~foanalysis.report.build.ReportContext`).
+    """
     from ..derivation import derivation_markdown, derivation_result
     from ..paper.claims import TEXT_ERRATA, fmt, make_claim
     from ..paper.measures import laurent_S

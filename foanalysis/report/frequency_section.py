@@ -35,6 +35,13 @@ def _reference_io(omega):
 
 
 def build(ctx):
+    """Build the frequency section of the report.
+
+    Parameters
+    ----------
+    ctx : ReportContext
+        Output folder, quick flag and progress printer (:class:`~foanalysis.report.build.ReportContext`).
+    """
     from ..frequency import compare_bode, error_atlas, frequency_grid
     from ..impedance import effective_damping, effective_mass, paper_effective_mass
     from ..paper.claims import fmt, make_claim, verdict_all, verdict_band_coverage, verdict_monotonic

@@ -45,7 +45,13 @@ _FORMAT = 1
 
 
 def sha256_file(path):
-    """Hex SHA-256 of a file's bytes."""
+    """Hex SHA-256 of a file's bytes.
+
+    Parameters
+    ----------
+    path : str
+        The file.
+    """
     h = hashlib.sha256()
     with open(path, "rb") as fh:
         for block in iter(lambda: fh.read(1 << 20), b""):
@@ -55,7 +61,13 @@ def sha256_file(path):
 
 def list_files(folder):
     """Relative paths (with ``/``) of every entry below ``folder`` that is not a directory, sorted;
-    and the relative paths of every directory (symlinks to directories count as files)."""
+    and the relative paths of every directory (symlinks to directories count as files).
+
+    Parameters
+    ----------
+    folder : str
+        A report folder.
+    """
     files, dirs = [], []
     for root, dnames, fnames in os.walk(folder):
         rel_root = os.path.relpath(root, folder)
@@ -73,7 +85,13 @@ def list_files(folder):
 
 
 def write_manifest(folder):
-    """Write ``folder/manifest.json`` listing every other file below ``folder`` with its SHA-256."""
+    """Write ``folder/manifest.json`` listing every other file below ``folder`` with its SHA-256.
+
+    Parameters
+    ----------
+    folder : str
+        A report folder.
+    """
     files, _ = list_files(folder)
     entries = {rel: sha256_file(os.path.join(folder, rel)) for rel in files if rel not in (MANIFEST, _MARKER)}
     doc = {"generator": "foanalysis report", "format": _FORMAT, "files": entries}
@@ -84,7 +102,13 @@ def write_manifest(folder):
 
 
 def read_manifest(folder):
-    """The ``files`` mapping of ``folder/manifest.json``, or None if there is none (or it is not ours)."""
+    """The ``files`` mapping of ``folder/manifest.json``, or None if there is none (or it is not ours).
+
+    Parameters
+    ----------
+    folder : str
+        A report folder.
+    """
     path = os.path.join(folder, MANIFEST)
     if not os.path.isfile(path) or os.path.islink(path):
         return None
@@ -112,6 +136,11 @@ def check_destination(out):
 
     Returns ``"missing"``, ``"empty"``, ``"manifest"`` or ``"legacy"`` (a report folder written
     before manifests existed; see the module docstring).
+
+    Parameters
+    ----------
+    out : str
+        The report folder to be replaced.
     """
     if not os.path.lexists(out):
         return "missing"
@@ -174,7 +203,13 @@ def _check_legacy(out, files, dirs):
 
 
 def mark_temporary(folder):
-    """Mark ``folder`` as a temporary folder of this process (see :func:`remove_stale_temporaries`)."""
+    """Mark ``folder`` as a temporary folder of this process (see :func:`remove_stale_temporaries`).
+
+    Parameters
+    ----------
+    folder : str
+        A temporary folder of this process.
+    """
     with open(os.path.join(folder, _MARKER), "w", encoding="utf-8") as fh:
         fh.write(f"{os.getpid()}\n")
 
@@ -212,6 +247,13 @@ def remove_stale_temporaries(parent, out=None):
     run that is still alive is left alone.  If ``out`` is missing and a dead run's renamed previous
     report (``.report-old-<pid>-<name>``) is there, it is put back first: a run killed between its
     two renames then loses nothing.  Returns the removed paths.
+
+    Parameters
+    ----------
+    parent : str
+        The folder that holds the report folder.
+    out : str, optional
+        The report folder (restored from a dead run's renamed copy when missing).
     """
     removed = []
     try:

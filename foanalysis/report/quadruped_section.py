@@ -12,6 +12,11 @@ def build(ctx):
     """The quadruped section: PD and FO walking runs on MuJoCo (Sec. 4.2), the Fig. 11 analogue and its claims.
 
     Paper: Fig. 10, Fig. 11
+
+    Parameters
+    ----------
+    ctx : ReportContext
+        Output folder, quick flag and progress printer (:class:`~foanalysis.report.build.ReportContext`).
     """
     from ..plotting.quadruped import plot_quadruped_forces
     from ..quadruped.run import DEFAULT_SOLREF, contact_sensitivity, run_quadruped

@@ -17,7 +17,15 @@ K_D_VALUES = (25.0, 50.0, 75.0, 100.0, 150.0, 250.0, 484.0, 1000.0, 2000.0)
 
 
 def law_of(controller, realisation):
-    """Which adaptive law a simulated controller uses (module docstring of foanalysis.simulation.controllers)."""
+    """Which adaptive law a simulated controller uses (module docstring of foanalysis.simulation.controllers).
+
+    Parameters
+    ----------
+    controller : str
+        A controller name.
+    realisation : str
+        Its FO realisation.
+    """
     if not controller.endswith("aic"):
         return "none (k_d, rho = 0)"
     if controller.startswith(("fo", "fuzzy-fo")) and realisation == "eq10":
@@ -40,6 +48,13 @@ def _per_run(res, key):
 
 
 def build(ctx):
+    """Build the simulation section of the report.
+
+    Parameters
+    ----------
+    ctx : ReportContext
+        Output folder, quick flag and progress printer (:class:`~foanalysis.report.build.ReportContext`).
+    """
     from ..paper import claims as P
     from ..paper.claims import fmt, make_claim
     from ..plotting.simulation import plot_fig3, plot_fig7, plot_fig8, plot_fig9, plot_sweep

@@ -14,6 +14,17 @@ def simulated_onsets(betas, sigma_values, t_end, mode="ideal"):
     """Simulated instability onset sigma for each beta: midpoint of the last stable / first unstable sweep value.
 
     Returns a list of ``(sigma_onset, beta)`` for the betas whose sweep found an onset, and the raw brackets.
+
+    Parameters
+    ----------
+    betas : sequence of float
+        The betas, one sweep each.
+    sigma_values : sequence of float
+        The sigma grid of each sweep.
+    t_end : float
+        Duration of each run, s.
+    mode : {"ideal", "full"}
+        Ideal tracking or the full plant.
     """
     from ..simulation import sweep_stability
 
@@ -30,6 +41,13 @@ def simulated_onsets(betas, sigma_values, t_end, mode="ideal"):
 
 
 def build(ctx):
+    """Build the stability section of the report.
+
+    Parameters
+    ----------
+    ctx : ReportContext
+        Output folder, quick flag and progress printer (:class:`~foanalysis.report.build.ReportContext`).
+    """
     from ..paper.claims import (BOUND_REL_TOL, SIGMA_RANGE, fmt, make_claim, verdict_bound_accuracy,
                                 verdict_over_conditions)
     from ..paper.measures import exact_bound_by_law, laurent_S, w_plane_explanation

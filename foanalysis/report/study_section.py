@@ -23,6 +23,13 @@ def _description(quick):
 
 
 def build(ctx):
+    """Build the study section of the report.
+
+    Parameters
+    ----------
+    ctx : ReportContext
+        Output folder, quick flag and progress printer (:class:`~foanalysis.report.build.ReportContext`).
+    """
     import numpy as np
 
     from ..plotting.studies import plot_study_histogram, plot_study_map

@@ -40,6 +40,17 @@ def build_sections_in_workers(names, folder, quick, jobs):
 
     Raises RuntimeError if a child fails (its traceback is on stderr).  Every child is killed
     and reaped on every way out (an exception, Ctrl-C, SIGTERM).
+
+    Parameters
+    ----------
+    names : sequence of str
+        Section module names (``frequency_section``, ...).
+    folder : str
+        The temporary report folder.
+    quick : bool
+        Coarse grids and shorter runs.
+    jobs : int
+        Child processes at most.
     """
     results = os.path.join(folder, _RESULT_DIR)
     os.makedirs(results, exist_ok=True)

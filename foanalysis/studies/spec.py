@@ -189,7 +189,13 @@ class Study:
     # ------------------------------------------------------------------ construction
     @classmethod
     def from_dict(cls, d):
-        """Validate a description (the TOML document as a dict)."""
+        """Validate a description (the TOML document as a dict).
+
+        Parameters
+        ----------
+        d : dict
+            The study description (the TOML document).
+        """
         if not isinstance(d, dict):
             raise ParseError(f"a study description must be a table, got {type(d).__name__}")
         unknown = [k for k in d if k not in _TOP]

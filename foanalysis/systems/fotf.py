@@ -115,6 +115,8 @@ class FOTF:
             negative (a division), like terms are added.
         delay : float
             Input/output delay ``L >= 0`` s.
+        name : str
+            The system's name.
 
         Examples
         --------
@@ -138,7 +140,15 @@ class FOTF:
 
     @classmethod
     def from_control(cls, sys, name=None):
-        """An FOTF from a continuous-time SISO python-control system (orders are integers)."""
+        """An FOTF from a continuous-time SISO python-control system (orders are integers).
+
+        Parameters
+        ----------
+        sys : control.TransferFunction or control.StateSpace
+            Continuous-time, SISO.
+        name : str, optional
+            Name of the FOTF (default: the system's name).
+        """
         import control
         import numpy as np
 

@@ -79,6 +79,11 @@ class QuasiPoly:
     def from_terms(cls, triples):
         """Build from ``(order, delay, coefficient)`` triples (``delay`` may be omitted: pairs).
 
+        Parameters
+        ----------
+        triples : iterable of (order, delay, coefficient) or (order, coefficient)
+            Exact orders and delays (:func:`exact_value`), finite real coefficients.
+
         Raises
         ------
         ParameterError
@@ -107,7 +112,13 @@ class QuasiPoly:
 
     @classmethod
     def from_fopoly(cls, poly):
-        """The delay-free quasi-polynomial of an :class:`~foanalysis.fopoly.FOPoly`."""
+        """The delay-free quasi-polynomial of an :class:`~foanalysis.fopoly.FOPoly`.
+
+        Parameters
+        ----------
+        poly : FOPoly
+            The pseudo-polynomial.
+        """
         return cls(tuple((o, Fraction(0), c) for o, c in poly.terms))
 
     # --- structure -------------------------------------------------------------------------
