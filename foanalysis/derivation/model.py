@@ -120,9 +120,9 @@ def same_equation(a, b, *variables):
     Parameters
     ----------
     a, b : sympy.Eq or expression
-        The two equations (an expression is read as ``expr = 0``).
+        The left-hand sides of ``a = 0`` and ``b = 0``.
     *variables : sympy.Symbol
-        Symbols the equations may be scaled by (a non-zero factor free of them is allowed).
+        The unknowns: ``a`` and ``b`` may differ by a non-zero factor that is free of them.
     """
     ratio = sp.cancel(sp.together(a / b))
     return ratio != 0 and not (ratio.free_symbols & set(variables))
@@ -159,7 +159,8 @@ def laplace_image(expr, funcs, t, s, T):
     t, s : sympy.Symbol
         Time and Laplace variable.
     T : sympy.Symbol
-        The sample period of the delays ``t - n T``.
+        The sample period of the delays ``t - n T``; not used (each shift is read from its
+        argument), kept for callers.
     """
     reps = {}
     for d in expr.atoms(sp.Derivative):

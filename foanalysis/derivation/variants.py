@@ -33,7 +33,8 @@ def grid_boundary(poly, k_e_values=K_E_VALUES, sigma_max=1.0, n=20001):
     Parameters
     ----------
     poly : sympy expression
-        The characteristic polynomial in ``s``, with the Sec. 4.1 values apart from ``sigma`` and ``k_e``.
+        The characteristic polynomial in ``s``, symbolic in ``sigma, beta, T, m_d, b_d, k_e`` (the
+        Sec. 4.1 values of ``beta, T, m_d, b_d`` are put in here).
     k_e_values : sequence of float
         Stiffnesses, N/m.
     sigma_max : float

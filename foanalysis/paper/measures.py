@@ -178,7 +178,7 @@ def laurent_S(order=2):
     Parameters
     ----------
     order : int
-        Terms of the Laurent series of ``1/(e^x - 1)`` kept.
+        The series is kept up to ``x^(order - 1)`` (coefficients of ``x^-1 .. x^(order-1)``).
     """
     import sympy as sp
 
