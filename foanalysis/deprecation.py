@@ -21,6 +21,13 @@ class AliasDict(dict):
 
     Iteration, ``len`` and ``in`` see the current keys only; ``d[old]`` and ``d.get(old)`` warn
     and return ``d[new]``.
+
+    Parameters
+    ----------
+    data : mapping or iterable of pairs
+        The entries, under current names.
+    aliases : dict of str -> str, optional
+        Old key -> current key.
     """
 
     def __init__(self, data=(), aliases=None):
@@ -34,6 +41,15 @@ class AliasDict(dict):
         raise KeyError(key)
 
     def get(self, key, default=None):
+        """``self[key]`` (an old key warns), or ``default`` when there is no such key.
+
+        Parameters
+        ----------
+        key : str
+            A current or deprecated key.
+        default : object
+            Returned when ``key`` is absent.
+        """
         try:
             return self[key]
         except KeyError:
@@ -41,14 +57,32 @@ class AliasDict(dict):
 
 
 def with_old_keys(mapping, aliases):
-    """A plain dict with each deprecated key beside its current one (same value), for JSON readers."""
+    """A plain dict with each deprecated key beside its current one (same value), for JSON readers.
+
+    Parameters
+    ----------
+    mapping : dict
+        Entries under current names.
+    aliases : dict of str -> str
+        Old key -> current key; an old key is added only when its current key is present.
+    """
     out = dict(mapping)
     out.update({old: mapping[new] for old, new in aliases.items() if new in mapping})
     return out
 
 
 def warn_renamed(old, new, where, stacklevel=3):
-    """Emit the one DeprecationWarning text of a renamed name: ``old`` is now ``new`` in ``where``."""
+    """Emit the one DeprecationWarning text of a renamed name: ``old`` is now ``new`` in ``where``.
+
+    Parameters
+    ----------
+    old, new : str
+        The deprecated and the current spelling.
+    where : str
+        The function, flag or key it belongs to (starts the message).
+    stacklevel : int
+        Passed to :func:`warnings.warn`, so the warning points at the user's call.
+    """
     warnings.warn(f"{where}: {old!r} is deprecated, use {new!r}", DeprecationWarning, stacklevel=stacklevel)
 
 
@@ -57,6 +91,11 @@ def renamed_kwargs(**renames):
 
     Positional calls are unaffected (the position did not change).  Passing both spellings is a
     :class:`TypeError`, as for any duplicated argument.
+
+    Parameters
+    ----------
+    **renames : str
+        ``old="new"`` per renamed keyword.
     """
 
     def wrap(func):
@@ -77,7 +116,19 @@ def renamed_kwargs(**renames):
 
 def pop_renamed(kwargs, old, new, value, where):
     """``value``, or ``kwargs.pop(old)`` with a warning: for functions that take ``**options`` and whose
-    own warnings must point at the caller (a decorator would add a frame to their ``stacklevel``)."""
+    own warnings must point at the caller (a decorator would add a frame to their ``stacklevel``).
+
+    Parameters
+    ----------
+    kwargs : dict
+        The caller's ``**options``; ``old`` is removed from it when present.
+    old, new : str
+        The deprecated and the current keyword.
+    value : object
+        The value passed under ``new`` (None when not passed).
+    where : str
+        The function's name, for the messages.
+    """
     if old not in kwargs:
         return value
     if value is not None:
@@ -91,6 +142,19 @@ def oustaloup_settings(band, order, where, wb=None, wh=None, N=None):
 
     The old call ``f(r, wb, wh, N)`` passed the band edges positionally; a scalar ``band`` is read
     as that form (``band = wb``, ``order = wh``, ``N``) with a warning.
+
+    Parameters
+    ----------
+    band : (float, float) or float
+        ``(wb, wh)`` in rad/s, or (old positional form) ``wb``.
+    order : int or float
+        The filter order, or (old positional form) ``wh``.
+    where : str
+        The function's name, for the warning.
+    wb, wh : float, optional
+        Deprecated keywords of the band edges.
+    N : int, optional
+        Deprecated keyword of ``order``.
 
     Returns
     -------
@@ -118,7 +182,15 @@ def oustaloup_settings(band, order, where, wb=None, wh=None, N=None):
 
 
 def realisation_name(name, where="realisation"):
-    """The current name of a simulation realisation (``"beta"`` -> ``"beta_mapped"``, with a warning)."""
+    """The current name of a simulation realisation (``"beta"`` -> ``"beta_mapped"``, with a warning).
+
+    Parameters
+    ----------
+    name : str
+        A current or deprecated realisation name.
+    where : str
+        What the name was given to, for the warning.
+    """
     if name in REALISATION_ALIASES:
         warn_renamed(name, REALISATION_ALIASES[name], where, stacklevel=4)
         return REALISATION_ALIASES[name]

@@ -120,7 +120,17 @@ def check_real(name, value):
 
 
 def check_positive(name, value, allow_zero=False):
-    """Return ``value`` as a float if it is > 0 (or >= 0 with ``allow_zero``)."""
+    """Return ``value`` as a float if it is > 0 (or >= 0 with ``allow_zero``).
+
+    Parameters
+    ----------
+    name : str
+        The parameter's name, used in the error message.
+    value : object
+        The value to check.
+    allow_zero : bool
+        Accept 0 as well.
+    """
     return check_range(name, value, 0, None, lo_open=not allow_zero)
 
 
@@ -163,6 +173,19 @@ def check_range(name, value, lo, hi, lo_open=True, hi_open=True, why=""):
 
     ``lo_open``/``hi_open`` choose open or closed ends (``None`` is an open infinite end);
     ``why`` is appended to the message (for example ``"for the FO impedance"``).
+
+    Parameters
+    ----------
+    name : str
+        The parameter's name, used in the error message.
+    value : object
+        The value to check.
+    lo, hi : float or None
+        The interval's ends (``None``: an open infinite end).
+    lo_open, hi_open : bool
+        Open (default) or closed ends.
+    why : str
+        Appended to the message, e.g. ``"for the FO impedance"``.
     """
     value = check_real(name, value)
     if not _inside(value, lo, hi, lo_open, hi_open):
@@ -172,7 +195,17 @@ def check_range(name, value, lo, hi, lo_open=True, hi_open=True, why=""):
 
 
 def check_int(name, value, lo=None, hi=None):
-    """Return ``value`` as an int in [lo, hi], or raise :class:`ParameterError`."""
+    """Return ``value`` as an int in [lo, hi], or raise :class:`ParameterError`.
+
+    Parameters
+    ----------
+    name : str
+        The parameter's name, used in the error message.
+    value : object
+        The value to check.
+    lo, hi : int, optional
+        Inclusive bounds (None: unbounded).
+    """
     if isinstance(value, bool) or not isinstance(value, numbers.Integral):
         if isinstance(value, numbers.Real) and float(value).is_integer():
             value = int(value)
@@ -271,6 +304,15 @@ def check_real_array(name, value, ndim=None):
     Complex values with a non-zero imaginary part (it would be silently dropped), strings,
     booleans, objects and NaN/inf are refused, naming ``name``.  Same as :func:`check_array`
     without a range.
+
+    Parameters
+    ----------
+    name : str
+        The parameter's name, used in the error message.
+    value : array_like
+        The values to check.
+    ndim : int, optional
+        Required number of dimensions.
     """
     return check_array(name, value, ndim=ndim)
 

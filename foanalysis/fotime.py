@@ -13,7 +13,7 @@ Solvers
 -------
 ``method="fast"`` (default)
     ``r = B * u`` by one FFT convolution, then ``A * y = r`` by divide and conquer (halves
-    coupled by FFT convolutions, 64-sample blocks solved densely): O(N log^2 N).  Newton
+    coupled by FFT convolutions, 128-sample blocks solved densely): O(N log^2 N).  Newton
     power-series inversion (O(N log N)) was rejected: numerically unstable for lightly
     damped systems (see :func:`series_inverse`).
 ``method="recursive"``
@@ -44,6 +44,7 @@ from dataclasses import dataclass
 from .deprecation import renamed_kwargs
 from .errors import ParameterError, ParseError, StabilityWarning, check_array, check_int, check_positive
 from .fopoly import FOPoly, parse_fo_poly
+from .results import delegate_plot
 
 __all__ = ["MAX_SAMPLES", "causal_convolve", "check_time", "check_time_grid", "FOTimeResponse", "step_response",
            "forced_response", "gl_system_sequence", "series_inverse", "toeplitz_solve"]
@@ -64,6 +65,8 @@ class FOTimeResponse:
     num, den : FOPoly
     dt : float
     method : str
+    overflow_at : float or None
+        Time (s) from which ``y`` left double precision (NaN there), or None.
     """
 
     t: object
@@ -86,10 +89,14 @@ class FOTimeResponse:
                 "scheme": "Grunwald-Letnikov, full memory, first order in dt",
                 "overflow_at": self.overflow_at}
 
+    plot = delegate_plot("systems.plot_time_response")
+
 
 @renamed_kwargs(h="dt")
 def gl_system_sequence(poly, n, dt):
     """The GL convolution sequence ``sum_k a_k dt^-alpha_k C^{alpha_k}_i``, i < n, of a pseudo-polynomial.
+
+    Paper: eq. 1, eq. 2
 
     Parameters
     ----------
@@ -118,7 +125,15 @@ def gl_system_sequence(poly, n, dt):
 
 
 def causal_convolve(a, b, n):
-    """First ``n`` samples of the linear convolution ``a * b`` (zero-padded FFT)."""
+    """First ``n`` samples of the linear convolution ``a * b`` (zero-padded FFT).
+
+    Parameters
+    ----------
+    a, b : ndarray
+        The sequences.
+    n : int
+        Samples kept.
+    """
     import numpy as np
 
     from scipy.fft import irfft, next_fast_len, rfft
@@ -139,6 +154,13 @@ def series_inverse(a, n):
     ``g <- g (2 - a g)`` was tried first and is numerically unstable here: with FFT products,
     its error is multiplied by ``||g||_1`` at every doubling, and for lightly damped FO
     systems ``||g||_1 ~ 1e6`` -- it diverged for ``s^2 + 0.2 s + 1`` at 1000 samples).
+
+    Parameters
+    ----------
+    a : array_like
+        Coefficients of ``a(x)``, ``a[0] != 0``.
+    n : int
+        Coefficients wanted.
     """
     import numpy as np
 
@@ -147,7 +169,7 @@ def series_inverse(a, n):
     return toeplitz_solve(np.asarray(a, dtype=float), d)
 
 
-_LEAF = 128
+_LEAF = 128  # samples per densely solved block (the module docstring and toeplitz_solve say so)
 _DIRECT = 65536  # direct convolution below this many products (faster than an FFT there)
 
 
@@ -221,6 +243,15 @@ def _recursive_solve(A, r):
 
 
 def check_time(t_end, dt):
+    """Validate a time grid ``0, dt, ..., t_end`` and return ``(t_end, dt, n)`` with ``n`` steps.
+
+    Parameters
+    ----------
+    t_end : float
+        Final time in s, > 0.
+    dt : float
+        Step in s, in (0, t_end]; ``t_end / dt`` must be an integer (to 1e-9).
+    """
     t_end = check_positive("t_end", t_end)
     dt = check_positive("dt", dt)
     if dt > t_end:
@@ -263,12 +294,12 @@ def _warn_if_unstable(denp):
     from .fostability import argument_principle_test
 
     ap = argument_principle_test(denp)
-    if not ap["stable"]:
-        if ap["n_unstable"] is None:
+    if not ap.stable:
+        if ap.n_unstable is None:
             where = "a zero on the imaginary axis"
         else:
-            where = f"{ap['n_unstable']} zero(s) with Re s >= 0"
-            if ap["zero_at_origin"]:
+            where = f"{ap.n_unstable} zero(s) with Re s >= 0"
+            if ap.zero_at_origin:
                 where += " (one at the branch point s = 0)"
         warnings.warn(f"den = {denp} has {where} (argument principle): the response does not "
                       "settle", StabilityWarning, stacklevel=3)
@@ -360,7 +391,7 @@ def forced_response(num, den, t, u, method="fast"):
     u : array_like, shape (N,)
         Input samples ``u(t_n)`` (finite).
     method : {"fast", "recursive"}
-        O(N log N) Toeplitz solve (default) or the O(N^2) full-memory recursion.
+        O(N log^2 N) Toeplitz solve (default) or the O(N^2) full-memory recursion.
 
     Returns
     -------

@@ -71,6 +71,8 @@ def fractional_power(omega, alpha):
 def gl_weights(alpha, n):
     """Grunwald-Letnikov weights ``C_i^alpha = (-1)^i binom(alpha, i)``, i = 0..n-1 (eq. 2).
 
+    Paper: eq. 2
+
     Parameters
     ----------
     alpha : float
@@ -99,6 +101,8 @@ def gl_derivative(y, alpha, dt, memory=None):
     ``D^alpha y(t_n) ~ dt^-alpha sum_{i=0}^{n} C_i^alpha y(t_{n-i})``, first-order accurate in
     ``dt`` for smooth ``y`` with ``y(t_0) = 0`` (O(dt) in general).  Computed as a linear
     (zero-padded) FFT convolution: O(N log N), no wrap-around.
+
+    Paper: eq. 1, eq. 2
 
     Parameters
     ----------
@@ -152,7 +156,13 @@ def gl_derivative(y, alpha, dt, memory=None):
 
 
 def split_order(r):
-    """Split ``r`` into ``(n, f)`` with integer ``n = floor(r)`` and ``f = r - n`` in [0, 1)."""
+    """Split ``r`` into ``(n, f)`` with integer ``n = floor(r)`` and ``f = r - n`` in [0, 1).
+
+    Parameters
+    ----------
+    r : float
+        Any real order.
+    """
     r = check_real("r", r)
     n = math.floor(r)
     f = r - n
@@ -169,7 +179,13 @@ MAX_N_TF = 20
 
 
 def check_band(wb, wh):
-    """A filter band ``0 < wb < wh`` (rad/s) as floats, or a ParameterError naming it."""
+    """A filter band ``0 < wb < wh`` (rad/s) as floats, or a ParameterError naming it.
+
+    Parameters
+    ----------
+    wb, wh : float
+        Band edges in rad/s.
+    """
     wb = check_positive("wb", wb)
     wh = check_positive("wh", wh)
     if wb >= wh:
@@ -258,11 +274,15 @@ def refined_oustaloup_zpk(r, band=(1e-2, 1e3), order=5, N=None, b=10.0, d=9.0, n
     Parameters
     ----------
     r, band, order
-        As in :func:`oustaloup_zpk` (``N``, ``wb``, ``wh``: deprecated spellings, as there).
+        As in :func:`oustaloup_zpk`.
+    N : int, optional
+        Deprecated spelling of ``order``.
     b, d : float
         Weights, > 0 (defaults 10 and 9).
     normalise : bool
         If True, scale the gain by ``(b/d)^f`` so the mid-band gain is exact.
+    wb, wh : float, optional
+        Deprecated spellings of ``band``.
 
     Returns
     -------
@@ -294,6 +314,15 @@ def zpk_response(zeros, poles, gain, omega):
 
     Products of first-order factors keep full accuracy where expanded polynomial
     coefficients of high order would not.
+
+    Parameters
+    ----------
+    zeros, poles : array_like
+        Complex zeros and poles.
+    gain : float
+        The gain.
+    omega : array_like
+        Frequencies in rad/s.
     """
     s = 1j * np.asarray(omega, dtype=float)
     out = np.full(s.shape, complex(gain))
@@ -331,6 +360,19 @@ def oustaloup(r, band=(1e-2, 1e3), order=5, N=None, *, wb=None, wh=None):
     :func:`oustaloup_zpk` stays accurate up to order 1000.  ``N``, ``wb``, ``wh``: deprecated
     spellings of ``order`` and ``band``.
 
+    Parameters
+    ----------
+    r : float
+        Any real order; its integer part is exact.
+    band : (float, float)
+        Band edges ``(wb, wh)`` in rad/s, ``0 < wb < wh``.
+    order : int
+        ``2 order + 1`` zero/pole pairs, 1 to :data:`MAX_N_TF`.
+    N : int, optional
+        Deprecated spelling of ``order``.
+    wb, wh : float, optional
+        Deprecated spellings of ``band``.
+
     Examples
     --------
     >>> G = oustaloup(0.5, band=(1e-2, 1e2), order=4)
@@ -343,8 +385,25 @@ def oustaloup(r, band=(1e-2, 1e3), order=5, N=None, *, wb=None, wh=None):
 
 
 def refined_oustaloup(r, band=(1e-2, 1e3), order=5, N=None, b=10.0, d=9.0, normalise=False, *, wb=None, wh=None):
-    """Refined Oustaloup filter for ``s^r`` as a ``control.TransferFunction`` (``band``, ``order`` as in
-    :func:`oustaloup`; ``N``, ``wb``, ``wh`` deprecated)."""
+    """Refined Oustaloup filter for ``s^r`` as a ``control.TransferFunction``.
+
+    Parameters
+    ----------
+    r : float
+        Any real order; its integer part is exact.
+    band : (float, float)
+        Band edges ``(wb, wh)`` in rad/s, ``0 < wb < wh``.
+    order : int
+        ``2 order + 1`` zero/pole pairs, 1 to :data:`MAX_N_TF`.
+    N : int, optional
+        Deprecated spelling of ``order``.
+    b, d : float
+        Weights, > 0 (Xue et al.: 10 and 9).
+    normalise : bool
+        Scale the gain by ``(b/d)^f`` so the mid-band gain is exact.
+    wb, wh : float, optional
+        Deprecated spellings of ``band``.
+    """
     band, order = oustaloup_settings(band, order, "refined_oustaloup", wb=wb, wh=wh, N=N)
     _check_band(band, order, max_n=MAX_N_TF)
     return _to_tf(*refined_oustaloup_zpk(r, band, order, b=b, d=d, normalise=normalise),

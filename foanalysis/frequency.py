@@ -18,15 +18,28 @@ from .errors import ParameterError, check_int, check_pair, check_positive, check
 from .limits import MAX_GRID_POINTS
 from .params import ImpedanceParams
 from .systems.frequency import OMEGA_RANGE, check_omega
+from .results import DictAccess, delegate_plot
 
-__all__ = ["MODELS", "ModelResponse", "BodeComparison", "frequency_grid", "compare_bode", "error_atlas"]
+__all__ = ["MODELS", "ModelResponse", "BodeComparison", "ErrorAtlas", "frequency_grid", "compare_bode", "error_atlas"]
 
 MODELS = ("exact", "oustaloup", "refined_oustaloup", "beta_mapped", "eq10")
 
 
 @dataclass
 class ModelResponse:
-    """One model on the grid: complex response, magnitude (dB), phase (deg), errors against exact."""
+    """One model on the grid: complex response, magnitude (dB), phase (deg), errors against exact.
+
+    Attributes
+    ----------
+    name : str
+        One of :data:`MODELS`.
+    response : ndarray of complex
+        The admittance on the grid.
+    mag_db, phase_deg : ndarray
+        ``20 log10 |Y|`` and the phase in degrees.
+    mag_err_db, phase_err_deg : ndarray
+        ``20 log10 |Y / Y_exact|`` and ``arg(Y / Y_exact)`` in degrees.
+    """
 
     name: str
     response: np.ndarray
@@ -55,6 +68,8 @@ class BodeComparison:
         Keyed by :data:`MODELS` (``models["eq10_implied"]``: deprecated, warns).
     notes : list of str
         Models left out and why.
+    tol_db, tol_deg : float
+        Magnitude and phase tolerances of :meth:`within_tolerance`.
     """
 
     params: ImpedanceParams
@@ -133,9 +148,55 @@ class BodeComparison:
             "notes": list(self.notes),
         }
 
+    plot = delegate_plot("bode.plot_bode_comparison")
+
+
+@dataclass(frozen=True)
+class ErrorAtlas(DictAccess):
+    """Result of :func:`error_atlas`: max error of each approximation against alpha and N.
+
+    Indexing it like the dict :func:`error_atlas` returned before (``atlas["models"]``) still
+    works and emits a ``DeprecationWarning``.
+
+    Attributes
+    ----------
+    alpha : list of float
+        The orders, one column each.
+    order : list of int
+        The Oustaloup orders N, one row each.
+    band : list of float
+        Filter band ``[wb, wh]`` in rad/s.
+    error_band : list of float
+        Frequencies ``[lo, hi]`` over which the max error is taken.
+    models : dict
+        ``{name: {"mag_db": rows, "phase_deg": rows}}``, nested lists of shape
+        ``(len(order), len(alpha))``; the beta-mapped model does not depend on N.
+    """
+
+    alpha: list
+    order: list
+    band: list
+    error_band: list
+    models: dict
+
+    def as_dict(self):
+        """The plain data (the ``error_atlas`` entry of the report's numbers.json)."""
+        return {"alpha": list(self.alpha), "order": list(self.order), "band": list(self.band),
+                "error_band": list(self.error_band), "models": self.models}
+
+    plot = delegate_plot("bode.plot_error_atlas")
+
 
 def frequency_grid(omega_min=1e-2, omega_max=1e4, points=400):
-    """Logarithmic grid of ``points`` frequencies in [omega_min, omega_max] rad/s, validated."""
+    """Logarithmic grid of ``points`` frequencies in [omega_min, omega_max] rad/s, validated.
+
+    Parameters
+    ----------
+    omega_min, omega_max : float
+        Ends of the grid in rad/s, ``0 < omega_min < omega_max``.
+    points : int
+        Number of points, 2 to :data:`~foanalysis.limits.MAX_GRID_POINTS`.
+    """
     omega_min = check_positive("omega_min", omega_min)
     omega_max = check_positive("omega_max", omega_max)
     if omega_min >= omega_max:
@@ -160,6 +221,8 @@ def _model(name, resp, exact, phase_exact):
 def compare_bode(params=None, omega=None, band=(1e-2, 1e3), order=5, error_band=None, tol_db=1.0, tol_deg=5.0,
                  b=10.0, d=9.0):
     """Compare the exact FO admittance with every approximation on one grid.
+
+    Paper: eq. 6, eq. 9, eq. 10, Fig. 2
 
     Parameters
     ----------
@@ -281,10 +344,10 @@ def error_atlas(alphas, orders, band=(1e-2, 1e3), error_band=(1e-1, 1e2), points
 
     Returns
     -------
-    dict
-        ``{"alpha": [...], "order": [...], "band": [...], "error_band": [...],
-        "models": {name: {"mag_db": [[...]], "phase_deg": [[...]]}}}``, arrays of shape
-        ``(len(orders), len(alphas))``; the beta-mapped model does not depend on N.
+    ErrorAtlas
+        ``alpha``, ``order``, ``band``, ``error_band`` and ``models`` (``{name: {"mag_db",
+        "phase_deg"}}``, nested lists of shape ``(len(orders), len(alphas))``); the beta-mapped model
+        does not depend on N.  ``.plot()`` draws it.
     """
     from .impedance import approximate_admittance, beta_mapped_admittance, fo_admittance
 
@@ -306,10 +369,10 @@ def error_atlas(alphas, orders, band=(1e-2, 1e3), error_band=(1e-1, 1e2), points
         for i, N in enumerate(orders):
             for name in ("oustaloup", "refined_oustaloup"):
                 put(name, i, approximate_admittance(p, name, band, int(N)).response(omega) / exact)
-    return {
-        "alpha": [float(a) for a in alphas],
-        "order": [int(n) for n in orders],
-        "band": [float(band[0]), float(band[1])],
-        "error_band": [float(error_band[0]), float(error_band[1])],
-        "models": {n: {k: v.tolist() for k, v in d.items()} for n, d in out.items()},
-    }
+    return ErrorAtlas(
+        alpha=[float(a) for a in alphas],
+        order=[int(n) for n in orders],
+        band=[float(band[0]), float(band[1])],
+        error_band=[float(error_band[0]), float(error_band[1])],
+        models={n: {k: v.tolist() for k, v in d.items()} for n, d in out.items()},
+    )

@@ -77,6 +77,13 @@ def fo_impedance_system(params=None):
 
     Position to force; improper (it is an impedance).  Every exact impedance/admittance response of
     the toolkit is evaluated from this one object.
+
+    Paper: eq. 6
+
+    Parameters
+    ----------
+    params : ImpedanceParams, optional
+        ``m_d, b_d, alpha, rho`` (and ``k_d``); the paper's defaults when omitted.
     """
     from .systems import FOTF
 
@@ -85,7 +92,15 @@ def fo_impedance_system(params=None):
 
 
 def fo_admittance_system(params=None):
-    """The FO admittance ``Y(s) = 1 / (m_d s^alpha + b_d (s + rho))`` (eq. 6) as an FOTF (``"Y_fo"``)."""
+    """The FO admittance ``Y(s) = 1 / (m_d s^alpha + b_d (s + rho))`` (eq. 6) as an FOTF (``"Y_fo"``).
+
+    Paper: eq. 6
+
+    Parameters
+    ----------
+    params : ImpedanceParams, optional
+        ``m_d, b_d, alpha, rho`` (and ``k_d``); the paper's defaults when omitted.
+    """
     from .systems import FOTF
 
     p = _params(params)
@@ -98,6 +113,13 @@ def contact_loop(params=None, k_e=None):
     Force to desired force: ``k_e / (m_d s^alpha + b_d (s + rho) + k_e)``.  Its stability is that of the
     characteristic pseudo-polynomial ``m_d s^alpha + b_d s + b_d rho + k_e`` (Matignon).  ``k_e``
     defaults to the scenario's mean stiffness (:data:`foanalysis.params.PAPER_SCENARIO`, 8000 N/m).
+
+    Parameters
+    ----------
+    params : ImpedanceParams, optional
+        ``m_d, b_d, alpha, rho`` (and ``k_d``); the paper's defaults when omitted.
+    k_e : float
+        Environment stiffness in N/m, > 0.
     """
     from .errors import check_positive
     from .params import PAPER_SCENARIO
@@ -115,6 +137,15 @@ def fo_impedance(omega, params=None):
     ``omega`` is any finite real array; a negative frequency gives the complex conjugate
     (principal branch, ``Z(-jw) = conj Z(jw)``, as for every real system).
 
+    Paper: eq. 6, eq. 8
+
+    Parameters
+    ----------
+    omega : array_like
+        Frequencies in rad/s, > 0.
+    params : ImpedanceParams, optional
+        ``m_d, b_d, alpha, rho`` (and ``k_d``); the paper's defaults when omitted.
+
     Raises
     ------
     ParameterError
@@ -125,6 +156,15 @@ def fo_impedance(omega, params=None):
 
 def fo_admittance(omega, params=None):
     """Exact ``Y(jw) = 1 / Z(jw)`` (eq. 6); negative frequencies give the conjugate.
+
+    Paper: eq. 6
+
+    Parameters
+    ----------
+    omega : array_like
+        Frequencies in rad/s, > 0.
+    params : ImpedanceParams, optional
+        ``m_d, b_d, alpha, rho`` (and ``k_d``); the paper's defaults when omitted.
 
     Raises
     ------
@@ -151,6 +191,13 @@ def fo_impedance_response(omega, params=None):
     """Exact FO impedance as a named ``control.FrequencyResponseData`` (``"Z_fo"``).
 
     ``omega`` must be finite frequencies in (0, inf) rad/s (ParameterError otherwise).
+
+    Parameters
+    ----------
+    omega : array_like
+        Frequencies in rad/s, > 0.
+    params : ImpedanceParams, optional
+        ``m_d, b_d, alpha, rho`` (and ``k_d``); the paper's defaults when omitted.
     """
     _omega(omega, positive=True)
     return _frd(fo_impedance(omega, params), omega, "Z_fo")
@@ -158,6 +205,13 @@ def fo_impedance_response(omega, params=None):
 
 def fo_admittance_response(omega, params=None):
     """Exact FO admittance as a named ``control.FrequencyResponseData`` (``"Y_fo"``).
+
+    Parameters
+    ----------
+    omega : array_like
+        Frequencies in rad/s, > 0.
+    params : ImpedanceParams, optional
+        ``m_d, b_d, alpha, rho`` (and ``k_d``); the paper's defaults when omitted.
 
     Examples
     --------
@@ -180,6 +234,15 @@ def effective_mass(omega, params=None):
 
     From ``Re Z(jw) = -m_eff w^2 + b_d rho`` (eq. 8 read as a position-to-force impedance).
     Equals ``m_d`` at ``alpha = 2`` and 0 at ``alpha = 1``.
+
+    Paper: eq. 8
+
+    Parameters
+    ----------
+    omega : array_like
+        Frequencies in rad/s, > 0.
+    params : ImpedanceParams, optional
+        ``m_d, b_d, alpha, rho`` (and ``k_d``); the paper's defaults when omitted.
     """
     p = _params(params)
     w = _omega(omega, positive=True)
@@ -191,6 +254,15 @@ def effective_damping(omega, params=None):
 
     From ``Im Z(jw) = b_eff w`` (eq. 8).  Equals ``b_d`` at ``alpha = 2`` and ``b_d + m_d`` at
     ``alpha = 1``.
+
+    Paper: eq. 8
+
+    Parameters
+    ----------
+    omega : array_like
+        Frequencies in rad/s, > 0.
+    params : ImpedanceParams, optional
+        ``m_d, b_d, alpha, rho`` (and ``k_d``); the paper's defaults when omitted.
     """
     p = _params(params)
     w = _omega(omega, positive=True)
@@ -198,13 +270,31 @@ def effective_damping(omega, params=None):
 
 
 def effective_stiffness(omega, params=None):
-    """Stiffness-like constant term ``b_d rho`` of ``Re Z`` in N/m (independent of w)."""
+    """Stiffness-like constant term ``b_d rho`` of ``Re Z`` in N/m (independent of w).
+
+    Parameters
+    ----------
+    omega : array_like
+        Frequencies in rad/s, > 0.
+    params : ImpedanceParams, optional
+        ``m_d, b_d, alpha, rho`` (and ``k_d``); the paper's defaults when omitted.
+    """
     p = _params(params)
     return p.b_d * p.rho + 0.0 * np.asarray(omega, dtype=float)
 
 
 def paper_effective_mass(omega, params=None):
-    """The paper's reading of eq. 8: "effective mass" ``m_d w^alpha sin(alpha pi/2)`` (N/m, not kg)."""
+    """The paper's reading of eq. 8: "effective mass" ``m_d w^alpha sin(alpha pi/2)`` (N/m, not kg).
+
+    Paper: eq. 8
+
+    Parameters
+    ----------
+    omega : array_like
+        Frequencies in rad/s, > 0.
+    params : ImpedanceParams, optional
+        ``m_d, b_d, alpha, rho`` (and ``k_d``); the paper's defaults when omitted.
+    """
     p = _params(params)
     w = _omega(omega, positive=True)
     return p.m_d * w**p.alpha * math.sin(p.alpha * math.pi / 2.0)
@@ -214,6 +304,15 @@ def paper_effective_damping(omega, params=None):
     """The paper's reading of eq. 8: "effective damping" ``m_d w^alpha cos(alpha pi/2) + b_d (jw + rho)``.
 
     Complex-valued, as printed.
+
+    Paper: eq. 8
+
+    Parameters
+    ----------
+    omega : array_like
+        Frequencies in rad/s, > 0.
+    params : ImpedanceParams, optional
+        ``m_d, b_d, alpha, rho`` (and ``k_d``); the paper's defaults when omitted.
     """
     p = _params(params)
     w = _omega(omega, positive=True)
@@ -229,6 +328,13 @@ def beta_mapped_admittance(params=None):
     """The paper's beta-mapped admittance (eq. 9) as a ``control.TransferFunction``.
 
     ``Y_9(s) = beta / (m_d s^2 + b_d (s + rho)) + (1 - beta) / (b_d (s + rho))``, ``beta = alpha - 1``.
+
+    Paper: eq. 9
+
+    Parameters
+    ----------
+    params : ImpedanceParams, optional
+        ``m_d, b_d, alpha, rho`` (and ``k_d``); the paper's defaults when omitted.
 
     Raises
     ------
@@ -252,6 +358,13 @@ def eq10_admittance(params=None):
     Eq. 10, ``e_f = (m_d/beta) e'' + b_d/(beta(1-beta)) (e' + rho)``, is one second-order filter:
     ``Y_10(s) = beta (1-beta) / ((1-beta) m_d s^2 + b_d (s + rho))``.  It is not eq. 9 (a parallel
     sum of two admittances); :mod:`foanalysis.frequency` shows the difference.
+
+    Paper: eq. 10
+
+    Parameters
+    ----------
+    params : ImpedanceParams, optional
+        ``m_d, b_d, alpha, rho`` (and ``k_d``); the paper's defaults when omitted.
     """
     import control
 
@@ -266,6 +379,15 @@ def io_admittance(params=None, order=2):
     """Integer-order admittance ``1 / (m_d s^order + b_d (s + rho) + k_d)`` (eq. 3, 5).
 
     ``order`` is 1 or 2: the ``alpha -> 1`` and ``alpha -> 2`` limits of eq. 6 (with ``k_d = 0``).
+
+    Paper: eq. 3, eq. 5
+
+    Parameters
+    ----------
+    params : ImpedanceParams, optional
+        ``m_d, b_d, alpha, rho`` (and ``k_d``); the paper's defaults when omitted.
+    order : {1, 2}
+        The power of ``s`` of the mass term.
     """
     import control
 
@@ -292,6 +414,8 @@ class ApproximateAdmittance:
     gain : float
     filter_zpk : tuple
         The ``(zeros, poles, gain)`` of the filter of ``s^alpha`` that was substituted.
+    params : ImpedanceParams
+        The impedance parameters the admittance was built from.
     """
 
     name: str
@@ -302,7 +426,13 @@ class ApproximateAdmittance:
     params: ImpedanceParams
 
     def response(self, omega):
-        """``1 / (m_d G(jw) + b_d (jw + rho))`` evaluated by direct substitution (full accuracy)."""
+        """``1 / (m_d G(jw) + b_d (jw + rho))`` evaluated by direct substitution (full accuracy).
+
+        Parameters
+        ----------
+        omega : array_like
+            Frequencies in rad/s.
+        """
         w = np.asarray(omega, dtype=float)
         g = zpk_response(*self.filter_zpk, w)
         return 1.0 / (self.params.m_d * g + self.params.b_d * (1j * w + self.params.rho))
@@ -318,6 +448,8 @@ class ApproximateAdmittance:
 def approximate_admittance(params=None, method="oustaloup", band=(1e-2, 1e3), order=5, N=None, b=10.0, d=9.0, *,
                            wb=None, wh=None):
     """FO admittance with ``s^alpha`` replaced by an Oustaloup-type filter (eq. 6).
+
+    Paper: eq. 6
 
     Parameters
     ----------

@@ -91,7 +91,19 @@ def _conv_complex(q, n):
 @renamed_kwargs(h="dt")
 def lubich_system_sequence(poly, n, dt, order):
     """``sum_k a_k dt^-alpha_k w_i^{(alpha_k)}``, i < n: the Toeplitz column of a pseudo-polynomial
-    (``h``: deprecated keyword of the step ``dt``)."""
+    (``h``: deprecated keyword of the step ``dt``).
+
+    Parameters
+    ----------
+    poly : str or FOPoly
+        The pseudo-polynomial.
+    n : int
+        Length of the column.
+    dt : float
+        Step in s, > 0.
+    order : {1, 2, 3}
+        BDF order of the convolution quadrature.
+    """
     from .fopoly import parse_fo_poly
     from .online import system_sequence
 
@@ -105,6 +117,17 @@ def lubich_solve(num, den, u, dt, order):
 
     Convolution quadrature with the starting correction of the module docstring; ``y_0`` is not
     computed here (it is the initial value).
+
+    Parameters
+    ----------
+    num, den : str or FOPoly
+        Numerator and denominator pseudo-polynomials.
+    u : array_like
+        Input samples ``u_0 .. u_M``.
+    dt : float
+        Step in s, > 0.
+    order : {1, 2, 3}
+        BDF order of the convolution quadrature.
     """
     from .fotime import causal_convolve as _conv, toeplitz_solve
 

@@ -77,7 +77,13 @@ class ImpedanceParams:
         return float(Decimal(repr(self.alpha)) - 1)
 
     def replace(self, **changes):
-        """Return a copy with ``changes`` applied (validated again)."""
+        """Return a copy with ``changes`` applied (validated again).
+
+        Parameters
+        ----------
+        **changes
+            Fields to change, e.g. ``alpha=1.5``.
+        """
         return replace(self, **changes)
 
     def as_dict(self):
@@ -138,7 +144,13 @@ class ContactScenario:
         return self.dt
 
     def replace(self, **changes):
-        """Return a copy with ``changes`` applied (validated again; ``T`` is a deprecated ``dt``)."""
+        """Return a copy with ``changes`` applied (validated again; ``T`` is a deprecated ``dt``).
+
+        Parameters
+        ----------
+        **changes
+            Fields to change, e.g. ``k_e=9000.0``.
+        """
         if "T" in changes:
             warn_renamed("T", "dt", "ContactScenario.replace()")
             changes["dt"] = changes.pop("T")

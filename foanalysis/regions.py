@@ -22,6 +22,7 @@ from .deprecation import renamed_kwargs, warn_renamed
 from .errors import ParameterError, check_int, check_pair, check_real
 from .params import PAPER_DEFAULT, PAPER_SCENARIO
 from .stability import METHODS, UPDATES, as_output, critical_sigma, mass_damping, spectral_radius
+from .results import DictAccess, delegate_plot
 from .stability import validate_model_args
 
 __all__ = [
@@ -30,6 +31,7 @@ __all__ = [
     "DEFAULT_RANGES",
     "UNITS",
     "SigmaBounds",
+    "SDomainBounds",
     "StabilityRegion",
     "s_domain_bounds",
     "sigma_bounds",
@@ -93,23 +95,74 @@ def s_domain_bounds(beta, dt, m_d, b_d):
     * ``kappa = 0`` (forward-Euler map, the continuous integral law ``rho' = sigma c / (B T)``,
       the ``T -> 0`` limit of every sampled model): ``B T / M = b_d T / ((1 - beta) m_d)``.
 
+    Paper: eq. 16, eq. 17, eq. 20
+
+    Parameters
+    ----------
+    beta : float or array_like
+        ``alpha - 1``, in (0, 1).
+    dt : float or array_like
+        Sample period in s, > 0.
+    m_d, b_d : float or array_like
+        Desired mass and damping, > 0.
+
     Returns
     -------
-    dict
-        ``{"backward_euler_paper": ..., "tustin": ..., "forward_euler_continuous": ...}``.
+    SDomainBounds
+        ``backward_euler_paper``, ``tustin``, ``forward_euler_continuous`` (floats, or arrays of
+        the broadcast shape of the inputs).
     """
     beta, T, m_d, b_d = validate_model_args(beta, dt, m_d, b_d, 1.0)[:4]
     M, B = mass_damping(beta, m_d, b_d)
-    return {
-        "backward_euler_paper": as_output(sigma_bound_derived(beta, T, m_d, b_d)),
-        "tustin": as_output(B * T / (M + 0.5 * B * T)),
-        "forward_euler_continuous": as_output(B * T / M),
-    }
+    return SDomainBounds(
+        backward_euler_paper=as_output(sigma_bound_derived(beta, T, m_d, b_d)),
+        tustin=as_output(B * T / (M + 0.5 * B * T)),
+        forward_euler_continuous=as_output(B * T / M),
+    )
+
+
+@dataclass(frozen=True)
+class SDomainBounds(DictAccess):
+    """Routh bounds on sigma of the three continuous approximations of ``S`` (:func:`s_domain_bounds`).
+
+    Indexing it like the dict :func:`s_domain_bounds` returned before (``b["tustin"]``) still
+    works and emits a ``DeprecationWarning``.
+
+    Attributes
+    ----------
+    backward_euler_paper : float or ndarray
+        ``kappa = -1``, the paper's ``S ~ (1 - Ts)/(Ts)``: ``B T / (M + B T)``.
+    tustin : float or ndarray
+        ``kappa = -1/2``: ``B T / (M + B T / 2)``.
+    forward_euler_continuous : float or ndarray
+        ``kappa = 0``, the continuous integral law: ``B T / M``.
+    """
+
+    backward_euler_paper: object
+    tustin: object
+    forward_euler_continuous: object
+
+    def as_dict(self):
+        """``{"backward_euler_paper", "tustin", "forward_euler_continuous"}`` (the JSON keys)."""
+        return {"backward_euler_paper": self.backward_euler_paper, "tustin": self.tustin,
+                "forward_euler_continuous": self.forward_euler_continuous}
 
 
 @dataclass(frozen=True)
 class SigmaBounds:
-    """Upper bounds on sigma for one parameter set (see :func:`sigma_bounds`)."""
+    """Upper bounds on sigma for one parameter set (see :func:`sigma_bounds`).
+
+    Attributes
+    ----------
+    params : dict
+        ``beta, T, m_d, b_d, k_e``.
+    printed_eq20, derived, sampled_exact : float
+        Eq. 20 as printed, the corrected Routh bound, the exact critical sigma of the sampled loop.
+    by_discretisation : dict
+        ``{method or method_current: critical sigma}`` (see :func:`sigma_bounds`).
+    s_domain : dict
+        The :func:`s_domain_bounds` as floats.
+    """
 
     params: dict
     printed_eq20: float
@@ -119,7 +172,13 @@ class SigmaBounds:
     s_domain: dict
 
     def exceeded_by(self, sigma):
-        """Names of the bounds (printed_eq20, derived, sampled_exact) that ``sigma`` reaches."""
+        """Names of the bounds (printed_eq20, derived, sampled_exact) that ``sigma`` reaches.
+
+        Parameters
+        ----------
+        sigma : float
+            An update rate.
+        """
         return [n for n in BOUND_NAMES if sigma >= getattr(self, n)]
 
     def as_dict(self):
@@ -137,6 +196,8 @@ class SigmaBounds:
 def sigma_bounds(beta=DEFAULTS["beta"], dt=DEFAULTS["dt"], m_d=DEFAULTS["m_d"], b_d=DEFAULTS["b_d"],
                  k_e=DEFAULTS["k_e"]):
     """All bounds on sigma for one parameter set (eq. 20, corrected eq. 20, exact sampled-data).
+
+    Paper: eq. 20
 
     Parameters
     ----------
@@ -177,7 +238,7 @@ def sigma_bounds(beta=DEFAULTS["beta"], dt=DEFAULTS["dt"], m_d=DEFAULTS["m_d"], 
         derived=float(sigma_bound_derived(beta, T, m_d, b_d)),
         sampled_exact=by["zoh"],
         by_discretisation=by,
-        s_domain={k: float(v) for k, v in s_domain_bounds(beta, T, m_d, b_d).items()},
+        s_domain={k: float(v) for k, v in s_domain_bounds(beta, T, m_d, b_d).as_dict().items()},
     )
 
 
@@ -232,6 +293,8 @@ class StabilityRegion:
             "bounds": dict(self.bounds),
         }
 
+    plot = delegate_plot("stability.plot_region")
+
 
 def _axis(name, rng, n):
     if rng is None:
@@ -253,6 +316,8 @@ def _variable(name, where):
 def stability_region(x="sigma", y="beta", x_range=None, y_range=None, points=200,
                      method="zoh", update="previous", **fixed):
     """Exact spectral radius and the sigma bounds on a grid over two parameters.
+
+    Paper: eq. 20
 
     Parameters
     ----------

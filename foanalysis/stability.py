@@ -72,6 +72,19 @@ UPDATES = ("previous", "current")
 def validate_model_args(beta, dt, m_d, b_d, k_e, sigma=None, method="zoh", update="previous"):
     """Validate and convert the model parameters; return float arrays (sigma first if given).
 
+    Parameters
+    ----------
+    beta : float or array_like
+        Percentage factor of eq. 9, ``alpha - 1``, in (0, 1).
+    dt, m_d, b_d, k_e : float or array_like
+        Sample period (s), desired mass, desired damping (N s/m), environment stiffness (N/m), > 0.
+    sigma : float or array_like, optional
+        Update rate, any real (checked finite).
+    method : {"zoh", "tustin", "backward_euler", "forward_euler"}
+        Discretisation of the eq. 10 filter ("zoh" is exact).
+    update : {"previous", "current"}
+        Force error sample in the adaptive law (eq. 11 prints "previous").
+
     Raises
     ------
     ParameterError
@@ -145,6 +158,13 @@ def zoh_matrices(beta, dt, m_d, b_d):
     ``(e, e')_{k+1} = Phi (e, e')_k + Gamma u_k`` for ``u`` held constant on ``[kT, (k+1)T)``;
     ``Phi = expm(A T)``, ``Gamma = int_0^T expm(A t) dt b`` with ``A = [[0, 1], [0, -B/M]]``,
     ``b = (0, 1/M)``, in closed form (vectorised over broadcast parameters).
+
+    Parameters
+    ----------
+    beta : float or array_like
+        Percentage factor of eq. 9, ``alpha - 1``, in (0, 1).
+    dt, m_d, b_d : float or array_like
+        Sample period (s), desired mass, desired damping (N s/m), > 0.
     """
     beta, T, m_d, b_d = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (beta, dt, m_d, b_d)))
     M, B = mass_damping(beta, m_d, b_d)
@@ -164,6 +184,8 @@ def state_matrix(sigma, beta, dt, m_d, b_d, k_e, update="previous"):
 
     State ``x_k = (e_k, e'_k, r_k)``: ``u_k = -k_e (1 + sigma [update == "current"]) e_k - B r_k``,
     ``(e, e')_{k+1} = Phi (e, e')_k + Gamma u_k``, ``r_{k+1} = r_k + (sigma / B) k_e e_k``.
+
+    Paper: eq. 10, eq. 11
 
     Parameters
     ----------
@@ -245,6 +267,21 @@ def characteristic_polynomial(sigma, beta, dt, m_d, b_d, k_e, method="zoh", upda
 
     ``P(z) = (z - 1)^2 q(z) + k_e N(z) ((z - 1) + sigma d(z))`` (see the module docstring);
     the scale is arbitrary (``c3 = 1`` for "zoh").
+
+    Paper: eq. 10, eq. 11
+
+    Parameters
+    ----------
+    sigma : float or array_like
+        Update rate of eq. 11.
+    beta : float or array_like
+        Percentage factor of eq. 9, ``alpha - 1``, in (0, 1).
+    dt, m_d, b_d, k_e : float or array_like
+        Sample period (s), desired mass, desired damping (N s/m), environment stiffness (N/m), > 0.
+    method : {"zoh", "tustin", "backward_euler", "forward_euler"}
+        Discretisation of the eq. 10 filter ("zoh" is exact).
+    update : {"previous", "current"}
+        Force error sample in the adaptive law (eq. 11 prints "previous").
     """
     b3, b2, b1, b0 = np.moveaxis(_y_coefficients(sigma, beta, dt, m_d, b_d, k_e, method, update), -1, 0)
     # P = sum b_i (z - 1)^i
@@ -291,6 +328,8 @@ def as_output(arr):
 @renamed_kwargs(T="dt")
 def spectral_radius(sigma, beta, dt, m_d, b_d, k_e, method="zoh", update="previous"):
     """Spectral radius of the sampled adaptive impedance loop (eq. 10-11); < 1 means stable.
+
+    Paper: eq. 10, eq. 11
 
     Parameters
     ----------
@@ -354,6 +393,8 @@ def critical_sigma(beta, dt, m_d, b_d, k_e, method="zoh", update="previous"):
     ``F = b1 b2 - b0 b3 - b1^2 + 2 b0 b1 - b0 b2 - b0^2 = 0`` with ``|b0 - b1 + 2 b3| < 2 |b3|``
     (quadratic in sigma; ``b1 b2 - b0 b3`` is the Routh term of the continuous limit).
     ``z = 1`` is a root only at ``sigma = 0``.
+
+    Paper: eq. 11, eq. 20
 
     Parameters
     ----------

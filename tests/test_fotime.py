@@ -186,6 +186,10 @@ def test_grid_and_unpacking():
     assert t[0] == 0.0 and abs(t[-1] - 5.0) < 1e-12
     d = res.as_dict()
     assert d["den"] == "s^1.3 + 1" and d["method"] == "fast"
+    ax = res.plot().axes[0]  # FOTimeResponse.plot -> plotting.systems.plot_time_response
+    np.testing.assert_array_equal(ax.lines[0].get_xdata(), t)
+    np.testing.assert_array_equal(ax.lines[0].get_ydata(), y)
+    assert ax.get_title() == "response of (1) / (s^1.3 + 1) (fast)"
 
 
 @pytest.mark.parametrize("kwargs, match", [
@@ -283,3 +287,12 @@ def test_cli_bad_input_one_line_exit_2(argv, match):
     assert code == 2 and out == ""
     lines = err.strip().splitlines()
     assert len(lines) == 1 and match in lines[0]
+
+
+def test_docstrings_state_the_solver_as_it_is():
+    # the block size and the complexity class the docs give are the code's (they drifted once)
+    from foanalysis import fotime
+
+    assert f"{fotime._LEAF}-sample blocks solved densely): O(N log^2 N)" in fotime.__doc__
+    assert f"blocks of {fotime._LEAF} samples" in fotime.toeplitz_solve.__doc__
+    assert "O(N log^2 N) Toeplitz solve (default)" in fotime.forced_response.__doc__

@@ -105,10 +105,9 @@ def test_approximate_admittance_zpk_matches_substitution(method, alpha, rho, N):
     A = approximate_admittance(p, method, (1e-2, 1e3), N)
     direct = A.response(W)
     np.testing.assert_allclose(A.tf(1j * W), direct, rtol=1e-6)
-    # In the band the approximation follows the exact admittance.
-    inner = (W > 1e-1) & (W < 1e2)
-    ratio = direct[inner] / fo_admittance(W[inner], p)
-    assert np.max(np.abs(20 * np.log10(np.abs(ratio)))) < 0.6
+    # The admittance of the published filter (mpmath, from the formula) at every frequency, not
+    # only in band and not within a dB tolerance.
+    np.testing.assert_allclose(direct, _mp_admittance_response(alpha, method, 1e-2, 1e3, N, rho, W), rtol=1e-9)
 
 
 def test_frd_is_named_and_consistent():
@@ -141,6 +140,47 @@ def test_within_tolerance_range():
     assert lo <= 1e-1 and 1e2 <= hi <= 1e5
 
 
+def test_compare_bode_plot_method_draws_the_comparison():
+    comp = compare_bode(ImpedanceParams(alpha=1.5), frequency_grid(1e-1, 1e2, 30))
+    fig = comp.plot(models=("exact", "beta_mapped"))  # BodeComparison.plot -> plot_bode_comparison
+    curves = {ln.get_label(): ln for ln in fig.axes[0].get_lines()}
+    exact = [ln for lab, ln in curves.items() if "exact" in lab][0]
+    np.testing.assert_allclose(exact.get_ydata(), 20 * np.log10(np.abs(fo_admittance(comp.omega, comp.params))))
+
+
+def test_error_atlas_against_closed_forms_and_the_published_filters():
+    from foanalysis.frequency import ErrorAtlas, error_atlas
+
+    alphas, orders, eb = [1.3, 1.6], [3], (1e-1, 1e2)
+    atlas = error_atlas(alphas, orders, band=(1e-2, 1e3), error_band=eb, points=15)
+    assert isinstance(atlas, ErrorAtlas) and atlas.alpha == alphas and atlas.order == orders
+    w = np.logspace(-1, 2, 15)
+    for j, a in enumerate(alphas):
+        be, s = a - 1, 1j * w
+        exact = 1 / (s ** a + 44.0 * s)  # m_d = 1, b_d = 44, rho = 0
+        eq9 = be / (s**2 + 44.0 * s) + (1 - be) / (44.0 * s)
+        assert atlas.models["beta_mapped"]["mag_db"][0][j] == pytest.approx(
+            np.max(np.abs(20 * np.log10(np.abs(eq9 / exact)))), rel=1e-9)
+        assert atlas.models["beta_mapped"]["phase_deg"][0][j] == pytest.approx(
+            np.max(np.abs(np.degrees(np.angle(eq9 / exact)))), rel=1e-9)
+        for method in ("oustaloup", "refined_oustaloup"):
+            ratio = _mp_admittance_response(a, method, 1e-2, 1e3, 3, 0.0, w) / exact
+            assert atlas.models[method]["mag_db"][0][j] == pytest.approx(
+                np.max(np.abs(20 * np.log10(np.abs(ratio)))), rel=1e-6, abs=1e-9)
+    # the old dict access still works, with a DeprecationWarning; as_dict() is the old dict
+    with pytest.warns(DeprecationWarning, match=r"ErrorAtlas is a result object.*use result.models"):
+        assert atlas["models"] is atlas.models
+    assert list(atlas.as_dict()) == ["alpha", "order", "band", "error_band", "models"]
+    # .plot() delegates to plotting.bode.plot_error_atlas: one magnitude and one phase map per model
+    fig = atlas.plot()
+    titles = [ax.get_title() for ax in fig.axes if ax.get_title()]
+    assert titles == [f"{n}: {q}" for q in ("magnitude (dB)", "phase (deg)")
+                      for n in ("oustaloup", "refined_oustaloup", "beta_mapped")]
+    mesh = fig.axes[0].collections[0]
+    np.testing.assert_allclose(np.asarray(mesh.get_array()).ravel(),
+                               np.log10(np.asarray(atlas.models["oustaloup"]["mag_db"])).ravel())
+
+
 @pytest.mark.parametrize("kw,match", [
     (dict(band=(10, 1)), "wb < wh"),
     (dict(order=0), "order"),
@@ -159,22 +199,64 @@ def test_alpha_out_of_range_for_bode_and_beta_models():
         beta_mapped_admittance(ImpedanceParams(alpha=0.8))
 
 
-def _mp_admittance_poles(alpha, method, wb, wh, N, rho=0.0, dps=50):
-    """Roots of b_d (s + rho) prod(s - p) + m_d k prod(s - z) at high precision (independent oracle)."""
-    from foanalysis.fractional import oustaloup_zpk, refined_oustaloup_zpk
+def _mp_poly_mul(a, b):
+    """Product of two coefficient lists (highest power first)."""
+    out = [mp.mpf(0)] * (len(a) + len(b) - 1)
+    for i, x in enumerate(a):
+        for j, y in enumerate(b):
+            out[i + j] += x * y
+    return out
 
+
+def _mp_poly_add(a, b):
+    n = max(len(a), len(b))
+    return [x + y for x, y in zip([mp.mpf(0)] * (n - len(a)) + a, [mp.mpf(0)] * (n - len(b)) + b)]
+
+
+def _published_filter(alpha, method, wb, wh, N, b=10, d=9):
+    """Numerator and denominator coefficients of the published approximation of ``s^alpha``.
+
+    Oustaloup (1991/2000): ``s^g ~ wh^g prod_{k=-N}^{N} (s + w'_k)/(s + w_k)``, ``w'_k = wb (wh/wb)^
+    ((k + N + (1 - g)/2)/(2N + 1))``, ``w_k = wb (wh/wb)^((k + N + (1 + g)/2)/(2N + 1))``; refined
+    (Xue, Zhao and Chen 2006): the same product times ``(d wh/b)^g (d s^2 + b wh s)/(d (1 - g) s^2 +
+    b wh s + d g)`` with the ``wh^g`` left out.  The integer part ``floor(alpha)`` is ``s^n`` exactly.
+    Written from the papers' formulas at the working precision (not the package's filter).
+    """
+    n = math.floor(alpha)
+    g = mp.mpf(alpha) - n
+    wb, wh = mp.mpf(wb), mp.mpf(wh)
+    num, den = [mp.mpf(1)], [mp.mpf(1)]
+    for k in range(-N, N + 1):
+        num = _mp_poly_mul(num, [mp.mpf(1), wb * (wh / wb) ** ((k + N + (1 - g) / 2) / (2 * N + 1))])
+        den = _mp_poly_mul(den, [mp.mpf(1), wb * (wh / wb) ** ((k + N + (1 + g) / 2) / (2 * N + 1))])
+    if method == "oustaloup":
+        num = [wh ** g * c for c in num]
+    else:
+        num = _mp_poly_mul([(d * wh / b) ** g * c for c in num], [mp.mpf(d), b * wh, mp.mpf(0)])
+        den = _mp_poly_mul(den, [d * (1 - g), b * wh, d * g])
+    return num + [mp.mpf(0)] * n, den
+
+
+def _mp_admittance(alpha, method, wb, wh, N, rho=0.0, dps=50):
+    """``Y ~ 1/(m_d G(s) + b_d (s + rho))`` with the published filter ``G = num/den``: ``(den, D)``
+    with ``D = m_d num + b_d (s + rho) den`` (its roots are the poles), at ``dps`` digits."""
     p = ImpedanceParams(alpha=alpha, rho=rho)
-    fz, fp, fk = (oustaloup_zpk if method == "oustaloup" else refined_oustaloup_zpk)(alpha, (wb, wh), N)
     with mp.workdps(dps):
-        s = mp.mpf
-        A = [s(p.b_d)]
-        for r in list(np.real(fp)) + [-rho]:
-            A = [a - s(float(r)) * b for a, b in zip(A + [s(0)], [s(0)] + A)]
-        B = [s(p.m_d) * s(fk)]
-        for r in np.real(fz):
-            B = [a - s(float(r)) * b for a, b in zip(B + [s(0)], [s(0)] + B)]
-        n = max(len(A), len(B))
-        D = [x + y for x, y in zip([s(0)] * (n - len(A)) + A, [s(0)] * (n - len(B)) + B)]
+        num, den = _published_filter(alpha, method, wb, wh, N)
+        D = _mp_poly_add([mp.mpf(p.m_d) * c for c in num], _mp_poly_mul([mp.mpf(p.b_d), mp.mpf(p.b_d) * rho], den))
+    return den, D
+
+
+def _mp_admittance_response(alpha, method, wb, wh, N, rho, omega, dps=30):
+    with mp.workdps(dps):
+        den, D = _mp_admittance(alpha, method, wb, wh, N, rho, dps)
+        return np.array([complex(mp.polyval(den, 1j * mp.mpf(w)) / mp.polyval(D, 1j * mp.mpf(w))) for w in omega])
+
+
+def _mp_admittance_poles(alpha, method, wb, wh, N, rho=0.0, dps=50):
+    """Roots of ``m_d num + b_d (s + rho) den`` at high precision (independent oracle)."""
+    with mp.workdps(dps):
+        _, D = _mp_admittance(alpha, method, wb, wh, N, rho, dps)
         roots = mp.polyroots(D, maxsteps=200, extraprec=200)
     return np.sort_complex(np.array([complex(r) for r in roots]))
 

@@ -9,13 +9,27 @@ __all__ = ["emit_json", "info", "save_figure", "parse_float_list", "add_impedanc
 
 
 def emit_json(obj):
-    """Print ``obj`` as the one JSON document on stdout."""
+    """Print ``obj`` as the one JSON document on stdout.
+
+    Parameters
+    ----------
+    obj : object
+        Anything :func:`to_jsonable` takes.
+    """
     json.dump(to_jsonable(obj), sys.stdout, allow_nan=False)
     sys.stdout.write("\n")
 
 
 def save_figure(fig, path):
-    """Write ``fig`` to ``path`` (checked before the work by :func:`check_output_path`); one line on failure."""
+    """Write ``fig`` to ``path`` (checked before the work by :func:`check_output_path`); one line on failure.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure.
+    path : str
+        A ``.png``, ``.svg`` or ``.pdf`` file.
+    """
     from ..errors import ParameterError
 
     try:
@@ -26,12 +40,26 @@ def save_figure(fig, path):
 
 
 def info(msg):
-    """Print a progress/table line on stderr (stdout is reserved for --json)."""
+    """Print a progress/table line on stderr (stdout is reserved for --json).
+
+    Parameters
+    ----------
+    msg : str
+        One line.
+    """
     sys.stderr.write(f"{msg}\n")
 
 
 def parse_float_list(name, text):
-    """Parse ``"1.1,1.3"`` into floats; raise ParseError naming ``name`` on failure."""
+    """Parse ``"1.1,1.3"`` into floats; raise ParseError naming ``name`` on failure.
+
+    Parameters
+    ----------
+    name : str
+        The option's name, for the message.
+    text : str
+        Comma-separated numbers.
+    """
     from ..errors import ParseError, check_real
 
     items = [t for t in str(text).replace(" ", "").split(",") if t]
@@ -48,12 +76,30 @@ def parse_float_list(name, text):
 
 
 def deprecation_note(old, new):
-    """One line on stderr for a deprecated spelling the CLI still accepts (the run goes on)."""
+    """One line on stderr for a deprecated spelling the CLI still accepts (the run goes on).
+
+    Parameters
+    ----------
+    old, new : str
+        The deprecated and the current spelling (flags, values).
+    """
     sys.stderr.write(f"warning: {old} is deprecated, use {new}\n")
 
 
 def add_deprecated_alias(parser, old, new, dest, **kwargs):
-    """Add the flag ``old`` as a hidden alias of ``new`` (same ``dest``): it works and notes its deprecation."""
+    """Add the flag ``old`` as a hidden alias of ``new`` (same ``dest``): it works and notes its deprecation.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The subcommand's parser.
+    old, new : str
+        The deprecated and the current flag.
+    dest : str
+        The namespace attribute both flags set.
+    **kwargs
+        Passed to ``add_argument`` (``type``, ``nargs``; a ``default`` is dropped, the new flag holds it).
+    """
     import argparse
 
     class _Alias(argparse.Action):
@@ -66,7 +112,15 @@ def add_deprecated_alias(parser, old, new, dest, **kwargs):
 
 
 def add_impedance_options(parser, defaults=None):
-    """Add --m-d, --b-d options (paper Sec. 4.1 defaults, from foanalysis.params)."""
+    """Add --m-d, --b-d options (paper Sec. 4.1 defaults, from foanalysis.params).
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The subcommand's parser.
+    defaults : dict, optional
+        Not used (the paper's values in foanalysis.params are the defaults); kept for callers.
+    """
     from ..params import PAPER_DEFAULT as P
 
     parser.add_argument("--m-d", type=float, default=P.m_d, help=f"desired mass m_d (default {P.m_d:g})")
@@ -75,7 +129,17 @@ def add_impedance_options(parser, defaults=None):
 
 def check_output_path(name, path, suffixes):
     """Raise ParameterError unless ``path`` ends in one of ``suffixes`` and its folder exists and is
-    writable (checked before any work, so an error stays one line and costs nothing)."""
+    writable (checked before any work, so an error stays one line and costs nothing).
+
+    Parameters
+    ----------
+    name : str
+        The option's name, for the message.
+    path : str
+        The file.
+    suffixes : sequence of str
+        Accepted endings (lower case, e.g. ``(".png", ".svg")``; empty: any).
+    """
     import os
 
     from ..errors import ParameterError
@@ -103,7 +167,15 @@ def _can_write_in(folder):
 
 
 def check_output_folder(name, path):
-    """Raise ParameterError unless ``path`` is a writable folder or can be created as one."""
+    """Raise ParameterError unless ``path`` is a writable folder or can be created as one.
+
+    Parameters
+    ----------
+    name : str
+        The option's name, for the message.
+    path : str
+        The folder.
+    """
     import os
 
     from ..errors import ParameterError

@@ -16,7 +16,6 @@ from .model import DEFAULTS, K_E_VALUES, PAPER_SIGMA_RANGE, SYM, is_zero
 __all__ = ["sigma_bounds", "bound_entry", "grid_boundary"]
 
 m_d, b_d, k_e, T, sigma, beta, s = (SYM[k] for k in ("m_d", "b_d", "k_e", "T", "sigma", "beta", "s"))
-_ORDER = (beta, T, m_d, b_d, k_e)
 
 
 def _value(expr, k_e_value):
@@ -31,6 +30,18 @@ def grid_boundary(poly, k_e_values=K_E_VALUES, sigma_max=1.0, n=20001):
     Evaluates the lambdified first-column conditions of ``poly`` (in ``s``) at the Sec. 4.1 values
     over the whole (k_e, sigma) grid at once; ``nan`` where no grid point fails.  This is an
     independent numeric check of each closed-form bound (grid step ``sigma_max/(n-1)``).
+
+    Parameters
+    ----------
+    poly : sympy expression
+        The characteristic polynomial in ``s``, symbolic in ``sigma, beta, T, m_d, b_d, k_e`` (the
+        Sec. 4.1 values of ``beta, T, m_d, b_d`` are put in here).
+    k_e_values : sequence of float
+        Stiffnesses, N/m.
+    sigma_max : float
+        Upper end of the sigma grid.
+    n : int
+        Grid points on ``[0, sigma_max]``.
     """
     res = routh_table(poly, s)
     f = res.evaluator([sigma, beta, T, m_d, b_d, k_e])
@@ -42,7 +53,19 @@ def grid_boundary(poly, k_e_values=K_E_VALUES, sigma_max=1.0, n=20001):
 
 
 def bound_entry(formula, text, poly=None, note=""):
-    """Dict with formula, value at defaults, values for k_e in K_E_VALUES and the 0..0.05 check."""
+    """Dict with formula, value at defaults, values for k_e in K_E_VALUES and the 0..0.05 check.
+
+    Parameters
+    ----------
+    formula : sympy expression or None
+        The bound (None: no bound exists).
+    text : str
+        The formula as text for the report.
+    poly : sympy expression, optional
+        The characteristic polynomial the bound comes from (for the grid check).
+    note : str
+        Remark shown beside the bound.
+    """
     by_k = {f"{kv:g}": _value(formula, kv) for kv in K_E_VALUES} if formula is not None else \
         {f"{kv:g}": 0.0 for kv in K_E_VALUES}
     value = by_k[f"{DEFAULTS['k_e']:g}"]
@@ -63,6 +86,8 @@ def _poly_bound(poly):
 
 def sigma_bounds():
     """The printed and derived bounds, and the variants, as plain dicts (formulas + numbers).
+
+    Paper: eq. 16, eq. 17, eq. 20
 
     Returns
     -------

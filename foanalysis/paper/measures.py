@@ -29,6 +29,8 @@ def contact_phase_margin(alphas, m_d=_P.m_d, b_d=_P.b_d, k_e=_S.k_e, omega=None)
     characteristic equation is ``m_d s^alpha + b_d s + k_e = 0``.  The margin is
     ``180 + arg L(j w_c)`` at the crossover ``|L(j w_c)| = 1``.
 
+    Paper: Fig. 2
+
     Parameters
     ----------
     alphas : sequence of float
@@ -59,6 +61,15 @@ def contact_phase_margin(alphas, m_d=_P.m_d, b_d=_P.b_d, k_e=_S.k_e, omega=None)
 
 def ordering_ranges(omega, alphas, curves):
     """Where curves ``curves[i](omega)`` are ordered by ``alphas[i]``.
+
+    Parameters
+    ----------
+    omega : ndarray
+        Frequencies in rad/s, increasing.
+    alphas : sequence of float
+        The orders, one curve each.
+    curves : ndarray, shape (len(alphas), len(omega))
+        The values compared across orders.
 
     Returns
     -------
@@ -92,6 +103,17 @@ def phase_approach(alpha, omega_top, m_d=1.0, b_d=44.0, within_deg=5.0):
 
     ``Y = 1/(m_d (jw)^alpha + b_d jw)`` tends to ``-90 alpha`` deg only where
     ``m_d w^alpha >> b_d w``, i.e. far above ``(b_d/m_d)^(1/(alpha-1))``.
+
+    Parameters
+    ----------
+    alpha : float
+        FO order.
+    omega_top : float
+        Top of the plotted range, rad/s.
+    m_d, b_d : float
+        Desired mass and damping.
+    within_deg : float
+        How near ``-90 alpha`` deg counts as there.
 
     Returns
     -------
@@ -129,6 +151,15 @@ def w_plane_explanation(sigma, beta=_P.beta, dt=_S.dt, m_d=_P.m_d, b_d=_P.b_d, k
     ``Re w > 0`` and ``|1 - wT| > 1``: unstable by Routh, stable as a sampled loop.  ``dt`` is the
     sample period ``T`` (``T``: deprecated keyword); the defaults are the Sec. 4.1 parameter sets.
 
+    Parameters
+    ----------
+    sigma : float
+        Update rate.
+    beta : float
+        ``alpha - 1``, in (0, 1).
+    dt, m_d, b_d, k_e : float
+        Sample period (s), desired mass, damping, environment stiffness (N/m).
+
     Returns
     -------
     dict
@@ -145,7 +176,15 @@ def w_plane_explanation(sigma, beta=_P.beta, dt=_S.dt, m_d=_P.m_d, b_d=_P.b_d, k
 
 def laurent_S(order=2):
     """Laurent coefficients of ``1/(e^x - 1)`` at ``x = Ts = 0`` (sympy): ``[1, -1/2, 1/12, ...]`` for
-    ``x^-1, x^0, x^1, ...`` as exact strings, and the paper's ``(1 - x)/x`` coefficients ``[1, -1]``."""
+    ``x^-1, x^0, x^1, ...`` as exact strings, and the paper's ``(1 - x)/x`` coefficients ``[1, -1]``.
+
+    Paper: eq. 17
+
+    Parameters
+    ----------
+    order : int
+        The series is kept up to ``x^(order - 1)`` (coefficients of ``x^-1 .. x^(order-1)``).
+    """
     import sympy as sp
 
     x = sp.Symbol("x")
@@ -164,6 +203,15 @@ def exact_bound_by_law(beta=_P.beta, dt=_S.dt, m_d=_P.m_d, b_d=_P.b_d, k_e=_S.k_
       the printed eq. 17), i.e. eq. 11 with ``sigma / (beta(1-beta))``: its bound is the eq. 11 bound
       times ``beta(1-beta)``.
 
+    Paper: eq. 11, eq. 20
+
+    Parameters
+    ----------
+    beta : float
+        ``alpha - 1``, in (0, 1).
+    dt, m_d, b_d, k_e : float
+        Sample period (s), desired mass, damping, environment stiffness (N/m).
+
     Returns
     -------
     dict
@@ -180,6 +228,19 @@ def eq8_identity_error(omega, m_d=_P.m_d, b_d=_P.b_d, alpha=_P.alpha, rho=_P.rho
 
     Eq. 8: ``Z = m_d w^alpha cos(alpha pi/2) + b_d (jw + rho) + j m_d w^alpha sin(alpha pi/2)``; the reference
     uses the principal branch ``(jw)^alpha = exp(alpha log(jw))`` computed by numpy's complex power.
+
+    Paper: eq. 8
+
+    Parameters
+    ----------
+    omega : array_like
+        Frequencies in rad/s, > 0.
+    m_d, b_d : float
+        Desired mass and damping.
+    alpha : float
+        FO order.
+    rho : float
+        Damping compensation.
     """
     w = np.asarray(omega, dtype=float)
     ref = m_d * (1j * w) ** alpha + b_d * (1j * w + rho)

@@ -36,6 +36,13 @@ def _reference_io(omega):
 
 
 def build(ctx):
+    """Build the frequency section of the report.
+
+    Parameters
+    ----------
+    ctx : ReportContext
+        Output folder, quick flag and progress printer (:class:`~foanalysis.report.build.ReportContext`).
+    """
     from ..frequency import compare_bode, error_atlas, frequency_grid
     from ..impedance import effective_damping, effective_mass, paper_effective_mass
     from ..paper.claims import fmt, make_claim, verdict_all, verdict_band_coverage, verdict_monotonic
@@ -132,7 +139,7 @@ def build(ctx):
         "eq10_over_eq9_gain_at_low_frequency": y10_low / y9_low,
         "fig2_phase_approach": {str(a): v for a, v in approach.items()},
         "contact_phase_margin_deg": {str(a): v for a, v in pm.items()},
-        "error_atlas": atlas,
+        "error_atlas": atlas.as_dict(),
     }
     src8 = "eq. 8, Sec. 3.1"
     eq8_err = max(eq8_identity_error(omega, alpha=a) for a in ALPHAS)

@@ -109,6 +109,8 @@ def simulate_contact(controller="fo-aic", sigma=None, realisation="gl", environm
                      t_end=10.0, alpha=None, k_d=None, params=None, scenario=None, dt=None, **options):
     """Simulate one controller of Sec. 4.1 for one parameter set or a batch.
 
+    Paper: eq. 11, Fig. 6
+
     Parameters
     ----------
     controller : str
@@ -173,6 +175,33 @@ def compare_controllers(sigma=None, realisation="gl", environment="paper", force
     ``alpha`` and ``k_d`` default to ``params.alpha``, ``params.k_d``.  Returns a
     :class:`ContactResult` with one run per controller, in the order of ``controllers``; the
     paper's printed numbers are in :data:`foanalysis.simulation.PAPER_NUMBERS`.
+
+    Paper: Fig. 7, Fig. 8
+
+    Parameters
+    ----------
+    sigma : float
+        Update rate of IO-AIC/FO-AIC and ``sigma_max`` of the fuzzy controllers, >= 0.
+    realisation : {"gl", "oustaloup", "beta_mapped", "eq10", "lubich2", "lubich3"}
+        FO impedance realisation (FO controllers only).
+    environment : {"paper", "step", "ramp", "constant"}
+        Stiffness profile (:mod:`foanalysis.simulation.environment`).
+    force : {"step", "slope", "sine"}
+        Desired-force profile.
+    t_end : float
+        Duration in s, > 0.
+    controllers : sequence of str
+        The controllers run, in this order (default: the six of the paper).
+    alpha : float, optional
+        FO order (default ``params.alpha``).
+    k_d : float
+        Elastic term of the ``-ic`` controllers in N/m.
+    params : ImpedanceParams, optional
+        ``m_d``, ``b_d``, ``alpha`` (paper defaults when omitted).
+    scenario : ContactScenario, optional
+        Robot, environment and sampling of Sec. 4.1 (defaults when omitted).
+    **options
+        Passed to :func:`foanalysis.simulation.loop.simulate_batch`.
     """
     params, scenario, sigma, alpha, k_d = _defaults(params, scenario, sigma, alpha, k_d)
     check_positive("t_end", t_end)
@@ -188,6 +217,21 @@ def kd_sweep(k_d_values=None, t_end=10.0, realisation="gl", params=None, **optio
     ``k_d_values`` default ``(50, 100, 250, params.k_d, 1000, 2000)`` N/m; FO-IC runs at
     ``params.alpha``.  By eq. 4 (ideal tracking, constant ``k_e``) the steady error is
     ``-k_d F_d / (k_d + k_e)``.
+
+    Paper: eq. 4
+
+    Parameters
+    ----------
+    k_d_values : sequence of float, optional
+        The elastic terms swept, N/m, >= 0.
+    t_end : float
+        Duration in s, > 0.
+    realisation : {"gl", "oustaloup", "beta_mapped", "eq10", "lubich2", "lubich3"}
+        FO impedance realisation (FO controllers only).
+    params : ImpedanceParams, optional
+        The impedance (``alpha`` of FO-IC, ``k_d`` of the default sweep); the paper's by default.
+    **options
+        Passed to :func:`foanalysis.simulation.loop.simulate_batch`.
     """
     params = ImpedanceParams() if params is None else params
     kd = check_batch("k_d", (50.0, 100.0, 250.0, params.k_d, 1000.0, 2000.0) if k_d_values is None else k_d_values,
@@ -199,6 +243,25 @@ def kd_sweep(k_d_values=None, t_end=10.0, realisation="gl", params=None, **optio
 def fig3_scenario(orders=(1.1, 1.3, 1.5, 1.7, 1.9), sigma=None, t_end=5.0, realisation="gl", params=None,
                   scenario=None, **options):
     """Fig. 3: FO-AIC for several orders and IO-AIC, for constant, slope and sine desired force.
+
+    Paper: Fig. 3
+
+    Parameters
+    ----------
+    orders : sequence of float
+        The FO orders alpha of the FO-AIC runs.
+    sigma : float
+        Update rate, >= 0.
+    t_end : float
+        Duration in s, > 0.
+    realisation : {"gl", "oustaloup", "beta_mapped", "eq10", "lubich2", "lubich3"}
+        FO impedance realisation (FO controllers only).
+    **options
+        Passed to :func:`foanalysis.simulation.loop.simulate_batch`.
+    params : ImpedanceParams, optional
+        The impedance; the paper's by default.
+    scenario : ContactScenario, optional
+        The contact scenario (``sigma_max`` is the default ``sigma``); the paper's by default.
 
     Returns
     -------
@@ -222,6 +285,27 @@ def fig9_scenario(sigma=None, t_end=10.0, realisation="gl", k_d=None, params=Non
 
     ``sigma``, ``alpha``, ``k_d`` default to ``scenario.sigma_max``, ``params.alpha``, ``params.k_d``.
 
+    Paper: Fig. 9
+
+    Parameters
+    ----------
+    sigma : float, optional
+        ``sigma_max`` of the fuzzy controllers, >= 0.
+    t_end : float
+        Duration in s, > 0.
+    realisation : {"gl", "oustaloup", "beta_mapped", "eq10", "lubich2", "lubich3"}
+        FO impedance realisation (FO controllers only).
+    k_d : float, optional
+        Elastic term of IO-IC and FO-IC in N/m.
+    params : ImpedanceParams, optional
+        The impedance; the paper's by default.
+    scenario : ContactScenario, optional
+        The contact scenario; the paper's by default.
+    alpha : float, optional
+        FO order of FO-IC and Fuzzy-FO-AIC.
+    **options
+        Passed to :func:`foanalysis.simulation.loop.simulate_batch`.
+
     Returns
     -------
     dict
@@ -237,5 +321,11 @@ def fig9_scenario(sigma=None, t_end=10.0, realisation="gl", k_d=None, params=Non
 
 
 def paper_numbers(controller):
-    """The paper's Fig. 7/8 numbers for ``controller`` (empty dict if none)."""
+    """The paper's Fig. 7/8 numbers for ``controller`` (empty dict if none).
+
+    Parameters
+    ----------
+    controller : str
+        A controller name (:data:`CONTROLLER_NAMES`).
+    """
     return dict(PAPER_NUMBERS.get(get_controller(controller).name, {}))

@@ -66,7 +66,19 @@ def zoh_discretise(A, Bu, dt):
 
 
 class LinearFilter:
-    """A batched linear filter ``x' = A x + Bu u``, ``e = C x``, discretised exactly (ZOH)."""
+    """A batched linear filter ``x' = A x + Bu u``, ``e = C x``, discretised exactly (ZOH).
+
+    Parameters
+    ----------
+    A : ndarray, shape (B, n, n)
+        State matrices.
+    Bu : ndarray, shape (B, n)
+        Input vectors.
+    C : array_like, shape (n,) or (B, n)
+        Output row ``e = C x``.
+    dt : float
+        Sample period in s.
+    """
 
     @renamed_kwargs(T="dt")
     def __init__(self, A, Bu, C, dt):
@@ -79,7 +91,13 @@ class LinearFilter:
         return np.einsum("bn,bn->b", self.C, self.x)
 
     def update(self, u):
-        """Advance one sample with ``u_k`` held over the period."""
+        """Advance one sample with ``u_k`` held over the period.
+
+        Parameters
+        ----------
+        u : ndarray, shape (B,)
+            The input ``u_k`` of each batch member.
+        """
         self.x = np.einsum("bij,bj->bi", self.Phi, self.x) + self.Gamma * u[:, None]
 
 
@@ -91,6 +109,21 @@ class GLFilter:
     difference for ``e'`` (``scheme="gl"``, the paper's eq. 1-2, first order), or Lubich's BDF-p
     weights for both (``"lubich2"``, ``"lubich3"``; no starting correction online, the input is not
     known in advance).  Each update solves for the newest sample.
+
+    Paper: eq. 1, eq. 2, eq. 6
+
+    Parameters
+    ----------
+    m_d, b_d, k_d, alpha : ndarray, shape (B,)
+        Impedance parameters per batch member.
+    dt : float
+        Sample period in s.
+    n_steps : int
+        Samples to be simulated (history length).
+    memory : int, optional
+        Short-memory window in samples (None: full memory).
+    scheme : {"gl", "lubich2", "lubich3"}
+        Convolution weights of ``D^alpha`` and ``d/dt``.
     """
 
     @renamed_kwargs(T="dt")
@@ -108,6 +141,13 @@ class GLFilter:
         return self.e.copy()
 
     def update(self, u):
+        """Advance one sample: solve for the newest correction ``e_k+1`` with ``u_k``.
+
+        Parameters
+        ----------
+        u : ndarray, shape (B,)
+            The input ``u_k`` of each batch member.
+        """
         self.e = self.kernel.solve(u)
 
 
@@ -162,6 +202,8 @@ def _oustaloup(m_d, b_d, k_d, alpha, band, order):
 def make_filter(kind, m_d, b_d, k_d, alpha, dt, n_steps, memory=None, band=(1e-2, 1e3), order=5, N=None):
     """Build a batched impedance filter.
 
+    Paper: eq. 1, eq. 2, eq. 3, eq. 9, eq. 10
+
     Parameters
     ----------
     kind : {"io", "gl", "lubich2", "lubich3", "oustaloup", "beta_mapped", "eq10"}
@@ -177,7 +219,9 @@ def make_filter(kind, m_d, b_d, k_d, alpha, dt, n_steps, memory=None, band=(1e-2
     band : (float, float)
         Oustaloup band ``(wb, wh)`` in rad/s; default (1e-2, 1e3) (Nyquist is pi/T = 785 rad/s).
     order : int
-        Oustaloup order N (2N+1 sections); ``N`` is its deprecated spelling.
+        Oustaloup order N (2N+1 sections).
+    N : int, optional
+        Deprecated spelling of ``order``.
 
     Returns
     -------

@@ -17,6 +17,7 @@ from ..bounds import sigma_bound_derived, sigma_bound_printed
 from ..errors import ParameterError, check_batch, check_positive, check_real
 from ..limits import check_simulation, gl_window
 from ..params import ContactScenario, ImpedanceParams
+from ..results import delegate_plot
 from .api import run_group
 from .loop import simulate_batch
 
@@ -54,6 +55,8 @@ class SweepResult:
     def as_dict(self):
         return {"param": self.param, "values": self.values, "fixed": self.fixed, "modes": self.modes,
                 "predicted": self.predicted}
+
+    plot = delegate_plot("simulation.plot_sweep")
 
 
 def _unstable(metrics, result, count_contact_loss=True):
@@ -98,6 +101,12 @@ def sweep_stability(param="sigma", values=None, controller="fo-aic", realisation
     t_end : float
         Duration of each run (> 0).
     modes : tuple of {"ideal", "full"}
+    params : ImpedanceParams, optional
+        ``m_d``, ``b_d``, ``alpha`` (paper defaults when omitted).
+    scenario : ContactScenario, optional
+        Robot, environment and sampling (defaults when omitted).
+    **options
+        Passed to :func:`foanalysis.simulation.loop.simulate_batch`.
 
     Returns
     -------

@@ -47,7 +47,13 @@ class SystemStability:
 
 
 def system_stability(g):
-    """Stability of the denominator of an :class:`~foanalysis.systems.FOTF` (see module doc)."""
+    """Stability of the denominator of an :class:`~foanalysis.systems.FOTF` (see module doc).
+
+    Parameters
+    ----------
+    g : FOTF
+        The system.
+    """
     if not g.den.has_delay:
         from ..fostability import fo_stability
 
@@ -57,7 +63,7 @@ def system_stability(g):
         # Matignon up to degree 300 in w = s^q (companion eigenvalues); beyond, the argument
         # principle alone decides (exact as well, and its cost does not grow with the degree)
         r = fo_stability(den, max_degree=300)
-        n = r.matignon.get("n_unstable") if r.method == "matignon" else r.argument_principle.get("n_unstable")
+        n = r.matignon.n_unstable if r.method == "matignon" else r.argument_principle.n_unstable
         return SystemStability(bool(r.stable), r.method, n, r.as_dict())
     ap = delay_argument_principle(g.den)
     return SystemStability(bool(ap["stable"]), "argument-principle (delays)", ap["n_unstable"], ap)
@@ -68,6 +74,17 @@ def system_roots(poly, which, g, max_degree=2000):
 
     A zero at the branch point ``s = 0`` is listed ``a0`` times for an integer lowest order ``a0``
     and once for a fractional one.
+
+    Parameters
+    ----------
+    poly : QuasiPoly
+        The delay-free numerator or denominator.
+    which : {"num", "den"}
+        Which one it is (for the messages).
+    g : FOTF
+        The system (for the messages).
+    max_degree : int
+        Largest degree in ``w = s^q`` attempted.
     """
     import numpy as np
 
@@ -80,10 +97,10 @@ def system_roots(poly, which, g, max_degree=2000):
         return np.zeros(0, dtype=complex)
     p = poly.to_fopoly()
     mat = matignon_test(p, max_degree=max_degree)
-    if not mat.get("applicable"):
-        raise ParameterError(f"roots of {which} = {p} need degree {mat.get('degree_w')} in w = s^q "
-                             f"(q = {mat.get('base_order')}); the limit is {max_degree}")
-    roots = np.array([complex(r, i) for r, i in mat["roots_s"]], dtype=complex)
+    if not mat.applicable:
+        raise ParameterError(f"roots of {which} = {p} need degree {mat.degree_w} in w = s^q "
+                             f"(q = {mat.base_order}); the limit is {max_degree}")
+    roots = np.array([complex(r, i) for r, i in mat.roots_s], dtype=complex)
     a0 = p.orders[-1]
     if a0 > 0:
         k = int(a0) if a0.denominator == 1 else 1
@@ -107,6 +124,15 @@ def _axis_terms(orders, delays, coefs, w):
 
 def delay_argument_principle(den, tol=math.pi / 4, max_rounds=60):
     """Count the zeros of a retarded quasi-polynomial in ``Re s >= 0`` (module docstring).
+
+    Parameters
+    ----------
+    den : QuasiPoly
+        The denominator (retarded: its highest order has no delay).
+    tol : float
+        Largest phase step (rad) between grid points before the grid is refined.
+    max_rounds : int
+        Refinement rounds at most.
 
     Returns
     -------
