@@ -21,8 +21,10 @@ around a delay keeps its delays inside ``D`` (a quasi-rational function): it eva
 margins and norms exactly; what needs a delay-free ``D`` (poles, Matignon, time responses,
 approximations) says so with a clear error instead of approximating silently.
 """
+import functools
 import math
 import numbers
+import operator
 from fractions import Fraction
 
 from ..errors import ParameterError
@@ -618,12 +620,7 @@ def series(*systems):
     *systems : FOTF, str, number or python-control system
         At least one.
     """
-    if not systems:
-        raise ParameterError("series needs at least one system")
-    out = as_fotf(systems[0])
-    for s in systems[1:]:
-        out = out * as_fotf(s)
-    return out
+    return _fold(operator.mul, systems, "series")
 
 
 def parallel(*systems):
@@ -634,12 +631,14 @@ def parallel(*systems):
     *systems : FOTF, str, number or python-control system
         At least one.
     """
+    return _fold(operator.add, systems, "parallel")
+
+
+def _fold(op, systems, name):
+    """``op(op(sys1, sys2), sys3) ...`` over FOTFs: the one loop of series and parallel."""
     if not systems:
-        raise ParameterError("parallel needs at least one system")
-    out = as_fotf(systems[0])
-    for s in systems[1:]:
-        out = out + as_fotf(s)
-    return out
+        raise ParameterError(f"{name} needs at least one system")
+    return functools.reduce(op, (as_fotf(s) for s in systems))
 
 
 # --- exact evaluation ----------------------------------------------------------------------------
