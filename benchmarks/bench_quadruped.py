@@ -25,7 +25,7 @@ def _floor(t_end):
 
     m = load_model()
     d = mujoco.MjData(m)
-    d.qpos[1] = 0.1
+    d.qpos[m.joint("rootz").qposadr[0]] = 0.1
     n = int(round(t_end / m.opt.timestep))
 
     def call():

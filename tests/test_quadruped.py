@@ -47,16 +47,23 @@ def test_masses_match_sec_4_2():
     for leg in LEGS:
         assert body(f"{leg}_upper") == pytest.approx(0.5, abs=1e-12)
         assert body(f"{leg}_lower") == pytest.approx(0.5, abs=1e-12)
-    assert m.body_subtreemass[1] == pytest.approx(6.0, abs=1e-12)
+    assert m.body_subtreemass[m.body("trunk").id] == pytest.approx(6.0, abs=1e-12)
     assert DIMS.total_mass == 6.0
     assert m.nu == 16 and m.opt.timestep == 0.001
 
 
 def test_fo_model_has_no_servo_gain():
+    servos = [f"{leg}_{j}_pd" for leg in LEGS for j in ("hip", "knee")]
+    motors = [f"{leg}_{j}_tau" for leg in LEGS for j in ("hip", "knee")]
     m = load_model(servos=False)
-    assert np.all(m.actuator_gainprm[8:16, 0] == 0) and np.all(m.actuator_biasprm[8:16, 1:3] == 0)
+    for name in servos:  # by name, through MuJoCo's own lookup
+        a = m.actuator(name)
+        assert a.gainprm[0] == 0 and np.all(a.biasprm[1:3] == 0)
     m = load_model(servos=True)
-    assert np.all(m.actuator_gainprm[8:16, 0] == 1e3) and np.all(m.actuator_biasprm[8:16, 2] == -1e2)
+    for name in servos:
+        assert m.actuator(name).gainprm[0] == 1e3 and m.actuator(name).biasprm[2] == -1e2
+    for name in motors:  # the torque motors are untouched
+        assert m.actuator(name).gainprm[0] == 1.0
 
 
 @settings(max_examples=40, deadline=None)
@@ -110,8 +117,8 @@ def _settled_state(t_end):
     q = leg_ik(np.array([0.03, -0.3]))
     d.qpos[idx.qpos] = q
     d.ctrl[idx.servo] = q
-    d.qpos[1] = 0.30 + 0.02 + 0.05 - m.body_pos[idx.trunk_body][2]
-    d.qpos[2] = 0.05  # pitched: front feet land first, unequal loads
+    d.qpos[m.joint("rootz").qposadr[0]] = 0.30 + 0.02 + 0.05 - m.body("trunk").pos[2]
+    d.qpos[m.joint("rooty").qposadr[0]] = 0.05  # pitched: front feet land first, unequal loads
     for _ in range(int(t_end / m.opt.timestep)):
         mujoco.mj_step(m, d)
     return m, d, idx
@@ -371,24 +378,43 @@ def test_plot_draws_the_result_traces():
 
 
 def test_offscreen_frames_or_clean_skip():
+    # Skip only when the machine has no off-screen GL (probed on its own); a crash of the renderer
+    # on a machine that has GL fails the test.
+    env = dict(__import__("os").environ, MUJOCO_GL="egl")
+    probe = subprocess.run([sys.executable, "-c", "from foanalysis.quadruped.render import gl_available\n"
+                            "ok, why = gl_available(); print(ok, why)"], capture_output=True, text=True, env=env)
+    assert probe.returncode == 0, probe.stderr
+    if not probe.stdout.startswith("True"):
+        pytest.skip(f"no off-screen GL here: {probe.stdout.strip()[-200:]}")
     code = (
+        "import warnings\n"
         "from foanalysis.quadruped.run import run_quadruped\n"
+        "from foanalysis.quadruped.render import render_result_frames\n"
         "from foanalysis.plotting.quadruped import render_quadruped_frames\n"
         "r = run_quadruped('pd', t_end=0.2, drop_height=0.0)\n"
-        "try:\n"
-        "    fr = render_quadruped_frames(r, times=(0.0, 0.2), width=64, height=48)\n"
-        "except RuntimeError as e:\n"
-        "    print('SKIP', e); raise SystemExit(0)\n"
+        "fr = render_result_frames(r, times=(0.0, 0.2), width=64, height=48)\n"
+        "with warnings.catch_warnings(record=True) as w:\n"
+        "    warnings.simplefilter('always')\n"
+        "    old = render_quadruped_frames(r, times=(0.2,), width=64, height=48)\n"
+        "assert any(issubclass(x.category, DeprecationWarning) for x in w)\n"
+        "assert (old[0][1] == fr[-1][1]).all()\n"
         "print(len(fr), fr[0][1].shape, float(fr[0][1].std()), fr[-1][0])\n"
     )
-    env = dict(__import__("os").environ, MUJOCO_GL="egl")
     p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
-    if p.stdout.startswith("SKIP") or p.returncode != 0:
-        pytest.skip(f"no off-screen GL here: {(p.stdout + p.stderr).strip()[-200:]}")
+    assert p.returncode == 0, p.stderr[-2000:]
     parts = p.stdout.strip().split()
     assert parts[0] == "2" and "(48, 64, 3)" in p.stdout
     assert float(parts[-2]) > 1.0  # not a blank image
     assert float(parts[-1]) == pytest.approx(0.2)
+
+
+def test_plotting_layer_does_not_load_the_model():
+    import inspect
+
+    import foanalysis.plotting.quadruped as pq
+
+    src = inspect.getsource(pq)
+    assert "load_model" not in src and "quadruped.model" not in src
 
 
 def _zoh_mass_loop_radius(M, h=0.004, m_d=1.0, b_d=50.0, k_d=1000.0):

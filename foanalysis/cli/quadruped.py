@@ -103,16 +103,16 @@ def _write_frames(results, folder):
     import os
     import warnings
 
-    from ..plotting.quadruped import render_quadruped_frames
+    from ..quadruped.render import gl_available, render_result_frames
     from .common import info
 
+    ok, why = gl_available()
+    if not ok:  # no off-screen GL on this machine: a note, not an error; a renderer crash still raises
+        warnings.warn(f"frames skipped: no off-screen OpenGL context ({why})")
+        return
     os.makedirs(folder, exist_ok=True)
     for r in results:
-        try:
-            frames = render_quadruped_frames(r)
-        except RuntimeError as exc:
-            warnings.warn(f"frames skipped: {exc}")
-            return
+        frames = render_result_frames(r)
         from matplotlib.image import imsave
 
         for t, img in frames:

@@ -1,5 +1,5 @@
 """Fig. 11 analogue: vertical foot contact force of the four legs against time, PD vs FO impedance."""
-__all__ = ["plot_quadruped_forces", "render_quadruped_frames", "LEG_COLOURS"]
+__all__ = ["plot_quadruped_forces", "plot_quadruped_frames", "render_quadruped_frames", "LEG_COLOURS"]
 
 LEG_COLOURS = {"FL": "C0", "FR": "C1", "RL": "C2", "RR": "C3"}
 
@@ -58,50 +58,57 @@ def plot_quadruped_forces(results, ax=None, output_dt=0.004, paper=None):
 
 
 def render_quadruped_frames(result, times=(0.0, 0.15, 1.0, 2.0, 3.0), width=480, height=320):
-    """Off-screen MuJoCo renders of a run at the given times (nearest control sample).
+    """Deprecated: use :func:`foanalysis.quadruped.render.render_result_frames`.
 
-    Uses MuJoCo's own renderer (``MUJOCO_GL`` defaults to ``egl`` here; it must be set before
-    MuJoCo is first imported in the process).  Only poses recorded in ``result.qpos`` are shown:
-    nothing is simulated.
+    Rendering needs the MuJoCo model, which the plotting layer does not load; this alias forwards
+    to the quadruped layer and emits a DeprecationWarning.
+
+    Parameters
+    ----------
+    result : QuadrupedResult
+        A recorded run.
+    times : sequence of float
+        Requested times (s).
+    width, height : int
+        Image size in pixels.
 
     Returns
     -------
     list of (float, ndarray)
-        ``(t, rgb image of shape (height, width, 3))`` per requested time inside the run.
-
-    Raises
-    ------
-    RuntimeError
-        If no OpenGL context can be created (no EGL/OSMesa): callers skip rendering.
     """
-    import os
+    import warnings
 
-    os.environ.setdefault("MUJOCO_GL", "egl")
-    import mujoco
-    import numpy as np
+    warnings.warn("foanalysis.plotting.quadruped.render_quadruped_frames is deprecated; use "
+                  "foanalysis.quadruped.render.render_result_frames", DeprecationWarning, stacklevel=2)
+    from ..quadruped.render import render_result_frames
 
-    from ..quadruped.model import load_model
+    return render_result_frames(result, times, width, height)
 
-    if result.qpos is None or len(result.qpos) == 0:
-        return []
-    model = load_model()
-    data = mujoco.MjData(model)
-    dt = result.settings["control_period"]
-    try:
-        renderer = mujoco.Renderer(model, height, width)
-    except Exception as exc:  # no GL platform: report it as one clear error
-        raise RuntimeError(f"off-screen rendering unavailable ({type(exc).__name__}: {exc})") from None
-    frames = []
-    cam = mujoco.MjvCamera()
-    cam.distance, cam.elevation, cam.azimuth = 1.6, -15.0, 90.0
-    for t in times:
-        k = max(int(round(t / dt)) - 1, 0)
-        if not 0 <= k < len(result.qpos):
-            continue
-        data.qpos[:] = result.qpos[k]
-        mujoco.mj_forward(model, data)
-        cam.lookat[:] = data.xpos[1]  # follow the trunk
-        renderer.update_scene(data, camera=cam)
-        frames.append((float((k + 1) * dt), np.array(renderer.render())))
-    renderer.close()
-    return frames
+
+def plot_quadruped_frames(frames, ax=None):
+    """Draw pre-rendered frames side by side (drawing only: the caller renders them).
+
+    Parameters
+    ----------
+    frames : list of (float, ndarray)
+        ``(t, rgb image)`` pairs, e.g. from :func:`foanalysis.quadruped.render.render_frames`.
+    ax : sequence of matplotlib Axes, optional
+        One Axes per frame; a new Figure with one row is made when omitted.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from matplotlib.figure import Figure
+
+    if ax is None:
+        fig = Figure(figsize=(2.6 * max(len(frames), 1), 2.2), layout="constrained")
+        axes = fig.subplots(1, max(len(frames), 1), squeeze=False)[0]
+    else:
+        axes = list(ax)
+        fig = axes[0].figure
+    for a, (t, img) in zip(axes, frames):
+        a.imshow(img)
+        a.set_title(f"t = {t:.2f} s")
+        a.set_axis_off()
+    return fig

@@ -42,7 +42,7 @@ import numpy as np
 from ..errors import ParameterError, check_int, check_positive, check_range
 
 __all__ = ["PD_KP", "PD_KD", "FO_PARAMS", "FOImpedance", "FOAdmittance", "sampled_pd_torque",
-           "direct_fo_torques"]
+           "direct_fo_torques", "stance_torques"]
 
 PD_KP = 1.0e3
 PD_KD = 1.0e2
@@ -139,6 +139,34 @@ class FOAdmittance(_GLImpedance):
     def displacement(self, f):
         """Push the force sample ``f`` and return the new offset ``d_n`` per channel."""
         return self._law.solve(self._vec(f))
+
+
+def stance_torques(model, data, idx, f_d, jac):
+    """Joint torques ``J^T (0, 0, -f_d)`` that make each foot push on the ground with ``f_d``.
+
+    Parameters
+    ----------
+    model, data : mujoco.MjModel, mujoco.MjData
+        The model and its state (kinematics of the last step are used: a 1 ms lag).
+    idx : LegIndex
+        Name lookups of :func:`~foanalysis.quadruped.model.leg_index`.
+    f_d : ndarray, shape (4,)
+        Desired vertical ground force per foot (N), >= 0.
+    jac : ndarray, shape (3, nv)
+        Scratch space for ``mj_jacSite``.
+
+    Returns
+    -------
+    ndarray, shape (4, 2)
+        (hip, knee) torque per leg (N m).
+    """
+    import mujoco
+
+    tau = np.empty((4, 2))
+    for j in range(4):  # four feet: per-foot MuJoCo Jacobian call
+        mujoco.mj_jacSite(model, data, jac, None, idx.foot_site[j])
+        tau[j] = -f_d[j] * jac[2, idx.dof[j]]  # pushing the foot down: the ground pushes back up
+    return tau
 
 
 def direct_fo_torques(model, data, idx, imp, p_ref, v_ref, jac):

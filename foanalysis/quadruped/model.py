@@ -22,6 +22,7 @@ __all__ = [
     "DIMS",
     "MODEL_FILE",
     "load_model",
+    "set_servo_gains",
     "LegIndex",
     "leg_index",
     "leg_ik",
@@ -119,10 +120,26 @@ def load_model(servos=True, solref=(0.005, 1.0), solimp=(0.9, 0.95, 0.001, 0.5, 
     model.opt.timestep = timestep
     _apply_contact(model, solref, solimp)
     if not servos:
-        servo = slice(8, 16)
-        model.actuator_gainprm[servo, 0] = 0.0
-        model.actuator_biasprm[servo, 1:3] = 0.0
+        set_servo_gains(model, 0.0, 0.0)
     return model
+
+
+def set_servo_gains(model, kp, kd):
+    """Set the gains of the eight joint position servos (looked up by name), in place.
+
+    Parameters
+    ----------
+    model : mujoco.MjModel
+        A model compiled from ``quadruped.xml``.
+    kp : float
+        Servo stiffness (N m/rad), >= 0; 0 with ``kd = 0`` switches the servos off.
+    kd : float
+        Servo damping (N m s/rad), >= 0.
+    """
+    servo = leg_index(model).servo.ravel()
+    model.actuator_gainprm[servo, 0] = kp
+    model.actuator_biasprm[servo, 1] = -kp
+    model.actuator_biasprm[servo, 2] = -kd
 
 
 @dataclass(frozen=True)
@@ -138,12 +155,28 @@ class LegIndex:
     lower_body: np.ndarray  # (4,)
     trunk_body: int
     trunk_geom: int
+    trunk_qpos: np.ndarray  # (3,) qpos addresses of the trunk's x, z, pitch joints (rootx, rootz, rooty)
     floor_geom: int
     hip_offset: np.ndarray  # (4, 3) hip position in the trunk frame
 
 
 def leg_index(model):
-    """Look up every index the controllers and recorders need (by name, never by position)."""
+    """Look up every index the controllers and recorders need (by name, never by position).
+
+    Parameters
+    ----------
+    model : mujoco.MjModel
+        A model compiled from ``quadruped.xml``.
+
+    Returns
+    -------
+    LegIndex
+
+    Raises
+    ------
+    ParameterError
+        If the model lacks a joint, actuator, geom, site or body of the expected name.
+    """
     import mujoco
 
     def nid(kind, name):
@@ -166,6 +199,7 @@ def leg_index(model):
         lower_body=np.array([nid(B, f"{leg}_lower") for leg in LEGS]),
         trunk_body=nid(B, "trunk"),
         trunk_geom=nid(G, "trunk"),
+        trunk_qpos=np.array([model.jnt_qposadr[nid(J, n)] for n in ("rootx", "rootz", "rooty")]),
         floor_geom=nid(G, "floor"),
         hip_offset=np.array([model.body_pos[b] for b in upper]),
     )

@@ -9,10 +9,11 @@ import numpy as np
 
 from ..errors import ParameterError, check_int, check_positive, check_range
 from .contacts import fall_reason, foot_forces, foot_lookup
-from .controllers import FO_PARAMS, PD_KD, PD_KP, FOAdmittance, FOImpedance, direct_fo_torques, sampled_pd_torque
+from .controllers import (FO_PARAMS, PD_KD, PD_KP, FOAdmittance, FOImpedance, direct_fo_torques, sampled_pd_torque,
+                          stance_torques)
 from .gait import TrotGait
 from .metrics import landing_metrics, torque_metrics, walking_metrics
-from .model import DIMS, LEGS, leg_ik, leg_index, load_model
+from .model import DIMS, LEGS, leg_ik, leg_index, load_model, set_servo_gains
 
 __all__ = ["QuadrupedResult", "run_quadruped", "contact_sensitivity", "check_scenario", "PAPER_CLAIMS", "DEFAULT_SOLREF",
            "DEFAULT_SOLIMP"]
@@ -203,9 +204,7 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
     servos = (controller == "pd" and pd_mode == "servo") or (controller == "fo" and not direct)
     model = load_model(servos=servos, solref=solref, solimp=solimp, timestep=timestep)
     if servos:
-        model.actuator_gainprm[8:16, 0] = kp
-        model.actuator_biasprm[8:16, 1] = -kp
-        model.actuator_biasprm[8:16, 2] = -kd
+        set_servo_gains(model, kp, kd)
     data = mujoco.MjData(model)
     idx = leg_index(model)
 
@@ -213,7 +212,7 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
     q0 = leg_ik(gait.position(0.0))
     data.qpos[idx.qpos] = q0
     trunk_z0 = model.body_pos[idx.trunk_body][2]
-    data.qpos[1] = gait.stand_height + DIMS.foot_radius + drop_height - trunk_z0
+    data.qpos[idx.trunk_qpos[1]] = gait.stand_height + DIMS.foot_radius + drop_height - trunk_z0
     mujoco.mj_forward(model, data)
 
     n_ctrl = int(round(t_end / control_period))
@@ -239,6 +238,7 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
     # references on the whole control grid at once (they do not depend on the state)
     t_ctrl = np.arange(n_ctrl) * control_period
     P_ref, V_ref, stance = gait.position(t_ctrl), gait.velocity(t_ctrl), gait.in_stance(t_ctrl)
+    F_d = weight * gait.load_share(t_ctrl)  # desired vertical force per foot (eq. 4), N
     if controller == "pd":
         Q_ref = leg_ik(P_ref, clip=True)
         QD_ref = (leg_ik(P_ref + 1e-4 * V_ref, clip=True) - Q_ref) / 1e-4
@@ -253,8 +253,7 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
             R = data.xmat[idx.trunk_body].reshape(3, 3)
             f_b = (f_filt @ R)[:, [0, 2]]  # R^T f per row: hip frame
             # force error f - f_d: f_d = the weight shared by the legs scheduled in stance (eq. 4)
-            st = stance[k]
-            f_b[:, 1] -= np.where(st, weight / max(int(st.sum()), 1), 0.0)
+            f_b[:, 1] -= F_d[k]
             offset = imp.displacement(f_b.ravel()).reshape(4, 2)
             # the offset enters the set point only: feeding its rate forward through kd = 1e2
             # closes a loop of gain ~kd / (l^2 h) that diverges within a few samples
@@ -268,17 +267,21 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
         if not direct:
             if servos:
                 data.ctrl[idx.servo] = q_ref
-                data.ctrl[idx.motor] = kd * qd_ref  # feed-forward so the law is kd (qd_ref - qd)
+                # feed-forward: kd qd_ref so the law is kd (qd_ref - qd), and J^T of the desired foot
+                # force so the servo holds its set point under the scheduled load (no sag)
+                data.ctrl[idx.motor] = kd * qd_ref + stance_torques(model, data, idx, F_d[k], jac)
             else:
                 data.ctrl[idx.motor] = sampled_pd_torque(q, qd, q_ref, qd_ref, kp, kd)
         else:
             data.ctrl[idx.motor] = direct_fo_torques(model, data, idx, imp, p_ref, v_ref, jac)
-        for _ in range(n_sub):
+        for j_sub in range(n_sub):
+            if servos and not direct and j_sub:
+                data.ctrl[idx.servo] = q_ref + qd_ref * (j_sub * timestep)
             mujoco.mj_step(model, data)
             t_rec[i] = data.time
             foot_forces(model, data, idx.foot_geom, idx.trunk_geom, out=f_rec[i], buf=buf, lut=lut)
             tau_rec[i] = data.qfrc_actuator[idx.dof]
-            trunk_rec[i] = data.qpos[:3]
+            trunk_rec[i] = data.qpos[idx.trunk_qpos]
             footz_rec[i] = data.site_xpos[idx.foot_site, 2]  # kinematics of the step's start
             trunk_rec[i, 1] += trunk_z0
             i += 1
