@@ -332,7 +332,7 @@ def _cli(*args):
 def test_cli_json_is_one_document_per_run():
     p = _cli("--t-end", "2", "--json", "--no-sensitivity")
     assert p.returncode == 0, p.stderr
-    doc = json.loads(p.stdout)
+    doc = json.loads(p.stdout)["runs"]
     assert [d["controller"] for d in doc] == ["pd", "fo"]
     for d in doc:
         assert set(d["forces"]) == set(LEGS) and len(d["t"]) == len(d["forces"]["RR"]) == 500
@@ -482,3 +482,126 @@ def test_walking_steps_follow_gait_cycles_and_bounces_are_counted():
     assert wm["walking_step_peaks_N"]["FL"] == [50.0, 80.0]
     assert wm["walking_step_peak_mean_N"] == pytest.approx(np.mean([50, 60, 70, 80, 80, 90, 100, 110]))
     assert wm["walking_contact_episodes_per_step"] == pytest.approx(10 / 8)
+
+
+# ---------------------------------------------------------------- issue 16: sane walk, force law, study
+@pytest.fixture(scope="module")
+def walk_runs():
+    return {c: run_quadruped(c, t_end=2.5) for c in ("pd", "fo")}
+
+
+@pytest.mark.parametrize("controller", ["pd", "fo"])
+def test_walk_force_balance_progress_no_trunk_contact(walk_runs, controller):
+    m = walk_runs[controller].metrics
+    assert abs(m["weight_balance"] - 1.0) < 0.05  # cycle-averaged summed vertical force = weight
+    assert m["trunk_contact"] is False and not m["fell"]
+    assert m["walk_distance_m"] > 0.5 * TrotGait().speed * (2.5 - 1.5)  # forward progress
+    assert m["pitch_max_abs_rad"] < 0.15 and abs(m["trunk_height_mean_m"] - 0.32) < 0.01  # height, pitch held
+
+
+def test_weight_balance_is_recomputed_from_the_traces(walk_runs):
+    r = walk_runs["pd"]
+    t_from, T = r.metrics["walking_from_s"], r.settings["gait"]["period"]
+    n = int((r.t[-1] - t_from) / T + 1e-9)
+    sel = (r.t >= t_from) & (r.t < t_from + n * T)
+    assert r.metrics["weight_balance"] == pytest.approx(r.forces[sel, :, 2].sum(axis=1).mean() / (6.0 * G), rel=1e-3)
+
+
+def test_free_air_tracking_is_millimetric_for_both(walk_runs):
+    rms = {c: r.metrics["tracking_rms"] for c, r in walk_runs.items()}
+    assert rms["pd"] < 3e-3 and rms["fo"] < 1e-2  # same inner joint loop; FO carries its admittance offset
+
+
+def test_gait_checks_count_bounces_on_synthetic_signals():
+    from foanalysis.quadruped.metrics import gait_checks
+
+    dt, T = 1e-3, 0.5
+    t = np.arange(0.0, 2 * T + dt / 2, dt)  # two whole cycles
+    stance = np.zeros((t.size, 4), bool)
+    stance[:, 0] = (np.mod(t, T) >= 0.1) & (np.mod(t, T) < 0.4)
+    fz = np.where(stance, 40.0, 0.0)
+    gap = (t > 0.2) & (t < 0.203)
+    fz[gap, 0] = 0.0  # one bounce in the first stance: two episodes
+    out = gait_checks(t, fz, 0.0, T, 24.0, stance)
+    assert out["stances"] == 2 and out["contacts_per_stance_max"] == 2
+    assert out["contacts_per_stance"] == pytest.approx(1.5)
+    loaded = np.count_nonzero(fz[:1000, 0])  # ~300 loaded samples per cycle, of 1000 in the two cycles
+    assert 590 < loaded < 600
+    assert out["weight_balance"] == pytest.approx(40.0 * loaded / 1000 / 24.0, rel=1e-12)
+
+
+def _gl_binomial_sum(alpha, n, k):
+    # closed-form GL sums: sum_i w_i^(alpha) x_{n-i} is the z^n coefficient of (1 - z)^alpha X(z):
+    # x = 1 (k = 0): X = 1/(1 - z), (-1)^n binom(alpha - 1, n); x_j = j (k = 1): X = z/(1 - z)^2,
+    # (-1)^(n-1) binom(alpha - 2, n - 1)
+    m = n - k
+    return 0.0 if m < 0 else float((-1) ** m * mp.binomial(alpha - 1 - k, m))
+
+
+@pytest.mark.parametrize("alpha", [1.3, 1.7])
+def test_fo_force_law_on_a_fixed_leg_against_closed_form(alpha):
+    # The leg is held still; its foot reference is offset by a constant e0 (and, on the second axis,
+    # a ramp): the commanded torques must equal J^T F with F = -(m_d D^alpha e + k_d e), D^alpha by
+    # the GL sums in closed form and J from the two-link kinematics (neither from the package).
+    from foanalysis.quadruped.controllers import direct_fo_torques
+
+    m_d, b_d, k_d, h, n = 1.0, 50.0, 1000.0, 0.004, 12
+    m = load_model(servos=False)
+    d = mujoco.MjData(m)
+    idx = leg_index(m)
+    q = np.array([[0.3, -0.9]] * 4)
+    d.qpos[idx.qpos] = q
+    mujoco.mj_forward(m, d)
+    l1 = l2 = 0.2
+    q1, q12 = q[0, 0], q[0, 0] + q[0, 1]
+    p = np.array([-l1 * np.sin(q1) - l2 * np.sin(q12), -l1 * np.cos(q1) - l2 * np.cos(q12)])
+    J = np.array([[-l1 * np.cos(q1) - l2 * np.cos(q12), -l2 * np.cos(q12)],
+                  [l1 * np.sin(q1) + l2 * np.sin(q12), l2 * np.sin(q12)]])
+    imp = FOImpedance(m_d, b_d, k_d, alpha, h=h, n_steps=n)
+    jac = np.zeros((3, m.nv))
+    e0, c = 0.01, 0.002
+    for k in range(n):
+        e = np.array([e0, c * k])  # x: constant, z: ramp
+        tau = direct_fo_torques(m, d, idx, imp, np.tile(p - e, (4, 1)), np.zeros((4, 2)), jac)
+        D = np.array([e0 * _gl_binomial_sum(alpha, k, 0), c * _gl_binomial_sum(alpha, k, 1)]) / h**alpha
+        F = -(m_d * D + k_d * e)
+        assert np.allclose(tau, np.tile(J.T @ F, (4, 1)), rtol=1e-9, atol=1e-9)
+
+
+@pytest.mark.parametrize("scheme", ["lubich2", "lubich3"])
+def test_higher_order_fo_schemes_converge_on_a_ramp(scheme):
+    # D^alpha t = t^(1 - alpha) / Gamma(2 - alpha) (Riemann-Liouville): error falls with h faster than GL's
+    alpha, errs = 1.7, []
+    for h in (0.01, 0.005):
+        n = int(round(0.5 / h)) + 1
+        imp = FOImpedance(alpha=alpha, h=h, n_steps=n, n_channels=1, scheme=scheme)
+        vals = [imp.frac_derivative([i * h])[0] for i in range(n)]
+        errs.append(abs(vals[-1] - 0.5 ** (1 - alpha) / math.gamma(2 - alpha)))
+    assert errs[1] < errs[0] / 3.0  # order >= 2 (GL's first order would give / 2)
+
+
+def test_study_verdict_thresholds_and_a_tiny_parallel_study():
+    from foanalysis.quadruped.study import sensitivity_study, study_verdict
+
+    assert [study_verdict(f) for f in (1.0, 0.8, 0.5, 0.2, 0.0, None)] == [
+        "holds", "holds", "inconclusive", "does not hold", "does not hold", "inconclusive"]
+    s = sensitivity_study((("FO b_d", "b_d", (25.0, 100.0)),), t_end=2.0, workers=2)
+    serial = sensitivity_study((("FO b_d", "b_d", (25.0, 100.0)),), t_end=2.0, workers=1)
+    assert s.rows == serial.rows  # the workers change nothing
+    below = [r["fo"]["mean_stance_peak"] < r["pd"]["mean_stance_peak"] for r in s.rows]
+    assert s.fo_below_pd_fraction == pytest.approx(sum(below) / 2) and s.verdict == study_verdict(sum(below) / 2)
+    assert s.rows[0]["pd"] == s.rows[1]["pd"]  # b_d is an FO parameter: PD's run is the same
+    with pytest.raises(ParameterError, match="study parameter must be one of"):
+        sensitivity_study((("x", "kp", (1.0,)),))
+
+
+def test_cli_json_has_per_controller_summary_and_deprecated_list():
+    p = _cli("--t-end", "2", "--json", "--no-sensitivity", "--controller", "pd")
+    assert p.returncode == 0, p.stderr
+    doc = json.loads(p.stdout)
+    for k in ("weight_balance", "contacts_per_stance", "peak_force", "mean_stance_peak", "tracking_rms"):
+        assert k in doc["pd"]
+    assert doc["runs"][0]["metrics"]["mean_stance_peak"] == doc["pd"]["mean_stance_peak"]
+    old = _cli("--t-end", "1", "--json-list", "--no-sensitivity", "--controller", "pd")
+    assert old.returncode == 0 and "--json-list is deprecated" in old.stderr
+    assert [d["controller"] for d in json.loads(old.stdout)] == ["pd"]

@@ -2,12 +2,15 @@
 
     foanalysis quadruped [--controller pd|fo|both] [--t-end S] [--drop-height H] [--out FILE] [--json]
 
-``--json`` prints a list with one object per run: ``controller``, ``t``, ``forces`` (vertical
-ground force per foot FL/FR/RL/RR, N; each output sample is the max over its ``--output-dt``
-window of the 1 ms physics samples), ``metrics`` (``peak_N``, ``peak_per_leg_N``, ``fell``,
-landing, per-step walking peaks, joint torque peaks and smoothness, the contact-softness table and
-the paper's claims beside) and ``settings``.  ``--out`` writes the same list as JSON, or the
-Fig. 11 analogue when FILE ends in .png/.pdf/.svg.
+``--json`` prints one object: per controller run (``pd``, ``fo``) the summary ``weight_balance``
+(cycle-averaged summed vertical foot force / weight), ``contacts_per_stance``, ``peak_force`` (N),
+``mean_stance_peak`` (N), ``tracking_rms`` (m, free-air swing) and more; ``runs``, the list of the
+full run objects (``controller``, ``t``, ``forces`` per foot FL/FR/RL/RR, N, each output sample the
+max over its ``--output-dt`` window of the 1 ms physics samples, ``metrics``, ``settings``); and
+with ``--study`` the sensitivity study ``study`` (``settings``, ``rows``, ``fo_below_pd_fraction``,
+``verdict``).  Until this version ``--json`` printed the ``runs`` list itself; ``--json-list``
+still prints that list (deprecated).  ``--out`` writes the runs list as JSON, or the Fig. 11
+analogue when FILE ends in .png/.pdf/.svg; ``--study-out`` the study figure.
 """
 
 __all__ = ["register", "run"]
@@ -32,6 +35,9 @@ def register(sub):
     p.add_argument("--fo-form", choices=["admittance", "direct"], default="admittance",
                    help="FO realisation: admittance (position-based, default) or direct tau = J^T F "
                    "(diverges with m_d = 1)")
+    p.add_argument("--fo-scheme", choices=["gl", "lubich1", "lubich2", "lubich3"], default="gl",
+                   help="weights of the FO operator: Grunwald-Letnikov (default, the paper's) or Lubich's "
+                   "convolution quadrature of order 1-3")
     p.add_argument("--solref", default="0.005,1",
                    help="MuJoCo contact solref 'timeconst,dampratio' (default 0.005,1)")
     p.add_argument("--no-sensitivity", action="store_true",
@@ -41,7 +47,13 @@ def register(sub):
     p.add_argument("--out", metavar="FILE", help="write the runs as JSON (.json), or the figure (.png/.pdf/.svg)")
     p.add_argument("--frames", metavar="DIR",
                    help="write a few off-screen MuJoCo renders per run to DIR (skipped if no EGL/OSMesa)")
-    p.add_argument("--json", action="store_true", help="print the runs as one JSON document")
+    p.add_argument("--study", action="store_true",
+                   help="also run the sensitivity study (contact softness, gait period, PD gains, FO order, "
+                   "m_d, b_d; 19 settings x 2 controllers in 2 worker processes, about 10-30 s)")
+    p.add_argument("--study-out", metavar="FILE", help="with --study: write the study figure (.png/.pdf/.svg)")
+    p.add_argument("--json", action="store_true", help="print the numbers as one JSON document")
+    p.add_argument("--json-list", action="store_true",
+                   help="deprecated: print the list of run objects (the former --json output)")
     p.set_defaults(func=run)
 
 
@@ -68,12 +80,16 @@ def run(args):
         check_output_path("out", args.out, None)  # .png/.pdf/.svg: the figure; any other name: JSON
     if args.frames:
         check_output_folder("frames", args.frames)
+    if args.study_out:
+        if not args.study:
+            raise ParameterError("--study-out needs --study")
+        check_output_path("study-out", args.study_out, (".png", ".pdf", ".svg"))
     controllers = ["pd", "fo"] if args.controller == "both" else [args.controller]
     sens = () if args.no_sensitivity else _SENS_TIMECONSTS
     results = []
     for c in controllers:
         info(f"running {c} (t_end = {args.t_end:g} s, drop {args.drop_height:g} m) ...")
-        r = run_quadruped(c, args.t_end, args.drop_height, solref=solref, fo_form=args.fo_form,
+        r = run_quadruped(c, args.t_end, args.drop_height, solref=solref, fo_form=args.fo_form, fo_scheme=args.fo_scheme,
                           sensitivity=sens)
         if r.metrics["fell"]:
             warnings.warn(f"{c}: the robot fell at t = {r.metrics['fall_time_s']:.3f} s "
@@ -92,10 +108,31 @@ def run(args):
         info(f"wrote {args.out}")
     if args.frames:
         _write_frames(results, args.frames)
-    if args.json:
+    study = None
+    if args.study:
+        from ..quadruped.study import sensitivity_study
+
+        info("running the sensitivity study (2 workers) ...")
+        study = sensitivity_study()
+        if args.study_out:
+            study.plot().savefig(args.study_out)
+            info(f"wrote {args.study_out}")
+    if args.json_list:
+        with warnings.catch_warnings():  # shown on stderr even though DeprecationWarning is hidden by default
+            warnings.simplefilter("always", DeprecationWarning)
+            warnings.warn("--json-list is deprecated: use --json (the list is its 'runs' key)", DeprecationWarning)
         emit_json(docs)
         return 0
+    if args.json:
+        doc = {r.controller: r.summary() for r in results}
+        doc["runs"] = docs
+        if study is not None:
+            doc["study"] = study.as_dict()
+        emit_json(doc)
+        return 0
     _print_table(results)
+    if study is not None:
+        _print_study(study)
     return 0
 
 
@@ -121,6 +158,14 @@ def _write_frames(results, folder):
         info(f"wrote {len(frames)} frames of {r.controller} to {folder}")
 
 
+def _print_study(study):
+    print(f"\nsensitivity study: FO mean stance peak below PD's in {study.fo_below_pd_fraction:.2f} of the settings "
+          f"-> '{study.verdict}'")
+    for r in study.rows:
+        print(f"  {r['group']:17s} {r['parameter']} = {r['value']:g}: PD {_fmt(r['pd']['mean_stance_peak'])} / "
+              f"{_fmt(r['pd']['peak_force'])} N, FO {_fmt(r['fo']['mean_stance_peak'])} / {_fmt(r['fo']['peak_force'])} N")
+
+
 def _fmt(v, spec=".1f"):
     return "-" if v is None else format(v, spec)
 
@@ -134,6 +179,8 @@ def _print_table(results):
         print(f"    peak over legs and time     {_fmt(m['peak_N'])}")
         print(f"    landing peak / settle time  {_fmt(m.get('landing_peak_N'))} / "
               f"{_fmt(m.get('landing_settle_time_s'), '.3f')} s, {m.get('landing_oscillation_peaks')} peaks")
+        print(f"    weight balance / contacts per stance / free-air tracking rms  {_fmt(m.get('weight_balance'), '.3f')} / "
+              f"{_fmt(m.get('contacts_per_stance'), '.2f')} / {_fmt(m.get('tracking_rms'), '.4f')} m")
         print(f"    walking peak / mean step    {_fmt(m.get('walking_peak_N'))} / "
               f"{_fmt(m.get('walking_step_peak_mean_N'))}  ({m.get('walking_steps')} steps)")
         tq = m.get("walking_torque_peak_Nm") or {}

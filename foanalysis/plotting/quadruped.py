@@ -1,6 +1,12 @@
-"""Fig. 11 analogue: vertical foot contact force of the four legs against time, PD vs FO impedance."""
-__all__ = ["plot_quadruped_forces", "plot_quadruped_frames", "render_quadruped_frames", "LEG_COLOURS"]
+"""Quadruped figures: the Fig. 11 analogue (vertical foot forces against time, PD vs FO impedance,
+stance phases shaded), the sensitivity study, and pre-rendered frames.  Drawing only: every figure
+is made from a result object (or frames) its caller passes."""
+__all__ = ["plot_quadruped_forces", "plot_quadruped_frames", "plot_quadruped_study", "render_quadruped_frames",
+           "LEG_COLOURS", "STANCE_SHADE"]
 
+import numpy as np
+
+STANCE_SHADE = {"color": "C0", "alpha": 0.08}  # scheduled stance of the pair (FL, RR)
 LEG_COLOURS = {"FL": "C0", "FR": "C1", "RL": "C2", "RR": "C3"}
 
 
@@ -36,6 +42,8 @@ def plot_quadruped_forces(results, ax=None, output_dt=0.004, paper=None):
     names = {"pd": "joint PD (kp = 1e3, kd = 1e2)", "fo": "FO impedance (alpha = 1.7)"}
     for a, r in zip(axes, results):
         t, f = r.decimated(output_dt)
+        if r.stance is not None and len(r.t):
+            _shade_stance(a, r.t, r.stance[:, 0] & (r.t >= r.settings["gait"]["t_walk"]))
         for j, leg in enumerate(LEG_COLOURS):
             a.plot(t, f[:, j], color=LEG_COLOURS[leg], lw=0.8, label=leg)
         m = r.metrics
@@ -54,6 +62,55 @@ def plot_quadruped_forces(results, ax=None, output_dt=0.004, paper=None):
         a.set_ylabel("foot contact force [N]")
         a.legend(loc="upper right", ncol=6 if paper else 5, fontsize="small")
     axes[-1].set_xlabel("time [s]")
+    return fig
+
+
+def _shade_stance(ax, t, on):
+    # one span per scheduled stance of the pair (FL, RR); the other pair stands in the gaps
+    d = np.diff(np.concatenate(([0], on.astype(int), [0])))
+    for a, b in zip(np.nonzero(d == 1)[0], np.nonzero(d == -1)[0]):
+        ax.axvspan(t[a], t[b - 1], lw=0, **STANCE_SHADE)
+
+
+def plot_quadruped_study(study, fig=None, paper=(70.0, 50.0)):
+    """Sensitivity study: mean stance peak and largest walking peak of PD and FO per setting.
+
+    Parameters
+    ----------
+    study : QuadrupedStudy
+        From :func:`foanalysis.quadruped.study.sensitivity_study`.
+    fig : matplotlib Figure, optional
+        Drawn into (one panel per varied group); a new Figure when omitted.
+    paper : (float, float)
+        The paper's PD value and FO bound (N), drawn as dash-dot reference lines.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from matplotlib.figure import Figure
+
+    groups = study.groups()
+    if fig is None:
+        fig = Figure(figsize=(3.2 * len(groups), 3.4), layout="constrained")
+    axes = fig.subplots(1, len(groups), sharey=True, squeeze=False)[0]
+    for a, (g, rows) in zip(axes, groups.items()):
+        x = np.arange(len(rows))
+        for c, colour, dx in (("pd", "C3", -0.08), ("fo", "C0", 0.08)):
+            mean = [np.nan if r[c]["mean_stance_peak"] is None else r[c]["mean_stance_peak"] for r in rows]
+            peak = [np.nan if r[c]["peak_force"] is None else r[c]["peak_force"] for r in rows]
+            a.plot(x + dx, mean, "o-", color=colour, label=f"{c.upper()} mean stance peak")
+            a.plot(x + dx, peak, "^", mfc="none", color=colour, label=f"{c.upper()} largest peak")
+        a.axhline(paper[0], color="C3", ls="-.", lw=0.8)
+        a.axhline(paper[1], color="C0", ls="-.", lw=0.8)
+        a.set_xticks(x, [f"{r['value']:g}" for r in rows])
+        a.set_xlabel(rows[0]["parameter"])
+        a.set_title(g)
+    axes[0].set_ylabel("vertical foot force [N]")
+    axes[0].legend(fontsize="x-small", loc="upper left")
+    frac = study.fo_below_pd_fraction
+    fig.suptitle(f"FO below PD in {'-' if frac is None else format(frac, '.2f')} of the settings: {study.verdict}"
+                 f" (dash-dot: paper {paper[0]:g} N PD, {paper[1]:g} N FO bound)", fontsize="medium")
     return fig
 
 

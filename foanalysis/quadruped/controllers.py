@@ -58,7 +58,12 @@ class _GLImpedance:
     """Shared state: validated parameters and the online GL kernel (:mod:`foanalysis.online`)."""
 
     def __init__(self, m_d=1.0, b_d=50.0, k_d=1000.0, alpha=1.7, h=0.004, n_steps=2500, n_channels=8,
-                 memory=None):
+                 memory=None, scheme="gl"):
+        from ..online import SCHEMES
+
+        if scheme not in SCHEMES:
+            raise ParameterError(f"scheme must be one of {', '.join(SCHEMES)}, got {scheme!r}")
+        self.scheme = scheme
         self.m_d = check_positive("m_d", m_d)
         self.b_d = check_positive("b_d", b_d, allow_zero=True)
         self.k_d = check_positive("k_d", k_d, allow_zero=True)
@@ -73,7 +78,7 @@ class _GLImpedance:
     def _kernel(self, terms):
         from ..online import OnlineToeplitz, system_sequence
 
-        A = system_sequence(terms, self._n_w, self.h, "gl")[0]
+        A = system_sequence(terms, self._n_w, self.h, self.scheme)[0]
         return OnlineToeplitz(A, self.n_steps, channels=self.n_channels)
 
     def _vec(self, x):
@@ -98,6 +103,10 @@ class FOImpedance(_GLImpedance):
         Independent channels (4 feet x 2 axes = 8), >= 1.
     memory : int, optional
         Short-memory window (samples) of the GL sum, >= 2; None = full memory.
+    scheme : {"gl", "lubich1", "lubich2", "lubich3"}
+        Weights of ``D^alpha`` (and of ``D`` in the admittance): Grunwald-Letnikov (eq. 1-2, first
+        order, the paper's) or Lubich's BDF-p convolution quadrature of order 1-3, from the shared
+        kernel :mod:`foanalysis.online`.
 
     Notes
     -----
@@ -122,7 +131,7 @@ class FOImpedance(_GLImpedance):
 class FOAdmittance(_GLImpedance):
     """FO admittance: offset ``d`` with ``m_d D^alpha d + b_d D d + k_d d = f`` (position-based).
 
-    Parameters are those of :class:`FOImpedance`.  Each call of :meth:`displacement` solves the
+    Parameters are those of :class:`FOImpedance` (``scheme`` included).  Each call of :meth:`displacement` solves the
     implicit GL / backward-difference equation for the new sample:
 
         (m_d h^-alpha + b_d / h + k_d) d_n = f_n - m_d h^-alpha sum_{i>=1} C_i d_{n-i} + (b_d / h) d_{n-1},

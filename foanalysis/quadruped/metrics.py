@@ -4,7 +4,8 @@ import numpy as np
 
 from .model import LEGS
 
-__all__ = ["contact_episodes", "moving_average", "landing_metrics", "walking_metrics", "torque_metrics",
+__all__ = ["contact_episodes", "moving_average", "landing_metrics", "walking_metrics", "torque_metrics", "gait_checks",
+           "tracking_rms",
            "CONTACT_THRESHOLD_N"]
 
 CONTACT_THRESHOLD_N = 1.0  # a foot is "in contact" above this normal force
@@ -147,3 +148,81 @@ def torque_metrics(t, tau, t_from, dt):
         out["walking_torque_rms_Nm"] = {"hip": float(np.sqrt(np.mean(w[..., 0] ** 2))),
                                         "knee": float(np.sqrt(np.mean(w[..., 1] ** 2)))}
     return out
+
+
+def gait_checks(t, fz, t_from, period, weight, stance, threshold=CONTACT_THRESHOLD_N):
+    """Physical sanity of a walk (issue 16): force balance and contact episodes per stance.
+
+    Parameters
+    ----------
+    t : ndarray, shape (n,)
+        Times of the physics samples (s).
+    fz : ndarray, shape (n, 4)
+        Vertical ground force per foot (N).
+    t_from : float
+        Start of the full-amplitude walk (s); whole gait cycles from here on are used.
+    period : float
+        Gait cycle (s), > 0.
+    weight : float
+        Robot weight (N), > 0.
+    stance : ndarray of bool, shape (n, 4)
+        Scheduled stance of each leg at each sample.
+    threshold : float
+        Normal force (N) above which a foot is in contact.
+
+    Returns
+    -------
+    dict
+        ``weight_balance`` (summed vertical foot force averaged over whole cycles / weight;
+        1 for a walk that neither rises nor sinks), ``contacts_per_stance`` (mean number of contact
+        episodes, no gaps merged, that begin during a scheduled stance or within the swing just
+        before it) and ``contacts_per_stance_max``, ``stances`` (counted), all None when the walk
+        holds no whole cycle.
+    """
+    out = {"weight_balance": None, "contacts_per_stance": None, "contacts_per_stance_max": None, "stances": 0}
+    n_cyc = int(np.floor((t[-1] - t_from) / period + 1e-9)) if t.size else 0
+    if n_cyc < 1:
+        return out
+    win = (t >= t_from) & (t < t_from + n_cyc * period)
+    out["weight_balance"] = float(fz[win].sum(axis=1).mean() / weight)
+    counts = []
+    for j in range(fz.shape[1]):  # four legs
+        st = stance[win, j].astype(int)
+        on = (fz[win, j] > threshold).astype(int)
+        # scheduled stance windows [a, b) inside the cycles; a touch-down may come a little early,
+        # so an episode counts for the stance it overlaps
+        d = np.diff(np.concatenate(([0], st, [0])))
+        a_st, b_st = np.nonzero(d == 1)[0], np.nonzero(d == -1)[0]
+        e = np.diff(np.concatenate(([0], on, [0])))
+        a_on, b_on = np.nonzero(e == 1)[0], np.nonzero(e == -1)[0]
+        for a, b in zip(a_st, b_st):
+            if a == 0 or b == st.size:
+                continue  # a stance cut by the window edge
+            counts.append(int(np.sum((a_on < b) & (b_on > a))))
+    if counts:
+        out.update(contacts_per_stance=float(np.mean(counts)), contacts_per_stance_max=int(max(counts)),
+                   stances=len(counts))
+    return out
+
+
+def tracking_rms(p, p_ref, free):
+    """RMS foot tracking error in free air (issue 16 item 3).
+
+    Parameters
+    ----------
+    p : ndarray, shape (n, 4, 2)
+        Measured foot positions (hip frame, m).
+    p_ref : ndarray, shape (n, 4, 2)
+        Nominal gait references at the same instants (m).
+    free : ndarray of bool, shape (n, 4)
+        Samples where the leg swings and its foot touches nothing.
+
+    Returns
+    -------
+    float or None
+        ``sqrt(mean |p - p_ref|^2)`` over the free samples (m); None without any.
+    """
+    if not np.any(free):
+        return None
+    err = np.linalg.norm(np.asarray(p) - np.asarray(p_ref), axis=-1)[free]
+    return float(np.sqrt(np.mean(err * err)))

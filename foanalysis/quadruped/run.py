@@ -13,7 +13,8 @@ from .controllers import (FO_PARAMS, PD_KD, PD_KP, FOAdmittance, FOImpedance, di
                           stance_torques)
 from .gait import TrotGait
 from .metrics import landing_metrics, torque_metrics, walking_metrics
-from .model import DIMS, LEGS, leg_ik, leg_index, load_model, set_servo_gains
+from .metrics import CONTACT_THRESHOLD_N, gait_checks, tracking_rms
+from .model import DIMS, LEGS, leg_fk, leg_ik, leg_index, load_model, set_servo_gains
 
 __all__ = ["QuadrupedResult", "run_quadruped", "contact_sensitivity", "check_scenario", "PAPER_CLAIMS", "DEFAULT_SOLREF",
            "DEFAULT_SOLIMP"]
@@ -51,6 +52,8 @@ class QuadrupedResult:
     settings : dict
     qpos : ndarray, shape (n_ctrl, nq)
         MuJoCo ``qpos`` at the end of every control period (for rendering frames).
+    stance : ndarray of bool, shape (n, 4)
+        Scheduled stance of each leg at each physics sample (the gait's reference).
     """
 
     controller: str
@@ -61,6 +64,16 @@ class QuadrupedResult:
     metrics: dict
     settings: dict = field(default_factory=dict)
     qpos: np.ndarray = None
+    stance: np.ndarray = None
+
+    SUMMARY_KEYS = ("weight_balance", "contacts_per_stance", "peak_force", "mean_stance_peak", "tracking_rms")
+
+    def summary(self):
+        """The issue-16 numbers of this run: ``weight_balance``, ``contacts_per_stance``,
+        ``peak_force`` (N, walking), ``mean_stance_peak`` (N), ``tracking_rms`` (m, free air),
+        plus ``contacts_per_stance_max``, ``trunk_contact``, ``walk_distance_m`` and ``fell``."""
+        keys = self.SUMMARY_KEYS + ("contacts_per_stance_max", "trunk_contact", "walk_distance_m", "fell")
+        return {k: self.metrics.get(k) for k in keys}
 
     @property
     def normal_forces(self):
@@ -125,7 +138,7 @@ def _validate(controller, t_end, drop_height, timestep, control_period, pd_mode,
 def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, solref=DEFAULT_SOLREF,
                   solimp=DEFAULT_SOLIMP, timestep=0.001, control_period=0.004, fo_params=None,
                   pd_gains=(PD_KP, PD_KD), pd_mode="servo", fo_form="admittance", force_filter_tau=0.006, memory=None,
-                  sensitivity=()):
+                  sensitivity=(), fo_scheme="gl"):
     """Drop the quadruped, let it settle, trot; record the foot contact forces (Sec. 4.2, Fig. 11).
 
     Parameters
@@ -168,6 +181,9 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
         125 Hz (two-sample) limit cycle of about +-8 N on the front feet.
     memory : int, optional
         GL short-memory window (samples); None = full memory.
+    fo_scheme : {"gl", "lubich1", "lubich2", "lubich3"}
+        Weights of the FO operator (shared kernel :mod:`foanalysis.online`): the paper's
+        Grunwald-Letnikov (default) or Lubich's higher-order convolution quadrature.
     sensitivity : sequence of float
         Extra contact time constants (s): the run is repeated with ``solref = (tc, dampratio)``
         for each and ``metrics["contact_sensitivity"]`` lists the peaks of every setting (this
@@ -226,7 +242,7 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
     imp = None
     if controller == "fo":
         cls = FOImpedance if direct else FOAdmittance
-        imp = cls(**fo, h=control_period, n_steps=max(n_ctrl, 1), n_channels=8, memory=memory)
+        imp = cls(**fo, h=control_period, n_steps=max(n_ctrl, 1), n_channels=8, memory=memory, scheme=fo_scheme)
     f_filt = np.zeros((4, 3))
     weight = DIMS.total_mass * -model.opt.gravity[2]
     lp_gain = 1.0 - np.exp(-control_period / force_filter_tau) if force_filter_tau > 0 else 1.0
@@ -299,24 +315,46 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
         "fo": dict(fo, form=fo_form, pd_inner_loop={"kp": kp, "kd": kd} if not direct else None,
                    force_filter_tau_s=force_filter_tau if not direct else None,
                    desired_force="weight / (legs in reference stance), vertical" if not direct else None,
-                   realisation="Grunwald-Letnikov (eq. 1-2), " + ("full memory" if memory is None else
+                   scheme=fo_scheme,
+                   realisation=("Grunwald-Letnikov (eq. 1-2), " if fo_scheme == "gl" else
+                                f"Lubich convolution quadrature ({fo_scheme}), ") + ("full memory" if memory is None else
                                                                  f"short memory {memory} samples"))
         if controller == "fo" else None,
         "gait": gait.as_dict(), "model": DIMS.as_dict(), "weight_N": weight,
         "planar_constraint": "trunk restricted to x, z, pitch (no roll, yaw or lateral motion)",
     }
+    n_done = i // n_sub
+    foot_p = leg_fk(qpos_rec[:n_done][:, idx.qpos])  # measured feet, hip frame, at each control sample end
     metrics = _metrics(t_rec, f_rec, tau_rec, trunk_rec, footz_rec, gait, weight, timestep, controller)
-    metrics.update({"fell": fell, "fall_time_s": fall_time, "fall_reason": why})
+    metrics.update(_checks(t_rec, f_rec[..., 2], foot_p, n_sub, control_period, gait, weight))
+    metrics.update({"fell": fell, "fall_time_s": fall_time, "fall_reason": why,
+                    "trunk_contact": why == "trunk touched the ground",
+                    "mean_stance_peak": metrics.get("walking_step_peak_mean_N")})
     if len(sensitivity):
         kw = dict(t_end=t_end, drop_height=drop_height, gait=gait, solimp=solimp, timestep=timestep,
                   control_period=control_period, fo_params=fo_params, pd_gains=pd_gains, pd_mode=pd_mode,
-                  fo_form=fo_form, force_filter_tau=force_filter_tau, memory=memory)
+                  fo_form=fo_form, force_filter_tau=force_filter_tau, memory=memory, fo_scheme=fo_scheme)
         rows = [_sens_row(solref, metrics)]
         rows += contact_sensitivity(controller, timeconsts=[float(v) for v in sensitivity],
                                     dampratios=(float(solref[1]),), **kw)
         metrics["contact_sensitivity"] = rows
     return QuadrupedResult(controller, t_rec, f_rec, tau_rec, trunk_rec, metrics, settings,
-                           qpos_rec[: i // n_sub])
+                           qpos_rec[: i // n_sub], gait.in_stance(t_rec))
+
+
+def _checks(t, fz, foot_p, n_sub, control_period, gait, weight):
+    # issue 16's checks and the summary numbers of the JSON output (names beside the older ones)
+    t_full = gait.t_walk + gait.ramp_cycles * gait.period
+    out = gait_checks(t, fz, t_full, gait.period, weight, gait.in_stance(t))
+    n = foot_p.shape[0]
+    t_end_k = (np.arange(n) + 1) * control_period
+    touching = fz[: n * n_sub].reshape(n, n_sub, 4).max(axis=1) > CONTACT_THRESHOLD_N
+    free = (~gait.in_stance(t_end_k)) & ~touching & (t_end_k >= t_full)[:, None]
+    out["tracking_rms"] = tracking_rms(foot_p, gait.position(t_end_k), free)
+    walk = t >= t_full
+    out["peak_force"] = float(fz[walk].max()) if walk.any() else None
+    out["trunk_contact"] = False  # a trunk contact ends the run as a fall; set by the caller
+    return out
 
 
 def _metrics(t, f, tau, trunk, foot_z, gait, weight, dt, controller):
