@@ -49,7 +49,7 @@ def test_masses_match_sec_4_2():
         assert body(f"{leg}_lower") == pytest.approx(0.5, abs=1e-12)
     assert m.body_subtreemass[m.body("trunk").id] == pytest.approx(6.0, abs=1e-12)
     assert DIMS.total_mass == 6.0
-    assert m.nu == 16 and m.opt.timestep == 0.001
+    assert m.nu == 24 and m.opt.timestep == 0.001  # 8 motors, 8 joint servos, 8 Cartesian foot actuators
 
 
 def test_fo_model_has_no_servo_gain():
@@ -302,8 +302,8 @@ def test_walking_metrics_steps_and_touchdown_speed_on_synthetic_signals():
     ({"solref": (0.001, 1.0)}, r"solref timeconst must be in \[0.002, inf\)"),
     ({"fo_params": {"alpha": 2.5}}, r"alpha must be in \(1, 2\] for the FO impedance, got 2.5"),
     ({"fo_params": {"beta": 0.7}}, r"fo_params keys must be in"),
-    ({"fo_form": "hybrid"}, r"fo_form must be one of 'admittance', 'direct', got 'hybrid'"),
-    ({"pd_mode": "x"}, r"pd_mode must be one of 'servo', 'sampled', got 'x'"),
+    ({"fo_form": "hybrid"}, r"fo_form must be one of 'cartesian', 'admittance', 'direct', got 'hybrid'"),
+    ({"pd_mode": "x"}, r"pd_mode must be one of 'cartesian', 'servo', 'sampled', got 'x'"),
     ({"t_end": float("nan")}, r"t_end must be finite"),
     ({"force_filter_tau": -1.0}, r"force_filter_tau must be in \[0, 0.1\] s, got -1"),
 ])
@@ -494,6 +494,7 @@ def walk_runs():
 def test_walk_force_balance_progress_no_trunk_contact(walk_runs, controller):
     m = walk_runs[controller].metrics
     assert abs(m["weight_balance"] - 1.0) < 0.05  # cycle-averaged summed vertical force = weight
+    assert m["stances"] >= 6 and m["contacts_per_stance_max"] == 1  # no bounce: one contact per stance
     assert m["trunk_contact"] is False and not m["fell"]
     assert m["walk_distance_m"] > 0.5 * TrotGait().speed * (2.5 - 1.5)  # forward progress
     assert m["pitch_max_abs_rad"] < 0.15 and abs(m["trunk_height_mean_m"] - 0.32) < 0.01  # height, pitch held
@@ -509,7 +510,15 @@ def test_weight_balance_is_recomputed_from_the_traces(walk_runs):
 
 def test_free_air_tracking_is_millimetric_for_both(walk_runs):
     rms = {c: r.metrics["tracking_rms"] for c, r in walk_runs.items()}
-    assert rms["pd"] < 3e-3 and rms["fo"] < 1e-2  # same inner joint loop; FO carries its admittance offset
+    assert rms["pd"] < 5e-3 and rms["fo"] < 5e-3
+    assert abs(rms["fo"] - rms["pd"]) < 2e-3  # comparable: same stiffness and feed-forward, different dynamics
+
+
+def test_old_forms_still_run():
+    # the former defaults stay selectable: joint servo PD and the FO admittance around it
+    for c, kw in (("pd", {"pd_mode": "servo"}), ("fo", {"fo_form": "admittance"})):
+        r = run_quadruped(c, t_end=1.2, drop_height=0.0, **kw)
+        assert not r.metrics["fell"] and r.metrics["peak_N"] > 0
 
 
 def test_gait_checks_count_bounces_on_synthetic_signals():

@@ -32,9 +32,14 @@ def register(sub):
     p.add_argument("--t-end", type=float, default=5.0, help="simulated time in s, (0, 60] (default 5)")
     p.add_argument("--drop-height", type=float, default=0.1,
                    help="gap between feet and ground at release in m, [0, 0.5] (default 0.1)")
-    p.add_argument("--fo-form", choices=["admittance", "direct"], default="admittance",
-                   help="FO realisation: admittance (position-based, default) or direct tau = J^T F "
+    p.add_argument("--fo-form", choices=["cartesian", "admittance", "direct"], default="cartesian",
+                   help="FO realisation: cartesian (foot impedance, default), admittance (position-based "
+                   "around the joint servos, the former default) or direct tau = J^T F on sampled positions "
                    "(diverges with m_d = 1)")
+    p.add_argument("--pd-mode", choices=["cartesian", "servo", "sampled"], default="cartesian",
+                   help="PD realisation: cartesian (kp N/m, kd N s/m at the foot, default), servo (joint "
+                   "servos kp N m/rad, kd N m s/rad, the former default) or sampled (joint PD held over 4 ms, "
+                   "unstable with the paper's gains)")
     p.add_argument("--fo-scheme", choices=["gl", "lubich1", "lubich2", "lubich3"], default="gl",
                    help="weights of the FO operator: Grunwald-Letnikov (default, the paper's) or Lubich's "
                    "convolution quadrature of order 1-3")
@@ -89,7 +94,8 @@ def run(args):
     results = []
     for c in controllers:
         info(f"running {c} (t_end = {args.t_end:g} s, drop {args.drop_height:g} m) ...")
-        r = run_quadruped(c, args.t_end, args.drop_height, solref=solref, fo_form=args.fo_form, fo_scheme=args.fo_scheme,
+        r = run_quadruped(c, args.t_end, args.drop_height, solref=solref, fo_form=args.fo_form, pd_mode=args.pd_mode,
+                          fo_scheme=args.fo_scheme,
                           sensitivity=sens)
         if r.metrics["fell"]:
             warnings.warn(f"{c}: the robot fell at t = {r.metrics['fall_time_s']:.3f} s "

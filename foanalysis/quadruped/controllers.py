@@ -41,7 +41,7 @@ import numpy as np
 
 from ..errors import ParameterError, check_int, check_positive, check_range
 
-__all__ = ["PD_KP", "PD_KD", "FO_PARAMS", "FOImpedance", "FOAdmittance", "sampled_pd_torque",
+__all__ = ["PD_KP", "PD_KD", "FO_PARAMS", "FOImpedance", "FOVelocityImpedance", "FOAdmittance", "sampled_pd_torque",
            "direct_fo_torques", "stance_torques"]
 
 PD_KP = 1.0e3
@@ -126,6 +126,37 @@ class FOImpedance(_GLImpedance):
         """Commanded force ``-(m_d D^alpha e + b_d edot + k_d e)`` per channel."""
         e, edot = self._vec(e), self._vec(edot)
         return -(self.m_d * self.frac_derivative(e) + self.b_d * edot + self.k_d * e)
+
+
+class FOVelocityImpedance(_GLImpedance):
+    """FO impedance from the measured velocity: ``F = -(m_d D^(alpha-1) edot + b_d edot + k_d e)``.
+
+    ``D^(alpha-1) edot = D^alpha e`` for ``e = 0`` before the first sample (the GL weights compose
+    exactly, ``w^(alpha) = w^(alpha-1) * w^(1)``); the default Cartesian form of the FO
+    controller (:mod:`foanalysis.quadruped.cartesian` says why).  Parameters are those of
+    :class:`FOImpedance`.
+    """
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._d_rate = self._kernel([(1.0, self.alpha - 1.0)])
+        # m_d h^(1-alpha) w^(alpha-1): the kernel of the term m_d D^(alpha-1) edot
+        self.rate_kernel = self._kernel([(self.m_d, self.alpha - 1.0)])
+
+    def force(self, e, edot):
+        """Push the velocity sample and return ``-(m_d D^(alpha-1) edot + b_d edot + k_d e)``.
+
+        Parameters
+        ----------
+        e, edot : array_like, shape (n_channels,)
+            Position error (m) and its rate (m/s), measured.
+
+        Returns
+        -------
+        ndarray, shape (n_channels,)
+        """
+        e, edot = self._vec(e), self._vec(edot)
+        return -(self.m_d * self._d_rate.apply(edot) + self.b_d * edot + self.k_d * e)
 
 
 class FOAdmittance(_GLImpedance):

@@ -6,9 +6,10 @@ from .model import LEGS
 
 __all__ = ["contact_episodes", "moving_average", "landing_metrics", "walking_metrics", "torque_metrics", "gait_checks",
            "tracking_rms",
-           "CONTACT_THRESHOLD_N"]
+           "CONTACT_THRESHOLD_N", "BOUNCE_CLEARANCE_M"]
 
 CONTACT_THRESHOLD_N = 1.0  # a foot is "in contact" above this normal force
+BOUNCE_CLEARANCE_M = 1e-3  # a foot that rises more than this between two contacts has bounced
 
 
 def moving_average(x, n):
@@ -150,7 +151,8 @@ def torque_metrics(t, tau, t_from, dt):
     return out
 
 
-def gait_checks(t, fz, t_from, period, weight, stance, threshold=CONTACT_THRESHOLD_N):
+def gait_checks(t, fz, t_from, period, weight, stance, threshold=CONTACT_THRESHOLD_N, clearance=None,
+                lift=BOUNCE_CLEARANCE_M):
     """Physical sanity of a walk (issue 16): force balance and contact episodes per stance.
 
     Parameters
@@ -169,6 +171,12 @@ def gait_checks(t, fz, t_from, period, weight, stance, threshold=CONTACT_THRESHO
         Scheduled stance of each leg at each sample.
     threshold : float
         Normal force (N) above which a foot is in contact.
+    clearance : ndarray, shape (n, 4), optional
+        Height of each foot's lowest point above the ground (m).  With it, two contact episodes
+        count as one unless the foot rose more than ``lift`` between them (a bounce leaves the
+        ground; a force that flickers around ``threshold`` while the foot rests does not).
+    lift : float
+        Clearance (m) that separates two contact episodes; default :data:`BOUNCE_CLEARANCE_M`.
 
     Returns
     -------
@@ -195,6 +203,12 @@ def gait_checks(t, fz, t_from, period, weight, stance, threshold=CONTACT_THRESHO
         a_st, b_st = np.nonzero(d == 1)[0], np.nonzero(d == -1)[0]
         e = np.diff(np.concatenate(([0], on, [0])))
         a_on, b_on = np.nonzero(e == 1)[0], np.nonzero(e == -1)[0]
+        if clearance is not None and a_on.size > 1:
+            c = clearance[win, j]
+            # keep a new episode only if the foot left the ground by more than `lift` before it
+            keep = np.array([True] + [c[b0:a1].max() > lift for b0, a1 in zip(b_on[:-1], a_on[1:])])
+            idx = np.nonzero(keep)[0]
+            a_on, b_on = a_on[idx], np.concatenate((b_on[idx[1:] - 1], [b_on[-1]]))
         for a, b in zip(a_st, b_st):
             if a == 0 or b == st.size:
                 continue  # a stance cut by the window edge

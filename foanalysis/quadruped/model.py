@@ -23,6 +23,7 @@ __all__ = [
     "MODEL_FILE",
     "load_model",
     "set_servo_gains",
+    "set_foot_impedance",
     "LegIndex",
     "leg_index",
     "leg_ik",
@@ -124,6 +125,27 @@ def load_model(servos=True, solref=(0.005, 1.0), solimp=(0.9, 0.95, 0.001, 0.5, 
     return model
 
 
+def set_foot_impedance(model, k, b):
+    """Set stiffness and damping of the eight Cartesian foot actuators (by name), in place.
+
+    Each actuator ``{leg}_{x|z}_imp`` applies ``ctrl - k L - b dL/dt`` along its axis, ``L`` the
+    foot-centre position relative to the hip site in the trunk frame: the instantaneous part of the
+    Cartesian foot impedance, integrated implicitly by MuJoCo (``implicitfast``).
+
+    Parameters
+    ----------
+    model : mujoco.MjModel
+        A model compiled from ``quadruped.xml``.
+    k : float
+        Stiffness (N/m), >= 0.
+    b : float
+        Damping (N s/m), >= 0.
+    """
+    ids = leg_index(model).foot_imp.ravel()
+    model.actuator_biasprm[ids, 1] = -k
+    model.actuator_biasprm[ids, 2] = -b
+
+
 def set_servo_gains(model, kp, kd):
     """Set the gains of the eight joint position servos (looked up by name), in place.
 
@@ -150,6 +172,7 @@ class LegIndex:
     dof: np.ndarray  # (4, 2) dof addresses of hip, knee
     motor: np.ndarray  # (4, 2) torque actuator ids
     servo: np.ndarray  # (4, 2) position servo ids
+    foot_imp: np.ndarray  # (4, 2) Cartesian foot actuator ids (x, z of the hip frame)
     foot_geom: np.ndarray  # (4,)
     foot_site: np.ndarray  # (4,)
     lower_body: np.ndarray  # (4,)
@@ -194,6 +217,7 @@ def leg_index(model):
         dof=np.array([[model.jnt_dofadr[j] for j in jj] for jj in joints]),
         motor=np.array([[nid(A, f"{leg}_{j}_tau") for j in ("hip", "knee")] for leg in LEGS]),
         servo=np.array([[nid(A, f"{leg}_{j}_pd") for j in ("hip", "knee")] for leg in LEGS]),
+        foot_imp=np.array([[nid(A, f"{leg}_{a}_imp") for a in ("x", "z")] for leg in LEGS]),
         foot_geom=np.array([nid(G, f"{leg}_foot") for leg in LEGS]),
         foot_site=np.array([nid(S, f"{leg}_foot") for leg in LEGS]),
         lower_body=np.array([nid(B, f"{leg}_lower") for leg in LEGS]),

@@ -23,6 +23,10 @@
   Actuators: 8 torque motors (ids 0-7, used by the FO impedance controller and for the PD's
   velocity feed-forward) and 8 position servos kp = 1e3, kv = 1e2 (ids 8-15, the joint PD of
   Sec. 4.2); load_model zeroes the servos for the FO impedance run.
+  8 Cartesian foot actuators (site transmission from the hip site to the foot site, x and z of the
+  trunk frame): force = ctrl - k (foot - hip) - b d(foot - hip)/dt, the instantaneous part of the
+  Cartesian foot impedance (foanalysis.quadruped.cartesian), integrated implicitly by MuJoCo;
+  k = b = 0 (inactive) unless a Cartesian controller sets them.
 -->
 <mujoco model="foanalysis_quadruped">
   <compiler angle="radian" autolimits="true"/>
@@ -58,6 +62,11 @@
       <inertial pos="0 0 0" mass="2.0" diaginertia="0.0072667 0.0272667 0.0333333"/>
       <geom name="trunk" type="box" size="0.2 0.1 0.03" contype="1" conaffinity="2" rgba="0.6 0.6 0.6 1"/>
       <site name="imu" pos="0 0 0"/>
+      <!-- hip frames (trunk-aligned) for the Cartesian foot impedance actuators below -->
+      <site name="FL_hip" pos="0.15 0.13 0"/>
+      <site name="FR_hip" pos="0.15 -0.13 0"/>
+      <site name="RL_hip" pos="-0.15 0.13 0"/>
+      <site name="RR_hip" pos="-0.15 -0.13 0"/>
 
       <body name="FL_upper" pos="0.15 0.13 0">
         <joint name="FL_hip" class="hip"/>
@@ -130,5 +139,13 @@
     <position name="RL_knee_pd" joint="RL_knee" kp="1000" kv="100"/>
     <position name="RR_hip_pd" joint="RR_hip" kp="1000" kv="100"/>
     <position name="RR_knee_pd" joint="RR_knee" kp="1000" kv="100"/>
+    <general name="FL_x_imp" site="FL_foot" refsite="FL_hip" gear="1 0 0 0 0 0" biastype="affine" gainprm="1" biasprm="0 0 0"/>
+    <general name="FL_z_imp" site="FL_foot" refsite="FL_hip" gear="0 0 1 0 0 0" biastype="affine" gainprm="1" biasprm="0 0 0"/>
+    <general name="FR_x_imp" site="FR_foot" refsite="FR_hip" gear="1 0 0 0 0 0" biastype="affine" gainprm="1" biasprm="0 0 0"/>
+    <general name="FR_z_imp" site="FR_foot" refsite="FR_hip" gear="0 0 1 0 0 0" biastype="affine" gainprm="1" biasprm="0 0 0"/>
+    <general name="RL_x_imp" site="RL_foot" refsite="RL_hip" gear="1 0 0 0 0 0" biastype="affine" gainprm="1" biasprm="0 0 0"/>
+    <general name="RL_z_imp" site="RL_foot" refsite="RL_hip" gear="0 0 1 0 0 0" biastype="affine" gainprm="1" biasprm="0 0 0"/>
+    <general name="RR_x_imp" site="RR_foot" refsite="RR_hip" gear="1 0 0 0 0 0" biastype="affine" gainprm="1" biasprm="0 0 0"/>
+    <general name="RR_z_imp" site="RR_foot" refsite="RR_hip" gear="0 0 1 0 0 0" biastype="affine" gainprm="1" biasprm="0 0 0"/>
   </actuator>
 </mujoco>

@@ -8,8 +8,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import ParameterError, check_int, check_positive, check_range
+from .cartesian import CartesianLegControl
 from .contacts import fall_reason, foot_forces, foot_lookup
-from .controllers import (FO_PARAMS, PD_KD, PD_KP, FOAdmittance, FOImpedance, direct_fo_torques, sampled_pd_torque,
+from .controllers import (FO_PARAMS, PD_KD, PD_KP, FOAdmittance, FOImpedance, FOVelocityImpedance, direct_fo_torques, sampled_pd_torque,
                           stance_torques)
 from .gait import TrotGait
 from .metrics import landing_metrics, torque_metrics, walking_metrics
@@ -20,6 +21,8 @@ __all__ = ["QuadrupedResult", "run_quadruped", "contact_sensitivity", "check_sce
            "DEFAULT_SOLIMP"]
 
 DEFAULT_SOLREF = (0.005, 1.0)
+PD_MODES = ("cartesian", "servo", "sampled")
+FO_FORMS = ("cartesian", "admittance", "direct")
 DEFAULT_SOLIMP = (0.9, 0.95, 0.001, 0.5, 2.0)
 def _paper_claims():
     # a view of foanalysis.paper.claims, where the numbers and their tolerances live
@@ -122,10 +125,14 @@ def check_scenario(t_end, drop_height, control_period=0.004):
 def _validate(controller, t_end, drop_height, timestep, control_period, pd_mode, fo_form):
     if controller not in ("pd", "fo"):
         raise ParameterError(f"controller must be one of 'pd', 'fo', got {controller!r}")
-    if fo_form not in ("admittance", "direct"):
-        raise ParameterError(f"fo_form must be one of 'admittance', 'direct', got {fo_form!r}")
-    if pd_mode not in ("servo", "sampled"):
-        raise ParameterError(f"pd_mode must be one of 'servo', 'sampled', got {pd_mode!r}")
+    if fo_form not in FO_FORMS:
+        raise ParameterError(f"fo_form must be one of {', '.join(map(repr, FO_FORMS))}, got {fo_form!r}")
+    if pd_mode not in PD_MODES:
+        raise ParameterError(f"pd_mode must be one of {', '.join(map(repr, PD_MODES))}, got {pd_mode!r}")
+    cart = (controller == "pd" and pd_mode == "cartesian") or (controller == "fo" and fo_form == "cartesian")
+    # the Cartesian torque loop runs at 0.5 ms (see foanalysis.quadruped.cartesian); the others at 4 ms
+    timestep = 0.001 if timestep is None else timestep
+    control_period = 0.004 if control_period is None else control_period
     timestep = check_range("timestep", timestep, 0.0, 0.002, hi_open=False, why="s")
     control_period = check_range("control_period", control_period, 0.0, 0.02, hi_open=False, why="s")
     n_sub = int(round(control_period / timestep))
@@ -136,8 +143,8 @@ def _validate(controller, t_end, drop_height, timestep, control_period, pd_mode,
 
 
 def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, solref=DEFAULT_SOLREF,
-                  solimp=DEFAULT_SOLIMP, timestep=0.001, control_period=0.004, fo_params=None,
-                  pd_gains=(PD_KP, PD_KD), pd_mode="servo", fo_form="admittance", force_filter_tau=0.006, memory=None,
+                  solimp=DEFAULT_SOLIMP, timestep=None, control_period=None, fo_params=None,
+                  pd_gains=(PD_KP, PD_KD), pd_mode="cartesian", fo_form="cartesian", force_filter_tau=0.006, memory=None,
                   sensitivity=(), fo_scheme="gl"):
     """Drop the quadruped, let it settle, trot; record the foot contact forces (Sec. 4.2, Fig. 11).
 
@@ -217,7 +224,8 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
     if unknown:
         raise ParameterError(f"fo_params keys must be in {sorted(FO_PARAMS)}, got {sorted(unknown)}")
     direct = controller == "fo" and fo_form == "direct"
-    servos = (controller == "pd" and pd_mode == "servo") or (controller == "fo" and not direct)
+    cart = (controller == "pd" and pd_mode == "cartesian") or (controller == "fo" and fo_form == "cartesian")
+    servos = (controller == "pd" and pd_mode == "servo") or (controller == "fo" and fo_form == "admittance")
     model = load_model(servos=servos, solref=solref, solimp=solimp, timestep=timestep)
     if servos:
         set_servo_gains(model, kp, kd)
@@ -241,7 +249,7 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
     qpos_rec = np.zeros((n_ctrl, model.nq))
     imp = None
     if controller == "fo":
-        cls = FOImpedance if direct else FOAdmittance
+        cls = {"direct": FOImpedance, "admittance": FOAdmittance, "cartesian": FOVelocityImpedance}[fo_form]
         imp = cls(**fo, h=control_period, n_steps=max(n_ctrl, 1), n_channels=8, memory=memory, scheme=fo_scheme)
     f_filt = np.zeros((4, 3))
     weight = DIMS.total_mass * -model.opt.gravity[2]
@@ -255,14 +263,26 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
     t_ctrl = np.arange(n_ctrl) * control_period
     P_ref, V_ref, stance = gait.position(t_ctrl), gait.velocity(t_ctrl), gait.in_stance(t_ctrl)
     F_d = weight * gait.load_share(t_ctrl)  # desired vertical force per foot (eq. 4), N
-    if controller == "pd":
+    if cart:
+        A_ref = (gait.velocity(t_ctrl + 1e-4) - gait.velocity(t_ctrl - 1e-4)) / 2e-4
+        share = gait.load_share(t_ctrl)
+        if controller == "pd":
+            k_imp, b_imp, mem = kp, kd, None
+        else:  # FO: newest GL term of m_d D^(alpha-1) edot inside the actuator, the memory sampled
+            mem = imp.rate_kernel
+            k_imp, b_imp = imp.k_d, imp.b_d + float(np.atleast_1d(mem.A0)[0])
+        ctl = CartesianLegControl(model, idx, k_imp, b_imp, mem, gait.stand_height + DIMS.foot_radius, weight)
+    elif controller == "pd":
         Q_ref = leg_ik(P_ref, clip=True)
         QD_ref = (leg_ik(P_ref + 1e-4 * V_ref, clip=True) - Q_ref) / 1e-4
     lut = foot_lookup(model, idx.foot_geom)
     for k in range(n_ctrl):
         p_ref, v_ref = P_ref[k], V_ref[k]
         q, qd = data.qpos[idx.qpos], data.qvel[idx.dof]
-        if controller == "fo" and not direct:
+        if cart:
+            ctrl_foot, data.ctrl[idx.motor], _ = ctl.update(data, p_ref, v_ref, A_ref[k], share[k], ~stance[k])
+            data.ctrl[idx.foot_imp] = ctrl_foot
+        elif controller == "fo" and not direct:
             # force "sensor": the ground force on each foot averaged over the last control period
             f_w = f_rec[i_last:i].mean(axis=0) if i > i_last else np.zeros((4, 3))
             f_filt += lp_gain * (f_w - f_filt)  # first-order sensor low-pass
@@ -275,12 +295,16 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
             # closes a loop of gain ~kd / (l^2 h) that diverges within a few samples
             p_ref = p_ref + offset
             i_last = i
-        if controller == "pd":
+        if cart:
+            pass
+        elif controller == "pd":
             q_ref, qd_ref = Q_ref[k], QD_ref[k]
         elif not direct:
             q_ref = leg_ik(p_ref, clip=True)
             qd_ref = (leg_ik(p_ref + 1e-4 * v_ref, clip=True) - q_ref) / 1e-4
-        if not direct:
+        if cart:
+            pass
+        elif not direct:
             if servos:
                 data.ctrl[idx.servo] = q_ref
                 # feed-forward: kd qd_ref so the law is kd (qd_ref - qd), and J^T of the desired foot
@@ -293,6 +317,8 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
         for j_sub in range(n_sub):
             if servos and not direct and j_sub:
                 data.ctrl[idx.servo] = q_ref + qd_ref * (j_sub * timestep)
+            elif cart and j_sub:  # the reference moves on between control samples
+                data.ctrl[idx.foot_imp] = ctrl_foot + ctl.k * v_ref * (j_sub * timestep)
             mujoco.mj_step(model, data)
             t_rec[i] = data.time
             foot_forces(model, data, idx.foot_geom, idx.trunk_geom, out=f_rec[i], buf=buf, lut=lut)
@@ -326,7 +352,8 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
     n_done = i // n_sub
     foot_p = leg_fk(qpos_rec[:n_done][:, idx.qpos])  # measured feet, hip frame, at each control sample end
     metrics = _metrics(t_rec, f_rec, tau_rec, trunk_rec, footz_rec, gait, weight, timestep, controller)
-    metrics.update(_checks(t_rec, f_rec[..., 2], foot_p, n_sub, control_period, gait, weight))
+    metrics.update(_checks(t_rec, f_rec[..., 2], foot_p, n_sub, control_period, gait, weight,
+                           footz_rec - DIMS.foot_radius))
     metrics.update({"fell": fell, "fall_time_s": fall_time, "fall_reason": why,
                     "trunk_contact": why == "trunk touched the ground",
                     "mean_stance_peak": metrics.get("walking_step_peak_mean_N")})
@@ -342,10 +369,10 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
                            qpos_rec[: i // n_sub], gait.in_stance(t_rec))
 
 
-def _checks(t, fz, foot_p, n_sub, control_period, gait, weight):
+def _checks(t, fz, foot_p, n_sub, control_period, gait, weight, clearance):
     # issue 16's checks and the summary numbers of the JSON output (names beside the older ones)
     t_full = gait.t_walk + gait.ramp_cycles * gait.period
-    out = gait_checks(t, fz, t_full, gait.period, weight, gait.in_stance(t))
+    out = gait_checks(t, fz, t_full, gait.period, weight, gait.in_stance(t), clearance=clearance)
     n = foot_p.shape[0]
     t_end_k = (np.arange(n) + 1) * control_period
     touching = fz[: n * n_sub].reshape(n, n_sub, 4).max(axis=1) > CONTACT_THRESHOLD_N

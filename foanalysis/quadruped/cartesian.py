@@ -1,0 +1,187 @@
+"""Cartesian leg impedance at the feet, the default form of both controllers (issue 16 item 3).
+
+Form and why
+------------
+Both controllers are impedances of the foot about its gait reference, in the hip frame (x, z):
+
+* the paper's PD read at the foot: ``F = -(k_p e + k_d de/dt)``, ``k_p = 1e3`` N/m,
+  ``k_d = 1e2`` N s/m (Sec. 4.2);
+* the FO impedance: ``F = -(m_d D^alpha e + b_d de/dt + k_d e)``, ``m_d = 1``, ``b_d = 50``,
+  ``k_d = 1000``, ``alpha = 1.7`` (eq. 6 with the stiffness of eq. 3, rho = 0).
+
+Read this way the two controllers share their stiffness (``k_p = k_d = 1000`` N/m, the units of
+the FO parameters) and differ only in their dynamic terms, which is the comparison the paper draws.
+The gains read as joint gains (1e3 N m/rad, 1e2 N m s/rad on 0.2 m segments) make the foot a
+~2500 N s/m damper that turns any touch-down speed into an impact and the stance legs chatter
+(kept as ``pd_mode="servo"`` / ``fo_form="admittance"`` in :func:`~.run.run_quadruped`).  A
+position-based admittance needs such a stiff inner loop and acts only after the force is measured,
+later than the few milliseconds an impact lasts; so the impedance is applied at the foot directly.
+
+Realisation: a fast impedance loop and the 4 ms controller
+----------------------------------------------------------
+Each foot has two MuJoCo actuators with a site transmission from the hip site to the foot site
+(``quadruped.xml``): force ``ctrl - k L - b dL/dt`` along x and z of the trunk frame, with ``L``
+the foot position relative to the hip.  MuJoCo integrates this instantaneous part implicitly at
+every 1 ms physics step, like a motor driver's current loop; the controller, sampled at the
+paper's 4 ms, sets ``ctrl``.  For PD, ``k = k_p``, ``b = k_d`` and ``ctrl = k_p p_ref + k_d v_ref``
+(plus the feed-forward below).  For the FO impedance, ``D^alpha e = D^(alpha-1) de/dt`` (the GL
+weights compose exactly, ``w^(alpha) = w^(alpha-1) * w^(1)``, with ``e = 0`` before the release),
+and the sampled operator ``m_d h^(1-alpha) sum_i w_i de/dt_{n-i}`` is split into its newest term,
+a damping ``m_d h^(1-alpha) w_0`` (47.6 N s/m at h = 4 ms) added to ``b = b_d`` in the actuator,
+and its memory ``sum_{i>=1}``, computed on the shared online kernel :mod:`foanalysis.online` from
+the velocities measured at the control samples and held over the period.  (The direct form
+``m_d D^alpha e`` on sampled positions diverges with ``m_d = 1`` at 4 ms; see
+:mod:`.controllers`.)  At ``alpha = 2`` the split is ``m_d (de/dt(t) - de/dt_n) / h``, a sampled
+acceleration.
+
+Shared by both (so that the comparison is of the impedance laws alone)
+--------------------------------------------------------------------
+* the legs' gravity and Coriolis torques (``qfrc_bias``) and, in swing, the inertia torques of
+  the reference foot acceleration (``M_leg J^-1 a_ref``) on the joint motors: the swing feet
+  track their Bezier references (:mod:`.gait`) and land softly;
+* the stance force feed-forward ``f_d`` (the desired force of eq. 4): the weight shared smoothly
+  by the stance feet (:meth:`.gait.TrotGait.load_share`) plus a virtual-model correction that
+  holds trunk height and pitch (:data:`POSTURE_GAINS`), distributed by the same shares.
+"""
+import numpy as np
+
+__all__ = ["POSTURE_GAINS", "CartesianLegControl"]
+
+# trunk height (N/m, N s/m) and pitch (N m/rad, N m s/rad) gains of the virtual-model stance
+# correction: on the 6 kg robot ~18 rad/s and a damping ratio ~0.7 in height
+POSTURE_GAINS = {"k_z": 2000.0, "d_z": 150.0, "k_pitch": 300.0, "d_pitch": 20.0}
+
+
+def _full_inertia(model, data, out):
+    import mujoco
+
+    try:
+        mujoco.mj_fullM(model, data, out)  # MuJoCo >= 4
+    except TypeError:
+        mujoco.mj_fullM(model, out, data.qM)  # MuJoCo 3
+
+
+class CartesianLegControl:
+    """The 4 ms controller of the Cartesian foot impedance (PD or FO) and its feed-forward.
+
+    Parameters
+    ----------
+    model : mujoco.MjModel
+        The quadruped; the foot actuators' ``k, b`` are set here (servos must be off).
+    idx : LegIndex
+        Name lookups of :func:`~foanalysis.quadruped.model.leg_index`.
+    k, b : float
+        Stiffness (N/m) and instantaneous damping (N s/m) of the foot actuators.
+    memory : OnlineToeplitz or None
+        FO memory kernel over the 8 velocity-error channels (``A_i`` for i >= 1 used), None for PD.
+    z_des : float
+        Trunk-centre height to hold (m).
+    weight : float
+        Robot weight (N).
+    posture : dict, optional
+        Overrides of :data:`POSTURE_GAINS`.
+    """
+
+    def __init__(self, model, idx, k, b, memory, z_des, weight, posture=None):
+        from .model import set_foot_impedance
+
+        set_foot_impedance(model, k, b)
+        self.model, self.idx, self.k, self.b, self.memory = model, idx, float(k), float(b), memory
+        self.z_des, self.weight = float(z_des), float(weight)
+        self.g = dict(POSTURE_GAINS, **(posture or {}))
+        self._jac = np.zeros((3, model.nv))
+        self._jacs = np.empty((4, 3, 2))
+        self._M = np.zeros((model.nv, model.nv))
+        self._hip_x = idx.hip_offset[:, 0]
+        self._vz = model.jnt_dofadr[model.joint("rootz").id]
+        self._vpitch = model.jnt_dofadr[model.joint("rooty").id]
+
+    def foot_state(self, data):
+        """Foot positions and velocities relative to the hips, hip frame.
+
+        Parameters
+        ----------
+        data : mujoco.MjData
+            The current state (``actuator_length``/``actuator_velocity`` of the foot actuators,
+            from the last step).
+
+        Returns
+        -------
+        p, v : ndarray, shape (4, 2)
+            ``(x, z)`` per leg (m) and their rates (m/s).
+        """
+        ids = self.idx.foot_imp
+        return data.actuator_length[ids], data.actuator_velocity[ids]
+
+    def stance_forces(self, data, share):
+        """Desired vertical ground force per foot (N): weight share plus posture correction.
+
+        Parameters
+        ----------
+        data : mujoco.MjData
+            The current state (trunk height, pitch and their rates, by name).
+        share : ndarray, shape (4,)
+            Load shares (sum 1), from :meth:`~foanalysis.quadruped.gait.TrotGait.load_share`.
+
+        Returns
+        -------
+        ndarray, shape (4,)
+            ``f_d >= 0`` per foot.
+        """
+        g, idx = self.g, self.idx
+        z = data.xpos[idx.trunk_body][2]
+        pitch = data.qpos[idx.trunk_qpos[2]]
+        f_z = g["k_z"] * (self.z_des - z) - g["d_z"] * data.qvel[self._vz]
+        # a positive pitch is nose down; vertical forces f_i at x_i give the moment -sum f_i x_i about +y
+        m_y = -g["k_pitch"] * pitch - g["d_pitch"] * data.qvel[self._vpitch]
+        x = self._hip_x
+        f = (self.weight + f_z) * share - m_y * share * x / max(float(np.sum(share * x * x)), 1e-12)
+        return np.maximum(f, 0.0)
+
+    def update(self, data, p_ref, v_ref, a_ref, share, swing):
+        """Compute this sample's actuator commands.
+
+        Parameters
+        ----------
+        data : mujoco.MjData
+            The current state.
+        p_ref, v_ref, a_ref : ndarray, shape (4, 2)
+            Foot reference position (m), velocity (m/s) and acceleration (m/s^2), hip frame.
+        share : ndarray, shape (4,)
+            Load shares of the stance force feed-forward.
+        swing : ndarray of bool, shape (4,)
+            Legs whose reference is in swing (inertia feed-forward).
+
+        Returns
+        -------
+        ctrl_foot : ndarray, shape (4, 2)
+            Commands of the foot actuators (N) at the sample instant.
+        tau : ndarray, shape (4, 2)
+            Joint motor torques (N m): gravity/Coriolis and swing inertia feed-forward.
+        f_d : ndarray, shape (4,)
+            The stance force feed-forward (N).
+        """
+        import mujoco
+
+        m, idx = self.model, self.idx
+        p, v = self.foot_state(data)
+        ctrl = self.k * p_ref + self.b * v_ref
+        if self.memory is not None:
+            # push the newest velocity error; the memory sum_{i>=1} A_i edot_{n+1-i} then holds
+            # for the coming period, while A_0 edot(t) acts inside the actuator
+            self.memory.apply((v - v_ref).ravel())
+            ctrl = ctrl - self.memory.past().reshape(4, 2)
+        f_d = self.stance_forces(data, share)
+        ctrl[:, 1] -= f_d  # push the foot down: the ground pushes back up with f_d
+        tau = data.qfrc_bias[idx.dof].copy()
+        if np.any(swing):
+            mujoco.mj_kinematics(m, data)
+            mujoco.mj_comPos(m, data)
+            _full_inertia(m, data, self._M)
+            R = data.xmat[idx.trunk_body].reshape(3, 3)
+            for j in np.nonzero(swing)[0]:  # at most four legs
+                mujoco.mj_jacSite(m, data, self._jac, None, idx.foot_site[j])
+                J2 = (R.T @ self._jac[:, idx.dof[j]])[[0, 2]]
+                d = idx.dof[j]
+                tau[j] += self._M[np.ix_(d, d)] @ np.linalg.solve(J2, a_ref[j])
+        return ctrl, tau, f_d
