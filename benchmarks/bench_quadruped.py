@@ -1,10 +1,11 @@
 """Quadruped experiment speed: simulated seconds per wall second (real-time factor) on this machine.
 
-For each controller, ``run_quadruped(controller, t_end)`` (physics 1 ms, control 4 ms, contact
-recording every physics step, metrics) is timed side by side with the floor: a bare Python loop of
-``mj_step`` on the same model for the same simulated time, no controller and no recording.  The
-row's ratio is ``floor_s / ours_s`` (the fraction of the time spent in MuJoCo itself; 1 = no
-overhead); the note gives the real-time factors.  Run: ``python benchmarks/bench_quadruped.py``.
+For each controller, ``run_quadruped(controller, t_end=10)`` (the default Cartesian forms: physics
+1 ms, controller 4 ms, contact forces recorded every physics step, metrics) is timed side by side
+with the floor: a bare Python loop of ``mj_step`` on the same model for the same simulated time, no
+controller and no recording.  The row's ratio is ``floor_s / ours_s`` (the fraction of the time
+spent in MuJoCo itself; 1 = no overhead); the target is a real-time factor of at least 10 for a
+10 s walk (issue 16 item 7), printed in the note.  Run: ``python benchmarks/bench_quadruped.py``.
 """
 import os
 import sys
@@ -17,6 +18,9 @@ from _timing import make_row, side_by_side  # noqa: E402
 
 __all__ = ["run"]
 
+T_END = 10.0
+TARGET_RTF = 10.0
+
 
 def _floor(t_end):
     import mujoco
@@ -25,11 +29,12 @@ def _floor(t_end):
 
     m = load_model()
     d = mujoco.MjData(m)
-    d.qpos[m.joint("rootz").qposadr[0]] = 0.1
+    z = m.joint("rootz").qposadr[0]
     n = int(round(t_end / m.opt.timestep))
 
     def call():
         mujoco.mj_resetData(m, d)
+        d.qpos[z] = 0.1
         for _ in range(n):
             mujoco.mj_step(m, d)
         return n
@@ -40,18 +45,17 @@ def _floor(t_end):
 def run(quick=False):
     from foanalysis.quadruped.run import run_quadruped
 
-    t_end = 5.0
     rows = []
     for c in ("pd", "fo"):
-        med, res = side_by_side({"ours": lambda c=c: run_quadruped(c, t_end), "floor": _floor(t_end)},
+        med, res = side_by_side({"ours": lambda c=c: run_quadruped(c, T_END), "floor": _floor(T_END)},
                                 repeats=2 if quick else 5)
         assert not res["ours"].metrics["fell"]
-        rtf, rtf_floor = t_end / med["ours"], t_end / med["floor"]
+        rtf, rtf_floor = T_END / med["ours"], T_END / med["floor"]
         rows.append(make_row(
-            "quadruped", f"{t_end:g} s sim, 1 ms step", f"run_quadruped('{c}')", "bare mj_step loop",
+            "quadruped", f"{T_END:g} s walk, 1 ms step", f"run_quadruped('{c}')", "bare mj_step loop",
             med["ours"], med["floor"],
-            note=f"{rtf:.1f} simulated s per wall s (bare MuJoCo {rtf_floor:.1f}); "
-                 f"control every 4 ms, contacts recorded every 1 ms"))
+            note=f"real-time factor {rtf:.1f} (target >= {TARGET_RTF:g}: {'met' if rtf >= TARGET_RTF else 'NOT met'}; "
+                 f"bare MuJoCo {rtf_floor:.1f}); controller every 4 ms, contact forces recorded every 1 ms"))
     return rows
 
 

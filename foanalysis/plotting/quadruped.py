@@ -39,7 +39,6 @@ def plot_quadruped_forces(results, ax=None, output_dt=0.004, paper=None):
     else:
         axes = list(ax) if isinstance(ax, (list, tuple)) or hasattr(ax, "__len__") else [ax]
         fig = axes[0].figure
-    names = {"pd": "joint PD (kp = 1e3, kd = 1e2)", "fo": "FO impedance (alpha = 1.7)"}
     for a, r in zip(axes, results):
         t, f = r.decimated(output_dt)
         if r.stance is not None and len(r.t):
@@ -55,7 +54,7 @@ def plot_quadruped_forces(results, ax=None, output_dt=0.004, paper=None):
         if paper and r.controller in paper:
             val, lab = paper[r.controller]
             a.axhline(val, color="magenta", ls="-.", lw=1.5, label=lab)
-        title = names.get(r.controller, r.controller)
+        title = _title(r)
         if m.get("fell"):
             title += f" - fell at {m['fall_time_s']:.2f} s"
         a.set_title(title)
@@ -63,6 +62,19 @@ def plot_quadruped_forces(results, ax=None, output_dt=0.004, paper=None):
         a.legend(loc="upper right", ncol=6 if paper else 5, fontsize="small")
     axes[-1].set_xlabel("time [s]")
     return fig
+
+
+def _title(r):
+    s = r.settings
+    if r.controller == "pd" and s.get("pd"):
+        p = s["pd"]
+        where = "at the foot" if p["mode"] == "cartesian" else f"at the joints, {p['mode']}"
+        return f"PD {where}: kp = {p['kp']:g} {p['units'][0]}, kd = {p['kd']:g} {p['units'][1]}"
+    if r.controller == "fo" and s.get("fo"):
+        f = s["fo"]
+        return (f"FO impedance ({f['form']}: m_d = {f['m_d']:g}, b_d = {f['b_d']:g}, k_d = {f['k_d']:g}, "
+                f"alpha = {f['alpha']:g})")
+    return r.controller
 
 
 def _shade_stance(ax, t, on):
@@ -90,10 +102,14 @@ def plot_quadruped_study(study, fig=None, paper=(70.0, 50.0)):
     """
     from matplotlib.figure import Figure
 
-    groups = study.groups()
+    groups = study.groups()  # one panel per varied setting
+    ncol = min(3, len(groups))
+    nrow = -(-len(groups) // ncol)
     if fig is None:
-        fig = Figure(figsize=(3.2 * len(groups), 3.4), layout="constrained")
-    axes = fig.subplots(1, len(groups), sharey=True, squeeze=False)[0]
+        fig = Figure(figsize=(3.6 * ncol, 3.0 * nrow + 0.6), layout="constrained")
+    axes = fig.subplots(nrow, ncol, sharey=True, squeeze=False).ravel()
+    for a in axes[len(groups):]:
+        a.set_visible(False)
     for a, (g, rows) in zip(axes, groups.items()):
         x = np.arange(len(rows))
         for c, colour, dx in (("pd", "C3", -0.08), ("fo", "C0", 0.08)):
@@ -106,7 +122,8 @@ def plot_quadruped_study(study, fig=None, paper=(70.0, 50.0)):
         a.set_xticks(x, [f"{r['value']:g}" for r in rows])
         a.set_xlabel(rows[0]["parameter"])
         a.set_title(g)
-    axes[0].set_ylabel("vertical foot force [N]")
+    for a in axes[::ncol]:
+        a.set_ylabel("vertical foot force [N]")
     axes[0].legend(fontsize="x-small", loc="upper left")
     frac = study.fo_below_pd_fraction
     fig.suptitle(f"FO below PD in {'-' if frac is None else format(frac, '.2f')} of the settings: {study.verdict}"

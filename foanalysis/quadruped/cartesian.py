@@ -95,6 +95,7 @@ class CartesianLegControl:
         self._hip_x = idx.hip_offset[:, 0]
         self._vz = model.jnt_dofadr[model.joint("rootz").id]
         self._vpitch = model.jnt_dofadr[model.joint("rooty").id]
+        self._blocks = [np.ix_(d, d) for d in idx.dof]  # each leg's block of the inertia matrix
 
     def foot_state(self, data):
         """Foot positions and velocities relative to the hips, hip frame.
@@ -182,6 +183,5 @@ class CartesianLegControl:
             for j in np.nonzero(swing)[0]:  # at most four legs
                 mujoco.mj_jacSite(m, data, self._jac, None, idx.foot_site[j])
                 J2 = (R.T @ self._jac[:, idx.dof[j]])[[0, 2]]
-                d = idx.dof[j]
-                tau[j] += self._M[np.ix_(d, d)] @ np.linalg.solve(J2, a_ref[j])
+                tau[j] += self._M[self._blocks[j]] @ np.linalg.solve(J2, a_ref[j])
         return ctrl, tau, f_d

@@ -9,12 +9,11 @@ import numpy as np
 
 from ..errors import ParameterError, check_int, check_positive, check_range
 from .cartesian import CartesianLegControl
-from .contacts import fall_reason, foot_forces, foot_lookup
-from .controllers import (FO_PARAMS, PD_KD, PD_KP, FOAdmittance, FOImpedance, FOVelocityImpedance, direct_fo_torques, sampled_pd_torque,
-                          stance_torques)
+from .contacts import fall_reason
+from .controllers import (FO_PARAMS, PD_KD, PD_KP, FOAdmittance, FOImpedance, FOVelocityImpedance,
+                          direct_fo_torques, sampled_pd_torque, stance_torques)
 from .gait import TrotGait
-from .metrics import landing_metrics, torque_metrics, walking_metrics
-from .metrics import CONTACT_THRESHOLD_N, gait_checks, tracking_rms
+from .metrics import CONTACT_THRESHOLD_N, gait_checks, landing_metrics, torque_metrics, tracking_rms, walking_metrics
 from .model import DIMS, LEGS, leg_fk, leg_ik, leg_index, load_model, set_servo_gains
 
 __all__ = ["QuadrupedResult", "run_quadruped", "contact_sensitivity", "check_scenario", "PAPER_CLAIMS", "DEFAULT_SOLREF",
@@ -256,7 +255,6 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
     lp_gain = 1.0 - np.exp(-control_period / force_filter_tau) if force_filter_tau > 0 else 1.0
     i_last = 0
     jac = np.zeros((3, model.nv))
-    buf = np.zeros(6)
     fell, fall_time, why, i = False, None, None, 0
 
     # references on the whole control grid at once (they do not depend on the state)
@@ -275,7 +273,6 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
     elif controller == "pd":
         Q_ref = leg_ik(P_ref, clip=True)
         QD_ref = (leg_ik(P_ref + 1e-4 * V_ref, clip=True) - Q_ref) / 1e-4
-    lut = foot_lookup(model, idx.foot_geom)
     for k in range(n_ctrl):
         p_ref, v_ref = P_ref[k], V_ref[k]
         q, qd = data.qpos[idx.qpos], data.qvel[idx.dof]
@@ -321,7 +318,10 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
                 data.ctrl[idx.foot_imp] = ctrl_foot + ctl.k * v_ref * (j_sub * timestep)
             mujoco.mj_step(model, data)
             t_rec[i] = data.time
-            foot_forces(model, data, idx.foot_geom, idx.trunk_geom, out=f_rec[i], buf=buf, lut=lut)
+            # ground force on each lower leg (only its foot collides): MuJoCo's per-body contact totals,
+            # one C call instead of a Python loop over the contacts (equal to foot_forces, tested)
+            mujoco.mj_rnePostConstraint(model, data)
+            f_rec[i] = data.cfrc_ext[idx.lower_body, 3:]
             tau_rec[i] = data.qfrc_actuator[idx.dof]
             trunk_rec[i] = data.qpos[idx.trunk_qpos]
             footz_rec[i] = data.site_xpos[idx.foot_site, 2]  # kinematics of the step's start
@@ -337,10 +337,14 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
         "controller": controller, "t_end": t_end, "drop_height_m": drop_height, "timestep": timestep,
         "control_period": control_period, "solref": list(map(float, solref)),
         "solimp": list(map(float, solimp)), "integrator": "implicitfast",
-        "pd": {"kp": kp, "kd": kd, "mode": pd_mode} if controller == "pd" else None,
-        "fo": dict(fo, form=fo_form, pd_inner_loop={"kp": kp, "kd": kd} if not direct else None,
-                   force_filter_tau_s=force_filter_tau if not direct else None,
-                   desired_force="weight / (legs in reference stance), vertical" if not direct else None,
+        "pd": {"kp": kp, "kd": kd, "mode": pd_mode,
+               "units": ["N/m", "N s/m"] if pd_mode == "cartesian" else ["N m/rad", "N m s/rad"]}
+        if controller == "pd" else None,
+        "fo": dict(fo, form=fo_form, pd_inner_loop={"kp": kp, "kd": kd} if fo_form == "admittance" else None,
+                   force_filter_tau_s=force_filter_tau if fo_form == "admittance" else None,
+                   desired_force=("weight shared by the stance feet (smooth load shares) + posture correction"
+                                  if cart else "weight shared by the stance feet (smooth load shares), vertical")
+                   if not direct else None,
                    scheme=fo_scheme,
                    realisation=("Grunwald-Letnikov (eq. 1-2), " if fo_scheme == "gl" else
                                 f"Lubich convolution quadrature ({fo_scheme}), ") + ("full memory" if memory is None else
@@ -348,6 +352,8 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
         if controller == "fo" else None,
         "gait": gait.as_dict(), "model": DIMS.as_dict(), "weight_N": weight,
         "planar_constraint": "trunk restricted to x, z, pitch (no roll, yaw or lateral motion)",
+        "feed_forward": ("leg gravity/Coriolis, swing inertia, stance forces with trunk height/pitch correction "
+                         "(foanalysis.quadruped.cartesian), the same for both controllers") if cart else None,
     }
     n_done = i // n_sub
     foot_p = leg_fk(qpos_rec[:n_done][:, idx.qpos])  # measured feet, hip frame, at each control sample end

@@ -138,7 +138,7 @@ def sensitivity_study(settings=DEFAULT_SETTINGS, t_end=3.0, workers=2):
     ----------
     settings : sequence of (group, parameter, values)
         ``parameter`` one of ``solref_timeconst`` (s), ``period`` (s), ``pd_gain_scale`` (both PD
-        gains scaled; the FO run's inner joint loop too), ``alpha``, ``m_d``, ``b_d`` (FO only);
+        gains scaled; PD only in the default Cartesian forms), ``alpha``, ``m_d``, ``b_d`` (FO only);
         default :data:`DEFAULT_SETTINGS` (19 settings, 38 runs).
     t_end : float
         Simulated time per run (s), in [2, 60]: the drop, 1 s settling and at least one cycle.
