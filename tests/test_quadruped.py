@@ -67,7 +67,7 @@ def test_fo_model_has_no_servo_gain():
 
 
 @settings(max_examples=40, deadline=None)
-@given(st.floats(-0.12, 0.12), st.floats(-0.37, -0.12))
+@given(st.floats(-0.1, 0.1), st.floats(-0.37, -0.12))  # inside the 0.384 m reach
 def test_ik_fk_roundtrip(x, z):
     p = np.array([x, z])
     assert np.allclose(leg_fk(leg_ik(p)), p, atol=1e-12)
@@ -95,7 +95,7 @@ def test_fk_and_jacobian_against_mujoco():
 
 
 def test_ik_out_of_reach_raises():
-    with pytest.raises(ParameterError, match=r"foot target out of reach: \|p\| must be in \[0, 0.4\] m, got 0.5"):
+    with pytest.raises(ParameterError, match=r"foot target out of reach: \|p\| must be in \[0.034, 0.384\] m, got 0.5"):
         leg_ik(np.array([0.3, -0.4]))
 
 
@@ -235,8 +235,9 @@ def test_sampled_pd_with_paper_gains_diverges_and_is_flagged():
     assert r.metrics["fall_reason"]
 
 
-def test_direct_fo_with_paper_mass_falls_but_light_mass_stands():
-    fell = run_quadruped("fo", t_end=1.0, drop_height=0.1, fo_form="direct")
+def test_direct_fo_with_heavy_mass_falls_but_light_mass_stands():
+    # the sampled direct form needs a foot heavier than a threshold that grows with m_d
+    fell = run_quadruped("fo", t_end=1.0, drop_height=0.1, fo_form="direct", fo_params={"m_d": 2.0})
     assert fell.metrics["fell"] and fell.metrics["fall_time_s"] < 1.0
     ok = run_quadruped("fo", t_end=1.0, drop_height=0.0, fo_form="direct", fo_params={"m_d": 0.01})
     assert not ok.metrics["fell"]
@@ -317,7 +318,7 @@ def test_bad_input_raises(kwargs, match):
     ({"duty": 1.0}, r"duty must be in \(0, 1\), got 1"),
     ({"period": 0.0}, r"period must be in \(0, inf\), got 0"),
     ({"swing_height": 0.5}, r"swing_height must be in \[0, 0.1\], got 0.5"),
-    ({"step_length": 0.2, "stand_height": 0.379}, r"hypot\(step/2, height\) must be in \(0, 0.39\) m, got 0.39"),
+    ({"step_length": 0.2, "stand_height": 0.37}, r"hypot\(step/2, height\) must be in \(0, 0.374\) m, got 0.3"),
 ])
 def test_bad_gait_raises(kwargs, match):
     with pytest.raises(ParameterError, match=match):
@@ -463,7 +464,7 @@ def test_direct_impedance_needs_a_heavy_foot_at_4ms():
     jac = np.zeros((3, m.nv))
     mujoco.mj_jacSite(m, d, jac, None, idx.foot_site[0])
     lam = np.linalg.eigvalsh(np.linalg.inv(jac[[0, 2]] @ np.linalg.solve(Mfull, jac[[0, 2]].T)))
-    assert lam[0] < 0.567 < 1.0  # the lightest foot direction is below the alpha = 2 threshold
+    assert 0.139 < lam[0] < 0.567 < lam[1]  # lightest foot direction: between the alpha = 1.7 and 2 thresholds
 
 
 def test_walking_steps_follow_gait_cycles_and_bounces_are_counted():
@@ -561,7 +562,7 @@ def test_fo_force_law_on_a_fixed_leg_against_closed_form(alpha):
     q = np.array([[0.3, -0.9]] * 4)
     d.qpos[idx.qpos] = q
     mujoco.mj_forward(m, d)
-    l1 = l2 = 0.2
+    l1, l2 = 0.209, 0.175  # Mini Cheetah's hip and knee links (quadruped.xml)
     q1, q12 = q[0, 0], q[0, 0] + q[0, 1]
     p = np.array([-l1 * np.sin(q1) - l2 * np.sin(q12), -l1 * np.cos(q1) - l2 * np.cos(q12)])
     J = np.array([[-l1 * np.cos(q1) - l2 * np.cos(q12), -l2 * np.cos(q12)],

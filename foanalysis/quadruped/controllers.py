@@ -6,36 +6,43 @@ Sec. 4.2 prints "the order beta is selected as 1.7".  Everywhere else ``beta = a
 percentage factor of eq. 9 and must lie in (0, 1) (Sec. 3.2), so 1.7 cannot be a beta; it is the
 order ``alpha`` of ``m_d s^alpha`` (in (1, 2), eq. 6), i.e. ``beta = 0.7``.  We take ``alpha = 1.7``.
 
-Two realisations of the FO impedance (eq. 6 with the stiffness of eq. 3, rho = 0)
----------------------------------------------------------------------------------
+Three realisations of the FO impedance (eq. 6 with the stiffness of eq. 3, rho = 0)
+-----------------------------------------------------------------------------------
 Per foot and per Cartesian axis (x, z of the hip frame), with ``D^alpha`` the Grunwald-Letnikov
-derivative (eq. 1-2) over the 4 ms control samples, full memory, lower terminal at the release:
+derivative (eq. 1-2; Lubich's weights with ``scheme``) over the 4 ms control samples, full memory,
+lower terminal at the release:
 
+* **cartesian** (the default): ``F = -(m_d D^(alpha-1) edot + b_d edot + k_d e)`` on the measured
+  foot velocity, its newest GL term inside MuJoCo's foot actuators (:class:`FOVelocityImpedance`;
+  :mod:`foanalysis.quadruped.cartesian` states the form and why).
 * **admittance** (position-based impedance, the paper's own architecture: Sec. 2.2, Fig. 1 and
-  the "hierarchical separation between position control and impedance control" of Sec. 3.4;
-  default).  The measured ground force on the foot ``f`` drives a compliant offset ``d`` of the
-  foot reference, ``m_d D^alpha d + b_d D d + k_d d = f - f_d`` (:class:`FOAdmittance`, solved
+  the "hierarchical separation between position control and impedance control" of Sec. 3.4).
+  The measured ground force on the foot ``f`` drives a compliant offset ``d`` of the foot
+  reference, ``m_d D^alpha d + b_d D d + k_d d = f - f_d`` (:class:`FOAdmittance`, solved
   implicitly at each sample; ``f_d`` the desired force of eq. 4, here the weight share of the
-  legs scheduled in stance), and the joint PD below tracks ``p_ref + d``.
-* **direct** (force-based): ``F = -(m_d D^alpha e + b_d de/dt + k_d e)`` on the foot error
-  ``e = p_foot - p_ref``, ``tau = J^T F`` with MuJoCo's foot Jacobian (:class:`FOImpedance`).
-  With the paper's ``m_d = 1`` this diverges on the Sec. 4.2 leg: sampled at 4 ms (zero-order
-  hold), a point mass M under this law is stable only for M > 0.567 kg at alpha = 2 (spectral
-  radius of the exact discrete loop) and M > ~0.139 kg at alpha = 1.7 (simulation), while the
-  foot's operational inertia is only 0.21-0.79 kg (MuJoCo, stance pose) and lower in swing.
+  stance feet), and the joint servos below track ``p_ref + d``.
+* **direct** (force-based): ``F = -(m_d D^alpha e + b_d de/dt + k_d e)`` on the sampled foot
+  error ``e = p_foot - p_ref``, ``tau = J^T F`` with MuJoCo's foot Jacobian (:class:`FOImpedance`).
+  Sampled at 4 ms (zero-order hold), a point mass M under this law is stable only for
+  M > 0.567 kg at alpha = 2 (spectral radius of the exact discrete loop) and M > ~0.139 kg at
+  alpha = 1.7 (simulation, m_d = 1); the threshold grows with m_d.  The foot's operational inertia
+  is 0.29-0.94 kg in the stance pose (MuJoCo, with Mini Cheetah's armature): the paper's m_d = 1
+  stands at alpha = 1.7, m_d = 2 diverges.
 
-For alpha = 2 the GL weights are (1, -2, 1): ``D^2`` is the backward second difference and both
+For alpha = 2 the GL weights are (1, -2, 1): ``D^2`` is the backward second difference and the
 realisations are the integer-order impedance ``m_d s^2 + b_d s + k_d``.
 
-Joint PD
---------
+PD
+--
+The default (``pd_mode="cartesian"``) reads kp = 1e3, kd = 1e2 as the foot's stiffness (N/m) and
+damping (N s/m), see :mod:`foanalysis.quadruped.cartesian`.  ``pd_mode="servo"``: joint PD
 ``tau = kp (q_ref - q) + kd (qdot_ref - qdot)``, kp = 1e3 N m/rad, kd = 1e2 N m s/rad, with
-``q_ref`` from the closed-form inverse kinematics of the foot references.  Realised as MuJoCo
+``q_ref`` from the closed-form inverse kinematics of the foot references, realised as MuJoCo
 position servos (kp, kv = kd, damping integrated implicitly, i.e. a motor-driver loop much faster
-than the 4 ms controller) whose set points are updated every control period, plus the feed-forward
-``kd qdot_ref`` on the torque motors.  Sampled at 4 ms instead, this PD is unstable on the
-Sec. 4.2 leg: the knee's inertia is about 8.7e-3 kg m^2 with armature, so ``kd T / I ~ 46``, far
-above the explicit-damping limit 2 (``pd_mode="sampled"`` in :func:`~.run.run_quadruped`).
+than the 4 ms controller) whose set points move on with the reference between control samples,
+plus the feed-forward ``kd qdot_ref`` and ``J^T f_d`` on the torque motors.  Sampled at 4 ms
+instead (``pd_mode="sampled"``), this joint PD is unstable: the knee's inertia is about
+1.1e-2 kg m^2 with armature, so ``kd T / I ~ 38``, far above the explicit-damping limit 2.
 """
 import numpy as np
 

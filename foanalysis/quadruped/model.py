@@ -39,19 +39,20 @@ class QuadrupedDims:
     """Dimensions and masses of ``quadruped.xml`` (SI units).
 
     The paper gives only the masses (``m_body = 2 kg``, ``m_uleg = m_lleg = 0.5 kg``, Sec. 4.2);
-    the lengths are ours: a 6 kg robot with 0.2 m leg segments stands with its trunk at about
-    0.32 m, a proportion close to small research quadrupeds (Solo-8, Mini Cheetah).
+    segment lengths, hip positions, trunk size and armature are MIT Mini Cheetah's (Katz et al.,
+    ICRA 2019; ``MiniCheetah.h`` of the open-source Cheetah-Software), the foot radius and the
+    nominal stance are ours; ``quadruped.xml`` lists each value and its source.
     """
 
     m_body: float = 2.0
     m_uleg: float = 0.5
     m_lleg: float = 0.5
-    l_upper: float = 0.2
-    l_lower: float = 0.2
+    l_upper: float = 0.209
+    l_lower: float = 0.175
     foot_radius: float = 0.02
-    trunk_size: tuple = (0.4, 0.2, 0.06)
-    hip_x: float = 0.15
-    hip_y: float = 0.13
+    trunk_size: tuple = (0.4, 0.098, 0.1)
+    hip_x: float = 0.19
+    hip_y: float = 0.111
     stand_height: float = 0.30  # hip-to-foot-centre distance of the nominal stance (m)
 
     @property

@@ -1,32 +1,40 @@
 <!--
   Quadruped of the paper's Sec. 4.2 (Fig. 10): trunk 2 kg, each upper leg 0.5 kg, each lower leg
-  0.5 kg (total 6 kg), two actuated hinges per leg (hip, knee) about the lateral y axis.
+  0.5 kg (total 6 kg, the paper's masses), two actuated hinges per leg (hip, knee) about the lateral
+  y axis.
 
-  Dimensions (not printed in the paper; chosen for a 6 kg robot and stated in model.py):
-    trunk box 0.40 x 0.20 x 0.06 m; hips at x = +-0.15 m, y = +-0.13 m; upper and lower leg
-    0.20 m each; spherical foot of radius 0.02 m centred at the end of the lower leg.
-  Masses and inertias are given explicitly (<inertial>) so they are exactly the paper's values and
-  do not depend on the collision geometry: slender rods m l^2 / 12 about their centre.
+  Geometry and drive, where the paper is silent, from MIT Mini Cheetah (Katz, Di Carlo, Kim,
+  "Mini Cheetah: A Platform for Pushing the Limits of Dynamic Quadruped Control", ICRA 2019; the
+  values as in MiniCheetah.h of the open-source mit-biomimetics/Cheetah-Software), a ~9 kg robot,
+  the closest published size class to the paper's 6 kg:
+    upper leg (hip link) 0.209 m, lower leg (knee link) 0.175 m (MiniCheetah.h _hipLinkLength,
+    _kneeLinkLength); hips at x = +-0.19 m (_bodyLength 0.38 / 2) and y = +-0.111 m (_bodyWidth / 2
+    + _abadLinkLength = 0.049 + 0.062; the ab/ad joint itself is not modelled: planar legs);
+    trunk box 0.40 x 0.098 x 0.10 m (_bodyLength x _bodyWidth x _bodyHeight, rounded up to cover
+    the hips); gear ratios 6 (hip) and 9.33 (knee) on a rotor of 63e-6 kg m^2 about its axis give
+    the armature (reflected rotor inertia) 63e-6 x 6^2 = 0.00227 and 63e-6 x 9.33^2 = 0.00548 kg m^2;
+    joint damping 0.01 N m s/rad (_jointDamping).  Mini Cheetah's dry joint friction (0.2 N m) is
+    not modelled.
+  Ours, not from that source (stated so, not cited): the spherical foot of radius 0.02 m, the joint
+  limits (hip +-1.6 rad, knee -2.8..-0.05 rad: knees back), and the inertias, which follow the
+  paper's masses: slender rods m l^2 / 12 about their centre, a uniform box for the trunk.
 
   Roll-over is prevented by a planar constraint: the trunk has only x (forward), z (up) and pitch
   degrees of freedom (slide, slide, hinge), so the robot moves in the sagittal plane while its four
-  feet still touch the ground at y = +-0.13 m.
+  feet still touch the ground at y = +-0.111 m.
 
   Contact: only the feet and the trunk collide with the floor (contype/conaffinity bits); a trunk
   contact is a fall.  solref/solimp are set on every geom by model.load_model (default
   solref = (0.005, 1), MuJoCo's default solimp); friction 1.0, pyramidal cone, condim 3.
-  Physics: 1 ms step, implicitfast integrator (the joint servos' damping kv is then implicit).
-  Joints: armature 0.002 kg m^2 (reflected rotor inertia of a geared motor, e.g. 5e-5 kg m^2 x
-  6.3^2) and damping 0.01 N m s/rad.  Without armature the stiff servos (kp = 1e3) on the
-  1.7e-3 kg m^2 segments chatter on a timeconst 0.005 floor at a 1 ms step.
+  Physics: 1 ms step, implicitfast integrator (actuator damping is then implicit).
 
-  Actuators: 8 torque motors (ids 0-7, used by the FO impedance controller and for the PD's
-  velocity feed-forward) and 8 position servos kp = 1e3, kv = 1e2 (ids 8-15, the joint PD of
-  Sec. 4.2); load_model zeroes the servos for the FO impedance run.
-  8 Cartesian foot actuators (site transmission from the hip site to the foot site, x and z of the
-  trunk frame): force = ctrl - k (foot - hip) - b d(foot - hip)/dt, the instantaneous part of the
-  Cartesian foot impedance (foanalysis.quadruped.cartesian), integrated implicitly by MuJoCo;
-  k = b = 0 (inactive) unless a Cartesian controller sets them.
+  Actuators: 8 torque motors (the feed-forward of both controllers, the PD's velocity feed-forward
+  in the servo form), 8 joint position servos kp = 1e3, kv = 1e2 (the joint reading of the
+  paper's PD, pd_mode="servo"; zeroed otherwise) and 8 Cartesian foot actuators (site
+  transmission from the hip site to the foot site, x and z of the trunk frame): force = ctrl -
+  k (foot - hip) - b d(foot - hip)/dt, the instantaneous part of the Cartesian foot impedance
+  (foanalysis.quadruped.cartesian), integrated implicitly by MuJoCo; k = b = 0 (inactive) unless a
+  Cartesian controller sets them.
 -->
 <mujoco model="foanalysis_quadruped">
   <compiler angle="radian" autolimits="true"/>
@@ -34,21 +42,21 @@
 
   <default>
     <geom friction="1.0 0.005 0.0001" condim="3" contype="0" conaffinity="0"/>
-    <joint damping="0.01" armature="0.002"/>
+    <joint damping="0.01"/>
     <default class="hip">
-      <joint type="hinge" axis="0 1 0" range="-1.6 1.6"/>
+      <joint type="hinge" axis="0 1 0" range="-1.6 1.6" armature="0.00227"/>
     </default>
     <default class="knee">
-      <joint type="hinge" axis="0 1 0" range="-2.8 -0.05"/>
+      <joint type="hinge" axis="0 1 0" range="-2.8 -0.05" armature="0.00548"/>
     </default>
     <default class="foot">
       <geom type="sphere" size="0.02" contype="1" conaffinity="2" rgba="0.15 0.15 0.15 1"/>
     </default>
     <default class="upper">
-      <geom type="capsule" size="0.015" fromto="0 0 0 0 0 -0.2" rgba="0.8 0.4 0.2 1"/>
+      <geom type="capsule" size="0.015" fromto="0 0 0 0 0 -0.209" rgba="0.8 0.4 0.2 1"/>
     </default>
     <default class="lower">
-      <geom type="capsule" size="0.012" fromto="0 0 0 0 0 -0.2" rgba="0.3 0.5 0.8 1"/>
+      <geom type="capsule" size="0.012" fromto="0 0 0 0 0 -0.175" rgba="0.3 0.5 0.8 1"/>
     </default>
   </default>
 
@@ -59,64 +67,64 @@
       <joint name="rootx" type="slide" axis="1 0 0"/>
       <joint name="rootz" type="slide" axis="0 0 1"/>
       <joint name="rooty" type="hinge" axis="0 1 0"/>
-      <inertial pos="0 0 0" mass="2.0" diaginertia="0.0072667 0.0272667 0.0333333"/>
-      <geom name="trunk" type="box" size="0.2 0.1 0.03" contype="1" conaffinity="2" rgba="0.6 0.6 0.6 1"/>
+      <inertial pos="0 0 0" mass="2.0" diaginertia="0.0032673 0.0283333 0.0282673"/>
+      <geom name="trunk" type="box" size="0.2 0.049 0.05" contype="1" conaffinity="2" rgba="0.6 0.6 0.6 1"/>
       <site name="imu" pos="0 0 0"/>
       <!-- hip frames (trunk-aligned) for the Cartesian foot impedance actuators below -->
-      <site name="FL_hip" pos="0.15 0.13 0"/>
-      <site name="FR_hip" pos="0.15 -0.13 0"/>
-      <site name="RL_hip" pos="-0.15 0.13 0"/>
-      <site name="RR_hip" pos="-0.15 -0.13 0"/>
+      <site name="FL_hip" pos="0.19 0.111 0"/>
+      <site name="FR_hip" pos="0.19 -0.111 0"/>
+      <site name="RL_hip" pos="-0.19 0.111 0"/>
+      <site name="RR_hip" pos="-0.19 -0.111 0"/>
 
-      <body name="FL_upper" pos="0.15 0.13 0">
+      <body name="FL_upper" pos="0.19 0.111 0">
         <joint name="FL_hip" class="hip"/>
-        <inertial pos="0 0 -0.1" mass="0.5" diaginertia="0.0016667 0.0016667 0.0000563"/>
+        <inertial pos="0 0 -0.1045" mass="0.5" diaginertia="0.0018200 0.0018200 0.0000563"/>
         <geom class="upper"/>
-        <body name="FL_lower" pos="0 0 -0.2">
+        <body name="FL_lower" pos="0 0 -0.209">
           <joint name="FL_knee" class="knee"/>
-          <inertial pos="0 0 -0.1" mass="0.5" diaginertia="0.0016667 0.0016667 0.0000360"/>
+          <inertial pos="0 0 -0.0875" mass="0.5" diaginertia="0.0012760 0.0012760 0.0000360"/>
           <geom class="lower"/>
-          <geom name="FL_foot" class="foot" pos="0 0 -0.2" mass="0"/>
-          <site name="FL_foot" pos="0 0 -0.2"/>
+          <geom name="FL_foot" class="foot" pos="0 0 -0.175" mass="0"/>
+          <site name="FL_foot" pos="0 0 -0.175"/>
         </body>
       </body>
 
-      <body name="FR_upper" pos="0.15 -0.13 0">
+      <body name="FR_upper" pos="0.19 -0.111 0">
         <joint name="FR_hip" class="hip"/>
-        <inertial pos="0 0 -0.1" mass="0.5" diaginertia="0.0016667 0.0016667 0.0000563"/>
+        <inertial pos="0 0 -0.1045" mass="0.5" diaginertia="0.0018200 0.0018200 0.0000563"/>
         <geom class="upper"/>
-        <body name="FR_lower" pos="0 0 -0.2">
+        <body name="FR_lower" pos="0 0 -0.209">
           <joint name="FR_knee" class="knee"/>
-          <inertial pos="0 0 -0.1" mass="0.5" diaginertia="0.0016667 0.0016667 0.0000360"/>
+          <inertial pos="0 0 -0.0875" mass="0.5" diaginertia="0.0012760 0.0012760 0.0000360"/>
           <geom class="lower"/>
-          <geom name="FR_foot" class="foot" pos="0 0 -0.2" mass="0"/>
-          <site name="FR_foot" pos="0 0 -0.2"/>
+          <geom name="FR_foot" class="foot" pos="0 0 -0.175" mass="0"/>
+          <site name="FR_foot" pos="0 0 -0.175"/>
         </body>
       </body>
 
-      <body name="RL_upper" pos="-0.15 0.13 0">
+      <body name="RL_upper" pos="-0.19 0.111 0">
         <joint name="RL_hip" class="hip"/>
-        <inertial pos="0 0 -0.1" mass="0.5" diaginertia="0.0016667 0.0016667 0.0000563"/>
+        <inertial pos="0 0 -0.1045" mass="0.5" diaginertia="0.0018200 0.0018200 0.0000563"/>
         <geom class="upper"/>
-        <body name="RL_lower" pos="0 0 -0.2">
+        <body name="RL_lower" pos="0 0 -0.209">
           <joint name="RL_knee" class="knee"/>
-          <inertial pos="0 0 -0.1" mass="0.5" diaginertia="0.0016667 0.0016667 0.0000360"/>
+          <inertial pos="0 0 -0.0875" mass="0.5" diaginertia="0.0012760 0.0012760 0.0000360"/>
           <geom class="lower"/>
-          <geom name="RL_foot" class="foot" pos="0 0 -0.2" mass="0"/>
-          <site name="RL_foot" pos="0 0 -0.2"/>
+          <geom name="RL_foot" class="foot" pos="0 0 -0.175" mass="0"/>
+          <site name="RL_foot" pos="0 0 -0.175"/>
         </body>
       </body>
 
-      <body name="RR_upper" pos="-0.15 -0.13 0">
+      <body name="RR_upper" pos="-0.19 -0.111 0">
         <joint name="RR_hip" class="hip"/>
-        <inertial pos="0 0 -0.1" mass="0.5" diaginertia="0.0016667 0.0016667 0.0000563"/>
+        <inertial pos="0 0 -0.1045" mass="0.5" diaginertia="0.0018200 0.0018200 0.0000563"/>
         <geom class="upper"/>
-        <body name="RR_lower" pos="0 0 -0.2">
+        <body name="RR_lower" pos="0 0 -0.209">
           <joint name="RR_knee" class="knee"/>
-          <inertial pos="0 0 -0.1" mass="0.5" diaginertia="0.0016667 0.0016667 0.0000360"/>
+          <inertial pos="0 0 -0.0875" mass="0.5" diaginertia="0.0012760 0.0012760 0.0000360"/>
           <geom class="lower"/>
-          <geom name="RR_foot" class="foot" pos="0 0 -0.2" mass="0"/>
-          <site name="RR_foot" pos="0 0 -0.2"/>
+          <geom name="RR_foot" class="foot" pos="0 0 -0.175" mass="0"/>
+          <site name="RR_foot" pos="0 0 -0.175"/>
         </body>
       </body>
     </body>
