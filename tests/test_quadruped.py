@@ -371,6 +371,7 @@ def test_plot_draws_the_result_traces():
             assert np.allclose(lines[leg].get_ydata(), f[:, j]) and np.allclose(lines[leg].get_xdata(), t)
         assert ax.get_ylabel() == "foot contact force [N]"
     assert fig.axes[-1].get_xlabel() == "time [s]"
+    assert all(not ax.patches for ax in fig.axes)  # 0.4 s: no walk yet, so no stance shading
     # the paper's values drawn as reference lines when given
     fig = plot_quadruped_forces(rs, paper={"pd": (70.0, "paper: about 70 N"), "fo": (50.0, "paper: below 50 N")})
     for ax, (val, lab) in zip(fig.axes, ((70.0, "paper: about 70 N"), (50.0, "paper: below 50 N"))):
@@ -603,6 +604,11 @@ def test_study_verdict_thresholds_and_a_tiny_parallel_study():
     assert s.rows[0]["pd"] == s.rows[1]["pd"]  # b_d is an FO parameter: PD's run is the same
     with pytest.raises(ParameterError, match="study parameter must be one of"):
         sensitivity_study((("x", "kp", (1.0,)),))
+    fig = s.plot()  # the figure draws the study's numbers
+    lines = {ln.get_label(): ln for ln in fig.axes[0].get_lines()}
+    assert np.allclose(lines["FO mean stance peak"].get_ydata(), [r["fo"]["mean_stance_peak"] for r in s.rows])
+    assert np.allclose(lines["PD largest peak"].get_ydata(), [r["pd"]["peak_force"] for r in s.rows])
+    assert s.verdict in fig.texts[0].get_text() or s.verdict in fig._suptitle.get_text()
 
 
 def test_cli_json_has_per_controller_summary_and_deprecated_list():
@@ -615,3 +621,18 @@ def test_cli_json_has_per_controller_summary_and_deprecated_list():
     old = _cli("--t-end", "1", "--json-list", "--no-sensitivity", "--controller", "pd")
     assert old.returncode == 0 and "--json-list is deprecated" in old.stderr
     assert [d["controller"] for d in json.loads(old.stdout)] == ["pd"]
+
+
+def test_fig11_shades_the_scheduled_stances(walk_runs):
+    from foanalysis.plotting.quadruped import plot_quadruped_forces
+
+    r = walk_runs["pd"]
+    fig = plot_quadruped_forces(r)
+    spans = fig.axes[0].patches
+    g = TrotGait()
+    # FL's stance windows after t_walk, from the gait's own phase (duty 0.6 of each 0.5 s cycle)
+    starts = [t for t in np.arange(g.t_walk, r.t[-1], 1e-3) if g.in_stance(t)[0] and not g.in_stance(t - 1e-3)[0]]
+    assert len(spans) == len(starts) + 1  # the first span starts at t_walk, mid-stance
+    x0 = sorted(p.get_x() for p in spans)
+    assert x0[0] == pytest.approx(g.t_walk, abs=2e-3)
+    assert np.allclose(x0[1:], starts, atol=2e-3)

@@ -1,4 +1,5 @@
-"""Report section: the quadruped walking experiment of Sec. 4.2 on MuJoCo (Fig. 11 analogue)."""
+"""Report section: the quadruped walking experiment of Sec. 4.2 on MuJoCo (Fig. 11 analogue) and
+the sensitivity study that judges its claims over the settings the paper does not state."""
 from .build import Section
 
 TITLE = "Quadruped walking on MuJoCo (Sec. 4.2, Fig. 11)"
@@ -8,41 +9,52 @@ def _fmt(v):
     return f"{v:.3g}" if isinstance(v, float) else str(v)
 
 
+def _over_settings(study, holds):
+    # the study's own rule (fraction of settings) for any per-setting outcome
+    from ..quadruped.study import study_verdict
+
+    rows = [r for r in study.rows if r["fo_below_pd"] is not None]
+    yes = [f"{r['parameter']} = {r['value']:g}" for r in rows if holds(r)]
+    frac = len(yes) / len(rows) if rows else None
+    return study_verdict(frac), frac, yes
+
+
 def build(ctx):
+    from ..paper import claims as P
+    from ..paper.claims import fmt, make_claim
     from ..plotting.quadruped import plot_quadruped_forces
-    from ..quadruped.run import DEFAULT_SOLREF, contact_sensitivity, run_quadruped
+    from ..quadruped.run import DEFAULT_SOLREF, run_quadruped
+    from ..quadruped.study import HOLDS_FRACTION, NOT_HOLDS_FRACTION, sensitivity_study
 
     ctx.progress("  PD and FO runs")
     runs = {c: run_quadruped(c, t_end=5.0, drop_height=0.1) for c in ("pd", "fo")}
-    from ..paper.claims import FIG11_FO_LIMIT_N, FIG11_PD
-
-    paper_lines = {"pd": (FIG11_PD.value, f"paper: about {FIG11_PD.value:g} N"),
-                   "fo": (FIG11_FO_LIMIT_N, f"paper: below {FIG11_FO_LIMIT_N:g} N")}
+    paper_lines = {"pd": (P.FIG11_PD.value, f"paper: about {P.FIG11_PD.value:g} N"),
+                   "fo": (P.FIG11_FO_LIMIT_N, f"paper: below {P.FIG11_FO_LIMIT_N:g} N")}
     fig = ctx.figure(plot_quadruped_forces([runs["pd"], runs["fo"]], paper=paper_lines), "fig11_quadruped_forces")
     m = {c: r.as_dict()["metrics"] for c, r in runs.items()}
-    ctx.progress("  contact-softness sensitivity")
-    timeconsts = (0.005, 0.02) if ctx.quick else (0.004, 0.005, 0.01, 0.02)
-    sens = {c: contact_sensitivity(c, timeconsts=timeconsts, t_end=5.0, drop_height=0.1) for c in ("pd", "fo")}
+    ctx.progress("  sensitivity study")
+    # serial here: the report already builds its sections in parallel worker processes
+    study = sensitivity_study(t_end=2.5 if ctx.quick else 3.0, workers=1)
+    sfig = ctx.figure(study.plot(), "quadruped_sensitivity")
 
-    keys = [("landing_peak_N", "landing peak (N)"), ("landing_settle_time_s", "landing settles (s)"),
-            ("walking_peak_N", "walking peak (N)"), ("walking_step_peak_mean_N", "mean peak per step (N)"),
-            ("walking_step_peak_std_N", "std of the step peaks (N)"), ("walking_steps", "steps (stances, 4 legs)"),
-            ("walking_contact_episodes_per_step", "contact episodes per stance (bounces + 1)"),
-            ("walking_touchdown_speed_mean_m_per_s", "touch-down speed (m/s)"), ("walk_speed_m_per_s", "walking speed (m/s)"),
+    keys = [("weight_balance", "weight balance (cycle-averaged summed vertical force / weight)"),
+            ("contacts_per_stance", "contact episodes per stance (1 = no bounce)"),
+            ("tracking_rms", "free-air swing tracking RMS (m)"),
+            ("peak_force", "largest walking peak (N)"), ("mean_stance_peak", "mean peak per stance (N)"),
+            ("walking_step_peak_std_N", "std of the stance peaks (N)"), ("walking_steps", "stances (4 legs)"),
+            ("landing_peak_N", "landing peak (N)"), ("landing_settle_time_s", "landing settles (s)"),
+            ("walk_speed_m_per_s", "walking speed (m/s)"), ("pitch_max_abs_rad", "largest |pitch| walking (rad)"),
             ("fell", "fell")]
-    rows = ["| metric | joint PD | FO impedance |", "|---|---|---|"]
+    rows = ["| metric | PD | FO impedance |", "|---|---|---|"]
     for k, label in keys:
-        a, b = m["pd"].get(k), m["fo"].get(k)
-        rows.append(f"| {label} | {_fmt(a)} | {_fmt(b)} |")
-    srows = ["| solref timeconst (s) | PD walking peak / mean per step (N) | FO walking peak / mean per step (N) |",
-             "|---|---|---|"]
-    for sp, sf in zip(sens["pd"], sens["fo"]):
-        srows.append(f"| {sp['solref'][0]:g} | {sp['walking_peak_N']:.0f} / {sp['walking_step_peak_mean_N']:.0f} | "
-                     f"{sf['walking_peak_N']:.0f} / {sf['walking_step_peak_mean_N']:.0f} |")
-    from ..paper import claims as P
-    from ..paper.claims import fmt, make_claim
-
-    pd_w, fo_w = m["pd"]["walking_peak_N"], m["fo"]["walking_peak_N"]
+        rows.append(f"| {label} | {_fmt(m['pd'].get(k))} | {_fmt(m['fo'].get(k))} |")
+    srows = ["| setting | PD mean / largest stance peak (N) | FO mean / largest (N) | FO below PD |", "|---|---|---|---|"]
+    for r in study.rows:
+        p, f = r["pd"], r["fo"]
+        srows.append(f"| {r['group']}: {r['parameter']} = {r['value']:g} | {fmt(p['mean_stance_peak'])} / "
+                     f"{fmt(p['peak_force'])} | {fmt(f['mean_stance_peak'])} / {fmt(f['peak_force'])} | "
+                     f"{r['fo_below_pd']} |")
+    pd_w, fo_w = m["pd"]["peak_force"], m["fo"]["peak_force"]
     weight = runs["pd"].settings["weight_N"]
     # "neither ... effectively reduces the oscillatory overshooting contact force" at landing: (a) the peaks of the
     # two controllers within 10 % of each other, (b) the oscillation not settled within the 1 s before walking
@@ -51,39 +63,37 @@ def build(ctx):
     persists = any((m[c]["landing_settle_time_s"] is None) or m[c]["landing_settle_time_s"] >= P.LANDING_SETTLE_S
                    for c in m)
     landing_verdict = P.verdict_all([same_peak, persists])
-    soft = [f"{sp['solref'][0]:g} s" for sp in sens["pd"]]
-    pd_by_soft = {lab: P.fig11_pd_peak_verdict(sp["walking_step_peak_mean_N"]) == "holds"
-                  for lab, sp in zip(soft, sens["pd"])}
-    fo_by_soft = {lab: P.fig11_fo_peak_verdict(sf["walking_peak_N"]) == "holds" for lab, sf in zip(soft, sens["fo"])}
-    order_by_soft = {lab: sf["walking_peak_N"] < sp["walking_peak_N"]
-                     for lab, sp, sf in zip(soft, sens["pd"], sens["fo"])}
-    model_note = ("the leg lengths, foot geometry, gait and contact model are not given in the paper, so a verdict that "
-                  "flips with the contact softness is inconclusive")
-    v_pd, c_pd = P.verdict_over_conditions(pd_by_soft, "contact time constant")
-    v_fo, c_fo = P.verdict_over_conditions(fo_by_soft, "contact time constant")
-    v_or, c_or = P.verdict_over_conditions(order_by_soft, "contact time constant")
-    lo, hi = P.FIG11_PD.interval
+    v_pd, f_pd, y_pd = _over_settings(study, lambda r: P.fig11_pd_peak_verdict(r["pd"]["mean_stance_peak"]) == "holds")
+    v_fo, f_fo, y_fo = _over_settings(study, lambda r: P.fig11_fo_peak_verdict(r["fo"]["peak_force"]) == "holds")
+    v_or, f_or = study.verdict, study.fo_below_pd_fraction
+    y_or = [f"{r['parameter']} = {r['value']:g}" for r in study.rows if r["fo_below_pd"]]
+    rule = (f"over the {len(study.rows)} settings of the sensitivity study: holds in >= {HOLDS_FRACTION:g} of them, "
+            f"does not hold in <= {NOT_HOLDS_FRACTION:g}, otherwise inconclusive")
+
+    def cond(verdict, yes):
+        return None if verdict != "inconclusive" else "holds for " + ", ".join(yes)
+
+    model_note = ("the contact softness, gait and leg geometry are not given in the paper; the verdict is the "
+                  "study's, not one setting's")
     claims = [
-        make_claim("Fig. 11: under joint PD the walking contact peaks reach about 70 N", P.FIG11_PD.printed,
-                   f"mean peak per stance {fmt(m['pd']['walking_step_peak_mean_N'])} N (max {fmt(pd_w)} N); over the "
-                   "contact softnesses: " + ", ".join(f"{lab} {fmt(sp['walking_step_peak_mean_N'])} N"
-                                                      for lab, sp in zip(soft, sens["pd"])), v_pd,
-                   "A step is one stance of one leg (gait cycle windows); the feet bounce within a stance "
-                   f"({m['pd']['walking_contact_episodes_per_step']:.1f} contact episodes per stance under PD); "
-                   + model_note + ".", source="Fig. 11, Sec. 4.2", tolerance=P.FIG11_PD.tolerance_text, condition=c_pd),
+        make_claim("Fig. 11: under PD the walking contact peaks reach about 70 N", P.FIG11_PD.printed,
+                   f"mean peak per stance {fmt(m['pd']['mean_stance_peak'])} N (largest {fmt(pd_w)} N) in the default "
+                   f"run; within {P.FIG11_PD.interval[0]:g}-{P.FIG11_PD.interval[1]:g} N in {fmt(f_pd, 2)} of the "
+                   "study's settings", v_pd,
+                   f"A step is one stance of one leg; {model_note}.", source="Fig. 11, Sec. 4.2",
+                   tolerance=P.FIG11_PD.tolerance_text + "; " + rule, condition=cond(v_pd, y_pd)),
         make_claim("Fig. 11: FO impedance keeps all walking peaks below 50 N", f"< {P.FIG11_FO_LIMIT_N:g} N",
-                   f"max {fmt(fo_w)} N, mean peak per step {fmt(m['fo']['walking_step_peak_mean_N'])} N; largest peak "
-                   "over the contact softnesses: " + ", ".join(f"{lab} {fmt(sf['walking_peak_N'])} N"
-                                                               for lab, sf in zip(soft, sens["fo"])), v_fo,
-                   "With the paper's m_d = 1, b_d = 50, k_d = 1000, alpha = 1.7 (read for 'beta = 1.7') in a position-"
-                   "based scheme; " + model_note + ".", source="Fig. 11, Sec. 4.2",
-                   tolerance="a bound: the largest walking peak must be below it", condition=c_fo),
+                   f"largest {fmt(fo_w)} N, mean peak per stance {fmt(m['fo']['mean_stance_peak'])} N in the default "
+                   f"run; below the bound in {fmt(f_fo, 2)} of the study's settings", v_fo,
+                   "With the paper's m_d = 1, b_d = 50, k_d = 1000, alpha = 1.7 (read for 'beta = 1.7') as a Cartesian "
+                   f"foot impedance; {model_note}.", source="Fig. 11, Sec. 4.2",
+                   tolerance="a bound: the largest walking peak must be below it; " + rule, condition=cond(v_fo, y_fo)),
         make_claim("FO impedance lowers the walking peaks below PD's", "FO < PD",
-                   f"PD {fmt(pd_w)} N, FO {fmt(fo_w)} N at the default contact time constant {DEFAULT_SOLREF[0]:g} s; " + ", ".join(
-                       f"{lab}: PD {fmt(sp['walking_peak_N'])} / FO {fmt(sf['walking_peak_N'])} N"
-                       for lab, sp, sf in zip(soft, sens["pd"], sens["fo"])), v_or,
-                   "Ordering of the largest walking peaks; " + model_note + ".", source="Fig. 11, Sec. 4.2",
-                   condition=c_or),
+                   f"mean stance peak PD {fmt(m['pd']['mean_stance_peak'])} N, FO {fmt(m['fo']['mean_stance_peak'])} N "
+                   f"at the default contact time constant {DEFAULT_SOLREF[0]:g} s; FO below PD in {fmt(f_or, 2)} of the "
+                   "study's settings", v_or,
+                   f"Ordering of the mean stance peaks; {model_note}.", source="Fig. 11, Sec. 4.2",
+                   tolerance=rule, condition=cond(v_or, y_or)),
         make_claim("Neither controller damps the landing oscillation", "neither", f"landing settles in "
                    f"{fmt(m['pd']['landing_settle_time_s'], 2)} s (PD), {fmt(m['fo']['landing_settle_time_s'], 2)} s "
                    f"(FO); peaks {fmt(m['pd']['landing_peak_N'])} / {fmt(m['fo']['landing_peak_N'])} N", landing_verdict,
@@ -96,21 +106,26 @@ def build(ctx):
                              f"other; 'not damped': not settled within {P.LANDING_SETTLE_S:g} s (our reading)"),
     ]
     md = f"""
-A planar quadruped in MuJoCo (body 2 kg, upper and lower legs 0.5 kg each, hip and knee joints, spherical feet,
-1 ms physics with 4 ms control), dropped from 0.1 m, settling for 1 s, then trotting (0.5 s cycle). Joint PD
-(kp = 1e3, kd = 1e2, as MuJoCo position servos: a sampled PD at 4 ms with these gains is unstable) against the FO
-impedance m_d = 1, b_d = 50, k_d = 1000, alpha = 1.7 (the paper's "beta = 1.7" read as the order), realised by the
-Grunwald-Letnikov operator in the paper's position-based scheme. Model and controller choices:
-`foanalysis quadruped --help` and `foanalysis.quadruped`.
+A planar quadruped in MuJoCo with the paper's masses (trunk 2 kg, upper and lower legs 0.5 kg each) and MIT Mini
+Cheetah's leg lengths and drive (hip and knee joints, spherical feet; sources in `quadruped.xml`), 1 ms physics,
+4 ms control, dropped from 0.1 m, settling for 1 s, then trotting (0.5 s cycle, duty 0.6, Bezier swing with zero
+touch-down velocity). Both controllers are impedances of the foot about its gait reference with the same feed-forward
+(leg gravity, swing inertia, stance forces holding trunk height and pitch): PD kp = 1e3 N/m, kd = 1e2 N s/m against
+the FO impedance m_d = 1, b_d = 50, k_d = 1000, alpha = 1.7 (the paper's "beta = 1.7" read as the order), the
+Grunwald-Letnikov operator on the foot velocity. Form and reasons: `foanalysis.quadruped.cartesian`.
 
 {chr(10).join(rows)}
 
-![Fig. 11 analogue: vertical contact force of the four feet against time under joint PD (top) and FO impedance (bottom); the landing spike at touch-down ({fmt(m['pd']['touchdown_s'], 2)} s, PD peak {fmt(m['pd']['landing_peak_N'])} N; FO {fmt(m['fo']['touchdown_s'], 2)} s, {fmt(m['fo']['landing_peak_N'])} N) and the walking peaks from {fmt(m['pd']['walking_from_s'], 2)} s on (largest: PD {fmt(pd_w)} N, FO {fmt(fo_w)} N, black dashed) against the paper's values (magenta dash-dot: about {P.FIG11_PD.value:g} N under PD, below {P.FIG11_FO_LIMIT_N:g} N under FO)]({fig})
+![Fig. 11 analogue: vertical contact force of the four feet against time under PD (top) and FO impedance (bottom), scheduled stance of the pair FL/RR shaded; the landing spike at touch-down ({fmt(m['pd']['touchdown_s'], 2)} s, PD peak {fmt(m['pd']['landing_peak_N'])} N; FO {fmt(m['fo']['touchdown_s'], 2)} s, {fmt(m['fo']['landing_peak_N'])} N) and the walking peaks from {fmt(m['pd']['walking_from_s'], 2)} s on (largest: PD {fmt(pd_w)} N, FO {fmt(fo_w)} N, black dashed) against the paper's values (magenta dash-dot: about {P.FIG11_PD.value:g} N under PD, below {P.FIG11_FO_LIMIT_N:g} N under FO)]({fig})
 
-How the walking peaks move with MuJoCo's soft-contact time constant (solref, damping ratio 1):
+Sensitivity study (one setting changed at a time around the default; FO below PD in {fmt(f_or, 2)} of the settings,
+verdict "{v_or}"):
 
 {chr(10).join(srows)}
+
+![Sensitivity of the stance peaks: mean stance peak (dots) and largest peak (triangles) of PD (red) and FO (blue) against contact softness, gait period, PD gain scale, FO order, m_d and b_d; dash-dot: the paper's 70 N (PD) and 50 N (FO bound)]({sfig})
 """
-    numbers = {"metrics": m, "contact_sensitivity": sens}
-    regenerate = [("foanalysis quadruped --controller both --out fig11.png --json", "Fig. 11 analogue and metrics")]
+    numbers = {"metrics": m, "study": study.as_dict()}
+    regenerate = [("foanalysis quadruped --controller both --out fig11.png --json", "Fig. 11 analogue and metrics"),
+                  ("foanalysis quadruped --study --study-out study.png --json", "the sensitivity study")]
     return Section("quadruped", TITLE, md, numbers, claims, regenerate)
