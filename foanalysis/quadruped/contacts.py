@@ -15,7 +15,19 @@ FALL_PITCH = 1.0  # |pitch| above this (rad) = fallen
 
 
 def foot_lookup(model, foot_geoms):
-    """Array ``geom id -> foot index`` (-1 for geoms that are not feet), for :func:`foot_forces`."""
+    """Array ``geom id -> foot index`` (-1 for geoms that are not feet), for :func:`foot_forces`.
+
+    Parameters
+    ----------
+    model : mujoco.MjModel
+        The quadruped.
+    foot_geoms : sequence of int
+        Foot geom ids, in ``LEGS`` order.
+
+    Returns
+    -------
+    ndarray of int, shape (ngeom,)
+    """
     lut = np.full(model.ngeom, -1, dtype=int)
     lut[np.asarray(foot_geoms)] = np.arange(len(foot_geoms))
     return lut
@@ -68,7 +80,21 @@ def foot_forces(model, data, foot_geoms, trunk_geom, out=None, buf=None, lut=Non
 
 def fall_reason(model, data, idx, trunk_state):
     """Why the robot counts as fallen (a short text), or None: MuJoCo instability, trunk below
-    FALL_HEIGHT, |pitch| above FALL_PITCH, or a trunk contact.  ``trunk_state`` = (x, z, pitch)."""
+    FALL_HEIGHT, |pitch| above FALL_PITCH, or a trunk contact.
+
+    Parameters
+    ----------
+    model, data : mujoco.MjModel, mujoco.MjData
+        The model and its current state.
+    idx : LegIndex
+        Name lookups (the trunk geom).
+    trunk_state : sequence of float
+        Trunk ``(x, z, pitch)`` (m, m, rad).
+
+    Returns
+    -------
+    str or None
+    """
     import mujoco
 
     if not np.all(np.isfinite(data.qacc)) or data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number > 0:

@@ -57,7 +57,22 @@ FO_PARAMS = {"m_d": 1.0, "b_d": 50.0, "k_d": 1000.0, "alpha": 1.7}
 
 
 def sampled_pd_torque(q, qd, q_ref, qd_ref, kp=PD_KP, kd=PD_KD):
-    """Joint PD torque ``kp (q_ref - q) + kd (qd_ref - qd)``, vectorised over joints."""
+    """Joint PD torque ``kp (q_ref - q) + kd (qd_ref - qd)``, vectorised over joints.
+
+    Parameters
+    ----------
+    q, qd : ndarray
+        Joint angles (rad) and rates (rad/s).
+    q_ref, qd_ref : array_like
+        Their references, same shape.
+    kp, kd : float
+        Gains (N m/rad, N m s/rad); default the paper's 1e3, 1e2.
+
+    Returns
+    -------
+    ndarray
+        Torques (N m), shape of ``q``.
+    """
     return kp * (np.asarray(q_ref) - q) + kd * (np.asarray(qd_ref) - qd)
 
 
@@ -126,11 +141,31 @@ class FOImpedance(_GLImpedance):
         self._d_alpha = self._kernel([(1.0, self.alpha)])  # h^-alpha C^alpha: the GL derivative (eq. 1)
 
     def frac_derivative(self, e):
-        """Push sample ``e`` (shape (n_channels,)) and return ``D^alpha e`` at it (GL, eq. 1)."""
+        """Push a sample and return ``D^alpha e`` at it (GL, eq. 1; or the chosen scheme).
+
+        Parameters
+        ----------
+        e : array_like, shape (n_channels,)
+            The newest sample.
+
+        Returns
+        -------
+        ndarray, shape (n_channels,)
+        """
         return self._d_alpha.apply(self._vec(e))
 
     def force(self, e, edot):
-        """Commanded force ``-(m_d D^alpha e + b_d edot + k_d e)`` per channel."""
+        """Commanded force ``-(m_d D^alpha e + b_d edot + k_d e)`` per channel (pushes ``e``).
+
+        Parameters
+        ----------
+        e, edot : array_like, shape (n_channels,)
+            Position error (m) and its rate (m/s).
+
+        Returns
+        -------
+        ndarray, shape (n_channels,)
+        """
         e, edot = self._vec(e), self._vec(edot)
         return -(self.m_d * self.frac_derivative(e) + self.b_d * edot + self.k_d * e)
 
@@ -184,7 +219,18 @@ class FOAdmittance(_GLImpedance):
         self._law = self._kernel([(self.m_d, self.alpha), (self.b_d, 1.0), (self.k_d, 0.0)])
 
     def displacement(self, f):
-        """Push the force sample ``f`` and return the new offset ``d_n`` per channel."""
+        """Push a force sample and return the new offset ``d_n`` per channel.
+
+        Parameters
+        ----------
+        f : array_like, shape (n_channels,)
+            Force error ``f - f_d`` (N).
+
+        Returns
+        -------
+        ndarray, shape (n_channels,)
+            Offsets (m).
+        """
         return self._law.solve(self._vec(f))
 
 
@@ -217,7 +263,26 @@ def stance_torques(model, data, idx, f_d, jac):
 
 
 def direct_fo_torques(model, data, idx, imp, p_ref, v_ref, jac):
-    """FO impedance at the four feet -> joint torques ``tau = J^T F`` (world frame, MuJoCo Jacobian)."""
+    """FO impedance at the four feet -> joint torques ``tau = J^T F`` (world frame, MuJoCo Jacobian).
+
+    Parameters
+    ----------
+    model, data : mujoco.MjModel, mujoco.MjData
+        The model and its current state (kinematics recomputed here).
+    idx : LegIndex
+        Name lookups of :func:`~foanalysis.quadruped.model.leg_index`.
+    imp : FOImpedance
+        The law (8 channels: 4 feet x (x, z)); one sample is pushed per call.
+    p_ref, v_ref : ndarray, shape (4, 2)
+        Foot references (m, m/s), hip frame.
+    jac : ndarray, shape (3, nv)
+        Scratch space for ``mj_jacSite``.
+
+    Returns
+    -------
+    ndarray, shape (4, 2)
+        (hip, knee) torque per leg (N m).
+    """
     import mujoco
 
     # positions/Jacobians at the current state (mj_step leaves kinematics one step old)

@@ -13,7 +13,19 @@ BOUNCE_CLEARANCE_M = 1e-3  # a foot that rises more than this between two contac
 
 
 def moving_average(x, n):
-    """Centred moving average over ``n`` samples along axis 0 (edges use the available samples)."""
+    """Centred moving average over ``n`` samples along axis 0 (edges use the available samples).
+
+    Parameters
+    ----------
+    x : array_like
+        Samples along axis 0.
+    n : int
+        Window length (samples); <= 1 returns a copy.
+
+    Returns
+    -------
+    ndarray, shape of ``x``
+    """
     x = np.asarray(x, dtype=float)
     if n <= 1 or x.shape[0] == 0:
         return x.copy()
@@ -30,6 +42,19 @@ def contact_episodes(f, threshold=CONTACT_THRESHOLD_N, min_gap=10):
 
     Samples above ``threshold`` are in contact; gaps shorter than ``min_gap`` samples (a foot
     bouncing at touch-down) are merged into one episode, so each episode is one step.
+
+    Parameters
+    ----------
+    f : array_like, shape (n,)
+        Force trace (N).
+    threshold : float
+        Contact threshold (N).
+    min_gap : int
+        Shorter gaps (samples) are merged.
+
+    Returns
+    -------
+    list of (int, int)
     """
     on = np.asarray(f) > threshold
     if not on.any():
@@ -48,6 +73,23 @@ def landing_metrics(t, fz, weight, t_walk, dt):
 
     Returns a dict; ``landing_settle_time_s`` is None when the 20 ms moving average of the total
     normal force never stays within +-10 % of the weight before ``t_walk`` (not damped).
+
+    Parameters
+    ----------
+    t : ndarray, shape (n,)
+        Times (s).
+    fz : ndarray, shape (n, 4)
+        Vertical foot forces (N).
+    weight : float
+        Robot weight (N).
+    t_walk : float
+        End of the landing window (s).
+    dt : float
+        Sample period (s).
+
+    Returns
+    -------
+    dict
     """
     total = fz.sum(axis=1)
     win = t < t_walk
@@ -88,6 +130,25 @@ def walking_metrics(t, fz, t_from, dt, foot_z=None, period=None):
     (``walking_contact_episodes_per_step``).  Without it, each contact episode (gaps under 10 ms
     merged) is a step.  With ``foot_z`` (foot-centre heights, shape like ``fz``) the downward foot
     speed just before each touch-down is reported too (mean over the episodes).
+
+    Parameters
+    ----------
+    t : ndarray, shape (n,)
+        Times (s).
+    fz : ndarray, shape (n, 4)
+        Vertical foot forces (N).
+    t_from : float
+        Start of the window (s).
+    dt : float
+        Sample period (s).
+    foot_z : ndarray, shape (n, 4), optional
+        Foot-centre heights (m).
+    period : float, optional
+        Gait cycle (s).
+
+    Returns
+    -------
+    dict
     """
     win = t >= t_from
     if not win.any():
@@ -133,7 +194,20 @@ def walking_metrics(t, fz, t_from, dt, foot_z=None, period=None):
 def torque_metrics(t, tau, t_from, dt):
     """Joint torque peaks (whole run and walking) and smoothness (RMS torque rate while walking).
 
-    ``tau`` has shape (n, 4, 2): legs x (hip, knee), the total actuator torque on each joint.
+    Parameters
+    ----------
+    t : ndarray, shape (n,)
+        Times (s).
+    tau : ndarray, shape (n, 4, 2)
+        Legs x (hip, knee), the total actuator torque on each joint (N m).
+    t_from : float
+        Start of the walking window (s).
+    dt : float
+        Sample period (s).
+
+    Returns
+    -------
+    dict
     """
     win = t >= t_from
     out = {

@@ -42,6 +42,21 @@ class QuadrupedDims:
     segment lengths, hip positions, trunk size and armature are MIT Mini Cheetah's (Katz et al.,
     ICRA 2019; ``MiniCheetah.h`` of the open-source Cheetah-Software), the foot radius and the
     nominal stance are ours; ``quadruped.xml`` lists each value and its source.
+
+    Parameters
+    ----------
+    m_body, m_uleg, m_lleg : float
+        Trunk, upper-leg and lower-leg masses (kg); paper: 2, 0.5, 0.5.
+    l_upper, l_lower : float
+        Segment lengths hip-knee and knee-foot centre (m); Mini Cheetah: 0.209, 0.175.
+    foot_radius : float
+        Spherical foot radius (m); ours: 0.02.
+    trunk_size : tuple of float
+        Trunk box (length, width, height) (m).
+    hip_x, hip_y : float
+        Hip positions in the trunk frame, +- (m); Mini Cheetah: 0.19, 0.111.
+    stand_height : float
+        Hip-to-foot-centre distance of the nominal stance (m).
     """
 
     m_body: float = 2.0
@@ -57,9 +72,11 @@ class QuadrupedDims:
 
     @property
     def total_mass(self):
+        """Robot mass (kg): trunk and eight segments."""
         return self.m_body + 4 * (self.m_uleg + self.m_lleg)
 
     def as_dict(self):
+        """The fields and ``total_mass`` as a JSON-ready dict."""
         d = asdict(self)
         d["total_mass"] = self.total_mass
         return d
@@ -167,7 +184,24 @@ def set_servo_gains(model, kp, kd):
 
 @dataclass(frozen=True)
 class LegIndex:
-    """MuJoCo indices of the model, per leg in ``LEGS`` order (numpy int arrays)."""
+    """MuJoCo indices of the model, per leg in ``LEGS`` order (numpy int arrays), from
+    :func:`leg_index` (looked up by name).
+
+    Parameters
+    ----------
+    qpos, dof : ndarray, shape (4, 2)
+        ``qpos`` and dof addresses of (hip, knee).
+    motor, servo, foot_imp : ndarray, shape (4, 2)
+        Actuator ids: joint torque motors, joint position servos, Cartesian foot actuators (x, z).
+    foot_geom, foot_site, lower_body : ndarray, shape (4,)
+        Foot geom, foot site and lower-leg body ids.
+    trunk_body, trunk_geom, floor_geom : int
+        Ids of the trunk body, its collision box and the floor.
+    trunk_qpos : ndarray, shape (3,)
+        ``qpos`` addresses of the trunk's x, z and pitch joints (``rootx``, ``rootz``, ``rooty``).
+    hip_offset : ndarray, shape (4, 3)
+        Hip positions in the trunk frame (m).
+    """
 
     qpos: np.ndarray  # (4, 2) qpos addresses of hip, knee
     dof: np.ndarray  # (4, 2) dof addresses of hip, knee
@@ -234,6 +268,17 @@ def leg_fk(q, l1=DIMS.l_upper, l2=DIMS.l_lower):
     """Foot position ``(x, z)`` in the hip frame from joint angles ``q[..., (hip, knee)]``.
 
     ``x = -l1 sin q1 - l2 sin(q1 + q2)``, ``z = -l1 cos q1 - l2 cos(q1 + q2)``; vectorised.
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 2)
+        Hip and knee angles (rad).
+    l1, l2 : float
+        Upper and lower segment lengths (m); default the model's.
+
+    Returns
+    -------
+    ndarray, shape (..., 2)
     """
     q = np.asarray(q, dtype=float)
     q1, q12 = q[..., 0], q[..., 0] + q[..., 1]
@@ -246,6 +291,20 @@ def leg_ik(p, l1=DIMS.l_upper, l2=DIMS.l_lower, clip=False):
     Closed-form two-link inverse kinematics, vectorised over any leading shape.  With
     ``clip=True`` (used inside the controllers) an unreachable target is replaced by the nearest
     reachable radius instead of raising.
+
+    Parameters
+    ----------
+    p : array_like, shape (..., 2)
+        Foot targets ``(x, z)`` in the hip frame (m).
+    l1, l2 : float
+        Upper and lower segment lengths (m); default the model's.
+    clip : bool
+        Replace unreachable targets by the nearest reachable radius instead of raising.
+
+    Returns
+    -------
+    ndarray, shape (..., 2)
+        ``(hip, knee)`` angles (rad), knee < 0.
 
     Raises
     ------

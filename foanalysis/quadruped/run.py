@@ -38,7 +38,7 @@ PAPER_CLAIMS = _paper_claims()
 class QuadrupedResult:
     """Recorded run: traces at the physics step, metrics, settings.
 
-    Attributes
+    Parameters
     ----------
     controller : str
         ``"pd"`` or ``"fo"``.
@@ -90,6 +90,11 @@ class QuadrupedResult:
 
         Returns ``(t_out, f_out)`` with ``t_out`` the window end times; a plain sub-sampling
         would miss impact peaks that last a few ms.
+
+        Parameters
+        ----------
+        output_dt : float
+            Output sample period (s), > 0; rounded to a multiple of the physics step.
         """
         dt = self.settings["timestep"]
         k = max(1, int(round(check_positive("output_dt", output_dt) / dt)))
@@ -98,7 +103,13 @@ class QuadrupedResult:
         return self.t[k - 1:n:k], f
 
     def as_dict(self, output_dt=0.004):
-        """JSON-ready dict: ``controller``, ``t``, ``forces`` per leg (decimated), ``metrics``."""
+        """JSON-ready dict: ``controller``, ``t``, ``forces`` per leg (decimated), ``metrics``.
+
+        Parameters
+        ----------
+        output_dt : float
+            Output sample period of the traces (s), see :meth:`decimated`.
+        """
         t, f = self.decimated(output_dt)
         return {
             "controller": self.controller,
@@ -113,7 +124,26 @@ class QuadrupedResult:
 
 
 def check_scenario(t_end, drop_height, control_period=0.004):
-    """Validate ``t_end`` in [control_period, 60] s and ``drop_height`` in [0, 0.5] m; return floats."""
+    """Validate ``t_end`` in [control_period, 60] s and ``drop_height`` in [0, 0.5] m; return floats.
+
+    Parameters
+    ----------
+    t_end : float
+        Simulated time (s).
+    drop_height : float
+        Gap between feet and ground at release (m).
+    control_period : float
+        Controller sample period (s).
+
+    Returns
+    -------
+    (float, float)
+
+    Raises
+    ------
+    ParameterError
+        On a value out of range.
+    """
     t_end = check_range("t_end", t_end, 0.0, 60.0, hi_open=False, why="s")
     if t_end < control_period:
         raise ParameterError(f"t_end must be in [{control_period:g}, 60] s (at least one control period), got {t_end:g}")
@@ -434,9 +464,22 @@ def _metrics(t, f, tau, trunk, foot_z, gait, weight, dt, controller):
 def contact_sensitivity(controller="fo", timeconsts=(0.004, 0.005, 0.01, 0.02), dampratios=(1.0,), **kw):
     """Peak forces against MuJoCo's soft-contact ``solref = (timeconst, dampratio)``.
 
-    Returns a list of dicts (one per setting, stable order): ``solref``, ``peak_N``,
-    ``landing_peak_N``, ``walking_peak_N``, ``walking_step_peak_mean_N``, ``fell``.
-    Other keyword arguments go to :func:`run_quadruped`.
+    Parameters
+    ----------
+    controller : {"pd", "fo"}
+        The controller.
+    timeconsts : sequence of float
+        Contact time constants (s).
+    dampratios : sequence of float
+        Contact damping ratios.
+    **kw
+        Other keyword arguments of :func:`run_quadruped`.
+
+    Returns
+    -------
+    list of dict
+        One per setting (stable order): ``solref``, ``peak_N``, ``landing_peak_N``,
+        ``walking_peak_N``, ``walking_step_peak_mean_N``, ``fell``.
     """
     rows = []
     for tc in timeconsts:  # a handful of full simulations: nothing to vectorise

@@ -56,7 +56,7 @@ def study_verdict(fraction):
 class QuadrupedStudy:
     """Result of :func:`sensitivity_study`.
 
-    Attributes
+    Parameters
     ----------
     rows : list of dict
         One per setting (stable order): ``group``, ``parameter``, ``value``, and per controller
