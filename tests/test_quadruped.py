@@ -636,3 +636,38 @@ def test_fig11_shades_the_scheduled_stances(walk_runs):
     x0 = sorted(p.get_x() for p in spans)
     assert x0[0] == pytest.approx(g.t_walk, abs=2e-3)
     assert np.allclose(x0[1:], starts, atol=2e-3)
+
+
+@pytest.mark.parametrize("alpha", [1.5, 1.7])
+def test_cartesian_fo_force_on_a_fixed_leg_against_closed_form(alpha):
+    # The default FO form on a leg held still while its reference moves at -c: edot = c for every
+    # sample, so m_d D^(alpha-1) edot is c m_d h^(1-alpha) sum_{i<=n} w_i^(alpha-1), whose partial
+    # sums are (-1)^n binom(alpha - 2, n).  MuJoCo's own actuator force (newest term as the actuator
+    # damping, memory in ctrl) must equal -(k_d e + b_d c + that) after every control sample.
+    from foanalysis.quadruped.cartesian import CartesianLegControl
+    from foanalysis.quadruped.controllers import FOVelocityImpedance
+
+    m_d, b_d, k_d, h, n, c = 1.0, 50.0, 1000.0, 0.004, 10, 0.05
+    m = load_model(servos=False)
+    d = mujoco.MjData(m)
+    idx = leg_index(m)
+    d.qpos[idx.qpos] = leg_ik(np.array([0.02, -0.3]))
+    mujoco.mj_forward(m, d)
+    imp = FOVelocityImpedance(m_d, b_d, k_d, alpha, h=h, n_steps=n + 1)  # the memory after sample n needs w_(n+1)
+    A0 = m_d * h ** (1 - alpha)  # w_0 = 1
+    ctl = CartesianLegControl(m, idx, k_d, b_d + A0, imp.rate_kernel, 0.32, 58.86)
+    p = d.actuator_length[idx.foot_imp].copy()  # the held feet, hip frame
+    for k in range(n):
+        p_ref = p + np.array([0.01, -0.005]) + c * k * h * np.array([1.0, 0.0])  # e_x = -0.01 - c k h
+        v_ref = np.tile([c * 1.0, 0.0], (4, 1))  # reference moves at +c in x: edot_x = -c
+        ctrl, _, f_d = ctl.update(d, p_ref, v_ref, np.zeros((4, 2)), np.zeros(4), np.zeros(4, bool))
+        assert np.all(f_d == 0)
+        d.ctrl[idx.foot_imp] = ctrl
+        mujoco.mj_forward(m, d)
+        F = d.actuator_force[idx.foot_imp]
+        e = p - p_ref
+        partial = float((-1) ** (k + 1) * mp.binomial(alpha - 2, k + 1))  # sum_{i <= k+1} w_i^(alpha-1)
+        want_x = -(k_d * e[:, 0] + b_d * (-c) + m_d * h ** (1 - alpha) * (-c) * partial)
+        want_z = -(k_d * e[:, 1])
+        assert np.allclose(F[:, 0], want_x, rtol=1e-10, atol=1e-9)
+        assert np.allclose(F[:, 1], want_z, rtol=1e-10, atol=1e-9)

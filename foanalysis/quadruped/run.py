@@ -279,7 +279,8 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
     imp = None
     if controller == "fo":
         cls = {"direct": FOImpedance, "admittance": FOAdmittance, "cartesian": FOVelocityImpedance}[fo_form]
-        imp = cls(**fo, h=control_period, n_steps=max(n_ctrl, 1), n_channels=8, memory=memory, scheme=fo_scheme)
+        # one weight more than samples: the memory held after the last sample reaches back n_ctrl samples
+        imp = cls(**fo, h=control_period, n_steps=max(n_ctrl, 1) + 1, n_channels=8, memory=memory, scheme=fo_scheme)
     f_filt = np.zeros((4, 3))
     weight = DIMS.total_mass * -model.opt.gravity[2]
     lp_gain = 1.0 - np.exp(-control_period / force_filter_tau) if force_filter_tau > 0 else 1.0
