@@ -671,3 +671,37 @@ def test_cartesian_fo_force_on_a_fixed_leg_against_closed_form(alpha):
         want_z = -(k_d * e[:, 1])
         assert np.allclose(F[:, 0], want_x, rtol=1e-10, atol=1e-9)
         assert np.allclose(F[:, 1], want_z, rtol=1e-10, atol=1e-9)
+
+
+@pytest.mark.parametrize("pitch, roll", [(0.1, 0.0), (0.0, 0.05), (-0.07, 0.0)])
+def test_trunk_state_of_the_3d_model_from_its_quaternion(pitch, roll):
+    from foanalysis.quadruped.model import trunk_state
+
+    m = load_model(kind="3d")
+    d = mujoco.MjData(m)
+    idx = leg_index(m)
+    a = m.joint("root").qposadr[0]
+    # a rotation by pitch about y, or by roll about x: q = (cos(t/2), sin(t/2) * axis)
+    q = (np.array([math.cos(pitch / 2), 0, math.sin(pitch / 2), 0]) if pitch
+         else np.array([math.cos(roll / 2), math.sin(roll / 2), 0, 0]))
+    d.qpos[a:a + 3] = (0.1, 0.0, 0.33)
+    d.qpos[a + 3:a + 7] = q
+    s = trunk_state(m, d, idx)
+    assert s[0] == pytest.approx(0.1) and s[1] == pytest.approx(0.33)
+    assert s[2] == pytest.approx(pitch, abs=1e-12) and s[3] == pytest.approx(roll, abs=1e-12)
+    mujoco.mj_forward(m, d)  # and MuJoCo's own rotation matrix agrees: R[0, 2] = sin(pitch), R[2, 1] = sin(roll)
+    R = d.xmat[idx.trunk_body].reshape(3, 3)
+    assert R[0, 2] == pytest.approx(math.sin(pitch), abs=1e-12) and R[2, 1] == pytest.approx(math.sin(roll), abs=1e-12)
+
+
+def test_3d_model_walks_with_a_warning():
+    from foanalysis.errors import StabilityWarning
+
+    with pytest.warns(StabilityWarning, match="without ab/ad joints"):
+        r = run_quadruped("pd", t_end=2.5, model="3d")
+    m = r.metrics
+    assert r.settings["model_kind"] == "3d" and not m["fell"]
+    assert abs(m["weight_balance"] - 1.0) < 0.05 and m["walk_distance_m"] > 0.2
+    assert 0.0 < m["roll_max_abs_rad"] < 0.2  # roll is free, and held small
+    with pytest.raises(ParameterError, match="model kind must be one of 'planar', '3d', got 'x'"):
+        load_model(kind="x")

@@ -40,6 +40,9 @@ def register(sub):
                    help="PD realisation: cartesian (kp N/m, kd N s/m at the foot, default), servo (joint "
                    "servos kp N m/rad, kd N m s/rad, the former default) or sampled (joint PD held over 4 ms, "
                    "unstable with the paper's gains)")
+    p.add_argument("--model", choices=["planar", "3d"], default="planar",
+                   help="planar (trunk in the sagittal plane, default) or 3d (free floating base, roll allowed; "
+                   "experimental: the legs have no ab/ad joint)")
     p.add_argument("--fo-scheme", choices=["gl", "lubich1", "lubich2", "lubich3"], default="gl",
                    help="weights of the FO operator: Grunwald-Letnikov (default, the paper's) or Lubich's "
                    "convolution quadrature of order 1-3")
@@ -94,7 +97,8 @@ def run(args):
     results = []
     for c in controllers:
         info(f"running {c} (t_end = {args.t_end:g} s, drop {args.drop_height:g} m) ...")
-        r = run_quadruped(c, args.t_end, args.drop_height, solref=solref, fo_form=args.fo_form, pd_mode=args.pd_mode,
+        r = run_quadruped(c, args.t_end, args.drop_height, solref=solref, fo_form=args.fo_form,
+                          pd_mode=args.pd_mode, model=args.model,
                           fo_scheme=args.fo_scheme,
                           sensitivity=sens)
         if r.metrics["fell"]:

@@ -40,8 +40,10 @@ Shared by both (so that the comparison is of the impedance laws alone)
   the reference foot acceleration (``M_leg J^-1 a_ref``) on the joint motors: the swing feet
   track their Bezier references (:mod:`.gait`) and land softly;
 * the stance force feed-forward ``f_d`` (the desired force of eq. 4): the weight shared smoothly
-  by the stance feet (:meth:`.gait.TrotGait.load_share`) plus a virtual-model correction that
-  holds trunk height and pitch (:data:`POSTURE_GAINS`), distributed by the same shares.
+  by the stance feet (:meth:`.gait.TrotGait.load_share`) that touch the ground (measured over the
+  last period; pushed onto a foot in the air it would drive the foot into the ground), plus a
+  virtual-model correction that holds trunk height and pitch (and roll in the 3d model)
+  (:data:`POSTURE_GAINS`), distributed by the same shares.
 """
 import numpy as np
 
@@ -49,7 +51,7 @@ __all__ = ["POSTURE_GAINS", "CartesianLegControl"]
 
 # trunk height (N/m, N s/m) and pitch (N m/rad, N m s/rad) gains of the virtual-model stance
 # correction: on the 6 kg robot ~18 rad/s and a damping ratio ~0.7 in height
-POSTURE_GAINS = {"k_z": 2000.0, "d_z": 150.0, "k_pitch": 300.0, "d_pitch": 20.0}
+POSTURE_GAINS = {"k_z": 2000.0, "d_z": 150.0, "k_pitch": 300.0, "d_pitch": 20.0, "k_roll": 100.0, "d_roll": 8.0}
 
 
 def _full_inertia(model, data, out):
@@ -93,8 +95,6 @@ class CartesianLegControl:
         self._jacs = np.empty((4, 3, 2))
         self._M = np.zeros((model.nv, model.nv))
         self._hip_x = idx.hip_offset[:, 0]
-        self._vz = model.jnt_dofadr[model.joint("rootz").id]
-        self._vpitch = model.jnt_dofadr[model.joint("rooty").id]
         self._blocks = [np.ix_(d, d) for d in idx.dof]  # each leg's block of the inertia matrix
 
     def foot_state(self, data):
@@ -129,14 +129,23 @@ class CartesianLegControl:
         ndarray, shape (4,)
             ``f_d >= 0`` per foot.
         """
+        from .model import trunk_state
+
         g, idx = self.g, self.idx
-        z = data.xpos[idx.trunk_body][2]
-        pitch = data.qpos[idx.trunk_qpos[2]]
-        f_z = g["k_z"] * (self.z_des - z) - g["d_z"] * data.qvel[self._vz]
+        _, z, pitch, roll, zdot, pitch_rate = trunk_state(self.model, data, idx)
+        f_z = g["k_z"] * (self.z_des - z) - g["d_z"] * zdot
         # a positive pitch is nose down; vertical forces f_i at x_i give the moment -sum f_i x_i about +y
-        m_y = -g["k_pitch"] * pitch - g["d_pitch"] * data.qvel[self._vpitch]
+        m_y = -g["k_pitch"] * pitch - g["d_pitch"] * pitch_rate
         x = self._hip_x
         f = (self.weight + f_z) * share - m_y * share * x / max(float(np.sum(share * x * x)), 1e-12)
+        if idx.kind == "3d":
+            # roll (about +x, positive: left side up) from the lateral spread y_i of the stance feet,
+            # distributed like the pitch moment; with one diagonal pair down both act along one
+            # direction (the moment about the diagonal itself cannot be made: the legs have no ab/ad joint)
+            y = idx.hip_offset[:, 1]
+            wx = data.qvel[idx.trunk_dof[2] - 1]  # angular rate about the trunk's x axis (free joint, local)
+            m_x = -g["k_roll"] * roll - g["d_roll"] * wx
+            f = f + m_x * share * y / max(float(np.sum(share * y * y)), 1e-12)
         return np.maximum(f, 0.0)
 
     def update(self, data, p_ref, v_ref, a_ref, share, swing):

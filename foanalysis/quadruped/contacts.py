@@ -8,10 +8,11 @@ MuJoCo's own per-body totals ``cfrc_ext`` and with the weight of a standing robo
 """
 import numpy as np
 
-__all__ = ["foot_forces", "foot_lookup", "fall_reason", "FALL_HEIGHT", "FALL_PITCH"]
+__all__ = ["foot_forces", "foot_lookup", "fall_reason", "FALL_HEIGHT", "FALL_PITCH", "FALL_ROLL"]
 
 FALL_HEIGHT = 0.12  # trunk centre below this height (m) = fallen
 FALL_PITCH = 1.0  # |pitch| above this (rad) = fallen
+FALL_ROLL = 1.0  # |roll| above this (rad) = fallen (3d model)
 
 
 def foot_lookup(model, foot_geoms):
@@ -89,7 +90,7 @@ def fall_reason(model, data, idx, trunk_state):
     idx : LegIndex
         Name lookups (the trunk geom).
     trunk_state : sequence of float
-        Trunk ``(x, z, pitch)`` (m, m, rad).
+        Trunk ``(x, z, pitch)`` or ``(x, z, pitch, roll)`` (m, m, rad, rad).
 
     Returns
     -------
@@ -103,6 +104,8 @@ def fall_reason(model, data, idx, trunk_state):
         return f"trunk below {FALL_HEIGHT} m"
     if abs(trunk_state[2]) > FALL_PITCH:
         return f"|pitch| above {FALL_PITCH} rad"
+    if len(trunk_state) > 3 and abs(trunk_state[3]) > FALL_ROLL:
+        return f"|roll| above {FALL_ROLL} rad"
     if data.ncon and np.any(data.contact.geom[: data.ncon] == idx.trunk_geom):
         return "trunk touched the ground"
     return None

@@ -24,6 +24,9 @@ __all__ = [
     "load_model",
     "set_servo_gains",
     "set_foot_impedance",
+    "trunk_state",
+    "set_trunk_height",
+    "MODELS",
     "LegIndex",
     "leg_index",
     "leg_ik",
@@ -31,6 +34,9 @@ __all__ = [
 ]
 
 LEGS = ("FL", "FR", "RL", "RR")
+MODELS = ("planar", "3d")  # sagittal-plane trunk (x, z, pitch) or a free floating base (roll allowed)
+_PLANAR_ROOT = ('<joint name="rootx" type="slide" axis="1 0 0"/>\n      <joint name="rootz" type="slide" axis="0 0 1"/>\n'
+                '      <joint name="rooty" type="hinge" axis="0 1 0"/>')
 MODEL_FILE = "quadruped.xml"
 
 
@@ -92,7 +98,8 @@ def _apply_contact(model, solref, solimp):
     model.geom_solimp[:] = np.asarray(solimp, dtype=float)
 
 
-def load_model(servos=True, solref=(0.005, 1.0), solimp=(0.9, 0.95, 0.001, 0.5, 2.0), timestep=0.001):
+def load_model(servos=True, solref=(0.005, 1.0), solimp=(0.9, 0.95, 0.001, 0.5, 2.0), timestep=0.001,
+               kind="planar"):
     """Compile ``quadruped.xml`` and prepare it for one controller.
 
     Parameters
@@ -108,6 +115,10 @@ def load_model(servos=True, solref=(0.005, 1.0), solimp=(0.9, 0.95, 0.001, 0.5, 
         MuJoCo impedance ``(dmin, dmax, width, midpoint, power)``; MuJoCo's default.
     timestep : float
         Physics step (s), in (0, 0.002]; default 1 ms (control runs every 4 ms).
+    kind : {"planar", "3d"}
+        ``"planar"``: the trunk moves in the sagittal plane only (x, z, pitch joints ``rootx``,
+        ``rootz``, ``rooty``); ``"3d"``: a free floating base (joint ``root``: roll, yaw and lateral
+        motion allowed), the same legs.
 
     Returns
     -------
@@ -134,8 +145,14 @@ def load_model(servos=True, solref=(0.005, 1.0), solimp=(0.9, 0.95, 0.001, 0.5, 
         raise ParameterError(f"solimp must have 5 values, got {solimp!r}")
     check_range("solimp dmin", solimp[0], 0.0, 1.0)
     check_range("solimp dmax", solimp[1], 0.0, 1.0)
-    path = resources.files("foanalysis.quadruped").joinpath(MODEL_FILE)
-    model = mujoco.MjModel.from_xml_path(str(path))
+    if kind not in MODELS:
+        raise ParameterError(f"model kind must be one of {', '.join(map(repr, MODELS))}, got {kind!r}")
+    xml = resources.files("foanalysis.quadruped").joinpath(MODEL_FILE).read_text()
+    if kind == "3d":
+        if _PLANAR_ROOT not in xml:
+            raise ParameterError("quadruped.xml has no planar root joints to replace")  # a packaging bug
+        xml = xml.replace(_PLANAR_ROOT, '<freejoint name="root"/>')
+    model = mujoco.MjModel.from_xml_string(xml)
     model.opt.timestep = timestep
     _apply_contact(model, solref, solimp)
     if not servos:
@@ -198,7 +215,12 @@ class LegIndex:
     trunk_body, trunk_geom, floor_geom : int
         Ids of the trunk body, its collision box and the floor.
     trunk_qpos : ndarray, shape (3,)
-        ``qpos`` addresses of the trunk's x, z and pitch joints (``rootx``, ``rootz``, ``rooty``).
+        Planar model: ``qpos`` addresses of the trunk's x, z and pitch joints (``rootx``, ``rootz``,
+        ``rooty``); 3d model: the addresses of x, z and the quaternion's first entry of ``root``.
+    trunk_dof : ndarray, shape (3,)
+        Dof addresses of the trunk's x, z and pitch rates (3d: x, z velocity and the y angular rate).
+    kind : str
+        ``"planar"`` or ``"3d"``.
     hip_offset : ndarray, shape (4, 3)
         Hip positions in the trunk frame (m).
     """
@@ -213,9 +235,11 @@ class LegIndex:
     lower_body: np.ndarray  # (4,)
     trunk_body: int
     trunk_geom: int
-    trunk_qpos: np.ndarray  # (3,) qpos addresses of the trunk's x, z, pitch joints (rootx, rootz, rooty)
+    trunk_qpos: np.ndarray  # (3,) qpos addresses of x, z, pitch (3d: x, z, quaternion start)
+    trunk_dof: np.ndarray  # (3,) dof addresses of x, z, pitch rates
     floor_geom: int
     hip_offset: np.ndarray  # (4, 3) hip position in the trunk frame
+    kind: str = "planar"
 
 
 def leg_index(model):
@@ -258,10 +282,65 @@ def leg_index(model):
         lower_body=np.array([nid(B, f"{leg}_lower") for leg in LEGS]),
         trunk_body=nid(B, "trunk"),
         trunk_geom=nid(G, "trunk"),
-        trunk_qpos=np.array([model.jnt_qposadr[nid(J, n)] for n in ("rootx", "rootz", "rooty")]),
+        **_root(model, nid, J),
         floor_geom=nid(G, "floor"),
         hip_offset=np.array([model.body_pos[b] for b in upper]),
     )
+
+
+def _root(model, nid, J):
+    import mujoco
+
+    if mujoco.mj_name2id(model, J, "root") >= 0:  # free floating base
+        j = nid(J, "root")
+        a, v = model.jnt_qposadr[j], model.jnt_dofadr[j]
+        return {"trunk_qpos": np.array([a, a + 2, a + 3]), "trunk_dof": np.array([v, v + 2, v + 4]), "kind": "3d"}
+    joints = [nid(J, n) for n in ("rootx", "rootz", "rooty")]
+    return {"trunk_qpos": np.array([model.jnt_qposadr[j] for j in joints]),
+            "trunk_dof": np.array([model.jnt_dofadr[j] for j in joints]), "kind": "planar"}
+
+
+def trunk_state(model, data, idx):
+    """Trunk pose and rates by name, for both model kinds.
+
+    Parameters
+    ----------
+    model, data : mujoco.MjModel, mujoco.MjData
+        The model and its state.
+    idx : LegIndex
+        Name lookups of :func:`leg_index`.
+
+    Returns
+    -------
+    ndarray, shape (6,)
+        ``x, z`` of the trunk centre (m, world), ``pitch`` (rad, about +y, positive nose down),
+        ``roll`` (rad, about +x; 0 in the planar model), ``zdot`` (m/s) and ``pitch rate`` (rad/s).
+    """
+    q, v = data.qpos, data.qvel
+    if idx.kind == "planar":
+        z0 = model.body_pos[idx.trunk_body][2]
+        return np.array([q[idx.trunk_qpos[0]], q[idx.trunk_qpos[1]] + z0, q[idx.trunk_qpos[2]], 0.0,
+                         v[idx.trunk_dof[1]], v[idx.trunk_dof[2]]])
+    w, x, y, z = q[idx.trunk_qpos[2]:idx.trunk_qpos[2] + 4]
+    pitch = np.arcsin(np.clip(2.0 * (w * y - z * x), -1.0, 1.0))
+    roll = np.arctan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
+    return np.array([q[idx.trunk_qpos[0]], q[idx.trunk_qpos[1]], pitch, roll, v[idx.trunk_dof[1]], v[idx.trunk_dof[2]]])
+
+
+def set_trunk_height(model, data, idx, z):
+    """Place the trunk centre at height ``z`` (m), in place (before ``mj_forward``).
+
+    Parameters
+    ----------
+    model, data : mujoco.MjModel, mujoco.MjData
+        The model and its state.
+    idx : LegIndex
+        Name lookups of :func:`leg_index`.
+    z : float
+        Height of the trunk centre above the floor (m).
+    """
+    z0 = model.body_pos[idx.trunk_body][2] if idx.kind == "planar" else 0.0  # slide joints move from the body pos
+    data.qpos[idx.trunk_qpos[1]] = z - z0
 
 
 def leg_fk(q, l1=DIMS.l_upper, l2=DIMS.l_lower):

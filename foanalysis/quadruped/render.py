@@ -114,5 +114,5 @@ def render_result_frames(result, times=(0.0, 0.15, 1.0, 2.0, 3.0), width=480, he
     from .model import load_model
 
     model = load_model(solref=result.settings["solref"], solimp=result.settings["solimp"],
-                       timestep=result.settings["timestep"])
+                       timestep=result.settings["timestep"], kind=result.settings.get("model_kind", "planar"))
     return render_frames(model, result.qpos, result.settings["control_period"], times, width, height)

@@ -14,7 +14,8 @@ from .controllers import (FO_PARAMS, PD_KD, PD_KP, FOAdmittance, FOImpedance, FO
                           direct_fo_torques, sampled_pd_torque, stance_torques)
 from .gait import TrotGait
 from .metrics import CONTACT_THRESHOLD_N, gait_checks, landing_metrics, torque_metrics, tracking_rms, walking_metrics
-from .model import DIMS, LEGS, leg_fk, leg_ik, leg_index, load_model, set_servo_gains
+from .model import (DIMS, LEGS, MODELS, leg_fk, leg_ik, leg_index, load_model, set_servo_gains, set_trunk_height,
+                    trunk_state)
 
 __all__ = ["QuadrupedResult", "run_quadruped", "contact_sensitivity", "check_scenario", "PAPER_CLAIMS", "DEFAULT_SOLREF",
            "DEFAULT_SOLIMP"]
@@ -49,7 +50,7 @@ class QuadrupedResult:
     torques : ndarray, shape (n, 4, 2)
         Total actuator torque on (hip, knee) of each leg (``qfrc_actuator``).
     trunk : ndarray, shape (n, 3)
-        Trunk x, z (m) and pitch (rad).
+        Trunk x, z (m) and pitch (rad) (the 3d model's largest roll is ``metrics["roll_max_abs_rad"]``).
     metrics : dict
     settings : dict
     qpos : ndarray, shape (n_ctrl, nq)
@@ -174,7 +175,7 @@ def _validate(controller, t_end, drop_height, timestep, control_period, pd_mode,
 def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, solref=DEFAULT_SOLREF,
                   solimp=DEFAULT_SOLIMP, timestep=None, control_period=None, fo_params=None,
                   pd_gains=(PD_KP, PD_KD), pd_mode="cartesian", fo_form="cartesian", force_filter_tau=0.006, memory=None,
-                  sensitivity=(), fo_scheme="gl"):
+                  sensitivity=(), fo_scheme="gl", model="planar"):
     """Drop the quadruped, let it settle, trot; record the foot contact forces (Sec. 4.2, Fig. 11).
 
     Parameters
@@ -217,6 +218,10 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
         125 Hz (two-sample) limit cycle of about +-8 N on the front feet.
     memory : int, optional
         GL short-memory window (samples); None = full memory.
+    model : {"planar", "3d"}
+        The sagittal-plane robot (default) or the free floating base (roll allowed, experimental:
+        warns, see :func:`~foanalysis.quadruped.model.load_model`; the legs have no ab/ad joint, so
+        the trunk tips about the support diagonal in two-leg support and lands hard on the next feet).
     fo_scheme : {"gl", "lubich1", "lubich2", "lubich3"}
         Weights of the FO operator (shared kernel :mod:`foanalysis.online`): the paper's
         Grunwald-Letnikov (default) or Lubich's higher-order convolution quadrature.
@@ -255,7 +260,16 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
     direct = controller == "fo" and fo_form == "direct"
     cart = (controller == "pd" and pd_mode == "cartesian") or (controller == "fo" and fo_form == "cartesian")
     servos = (controller == "pd" and pd_mode == "servo") or (controller == "fo" and fo_form == "admittance")
-    model = load_model(servos=servos, solref=solref, solimp=solimp, timestep=timestep)
+    kind = model
+    if kind == "3d":
+        import warnings
+
+        from ..errors import StabilityWarning
+
+        warnings.warn("the 3d model (free floating base) has planar legs without ab/ad joints: in two-leg support "
+                      "the trunk tips about the support diagonal until the other feet land, so its contact peaks "
+                      "measure that tipping as much as the controllers (experimental)", StabilityWarning, stacklevel=2)
+    model = load_model(servos=servos, solref=solref, solimp=solimp, timestep=timestep, kind=kind)
     if servos:
         set_servo_gains(model, kp, kd)
     data = mujoco.MjData(model)
@@ -264,8 +278,7 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
     # initial state: stance pose, feet drop_height above the ground, at rest
     q0 = leg_ik(gait.position(0.0))
     data.qpos[idx.qpos] = q0
-    trunk_z0 = model.body_pos[idx.trunk_body][2]
-    data.qpos[idx.trunk_qpos[1]] = gait.stand_height + DIMS.foot_radius + drop_height - trunk_z0
+    set_trunk_height(model, data, idx, gait.stand_height + DIMS.foot_radius + drop_height)
     mujoco.mj_forward(model, data)
 
     n_ctrl = int(round(t_end / control_period))
@@ -274,6 +287,7 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
     f_rec = np.zeros((n, 4, 3))
     tau_rec = np.zeros((n, 4, 2))
     trunk_rec = np.zeros((n, 3))
+    roll_rec = np.zeros(n)
     footz_rec = np.zeros((n, 4))
     qpos_rec = np.zeros((n_ctrl, model.nq))
     imp = None
@@ -308,7 +322,12 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
         p_ref, v_ref = P_ref[k], V_ref[k]
         q, qd = data.qpos[idx.qpos], data.qvel[idx.dof]
         if cart:
-            ctrl_foot, data.ctrl[idx.motor], _ = ctl.update(data, p_ref, v_ref, A_ref[k], share[k], ~stance[k])
+            # the stance force feed-forward goes to feet that touch the ground (measured over the last
+            # period): pushed onto a foot in the air it would drive the foot into the ground
+            touching = f_rec[max(i - n_sub, 0):i, :, 2].max(axis=0) > CONTACT_THRESHOLD_N if i else np.zeros(4, bool)
+            sh = share[k] * touching
+            sh = sh / sh.sum() if sh.sum() > 0 else sh
+            ctrl_foot, data.ctrl[idx.motor], _ = ctl.update(data, p_ref, v_ref, A_ref[k], sh, ~stance[k])
             data.ctrl[idx.foot_imp] = ctrl_foot
         elif controller == "fo" and not direct:
             # force "sensor": the ground force on each foot averaged over the last control period
@@ -354,12 +373,12 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
             mujoco.mj_rnePostConstraint(model, data)
             f_rec[i] = data.cfrc_ext[idx.lower_body, 3:]
             tau_rec[i] = data.qfrc_actuator[idx.dof]
-            trunk_rec[i] = data.qpos[idx.trunk_qpos]
+            ts = trunk_state(model, data, idx)
+            trunk_rec[i], roll_rec[i] = ts[:3], ts[3]
             footz_rec[i] = data.site_xpos[idx.foot_site, 2]  # kinematics of the step's start
-            trunk_rec[i, 1] += trunk_z0
             i += 1
         qpos_rec[k] = data.qpos
-        reason = fall_reason(model, data, idx, trunk_rec[i - 1])
+        reason = fall_reason(model, data, idx, (*trunk_rec[i - 1], roll_rec[i - 1]))
         if reason:
             fell, fall_time, why = True, float(data.time), reason
             break
@@ -382,7 +401,9 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
                                                                  f"short memory {memory} samples"))
         if controller == "fo" else None,
         "gait": gait.as_dict(), "model": DIMS.as_dict(), "weight_N": weight,
-        "planar_constraint": "trunk restricted to x, z, pitch (no roll, yaw or lateral motion)",
+        "model_kind": kind,
+        "planar_constraint": "trunk restricted to x, z, pitch (no roll, yaw or lateral motion)" if kind == "planar"
+        else None,
         "feed_forward": ("leg gravity/Coriolis, swing inertia, stance forces with trunk height/pitch correction "
                          "(foanalysis.quadruped.cartesian), the same for both controllers") if cart else None,
     }
@@ -391,13 +412,16 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
     metrics = _metrics(t_rec, f_rec, tau_rec, trunk_rec, footz_rec, gait, weight, timestep, controller)
     metrics.update(_checks(t_rec, f_rec[..., 2], foot_p, n_sub, control_period, gait, weight,
                            footz_rec - DIMS.foot_radius))
+    walking = t_rec >= gait.t_walk + gait.ramp_cycles * gait.period
+    metrics["roll_max_abs_rad"] = float(np.abs(roll_rec[:i][walking]).max()) if walking.any() else None
     metrics.update({"fell": fell, "fall_time_s": fall_time, "fall_reason": why,
                     "trunk_contact": why == "trunk touched the ground",
                     "mean_stance_peak": metrics.get("walking_step_peak_mean_N")})
     if len(sensitivity):
         kw = dict(t_end=t_end, drop_height=drop_height, gait=gait, solimp=solimp, timestep=timestep,
                   control_period=control_period, fo_params=fo_params, pd_gains=pd_gains, pd_mode=pd_mode,
-                  fo_form=fo_form, force_filter_tau=force_filter_tau, memory=memory, fo_scheme=fo_scheme)
+                  fo_form=fo_form, force_filter_tau=force_filter_tau, memory=memory, fo_scheme=fo_scheme,
+                  model=kind)
         rows = [_sens_row(solref, metrics)]
         rows += contact_sensitivity(controller, timeconsts=[float(v) for v in sensitivity],
                                     dampratios=(float(solref[1]),), **kw)
