@@ -596,8 +596,8 @@ def test_study_verdict_thresholds_and_a_tiny_parallel_study():
 
     assert [study_verdict(f) for f in (1.0, 0.8, 0.5, 0.2, 0.0, None)] == [
         "holds", "holds", "inconclusive", "does not hold", "does not hold", "inconclusive"]
-    s = sensitivity_study((("FO b_d", "b_d", (25.0, 100.0)),), t_end=2.0, workers=2)
-    serial = sensitivity_study((("FO b_d", "b_d", (25.0, 100.0)),), t_end=2.0, workers=1)
+    s = sensitivity_study((("FO b_d", "b_d", (25.0, 100.0)),), t_end=2.0, workers=2, matched=False)
+    serial = sensitivity_study((("FO b_d", "b_d", (25.0, 100.0)),), t_end=2.0, workers=1, matched=False)
     assert s.rows == serial.rows  # the workers change nothing
     below = [r["fo"]["mean_stance_peak"] < r["pd"]["mean_stance_peak"] for r in s.rows]
     assert s.fo_below_pd_fraction == pytest.approx(sum(below) / 2) and s.verdict == study_verdict(sum(below) / 2)
@@ -705,3 +705,12 @@ def test_3d_model_walks_with_a_warning():
     assert 0.0 < m["roll_max_abs_rad"] < 0.2  # roll is free, and held small
     with pytest.raises(ParameterError, match="model kind must be one of 'planar', '3d', got 'x'"):
         load_model(kind="x")
+
+
+def test_matched_tuning_equalises_free_air_tracking():
+    from foanalysis.quadruped.study import matched_tuning
+
+    m = matched_tuning(t_end=2.0, iterations=5)
+    assert 0.25 < m["pd_gain_scale"] < 1.0  # with the paper's gains PD tracks tighter than FO
+    assert abs(m["tracking_rms_gap"]) < 0.1 * m["fo"]["tracking_rms"]
+    assert m["fo_below_pd"] == (m["fo"]["mean_stance_peak"] < m["pd"]["mean_stance_peak"])

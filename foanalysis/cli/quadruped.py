@@ -171,6 +171,11 @@ def _write_frames(results, folder):
 def _print_study(study):
     print(f"\nsensitivity study: FO mean stance peak below PD's in {study.fo_below_pd_fraction:.2f} of the settings "
           f"-> '{study.verdict}'")
+    mt = study.matched
+    if mt:
+        print(f"  at equal free-air tracking (PD gains x {mt['pd_gain_scale']:.2f}: {1e3 * mt['pd']['tracking_rms']:.1f} mm "
+              f"vs FO {1e3 * mt['fo']['tracking_rms']:.1f} mm): mean stance peak PD {_fmt(mt['pd']['mean_stance_peak'])} N, "
+              f"FO {_fmt(mt['fo']['mean_stance_peak'])} N")
     for r in study.rows:
         print(f"  {r['group']:17s} {r['parameter']} = {r['value']:g}: PD {_fmt(r['pd']['mean_stance_peak'])} / "
               f"{_fmt(r['pd']['peak_force'])} N, FO {_fmt(r['fo']['mean_stance_peak'])} / {_fmt(r['fo']['peak_force'])} N")

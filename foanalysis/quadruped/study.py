@@ -13,7 +13,8 @@ from dataclasses import dataclass, field
 
 from ..errors import ParameterError, check_int, check_range
 
-__all__ = ["DEFAULT_SETTINGS", "HOLDS_FRACTION", "NOT_HOLDS_FRACTION", "QuadrupedStudy", "sensitivity_study", "study_verdict"]
+__all__ = ["DEFAULT_SETTINGS", "HOLDS_FRACTION", "NOT_HOLDS_FRACTION", "QuadrupedStudy", "sensitivity_study", "study_verdict",
+           "matched_tuning"]
 
 HOLDS_FRACTION = 0.8
 NOT_HOLDS_FRACTION = 0.2  # written out: 1 - 0.8 is 0.19999999999999996 in floating point
@@ -64,10 +65,13 @@ class QuadrupedStudy:
         ``contacts_per_stance``, ``tracking_rms`` and ``fell``; ``fo_below_pd`` (bool or None).
     settings : dict
         The study's own settings (``t_end``, ``workers``, the varied values).
+    matched : dict, optional
+        :func:`matched_tuning`: PD and FO compared at equal free-air tracking accuracy.
     """
 
     rows: list
     settings: dict = field(default_factory=dict)
+    matched: dict = None
 
     @property
     def fo_below_pd_fraction(self):
@@ -90,7 +94,7 @@ class QuadrupedStudy:
     def as_dict(self):
         """JSON-ready dict: ``settings``, ``rows``, ``fo_below_pd_fraction``, ``verdict``."""
         return {"settings": self.settings, "rows": self.rows, "fo_below_pd_fraction": self.fo_below_pd_fraction,
-                "verdict": self.verdict,
+                "verdict": self.verdict, "matched_tracking": self.matched,
                 "criterion": f"FO mean stance peak below PD's in >= {HOLDS_FRACTION:g} of the settings: holds; "
                              f"in <= {NOT_HOLDS_FRACTION:g}: does not hold; otherwise inconclusive"}
 
@@ -131,7 +135,51 @@ def _one(task):
     return {k: m.get(k) for k in keys}
 
 
-def sensitivity_study(settings=DEFAULT_SETTINGS, t_end=3.0, workers=2):
+def matched_tuning(t_end=3.0, lo=0.25, hi=1.0, iterations=6):
+    """PD gains scaled until PD's free-air swing tracking equals the FO impedance's (issue 16 item 3).
+
+    With the paper's gains PD tracks the swing more tightly than the FO impedance (its damping at
+    the swing frequencies is larger); comparing contact peaks at equal tracking accuracy separates
+    the contact behaviour from the tuning.  The tracking RMS falls as the PD gains grow, so the
+    scale is found by bisection on ``log(scale)``.
+
+    Parameters
+    ----------
+    t_end : float
+        Simulated time per run (s), in [2, 60].
+    lo, hi : float
+        Bracket of the PD gain scale, 0 < lo < hi.
+    iterations : int
+        Bisection steps, >= 1.
+
+    Returns
+    -------
+    dict
+        ``pd_gain_scale``, per controller ``pd``/``fo`` the numbers of :func:`sensitivity_study`'s
+        rows, ``tracking_rms_gap`` (m, PD minus FO) and ``fo_below_pd``.
+    """
+    import math
+
+    t_end = check_range("t_end", t_end, 2.0, 60.0, lo_open=False, hi_open=False, why="s")
+    check_range("lo", lo, 0.0, hi)
+    iterations = check_int("iterations", iterations, lo=1)
+    fo = _one(("pd_gain_scale", 1.0, "fo", t_end))
+    target = fo["tracking_rms"]
+    a, b = math.log(lo), math.log(hi)
+    best = None
+    for _ in range(iterations):  # a handful of full simulations: nothing to vectorise
+        s = math.exp(0.5 * (a + b))
+        pd = _one(("pd_gain_scale", s, "pd", t_end))
+        if best is None or abs(pd["tracking_rms"] - target) < abs(best[1]["tracking_rms"] - target):
+            best = (s, pd)
+        a, b = (a, math.log(s)) if pd["tracking_rms"] < target else (math.log(s), b)  # too tight: lower gains
+    s, pd = best
+    ok = not pd["fell"] and not fo["fell"]
+    return {"pd_gain_scale": s, "pd": pd, "fo": fo, "tracking_rms_gap": pd["tracking_rms"] - target,
+            "fo_below_pd": bool(fo["mean_stance_peak"] < pd["mean_stance_peak"]) if ok else None}
+
+
+def sensitivity_study(settings=DEFAULT_SETTINGS, t_end=3.0, workers=2, matched=True):
     """Run both controllers over one-at-a-time variations of the unstated settings.
 
     Parameters
@@ -144,6 +192,8 @@ def sensitivity_study(settings=DEFAULT_SETTINGS, t_end=3.0, workers=2):
         Simulated time per run (s), in [2, 60]: the drop, 1 s settling and at least one cycle.
     workers : int
         Worker processes, >= 1 (1 = in this process).
+    matched : bool
+        Also compare at equal free-air tracking (:func:`matched_tuning`, in this process).
 
     Returns
     -------
@@ -177,4 +227,5 @@ def sensitivity_study(settings=DEFAULT_SETTINGS, t_end=3.0, workers=2):
     return QuadrupedStudy(rows, {"t_end": t_end, "workers": workers,
                                  "varied": [{"group": g, "parameter": p, "values": [float(v) for v in vals]}
                                             for g, p, vals in settings],
-                                 "one_at_a_time": "each setting changes one value of the default scenario"})
+                                 "one_at_a_time": "each setting changes one value of the default scenario"},
+                          matched_tuning(t_end) if matched else None)

@@ -66,6 +66,7 @@ def build(ctx):
     v_pd, f_pd, y_pd = _over_settings(study, lambda r: P.fig11_pd_peak_verdict(r["pd"]["mean_stance_peak"]) == "holds")
     v_fo, f_fo, y_fo = _over_settings(study, lambda r: P.fig11_fo_peak_verdict(r["fo"]["peak_force"]) == "holds")
     v_or, f_or = study.verdict, study.fo_below_pd_fraction
+    mt = study.matched
     y_or = [f"{r['parameter']} = {r['value']:g}" for r in study.rows if r["fo_below_pd"]]
     rule = (f"over the {len(study.rows)} settings of the sensitivity study: holds in >= {HOLDS_FRACTION:g} of them, "
             f"does not hold in <= {NOT_HOLDS_FRACTION:g}, otherwise inconclusive")
@@ -92,7 +93,11 @@ def build(ctx):
                    f"mean stance peak PD {fmt(m['pd']['mean_stance_peak'])} N, FO {fmt(m['fo']['mean_stance_peak'])} N "
                    f"at the default contact time constant {DEFAULT_SOLREF[0]:g} s; FO below PD in {fmt(f_or, 2)} of the "
                    "study's settings", v_or,
-                   f"Ordering of the mean stance peaks; {model_note}.", source="Fig. 11, Sec. 4.2",
+                   f"Ordering of the mean stance peaks with the paper's gains; {model_note}. At equal free-air "
+                   f"tracking (PD gains x {mt['pd_gain_scale']:.2f}, {1e3 * mt['pd']['tracking_rms']:.1f} mm both) "
+                   f"the mean stance peaks are PD {fmt(mt['pd']['mean_stance_peak'])} N and FO "
+                   f"{fmt(mt['fo']['mean_stance_peak'])} N (FO below PD: {mt['fo_below_pd']}).",
+                   source="Fig. 11, Sec. 4.2",
                    tolerance=rule, condition=cond(v_or, y_or)),
         make_claim("Neither controller damps the landing oscillation", "neither", f"landing settles in "
                    f"{fmt(m['pd']['landing_settle_time_s'], 2)} s (PD), {fmt(m['fo']['landing_settle_time_s'], 2)} s "
@@ -119,7 +124,10 @@ Grunwald-Letnikov operator on the foot velocity. Form and reasons: `foanalysis.q
 ![Fig. 11 analogue: vertical contact force of the four feet against time under PD (top) and FO impedance (bottom), scheduled stance of the pair FL/RR shaded; the landing spike at touch-down ({fmt(m['pd']['touchdown_s'], 2)} s, PD peak {fmt(m['pd']['landing_peak_N'])} N; FO {fmt(m['fo']['touchdown_s'], 2)} s, {fmt(m['fo']['landing_peak_N'])} N) and the walking peaks from {fmt(m['pd']['walking_from_s'], 2)} s on (largest: PD {fmt(pd_w)} N, FO {fmt(fo_w)} N, black dashed) against the paper's values (magenta dash-dot: about {P.FIG11_PD.value:g} N under PD, below {P.FIG11_FO_LIMIT_N:g} N under FO)]({fig})
 
 Sensitivity study (one setting changed at a time around the default; FO below PD in {fmt(f_or, 2)} of the settings,
-verdict "{v_or}"):
+verdict "{v_or}"). With the paper's gains PD tracks the free-air swing more tightly ({1e3 * m['pd']['tracking_rms']:.1f}
+mm against {1e3 * m['fo']['tracking_rms']:.1f} mm); with the PD gains scaled by {mt['pd_gain_scale']:.2f} both track
+to {1e3 * mt['fo']['tracking_rms']:.1f} mm, and the mean stance peaks are PD {fmt(mt['pd']['mean_stance_peak'])} N,
+FO {fmt(mt['fo']['mean_stance_peak'])} N.
 
 {chr(10).join(srows)}
 
