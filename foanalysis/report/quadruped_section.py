@@ -34,7 +34,8 @@ def build(ctx):
     m = {c: r.as_dict()["metrics"] for c, r in runs.items()}
     ctx.progress("  sensitivity study")
     # serial here: the report already builds its sections in parallel worker processes
-    study = sensitivity_study(t_end=2.5 if ctx.quick else 3.0, workers=1)
+    # the same study in --quick: its verdict is near a threshold and must not depend on the mode
+    study = sensitivity_study(t_end=3.0, workers=1)
     sfig = ctx.figure(study.plot(), "quadruped_sensitivity")
 
     keys = [("weight_balance", "weight balance (cycle-averaged summed vertical force / weight)"),
