@@ -251,15 +251,13 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
             # closes a loop of gain ~kd / (l^2 h) that diverges within a few samples
             p_ref = p_ref + offset
             i_last = i
-        if cart:
-            pass
-        elif controller == "pd":
+        if not cart and controller == "pd":
             q_ref, qd_ref = Q_ref[k], QD_ref[k]
-        elif not direct:
+        elif not cart and not direct:
             q_ref = leg_ik(p_ref, clip=True)
             qd_ref = (leg_ik(p_ref + 1e-4 * v_ref, clip=True) - q_ref) / 1e-4
         if cart:
-            pass
+            pass  # the foot actuators and motors are set above
         elif not direct:
             if servos:
                 data.ctrl[idx.servo] = q_ref
