@@ -15,8 +15,7 @@ import pytest
 
 import foanalysis
 
-# quadruped documented in issue16 branch (foanalysis.quadruped and the modules that branch rewrites)
-EXCLUDED_MODULES = ("foanalysis.quadruped", "foanalysis.plotting.quadruped", "foanalysis.cli.quadruped")
+EXCLUDED_MODULES = ()  # every public module is held to the rule
 
 _SECTION = re.compile(r"^(\w[\w ]*)\n-{3,}\s*$", re.M)
 
@@ -125,7 +124,7 @@ def test_the_walk_finds_the_public_api():
                  "foanalysis.frequency.compare_bode", "foanalysis.simulation.fuzzy.FuzzyScheduler.__call__"):
         assert name in PUBLIC
     assert len(PUBLIC) > 300
-    assert not any(n.startswith("foanalysis.quadruped.") for n in PUBLIC)  # issue16 branch
+    assert any(n.startswith("foanalysis.quadruped.") for n in PUBLIC)
 
 
 @pytest.mark.parametrize("qualname", sorted(PUBLIC))

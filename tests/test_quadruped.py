@@ -47,20 +47,27 @@ def test_masses_match_sec_4_2():
     for leg in LEGS:
         assert body(f"{leg}_upper") == pytest.approx(0.5, abs=1e-12)
         assert body(f"{leg}_lower") == pytest.approx(0.5, abs=1e-12)
-    assert m.body_subtreemass[1] == pytest.approx(6.0, abs=1e-12)
+    assert m.body_subtreemass[m.body("trunk").id] == pytest.approx(6.0, abs=1e-12)
     assert DIMS.total_mass == 6.0
-    assert m.nu == 16 and m.opt.timestep == 0.001
+    assert m.nu == 24 and m.opt.timestep == 0.001  # 8 motors, 8 joint servos, 8 Cartesian foot actuators
 
 
 def test_fo_model_has_no_servo_gain():
+    servos = [f"{leg}_{j}_pd" for leg in LEGS for j in ("hip", "knee")]
+    motors = [f"{leg}_{j}_tau" for leg in LEGS for j in ("hip", "knee")]
     m = load_model(servos=False)
-    assert np.all(m.actuator_gainprm[8:16, 0] == 0) and np.all(m.actuator_biasprm[8:16, 1:3] == 0)
+    for name in servos:  # by name, through MuJoCo's own lookup
+        a = m.actuator(name)
+        assert a.gainprm[0] == 0 and np.all(a.biasprm[1:3] == 0)
     m = load_model(servos=True)
-    assert np.all(m.actuator_gainprm[8:16, 0] == 1e3) and np.all(m.actuator_biasprm[8:16, 2] == -1e2)
+    for name in servos:
+        assert m.actuator(name).gainprm[0] == 1e3 and m.actuator(name).biasprm[2] == -1e2
+    for name in motors:  # the torque motors are untouched
+        assert m.actuator(name).gainprm[0] == 1.0
 
 
 @settings(max_examples=40, deadline=None)
-@given(st.floats(-0.12, 0.12), st.floats(-0.37, -0.12))
+@given(st.floats(-0.1, 0.1), st.floats(-0.37, -0.12))  # inside the 0.384 m reach
 def test_ik_fk_roundtrip(x, z):
     p = np.array([x, z])
     assert np.allclose(leg_fk(leg_ik(p)), p, atol=1e-12)
@@ -88,7 +95,7 @@ def test_fk_and_jacobian_against_mujoco():
 
 
 def test_ik_out_of_reach_raises():
-    with pytest.raises(ParameterError, match=r"foot target out of reach: \|p\| must be in \[0, 0.4\] m, got 0.5"):
+    with pytest.raises(ParameterError, match=r"foot target out of reach: \|p\| must be in \[0.034, 0.384\] m, got 0.5"):
         leg_ik(np.array([0.3, -0.4]))
 
 
@@ -110,8 +117,8 @@ def _settled_state(t_end):
     q = leg_ik(np.array([0.03, -0.3]))
     d.qpos[idx.qpos] = q
     d.ctrl[idx.servo] = q
-    d.qpos[1] = 0.30 + 0.02 + 0.05 - m.body_pos[idx.trunk_body][2]
-    d.qpos[2] = 0.05  # pitched: front feet land first, unequal loads
+    d.qpos[m.joint("rootz").qposadr[0]] = 0.30 + 0.02 + 0.05 - m.body("trunk").pos[2]
+    d.qpos[m.joint("rooty").qposadr[0]] = 0.05  # pitched: front feet land first, unequal loads
     for _ in range(int(t_end / m.opt.timestep)):
         mujoco.mj_step(m, d)
     return m, d, idx
@@ -228,8 +235,9 @@ def test_sampled_pd_with_paper_gains_diverges_and_is_flagged():
     assert r.metrics["fall_reason"]
 
 
-def test_direct_fo_with_paper_mass_falls_but_light_mass_stands():
-    fell = run_quadruped("fo", t_end=1.0, drop_height=0.1, fo_form="direct")
+def test_direct_fo_with_heavy_mass_falls_but_light_mass_stands():
+    # the sampled direct form needs a foot heavier than a threshold that grows with m_d
+    fell = run_quadruped("fo", t_end=1.0, drop_height=0.1, fo_form="direct", fo_params={"m_d": 2.0})
     assert fell.metrics["fell"] and fell.metrics["fall_time_s"] < 1.0
     ok = run_quadruped("fo", t_end=1.0, drop_height=0.0, fo_form="direct", fo_params={"m_d": 0.01})
     assert not ok.metrics["fell"]
@@ -295,8 +303,8 @@ def test_walking_metrics_steps_and_touchdown_speed_on_synthetic_signals():
     ({"solref": (0.001, 1.0)}, r"solref timeconst must be in \[0.002, inf\)"),
     ({"fo_params": {"alpha": 2.5}}, r"alpha must be in \(1, 2\] for the FO impedance, got 2.5"),
     ({"fo_params": {"beta": 0.7}}, r"fo_params keys must be in"),
-    ({"fo_form": "hybrid"}, r"fo_form must be one of 'admittance', 'direct', got 'hybrid'"),
-    ({"pd_mode": "x"}, r"pd_mode must be one of 'servo', 'sampled', got 'x'"),
+    ({"fo_form": "hybrid"}, r"fo_form must be one of 'cartesian', 'admittance', 'direct', got 'hybrid'"),
+    ({"pd_mode": "x"}, r"pd_mode must be one of 'cartesian', 'servo', 'sampled', got 'x'"),
     ({"t_end": float("nan")}, r"t_end must be finite"),
     ({"force_filter_tau": -1.0}, r"force_filter_tau must be in \[0, 0.1\] s, got -1"),
 ])
@@ -310,7 +318,7 @@ def test_bad_input_raises(kwargs, match):
     ({"duty": 1.0}, r"duty must be in \(0, 1\), got 1"),
     ({"period": 0.0}, r"period must be in \(0, inf\), got 0"),
     ({"swing_height": 0.5}, r"swing_height must be in \[0, 0.1\], got 0.5"),
-    ({"step_length": 0.2, "stand_height": 0.379}, r"hypot\(step/2, height\) must be in \(0, 0.39\) m, got 0.39"),
+    ({"step_length": 0.2, "stand_height": 0.37}, r"hypot\(step/2, height\) must be in \(0, 0.374\) m, got 0.3"),
 ])
 def test_bad_gait_raises(kwargs, match):
     with pytest.raises(ParameterError, match=match):
@@ -325,7 +333,7 @@ def _cli(*args):
 def test_cli_json_is_one_document_per_run():
     p = _cli("--t-end", "2", "--json", "--no-sensitivity")
     assert p.returncode == 0, p.stderr
-    doc = json.loads(p.stdout)
+    doc = json.loads(p.stdout)["runs"]
     assert [d["controller"] for d in doc] == ["pd", "fo"]
     for d in doc:
         assert set(d["forces"]) == set(LEGS) and len(d["t"]) == len(d["forces"]["RR"]) == 500
@@ -363,6 +371,7 @@ def test_plot_draws_the_result_traces():
             assert np.allclose(lines[leg].get_ydata(), f[:, j]) and np.allclose(lines[leg].get_xdata(), t)
         assert ax.get_ylabel() == "foot contact force [N]"
     assert fig.axes[-1].get_xlabel() == "time [s]"
+    assert all(not ax.patches for ax in fig.axes)  # 0.4 s: no walk yet, so no stance shading
     # the paper's values drawn as reference lines when given
     fig = plot_quadruped_forces(rs, paper={"pd": (70.0, "paper: about 70 N"), "fo": (50.0, "paper: below 50 N")})
     for ax, (val, lab) in zip(fig.axes, ((70.0, "paper: about 70 N"), (50.0, "paper: below 50 N"))):
@@ -371,24 +380,43 @@ def test_plot_draws_the_result_traces():
 
 
 def test_offscreen_frames_or_clean_skip():
+    # Skip only when the machine has no off-screen GL (probed on its own); a crash of the renderer
+    # on a machine that has GL fails the test.
+    env = dict(__import__("os").environ, MUJOCO_GL="egl")
+    probe = subprocess.run([sys.executable, "-c", "from foanalysis.quadruped.render import gl_available\n"
+                            "ok, why = gl_available(); print(ok, why)"], capture_output=True, text=True, env=env)
+    assert probe.returncode == 0, probe.stderr
+    if not probe.stdout.startswith("True"):
+        pytest.skip(f"no off-screen GL here: {probe.stdout.strip()[-200:]}")
     code = (
+        "import warnings\n"
         "from foanalysis.quadruped.run import run_quadruped\n"
+        "from foanalysis.quadruped.render import render_result_frames\n"
         "from foanalysis.plotting.quadruped import render_quadruped_frames\n"
         "r = run_quadruped('pd', t_end=0.2, drop_height=0.0)\n"
-        "try:\n"
-        "    fr = render_quadruped_frames(r, times=(0.0, 0.2), width=64, height=48)\n"
-        "except RuntimeError as e:\n"
-        "    print('SKIP', e); raise SystemExit(0)\n"
+        "fr = render_result_frames(r, times=(0.0, 0.2), width=64, height=48)\n"
+        "with warnings.catch_warnings(record=True) as w:\n"
+        "    warnings.simplefilter('always')\n"
+        "    old = render_quadruped_frames(r, times=(0.2,), width=64, height=48)\n"
+        "assert any(issubclass(x.category, DeprecationWarning) for x in w)\n"
+        "assert (old[0][1] == fr[-1][1]).all()\n"
         "print(len(fr), fr[0][1].shape, float(fr[0][1].std()), fr[-1][0])\n"
     )
-    env = dict(__import__("os").environ, MUJOCO_GL="egl")
     p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
-    if p.stdout.startswith("SKIP") or p.returncode != 0:
-        pytest.skip(f"no off-screen GL here: {(p.stdout + p.stderr).strip()[-200:]}")
+    assert p.returncode == 0, p.stderr[-2000:]
     parts = p.stdout.strip().split()
     assert parts[0] == "2" and "(48, 64, 3)" in p.stdout
     assert float(parts[-2]) > 1.0  # not a blank image
     assert float(parts[-1]) == pytest.approx(0.2)
+
+
+def test_plotting_layer_does_not_load_the_model():
+    import inspect
+
+    import foanalysis.plotting.quadruped as pq
+
+    src = inspect.getsource(pq)
+    assert "load_model" not in src and "quadruped.model" not in src
 
 
 def _zoh_mass_loop_radius(M, h=0.004, m_d=1.0, b_d=50.0, k_d=1000.0):
@@ -437,7 +465,7 @@ def test_direct_impedance_needs_a_heavy_foot_at_4ms():
     jac = np.zeros((3, m.nv))
     mujoco.mj_jacSite(m, d, jac, None, idx.foot_site[0])
     lam = np.linalg.eigvalsh(np.linalg.inv(jac[[0, 2]] @ np.linalg.solve(Mfull, jac[[0, 2]].T)))
-    assert lam[0] < 0.567 < 1.0  # the lightest foot direction is below the alpha = 2 threshold
+    assert 0.139 < lam[0] < 0.567 < lam[1]  # lightest foot direction: between the alpha = 1.7 and 2 thresholds
 
 
 def test_walking_steps_follow_gait_cycles_and_bounces_are_counted():
@@ -456,3 +484,233 @@ def test_walking_steps_follow_gait_cycles_and_bounces_are_counted():
     assert wm["walking_step_peaks_N"]["FL"] == [50.0, 80.0]
     assert wm["walking_step_peak_mean_N"] == pytest.approx(np.mean([50, 60, 70, 80, 80, 90, 100, 110]))
     assert wm["walking_contact_episodes_per_step"] == pytest.approx(10 / 8)
+
+
+# ---------------------------------------------------------------- issue 16: sane walk, force law, study
+@pytest.fixture(scope="module")
+def walk_runs():
+    return {c: run_quadruped(c, t_end=2.5) for c in ("pd", "fo")}
+
+
+@pytest.mark.parametrize("controller", ["pd", "fo"])
+def test_walk_force_balance_progress_no_trunk_contact(walk_runs, controller):
+    m = walk_runs[controller].metrics
+    assert abs(m["weight_balance"] - 1.0) < 0.05  # cycle-averaged summed vertical force = weight
+    assert m["stances"] >= 6 and m["contacts_per_stance_max"] == 1  # no bounce: one contact per stance
+    assert m["trunk_contact"] is False and not m["fell"]
+    assert m["walk_distance_m"] > 0.5 * TrotGait().speed * (2.5 - 1.5)  # forward progress
+    assert m["pitch_max_abs_rad"] < 0.15 and abs(m["trunk_height_mean_m"] - 0.32) < 0.01  # height, pitch held
+
+
+def test_weight_balance_is_recomputed_from_the_traces(walk_runs):
+    r = walk_runs["pd"]
+    t_from, T = r.metrics["walking_from_s"], r.settings["gait"]["period"]
+    n = int((r.t[-1] - t_from) / T + 1e-9)
+    sel = (r.t >= t_from) & (r.t < t_from + n * T)
+    assert r.metrics["weight_balance"] == pytest.approx(r.forces[sel, :, 2].sum(axis=1).mean() / (6.0 * G), rel=1e-3)
+
+
+def test_free_air_tracking_is_millimetric_for_both(walk_runs):
+    rms = {c: r.metrics["tracking_rms"] for c, r in walk_runs.items()}
+    assert rms["pd"] < 5e-3 and rms["fo"] < 5e-3
+    assert abs(rms["fo"] - rms["pd"]) < 2e-3  # comparable: same stiffness and feed-forward, different dynamics
+
+
+def test_old_forms_still_run():
+    # the former defaults stay selectable: joint servo PD and the FO admittance around it
+    for c, kw in (("pd", {"pd_mode": "servo"}), ("fo", {"fo_form": "admittance"})):
+        r = run_quadruped(c, t_end=1.2, drop_height=0.0, **kw)
+        assert not r.metrics["fell"] and r.metrics["peak_N"] > 0
+
+
+def test_gait_checks_count_bounces_on_synthetic_signals():
+    from foanalysis.quadruped.metrics import gait_checks
+
+    dt, T = 1e-3, 0.5
+    t = np.arange(0.0, 2 * T + dt / 2, dt)  # two whole cycles
+    stance = np.zeros((t.size, 4), bool)
+    stance[:, 0] = (np.mod(t, T) >= 0.1) & (np.mod(t, T) < 0.4)
+    fz = np.where(stance, 40.0, 0.0)
+    gap = (t > 0.2) & (t < 0.203)
+    fz[gap, 0] = 0.0  # one bounce in the first stance: two episodes
+    out = gait_checks(t, fz, 0.0, T, 24.0, stance)
+    assert out["stances"] == 2 and out["contacts_per_stance_max"] == 2
+    assert out["contacts_per_stance"] == pytest.approx(1.5)
+    loaded = np.count_nonzero(fz[:1000, 0])  # ~300 loaded samples per cycle, of 1000 in the two cycles
+    assert 590 < loaded < 600
+    assert out["weight_balance"] == pytest.approx(40.0 * loaded / 1000 / 24.0, rel=1e-12)
+
+
+def _gl_binomial_sum(alpha, n, k):
+    # closed-form GL sums: sum_i w_i^(alpha) x_{n-i} is the z^n coefficient of (1 - z)^alpha X(z):
+    # x = 1 (k = 0): X = 1/(1 - z), (-1)^n binom(alpha - 1, n); x_j = j (k = 1): X = z/(1 - z)^2,
+    # (-1)^(n-1) binom(alpha - 2, n - 1)
+    m = n - k
+    return 0.0 if m < 0 else float((-1) ** m * mp.binomial(alpha - 1 - k, m))
+
+
+@pytest.mark.parametrize("alpha", [1.3, 1.7])
+def test_fo_force_law_on_a_fixed_leg_against_closed_form(alpha):
+    # The leg is held still; its foot reference is offset by a constant e0 (and, on the second axis,
+    # a ramp): the commanded torques must equal J^T F with F = -(m_d D^alpha e + k_d e), D^alpha by
+    # the GL sums in closed form and J from the two-link kinematics (neither from the package).
+    from foanalysis.quadruped.controllers import direct_fo_torques
+
+    m_d, b_d, k_d, h, n = 1.0, 50.0, 1000.0, 0.004, 12
+    m = load_model(servos=False)
+    d = mujoco.MjData(m)
+    idx = leg_index(m)
+    q = np.array([[0.3, -0.9]] * 4)
+    d.qpos[idx.qpos] = q
+    mujoco.mj_forward(m, d)
+    l1, l2 = 0.209, 0.175  # Mini Cheetah's hip and knee links (quadruped.xml)
+    q1, q12 = q[0, 0], q[0, 0] + q[0, 1]
+    p = np.array([-l1 * np.sin(q1) - l2 * np.sin(q12), -l1 * np.cos(q1) - l2 * np.cos(q12)])
+    J = np.array([[-l1 * np.cos(q1) - l2 * np.cos(q12), -l2 * np.cos(q12)],
+                  [l1 * np.sin(q1) + l2 * np.sin(q12), l2 * np.sin(q12)]])
+    imp = FOImpedance(m_d, b_d, k_d, alpha, h=h, n_steps=n)
+    jac = np.zeros((3, m.nv))
+    e0, c = 0.01, 0.002
+    for k in range(n):
+        e = np.array([e0, c * k])  # x: constant, z: ramp
+        tau = direct_fo_torques(m, d, idx, imp, np.tile(p - e, (4, 1)), np.zeros((4, 2)), jac)
+        D = np.array([e0 * _gl_binomial_sum(alpha, k, 0), c * _gl_binomial_sum(alpha, k, 1)]) / h**alpha
+        F = -(m_d * D + k_d * e)
+        assert np.allclose(tau, np.tile(J.T @ F, (4, 1)), rtol=1e-9, atol=1e-9)
+
+
+@pytest.mark.parametrize("scheme", ["lubich2", "lubich3"])
+def test_higher_order_fo_schemes_converge_on_a_ramp(scheme):
+    # D^alpha t = t^(1 - alpha) / Gamma(2 - alpha) (Riemann-Liouville): error falls with h faster than GL's
+    alpha, errs = 1.7, []
+    for h in (0.01, 0.005):
+        n = int(round(0.5 / h)) + 1
+        imp = FOImpedance(alpha=alpha, h=h, n_steps=n, n_channels=1, scheme=scheme)
+        vals = [imp.frac_derivative([i * h])[0] for i in range(n)]
+        errs.append(abs(vals[-1] - 0.5 ** (1 - alpha) / math.gamma(2 - alpha)))
+    assert errs[1] < errs[0] / 3.0  # order >= 2 (GL's first order would give / 2)
+
+
+def test_study_verdict_thresholds_and_a_tiny_parallel_study():
+    from foanalysis.quadruped.study import sensitivity_study, study_verdict
+
+    assert [study_verdict(f) for f in (1.0, 0.8, 0.5, 0.2, 0.0, None)] == [
+        "holds", "holds", "inconclusive", "does not hold", "does not hold", "inconclusive"]
+    s = sensitivity_study((("FO b_d", "b_d", (25.0, 100.0)),), t_end=2.0, workers=2, matched=False)
+    serial = sensitivity_study((("FO b_d", "b_d", (25.0, 100.0)),), t_end=2.0, workers=1, matched=False)
+    assert s.rows == serial.rows  # the workers change nothing
+    below = [r["fo"]["mean_stance_peak"] < r["pd"]["mean_stance_peak"] for r in s.rows]
+    assert s.fo_below_pd_fraction == pytest.approx(sum(below) / 2) and s.verdict == study_verdict(sum(below) / 2)
+    assert s.rows[0]["pd"] == s.rows[1]["pd"]  # b_d is an FO parameter: PD's run is the same
+    with pytest.raises(ParameterError, match="study parameter must be one of"):
+        sensitivity_study((("x", "kp", (1.0,)),))
+    fig = s.plot()  # the figure draws the study's numbers
+    lines = {ln.get_label(): ln for ln in fig.axes[0].get_lines()}
+    assert np.allclose(lines["FO mean stance peak"].get_ydata(), [r["fo"]["mean_stance_peak"] for r in s.rows])
+    assert np.allclose(lines["PD largest peak"].get_ydata(), [r["pd"]["peak_force"] for r in s.rows])
+    assert s.verdict in fig.texts[0].get_text() or s.verdict in fig._suptitle.get_text()
+
+
+def test_cli_json_has_per_controller_summary_and_deprecated_list():
+    p = _cli("--t-end", "2", "--json", "--no-sensitivity", "--controller", "pd")
+    assert p.returncode == 0, p.stderr
+    doc = json.loads(p.stdout)
+    for k in ("weight_balance", "contacts_per_stance", "peak_force", "mean_stance_peak", "tracking_rms"):
+        assert k in doc["pd"]
+    assert doc["runs"][0]["metrics"]["mean_stance_peak"] == doc["pd"]["mean_stance_peak"]
+    old = _cli("--t-end", "1", "--json-list", "--no-sensitivity", "--controller", "pd")
+    assert old.returncode == 0 and "--json-list is deprecated" in old.stderr
+    assert [d["controller"] for d in json.loads(old.stdout)] == ["pd"]
+
+
+def test_fig11_shades_the_scheduled_stances(walk_runs):
+    from foanalysis.plotting.quadruped import plot_quadruped_forces
+
+    r = walk_runs["pd"]
+    fig = plot_quadruped_forces(r)
+    spans = fig.axes[0].patches
+    g = TrotGait()
+    # FL's stance windows after t_walk, from the gait's own phase (duty 0.6 of each 0.5 s cycle)
+    starts = [t for t in np.arange(g.t_walk, r.t[-1], 1e-3) if g.in_stance(t)[0] and not g.in_stance(t - 1e-3)[0]]
+    assert len(spans) == len(starts) + 1  # the first span starts at t_walk, mid-stance
+    x0 = sorted(p.get_x() for p in spans)
+    assert x0[0] == pytest.approx(g.t_walk, abs=2e-3)
+    assert np.allclose(x0[1:], starts, atol=2e-3)
+
+
+@pytest.mark.parametrize("alpha", [1.5, 1.7])
+def test_cartesian_fo_force_on_a_fixed_leg_against_closed_form(alpha):
+    # The default FO form on a leg held still while its reference moves at -c: edot = c for every
+    # sample, so m_d D^(alpha-1) edot is c m_d h^(1-alpha) sum_{i<=n} w_i^(alpha-1), whose partial
+    # sums are (-1)^n binom(alpha - 2, n).  MuJoCo's own actuator force (newest term as the actuator
+    # damping, memory in ctrl) must equal -(k_d e + b_d c + that) after every control sample.
+    from foanalysis.quadruped.cartesian import CartesianLegControl
+    from foanalysis.quadruped.controllers import FOVelocityImpedance
+
+    m_d, b_d, k_d, h, n, c = 1.0, 50.0, 1000.0, 0.004, 10, 0.05
+    m = load_model(servos=False)
+    d = mujoco.MjData(m)
+    idx = leg_index(m)
+    d.qpos[idx.qpos] = leg_ik(np.array([0.02, -0.3]))
+    mujoco.mj_forward(m, d)
+    imp = FOVelocityImpedance(m_d, b_d, k_d, alpha, h=h, n_steps=n + 1)  # the memory after sample n needs w_(n+1)
+    A0 = m_d * h ** (1 - alpha)  # w_0 = 1
+    ctl = CartesianLegControl(m, idx, k_d, b_d + A0, imp.rate_kernel, 0.32, 58.86)
+    p = d.actuator_length[idx.foot_imp].copy()  # the held feet, hip frame
+    for k in range(n):
+        p_ref = p + np.array([0.01, -0.005]) + c * k * h * np.array([1.0, 0.0])  # e_x = -0.01 - c k h
+        v_ref = np.tile([c * 1.0, 0.0], (4, 1))  # reference moves at +c in x: edot_x = -c
+        ctrl, _, f_d = ctl.update(d, p_ref, v_ref, np.zeros((4, 2)), np.zeros(4), np.zeros(4, bool))
+        assert np.all(f_d == 0)
+        d.ctrl[idx.foot_imp] = ctrl
+        mujoco.mj_forward(m, d)
+        F = d.actuator_force[idx.foot_imp]
+        e = p - p_ref
+        partial = float((-1) ** (k + 1) * mp.binomial(alpha - 2, k + 1))  # sum_{i <= k+1} w_i^(alpha-1)
+        want_x = -(k_d * e[:, 0] + b_d * (-c) + m_d * h ** (1 - alpha) * (-c) * partial)
+        want_z = -(k_d * e[:, 1])
+        assert np.allclose(F[:, 0], want_x, rtol=1e-10, atol=1e-9)
+        assert np.allclose(F[:, 1], want_z, rtol=1e-10, atol=1e-9)
+
+
+@pytest.mark.parametrize("pitch, roll", [(0.1, 0.0), (0.0, 0.05), (-0.07, 0.0)])
+def test_trunk_state_of_the_3d_model_from_its_quaternion(pitch, roll):
+    from foanalysis.quadruped.model import trunk_state
+
+    m = load_model(kind="3d")
+    d = mujoco.MjData(m)
+    idx = leg_index(m)
+    a = m.joint("root").qposadr[0]
+    # a rotation by pitch about y, or by roll about x: q = (cos(t/2), sin(t/2) * axis)
+    q = (np.array([math.cos(pitch / 2), 0, math.sin(pitch / 2), 0]) if pitch
+         else np.array([math.cos(roll / 2), math.sin(roll / 2), 0, 0]))
+    d.qpos[a:a + 3] = (0.1, 0.0, 0.33)
+    d.qpos[a + 3:a + 7] = q
+    s = trunk_state(m, d, idx)
+    assert s[0] == pytest.approx(0.1) and s[1] == pytest.approx(0.33)
+    assert s[2] == pytest.approx(pitch, abs=1e-12) and s[3] == pytest.approx(roll, abs=1e-12)
+    mujoco.mj_forward(m, d)  # and MuJoCo's own rotation matrix agrees: R[0, 2] = sin(pitch), R[2, 1] = sin(roll)
+    R = d.xmat[idx.trunk_body].reshape(3, 3)
+    assert R[0, 2] == pytest.approx(math.sin(pitch), abs=1e-12) and R[2, 1] == pytest.approx(math.sin(roll), abs=1e-12)
+
+
+def test_3d_model_walks_with_a_warning():
+    from foanalysis.errors import StabilityWarning
+
+    with pytest.warns(StabilityWarning, match="without ab/ad joints"):
+        r = run_quadruped("pd", t_end=2.5, model="3d")
+    m = r.metrics
+    assert r.settings["model_kind"] == "3d" and not m["fell"]
+    assert abs(m["weight_balance"] - 1.0) < 0.05 and m["walk_distance_m"] > 0.2
+    assert 0.0 < m["roll_max_abs_rad"] < 0.2  # roll is free, and held small
+    with pytest.raises(ParameterError, match="model kind must be one of 'planar', '3d', got 'x'"):
+        load_model(kind="x")
+
+
+def test_matched_tuning_equalises_free_air_tracking():
+    from foanalysis.quadruped.study import matched_tuning
+
+    m = matched_tuning(t_end=2.0, iterations=5)
+    assert 0.25 < m["pd_gain_scale"] < 1.0  # with the paper's gains PD tracks tighter than FO
+    assert abs(m["tracking_rms_gap"]) < 0.1 * m["fo"]["tracking_rms"]
+    assert m["fo_below_pd"] == (m["fo"]["mean_stance_peak"] < m["pd"]["mean_stance_peak"])

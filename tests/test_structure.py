@@ -18,7 +18,8 @@ LAYERS = {"errors": 0, "jsonable": 0, "limits": 0, "deprecation": 0, "params": 1
 NUMERIC = 2
 # (importing module, imported module) pairs that break a rule today, each with its fix.
 KNOWN_EXCEPTIONS = {
-    ("foanalysis.plotting.quadruped", "foanalysis.quadruped.model"),  # fixed in issue16 branch
+    # the deprecated alias render_quadruped_frames: the old API rendered inside plotting/
+    ("foanalysis.plotting.quadruped", "foanalysis.quadruped.render"),
 }
 
 

@@ -1,6 +1,12 @@
-"""Fig. 11 analogue: vertical foot contact force of the four legs against time, PD vs FO impedance."""
-__all__ = ["plot_quadruped_forces", "render_quadruped_frames", "LEG_COLOURS"]
+"""Quadruped figures: the Fig. 11 analogue (vertical foot forces against time, PD vs FO impedance,
+stance phases shaded), the sensitivity study, and pre-rendered frames.  Drawing only: every figure
+is made from a result object (or frames) its caller passes."""
+__all__ = ["plot_quadruped_forces", "plot_quadruped_frames", "plot_quadruped_study", "render_quadruped_frames",
+           "LEG_COLOURS", "STANCE_SHADE"]
 
+import numpy as np
+
+STANCE_SHADE = {"color": "C0", "alpha": 0.08}  # scheduled stance of the pair (FL, RR)
 LEG_COLOURS = {"FL": "C0", "FR": "C1", "RL": "C2", "RR": "C3"}
 
 
@@ -33,9 +39,10 @@ def plot_quadruped_forces(results, ax=None, output_dt=0.004, paper=None):
     else:
         axes = list(ax) if isinstance(ax, (list, tuple)) or hasattr(ax, "__len__") else [ax]
         fig = axes[0].figure
-    names = {"pd": "joint PD (kp = 1e3, kd = 1e2)", "fo": "FO impedance (alpha = 1.7)"}
     for a, r in zip(axes, results):
         t, f = r.decimated(output_dt)
+        if r.stance is not None and len(r.t):
+            _shade_stance(a, r.t, r.stance[:, 0] & (r.t >= r.settings["gait"]["t_walk"]))
         for j, leg in enumerate(LEG_COLOURS):
             a.plot(t, f[:, j], color=LEG_COLOURS[leg], lw=0.8, label=leg)
         m = r.metrics
@@ -47,7 +54,7 @@ def plot_quadruped_forces(results, ax=None, output_dt=0.004, paper=None):
         if paper and r.controller in paper:
             val, lab = paper[r.controller]
             a.axhline(val, color="magenta", ls="-.", lw=1.5, label=lab)
-        title = names.get(r.controller, r.controller)
+        title = _title(r)
         if m.get("fell"):
             title += f" - fell at {m['fall_time_s']:.2f} s"
         a.set_title(title)
@@ -57,51 +64,125 @@ def plot_quadruped_forces(results, ax=None, output_dt=0.004, paper=None):
     return fig
 
 
-def render_quadruped_frames(result, times=(0.0, 0.15, 1.0, 2.0, 3.0), width=480, height=320):
-    """Off-screen MuJoCo renders of a run at the given times (nearest control sample).
+def _title(r):
+    s = r.settings
+    if r.controller == "pd" and s.get("pd"):
+        p = s["pd"]
+        where = "at the foot" if p["mode"] == "cartesian" else f"at the joints, {p['mode']}"
+        return f"PD {where}: kp = {p['kp']:g} {p['units'][0]}, kd = {p['kd']:g} {p['units'][1]}"
+    if r.controller == "fo" and s.get("fo"):
+        f = s["fo"]
+        return (f"FO impedance ({f['form']}: m_d = {f['m_d']:g}, b_d = {f['b_d']:g}, k_d = {f['k_d']:g}, "
+                f"alpha = {f['alpha']:g})")
+    return r.controller
 
-    Uses MuJoCo's own renderer (``MUJOCO_GL`` defaults to ``egl`` here; it must be set before
-    MuJoCo is first imported in the process).  Only poses recorded in ``result.qpos`` are shown:
-    nothing is simulated.
+
+def _shade_stance(ax, t, on):
+    # one span per scheduled stance of the pair (FL, RR); the other pair stands in the gaps
+    d = np.diff(np.concatenate(([0], on.astype(int), [0])))
+    for a, b in zip(np.nonzero(d == 1)[0], np.nonzero(d == -1)[0]):
+        ax.axvspan(t[a], t[b - 1], lw=0, **STANCE_SHADE)
+
+
+def plot_quadruped_study(study, fig=None, paper=(70.0, 50.0)):
+    """Sensitivity study: mean stance peak and largest walking peak of PD and FO per setting.
+
+    Parameters
+    ----------
+    study : QuadrupedStudy
+        From :func:`foanalysis.quadruped.study.sensitivity_study`.
+    fig : matplotlib Figure, optional
+        Drawn into (one panel per varied group); a new Figure when omitted.
+    paper : (float, float)
+        The paper's PD value and FO bound (N), drawn as dash-dot reference lines.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from matplotlib.figure import Figure
+
+    groups = study.groups()  # one panel per varied setting
+    ncol = min(3, len(groups))
+    nrow = -(-len(groups) // ncol)
+    if fig is None:
+        fig = Figure(figsize=(3.6 * ncol, 3.0 * nrow + 0.6), layout="constrained")
+    axes = fig.subplots(nrow, ncol, sharey=True, squeeze=False).ravel()
+    for a in axes[len(groups):]:
+        a.set_visible(False)
+    for a, (g, rows) in zip(axes, groups.items()):
+        x = np.arange(len(rows))
+        for c, colour, dx in (("pd", "C3", -0.08), ("fo", "C0", 0.08)):
+            mean = [np.nan if r[c]["mean_stance_peak"] is None else r[c]["mean_stance_peak"] for r in rows]
+            peak = [np.nan if r[c]["peak_force"] is None else r[c]["peak_force"] for r in rows]
+            a.plot(x + dx, mean, "o-", color=colour, label=f"{c.upper()} mean stance peak")
+            a.plot(x + dx, peak, "^", mfc="none", color=colour, label=f"{c.upper()} largest peak")
+        a.axhline(paper[0], color="C3", ls="-.", lw=0.8)
+        a.axhline(paper[1], color="C0", ls="-.", lw=0.8)
+        a.set_xticks(x, [f"{r['value']:g}" for r in rows])
+        a.set_xlabel(rows[0]["parameter"])
+        a.set_title(g)
+    for a in axes[::ncol]:
+        a.set_ylabel("vertical foot force [N]")
+    axes[0].legend(fontsize="x-small", loc="upper left")
+    frac = study.fo_below_pd_fraction
+    fig.suptitle(f"FO below PD in {'-' if frac is None else format(frac, '.2f')} of the settings: {study.verdict}"
+                 f" (dash-dot: paper {paper[0]:g} N PD, {paper[1]:g} N FO bound)", fontsize="medium")
+    return fig
+
+
+def render_quadruped_frames(result, times=(0.0, 0.15, 1.0, 2.0, 3.0), width=480, height=320):
+    """Deprecated: use :func:`foanalysis.quadruped.render.render_result_frames`.
+
+    Rendering needs the MuJoCo model, which the plotting layer does not load; this alias forwards
+    to the quadruped layer and emits a DeprecationWarning.
+
+    Parameters
+    ----------
+    result : QuadrupedResult
+        A recorded run.
+    times : sequence of float
+        Requested times (s).
+    width, height : int
+        Image size in pixels.
 
     Returns
     -------
     list of (float, ndarray)
-        ``(t, rgb image of shape (height, width, 3))`` per requested time inside the run.
-
-    Raises
-    ------
-    RuntimeError
-        If no OpenGL context can be created (no EGL/OSMesa): callers skip rendering.
     """
-    import os
+    import warnings
 
-    os.environ.setdefault("MUJOCO_GL", "egl")
-    import mujoco
-    import numpy as np
+    warnings.warn("foanalysis.plotting.quadruped.render_quadruped_frames is deprecated; use "
+                  "foanalysis.quadruped.render.render_result_frames", DeprecationWarning, stacklevel=2)
+    from ..quadruped.render import render_result_frames
 
-    from ..quadruped.model import load_model
+    return render_result_frames(result, times, width, height)
 
-    if result.qpos is None or len(result.qpos) == 0:
-        return []
-    model = load_model()
-    data = mujoco.MjData(model)
-    dt = result.settings["dt"]
-    try:
-        renderer = mujoco.Renderer(model, height, width)
-    except Exception as exc:  # no GL platform: report it as one clear error
-        raise RuntimeError(f"off-screen rendering unavailable ({type(exc).__name__}: {exc})") from None
-    frames = []
-    cam = mujoco.MjvCamera()
-    cam.distance, cam.elevation, cam.azimuth = 1.6, -15.0, 90.0
-    for t in times:
-        k = max(int(round(t / dt)) - 1, 0)
-        if not 0 <= k < len(result.qpos):
-            continue
-        data.qpos[:] = result.qpos[k]
-        mujoco.mj_forward(model, data)
-        cam.lookat[:] = data.xpos[1]  # follow the trunk
-        renderer.update_scene(data, camera=cam)
-        frames.append((float((k + 1) * dt), np.array(renderer.render())))
-    renderer.close()
-    return frames
+
+def plot_quadruped_frames(frames, ax=None):
+    """Draw pre-rendered frames side by side (drawing only: the caller renders them).
+
+    Parameters
+    ----------
+    frames : list of (float, ndarray)
+        ``(t, rgb image)`` pairs, e.g. from :func:`foanalysis.quadruped.render.render_frames`.
+    ax : sequence of matplotlib Axes, optional
+        One Axes per frame; a new Figure with one row is made when omitted.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from matplotlib.figure import Figure
+
+    if ax is None:
+        fig = Figure(figsize=(2.6 * max(len(frames), 1), 2.2), layout="constrained")
+        axes = fig.subplots(1, max(len(frames), 1), squeeze=False)[0]
+    else:
+        axes = list(ax)
+        fig = axes[0].figure
+    for a, (t, img) in zip(axes, frames):
+        a.imshow(img)
+        a.set_title(f"t = {t:.2f} s")
+        a.set_axis_off()
+    return fig

@@ -8,14 +8,27 @@ MuJoCo's own per-body totals ``cfrc_ext`` and with the weight of a standing robo
 """
 import numpy as np
 
-__all__ = ["foot_forces", "foot_lookup", "fall_reason", "FALL_HEIGHT", "FALL_PITCH"]
+__all__ = ["foot_forces", "foot_lookup", "fall_reason", "FALL_HEIGHT", "FALL_PITCH", "FALL_ROLL"]
 
 FALL_HEIGHT = 0.12  # trunk centre below this height (m) = fallen
 FALL_PITCH = 1.0  # |pitch| above this (rad) = fallen
+FALL_ROLL = 1.0  # |roll| above this (rad) = fallen (3d model)
 
 
 def foot_lookup(model, foot_geoms):
-    """Array ``geom id -> foot index`` (-1 for geoms that are not feet), for :func:`foot_forces`."""
+    """Array ``geom id -> foot index`` (-1 for geoms that are not feet), for :func:`foot_forces`.
+
+    Parameters
+    ----------
+    model : mujoco.MjModel
+        The quadruped.
+    foot_geoms : sequence of int
+        Foot geom ids, in ``LEGS`` order.
+
+    Returns
+    -------
+    ndarray of int, shape (ngeom,)
+    """
     lut = np.full(model.ngeom, -1, dtype=int)
     lut[np.asarray(foot_geoms)] = np.arange(len(foot_geoms))
     return lut
@@ -68,7 +81,21 @@ def foot_forces(model, data, foot_geoms, trunk_geom, out=None, buf=None, lut=Non
 
 def fall_reason(model, data, idx, trunk_state):
     """Why the robot counts as fallen (a short text), or None: MuJoCo instability, trunk below
-    FALL_HEIGHT, |pitch| above FALL_PITCH, or a trunk contact.  ``trunk_state`` = (x, z, pitch)."""
+    FALL_HEIGHT, |pitch| above FALL_PITCH, or a trunk contact.
+
+    Parameters
+    ----------
+    model, data : mujoco.MjModel, mujoco.MjData
+        The model and its current state.
+    idx : LegIndex
+        Name lookups (the trunk geom).
+    trunk_state : sequence of float
+        Trunk ``(x, z, pitch)`` or ``(x, z, pitch, roll)`` (m, m, rad, rad).
+
+    Returns
+    -------
+    str or None
+    """
     import mujoco
 
     if not np.all(np.isfinite(data.qacc)) or data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number > 0:
@@ -77,6 +104,8 @@ def fall_reason(model, data, idx, trunk_state):
         return f"trunk below {FALL_HEIGHT} m"
     if abs(trunk_state[2]) > FALL_PITCH:
         return f"|pitch| above {FALL_PITCH} rad"
+    if len(trunk_state) > 3 and abs(trunk_state[3]) > FALL_ROLL:
+        return f"|roll| above {FALL_ROLL} rad"
     if data.ncon and np.any(data.contact.geom[: data.ncon] == idx.trunk_geom):
         return "trunk touched the ground"
     return None

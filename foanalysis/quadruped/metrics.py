@@ -4,14 +4,28 @@ import numpy as np
 
 from .model import LEGS
 
-__all__ = ["contact_episodes", "moving_average", "landing_metrics", "walking_metrics", "torque_metrics",
-           "CONTACT_THRESHOLD_N"]
+__all__ = ["contact_episodes", "moving_average", "landing_metrics", "walking_metrics", "torque_metrics", "gait_checks",
+           "tracking_rms",
+           "CONTACT_THRESHOLD_N", "BOUNCE_CLEARANCE_M"]
 
 CONTACT_THRESHOLD_N = 1.0  # a foot is "in contact" above this normal force
+BOUNCE_CLEARANCE_M = 1e-3  # a foot that rises more than this between two contacts has bounced
 
 
 def moving_average(x, n):
-    """Centred moving average over ``n`` samples along axis 0 (edges use the available samples)."""
+    """Centred moving average over ``n`` samples along axis 0 (edges use the available samples).
+
+    Parameters
+    ----------
+    x : array_like
+        Samples along axis 0.
+    n : int
+        Window length (samples); <= 1 returns a copy.
+
+    Returns
+    -------
+    ndarray, shape of ``x``
+    """
     x = np.asarray(x, dtype=float)
     if n <= 1 or x.shape[0] == 0:
         return x.copy()
@@ -28,6 +42,19 @@ def contact_episodes(f, threshold=CONTACT_THRESHOLD_N, min_gap=10):
 
     Samples above ``threshold`` are in contact; gaps shorter than ``min_gap`` samples (a foot
     bouncing at touch-down) are merged into one episode, so each episode is one step.
+
+    Parameters
+    ----------
+    f : array_like, shape (n,)
+        Force trace (N).
+    threshold : float
+        Contact threshold (N).
+    min_gap : int
+        Shorter gaps (samples) are merged.
+
+    Returns
+    -------
+    list of (int, int)
     """
     on = np.asarray(f) > threshold
     if not on.any():
@@ -46,6 +73,23 @@ def landing_metrics(t, fz, weight, t_walk, dt):
 
     Returns a dict; ``landing_settle_time_s`` is None when the 20 ms moving average of the total
     normal force never stays within +-10 % of the weight before ``t_walk`` (not damped).
+
+    Parameters
+    ----------
+    t : ndarray, shape (n,)
+        Times (s).
+    fz : ndarray, shape (n, 4)
+        Vertical foot forces (N).
+    weight : float
+        Robot weight (N).
+    t_walk : float
+        End of the landing window (s).
+    dt : float
+        Sample period (s).
+
+    Returns
+    -------
+    dict
     """
     total = fz.sum(axis=1)
     win = t < t_walk
@@ -86,6 +130,25 @@ def walking_metrics(t, fz, t_from, dt, foot_z=None, period=None):
     (``walking_contact_episodes_per_step``).  Without it, each contact episode (gaps under 10 ms
     merged) is a step.  With ``foot_z`` (foot-centre heights, shape like ``fz``) the downward foot
     speed just before each touch-down is reported too (mean over the episodes).
+
+    Parameters
+    ----------
+    t : ndarray, shape (n,)
+        Times (s).
+    fz : ndarray, shape (n, 4)
+        Vertical foot forces (N).
+    t_from : float
+        Start of the window (s).
+    dt : float
+        Sample period (s).
+    foot_z : ndarray, shape (n, 4), optional
+        Foot-centre heights (m).
+    period : float, optional
+        Gait cycle (s).
+
+    Returns
+    -------
+    dict
     """
     win = t >= t_from
     if not win.any():
@@ -131,7 +194,20 @@ def walking_metrics(t, fz, t_from, dt, foot_z=None, period=None):
 def torque_metrics(t, tau, t_from, dt):
     """Joint torque peaks (whole run and walking) and smoothness (RMS torque rate while walking).
 
-    ``tau`` has shape (n, 4, 2): legs x (hip, knee), the total actuator torque on each joint.
+    Parameters
+    ----------
+    t : ndarray, shape (n,)
+        Times (s).
+    tau : ndarray, shape (n, 4, 2)
+        Legs x (hip, knee), the total actuator torque on each joint (N m).
+    t_from : float
+        Start of the walking window (s).
+    dt : float
+        Sample period (s).
+
+    Returns
+    -------
+    dict
     """
     win = t >= t_from
     out = {
@@ -147,3 +223,94 @@ def torque_metrics(t, tau, t_from, dt):
         out["walking_torque_rms_Nm"] = {"hip": float(np.sqrt(np.mean(w[..., 0] ** 2))),
                                         "knee": float(np.sqrt(np.mean(w[..., 1] ** 2)))}
     return out
+
+
+def gait_checks(t, fz, t_from, period, weight, stance, threshold=CONTACT_THRESHOLD_N, clearance=None,
+                lift=BOUNCE_CLEARANCE_M):
+    """Physical sanity of a walk (issue 16): force balance and contact episodes per stance.
+
+    Parameters
+    ----------
+    t : ndarray, shape (n,)
+        Times of the physics samples (s).
+    fz : ndarray, shape (n, 4)
+        Vertical ground force per foot (N).
+    t_from : float
+        Start of the full-amplitude walk (s); whole gait cycles from here on are used.
+    period : float
+        Gait cycle (s), > 0.
+    weight : float
+        Robot weight (N), > 0.
+    stance : ndarray of bool, shape (n, 4)
+        Scheduled stance of each leg at each sample.
+    threshold : float
+        Normal force (N) above which a foot is in contact.
+    clearance : ndarray, shape (n, 4), optional
+        Height of each foot's lowest point above the ground (m).  With it, two contact episodes
+        count as one unless the foot rose more than ``lift`` between them (a bounce leaves the
+        ground; a force that flickers around ``threshold`` while the foot rests does not).
+    lift : float
+        Clearance (m) that separates two contact episodes; default :data:`BOUNCE_CLEARANCE_M`.
+
+    Returns
+    -------
+    dict
+        ``weight_balance`` (summed vertical foot force averaged over whole cycles / weight;
+        1 for a walk that neither rises nor sinks), ``contacts_per_stance`` (mean number of contact
+        episodes, no gaps merged, that begin during a scheduled stance or within the swing just
+        before it) and ``contacts_per_stance_max``, ``stances`` (counted), all None when the walk
+        holds no whole cycle.
+    """
+    out = {"weight_balance": None, "contacts_per_stance": None, "contacts_per_stance_max": None, "stances": 0}
+    n_cyc = int(np.floor((t[-1] - t_from) / period + 1e-9)) if t.size else 0
+    if n_cyc < 1:
+        return out
+    win = (t >= t_from) & (t < t_from + n_cyc * period)
+    out["weight_balance"] = float(fz[win].sum(axis=1).mean() / weight)
+    counts = []
+    for j in range(fz.shape[1]):  # four legs
+        st = stance[win, j].astype(int)
+        on = (fz[win, j] > threshold).astype(int)
+        # scheduled stance windows [a, b) inside the cycles; a touch-down may come a little early,
+        # so an episode counts for the stance it overlaps
+        d = np.diff(np.concatenate(([0], st, [0])))
+        a_st, b_st = np.nonzero(d == 1)[0], np.nonzero(d == -1)[0]
+        e = np.diff(np.concatenate(([0], on, [0])))
+        a_on, b_on = np.nonzero(e == 1)[0], np.nonzero(e == -1)[0]
+        if clearance is not None and a_on.size > 1:
+            c = clearance[win, j]
+            # keep a new episode only if the foot left the ground by more than `lift` before it
+            keep = np.array([True] + [c[b0:a1].max() > lift for b0, a1 in zip(b_on[:-1], a_on[1:])])
+            idx = np.nonzero(keep)[0]
+            a_on, b_on = a_on[idx], np.concatenate((b_on[idx[1:] - 1], [b_on[-1]]))
+        for a, b in zip(a_st, b_st):
+            if a == 0 or b == st.size:
+                continue  # a stance cut by the window edge
+            counts.append(int(np.sum((a_on < b) & (b_on > a))))
+    if counts:
+        out.update(contacts_per_stance=float(np.mean(counts)), contacts_per_stance_max=int(max(counts)),
+                   stances=len(counts))
+    return out
+
+
+def tracking_rms(p, p_ref, free):
+    """RMS foot tracking error in free air (issue 16 item 3).
+
+    Parameters
+    ----------
+    p : ndarray, shape (n, 4, 2)
+        Measured foot positions (hip frame, m).
+    p_ref : ndarray, shape (n, 4, 2)
+        Nominal gait references at the same instants (m).
+    free : ndarray of bool, shape (n, 4)
+        Samples where the leg swings and its foot touches nothing.
+
+    Returns
+    -------
+    float or None
+        ``sqrt(mean |p - p_ref|^2)`` over the free samples (m); None without any.
+    """
+    if not np.any(free):
+        return None
+    err = np.linalg.norm(np.asarray(p) - np.asarray(p_ref), axis=-1)[free]
+    return float(np.sqrt(np.mean(err * err)))

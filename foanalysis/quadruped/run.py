@@ -1,25 +1,28 @@
 """The Sec. 4.2 experiment: drop, settle, trot, under joint PD or FO impedance (MuJoCo).
 
-:func:`run_quadruped` runs one controller and returns a :class:`QuadrupedResult`;
+:func:`run_quadruped` runs one controller and returns a :class:`~.result.QuadrupedResult`;
 :func:`contact_sensitivity` repeats it over MuJoCo soft-contact settings.
 """
-from dataclasses import dataclass, field
-
 import numpy as np
 
 from ..deprecation import renamed_kwargs
 from ..errors import ParameterError, check_int, check_positive, check_range
 from ..params import PAPER_SCENARIO
-from .contacts import fall_reason, foot_forces, foot_lookup
-from .controllers import FO_PARAMS, PD_KD, PD_KP, FOAdmittance, FOImpedance, direct_fo_torques, sampled_pd_torque
+from .cartesian import CartesianLegControl
+from .contacts import fall_reason
+from .controllers import (FO_PARAMS, PD_KD, PD_KP, FOAdmittance, FOImpedance, FOVelocityImpedance,
+                          direct_fo_torques, sampled_pd_torque, stance_torques)
 from .gait import TrotGait
-from .metrics import landing_metrics, torque_metrics, walking_metrics
-from .model import DIMS, LEGS, leg_ik, leg_index, load_model
+from .metrics import CONTACT_THRESHOLD_N, gait_checks, landing_metrics, torque_metrics, tracking_rms, walking_metrics
+from .model import DIMS, LEGS, leg_fk, leg_ik, leg_index, load_model, set_servo_gains, set_trunk_height, trunk_state
+from .result import QuadrupedResult  # defined there, re-exported here where it always was
 
 __all__ = ["QuadrupedResult", "run_quadruped", "contact_sensitivity", "check_scenario", "PAPER_CLAIMS", "DEFAULT_SOLREF",
            "DEFAULT_SOLIMP"]
 
 DEFAULT_SOLREF = (0.005, 1.0)
+PD_MODES = ("cartesian", "servo", "sampled")
+FO_FORMS = ("cartesian", "admittance", "direct")
 DEFAULT_SOLIMP = (0.9, 0.95, 0.001, 0.5, 2.0)
 def _paper_claims():
     # a view of foanalysis.paper.claims, where the numbers and their tolerances live
@@ -32,75 +35,28 @@ def _paper_claims():
 PAPER_CLAIMS = _paper_claims()
 
 
-@dataclass
-class QuadrupedResult:
-    """Recorded run: traces at the physics step, metrics, settings.
-
-    Attributes
-    ----------
-    controller : str
-        ``"pd"`` or ``"fo"``.
-    t : ndarray, shape (n,)
-        Times (s) at the end of each physics step.
-    forces : ndarray, shape (n, 4, 3)
-        World-frame ground force on each foot (``FL, FR, RL, RR``), from ``mj_contactForce``.
-    torques : ndarray, shape (n, 4, 2)
-        Total actuator torque on (hip, knee) of each leg (``qfrc_actuator``).
-    trunk : ndarray, shape (n, 3)
-        Trunk x, z (m) and pitch (rad).
-    metrics : dict
-    settings : dict
-    qpos : ndarray, shape (n_ctrl, nq)
-        MuJoCo ``qpos`` at the end of every control period (for rendering frames).
-    """
-
-    controller: str
-    t: np.ndarray
-    forces: np.ndarray
-    torques: np.ndarray
-    trunk: np.ndarray
-    metrics: dict
-    settings: dict = field(default_factory=dict)
-    qpos: np.ndarray = None
-
-    @property
-    def normal_forces(self):
-        """Vertical (normal, flat floor) force per leg, shape (n, 4)."""
-        return self.forces[..., 2]
-
-    def __iter__(self):  # python-control habit: t, y = result
-        return iter((self.t, self.normal_forces))
-
-    def decimated(self, output_dt=0.004):
-        """Peak-preserving decimation: max of the normal force over each ``output_dt`` window.
-
-        Returns ``(t_out, f_out)`` with ``t_out`` the window end times; a plain sub-sampling
-        would miss impact peaks that last a few ms.
-        """
-        dt = self.settings["timestep"]
-        k = max(1, int(round(check_positive("output_dt", output_dt) / dt)))
-        n = (len(self.t) // k) * k
-        f = self.normal_forces[:n].reshape(-1, k, 4).max(axis=1)
-        return self.t[k - 1:n:k], f
-
-    def as_dict(self, output_dt=0.004):
-        """JSON-ready dict: ``controller``, ``t``, ``forces`` per leg (decimated), ``metrics``."""
-        t, f = self.decimated(output_dt)
-        return {
-            "controller": self.controller,
-            "t": np.round(t, 6).tolist(),
-            "forces": {leg: np.round(f[:, j], 4).tolist() for j, leg in enumerate(LEGS)},
-            "output_dt_s": float(output_dt),
-            "trace": "vertical ground force per foot (N); each sample is the max over its output_dt window "
-                     "of the 1 ms physics samples",
-            "metrics": self.metrics,
-            "settings": self.settings,
-        }
-
-
 @renamed_kwargs(control_period="dt")
 def check_scenario(t_end, drop_height, dt=PAPER_SCENARIO.dt):
-    """Validate ``t_end`` in [dt, 60] s and ``drop_height`` in [0, 0.5] m; return floats."""
+    """Validate ``t_end`` in [dt, 60] s and ``drop_height`` in [0, 0.5] m; return floats.
+
+    Parameters
+    ----------
+    t_end : float
+        Simulated time (s).
+    drop_height : float
+        Gap between feet and ground at release (m).
+    dt : float
+        Controller sample period (s); ``control_period`` is its deprecated keyword.
+
+    Returns
+    -------
+    (float, float)
+
+    Raises
+    ------
+    ParameterError
+        On a value out of range.
+    """
     t_end = check_range("t_end", t_end, 0.0, 60.0, hi_open=False, why="s")
     if t_end < dt:
         raise ParameterError(f"t_end must be in [{dt:g}, 60] s (at least one control period), got {t_end:g}")
@@ -108,27 +64,31 @@ def check_scenario(t_end, drop_height, dt=PAPER_SCENARIO.dt):
     return t_end, drop_height
 
 
-def _validate(controller, t_end, drop_height, timestep, dt, pd_mode, fo_form):
+def _validate(controller, t_end, drop_height, timestep, control_period, pd_mode, fo_form):
     if controller not in ("pd", "fo"):
         raise ParameterError(f"controller must be one of 'pd', 'fo', got {controller!r}")
-    if fo_form not in ("admittance", "direct"):
-        raise ParameterError(f"fo_form must be one of 'admittance', 'direct', got {fo_form!r}")
-    if pd_mode not in ("servo", "sampled"):
-        raise ParameterError(f"pd_mode must be one of 'servo', 'sampled', got {pd_mode!r}")
+    if fo_form not in FO_FORMS:
+        raise ParameterError(f"fo_form must be one of {', '.join(map(repr, FO_FORMS))}, got {fo_form!r}")
+    if pd_mode not in PD_MODES:
+        raise ParameterError(f"pd_mode must be one of {', '.join(map(repr, PD_MODES))}, got {pd_mode!r}")
+    cart = (controller == "pd" and pd_mode == "cartesian") or (controller == "fo" and fo_form == "cartesian")
+    # the Cartesian torque loop runs at 0.5 ms (see foanalysis.quadruped.cartesian); the others at 4 ms
+    timestep = 0.001 if timestep is None else timestep
+    control_period = PAPER_SCENARIO.dt if control_period is None else control_period
     timestep = check_range("timestep", timestep, 0.0, 0.002, hi_open=False, why="s")
-    dt = check_range("dt", dt, 0.0, 0.02, hi_open=False, why="s")
-    n_sub = int(round(dt / timestep))
-    if n_sub < 1 or abs(n_sub * timestep - dt) > 1e-9:
-        raise ParameterError(f"dt must be a multiple of timestep={timestep:g}, got {dt:g}")
-    t_end, drop_height = check_scenario(t_end, drop_height, dt)
-    return t_end, drop_height, timestep, dt, n_sub
+    control_period = check_range("dt", control_period, 0.0, 0.02, hi_open=False, why="s")
+    n_sub = int(round(control_period / timestep))
+    if n_sub < 1 or abs(n_sub * timestep - control_period) > 1e-9:
+        raise ParameterError(f"dt must be a multiple of timestep={timestep:g}, got {control_period:g}")
+    t_end, drop_height = check_scenario(t_end, drop_height, control_period)
+    return t_end, drop_height, timestep, control_period, n_sub
 
 
 @renamed_kwargs(control_period="dt")
 def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, solref=DEFAULT_SOLREF,
-                  solimp=DEFAULT_SOLIMP, timestep=0.001, dt=PAPER_SCENARIO.dt, fo_params=None,
-                  pd_gains=(PD_KP, PD_KD), pd_mode="servo", fo_form="admittance", force_filter_tau=0.006, memory=None,
-                  sensitivity=()):
+                  solimp=DEFAULT_SOLIMP, timestep=None, dt=None, fo_params=None,
+                  pd_gains=(PD_KP, PD_KD), pd_mode="cartesian", fo_form="cartesian", force_filter_tau=0.006, memory=None,
+                  sensitivity=(), fo_scheme="gl", model="planar"):
     """Drop the quadruped, let it settle, trot; record the foot contact forces (Sec. 4.2, Fig. 11).
 
     Parameters
@@ -146,7 +106,7 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
     solref, solimp : sequence
         MuJoCo soft-contact settings (see :func:`~foanalysis.quadruped.model.load_model`).
     timestep : float
-        Physics step (s) of MuJoCo (its own name, ``opt.timestep``), default 1 ms.
+        Physics step (s), default 1 ms.
     dt : float
         Controller sample period (s), a multiple of ``timestep``; default 4 ms (Sec. 4.1).
         ``control_period`` is its deprecated keyword (and a deprecated key of ``settings``).
@@ -172,6 +132,13 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
         125 Hz (two-sample) limit cycle of about +-8 N on the front feet.
     memory : int, optional
         GL short-memory window (samples); None = full memory.
+    model : {"planar", "3d"}
+        The sagittal-plane robot (default) or the free floating base (roll allowed, experimental:
+        warns, see :func:`~foanalysis.quadruped.model.load_model`; the legs have no ab/ad joint, so
+        the trunk tips about the support diagonal in two-leg support and lands hard on the next feet).
+    fo_scheme : {"gl", "lubich1", "lubich2", "lubich3"}
+        Weights of the FO operator (shared kernel :mod:`foanalysis.online`): the paper's
+        Grunwald-Letnikov (default) or Lubich's higher-order convolution quadrature.
     sensitivity : sequence of float
         Extra contact time constants (s): the run is repeated with ``solref = (tc, dampratio)``
         for each and ``metrics["contact_sensitivity"]`` lists the peaks of every setting (this
@@ -205,20 +172,27 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
     if unknown:
         raise ParameterError(f"fo_params keys must be in {sorted(FO_PARAMS)}, got {sorted(unknown)}")
     direct = controller == "fo" and fo_form == "direct"
-    servos = (controller == "pd" and pd_mode == "servo") or (controller == "fo" and not direct)
-    model = load_model(servos=servos, solref=solref, solimp=solimp, timestep=timestep)
+    cart = (controller == "pd" and pd_mode == "cartesian") or (controller == "fo" and fo_form == "cartesian")
+    servos = (controller == "pd" and pd_mode == "servo") or (controller == "fo" and fo_form == "admittance")
+    kind = model
+    if kind == "3d":
+        import warnings
+
+        from ..errors import StabilityWarning
+
+        warnings.warn("the 3d model (free floating base) has planar legs without ab/ad joints: in two-leg support "
+                      "the trunk tips about the support diagonal until the other feet land, so its contact peaks "
+                      "measure that tipping as much as the controllers (experimental)", StabilityWarning, stacklevel=2)
+    model = load_model(servos=servos, solref=solref, solimp=solimp, timestep=timestep, kind=kind)
     if servos:
-        model.actuator_gainprm[8:16, 0] = kp
-        model.actuator_biasprm[8:16, 1] = -kp
-        model.actuator_biasprm[8:16, 2] = -kd
+        set_servo_gains(model, kp, kd)
     data = mujoco.MjData(model)
     idx = leg_index(model)
 
     # initial state: stance pose, feet drop_height above the ground, at rest
     q0 = leg_ik(gait.position(0.0))
     data.qpos[idx.qpos] = q0
-    trunk_z0 = model.body_pos[idx.trunk_body][2]
-    data.qpos[1] = gait.stand_height + DIMS.foot_radius + drop_height - trunk_z0
+    set_trunk_height(model, data, idx, gait.stand_height + DIMS.foot_radius + drop_height)
     mujoco.mj_forward(model, data)
 
     n_ctrl = int(round(t_end / control_period))
@@ -227,68 +201,96 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
     f_rec = np.zeros((n, 4, 3))
     tau_rec = np.zeros((n, 4, 2))
     trunk_rec = np.zeros((n, 3))
+    roll_rec = np.zeros(n)
     footz_rec = np.zeros((n, 4))
     qpos_rec = np.zeros((n_ctrl, model.nq))
     imp = None
     if controller == "fo":
-        cls = FOImpedance if direct else FOAdmittance
-        imp = cls(**fo, dt=control_period, n_steps=max(n_ctrl, 1), n_channels=8, memory=memory)
+        cls = {"direct": FOImpedance, "admittance": FOAdmittance, "cartesian": FOVelocityImpedance}[fo_form]
+        # one weight more than samples: the memory held after the last sample reaches back n_ctrl samples
+        imp = cls(**fo, dt=control_period, n_steps=max(n_ctrl, 1) + 1, n_channels=8, memory=memory, scheme=fo_scheme)
     f_filt = np.zeros((4, 3))
     weight = DIMS.total_mass * -model.opt.gravity[2]
     lp_gain = 1.0 - np.exp(-control_period / force_filter_tau) if force_filter_tau > 0 else 1.0
     i_last = 0
     jac = np.zeros((3, model.nv))
-    buf = np.zeros(6)
     fell, fall_time, why, i = False, None, None, 0
 
     # references on the whole control grid at once (they do not depend on the state)
     t_ctrl = np.arange(n_ctrl) * control_period
     P_ref, V_ref, stance = gait.position(t_ctrl), gait.velocity(t_ctrl), gait.in_stance(t_ctrl)
-    if controller == "pd":
+    F_d = weight * gait.load_share(t_ctrl)  # desired vertical force per foot (eq. 4), N
+    if cart:
+        A_ref = (gait.velocity(t_ctrl + 1e-4) - gait.velocity(t_ctrl - 1e-4)) / 2e-4
+        share = gait.load_share(t_ctrl)
+        if controller == "pd":
+            k_imp, b_imp, mem = kp, kd, None
+        else:  # FO: newest GL term of m_d D^(alpha-1) edot inside the actuator, the memory sampled
+            mem = imp.rate_kernel
+            k_imp, b_imp = imp.k_d, imp.b_d + float(np.atleast_1d(mem.A0)[0])
+        ctl = CartesianLegControl(model, idx, k_imp, b_imp, mem, gait.stand_height + DIMS.foot_radius, weight)
+    elif controller == "pd":
         Q_ref = leg_ik(P_ref, clip=True)
         QD_ref = (leg_ik(P_ref + 1e-4 * V_ref, clip=True) - Q_ref) / 1e-4
-    lut = foot_lookup(model, idx.foot_geom)
     for k in range(n_ctrl):
         p_ref, v_ref = P_ref[k], V_ref[k]
         q, qd = data.qpos[idx.qpos], data.qvel[idx.dof]
-        if controller == "fo" and not direct:
+        if cart:
+            # the stance force feed-forward goes to feet that touch the ground (measured over the last
+            # period): pushed onto a foot in the air it would drive the foot into the ground
+            touching = f_rec[max(i - n_sub, 0):i, :, 2].max(axis=0) > CONTACT_THRESHOLD_N if i else np.zeros(4, bool)
+            sh = share[k] * touching
+            sh = sh / sh.sum() if sh.sum() > 0 else sh
+            ctrl_foot, data.ctrl[idx.motor], _ = ctl.update(data, p_ref, v_ref, A_ref[k], sh, ~stance[k])
+            data.ctrl[idx.foot_imp] = ctrl_foot
+        elif controller == "fo" and not direct:
             # force "sensor": the ground force on each foot averaged over the last control period
             f_w = f_rec[i_last:i].mean(axis=0) if i > i_last else np.zeros((4, 3))
             f_filt += lp_gain * (f_w - f_filt)  # first-order sensor low-pass
             R = data.xmat[idx.trunk_body].reshape(3, 3)
             f_b = (f_filt @ R)[:, [0, 2]]  # R^T f per row: hip frame
             # force error f - f_d: f_d = the weight shared by the legs scheduled in stance (eq. 4)
-            st = stance[k]
-            f_b[:, 1] -= np.where(st, weight / max(int(st.sum()), 1), 0.0)
+            f_b[:, 1] -= F_d[k]
             offset = imp.displacement(f_b.ravel()).reshape(4, 2)
             # the offset enters the set point only: feeding its rate forward through kd = 1e2
             # closes a loop of gain ~kd / (l^2 h) that diverges within a few samples
             p_ref = p_ref + offset
             i_last = i
-        if controller == "pd":
+        if not cart and controller == "pd":
             q_ref, qd_ref = Q_ref[k], QD_ref[k]
-        elif not direct:
+        elif not cart and not direct:
             q_ref = leg_ik(p_ref, clip=True)
             qd_ref = (leg_ik(p_ref + 1e-4 * v_ref, clip=True) - q_ref) / 1e-4
-        if not direct:
+        if cart:
+            pass  # the foot actuators and motors are set above
+        elif not direct:
             if servos:
                 data.ctrl[idx.servo] = q_ref
-                data.ctrl[idx.motor] = kd * qd_ref  # feed-forward so the law is kd (qd_ref - qd)
+                # feed-forward: kd qd_ref so the law is kd (qd_ref - qd), and J^T of the desired foot
+                # force so the servo holds its set point under the scheduled load (no sag)
+                data.ctrl[idx.motor] = kd * qd_ref + stance_torques(model, data, idx, F_d[k], jac)
             else:
                 data.ctrl[idx.motor] = sampled_pd_torque(q, qd, q_ref, qd_ref, kp, kd)
         else:
             data.ctrl[idx.motor] = direct_fo_torques(model, data, idx, imp, p_ref, v_ref, jac)
-        for _ in range(n_sub):
+        for j_sub in range(n_sub):
+            if servos and not direct and j_sub:
+                data.ctrl[idx.servo] = q_ref + qd_ref * (j_sub * timestep)
+            elif cart and j_sub:  # the reference moves on between control samples
+                data.ctrl[idx.foot_imp] = ctrl_foot + ctl.k * v_ref * (j_sub * timestep)
             mujoco.mj_step(model, data)
             t_rec[i] = data.time
-            foot_forces(model, data, idx.foot_geom, idx.trunk_geom, out=f_rec[i], buf=buf, lut=lut)
+            # ground force on each lower leg (only its foot collides): MuJoCo's per-body contact totals,
+            # one C call instead of a Python loop over the contacts (equal to foot_forces, tested)
+            mujoco.mj_rnePostConstraint(model, data)
+            f_rec[i] = data.cfrc_ext[idx.lower_body, 3:]
             tau_rec[i] = data.qfrc_actuator[idx.dof]
-            trunk_rec[i] = data.qpos[:3]
+            ts = trunk_state(model, data, idx)
+            trunk_rec[i], roll_rec[i] = ts[:3], ts[3]
             footz_rec[i] = data.site_xpos[idx.foot_site, 2]  # kinematics of the step's start
-            trunk_rec[i, 1] += trunk_z0
             i += 1
         qpos_rec[k] = data.qpos
-        reason = fall_reason(model, data, idx, trunk_rec[i - 1])
+        reason = fall_reason(model, data, idx, (*trunk_rec[i - 1], roll_rec[i - 1]))
         if reason:
             fell, fall_time, why = True, float(data.time), reason
             break
@@ -298,28 +300,62 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
         "dt": control_period, "control_period": control_period,  # "control_period": deprecated key of "dt"
         "solref": list(map(float, solref)),
         "solimp": list(map(float, solimp)), "integrator": "implicitfast",
-        "pd": {"kp": kp, "kd": kd, "mode": pd_mode} if controller == "pd" else None,
-        "fo": dict(fo, form=fo_form, pd_inner_loop={"kp": kp, "kd": kd} if not direct else None,
-                   force_filter_tau_s=force_filter_tau if not direct else None,
-                   desired_force="weight / (legs in reference stance), vertical" if not direct else None,
-                   realisation="Grunwald-Letnikov (eq. 1-2), " + ("full memory" if memory is None else
+        "pd": {"kp": kp, "kd": kd, "mode": pd_mode,
+               "units": ["N/m", "N s/m"] if pd_mode == "cartesian" else ["N m/rad", "N m s/rad"]}
+        if controller == "pd" else None,
+        "fo": dict(fo, form=fo_form, pd_inner_loop={"kp": kp, "kd": kd} if fo_form == "admittance" else None,
+                   force_filter_tau_s=force_filter_tau if fo_form == "admittance" else None,
+                   desired_force=("weight shared by the stance feet (smooth load shares) + posture correction"
+                                  if cart else "weight shared by the stance feet (smooth load shares), vertical")
+                   if not direct else None,
+                   scheme=fo_scheme,
+                   realisation=("Grunwald-Letnikov (eq. 1-2), " if fo_scheme == "gl" else
+                                f"Lubich convolution quadrature ({fo_scheme}), ") + ("full memory" if memory is None else
                                                                  f"short memory {memory} samples"))
         if controller == "fo" else None,
         "gait": gait.as_dict(), "model": DIMS.as_dict(), "weight_N": weight,
-        "planar_constraint": "trunk restricted to x, z, pitch (no roll, yaw or lateral motion)",
+        "model_kind": kind,
+        "planar_constraint": "trunk restricted to x, z, pitch (no roll, yaw or lateral motion)" if kind == "planar"
+        else None,
+        "feed_forward": ("leg gravity/Coriolis, swing inertia, stance forces with trunk height/pitch correction "
+                         "(foanalysis.quadruped.cartesian), the same for both controllers") if cart else None,
     }
+    n_done = i // n_sub
+    foot_p = leg_fk(qpos_rec[:n_done][:, idx.qpos])  # measured feet, hip frame, at each control sample end
     metrics = _metrics(t_rec, f_rec, tau_rec, trunk_rec, footz_rec, gait, weight, timestep, controller)
-    metrics.update({"fell": fell, "fall_time_s": fall_time, "fall_reason": why})
+    metrics.update(_checks(t_rec, f_rec[..., 2], foot_p, n_sub, control_period, gait, weight,
+                           footz_rec - DIMS.foot_radius))
+    walking = t_rec >= gait.t_walk + gait.ramp_cycles * gait.period
+    metrics["roll_max_abs_rad"] = float(np.abs(roll_rec[:i][walking]).max()) if walking.any() else None
+    metrics.update({"fell": fell, "fall_time_s": fall_time, "fall_reason": why,
+                    "trunk_contact": why == "trunk touched the ground",
+                    "mean_stance_peak": metrics.get("walking_step_peak_mean_N")})
     if len(sensitivity):
         kw = dict(t_end=t_end, drop_height=drop_height, gait=gait, solimp=solimp, timestep=timestep,
                   dt=control_period, fo_params=fo_params, pd_gains=pd_gains, pd_mode=pd_mode,
-                  fo_form=fo_form, force_filter_tau=force_filter_tau, memory=memory)
+                  fo_form=fo_form, force_filter_tau=force_filter_tau, memory=memory, fo_scheme=fo_scheme,
+                  model=kind)
         rows = [_sens_row(solref, metrics)]
         rows += contact_sensitivity(controller, timeconsts=[float(v) for v in sensitivity],
                                     dampratios=(float(solref[1]),), **kw)
         metrics["contact_sensitivity"] = rows
     return QuadrupedResult(controller, t_rec, f_rec, tau_rec, trunk_rec, metrics, settings,
-                           qpos_rec[: i // n_sub])
+                           qpos_rec[: i // n_sub], gait.in_stance(t_rec))
+
+
+def _checks(t, fz, foot_p, n_sub, control_period, gait, weight, clearance):
+    # issue 16's checks and the summary numbers of the JSON output (names beside the older ones)
+    t_full = gait.t_walk + gait.ramp_cycles * gait.period
+    out = gait_checks(t, fz, t_full, gait.period, weight, gait.in_stance(t), clearance=clearance)
+    n = foot_p.shape[0]
+    t_end_k = (np.arange(n) + 1) * control_period
+    touching = fz[: n * n_sub].reshape(n, n_sub, 4).max(axis=1) > CONTACT_THRESHOLD_N
+    free = (~gait.in_stance(t_end_k)) & ~touching & (t_end_k >= t_full)[:, None]
+    out["tracking_rms"] = tracking_rms(foot_p, gait.position(t_end_k), free)
+    walk = t >= t_full
+    out["peak_force"] = float(fz[walk].max()) if walk.any() else None
+    out["trunk_contact"] = False  # a trunk contact ends the run as a fall; set by the caller
+    return out
 
 
 def _metrics(t, f, tau, trunk, foot_z, gait, weight, dt, controller):
@@ -366,9 +402,22 @@ def _metrics(t, f, tau, trunk, foot_z, gait, weight, dt, controller):
 def contact_sensitivity(controller="fo", timeconsts=(0.004, 0.005, 0.01, 0.02), dampratios=(1.0,), **kw):
     """Peak forces against MuJoCo's soft-contact ``solref = (timeconst, dampratio)``.
 
-    Returns a list of dicts (one per setting, stable order): ``solref``, ``peak_N``,
-    ``landing_peak_N``, ``walking_peak_N``, ``walking_step_peak_mean_N``, ``fell``.
-    Other keyword arguments go to :func:`run_quadruped`.
+    Parameters
+    ----------
+    controller : {"pd", "fo"}
+        The controller.
+    timeconsts : sequence of float
+        Contact time constants (s).
+    dampratios : sequence of float
+        Contact damping ratios.
+    **kw
+        Other keyword arguments of :func:`run_quadruped`.
+
+    Returns
+    -------
+    list of dict
+        One per setting (stable order): ``solref``, ``peak_N``, ``landing_peak_N``,
+        ``walking_peak_N``, ``walking_step_peak_mean_N``, ``fell``.
     """
     rows = []
     for tc in timeconsts:  # a handful of full simulations: nothing to vectorise
