@@ -568,7 +568,7 @@ def test_fo_force_law_on_a_fixed_leg_against_closed_form(alpha):
     p = np.array([-l1 * np.sin(q1) - l2 * np.sin(q12), -l1 * np.cos(q1) - l2 * np.cos(q12)])
     J = np.array([[-l1 * np.cos(q1) - l2 * np.cos(q12), -l2 * np.cos(q12)],
                   [l1 * np.sin(q1) + l2 * np.sin(q12), l2 * np.sin(q12)]])
-    imp = FOImpedance(m_d, b_d, k_d, alpha, h=h, n_steps=n)
+    imp = FOImpedance(m_d, b_d, k_d, alpha, dt=h, n_steps=n)
     jac = np.zeros((3, m.nv))
     e0, c = 0.01, 0.002
     for k in range(n):
@@ -585,7 +585,7 @@ def test_higher_order_fo_schemes_converge_on_a_ramp(scheme):
     alpha, errs = 1.7, []
     for h in (0.01, 0.005):
         n = int(round(0.5 / h)) + 1
-        imp = FOImpedance(alpha=alpha, h=h, n_steps=n, n_channels=1, scheme=scheme)
+        imp = FOImpedance(alpha=alpha, dt=h, n_steps=n, n_channels=1, scheme=scheme)
         vals = [imp.frac_derivative([i * h])[0] for i in range(n)]
         errs.append(abs(vals[-1] - 0.5 ** (1 - alpha) / math.gamma(2 - alpha)))
     assert errs[1] < errs[0] / 3.0  # order >= 2 (GL's first order would give / 2)
@@ -653,7 +653,7 @@ def test_cartesian_fo_force_on_a_fixed_leg_against_closed_form(alpha):
     idx = leg_index(m)
     d.qpos[idx.qpos] = leg_ik(np.array([0.02, -0.3]))
     mujoco.mj_forward(m, d)
-    imp = FOVelocityImpedance(m_d, b_d, k_d, alpha, h=h, n_steps=n + 1)  # the memory after sample n needs w_(n+1)
+    imp = FOVelocityImpedance(m_d, b_d, k_d, alpha, dt=h, n_steps=n + 1)  # the memory after sample n needs w_(n+1)
     A0 = m_d * h ** (1 - alpha)  # w_0 = 1
     ctl = CartesianLegControl(m, idx, k_d, b_d + A0, imp.rate_kernel, 0.32, 58.86)
     p = d.actuator_length[idx.foot_imp].copy()  # the held feet, hip frame
