@@ -20,7 +20,7 @@ Partington 2000).  Two independent methods:
    number of zeros in the closed right half-plane is
    ``Z = alpha_max/2 - (phi(inf) - phi(0))/pi``, ``phi(w) = arg P(j w)`` continuous.  ``phi(0)``
    is ``arg a_0`` (a factor ``s^{alpha_min}`` is split off first: a zero at the branch point
-   ``s = 0`` is reported as marginal), ``phi(inf)`` is the asymptote
+   ``s = 0`` is counted once as unstable, ``zero_at_origin``), ``phi(inf)`` is the asymptote
    ``arg a_max + alpha_max pi/2``; both ends are taken where one term dominates the others by
    4:1, so the phase there is within ``asin(1/4)`` of its limit.  The grid between is refined
    (vectorised) until every phase step is below ``pi/4``.  The cost does not depend on the
@@ -31,11 +31,12 @@ The result objects live in :mod:`foanalysis.fostability_results`.
 """
 import math
 
-from .errors import ParameterError, check_int
+from .errors import ParameterError, check_int, require
 from .fopoly import FOPoly, parse_fo_poly
 from .fostability_results import ArgumentPrincipleResult, FOStabilityResult, MatignonResult
 
 __all__ = ["FOStabilityResult", "MatignonResult", "ArgumentPrincipleResult", "fo_stability", "matignon_test",
+           "argument_principle_count",
            "argument_principle_test"]
 
 # Relative angle tolerance for "on the boundary |arg w| = q pi/2" (marginal stability).
@@ -269,18 +270,20 @@ _AP_MAX_POINTS = 2_000_000
 _AP_CHUNK = 1_000_000
 
 
-def _axis_values(orders, coefs, logw):
+def _axis_values(orders, coefs, logw, delays=None):
     """``P(j w) / S(w)`` with ``S = max_k |a_k| w^{alpha_k} > 0`` at ``w = exp(logw)``.
 
     Scaling by a positive ``S`` leaves the phase unchanged and keeps the evaluation finite
     at ``w = 1e-1000`` or ``1e+1000`` (fine base orders put the ends of the axis there).
     Also returns ``|P| / sum_k |a_k| w^{alpha_k}`` (1 = no cancellation, 0 = a zero).
     Evaluated in chunks of rows so that memory stays below ~``_AP_CHUNK`` complex values.
+    ``delays`` (s, one per term) turn term ``k`` by ``-L_k w``: a quasi-polynomial.
     """
     import numpy as np
 
     o = np.asarray(orders, dtype=float)
     c = np.asarray(coefs, dtype=float)
+    L = None if delays is None or not any(delays) else np.asarray(delays, dtype=float)
     logw = np.asarray(logw, dtype=float)
     val = np.empty(logw.size, dtype=complex)
     rel_out = np.empty(logw.size)
@@ -290,18 +293,20 @@ def _axis_values(orders, coefs, logw):
     for i in range(0, logw.size, rows):
         logmag = o * logw[i:i + rows, None] + logc
         rel = np.exp(logmag - logmag.max(axis=1, keepdims=True))
-        v = (rel * rot).sum(axis=1)
+        turn = rot if L is None else rot * np.exp(-1j * L * np.exp(logw[i:i + rows, None]))
+        v = (rel * turn).sum(axis=1)
         val[i:i + rows] = v
         rel_out[i:i + rows] = np.abs(v) / rel.sum(axis=1)
     return val, rel_out
 
 
-def _axis_phase(orders, coefs, log_lo, log_hi, tol=math.pi / 4, max_rounds=60):
+def _axis_phase(orders, coefs, log_lo, log_hi, tol=math.pi / 4, max_rounds=60, delays=None, start=None):
     """Continuous ``arg P(j w)`` on a log grid over ``[lo, hi]``, refined where it turns fast.
 
     Returns the grid (ln w), the phase steps, the smallest relative ``|P|`` and whether the
     refinement stalled on a jump of ~pi (a zero on the imaginary axis).  Only the new
-    midpoints are evaluated at each refinement round.
+    midpoints are evaluated at each refinement round.  ``delays`` as in :func:`_axis_values`;
+    ``start`` overrides the number of starting points (a delay needs points per turn of ``L w``).
 
     Raises
     ------
@@ -311,9 +316,10 @@ def _axis_phase(orders, coefs, log_lo, log_hi, tol=math.pi / 4, max_rounds=60):
     import numpy as np
 
     decades = max((log_hi - log_lo) / math.log(10), 1.0)
-    start = int(min(200 * decades, _AP_START, max(2000, _AP_WORK // max(1, len(orders))))) + 1
+    if start is None:
+        start = int(min(200 * decades, _AP_START, max(2000, _AP_WORK // max(1, len(orders))))) + 1
     lw = np.linspace(log_lo, log_hi, start)
-    val, rel = _axis_values(orders, coefs, lw)
+    val, rel = _axis_values(orders, coefs, lw, delays)
     stalled = False
     for _ in range(max_rounds):
         step = np.angle(val[1:] / val[:-1])
@@ -331,7 +337,7 @@ def _axis_phase(orders, coefs, log_lo, log_hi, tol=math.pi / 4, max_rounds=60):
                 f"the argument principle would need more than {_AP_MAX_POINTS} frequency points for this "
                 f"polynomial (limit {_AP_MAX_POINTS}); its phase turns too often between 10^{log_lo / math.log(10):.3g} "
                 f"and 10^{log_hi / math.log(10):.3g} rad/s")
-        v_new, rel_new = _axis_values(orders, coefs, mids)
+        v_new, rel_new = _axis_values(orders, coefs, mids, delays)
         lw = np.concatenate((lw, mids))
         val = np.concatenate((val, v_new))
         rel = np.concatenate((rel, rel_new))
@@ -383,21 +389,61 @@ def argument_principle_test(poly):
     log_hi = max((math.log(k / 0.25) + math.log(abs(c)) - la_top) / (orders[0] - o)
                  for o, c in zip(orders[1:], coefs[1:]))
     log_lo, log_hi = min(log_lo, log_hi) - 1.0, max(log_lo, log_hi) + 1.0
-    lw, step, rel_min, stalled = _axis_phase(orders, coefs, log_lo, log_hi)
+    return argument_principle_count(orders, coefs, log_lo, log_hi, amin > 0, str(p))
+
+
+def argument_principle_count(orders, coefs, log_lo, log_hi, zero_at_origin, label, delays=None, start=None):
+    """Zeros in ``Re s >= 0`` of ``P(s) = sum_k c_k s^{a_k} exp(-L_k s)`` from the phase of ``P(j w)``.
+
+    The closing step shared by :func:`argument_principle_test` and, with delays, by
+    :func:`foanalysis.systems.roots.delay_argument_principle`: ``Z = a_top/2 - (phi(inf) - phi(0))/pi``
+    with ``phi(0)`` the phase of the constant term and ``phi(inf)`` that of the top term (which a
+    retarded quasi-polynomial keeps delay-free), the phase continued on a refined grid in between.
+
+    Parameters
+    ----------
+    orders : sequence of float
+        Orders with the common factor ``s^amin`` split off, decreasing, the last 0.
+    coefs : sequence of float
+        Their coefficients (non-zero).
+    log_lo, log_hi : float
+        ``ln w`` of the ends of the scanned axis: below ``lo`` the constant term dominates, above
+        ``hi`` the top term.
+    zero_at_origin : bool
+        Whether the factor split off, ``s^amin`` with ``amin > 0``, puts a zero at ``s = 0``
+        (counted once as unstable).
+    label : str
+        The polynomial, for the message of a count that did not close.
+    delays : sequence of float, optional
+        Delay (s) of each term; None for a pseudo-polynomial.
+    start : int, optional
+        Starting grid points (default: 200 per decade, bounded by the work limits).
+
+    Returns
+    -------
+    ArgumentPrincipleResult
+
+    Raises
+    ------
+    ParameterError
+        If the grid would need more than the frequency-point limit.
+    ConsistencyError
+        If the count does not close to an integer off the axis (a missed phase step: a bug).
+    """
+    lw, step, rel_min, stalled = _axis_phase(orders, coefs, log_lo, log_hi, delays=delays, start=start)
     phi0 = math.atan2(0.0, coefs[-1])
-    val0, _ = _axis_values(orders, coefs, lw[:1])
-    start = math.remainder(float(math.atan2(val0[0].imag, val0[0].real)) - phi0, 2 * math.pi)
-    phi_hi = phi0 + start + float(step.sum())
+    val0, _ = _axis_values(orders, coefs, lw[:1], delays)
+    first = math.remainder(float(math.atan2(val0[0].imag, val0[0].real)) - phi0, 2 * math.pi)
+    phi_hi = phi0 + first + float(step.sum())
     asym = math.atan2(0.0, coefs[0]) + orders[0] * math.pi / 2
     phi_inf = phi_hi + math.remainder(asym - phi_hi, 2 * math.pi)
     z = orders[0] / 2 - (phi_inf - phi0) / math.pi
     on_axis = bool(stalled or rel_min <= 1e-12)
     n_rhp = int(round(z))
-    if not on_axis and abs(z - n_rhp) > 1e-6:  # pragma: no cover - a missed phase step
-        raise ParameterError(f"argument principle did not close (winding {z:.6f}); polynomial {p}")
-    n_unstable = None if on_axis else n_rhp + (1 if amin > 0 else 0)
+    require(on_axis or abs(z - n_rhp) <= 1e-6, f"the argument principle closes (winding {z:.6f}) for {label}")
+    n_unstable = None if on_axis else n_rhp + (1 if zero_at_origin else 0)
     return ArgumentPrincipleResult(stable=bool(not on_axis and n_unstable == 0), n_unstable=n_unstable,
-                                   zero_at_origin=bool(amin > 0), on_axis=on_axis, winding_count=float(z),
+                                   zero_at_origin=bool(zero_at_origin), on_axis=on_axis, winding_count=float(z),
                                    omega_range=[float(log_lo / math.log(10)), float(log_hi / math.log(10))],
                                    n_points=int(lw.size))
 

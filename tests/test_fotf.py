@@ -517,6 +517,40 @@ def test_fo_delay_loop_stability_closed_form(alpha):
         assert T.is_stable() is stable
 
 
+@pytest.mark.parametrize("text, n_unstable", [
+    # D = s (s + exp(-0.5 s)): the factor s puts a zero at the origin; s + exp(-tau s) with tau < pi/2
+    # has none in Re s >= 0 (classical), so exactly one zero counts, the origin
+    ("exp(-0.5s)/(s^2 + s*exp(-0.5s))", 1),
+    # D = s^0.5 (s + exp(-0.5 s)): a fractional factor at the branch point counts once as well
+    ("exp(-0.5s)/(s^1.5 + s^0.5*exp(-0.5s))", 1),
+    # D = s (s + exp(-2 s)): tau = 2 > pi/2 adds the conjugate pair of s + exp(-2 s) in Re s > 0
+    ("exp(-2s)/(s^2 + s*exp(-2s))", 3),
+])
+def test_delay_argument_principle_counts_the_zero_at_the_origin(text, n_unstable):
+    from foanalysis.systems.roots import delay_argument_principle
+
+    G = fotf(text)
+    assert G.den.has_delay
+    ap = delay_argument_principle(G.den)
+    assert ap.zero_at_origin and not ap.on_axis
+    assert ap.n_unstable == n_unstable and ap.stable is False
+    st = G.stability()
+    assert st.method == "argument-principle (delays)" and st.n_unstable == n_unstable and not st.stable
+    with pytest.warns(DeprecationWarning):  # the dict it returned before still answers
+        assert ap["n_unstable"] == n_unstable
+
+
+def test_delay_argument_principle_and_the_pseudo_polynomial_test_agree_without_delays():
+    # the one counting kernel: with all delays 0 the quasi-polynomial count is the FO one
+    from foanalysis.fostability import argument_principle_test
+    from foanalysis.systems.roots import delay_argument_principle
+
+    for text in ("s^2.2 + 0.5s^0.9 + 1", "s^1.5 - 2s + 3", "s^3 + s^1.7 + 2s^0.5"):
+        ref = argument_principle_test(text)
+        got = delay_argument_principle(fotf("1", text).den)
+        assert (got.n_unstable, got.stable, got.zero_at_origin) == (ref.n_unstable, ref.stable, ref.zero_at_origin)
+
+
 def test_neutral_delay_loop_is_refused_not_guessed():
     # 1 + exp(-s) as the top-order part of D: s + s*exp(-s) + 1 is neutral
     T = feedback(fotf("s*exp(-s)/(s + 1)"))

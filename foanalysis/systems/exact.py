@@ -15,8 +15,10 @@ computed, not refused.  What remains, ``F - S``, has singularities only on the b
 one contour per octave of ``t`` (``t_max / t_min <= 2``) with ``a = 1.3``, ``mu = 2 N / t_max``,
 ``h = 1.3 / N``, ``N = 32`` (chosen by a parameter scan against Mittag-Leffler values for orders
 0.5-1.9: max error 2e-15 on an octave).  ``F`` is evaluated once per contour (65 nodes), and the
-sum is one matrix-vector product over the times in the octave (conjugate nodes paired), so
-10^4 time points cost one exponential per node ``u >= 0`` and point.  The error estimate is the
+sum is one product over the times in the octave (conjugate nodes paired): on a uniform grid the
+exponentials factor as ``exp(s t_b) exp(s j dt)`` (anchors every 32 samples times one block of
+offsets), so 10^4 time points cost about 1/30 of one exponential per node ``u >= 0`` and point;
+other grids take one exponential per node and point.  The error estimate is the
 difference with ``N = 20`` on the same contours (on every 8th time, interpolated).  An input/output delay ``L`` shifts the response (zero before ``L``); ``t = 0`` is
 the initial-value limit ``lim s F(s)``.
 """
@@ -25,7 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import ParameterError, check_array
+from ..errors import ParameterError, check_array, require
 
 __all__ = ["exact_response", "PoleCircle", "check_times"]
 
@@ -94,8 +96,7 @@ def _octaves(t):
     """Upper ends ``lo`` of the octaves ``(lo/2, lo]`` that hold times of ``t``, from ``max t`` down."""
     out = []
     lo, tmin = float(np.max(t)), float(np.min(t))
-    if tmin <= 0:
-        raise ParameterError("internal: contour sums need times > 0 (t = 0 is the initial value)")
+    require(tmin > 0, "contour sums get times > 0 only (t = 0 is the initial value)")
     while True:
         if np.any((t <= lo) & (t > lo / 2)):
             out.append(lo)
@@ -229,8 +230,7 @@ def _contour(Fr, t, N, plan):
     weight[0] = 1.0
     lo = max(k[0] for k in plan)  # the octaves of the whole grid (a subsample shares them)
     tmin = float(t.min())
-    if tmin <= 0:
-        raise ParameterError("internal: contour sums need times > 0 (t = 0 is the initial value)")
+    require(tmin > 0, "contour sums get times > 0 only (t = 0 is the initial value)")
     while True:
         sel = (t <= lo) & (t > lo / 2)
         if sel.any():
@@ -249,7 +249,7 @@ def _delay_free_response(num, den, t, kind):
     """Exact response of ``num/den`` (delay-free QuasiPolys) at times ``t > 0``, and its error estimate."""
     from .fotf import FOTF
 
-    g = FOTF._make(num, den)
+    g = FOTF.from_quasipolys(num, den)
     poles = g.poles()
     poles = poles[poles != 0]  # the branch point / a pole at the origin stays inside the contour
     k = 1 if kind == "step" else 0
@@ -368,5 +368,5 @@ def exact_response(g, t, kind="step"):
         if at0.any():
             from .fotf import FOTF
 
-            y[at0] += _initial_value(FOTF._make(part, g.den), kind)
+            y[at0] += _initial_value(FOTF.from_quasipolys(part, g.den), kind)
     return y, err

@@ -87,8 +87,20 @@ class FOTF:
 
     # --- construction ------------------------------------------------------------------------
     @classmethod
-    def _make(cls, num, den, name="G"):
-        """Normalised FOTF from two :class:`QuasiPoly` (module rule 1-2)."""
+    def from_quasipolys(cls, num, den, name="G"):
+        """Normalised FOTF from two :class:`~foanalysis.systems.quasipoly.QuasiPoly` (module rule 1-2).
+
+        Parameters
+        ----------
+        num, den : QuasiPoly
+            Numerator and denominator (``den`` not identically zero).
+        name : str
+            The system's name.
+
+        Returns
+        -------
+        FOTF
+        """
         if den.is_zero:
             raise ParameterError("the denominator of a system must not be identically zero")
         self = cls.__new__(cls)
@@ -138,7 +150,7 @@ class FOTF:
                                      f"got {pairs!r}") from None
             return QuasiPoly.from_terms(items)
 
-        return cls._make(poly(num, "num"), poly(den, "den"), name=name)
+        return cls.from_quasipolys(poly(num, "num"), poly(den, "den"), name=name)
 
     @classmethod
     def from_control(cls, sys, name=None):
@@ -170,7 +182,7 @@ class FOTF:
             n = c.size - 1
             return QuasiPoly.from_terms([(n - i, 0, float(v)) for i, v in enumerate(c)])
 
-        return cls._make(poly(sys.num[0][0]), poly(sys.den[0][0]), name=name or sys.name or "G")
+        return cls.from_quasipolys(poly(sys.num[0][0]), poly(sys.den[0][0]), name=name or sys.name or "G")
 
     # --- structure ---------------------------------------------------------------------------
     @property
@@ -296,7 +308,7 @@ class FOTF:
 
     # --- arithmetic --------------------------------------------------------------------------
     def __neg__(self):
-        return FOTF._make(-self._num, self._den, self.name)
+        return FOTF.from_quasipolys(-self._num, self._den, self.name)
 
     def __pos__(self):
         return self
@@ -306,8 +318,8 @@ class FOTF:
         if other is NotImplemented:
             return other
         if self._den == other._den:
-            return FOTF._make(self._num + other._num, self._den)
-        return FOTF._make(self._num * other._den + other._num * self._den, self._den * other._den)
+            return FOTF.from_quasipolys(self._num + other._num, self._den)
+        return FOTF.from_quasipolys(self._num * other._den + other._num * self._den, self._den * other._den)
 
     __radd__ = __add__
 
@@ -323,7 +335,7 @@ class FOTF:
         other = _coerce(other)
         if other is NotImplemented:
             return other
-        return FOTF._make(self._num * other._num, self._den * other._den)
+        return FOTF.from_quasipolys(self._num * other._num, self._den * other._den)
 
     __rmul__ = __mul__
 
@@ -333,7 +345,7 @@ class FOTF:
             return other
         if other.is_zero:
             raise ParameterError("division by a zero system")
-        return FOTF._make(self._num * other._den, self._den * other._num)
+        return FOTF.from_quasipolys(self._num * other._den, self._den * other._num)
 
     def __rtruediv__(self, other):
         other = _coerce(other)
@@ -346,7 +358,7 @@ class FOTF:
             n = int(q)
             if abs(n) > 64:
                 raise ParameterError(f"exponent must be an integer in [-64, 64], got {n}")
-            result = FOTF._make(QuasiPoly.from_terms([(0, 0, 1.0)]), QuasiPoly.from_terms([(0, 0, 1.0)]))
+            result = FOTF.from_quasipolys(QuasiPoly.from_terms([(0, 0, 1.0)]), QuasiPoly.from_terms([(0, 0, 1.0)]))
             base = self if n >= 0 else 1 / self
             for _ in range(abs(n)):
                 result = result * base
@@ -357,7 +369,7 @@ class FOTF:
         ratio = c / d
         if ratio <= 0:
             raise ParameterError(f"a fractional power needs a positive coefficient, got ({self})^{q}")
-        return FOTF._make(QuasiPoly.from_terms([((a - b) * q, (L - M) * q, ratio ** float(q))]),
+        return FOTF.from_quasipolys(QuasiPoly.from_terms([((a - b) * q, (L - M) * q, ratio ** float(q))]),
                           QuasiPoly.from_terms([(0, 0, 1.0)]))
 
     def feedback(self, other=1, sign=-1):
@@ -577,7 +589,7 @@ def _coerce(value):
         c = float(value)
         if not math.isfinite(c):
             raise ParameterError(f"a constant gain must be finite, got {c}")
-        return FOTF._make(QuasiPoly.from_terms([(0, 0, c)]), one)
+        return FOTF.from_quasipolys(QuasiPoly.from_terms([(0, 0, c)]), one)
     if isinstance(value, numbers.Complex):
         raise ParameterError(f"systems have real coefficients, got the complex number {value}")
     if isinstance(value, str):
@@ -585,9 +597,9 @@ def _coerce(value):
 
         return parse_system(value)
     if isinstance(value, FOPoly):
-        return FOTF._make(QuasiPoly.from_fopoly(value), one)
+        return FOTF.from_quasipolys(QuasiPoly.from_fopoly(value), one)
     if isinstance(value, QuasiPoly):
-        return FOTF._make(value, one)
+        return FOTF.from_quasipolys(value, one)
     mod = type(value).__module__ or ""
     if mod.startswith("control"):
         return FOTF.from_control(value)
@@ -609,7 +621,7 @@ def feedback(sys1, sys2=1, sign=-1):
         raise ParameterError(f"sign must be -1 or +1, got {sign!r}")
     g, h = as_fotf(sys1, "sys1"), as_fotf(sys2, "sys2")
     den = g._den * h._den + (g._num * h._num) * float(-sign)
-    return FOTF._make(g._num * h._den, den)
+    return FOTF.from_quasipolys(g._num * h._den, den)
 
 
 def series(*systems):
@@ -660,7 +672,7 @@ def _evaluate(num, den, s):
         d = (sd * np.exp(ed - m)).sum(axis=0)
         out[...] = n / d
     if zero.any():
-        g = FOTF._make(num, den)
+        g = FOTF.from_quasipolys(num, den)
         out[zero] = _limit_at_zero(g)
     return out
 
@@ -697,7 +709,7 @@ def _evaluate_axis(num, den, w):
         out = tn.sum(axis=0) / td.sum(axis=0)
     out = np.where(neg, np.conj(out), out)
     if zero.any():
-        out[zero] = _limit_at_zero(FOTF._make(num, den))
+        out[zero] = _limit_at_zero(FOTF.from_quasipolys(num, den))
     return out
 
 

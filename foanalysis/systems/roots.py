@@ -66,7 +66,7 @@ def system_stability(g):
         n = r.matignon.n_unstable if r.method == "matignon" else r.argument_principle.n_unstable
         return SystemStability(bool(r.stable), r.method, n, r.as_dict())
     ap = delay_argument_principle(g.den)
-    return SystemStability(bool(ap["stable"]), "argument-principle (delays)", ap["n_unstable"], ap)
+    return SystemStability(bool(ap.stable), "argument-principle (delays)", ap.n_unstable, ap.as_dict())
 
 
 def system_roots(poly, which, g, max_degree=2000):
@@ -108,20 +108,6 @@ def system_roots(poly, which, g, max_degree=2000):
     return roots[np.lexsort((-roots.imag, -roots.real))]
 
 
-def _axis_terms(orders, delays, coefs, w):
-    """Scaled ``D(j w)`` (largest term 1) for ``w > 0``; also |D| / sum |terms| (0 = a zero)."""
-    import numpy as np
-
-    a = np.asarray(orders)[:, None]
-    L = np.asarray(delays)[:, None]
-    c = np.asarray(coefs)[:, None]
-    lm = np.log(np.abs(c)) + a * np.log(w)[None, :]
-    rel = np.exp(lm - lm.max(axis=0))
-    terms = np.sign(c) * rel * np.exp(1j * (a * math.pi / 2 - L * w[None, :]))
-    val = terms.sum(axis=0)
-    return val, np.abs(val) / rel.sum(axis=0)
-
-
 def delay_argument_principle(den, tol=math.pi / 4, max_rounds=60):
     """Count the zeros of a retarded quasi-polynomial in ``Re s >= 0`` (module docstring).
 
@@ -136,9 +122,11 @@ def delay_argument_principle(den, tol=math.pi / 4, max_rounds=60):
 
     Returns
     -------
-    dict
-        ``stable``, ``n_unstable`` (None if a zero is on the axis), ``zero_at_origin``,
-        ``on_axis``, ``winding_count``, ``omega_range`` (log10 rad/s), ``n_points``.
+    ArgumentPrincipleResult
+        As :func:`foanalysis.fostability.argument_principle_test` (``stable``, ``n_unstable``: None
+        if a zero is on the axis, ``zero_at_origin``, ``on_axis``, ``winding_count``,
+        ``omega_range`` in log10 rad/s, ``n_points``); indexing it like the dict returned before
+        still works (DeprecationWarning).
 
     Raises
     ------
@@ -146,7 +134,8 @@ def delay_argument_principle(den, tol=math.pi / 4, max_rounds=60):
         For a neutral or advanced quasi-polynomial, or one whose axis needs more than
         2 000 000 grid points.
     """
-    import numpy as np
+
+    from ..fostability import ArgumentPrincipleResult, argument_principle_count
 
     amin = min(den.orders)
     top = den.terms[0]
@@ -158,14 +147,13 @@ def delay_argument_principle(den, tol=math.pi / 4, max_rounds=60):
     delays = [float(L) for L in den.delays]
     coefs = list(den.coefficients)
     c0 = sum(c for a, c in zip(orders, coefs) if a == 0.0)
-    base = {"zero_at_origin": bool(amin > 0), "omega_range_is": "log10(rad/s)"}
-    if c0 == 0.0:
-        return dict(base, stable=False, n_unstable=None, on_axis=True, winding_count=None,
-                    omega_range=None, n_points=0,
-                    note="the lowest-order terms cancel at s = 0: a zero at the origin")
+    if c0 == 0.0:  # the lowest-order terms cancel at s = 0: a zero at the origin, on the boundary
+        return ArgumentPrincipleResult(stable=False, n_unstable=None, zero_at_origin=bool(amin > 0), on_axis=True,
+                                       winding_count=None, omega_range=None, n_points=0)
     k = len(coefs)
     a_top, c_top = orders[0], coefs[0]
-    # below lo the constant group is within a factor 4 of c0 and dominates 4:1; above hi the top term does
+    # below lo the constant group is within a factor 4 of c0 and dominates 4:1, and the delays have
+    # turned by less than 0.05 rad; above hi the top term dominates
     lmax = max(delays)
     los = [(math.log(0.25 / k) + math.log(abs(c0)) - math.log(abs(c))) / a
            for a, c in zip(orders, coefs) if a > 0]
@@ -180,29 +168,4 @@ def delay_argument_principle(den, tol=math.pi / 4, max_rounds=60):
     if n0 > _MAX_POINTS:
         raise ParameterError(f"stability of {den}: the axis needs about {n0} points (limit {_MAX_POINTS}); "
                              "the delays are long against the frequencies where the terms balance")
-    lw = np.linspace(log_lo, log_hi, n0)
-    stalled = False
-    for _ in range(max_rounds):
-        val, rel = _axis_terms(orders, delays, coefs, np.exp(lw))
-        step = np.angle(val[1:] / val[:-1])
-        bad = np.abs(step) > tol
-        if not bad.any():
-            break
-        if (lw[1:] - lw[:-1])[bad].max() < 1e-13 or lw.size > _MAX_POINTS:
-            stalled = True
-            break
-        lw = np.sort(np.concatenate((lw, 0.5 * (lw[:-1][bad] + lw[1:][bad]))))
-    phi0 = 0.0 if c0 > 0 else math.pi
-    start = math.remainder(float(np.angle(val[0])) - phi0, 2 * math.pi)
-    phi_hi = phi0 + start + float(step.sum())
-    asym = (0.0 if c_top > 0 else math.pi) + a_top * math.pi / 2
-    phi_inf = phi_hi + math.remainder(asym - phi_hi, 2 * math.pi)
-    z = a_top / 2 - (phi_inf - phi0) / math.pi
-    on_axis = bool(stalled or float(rel.min()) <= 1e-12)
-    n_rhp = int(round(z))
-    if not on_axis and abs(z - n_rhp) > 1e-6:
-        raise ParameterError(f"argument principle did not close (winding {z:.6f}) for {den}")
-    n_unstable = None if on_axis else n_rhp + (1 if amin > 0 else 0)
-    return dict(base, stable=bool(not on_axis and n_unstable == 0), n_unstable=n_unstable,
-                on_axis=on_axis, winding_count=float(z),
-                omega_range=[log_lo / math.log(10), log_hi / math.log(10)], n_points=int(lw.size))
+    return argument_principle_count(orders, coefs, log_lo, log_hi, amin > 0, str(den), delays=delays, start=n0)

@@ -190,7 +190,7 @@ def _ic_system(g, ic, form="caputo"):
     p = QuasiPoly.from_terms(terms)
     if p.is_zero:
         return None
-    return FOTF._make(p, g.den)
+    return FOTF.from_quasipolys(p, g.den)
 
 
 def _stepped(g, t, kind, u, method):
@@ -256,7 +256,7 @@ def _stepped(g, t, kind, u, method):
 def _fotf(num, den):
     from .fotf import FOTF
 
-    return FOTF._make(num, den)
+    return FOTF.from_quasipolys(num, den)
 
 
 def _times_s(g):
