@@ -694,17 +694,78 @@ def test_trunk_state_of_the_3d_model_from_its_quaternion(pitch, roll):
     assert R[0, 2] == pytest.approx(math.sin(pitch), abs=1e-12) and R[2, 1] == pytest.approx(math.sin(roll), abs=1e-12)
 
 
-def test_3d_model_walks_with_a_warning():
+def test_3d_model_has_mini_cheetah_abad_joints_and_the_paper_masses():
+    m = load_model(kind="3d")
+    d = mujoco.MjData(m)
+    mujoco.mj_forward(m, d)
+    idx = leg_index(m)
+    assert idx.leg_dofs.shape == (4, 3) and idx.foot_axes.shape == (4, 3)
+    assert m.body_subtreemass[m.body("trunk").id] == pytest.approx(6.0, abs=1e-5)  # ab/ad bodies ~massless
+    for leg in LEGS:
+        j = m.joint(f"{leg}_abad")
+        assert np.allclose(j.axis, (1, 0, 0)) and j.armature[0] == pytest.approx(63e-6 * 6 ** 2, rel=1e-3)
+        sign = 1 if leg[1] == "L" else -1
+        assert m.body(f"{leg}_abad").pos[1] == pytest.approx(sign * 0.049)  # MiniCheetah.h _bodyWidth / 2
+        # at zero angles the foot stands under the hip pitch joint, _abadLinkLength = 0.062 m further out
+        assert d.site(f"{leg}_foot").xpos[1] == pytest.approx(sign * 0.111, abs=1e-12)
+    assert leg_index(load_model()).abad_dof is None  # the planar legs stay 2-DOF
+
+
+def test_3d_stance_forces_make_the_asked_force_and_moments_on_four_feet():
+    from foanalysis.quadruped.cartesian import CartesianLegControl
+    from foanalysis.quadruped.model import trunk_state
+
+    m = load_model(servos=False, kind="3d")
+    d = mujoco.MjData(m)
+    idx = leg_index(m)
+    d.qpos[idx.qpos] = leg_ik(np.tile([0.0, -0.3], (4, 1)))
+    d.qpos[m.joint("root").qposadr[0] + 2] = 0.33
+    d.qpos[m.joint("root").qposadr[0] + 3:][:4] = (math.cos(0.02), math.sin(0.02), 0, 0)  # roll 0.04 rad
+    mujoco.mj_forward(m, d)
+    ctl = CartesianLegControl(m, idx, 1e3, 1e2, None, 0.32, 6 * G)
+    f = ctl.stance_forces(d, np.full(4, 0.25))
+    _, z, pitch, roll, zdot, wy = trunk_state(m, d, idx)
+    p, _ = ctl.foot_state(d)
+    x, y = idx.hip_offset[:, 0] + p[:, 0], idx.hip_offset[:, 1] + p[:, 2]
+    g = ctl.g
+    # oracle: the virtual-model wrench (height, pitch, roll) itself, reached by the four feet
+    assert f.sum() == pytest.approx(6 * G + g["k_z"] * (0.32 - z) - g["d_z"] * zdot, rel=1e-3)
+    assert -(f * x).sum() == pytest.approx(-g["k_pitch"] * pitch - g["d_pitch"] * wy, abs=0.05)
+    assert (f * y).sum() == pytest.approx(-g["k_roll"] * roll, rel=2e-2)
+
+
+@pytest.fixture(scope="module")
+def walk_runs_3d():
+    import warnings
+
     from foanalysis.errors import StabilityWarning
 
-    with pytest.warns(StabilityWarning, match="without ab/ad joints"):
-        r = run_quadruped("pd", t_end=2.5, model="3d")
-    m = r.metrics
-    assert r.settings["model_kind"] == "3d" and not m["fell"]
-    assert abs(m["weight_balance"] - 1.0) < 0.05 and m["walk_distance_m"] > 0.2
-    assert 0.0 < m["roll_max_abs_rad"] < 0.2  # roll is free, and held small
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", StabilityWarning)
+        return {c: run_quadruped(c, t_end=2.5, model="3d") for c in ("pd", "fo")}
+
+
+def test_3d_model_warns_that_it_is_experimental():
+    from foanalysis.errors import StabilityWarning
+
+    with pytest.warns(StabilityWarning, match="tips about the support diagonal"):
+        run_quadruped("pd", t_end=0.1, model="3d")
     with pytest.raises(ParameterError, match="model kind must be one of 'planar', '3d', got 'x'"):
         load_model(kind="x")
+
+
+@pytest.mark.parametrize("controller", ["pd", "fo"])
+def test_3d_walk_balance_contacts_progress_roll(walk_runs_3d, controller):
+    r = walk_runs_3d[controller]
+    m = r.metrics
+    assert r.settings["model_kind"] == "3d" and not m["fell"] and m["trunk_contact"] is False
+    assert abs(m["weight_balance"] - 1.0) < 0.05
+    assert m["stances"] >= 6 and m["contacts_per_stance_max"] == 1
+    assert m["walk_distance_m"] > 0.5 * TrotGait().speed * (2.5 - 1.5)
+    assert 0.0 < m["roll_max_abs_rad"] < 0.15  # roll is free, and held small
+    # the static load of a stance foot is half the weight (two feet down): the peaks stay within
+    # ten times it (the trunk tips about the support diagonal; the planar walk stays within 3x)
+    assert m["peak_force"] < 10 * 6 * G / 2
 
 
 def test_matched_tuning_equalises_free_air_tracking():

@@ -51,6 +51,7 @@ __all__ = ["POSTURE_GAINS", "CartesianLegControl"]
 
 # trunk height (N/m, N s/m) and pitch (N m/rad, N m s/rad) gains of the virtual-model stance
 # correction: on the 6 kg robot ~18 rad/s and a damping ratio ~0.7 in height
+_MU = 1e-4  # m^2: damping of the 3d force distribution (moment arms under 1 cm are not used)
 POSTURE_GAINS = {"k_z": 2000.0, "d_z": 150.0, "k_pitch": 300.0, "d_pitch": 20.0, "k_roll": 100.0, "d_roll": 8.0}
 
 
@@ -92,10 +93,30 @@ class CartesianLegControl:
         self.z_des, self.weight = float(z_des), float(weight)
         self.g = dict(POSTURE_GAINS, **(posture or {}))
         self._jac = np.zeros((3, model.nv))
-        self._jacs = np.empty((4, 3, 2))
         self._M = np.zeros((model.nv, model.nv))
         self._hip_x = idx.hip_offset[:, 0]
-        self._blocks = [np.ix_(d, d) for d in idx.dof]  # each leg's block of the inertia matrix
+        self._dofs = idx.leg_dofs  # (hip, knee[, abad]) per leg
+        self.n_axes = self._dofs.shape[1]  # 2 planar (x, z), 3 in 3d (x, z, y)
+        self._rows = [0, 2, 1][: self.n_axes]  # the trunk-frame rows of those axes
+        self._blocks = [np.ix_(d, d) for d in self._dofs]  # each leg's block of the inertia matrix
+
+    def pad(self, ref):
+        """Foot references ``(x, z)`` extended by the lateral axis of the 3d model (the foot under
+        the hip: ``y = 0``).
+
+        Parameters
+        ----------
+        ref : ndarray, shape (4, 2)
+            Positions, velocities or accelerations ``(x, z)`` per leg, hip frame.
+
+        Returns
+        -------
+        ndarray, shape (4, n_axes)
+            ``ref`` itself in the planar model, ``(x, z, 0)`` per leg in the 3d model.
+        """
+        if self.n_axes == 2:
+            return ref
+        return np.column_stack((ref, np.zeros(ref.shape[0])))
 
     def foot_state(self, data):
         """Foot positions and velocities relative to the hips, hip frame.
@@ -108,10 +129,10 @@ class CartesianLegControl:
 
         Returns
         -------
-        p, v : ndarray, shape (4, 2)
-            ``(x, z)`` per leg (m) and their rates (m/s).
+        p, v : ndarray, shape (4, n_axes)
+            ``(x, z)`` per leg (3d: ``(x, z, y)``) (m) and their rates (m/s).
         """
-        ids = self.idx.foot_imp
+        ids = self.idx.foot_axes
         return data.actuator_length[ids], data.actuator_velocity[ids]
 
     def stance_forces(self, data, share):
@@ -136,17 +157,22 @@ class CartesianLegControl:
         f_z = g["k_z"] * (self.z_des - z) - g["d_z"] * zdot
         # a positive pitch is nose down; vertical forces f_i at x_i give the moment -sum f_i x_i about +y
         m_y = -g["k_pitch"] * pitch - g["d_pitch"] * pitch_rate
-        x = self._hip_x
-        f = (self.weight + f_z) * share - m_y * share * x / max(float(np.sum(share * x * x)), 1e-12)
-        if idx.kind == "3d":
-            # roll (about +x, positive: left side up) from the lateral spread y_i of the stance feet,
-            # distributed like the pitch moment; with one diagonal pair down both act along one
-            # direction (the moment about the diagonal itself cannot be made: the legs have no ab/ad joint)
-            y = idx.hip_offset[:, 1]
-            wx = data.qvel[idx.trunk_dof[2] - 1]  # angular rate about the trunk's x axis (free joint, local)
-            m_x = -g["k_roll"] * roll - g["d_roll"] * wx
-            f = f + m_x * share * y / max(float(np.sum(share * y * y)), 1e-12)
-        return np.maximum(f, 0.0)
+        if idx.kind == "planar":
+            x = self._hip_x
+            f = (self.weight + f_z) * share - m_y * share * x / max(float(np.sum(share * x * x)), 1e-12)
+            return np.maximum(f, 0.0)
+        # 3d: height, pitch and roll (about +x, positive: left side up) at once, by the share-weighted
+        # least-squares distribution over the measured stance feet (x_i, y_i from the trunk centre):
+        # f = S A^T (A S A^T + mu I)^-1 b, A = (1, x_i, y_i), b = (W + f_z, -m_y, m_x).  With one
+        # diagonal pair down the moment about the diagonal cannot be made by any foot force (the
+        # feet are on that line); the damped inverse then asks only for the part that can be made
+        wx = data.qvel[idx.trunk_dof[2] - 1]  # angular rate about the trunk's x axis (free joint, local)
+        m_x = -g["k_roll"] * roll - g["d_roll"] * wx
+        p, _ = self.foot_state(data)
+        A = np.vstack((np.ones(4), idx.hip_offset[:, 0] + p[:, 0], idx.hip_offset[:, 1] + p[:, 2]))
+        AS = A * share
+        lam = np.linalg.solve(AS @ A.T + _MU * np.eye(3), [self.weight + f_z, -m_y, m_x])
+        return np.maximum(AS.T @ lam, 0.0)
 
     def update(self, data, p_ref, v_ref, a_ref, share, swing):
         """Compute this sample's actuator commands.
@@ -155,8 +181,9 @@ class CartesianLegControl:
         ----------
         data : mujoco.MjData
             The current state.
-        p_ref, v_ref, a_ref : ndarray, shape (4, 2)
-            Foot reference position (m), velocity (m/s) and acceleration (m/s^2), hip frame.
+        p_ref, v_ref, a_ref : ndarray, shape (4, n_axes)
+            Foot reference position (m), velocity (m/s) and acceleration (m/s^2), hip frame
+            (``(x, z)``; 3d ``(x, z, y)``, see :meth:`pad`).
         share : ndarray, shape (4,)
             Load shares of the stance force feed-forward.
         swing : ndarray of bool, shape (4,)
@@ -164,10 +191,11 @@ class CartesianLegControl:
 
         Returns
         -------
-        ctrl_foot : ndarray, shape (4, 2)
-            Commands of the foot actuators (N) at the sample instant.
-        tau : ndarray, shape (4, 2)
-            Joint motor torques (N m): gravity/Coriolis and swing inertia feed-forward.
+        ctrl_foot : ndarray, shape (4, n_axes)
+            Commands of the foot actuators (N) at the sample instant (:attr:`LegIndex.foot_axes`).
+        tau : ndarray, shape (4, n_axes)
+            Joint motor torques (N m) on (hip, knee[, abad]): gravity/Coriolis and swing inertia
+            feed-forward.
         f_d : ndarray, shape (4,)
             The stance force feed-forward (N).
         """
@@ -180,10 +208,10 @@ class CartesianLegControl:
             # push the newest velocity error; the memory sum_{i>=1} A_i edot_{n+1-i} then holds
             # for the coming period, while A_0 edot(t) acts inside the actuator
             self.memory.apply((v - v_ref).ravel())
-            ctrl = ctrl - self.memory.past().reshape(4, 2)
+            ctrl = ctrl - self.memory.past().reshape(4, self.n_axes)
         f_d = self.stance_forces(data, share)
         ctrl[:, 1] -= f_d  # push the foot down: the ground pushes back up with f_d
-        tau = data.qfrc_bias[idx.dof].copy()
+        tau = data.qfrc_bias[self._dofs].copy()
         if np.any(swing):
             mujoco.mj_kinematics(m, data)
             mujoco.mj_comPos(m, data)
@@ -191,6 +219,6 @@ class CartesianLegControl:
             R = data.xmat[idx.trunk_body].reshape(3, 3)
             for j in np.nonzero(swing)[0]:  # at most four legs
                 mujoco.mj_jacSite(m, data, self._jac, None, idx.foot_site[j])
-                J2 = (R.T @ self._jac[:, idx.dof[j]])[[0, 2]]
-                tau[j] += self._M[self._blocks[j]] @ np.linalg.solve(J2, a_ref[j])
+                J = (R.T @ self._jac[:, self._dofs[j]])[self._rows]
+                tau[j] += self._M[self._blocks[j]] @ np.linalg.solve(J, a_ref[j])
         return ctrl, tau, f_d

@@ -210,6 +210,25 @@ class TrotGait:
         w = np.where(tw < 0, 1.0, w)
         return w / np.maximum(w.sum(axis=-1, keepdims=True), 1e-12)
 
+    def landing_blend(self, t):
+        """Progress ``b(s)`` of each leg's swing (:func:`bezier_blend` of the normalised swing time;
+        0 in stance and before ``t_walk``): the weight with which the 3d run moves the swing
+        reference from the nominal ground to the ground actually under the hip.
+
+        Parameters
+        ----------
+        t : float or array_like
+            Times (s).
+
+        Returns
+        -------
+        ndarray, shape ``t.shape + (4,)``
+            In [0, 1]: 0 at lift-off, 1 at touch-down.
+        """
+        tw, phase = self._phase(t)
+        b = bezier_blend((phase - self.duty) / (1.0 - self.duty))
+        return np.where((phase < self.duty) | (tw < 0), 0.0, b)
+
     def in_stance(self, t):
         """Whether each leg's reference is in its stance part (always True before ``t_walk``).
 

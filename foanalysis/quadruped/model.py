@@ -34,7 +34,7 @@ __all__ = [
 ]
 
 LEGS = ("FL", "FR", "RL", "RR")
-MODELS = ("planar", "3d")  # sagittal-plane trunk (x, z, pitch) or a free floating base (roll allowed)
+MODELS = ("planar", "3d")  # sagittal-plane trunk (x, z, pitch), or a free floating base with hip ab/ad joints
 _PLANAR_ROOT = ('<joint name="rootx" type="slide" axis="1 0 0"/>\n      <joint name="rootz" type="slide" axis="0 0 1"/>\n'
                 '      <joint name="rooty" type="hinge" axis="0 1 0"/>')
 MODEL_FILE = "quadruped.xml"
@@ -118,7 +118,9 @@ def load_model(servos=True, solref=(0.005, 1.0), solimp=(0.9, 0.95, 0.001, 0.5, 
     kind : {"planar", "3d"}
         ``"planar"``: the trunk moves in the sagittal plane only (x, z, pitch joints ``rootx``,
         ``rootz``, ``rooty``); ``"3d"``: a free floating base (joint ``root``: roll, yaw and lateral
-        motion allowed), the same legs.
+        motion allowed) and a hip ab/ad joint per leg (``{leg}_abad``, about the trunk's x, Mini
+        Cheetah's offset and armature, see ``quadruped.xml``) with its motor, servo and a lateral
+        foot actuator ``{leg}_y_imp``.
 
     Returns
     -------
@@ -151,7 +153,7 @@ def load_model(servos=True, solref=(0.005, 1.0), solimp=(0.9, 0.95, 0.001, 0.5, 
     if kind == "3d":
         if _PLANAR_ROOT not in xml:
             raise ParameterError("quadruped.xml has no planar root joints to replace")  # a packaging bug
-        xml = xml.replace(_PLANAR_ROOT, '<freejoint name="root"/>')
+        xml = _with_abad(xml.replace(_PLANAR_ROOT, '<freejoint name="root"/>'))
     model = mujoco.MjModel.from_xml_string(xml)
     model.opt.timestep = timestep
     _apply_contact(model, solref, solimp)
@@ -160,10 +162,37 @@ def load_model(servos=True, solref=(0.005, 1.0), solimp=(0.9, 0.95, 0.001, 0.5, 
     return model
 
 
-def set_foot_impedance(model, k, b):
-    """Set stiffness and damping of the eight Cartesian foot actuators (by name), in place.
+def _with_abad(xml):
+    # the 3d legs: each upper leg hangs from an ab/ad body (hinge about the trunk's x) whose values
+    # come from quadruped.xml (the "abad" default class, the "abad_offset" numeric, the sources there)
+    import xml.etree.ElementTree as ET
 
-    Each actuator ``{leg}_{x|z}_imp`` applies ``ctrl - k L - b dL/dt`` along its axis, ``L`` the
+    root = ET.fromstring(xml)
+    off = float(root.find(".//custom/numeric[@name='abad_offset']").get("data"))
+    trunk = root.find(".//body[@name='trunk']")
+    act = root.find("actuator")
+    for leg in LEGS:
+        upper = trunk.find(f"body[@name='{leg}_upper']")
+        x, y, z = (float(v) for v in upper.get("pos").split())
+        s = float(np.sign(y))
+        abad = ET.Element("body", name=f"{leg}_abad", pos=f"{x:g} {y - s * off:g} {z:g}")
+        ET.SubElement(abad, "joint", {"name": f"{leg}_abad", "class": "abad"})
+        ET.SubElement(abad, "inertial", pos="0 0 0", mass="1e-6", diaginertia="1e-9 1e-9 1e-9")
+        trunk.insert(list(trunk).index(upper), abad)
+        trunk.remove(upper)
+        upper.set("pos", f"0 {s * off:g} 0")
+        abad.append(upper)
+        ET.SubElement(act, "motor", name=f"{leg}_abad_tau", joint=f"{leg}_abad")
+        ET.SubElement(act, "position", name=f"{leg}_abad_pd", joint=f"{leg}_abad", kp="1000", kv="100")
+        ET.SubElement(act, "general", name=f"{leg}_y_imp", site=f"{leg}_foot", refsite=f"{leg}_hip",
+                      gear="0 1 0 0 0 0", biastype="affine", gainprm="1", biasprm="0 0 0")
+    return ET.tostring(root, encoding="unicode")
+
+
+def set_foot_impedance(model, k, b):
+    """Set stiffness and damping of the Cartesian foot actuators (by name), in place.
+
+    Each actuator ``{leg}_{x|z}_imp`` (and ``{leg}_y_imp`` in the 3d model) applies ``ctrl - k L - b dL/dt`` along its axis, ``L`` the
     foot-centre position relative to the hip site in the trunk frame: the instantaneous part of the
     Cartesian foot impedance, integrated implicitly by MuJoCo (``implicitfast``).
 
@@ -176,13 +205,13 @@ def set_foot_impedance(model, k, b):
     b : float
         Damping (N s/m), >= 0.
     """
-    ids = leg_index(model).foot_imp.ravel()
+    ids = leg_index(model).foot_axes.ravel()
     model.actuator_biasprm[ids, 1] = -k
     model.actuator_biasprm[ids, 2] = -b
 
 
 def set_servo_gains(model, kp, kd):
-    """Set the gains of the eight joint position servos (looked up by name), in place.
+    """Set the gains of the joint position servos (looked up by name; eight, twelve in 3d), in place.
 
     Parameters
     ----------
@@ -193,7 +222,8 @@ def set_servo_gains(model, kp, kd):
     kd : float
         Servo damping (N m s/rad), >= 0.
     """
-    servo = leg_index(model).servo.ravel()
+    idx = leg_index(model)
+    servo = idx.servo.ravel() if idx.abad_servo is None else np.concatenate((idx.servo.ravel(), idx.abad_servo))
     model.actuator_gainprm[servo, 0] = kp
     model.actuator_biasprm[servo, 1] = -kp
     model.actuator_biasprm[servo, 2] = -kd
@@ -222,7 +252,10 @@ class LegIndex:
     kind : str
         ``"planar"`` or ``"3d"``.
     hip_offset : ndarray, shape (4, 3)
-        Hip positions in the trunk frame (m).
+        Hip positions in the trunk frame (m): the hip sites (the hip-pitch joints at zero ab/ad).
+    abad_qpos, abad_dof, abad_motor, abad_servo, foot_imp_y : ndarray, shape (4,), or None
+        3d model: ``qpos``/dof addresses of the ab/ad joints, their torque motors and servos, and
+        the lateral foot actuators (``{leg}_y_imp``); None in the planar model.
     """
 
     qpos: np.ndarray  # (4, 2) qpos addresses of hip, knee
@@ -240,6 +273,29 @@ class LegIndex:
     floor_geom: int
     hip_offset: np.ndarray  # (4, 3) hip position in the trunk frame
     kind: str = "planar"
+    abad_qpos: np.ndarray = None  # (4,) 3d model only
+    abad_dof: np.ndarray = None
+    abad_motor: np.ndarray = None
+    abad_servo: np.ndarray = None
+    foot_imp_y: np.ndarray = None
+
+    def _cols(self, a, b):
+        return a if b is None else np.column_stack((a, b))
+
+    @property
+    def foot_axes(self):
+        """Foot actuator ids per leg: ``(x, z)``, shape (4, 2); 3d: ``(x, z, y)``, shape (4, 3)."""
+        return self._cols(self.foot_imp, self.foot_imp_y)
+
+    @property
+    def leg_dofs(self):
+        """Dof addresses per leg: ``(hip, knee)``, shape (4, 2); 3d: ``(hip, knee, abad)``, shape (4, 3)."""
+        return self._cols(self.dof, self.abad_dof)
+
+    @property
+    def leg_motors(self):
+        """Torque motor ids per leg, in the order of :attr:`leg_dofs`."""
+        return self._cols(self.motor, self.abad_motor)
 
 
 def leg_index(model):
@@ -270,7 +326,6 @@ def leg_index(model):
     J, A, G, S, B = (mujoco.mjtObj.mjOBJ_JOINT, mujoco.mjtObj.mjOBJ_ACTUATOR, mujoco.mjtObj.mjOBJ_GEOM,
                      mujoco.mjtObj.mjOBJ_SITE, mujoco.mjtObj.mjOBJ_BODY)
     joints = [[nid(J, f"{leg}_{j}") for j in ("hip", "knee")] for leg in LEGS]
-    upper = [nid(B, f"{leg}_upper") for leg in LEGS]
     return LegIndex(
         qpos=np.array([[model.jnt_qposadr[j] for j in jj] for jj in joints]),
         dof=np.array([[model.jnt_dofadr[j] for j in jj] for jj in joints]),
@@ -284,8 +339,22 @@ def leg_index(model):
         trunk_geom=nid(G, "trunk"),
         **_root(model, nid, J),
         floor_geom=nid(G, "floor"),
-        hip_offset=np.array([model.body_pos[b] for b in upper]),
+        hip_offset=np.array([model.site_pos[nid(S, f"{leg}_hip")] for leg in LEGS]),
+        **_abad(model, nid, J, A),
     )
+
+
+def _abad(model, nid, J, A):
+    import mujoco
+
+    if mujoco.mj_name2id(model, J, f"{LEGS[0]}_abad") < 0:  # planar legs
+        return {}
+    joints = [nid(J, f"{leg}_abad") for leg in LEGS]
+    return {"abad_qpos": np.array([model.jnt_qposadr[j] for j in joints]),
+            "abad_dof": np.array([model.jnt_dofadr[j] for j in joints]),
+            "abad_motor": np.array([nid(A, f"{leg}_abad_tau") for leg in LEGS]),
+            "abad_servo": np.array([nid(A, f"{leg}_abad_pd") for leg in LEGS]),
+            "foot_imp_y": np.array([nid(A, f"{leg}_y_imp") for leg in LEGS])}
 
 
 def _root(model, nid, J):

@@ -9,7 +9,7 @@
   the closest published size class to the paper's 6 kg:
     upper leg (hip link) 0.209 m, lower leg (knee link) 0.175 m (MiniCheetah.h _hipLinkLength,
     _kneeLinkLength); hips at x = +-0.19 m (_bodyLength 0.38 / 2) and y = +-0.111 m (_bodyWidth / 2
-    + _abadLinkLength = 0.049 + 0.062; the ab/ad joint itself is not modelled: planar legs);
+    + _abadLinkLength = 0.049 + 0.062; the ab/ad joint exists in the 3d model only, see below);
     trunk box 0.40 x 0.098 x 0.10 m (_bodyLength x _bodyWidth x _bodyHeight, rounded up to cover
     the hips); gear ratios 6 (hip) and 9.33 (knee) on a rotor of 63e-6 kg m^2 about its axis give
     the armature (reflected rotor inertia) 63e-6 x 6^2 = 0.00227 and 63e-6 x 9.33^2 = 0.00548 kg m^2;
@@ -19,7 +19,21 @@
   limits (hip +-1.6 rad, knee -2.8..-0.05 rad: knees back), and the inertias, which follow the
   paper's masses: slender rods m l^2 / 12 about their centre, a uniform box for the trunk.
 
-  Roll-over is prevented by a planar constraint: the trunk has only x (forward), z (up) and pitch
+  The 3d model (model.load_model(kind="3d")) adds a hip ab/ad (roll) joint per leg, built from the
+  "abad" default class and the custom numeric "abad_offset" below: a free floating base replaces
+  the three root joints, and each upper leg hangs from an ab/ad body whose hinge turns about the
+  trunk's +x axis at x = +-0.19, y = +-0.049 m (MiniCheetah.h abadLocation = (_bodyLength,
+  _bodyWidth, 0) / 2), the hip-pitch joint _abadLinkLength = 0.062 m further out (so the feet stand
+  at y = +-0.111 m as in the planar model); ab/ad armature 63e-6 x 6^2 = 0.00227 kg m^2
+  (_abadGearRatio 6, the same rotor).  Ours: the ab/ad range +-0.8 rad, and the ab/ad body's mass
+  1e-6 kg (MuJoCo needs a positive mass on a moving body; the paper's masses carry no ab/ad link,
+  so the 0.54 kg of Mini Cheetah's is not added).  Per leg it also adds an ab/ad torque motor
+  ({leg}_abad_tau), an ab/ad position servo ({leg}_abad_pd, like the others) and a lateral foot
+  actuator {leg}_y_imp (y of the trunk frame), so the Cartesian foot impedance acts in 3D through
+  the 3x3 leg Jacobian.  The planar model has none of these (its legs cannot leave the sagittal
+  plane: an ab/ad joint would be locked there anyway), so its numbers are those of the 2-DOF legs.
+
+  Roll-over is prevented in the planar model by a planar constraint: the trunk has only x (forward), z (up) and pitch
   degrees of freedom (slide, slide, hinge), so the robot moves in the sagittal plane while its four
   feet still touch the ground at y = +-0.111 m.
 
@@ -46,6 +60,9 @@
     <default class="hip">
       <joint type="hinge" axis="0 1 0" range="-1.6 1.6" armature="0.00227"/>
     </default>
+    <default class="abad">
+      <joint type="hinge" axis="1 0 0" range="-0.8 0.8" armature="0.00227"/>
+    </default>
     <default class="knee">
       <joint type="hinge" axis="0 1 0" range="-2.8 -0.05" armature="0.00548"/>
     </default>
@@ -59,6 +76,11 @@
       <geom type="capsule" size="0.012" fromto="0 0 0 0 0 -0.175" rgba="0.3 0.5 0.8 1"/>
     </default>
   </default>
+
+  <custom>
+    <!-- 3d model only: lateral offset ab/ad axis -> hip-pitch joint (MiniCheetah.h _abadLinkLength) -->
+    <numeric name="abad_offset" data="0.062"/>
+  </custom>
 
   <worldbody>
     <light pos="0 0 3" dir="0 0 -1"/>

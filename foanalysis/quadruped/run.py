@@ -133,9 +133,13 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
     memory : int, optional
         GL short-memory window (samples); None = full memory.
     model : {"planar", "3d"}
-        The sagittal-plane robot (default) or the free floating base (roll allowed, experimental:
-        warns, see :func:`~foanalysis.quadruped.model.load_model`; the legs have no ab/ad joint, so
-        the trunk tips about the support diagonal in two-leg support and lands hard on the next feet).
+        The sagittal-plane robot (default) or the free floating base with a hip ab/ad joint per leg
+        (roll allowed; :func:`~foanalysis.quadruped.model.load_model`).  In 3d the Cartesian foot
+        impedance acts along x, z and y (feet held under the hips, 3x3 leg Jacobian), the stance
+        forces also correct roll (:meth:`~.cartesian.CartesianLegControl.stance_forces`), and the
+        swing feet land on the ground under the tilted trunk.  Experimental (warns): in two-leg
+        support the trunk still tips about the support diagonal, so its stance peaks are 2-4 times
+        the planar model's.
     fo_scheme : {"gl", "lubich1", "lubich2", "lubich3"}
         Weights of the FO operator (shared kernel :mod:`foanalysis.online`): the paper's
         Grunwald-Letnikov (default) or Lubich's higher-order convolution quadrature.
@@ -180,9 +184,10 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
 
         from ..errors import StabilityWarning
 
-        warnings.warn("the 3d model (free floating base) has planar legs without ab/ad joints: in two-leg support "
-                      "the trunk tips about the support diagonal until the other feet land, so its contact peaks "
-                      "measure that tipping as much as the controllers (experimental)", StabilityWarning, stacklevel=2)
+        warnings.warn("the 3d model (free floating base, hip ab/ad joints) walks, but in two-leg support the trunk "
+                      "tips about the support diagonal (no foot force has a moment about the line through the two "
+                      "stance feet) and the next feet land early: its stance peaks are 2-4 times the planar model's "
+                      "(experimental)", StabilityWarning, stacklevel=2)
     model = load_model(servos=servos, solref=solref, solimp=solimp, timestep=timestep, kind=kind)
     if servos:
         set_servo_gains(model, kp, kd)
@@ -208,7 +213,9 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
     if controller == "fo":
         cls = {"direct": FOImpedance, "admittance": FOAdmittance, "cartesian": FOVelocityImpedance}[fo_form]
         # one weight more than samples: the memory held after the last sample reaches back n_ctrl samples
-        imp = cls(**fo, dt=control_period, n_steps=max(n_ctrl, 1) + 1, n_channels=8, memory=memory, scheme=fo_scheme)
+        n_ch = 12 if cart and kind == "3d" else 8  # 4 feet x (x, z[, y])
+        imp = cls(**fo, dt=control_period, n_steps=max(n_ctrl, 1) + 1, n_channels=n_ch, memory=memory,
+                  scheme=fo_scheme)
     f_filt = np.zeros((4, 3))
     weight = DIMS.total_mass * -model.opt.gravity[2]
     lp_gain = 1.0 - np.exp(-control_period / force_filter_tau) if force_filter_tau > 0 else 1.0
@@ -223,6 +230,7 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
     if cart:
         A_ref = (gait.velocity(t_ctrl + 1e-4) - gait.velocity(t_ctrl - 1e-4)) / 2e-4
         share = gait.load_share(t_ctrl)
+        land = gait.landing_blend(t_ctrl)
         if controller == "pd":
             k_imp, b_imp, mem = kp, kd, None
         else:  # FO: newest GL term of m_d D^(alpha-1) edot inside the actuator, the memory sampled
@@ -241,8 +249,24 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
             touching = f_rec[max(i - n_sub, 0):i, :, 2].max(axis=0) > CONTACT_THRESHOLD_N if i else np.zeros(4, bool)
             sh = share[k] * touching
             sh = sh / sh.sum() if sh.sum() > 0 else sh
-            ctrl_foot, data.ctrl[idx.motor], _ = ctl.update(data, p_ref, v_ref, A_ref[k], sh, ~stance[k])
-            data.ctrl[idx.foot_imp] = ctrl_foot
+            if kind == "3d":
+                # the swing foot lands on the ground under its hip wherever trunk height, pitch and roll
+                # put it (the MIT Cheetah swing curve is a world-frame one), not at the nominal -stand_height
+                R = data.xmat[idx.trunk_body].reshape(3, 3)
+                hip_z = data.xpos[idx.trunk_body, 2] + idx.hip_offset @ R[2]
+                lev = ctl.pad(p_ref)[:, [0, 2, 1]]  # (x, y, z) in the heading frame (level, yaw removed)
+                lev[:, 2] += land[k] * (gait.stand_height - (hip_z - DIMS.foot_radius))
+                yaw = np.arctan2(R[1, 0], R[0, 0])
+                c, s_ = np.cos(yaw), np.sin(yaw)
+                tilt = np.array([[c, s_, 0.0], [-s_, c, 0.0], [0.0, 0.0, 1.0]]) @ R  # heading -> trunk frame
+                rot = lev @ tilt  # the same points in the trunk frame
+                p_ref = (lev + land[k][:, None] * (rot - lev))[:, [0, 2, 1]]
+            else:
+                p_ref = ctl.pad(p_ref)
+            v_ref = ctl.pad(v_ref)
+            ctrl_foot, data.ctrl[idx.leg_motors], _ = ctl.update(data, p_ref, v_ref, ctl.pad(A_ref[k]), sh,
+                                                                 ~stance[k])
+            data.ctrl[idx.foot_axes] = ctrl_foot
         elif controller == "fo" and not direct:
             # force "sensor": the ground force on each foot averaged over the last control period
             f_w = f_rec[i_last:i].mean(axis=0) if i > i_last else np.zeros((4, 3))
@@ -277,7 +301,7 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
             if servos and not direct and j_sub:
                 data.ctrl[idx.servo] = q_ref + qd_ref * (j_sub * timestep)
             elif cart and j_sub:  # the reference moves on between control samples
-                data.ctrl[idx.foot_imp] = ctrl_foot + ctl.k * v_ref * (j_sub * timestep)
+                data.ctrl[idx.foot_axes] = ctrl_foot + ctl.k * v_ref * (j_sub * timestep)
             mujoco.mj_step(model, data)
             t_rec[i] = data.time
             # ground force on each lower leg (only its foot collides): MuJoCo's per-body contact totals,
