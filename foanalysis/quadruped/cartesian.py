@@ -118,6 +118,55 @@ class CartesianLegControl:
             return ref
         return np.column_stack((ref, np.zeros(ref.shape[0])))
 
+    def ground_reference(self, data, p_ref, v_ref, land, stand_height):
+        """3d model: swing references that land on the ground actually under the hip.
+
+        The gait's references assume a level trunk at its nominal height moving straight on; the
+        MIT Cheetah swing curve is a ground-frame one.  So towards touch-down (weight ``land``,
+        :meth:`~foanalysis.quadruped.gait.TrotGait.landing_blend`) the reference is taken in the
+        level heading frame (yaw removed), its height moved to the ground under the measured hip,
+        and expressed in the tilted trunk frame; its velocity loses the hip's vertical velocity and
+        the trunk's rotation (``-omega x p``), so the foot meets the ground at the Bezier's zero
+        ground-relative velocity whatever the trunk's roll and pitch.
+
+        Parameters
+        ----------
+        data : mujoco.MjData
+            The current state.
+        p_ref, v_ref : ndarray, shape (4, 2)
+            The gait's ``(x, z)`` references (m, m/s), hip frame.
+        land : ndarray, shape (4,)
+            Weights in [0, 1]: 0 in stance and at lift-off, 1 at touch-down.
+        stand_height : float
+            The gait's hip-to-foot-centre distance (m).
+
+        Returns
+        -------
+        p, v : ndarray, shape (4, 3)
+            ``(x, z, y)`` references in the trunk frame.
+        """
+        from .model import DIMS
+
+        idx = self.idx
+        R = data.xmat[idx.trunk_body].reshape(3, 3)
+        v0 = idx.trunk_dof[0]
+        w_loc = data.qvel[v0 + 3:v0 + 6]  # free joint: angular velocity in the trunk frame
+        hip_z = data.xpos[idx.trunk_body, 2] + idx.hip_offset @ R[2]
+        hip_zdot = data.qvel[v0 + 2] + np.cross(w_loc, idx.hip_offset) @ R[2]
+        lev = self.pad(p_ref)[:, [0, 2, 1]]  # (x, y, z) in the level heading frame
+        vlev = self.pad(v_ref)[:, [0, 2, 1]]
+        lev[:, 2] += land * (stand_height - (hip_z - DIMS.foot_radius))
+        vlev[:, 2] -= land * hip_zdot
+        c, s = R[0, 0], R[1, 0]
+        n = np.hypot(c, s)
+        tilt = np.array([[c / n, s / n, 0.0], [-s / n, c / n, 0.0], [0.0, 0.0, 1.0]]) @ R  # heading -> trunk
+        p = lev @ tilt
+        v = vlev @ tilt - np.cross(w_loc, p)
+        lw = land[:, None]
+        p = lev + lw * (p - lev)
+        v = vlev + lw * (v - vlev)
+        return p[:, [0, 2, 1]], v[:, [0, 2, 1]]
+
     def foot_state(self, data):
         """Foot positions and velocities relative to the hips, hip frame.
 

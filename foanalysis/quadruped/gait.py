@@ -36,8 +36,9 @@ import numpy as np
 from ..errors import ParameterError, check_positive, check_range
 from .model import DIMS
 
-__all__ = ["TrotGait", "bezier_blend"]
+__all__ = ["TrotGait", "bezier_blend", "LOAD_RAMP"]
 
+LOAD_RAMP = 0.15  # fraction of a stance over which a leg's load share rises (and falls)
 # phase offsets of FL, FR, RL, RR: diagonal pairs in phase
 _OFFSETS = np.array([0.0, 0.5, 0.5, 0.0])
 
@@ -183,7 +184,7 @@ class TrotGait:
         t = np.asarray(t, dtype=float)
         return (self.position(t + dt) - self.position(t - dt)) / (2 * dt)
 
-    def load_share(self, t, ramp=0.15):
+    def load_share(self, t, ramp=LOAD_RAMP):
         """Share of the robot's weight each foot should carry (the desired force of eq. 4 / weight).
 
         Each leg's share rises and falls smoothly (:func:`bezier_blend`) over the first and last
@@ -210,24 +211,32 @@ class TrotGait:
         w = np.where(tw < 0, 1.0, w)
         return w / np.maximum(w.sum(axis=-1, keepdims=True), 1e-12)
 
-    def landing_blend(self, t):
-        """Progress ``b(s)`` of each leg's swing (:func:`bezier_blend` of the normalised swing time;
-        0 in stance and before ``t_walk``): the weight with which the 3d run moves the swing
-        reference from the nominal ground to the ground actually under the hip.
+    def landing_blend(self, t, ramp=LOAD_RAMP):
+        """Weight with which the 3d run takes a foot's reference on the ground actually under the
+        hip instead of the nominal one (:meth:`.cartesian.CartesianLegControl.ground_reference`).
+
+        Over the swing it rises as :func:`bezier_blend` of the normalised swing time, from 0 at
+        lift-off to 1 at touch-down; over the first ``ramp`` of the stance, while the leg's load
+        share rises (:meth:`load_share`), it falls back to 0; 0 before ``t_walk``.
 
         Parameters
         ----------
         t : float or array_like
             Times (s).
+        ramp : float
+            Fraction of the stance over which the weight falls back, in (0, 0.5]; default the
+            load ramp of :meth:`load_share`.
 
         Returns
         -------
         ndarray, shape ``t.shape + (4,)``
-            In [0, 1]: 0 at lift-off, 1 at touch-down.
+            In [0, 1]: 0 at lift-off and from ``ramp`` of the stance on, 1 at touch-down.
         """
+        ramp = check_range("ramp", ramp, 0.0, 0.5, hi_open=False)
         tw, phase = self._phase(t)
         b = bezier_blend((phase - self.duty) / (1.0 - self.duty))
-        return np.where((phase < self.duty) | (tw < 0), 0.0, b)
+        b = np.where(phase < self.duty, 1.0 - bezier_blend(phase / (self.duty * ramp)), b)
+        return np.where(tw < 0, 0.0, b)
 
     def in_stance(self, t):
         """Whether each leg's reference is in its stance part (always True before ``t_walk``).

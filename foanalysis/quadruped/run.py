@@ -250,20 +250,9 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
             sh = share[k] * touching
             sh = sh / sh.sum() if sh.sum() > 0 else sh
             if kind == "3d":
-                # the swing foot lands on the ground under its hip wherever trunk height, pitch and roll
-                # put it (the MIT Cheetah swing curve is a world-frame one), not at the nominal -stand_height
-                R = data.xmat[idx.trunk_body].reshape(3, 3)
-                hip_z = data.xpos[idx.trunk_body, 2] + idx.hip_offset @ R[2]
-                lev = ctl.pad(p_ref)[:, [0, 2, 1]]  # (x, y, z) in the heading frame (level, yaw removed)
-                lev[:, 2] += land[k] * (gait.stand_height - (hip_z - DIMS.foot_radius))
-                yaw = np.arctan2(R[1, 0], R[0, 0])
-                c, s_ = np.cos(yaw), np.sin(yaw)
-                tilt = np.array([[c, s_, 0.0], [-s_, c, 0.0], [0.0, 0.0, 1.0]]) @ R  # heading -> trunk frame
-                rot = lev @ tilt  # the same points in the trunk frame
-                p_ref = (lev + land[k][:, None] * (rot - lev))[:, [0, 2, 1]]
+                p_ref, v_ref = ctl.ground_reference(data, p_ref, v_ref, land[k], gait.stand_height)
             else:
-                p_ref = ctl.pad(p_ref)
-            v_ref = ctl.pad(v_ref)
+                p_ref, v_ref = ctl.pad(p_ref), ctl.pad(v_ref)
             ctrl_foot, data.ctrl[idx.leg_motors], _ = ctl.update(data, p_ref, v_ref, ctl.pad(A_ref[k]), sh,
                                                                  ~stance[k])
             data.ctrl[idx.foot_axes] = ctrl_foot
