@@ -736,19 +736,16 @@ def test_3d_stance_forces_make_the_asked_force_and_moments_on_four_feet():
 
 @pytest.fixture(scope="module")
 def walk_runs_3d():
+    return {c: run_quadruped(c, t_end=2.5, model="3d") for c in ("pd", "fo")}
+
+
+def test_3d_model_runs_without_a_warning_and_rejects_unknown_kinds():
     import warnings
 
     from foanalysis.errors import StabilityWarning
 
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore", StabilityWarning)
-        return {c: run_quadruped(c, t_end=2.5, model="3d") for c in ("pd", "fo")}
-
-
-def test_3d_model_warns_that_it_is_experimental():
-    from foanalysis.errors import StabilityWarning
-
-    with pytest.warns(StabilityWarning, match="tips about the support diagonal"):
+        warnings.simplefilter("error", StabilityWarning)  # no longer experimental
         run_quadruped("pd", t_end=0.1, model="3d")
     with pytest.raises(ParameterError, match="model kind must be one of 'planar', '3d', got 'x'"):
         load_model(kind="x")
@@ -762,10 +759,11 @@ def test_3d_walk_balance_contacts_progress_roll(walk_runs_3d, controller):
     assert abs(m["weight_balance"] - 1.0) < 0.05
     assert m["stances"] >= 6 and m["contacts_per_stance_max"] == 1
     assert m["walk_distance_m"] > 0.5 * TrotGait().speed * (2.5 - 1.5)
-    assert 0.0 < m["roll_max_abs_rad"] < 0.15  # roll is free, and held small
-    # the static load of a stance foot is half the weight (two feet down): the peaks stay within
-    # ten times it (the trunk tips about the support diagonal; the planar walk stays within 3x)
-    assert m["peak_force"] < 10 * 6 * G / 2
+    assert 0.0 < m["roll_max_abs_rad"] < 0.1  # roll is free, and held small
+    # the static load of a stance foot is half the weight (two feet down): no impact, so the mean
+    # stance peak stays within 3 times it and the largest within 4 times (the planar walk: 1.6-2.5 times)
+    static = 6 * G / 2
+    assert m["mean_stance_peak"] < 3 * static and m["peak_force"] < 4 * static
 
 
 def test_matched_tuning_equalises_free_air_tracking():

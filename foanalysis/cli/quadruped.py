@@ -49,7 +49,7 @@ def register(sub):
                    "unstable with the paper's gains)")
     p.add_argument("--model", choices=["planar", "3d"], default="planar",
                    help="planar (trunk in the sagittal plane, default) or 3d (free floating base, roll allowed; "
-                   "hip ab/ad joints; experimental: the trunk tips about the support diagonal, stance peaks 2-4x planar)")
+                   "hip ab/ad joints, lateral balance by stance forces and foot placement)")
     p.add_argument("--fo-scheme", choices=["gl", "lubich1", "lubich2", "lubich3"], default="gl",
                    help="weights of the FO operator: Grunwald-Letnikov (default, the paper's) or Lubich's "
                    "convolution quadrature of order 1-3")

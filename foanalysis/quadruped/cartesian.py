@@ -44,14 +44,35 @@ Shared by both (so that the comparison is of the impedance laws alone)
   last period; pushed onto a foot in the air it would drive the foot into the ground), plus a
   virtual-model correction that holds trunk height and pitch (and roll in the 3d model)
   (:data:`POSTURE_GAINS`), distributed by the same shares.
+
+The 3d model (hip ab/ad joints)
+-------------------------------
+The same impedance acts along the third, lateral axis: a ``{leg}_y_imp`` actuator per foot holds
+the foot under its hip (y = 0 in the hip frame), and MuJoCo's site transmission applies it through
+the 3x3 leg Jacobian (ab/ad, hip, knee), for PD and FO alike (12 FO memory channels).  A stiff
+ab/ad servo would hold the feet under the hips as well, but it would be a third law beside the
+two under test, and a joint stiffness, not a foot one.  The stance forces correct height, pitch
+and roll at once by a share-weighted least-squares distribution over the measured feet
+(:meth:`CartesianLegControl.stance_forces`).  With one diagonal pair down, no foot force has a
+moment about the line through the two feet, and the heavy swing legs (1 kg of the 6 kg each)
+tip the trunk about it; so the swing feet land on the ground under the tilted trunk, at zero
+ground-relative velocity, and sideways by :data:`ROLL_PLACEMENT` times the roll rate
+(:meth:`CartesianLegControl.ground_reference`), the same for both controllers.
 """
 import numpy as np
 
-__all__ = ["POSTURE_GAINS", "CartesianLegControl"]
+__all__ = ["POSTURE_GAINS", "ROLL_PLACEMENT", "CartesianLegControl"]
 
 # trunk height (N/m, N s/m) and pitch (N m/rad, N m s/rad) gains of the virtual-model stance
 # correction: on the 6 kg robot ~18 rad/s and a damping ratio ~0.7 in height
 _MU = 1e-4  # m^2: damping of the 3d force distribution (moment arms under 1 cm are not used)
+# lateral foot placement on the roll rate (m per rad/s; ours: on 10 s walks 0.022-0.03 hold both controllers'
+# roll within 0.1 rad with one contact per stance, 0.02 and 0.035 do not for PD, FO holds over 0-0.035):
+# a landing foot moves sideways by ROLL_PLACEMENT * omega_x.  In two-leg support the swing legs' forward
+# swing tips the trunk about the support diagonal, roll alternating in sign from one pair to the next;
+# placed this way the next support line leaves the centre of mass on the side where gravity tips the
+# trunk against the roll the next swing will cause
+ROLL_PLACEMENT = 0.025
 POSTURE_GAINS = {"k_z": 2000.0, "d_z": 150.0, "k_pitch": 300.0, "d_pitch": 20.0, "k_roll": 100.0, "d_roll": 8.0}
 
 
@@ -127,7 +148,9 @@ class CartesianLegControl:
         level heading frame (yaw removed), its height moved to the ground under the measured hip,
         and expressed in the tilted trunk frame; its velocity loses the hip's vertical velocity and
         the trunk's rotation (``-omega x p``), so the foot meets the ground at the Bezier's zero
-        ground-relative velocity whatever the trunk's roll and pitch.
+        ground-relative velocity whatever the trunk's roll and pitch; and it lands
+        :data:`ROLL_PLACEMENT` ``* omega_x`` to the side (lateral balance by foot placement: no
+        foot force has a moment about the line through two diagonal stance feet).
 
         Parameters
         ----------
@@ -156,6 +179,7 @@ class CartesianLegControl:
         lev = self.pad(p_ref)[:, [0, 2, 1]]  # (x, y, z) in the level heading frame
         vlev = self.pad(v_ref)[:, [0, 2, 1]]
         lev[:, 2] += land * (stand_height - (hip_z - DIMS.foot_radius))
+        lev[:, 1] += land * ROLL_PLACEMENT * w_loc[0]
         vlev[:, 2] -= land * hip_zdot
         c, s = R[0, 0], R[1, 0]
         n = np.hypot(c, s)

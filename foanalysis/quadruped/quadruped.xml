@@ -30,7 +30,7 @@
   so the 0.54 kg of Mini Cheetah's is not added).  Per leg it also adds an ab/ad torque motor
   ({leg}_abad_tau), an ab/ad position servo ({leg}_abad_pd, like the others) and a lateral foot
   actuator {leg}_y_imp (y of the trunk frame), so the Cartesian foot impedance acts in 3D through
-  the 3x3 leg Jacobian.  The planar model has none of these (its legs cannot leave the sagittal
+  the 3x3 leg Jacobian (foanalysis.quadruped.cartesian).  The planar model has none of these (its legs cannot leave the sagittal
   plane: an ab/ad joint would be locked there anyway), so its numbers are those of the 2-DOF legs.
 
   Roll-over is prevented in the planar model by a planar constraint: the trunk has only x (forward), z (up) and pitch

@@ -137,9 +137,9 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
         (roll allowed; :func:`~foanalysis.quadruped.model.load_model`).  In 3d the Cartesian foot
         impedance acts along x, z and y (feet held under the hips, 3x3 leg Jacobian), the stance
         forces also correct roll (:meth:`~.cartesian.CartesianLegControl.stance_forces`), and the
-        swing feet land on the ground under the tilted trunk.  Experimental (warns): in two-leg
-        support the trunk still tips about the support diagonal, so its stance peaks are 2-4 times
-        the planar model's.
+        swing feet land on the ground under the tilted trunk, placed sideways on the roll rate
+        (:data:`~.cartesian.ROLL_PLACEMENT`: no foot force has a moment about the line through two
+        diagonal stance feet, so lateral balance in two-leg support is by foot placement).
     fo_scheme : {"gl", "lubich1", "lubich2", "lubich3"}
         Weights of the FO operator (shared kernel :mod:`foanalysis.online`): the paper's
         Grunwald-Letnikov (default) or Lubich's higher-order convolution quadrature.
@@ -179,15 +179,6 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
     cart = (controller == "pd" and pd_mode == "cartesian") or (controller == "fo" and fo_form == "cartesian")
     servos = (controller == "pd" and pd_mode == "servo") or (controller == "fo" and fo_form == "admittance")
     kind = model
-    if kind == "3d":
-        import warnings
-
-        from ..errors import StabilityWarning
-
-        warnings.warn("the 3d model (free floating base, hip ab/ad joints) walks, but in two-leg support the trunk "
-                      "tips about the support diagonal (no foot force has a moment about the line through the two "
-                      "stance feet) and the next feet land early: its stance peaks are 2-4 times the planar model's "
-                      "(experimental)", StabilityWarning, stacklevel=2)
     model = load_model(servos=servos, solref=solref, solimp=solimp, timestep=timestep, kind=kind)
     if servos:
         set_servo_gains(model, kp, kd)
@@ -331,7 +322,9 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
         "planar_constraint": "trunk restricted to x, z, pitch (no roll, yaw or lateral motion)" if kind == "planar"
         else None,
         "feed_forward": ("leg gravity/Coriolis, swing inertia, stance forces with trunk height/pitch correction "
-                         "(foanalysis.quadruped.cartesian), the same for both controllers") if cart else None,
+                         + ("and roll (least squares over the stance feet), swing feet landing on the ground under "
+                            "the tilted trunk and placed sideways on the roll rate " if kind == "3d" else "")
+                         + "(foanalysis.quadruped.cartesian), the same for both controllers") if cart else None,
     }
     n_done = i // n_sub
     foot_p = leg_fk(qpos_rec[:n_done][:, idx.qpos])  # measured feet, hip frame, at each control sample end
