@@ -76,6 +76,15 @@ ROLL_PLACEMENT = 0.025
 POSTURE_GAINS = {"k_z": 2000.0, "d_z": 150.0, "k_pitch": 300.0, "d_pitch": 20.0, "k_roll": 100.0, "d_roll": 8.0}
 
 
+def _cross(w, r):
+    # w x r for one vector w and rows r (np.cross costs ten times more on these small arrays)
+    out = np.empty(r.shape)
+    out[:, 0] = w[1] * r[:, 2] - w[2] * r[:, 1]
+    out[:, 1] = w[2] * r[:, 0] - w[0] * r[:, 2]
+    out[:, 2] = w[0] * r[:, 1] - w[1] * r[:, 0]
+    return out
+
+
 def _full_inertia(model, data, out):
     import mujoco
 
@@ -104,6 +113,14 @@ class CartesianLegControl:
         Robot weight (N).
     posture : dict, optional
         Overrides of :data:`POSTURE_GAINS`.
+
+    Attributes
+    ----------
+    axes, motors : ndarray, shape (4, n_axes)
+        Ids of the foot actuators (:attr:`LegIndex.foot_axes`) and of the joint motors
+        (:attr:`LegIndex.leg_motors`) the commands of :meth:`update` go to.
+    n_axes : int
+        2 in the planar model (x, z), 3 in the 3d model (x, z, y).
     """
 
     def __init__(self, model, idx, k, b, memory, z_des, weight, posture=None):
@@ -117,6 +134,7 @@ class CartesianLegControl:
         self._M = np.zeros((model.nv, model.nv))
         self._hip_x = idx.hip_offset[:, 0]
         self._dofs = idx.leg_dofs  # (hip, knee[, abad]) per leg
+        self.axes, self.motors = idx.foot_axes, idx.leg_motors  # actuator ids, looked up once
         self.n_axes = self._dofs.shape[1]  # 2 planar (x, z), 3 in 3d (x, z, y)
         self._rows = [0, 2, 1][: self.n_axes]  # the trunk-frame rows of those axes
         self._blocks = [np.ix_(d, d) for d in self._dofs]  # each leg's block of the inertia matrix
@@ -127,17 +145,19 @@ class CartesianLegControl:
 
         Parameters
         ----------
-        ref : ndarray, shape (4, 2)
+        ref : ndarray, shape (..., 4, 2)
             Positions, velocities or accelerations ``(x, z)`` per leg, hip frame.
 
         Returns
         -------
-        ndarray, shape (4, n_axes)
+        ndarray, shape (..., 4, n_axes)
             ``ref`` itself in the planar model, ``(x, z, 0)`` per leg in the 3d model.
         """
         if self.n_axes == 2:
             return ref
-        return np.column_stack((ref, np.zeros(ref.shape[0])))
+        out = np.zeros(ref.shape[:-1] + (3,))
+        out[..., :2] = ref
+        return out
 
     def ground_reference(self, data, p_ref, v_ref, land, stand_height):
         """3d model: swing references that land on the ground actually under the hip.
@@ -175,7 +195,7 @@ class CartesianLegControl:
         v0 = idx.trunk_dof[0]
         w_loc = data.qvel[v0 + 3:v0 + 6]  # free joint: angular velocity in the trunk frame
         hip_z = data.xpos[idx.trunk_body, 2] + idx.hip_offset @ R[2]
-        hip_zdot = data.qvel[v0 + 2] + np.cross(w_loc, idx.hip_offset) @ R[2]
+        hip_zdot = data.qvel[v0 + 2] + _cross(w_loc, idx.hip_offset) @ R[2]
         lev = self.pad(p_ref)[:, [0, 2, 1]]  # (x, y, z) in the level heading frame
         vlev = self.pad(v_ref)[:, [0, 2, 1]]
         lev[:, 2] += land * (stand_height - (hip_z - DIMS.foot_radius))
@@ -185,7 +205,7 @@ class CartesianLegControl:
         n = np.hypot(c, s)
         tilt = np.array([[c / n, s / n, 0.0], [-s / n, c / n, 0.0], [0.0, 0.0, 1.0]]) @ R  # heading -> trunk
         p = lev @ tilt
-        v = vlev @ tilt - np.cross(w_loc, p)
+        v = vlev @ tilt - _cross(w_loc, p)
         lw = land[:, None]
         p = lev + lw * (p - lev)
         v = vlev + lw * (v - vlev)
@@ -205,7 +225,7 @@ class CartesianLegControl:
         p, v : ndarray, shape (4, n_axes)
             ``(x, z)`` per leg (3d: ``(x, z, y)``) (m) and their rates (m/s).
         """
-        ids = self.idx.foot_axes
+        ids = self.axes
         return data.actuator_length[ids], data.actuator_velocity[ids]
 
     def stance_forces(self, data, share):

@@ -200,6 +200,9 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
     roll_rec = np.zeros(n)
     footz_rec = np.zeros((n, 4))
     qpos_rec = np.zeros((n_ctrl, model.nq))
+    foot_rec = ref_rec = None
+    if cart and kind == "3d":
+        foot_rec, ref_rec = np.zeros((n_ctrl, 4, 2)), np.zeros((n_ctrl, 4, 2))
     imp = None
     if controller == "fo":
         cls = {"direct": FOImpedance, "admittance": FOAdmittance, "cartesian": FOVelocityImpedance}[fo_form]
@@ -228,6 +231,7 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
             mem = imp.rate_kernel
             k_imp, b_imp = imp.k_d, imp.b_d + float(np.atleast_1d(mem.A0)[0])
         ctl = CartesianLegControl(model, idx, k_imp, b_imp, mem, gait.stand_height + DIMS.foot_radius, weight)
+        A_ref = ctl.pad(A_ref)
     elif controller == "pd":
         Q_ref = leg_ik(P_ref, clip=True)
         QD_ref = (leg_ik(P_ref + 1e-4 * V_ref, clip=True) - Q_ref) / 1e-4
@@ -244,9 +248,9 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
                 p_ref, v_ref = ctl.ground_reference(data, p_ref, v_ref, land[k], gait.stand_height)
             else:
                 p_ref, v_ref = ctl.pad(p_ref), ctl.pad(v_ref)
-            ctrl_foot, data.ctrl[idx.leg_motors], _ = ctl.update(data, p_ref, v_ref, ctl.pad(A_ref[k]), sh,
+            ctrl_foot, data.ctrl[ctl.motors], _ = ctl.update(data, p_ref, v_ref, A_ref[k], sh,
                                                                  ~stance[k])
-            data.ctrl[idx.foot_axes] = ctrl_foot
+            data.ctrl[ctl.axes] = ctrl_foot
         elif controller == "fo" and not direct:
             # force "sensor": the ground force on each foot averaged over the last control period
             f_w = f_rec[i_last:i].mean(axis=0) if i > i_last else np.zeros((4, 3))
@@ -281,7 +285,7 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
             if servos and not direct and j_sub:
                 data.ctrl[idx.servo] = q_ref + qd_ref * (j_sub * timestep)
             elif cart and j_sub:  # the reference moves on between control samples
-                data.ctrl[idx.foot_axes] = ctrl_foot + ctl.k * v_ref * (j_sub * timestep)
+                data.ctrl[ctl.axes] = ctrl_foot + ctl.k * v_ref * (j_sub * timestep)
             mujoco.mj_step(model, data)
             t_rec[i] = data.time
             # ground force on each lower leg (only its foot collides): MuJoCo's per-body contact totals,
@@ -294,6 +298,9 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
             footz_rec[i] = data.site_xpos[idx.foot_site, 2]  # kinematics of the step's start
             i += 1
         qpos_rec[k] = data.qpos
+        if ref_rec is not None:  # the measured feet (x, z) and the references they tracked, at the sample end
+            foot_rec[k] = data.actuator_length[ctl.axes[:, :2]]
+            ref_rec[k] = p_ref[:, :2] + v_ref[:, :2] * control_period
         reason = fall_reason(model, data, idx, (*trunk_rec[i - 1], roll_rec[i - 1]))
         if reason:
             fell, fall_time, why = True, float(data.time), reason
@@ -328,9 +335,11 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
     }
     n_done = i // n_sub
     foot_p = leg_fk(qpos_rec[:n_done][:, idx.qpos])  # measured feet, hip frame, at each control sample end
+    if ref_rec is not None:  # ab/ad legs: the feet from the foot actuators, against the references given them
+        foot_p, ref_rec = foot_rec[:n_done], ref_rec[:n_done]
     metrics = _metrics(t_rec, f_rec, tau_rec, trunk_rec, footz_rec, gait, weight, timestep, controller)
     metrics.update(_checks(t_rec, f_rec[..., 2], foot_p, n_sub, control_period, gait, weight,
-                           footz_rec - DIMS.foot_radius))
+                           footz_rec - DIMS.foot_radius, ref_rec))
     walking = t_rec >= gait.t_walk + gait.ramp_cycles * gait.period
     metrics["roll_max_abs_rad"] = float(np.abs(roll_rec[:i][walking]).max()) if walking.any() else None
     metrics.update({"fell": fell, "fall_time_s": fall_time, "fall_reason": why,
@@ -349,7 +358,7 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
                            qpos_rec[: i // n_sub], gait.in_stance(t_rec))
 
 
-def _checks(t, fz, foot_p, n_sub, control_period, gait, weight, clearance):
+def _checks(t, fz, foot_p, n_sub, control_period, gait, weight, clearance, p_ref=None):
     # issue 16's checks and the summary numbers of the JSON output (names beside the older ones)
     t_full = gait.t_walk + gait.ramp_cycles * gait.period
     out = gait_checks(t, fz, t_full, gait.period, weight, gait.in_stance(t), clearance=clearance)
@@ -357,7 +366,7 @@ def _checks(t, fz, foot_p, n_sub, control_period, gait, weight, clearance):
     t_end_k = (np.arange(n) + 1) * control_period
     touching = fz[: n * n_sub].reshape(n, n_sub, 4).max(axis=1) > CONTACT_THRESHOLD_N
     free = (~gait.in_stance(t_end_k)) & ~touching & (t_end_k >= t_full)[:, None]
-    out["tracking_rms"] = tracking_rms(foot_p, gait.position(t_end_k), free)
+    out["tracking_rms"] = tracking_rms(foot_p, gait.position(t_end_k) if p_ref is None else p_ref, free)
     walk = t >= t_full
     out["peak_force"] = float(fz[walk].max()) if walk.any() else None
     out["trunk_contact"] = False  # a trunk contact ends the run as a fall; set by the caller
