@@ -764,6 +764,30 @@ def test_3d_walk_balance_contacts_progress_roll(walk_runs_3d, controller):
     # stance peak stays within 3 times it and the largest within 4 times (the planar walk: 1.6-2.5 times)
     static = 6 * G / 2
     assert m["mean_stance_peak"] < 3 * static and m["peak_force"] < 4 * static
+    from foanalysis.quadruped.metrics import walk_failures
+
+    assert walk_failures(m, 6 * G) == []
+
+
+def test_3d_pd_walk_on_a_stiffer_contact_warns_with_the_failed_checks():
+    # lateral balance by foot placement holds in a band of settings: PD on solref 0.004 s leaves it
+    from foanalysis.errors import StabilityWarning
+
+    with pytest.warns(StabilityWarning, match=r"3d pd walk is not physically sane here: .*roll"):
+        run_quadruped("pd", t_end=2.5, model="3d", solref=(0.004, 1.0))
+
+
+def test_walk_failures_names_each_failed_check():
+    from foanalysis.quadruped.metrics import walk_failures
+
+    ok = {"weight_balance": 1.01, "contacts_per_stance_max": 1, "fell": False, "trunk_contact": False,
+          "peak_force": 100.0, "roll_max_abs_rad": 0.05}
+    assert walk_failures(ok, 6 * G) == []
+    assert walk_failures(dict(ok, roll_max_abs_rad=None, weight_balance=None), 6 * G) == []  # too short: no verdict
+    bad = dict(ok, weight_balance=1.2, contacts_per_stance_max=2, peak_force=200.0, roll_max_abs_rad=0.2)
+    got = walk_failures(bad, 6 * G)
+    assert len(got) == 4 and got[0].startswith("weight balance 1.200") and "2 contact episodes" in got[1]
+    assert "walking peak 200 N" in got[2] and "|roll| up to 0.200" in got[3]
 
 
 def test_matched_tuning_equalises_free_air_tracking():

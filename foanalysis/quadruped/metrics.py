@@ -6,9 +6,11 @@ from .model import LEGS
 
 __all__ = ["contact_episodes", "moving_average", "landing_metrics", "walking_metrics", "torque_metrics", "gait_checks",
            "tracking_rms",
-           "CONTACT_THRESHOLD_N", "BOUNCE_CLEARANCE_M"]
+           "CONTACT_THRESHOLD_N", "BOUNCE_CLEARANCE_M", "SANE_ROLL_RAD", "SANE_PEAK_FACTOR", "walk_failures"]
 
 CONTACT_THRESHOLD_N = 1.0  # a foot is "in contact" above this normal force
+SANE_ROLL_RAD = 0.1  # |roll| bound of a sane 3d walk (rad)
+SANE_PEAK_FACTOR = 4.0  # largest walking peak of a sane walk, in static stance loads (half the weight)
 BOUNCE_CLEARANCE_M = 1e-3  # a foot that rises more than this between two contacts has bounced
 
 
@@ -314,3 +316,38 @@ def tracking_rms(p, p_ref, free):
         return None
     err = np.linalg.norm(np.asarray(p) - np.asarray(p_ref), axis=-1)[free]
     return float(np.sqrt(np.mean(err * err)))
+
+
+def walk_failures(metrics, weight):
+    """The issue-16 walk checks a run's metrics fail (empty for a physically sane walk).
+
+    Parameters
+    ----------
+    metrics : dict
+        ``QuadrupedResult.metrics`` (``weight_balance``, ``contacts_per_stance_max``,
+        ``trunk_contact``, ``fell``, ``peak_force``, ``roll_max_abs_rad``).
+    weight : float
+        Robot weight (N); a stance foot's static load is half of it (two feet down in a trot).
+
+    Returns
+    -------
+    list of str
+        One line per failed check: the summed vertical force off the weight by more than 5 %, more
+        than one contact episode in a stance, a fall or trunk contact, a walking peak above
+        :data:`SANE_PEAK_FACTOR` static stance loads, |roll| above :data:`SANE_ROLL_RAD`.  A check
+        whose number is missing (a run too short to hold a whole gait cycle) is not failed.
+    """
+    out = []
+    wb, cps = metrics.get("weight_balance"), metrics.get("contacts_per_stance_max")
+    peak, roll = metrics.get("peak_force"), metrics.get("roll_max_abs_rad")
+    if wb is not None and abs(wb - 1.0) > 0.05:
+        out.append(f"weight balance {wb:.3f} (1 +- 0.05)")
+    if cps is not None and cps > 1:
+        out.append(f"{cps} contact episodes in a stance (1)")
+    if metrics.get("fell") or metrics.get("trunk_contact"):
+        out.append(f"fell ({metrics.get('fall_reason')})")
+    if peak is not None and peak > SANE_PEAK_FACTOR * weight / 2:
+        out.append(f"walking peak {peak:.0f} N (< {SANE_PEAK_FACTOR:g} x {weight / 2:.1f} N static stance load)")
+    if roll is not None and roll > SANE_ROLL_RAD:
+        out.append(f"|roll| up to {roll:.3f} rad (< {SANE_ROLL_RAD:g})")
+    return out

@@ -13,7 +13,8 @@ from .contacts import fall_reason
 from .controllers import (FO_PARAMS, PD_KD, PD_KP, FOAdmittance, FOImpedance, FOVelocityImpedance,
                           direct_fo_torques, sampled_pd_torque, stance_torques)
 from .gait import TrotGait
-from .metrics import CONTACT_THRESHOLD_N, gait_checks, landing_metrics, torque_metrics, tracking_rms, walking_metrics
+from .metrics import (CONTACT_THRESHOLD_N, gait_checks, landing_metrics, torque_metrics, tracking_rms, walk_failures,
+                      walking_metrics)
 from .model import DIMS, LEGS, leg_fk, leg_ik, leg_index, load_model, set_servo_gains, set_trunk_height, trunk_state
 from .result import QuadrupedResult  # defined there, re-exported here where it always was
 
@@ -139,7 +140,10 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
         forces also correct roll (:meth:`~.cartesian.CartesianLegControl.stance_forces`), and the
         swing feet land on the ground under the tilted trunk, placed sideways on the roll rate
         (:data:`~.cartesian.ROLL_PLACEMENT`: no foot force has a moment about the line through two
-        diagonal stance feet, so lateral balance in two-leg support is by foot placement).
+        diagonal stance feet, so lateral balance in two-leg support is by foot placement).  That
+        balance holds in a band of settings (the defaults among them; PD leaves it on a stiffer
+        contact, ``solref = (0.004, 1)``): a 3d run that fails a walk check
+        (:func:`~.metrics.walk_failures`) warns (``StabilityWarning``) with the failed checks.
     fo_scheme : {"gl", "lubich1", "lubich2", "lubich3"}
         Weights of the FO operator (shared kernel :mod:`foanalysis.online`): the paper's
         Grunwald-Letnikov (default) or Lubich's higher-order convolution quadrature.
@@ -345,6 +349,15 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
     metrics.update({"fell": fell, "fall_time_s": fall_time, "fall_reason": why,
                     "trunk_contact": why == "trunk touched the ground",
                     "mean_stance_peak": metrics.get("walking_step_peak_mean_N")})
+    if kind == "3d" and not fell and walk_failures(metrics, weight):
+        import warnings
+
+        from ..errors import StabilityWarning
+
+        # the 3d walk is sane at the defaults (tests); its lateral balance (foot placement on the roll
+        # rate) holds in a band of settings, and a run outside it says so
+        warnings.warn(f"3d {controller} walk is not physically sane here: {'; '.join(walk_failures(metrics, weight))}",
+                      StabilityWarning, stacklevel=2)
     if len(sensitivity):
         kw = dict(t_end=t_end, drop_height=drop_height, gait=gait, solimp=solimp, timestep=timestep,
                   dt=control_period, fo_params=fo_params, pd_gains=pd_gains, pd_mode=pd_mode,
