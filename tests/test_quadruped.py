@@ -769,12 +769,13 @@ def test_3d_walk_balance_contacts_progress_roll(walk_runs_3d, controller):
     assert walk_failures(m, 6 * G) == []
 
 
-def test_3d_pd_walk_on_a_stiffer_contact_warns_with_the_failed_checks():
-    # lateral balance by foot placement holds in a band of settings: PD on solref 0.004 s leaves it
+def test_3d_slow_trot_warns_with_the_failed_checks():
+    # lateral balance by foot placement holds in a band of settings: a 0.6 s trot (0.24 s of two-leg
+    # support per half cycle instead of 0.2 s) leaves it, the trunk tipping about the support diagonal
     from foanalysis.errors import StabilityWarning
 
-    with pytest.warns(StabilityWarning, match=r"3d pd walk is not physically sane here: .*roll"):
-        run_quadruped("pd", t_end=2.5, model="3d", solref=(0.004, 1.0))
+    with pytest.warns(StabilityWarning, match=r"3d pd walk is not physically sane here: .*\|roll\| up to"):
+        run_quadruped("pd", t_end=2.5, model="3d", gait=TrotGait(period=0.6))
 
 
 def test_walk_failures_names_each_failed_check():

@@ -56,23 +56,27 @@ and roll at once by a share-weighted least-squares distribution over the measure
 (:meth:`CartesianLegControl.stance_forces`).  With one diagonal pair down, no foot force has a
 moment about the line through the two feet, and the heavy swing legs (1 kg of the 6 kg each)
 tip the trunk about it; so the swing feet land on the ground under the tilted trunk, at zero
-ground-relative velocity, and sideways by :data:`ROLL_PLACEMENT` times the roll rate
-(:meth:`CartesianLegControl.ground_reference`), the same for both controllers.
+ground-relative velocity, and sideways on the roll rate and angle (:data:`ROLL_PLACEMENT`,
+:data:`ROLL_ANGLE_PLACEMENT`; :meth:`CartesianLegControl.ground_reference`), the same for both
+controllers.
 """
 import numpy as np
 
-__all__ = ["POSTURE_GAINS", "ROLL_PLACEMENT", "CartesianLegControl"]
+__all__ = ["POSTURE_GAINS", "ROLL_PLACEMENT", "ROLL_ANGLE_PLACEMENT", "CartesianLegControl"]
 
 # trunk height (N/m, N s/m) and pitch (N m/rad, N m s/rad) gains of the virtual-model stance
 # correction: on the 6 kg robot ~18 rad/s and a damping ratio ~0.7 in height
 _MU = 1e-4  # m^2: damping of the 3d force distribution (moment arms under 1 cm are not used)
-# lateral foot placement on the roll rate (m per rad/s; ours: on 10 s walks 0.022-0.03 hold both controllers'
-# roll within 0.1 rad with one contact per stance, 0.02 and 0.035 do not for PD, FO holds over 0-0.035):
-# a landing foot moves sideways by ROLL_PLACEMENT * omega_x.  In two-leg support the swing legs' forward
+# lateral foot placement on the roll rate and angle (ours): a landing foot moves sideways by
+# ROLL_PLACEMENT * omega_x + ROLL_ANGLE_PLACEMENT * roll (m).  In two-leg support the swing legs' forward
 # swing tips the trunk about the support diagonal, roll alternating in sign from one pair to the next;
 # placed this way the next support line leaves the centre of mass on the side where gravity tips the
-# trunk against the roll the next swing will cause
+# trunk against the roll the next swing will cause.  Chosen by scans of 10 s walks: the rate gain alone
+# holds both controllers' roll within 0.1 rad for 0.022-0.03 m s/rad (PD leaves it at 0.02 and 0.035,
+# and on a stiffer contact, solref 0.004 s); the angle term (0.05-0.1 m/rad) keeps PD there on solref
+# 0.004-0.02 s as well
 ROLL_PLACEMENT = 0.025
+ROLL_ANGLE_PLACEMENT = 0.1
 POSTURE_GAINS = {"k_z": 2000.0, "d_z": 150.0, "k_pitch": 300.0, "d_pitch": 20.0, "k_roll": 100.0, "d_roll": 8.0}
 
 
@@ -169,8 +173,9 @@ class CartesianLegControl:
         and expressed in the tilted trunk frame; its velocity loses the hip's vertical velocity and
         the trunk's rotation (``-omega x p``), so the foot meets the ground at the Bezier's zero
         ground-relative velocity whatever the trunk's roll and pitch; and it lands
-        :data:`ROLL_PLACEMENT` ``* omega_x`` to the side (lateral balance by foot placement: no
-        foot force has a moment about the line through two diagonal stance feet).
+        :data:`ROLL_PLACEMENT` ``* omega_x +`` :data:`ROLL_ANGLE_PLACEMENT` ``* roll`` to the side
+        (lateral balance by foot placement: no foot force has a moment about the line through two
+        diagonal stance feet).
 
         Parameters
         ----------
@@ -199,7 +204,7 @@ class CartesianLegControl:
         lev = self.pad(p_ref)[:, [0, 2, 1]]  # (x, y, z) in the level heading frame
         vlev = self.pad(v_ref)[:, [0, 2, 1]]
         lev[:, 2] += land * (stand_height - (hip_z - DIMS.foot_radius))
-        lev[:, 1] += land * ROLL_PLACEMENT * w_loc[0]
+        lev[:, 1] += land * (ROLL_PLACEMENT * w_loc[0] + ROLL_ANGLE_PLACEMENT * np.arctan2(R[2, 1], R[2, 2]))
         vlev[:, 2] -= land * hip_zdot
         c, s = R[0, 0], R[1, 0]
         n = np.hypot(c, s)

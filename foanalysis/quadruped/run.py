@@ -141,8 +141,9 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
         swing feet land on the ground under the tilted trunk, placed sideways on the roll rate
         (:data:`~.cartesian.ROLL_PLACEMENT`: no foot force has a moment about the line through two
         diagonal stance feet, so lateral balance in two-leg support is by foot placement).  That
-        balance holds in a band of settings (the defaults among them; PD leaves it on a stiffer
-        contact, ``solref = (0.004, 1)``): a 3d run that fails a walk check
+        balance holds in a band of settings (the default 0.5 s trot on contact time constants
+        0.004-0.02 s; a 0.4 s trot just misses the peak bound under PD, a 0.6 s trot falls over
+        sideways): a 3d run that fails a walk check
         (:func:`~.metrics.walk_failures`) warns (``StabilityWarning``) with the failed checks.
     fo_scheme : {"gl", "lubich1", "lubich2", "lubich3"}
         Weights of the FO operator (shared kernel :mod:`foanalysis.online`): the paper's
@@ -357,7 +358,7 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
         # the 3d walk is sane at the defaults (tests); its lateral balance (foot placement on the roll
         # rate) holds in a band of settings, and a run outside it says so
         warnings.warn(f"3d {controller} walk is not physically sane here: {'; '.join(walk_failures(metrics, weight))}",
-                      StabilityWarning, stacklevel=2)
+                      StabilityWarning, stacklevel=3)  # past the renamed_kwargs wrapper, at the caller
     if len(sensitivity):
         kw = dict(t_end=t_end, drop_height=drop_height, gait=gait, solimp=solimp, timestep=timestep,
                   dt=control_period, fo_params=fo_params, pd_gains=pd_gains, pd_mode=pd_mode,
