@@ -13,7 +13,8 @@ from .contacts import fall_reason
 from .controllers import (FO_PARAMS, PD_KD, PD_KP, FOAdmittance, FOImpedance, FOVelocityImpedance,
                           direct_fo_torques, sampled_pd_torque, stance_torques)
 from .gait import TrotGait
-from .metrics import CONTACT_THRESHOLD_N, gait_checks, landing_metrics, torque_metrics, tracking_rms, walking_metrics
+from .metrics import (CONTACT_THRESHOLD_N, gait_checks, landing_metrics, torque_metrics, tracking_rms, walk_failures,
+                      walking_metrics)
 from .model import DIMS, LEGS, leg_fk, leg_ik, leg_index, load_model, set_servo_gains, set_trunk_height, trunk_state
 from .result import QuadrupedResult  # defined there, re-exported here where it always was
 
@@ -133,9 +134,17 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
     memory : int, optional
         GL short-memory window (samples); None = full memory.
     model : {"planar", "3d"}
-        The sagittal-plane robot (default) or the free floating base (roll allowed, experimental:
-        warns, see :func:`~foanalysis.quadruped.model.load_model`; the legs have no ab/ad joint, so
-        the trunk tips about the support diagonal in two-leg support and lands hard on the next feet).
+        The sagittal-plane robot (default) or the free floating base with a hip ab/ad joint per leg
+        (roll allowed; :func:`~foanalysis.quadruped.model.load_model`).  In 3d the Cartesian foot
+        impedance acts along x, z and y (feet held under the hips, 3x3 leg Jacobian), the stance
+        forces also correct roll (:meth:`~.cartesian.CartesianLegControl.stance_forces`), and the
+        swing feet land on the ground under the tilted trunk, placed sideways on the roll rate
+        (:data:`~.cartesian.ROLL_PLACEMENT`: no foot force has a moment about the line through two
+        diagonal stance feet, so lateral balance in two-leg support is by foot placement).  That
+        balance holds in a band of settings (the default 0.5 s trot on contact time constants
+        0.004-0.02 s; a 0.4 s trot just misses the peak bound under PD, a 0.6 s trot falls over
+        sideways): a 3d run that fails a walk check
+        (:func:`~.metrics.walk_failures`) warns (``StabilityWarning``) with the failed checks.
     fo_scheme : {"gl", "lubich1", "lubich2", "lubich3"}
         Weights of the FO operator (shared kernel :mod:`foanalysis.online`): the paper's
         Grunwald-Letnikov (default) or Lubich's higher-order convolution quadrature.
@@ -175,14 +184,6 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
     cart = (controller == "pd" and pd_mode == "cartesian") or (controller == "fo" and fo_form == "cartesian")
     servos = (controller == "pd" and pd_mode == "servo") or (controller == "fo" and fo_form == "admittance")
     kind = model
-    if kind == "3d":
-        import warnings
-
-        from ..errors import StabilityWarning
-
-        warnings.warn("the 3d model (free floating base) has planar legs without ab/ad joints: in two-leg support "
-                      "the trunk tips about the support diagonal until the other feet land, so its contact peaks "
-                      "measure that tipping as much as the controllers (experimental)", StabilityWarning, stacklevel=2)
     model = load_model(servos=servos, solref=solref, solimp=solimp, timestep=timestep, kind=kind)
     if servos:
         set_servo_gains(model, kp, kd)
@@ -204,11 +205,16 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
     roll_rec = np.zeros(n)
     footz_rec = np.zeros((n, 4))
     qpos_rec = np.zeros((n_ctrl, model.nq))
+    foot_rec = ref_rec = None
+    if cart and kind == "3d":
+        foot_rec, ref_rec = np.zeros((n_ctrl, 4, 2)), np.zeros((n_ctrl, 4, 2))
     imp = None
     if controller == "fo":
         cls = {"direct": FOImpedance, "admittance": FOAdmittance, "cartesian": FOVelocityImpedance}[fo_form]
         # one weight more than samples: the memory held after the last sample reaches back n_ctrl samples
-        imp = cls(**fo, dt=control_period, n_steps=max(n_ctrl, 1) + 1, n_channels=8, memory=memory, scheme=fo_scheme)
+        n_ch = 12 if cart and kind == "3d" else 8  # 4 feet x (x, z[, y])
+        imp = cls(**fo, dt=control_period, n_steps=max(n_ctrl, 1) + 1, n_channels=n_ch, memory=memory,
+                  scheme=fo_scheme)
     f_filt = np.zeros((4, 3))
     weight = DIMS.total_mass * -model.opt.gravity[2]
     lp_gain = 1.0 - np.exp(-control_period / force_filter_tau) if force_filter_tau > 0 else 1.0
@@ -223,12 +229,14 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
     if cart:
         A_ref = (gait.velocity(t_ctrl + 1e-4) - gait.velocity(t_ctrl - 1e-4)) / 2e-4
         share = gait.load_share(t_ctrl)
+        land = gait.landing_blend(t_ctrl)
         if controller == "pd":
             k_imp, b_imp, mem = kp, kd, None
         else:  # FO: newest GL term of m_d D^(alpha-1) edot inside the actuator, the memory sampled
             mem = imp.rate_kernel
             k_imp, b_imp = imp.k_d, imp.b_d + float(np.atleast_1d(mem.A0)[0])
         ctl = CartesianLegControl(model, idx, k_imp, b_imp, mem, gait.stand_height + DIMS.foot_radius, weight)
+        A_ref = ctl.pad(A_ref)
     elif controller == "pd":
         Q_ref = leg_ik(P_ref, clip=True)
         QD_ref = (leg_ik(P_ref + 1e-4 * V_ref, clip=True) - Q_ref) / 1e-4
@@ -241,8 +249,13 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
             touching = f_rec[max(i - n_sub, 0):i, :, 2].max(axis=0) > CONTACT_THRESHOLD_N if i else np.zeros(4, bool)
             sh = share[k] * touching
             sh = sh / sh.sum() if sh.sum() > 0 else sh
-            ctrl_foot, data.ctrl[idx.motor], _ = ctl.update(data, p_ref, v_ref, A_ref[k], sh, ~stance[k])
-            data.ctrl[idx.foot_imp] = ctrl_foot
+            if kind == "3d":
+                p_ref, v_ref = ctl.ground_reference(data, p_ref, v_ref, land[k], gait.stand_height)
+            else:
+                p_ref, v_ref = ctl.pad(p_ref), ctl.pad(v_ref)
+            ctrl_foot, data.ctrl[ctl.motors], _ = ctl.update(data, p_ref, v_ref, A_ref[k], sh,
+                                                                 ~stance[k])
+            data.ctrl[ctl.axes] = ctrl_foot
         elif controller == "fo" and not direct:
             # force "sensor": the ground force on each foot averaged over the last control period
             f_w = f_rec[i_last:i].mean(axis=0) if i > i_last else np.zeros((4, 3))
@@ -277,7 +290,7 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
             if servos and not direct and j_sub:
                 data.ctrl[idx.servo] = q_ref + qd_ref * (j_sub * timestep)
             elif cart and j_sub:  # the reference moves on between control samples
-                data.ctrl[idx.foot_imp] = ctrl_foot + ctl.k * v_ref * (j_sub * timestep)
+                data.ctrl[ctl.axes] = ctrl_foot + ctl.k * v_ref * (j_sub * timestep)
             mujoco.mj_step(model, data)
             t_rec[i] = data.time
             # ground force on each lower leg (only its foot collides): MuJoCo's per-body contact totals,
@@ -290,6 +303,9 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
             footz_rec[i] = data.site_xpos[idx.foot_site, 2]  # kinematics of the step's start
             i += 1
         qpos_rec[k] = data.qpos
+        if ref_rec is not None:  # the measured feet (x, z) and the references they tracked, at the sample end
+            foot_rec[k] = data.actuator_length[ctl.axes[:, :2]]
+            ref_rec[k] = p_ref[:, :2] + v_ref[:, :2] * control_period
         reason = fall_reason(model, data, idx, (*trunk_rec[i - 1], roll_rec[i - 1]))
         if reason:
             fell, fall_time, why = True, float(data.time), reason
@@ -318,18 +334,31 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
         "planar_constraint": "trunk restricted to x, z, pitch (no roll, yaw or lateral motion)" if kind == "planar"
         else None,
         "feed_forward": ("leg gravity/Coriolis, swing inertia, stance forces with trunk height/pitch correction "
-                         "(foanalysis.quadruped.cartesian), the same for both controllers") if cart else None,
+                         + ("and roll (least squares over the stance feet), swing feet landing on the ground under "
+                            "the tilted trunk and placed sideways on the roll rate " if kind == "3d" else "")
+                         + "(foanalysis.quadruped.cartesian), the same for both controllers") if cart else None,
     }
     n_done = i // n_sub
     foot_p = leg_fk(qpos_rec[:n_done][:, idx.qpos])  # measured feet, hip frame, at each control sample end
+    if ref_rec is not None:  # ab/ad legs: the feet from the foot actuators, against the references given them
+        foot_p, ref_rec = foot_rec[:n_done], ref_rec[:n_done]
     metrics = _metrics(t_rec, f_rec, tau_rec, trunk_rec, footz_rec, gait, weight, timestep, controller)
     metrics.update(_checks(t_rec, f_rec[..., 2], foot_p, n_sub, control_period, gait, weight,
-                           footz_rec - DIMS.foot_radius))
+                           footz_rec - DIMS.foot_radius, ref_rec))
     walking = t_rec >= gait.t_walk + gait.ramp_cycles * gait.period
     metrics["roll_max_abs_rad"] = float(np.abs(roll_rec[:i][walking]).max()) if walking.any() else None
     metrics.update({"fell": fell, "fall_time_s": fall_time, "fall_reason": why,
                     "trunk_contact": why == "trunk touched the ground",
                     "mean_stance_peak": metrics.get("walking_step_peak_mean_N")})
+    if kind == "3d" and not fell and walk_failures(metrics, weight):
+        import warnings
+
+        from ..errors import StabilityWarning
+
+        # the 3d walk is sane at the defaults (tests); its lateral balance (foot placement on the roll
+        # rate) holds in a band of settings, and a run outside it says so
+        warnings.warn(f"3d {controller} walk is not physically sane here: {'; '.join(walk_failures(metrics, weight))}",
+                      StabilityWarning, stacklevel=3)  # past the renamed_kwargs wrapper, at the caller
     if len(sensitivity):
         kw = dict(t_end=t_end, drop_height=drop_height, gait=gait, solimp=solimp, timestep=timestep,
                   dt=control_period, fo_params=fo_params, pd_gains=pd_gains, pd_mode=pd_mode,
@@ -343,7 +372,7 @@ def run_quadruped(controller="fo", t_end=5.0, drop_height=0.1, *, gait=None, sol
                            qpos_rec[: i // n_sub], gait.in_stance(t_rec))
 
 
-def _checks(t, fz, foot_p, n_sub, control_period, gait, weight, clearance):
+def _checks(t, fz, foot_p, n_sub, control_period, gait, weight, clearance, p_ref=None):
     # issue 16's checks and the summary numbers of the JSON output (names beside the older ones)
     t_full = gait.t_walk + gait.ramp_cycles * gait.period
     out = gait_checks(t, fz, t_full, gait.period, weight, gait.in_stance(t), clearance=clearance)
@@ -351,7 +380,7 @@ def _checks(t, fz, foot_p, n_sub, control_period, gait, weight, clearance):
     t_end_k = (np.arange(n) + 1) * control_period
     touching = fz[: n * n_sub].reshape(n, n_sub, 4).max(axis=1) > CONTACT_THRESHOLD_N
     free = (~gait.in_stance(t_end_k)) & ~touching & (t_end_k >= t_full)[:, None]
-    out["tracking_rms"] = tracking_rms(foot_p, gait.position(t_end_k), free)
+    out["tracking_rms"] = tracking_rms(foot_p, gait.position(t_end_k) if p_ref is None else p_ref, free)
     walk = t >= t_full
     out["peak_force"] = float(fz[walk].max()) if walk.any() else None
     out["trunk_contact"] = False  # a trunk contact ends the run as a fall; set by the caller
