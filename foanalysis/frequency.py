@@ -295,8 +295,8 @@ def compare_bode(params=None, omega=None, band=(1e-2, 1e3), order=5, error_band=
                     z, pl, k = sys.zeros(), sys.poles(), _tf_gain(sys)
                     result.models[name] = _model(name, zpk_response(z, pl, k, omega), exact, phase)
     except (np.linalg.LinAlgError, ValueError, ZeroDivisionError, OverflowError) as exc:
-        if isinstance(exc, ParameterError):
-            raise
+        if not _is_overflow(exc):
+            raise  # a bug, or our own ParameterError: not dressed up as overflow
         raise _overflow_error(p, wb, wh, order) from None
     for name, m in result.models.items():
         if not (np.all(np.isfinite(m.response)) and np.all(np.isfinite(m.mag_db))):
@@ -306,6 +306,20 @@ def compare_bode(params=None, omega=None, band=(1e-2, 1e3), order=5, error_band=
             f"beta_mapped (eq. 9) and eq10 (eq. 10) exist only for 1 < alpha < 2; left out at alpha = {p.alpha:g}"
         )
     return result
+
+
+# How numpy, scipy and python-control fail once a coefficient has become inf/NaN or 0 in double
+# precision: the arithmetic errors (math.exp's OverflowError, ZeroDivisionError) and ValueErrors
+# (LinAlgError among them) told apart by their messages; any other ValueError is a bug and surfaces.
+_OVERFLOW_MESSAGES = ("must not contain infs or nans",  # numpy eigvals, numpy.asarray_chkfinite (scipy.linalg)
+                      "has a zero denominator")  # control.TransferFunction of an underflowed denominator
+
+
+def _is_overflow(exc):
+    """True if ``exc`` is how a response leaving double precision fails (not a bug, not our own error)."""
+    if isinstance(exc, (OverflowError, ZeroDivisionError)):
+        return True
+    return not isinstance(exc, ParameterError) and any(m in str(exc).lower() for m in _OVERFLOW_MESSAGES)
 
 
 def _overflow_error(p, wb, wh, order, model=None):
@@ -321,6 +335,8 @@ def _tf_gain(sys):
     """Leading-coefficient gain of a SISO TransferFunction (ratio of leading coefficients)."""
     num = np.trim_zeros(np.atleast_1d(sys.num[0][0]), "f")
     den = np.trim_zeros(np.atleast_1d(sys.den[0][0]), "f")
+    if num.size == 0 or den.size == 0:  # every coefficient underflowed to 0
+        raise OverflowError("every coefficient of the transfer function underflowed to 0")
     return float(num[0] / den[0])
 
 

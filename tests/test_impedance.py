@@ -192,6 +192,32 @@ def test_compare_bode_bad_input(kw, match):
         compare_bode(**kw)
 
 
+@pytest.mark.parametrize("kw", [
+    dict(rho=1e300),  # numpy: LinAlgError "Array must not contain infs or NaNs"
+    dict(m_d=1e-300),  # math.exp: OverflowError
+    dict(m_d=1e-300, b_d=1e-300),  # python-control: ValueError "has a zero denominator"
+    dict(m_d=1e300, b_d=1e30),  # every coefficient underflows to 0
+])
+def test_compare_bode_overflow_is_said_in_one_message(kw):
+    with pytest.raises(ParameterError, match="overflow double precision") as info:
+        compare_bode(ImpedanceParams(**kw), frequency_grid(1e-1, 1e2, 20))
+    assert f"{next(iter(kw.values())):g}" in str(info.value)
+
+
+@pytest.mark.parametrize("exc", [ValueError("operands could not be broadcast together"),
+                                 np.linalg.LinAlgError("Singular matrix"), IndexError("index 0 is out of bounds")])
+def test_compare_bode_does_not_dress_a_bug_as_overflow(monkeypatch, exc):
+    import foanalysis.impedance as imp
+
+    def broken(*args, **kwargs):
+        raise exc
+
+    monkeypatch.setattr(imp, "approximate_admittance", broken)
+    with pytest.raises(type(exc), match=str(exc)) as info:
+        compare_bode(ImpedanceParams(), frequency_grid(1e-1, 1e2, 20))
+    assert not isinstance(info.value, ParameterError)
+
+
 def test_alpha_out_of_range_for_bode_and_beta_models():
     with pytest.raises(ParameterError, match=r"alpha must be in \(0, 2\]"):
         ImpedanceParams(alpha=2.4)

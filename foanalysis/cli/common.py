@@ -23,6 +23,9 @@ def emit_json(obj):
 def save_figure(fig, path):
     """Write ``fig`` to ``path`` (checked before the work by :func:`check_output_path`); one line on failure.
 
+    The suffix was checked by :func:`check_output_path`, so matplotlib's ValueError for an unknown
+    format cannot arise; only the file system can still fail (a full disk, a folder removed since).
+
     Parameters
     ----------
     fig : matplotlib.figure.Figure
@@ -34,7 +37,7 @@ def save_figure(fig, path):
 
     try:
         fig.savefig(path)
-    except (ValueError, OSError) as exc:
+    except OSError as exc:
         raise ParameterError(f"out must be a writable .png/.svg/.pdf path, got {path!r} ({exc})") from None
     info(f"wrote {path}")
 

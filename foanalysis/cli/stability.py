@@ -231,12 +231,8 @@ def _run_region(args):
 
 
 def _run_fo(args):
-    from ..errors import ParameterError
+    from ..fostability import fo_stability
 
-    try:
-        from ..fostability import fo_stability
-    except ImportError as exc:  # the module is a colleague's; say so in one line
-        raise ParameterError(f"the FO stability test is not available ({exc})") from None
     if args.out:
         warnings.warn("--out is not used by 'stability fo' (it writes no figure); ignored")
     given = dict(_model(args), sigma=args.sigma)
