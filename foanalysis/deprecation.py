@@ -137,7 +137,7 @@ def pop_renamed(kwargs, old, new, value, where):
     return kwargs.pop(old)
 
 
-def oustaloup_settings(band, order, where, wb=None, wh=None, N=None):
+def oustaloup_settings(band, order, where, wb=None, wh=None, N=None, *, default_order):
     """Resolve an Oustaloup filter's ``band``/``order`` against the old ``wb``, ``wh``, ``N``.
 
     The old call ``f(r, wb, wh, N)`` passed the band edges positionally; a scalar ``band`` is read
@@ -155,6 +155,9 @@ def oustaloup_settings(band, order, where, wb=None, wh=None, N=None):
         Deprecated keywords of the band edges.
     N : int, optional
         Deprecated keyword of ``order``.
+    default_order : int
+        The function's default order (:data:`foanalysis.fractional.DEFAULT_ORDER`), for the old
+        positional form without ``N``.
 
     Returns
     -------
@@ -165,7 +168,7 @@ def oustaloup_settings(band, order, where, wb=None, wh=None, N=None):
 
     if isinstance(band, numbers.Real):  # the old positional form f(r, wb, wh, N)
         warn_renamed("positional wb, wh, N", "band=(wb, wh), order=N", f"{where}()", stacklevel=4)
-        band, order, N = (band, order), (5 if N is None else N), None
+        band, order, N = (band, order), (default_order if N is None else N), None
     if wb is not None or wh is not None:
         warn_renamed("wb, wh", "band=(wb, wh)", f"{where}()", stacklevel=4)
         band = (band[0] if wb is None else wb, band[1] if wh is None else wh)

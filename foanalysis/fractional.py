@@ -23,8 +23,11 @@ import numpy as np
 
 from .deprecation import oustaloup_settings, renamed_kwargs
 from .errors import ParameterError, check_int, check_positive, check_real, check_real_array
+from .params import DEFAULT_BAND, DEFAULT_ORDER  # the default Oustaloup band and order, one source
 
 __all__ = [
+    "DEFAULT_BAND",
+    "DEFAULT_ORDER",
     "fractional_power",
     "check_band",
     "gl_weights",
@@ -221,7 +224,7 @@ def _with_integer_part(n, zeros, poles):
     return zeros, poles
 
 
-def oustaloup_zpk(r, band=(1e-2, 1e3), order=5, N=None, *, wb=None, wh=None):
+def oustaloup_zpk(r, band=DEFAULT_BAND, order=DEFAULT_ORDER, N=None, *, wb=None, wh=None):
     """Zeros, poles and gain of Oustaloup's approximation of ``s^r`` on ``band = (wb, wh)``.
 
     Parameters
@@ -252,7 +255,7 @@ def oustaloup_zpk(r, band=(1e-2, 1e3), order=5, N=None, *, wb=None, wh=None):
     >>> z.size, p.size
     (7, 7)
     """
-    band, order = oustaloup_settings(band, order, "oustaloup_zpk", wb=wb, wh=wh, N=N)
+    band, order = oustaloup_settings(band, order, "oustaloup_zpk", wb=wb, wh=wh, N=N, default_order=DEFAULT_ORDER)
     wb, wh, N = _check_band(band, order)
     n, f = split_order(r)
     if f == 0.0:
@@ -264,7 +267,7 @@ def oustaloup_zpk(r, band=(1e-2, 1e3), order=5, N=None, *, wb=None, wh=None):
     return zeros, poles, float(gain)
 
 
-def refined_oustaloup_zpk(r, band=(1e-2, 1e3), order=5, N=None, b=10.0, d=9.0, normalise=False, *,
+def refined_oustaloup_zpk(r, band=DEFAULT_BAND, order=DEFAULT_ORDER, N=None, b=10.0, d=9.0, normalise=False, *,
                           wb=None, wh=None):
     """Zeros, poles and gain of the refined Oustaloup approximation of ``s^r`` (Xue et al. 2006).
 
@@ -289,7 +292,8 @@ def refined_oustaloup_zpk(r, band=(1e-2, 1e3), order=5, N=None, b=10.0, d=9.0, n
     zeros, poles : ndarray
     gain : float
     """
-    band, order = oustaloup_settings(band, order, "refined_oustaloup_zpk", wb=wb, wh=wh, N=N)
+    band, order = oustaloup_settings(band, order, "refined_oustaloup_zpk", wb=wb, wh=wh, N=N,
+                                     default_order=DEFAULT_ORDER)
     wb, wh, N = _check_band(band, order)
     b = check_positive("b", b)
     d = check_positive("d", d)
@@ -352,7 +356,7 @@ def _to_tf(zeros, poles, gain, name):
     return control.zpk(zeros, poles, gain, name=name)
 
 
-def oustaloup(r, band=(1e-2, 1e3), order=5, N=None, *, wb=None, wh=None):
+def oustaloup(r, band=DEFAULT_BAND, order=DEFAULT_ORDER, N=None, *, wb=None, wh=None):
     """Oustaloup's filter for ``s^r`` as a ``control.TransferFunction`` (see :func:`oustaloup_zpk`).
 
     ``order`` is capped at :data:`MAX_N_TF` = 20 (ParameterError beyond): the TransferFunction keeps
@@ -379,12 +383,12 @@ def oustaloup(r, band=(1e-2, 1e3), order=5, N=None, *, wb=None, wh=None):
     >>> bool(abs(abs(G(1j)) - 1.0) < 1e-2)
     True
     """
-    band, order = oustaloup_settings(band, order, "oustaloup", wb=wb, wh=wh, N=N)
+    band, order = oustaloup_settings(band, order, "oustaloup", wb=wb, wh=wh, N=N, default_order=DEFAULT_ORDER)
     _check_band(band, order, max_n=MAX_N_TF)
     return _to_tf(*oustaloup_zpk(r, band, order), name=_tf_name("oustaloup", r))
 
 
-def refined_oustaloup(r, band=(1e-2, 1e3), order=5, N=None, b=10.0, d=9.0, normalise=False, *, wb=None, wh=None):
+def refined_oustaloup(r, band=DEFAULT_BAND, order=DEFAULT_ORDER, N=None, b=10.0, d=9.0, normalise=False, *, wb=None, wh=None):
     """Refined Oustaloup filter for ``s^r`` as a ``control.TransferFunction``.
 
     Parameters
@@ -404,7 +408,7 @@ def refined_oustaloup(r, band=(1e-2, 1e3), order=5, N=None, b=10.0, d=9.0, norma
     wb, wh : float, optional
         Deprecated spellings of ``band``.
     """
-    band, order = oustaloup_settings(band, order, "refined_oustaloup", wb=wb, wh=wh, N=N)
+    band, order = oustaloup_settings(band, order, "refined_oustaloup", wb=wb, wh=wh, N=N, default_order=DEFAULT_ORDER)
     _check_band(band, order, max_n=MAX_N_TF)
     return _to_tf(*refined_oustaloup_zpk(r, band, order, b=b, d=d, normalise=normalise),
                   name=_tf_name("refined_oustaloup", r))

@@ -15,6 +15,7 @@ import numpy as np
 
 from .deprecation import MODEL_ALIASES, AliasDict, with_old_keys
 from .errors import ParameterError, check_int, check_pair, check_positive, check_range
+from .fractional import DEFAULT_BAND, DEFAULT_ORDER
 from .limits import MAX_GRID_POINTS
 from .params import ImpedanceParams
 from .systems.frequency import OMEGA_RANGE, check_omega
@@ -218,7 +219,7 @@ def _model(name, resp, exact, phase_exact):
     )
 
 
-def compare_bode(params=None, omega=None, band=(1e-2, 1e3), order=5, error_band=None, tol_db=1.0, tol_deg=5.0,
+def compare_bode(params=None, omega=None, band=DEFAULT_BAND, order=DEFAULT_ORDER, error_band=None, tol_db=1.0, tol_deg=5.0,
                  b=10.0, d=9.0):
     """Compare the exact FO admittance with every approximation on one grid.
 
@@ -340,7 +341,7 @@ def _tf_gain(sys):
     return float(num[0] / den[0])
 
 
-def error_atlas(alphas, orders, band=(1e-2, 1e3), error_band=(1e-1, 1e2), points=200, params=None):
+def error_atlas(alphas, orders, band=DEFAULT_BAND, error_band=(1e-1, 1e2), points=200, params=None):
     """Max magnitude/phase error of each approximation against alpha and Oustaloup order N.
 
     Parameters

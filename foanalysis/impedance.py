@@ -23,6 +23,8 @@ import numpy as np
 from .deprecation import oustaloup_settings
 from .errors import ParameterError, check_range
 from .fractional import (
+    DEFAULT_BAND,
+    DEFAULT_ORDER,
     oustaloup_zpk,
     refined_oustaloup_zpk,
     zpk_response,
@@ -445,7 +447,7 @@ class ApproximateAdmittance:
         return control.zpk(self.zeros, self.poles, self.gain, name=self.name)
 
 
-def approximate_admittance(params=None, method="oustaloup", band=(1e-2, 1e3), order=5, N=None, b=10.0, d=9.0, *,
+def approximate_admittance(params=None, method="oustaloup", band=DEFAULT_BAND, order=DEFAULT_ORDER, N=None, b=10.0, d=9.0, *,
                            wb=None, wh=None):
     """FO admittance with ``s^alpha`` replaced by an Oustaloup-type filter (eq. 6).
 
@@ -478,7 +480,8 @@ def approximate_admittance(params=None, method="oustaloup", band=(1e-2, 1e3), or
 
     from .systems.approx import approximate
 
-    band, order = oustaloup_settings(band, order, "approximate_admittance", wb=wb, wh=wh, N=N)
+    band, order = oustaloup_settings(band, order, "approximate_admittance", wb=wb, wh=wh, N=N,
+                                     default_order=DEFAULT_ORDER)
     p = _params(params)
     check_range("alpha", p.alpha, 0, 2, why="for the Oustaloup-approximated admittance")
     if method == "oustaloup":

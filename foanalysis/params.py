@@ -14,7 +14,8 @@ from dataclasses import dataclass, asdict, replace
 from .deprecation import warn_renamed
 from .errors import ParameterError, check_positive, check_range, check_real
 
-__all__ = ["ImpedanceParams", "ContactScenario", "PAPER_DEFAULT", "PAPER_SCENARIO", "QUADRUPED_IMPEDANCE"]
+__all__ = ["ImpedanceParams", "ContactScenario", "PAPER_DEFAULT", "PAPER_SCENARIO", "QUADRUPED_IMPEDANCE",
+           "DEFAULT_BAND", "DEFAULT_ORDER"]
 
 # b_d^2 / (4 m_d) at the paper's m_d = 1, b_d = 44: the critically damped IO impedance m_d s^2 + b_d s + k_d
 # (the paper states no k_d for Sec. 4.1; this is our choice, see foanalysis.simulation.controllers).
@@ -184,3 +185,10 @@ PAPER_DEFAULT = ImpedanceParams()
 PAPER_SCENARIO = ContactScenario()
 # Sec. 4.2, the quadruped's FO impedance at the feet (the printed "beta = 1.7" read as the order alpha)
 QUADRUPED_IMPEDANCE = ImpedanceParams(m_d=1.0, b_d=50.0, alpha=1.7, k_d=1000.0)
+
+# The toolkit's Oustaloup filter when none is given (the paper uses none): band (wb, wh) in rad/s, a decade
+# under the contact dynamics to above the 4 ms sample rate's Nyquist pi/dt = 785 rad/s, and order N (2N+1
+# zero/pole pairs).  Defined here, where the CLI can read them without numpy; foanalysis.fractional
+# re-exports them as fractional.DEFAULT_BAND, fractional.DEFAULT_ORDER.
+DEFAULT_BAND = (1e-2, 1e3)
+DEFAULT_ORDER = 5

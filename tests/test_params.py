@@ -132,6 +132,22 @@ def test_scenario_force_and_stiffness_reach_the_simulator(field, value):
     assert res.force[0, -1] == pytest.approx(_eq4_force(484.0, k_e=sc.k_e, F_d=sc.F_d), rel=1e-4)
 
 
+def test_scenario_force_step_sets_the_fuzzy_input_scales():
+    # X_ef = |F_d|, X_def = 10 |F_d| / s (simulation.fuzzy): a scenario with F_d = 20 N schedules as a
+    # scheduler given X_ef = 20, X_def = 200 by hand, and not as the paper's 30, 300
+    sc = ContactScenario(F_d=20.0)
+    res = simulate_contact("fuzzy-fo-aic", scenario=sc, t_end=1.0)
+    by_hand = simulate_contact("fuzzy-fo-aic", scenario=sc, t_end=1.0, fuzzy_options={"X_ef": 20.0, "X_def": 200.0})
+    paper = simulate_contact("fuzzy-fo-aic", scenario=sc, t_end=1.0, fuzzy_options={"X_ef": 30.0, "X_def": 300.0})
+    assert res.settings["fuzzy"] == {"X_ef": 20.0, "X_def": 200.0, "defuzz": "centroid"}
+    np.testing.assert_array_equal(res.sigma, by_hand.sigma)
+    assert np.max(np.abs(res.sigma - paper.sigma)) > 1e-3
+    assert simulate_contact("fuzzy-fo-aic", t_end=0.04).settings["fuzzy"] == {"X_ef": 30.0, "X_def": 300.0,
+                                                                              "defuzz": "centroid"}
+    with pytest.raises(ParameterError, match="fuzzy_options must give X_ef and X_def when scenario.F_d = 0"):
+        simulate_contact("fuzzy-fo-aic", scenario=ContactScenario(F_d=0.0), t_end=0.04)
+
+
 def test_scenario_stiffness_ripple_reaches_the_simulator():
     res = simulate_contact("fo-aic", scenario=ContactScenario(k_e=9000.0, k_e_amplitude=300.0), t_end=3.0)
     # k_e(t) = k_e + A sin(pi t / 2) (Sec. 4.1): 9300 at t = 1 s, 8700 at t = 3 s

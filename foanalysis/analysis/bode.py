@@ -7,6 +7,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..fractional import DEFAULT_BAND, DEFAULT_ORDER
+
 __all__ = ["SystemBode", "system_bode", "NyquistResponse", "nyquist_response"]
 
 
@@ -64,7 +66,7 @@ class SystemBode:
         return plot_system_bode(self, **kw)
 
 
-def system_bode(g, omega, approximations=(), band=(1e-2, 1e3), order=5):
+def system_bode(g, omega, approximations=(), band=DEFAULT_BAND, order=DEFAULT_ORDER):
     """Exact Bode data of ``g`` on ``omega`` and the errors of the named approximations.
 
     Parameters

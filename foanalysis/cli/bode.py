@@ -14,6 +14,8 @@ def register(sub):
     sub : argparse._SubParsersAction
         The subcommand parsers of the ``foanalysis`` parser.
     """
+    from ..params import DEFAULT_BAND, DEFAULT_ORDER
+
     p = sub.add_parser(
         "bode",
         help="exact FO frequency response against its approximations, with error table and figure",
@@ -30,9 +32,10 @@ def register(sub):
                    "to overlay (default 1.3); not with SYSTEM")
     add_impedance_options(p)
     p.add_argument("--rho", type=float, default=0.0, help="constant damping compensation rho (default 0)")
-    p.add_argument("--band", nargs=2, type=float, metavar=("WB", "WH"), default=(1e-2, 1e3),
-                   help="Oustaloup band in rad/s, 0 < WB < WH (default 0.01 1000)")
-    p.add_argument("--order", type=int, default=5, help="Oustaloup order N, 1-200: 2N+1 zero/pole pairs (default 5)")
+    p.add_argument("--band", nargs=2, type=float, metavar=("WB", "WH"), default=DEFAULT_BAND,
+                   help=f"Oustaloup band in rad/s, 0 < WB < WH (default {DEFAULT_BAND[0]:g} {DEFAULT_BAND[1]:g})")
+    p.add_argument("--order", type=int, default=DEFAULT_ORDER,
+                   help=f"Oustaloup order N, 1-200: 2N+1 zero/pole pairs (default {DEFAULT_ORDER})")
     p.add_argument("--omega-min", type=float, default=1e-2, help="grid start, rad/s, 1e-30..1e30 (default 0.01)")
     p.add_argument("--omega-max", type=float, default=1e4, help="grid end, rad/s, 1e-30..1e30 (default 1e4)")
     p.add_argument("--points", type=int, default=400,

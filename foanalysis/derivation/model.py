@@ -13,6 +13,9 @@ from dataclasses import dataclass, field
 
 import sympy as sp
 
+from ..paper.claims import SIGMA_RANGE as PAPER_SIGMA_RANGE  # noqa: F401  (Sec. 4.1; re-exported for the steps)
+from ..params import PAPER_DEFAULT, PAPER_SCENARIO
+
 __all__ = ["SYM", "Step", "DEFAULTS", "K_E_VALUES", "same_equation", "is_zero", "laplace_image", "delay_sum"]
 
 _p = dict(positive=True)
@@ -33,11 +36,13 @@ SYM = {
     "S": sp.Symbol("S"),  # stands for sum_{n>=1} e^{-nTs}
 }
 
-# Sec. 4.1 values used for the numbers (k_e: mean of 8000 + 800 sin(pi t / 2)).
-DEFAULTS = {"m_d": 1.0, "b_d": 44.0, "beta": 0.3, "T": 0.004, "k_e": 8000.0}
-# The stiffness range of Sec. 4.1: min, mean and max of 8000 + 800 sin(pi t / 2).
-K_E_VALUES = (7200.0, 8000.0, 8800.0)
-from ..paper.claims import SIGMA_RANGE as PAPER_SIGMA_RANGE  # noqa: E402  (Sec. 4.1; one source of the paper's numbers)
+# Sec. 4.1 values used for the numbers, read from the parameter sets (k_e: the mean of
+# k_e + k_e_amplitude sin(pi t / 2)); "T" is the derivation's symbol of the sample period dt.
+DEFAULTS = {"m_d": PAPER_DEFAULT.m_d, "b_d": PAPER_DEFAULT.b_d, "beta": PAPER_DEFAULT.beta, "T": PAPER_SCENARIO.dt,
+            "k_e": PAPER_SCENARIO.k_e}
+# The stiffness range of Sec. 4.1: min, mean and max of k_e + k_e_amplitude sin(pi t / 2).
+K_E_VALUES = (PAPER_SCENARIO.k_e - PAPER_SCENARIO.k_e_amplitude, PAPER_SCENARIO.k_e,
+              PAPER_SCENARIO.k_e + PAPER_SCENARIO.k_e_amplitude)
 
 
 @dataclass

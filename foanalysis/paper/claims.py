@@ -25,6 +25,7 @@ import math
 from dataclasses import dataclass
 
 from ..errors import ParameterError
+from ..params import PAPER_SCENARIO
 
 __all__ = [
     "VERDICTS", "KINDS", "HOLDS", "PrintedValue", "PRINTED", "FIG7_OVERSHOOT_N", "FIG7_RANKING", "FIG7_WINDOW_S",
@@ -105,8 +106,8 @@ _ROUND5 = ("the text rounds overshoots of 10 N and more to multiples of 5 N (hal
 _ROUND1 = ("the text gives the small overshoots to the nearest 1 N (half a step: 0.5 N), and a line read off "
            "the figure is good to about 0.5 N")
 
-F_D_N = 30.0  # Sec. 4.1: desired force step
-SIGMA_RANGE = (0.0, 0.05)  # Sec. 4.1: 0 <= sigma <= 0.05
+F_D_N = PAPER_SCENARIO.F_d  # Sec. 4.1: desired force step, 30 N
+SIGMA_RANGE = (PAPER_SCENARIO.sigma_min, PAPER_SCENARIO.sigma_max)  # Sec. 4.1: 0 <= sigma <= 0.05
 
 FIG7_OVERSHOOT_N = {
     "io-aic": PrintedValue("fig7_io-aic", "Fig. 7, Sec. 4.1", 30.0, "N", 3.0, _ROUND5),

@@ -98,7 +98,7 @@ def ordering_ranges(omega, alphas, curves):
             "decreasing_up_to_rad_s": dec_to}
 
 
-def phase_approach(alpha, omega_top, m_d=1.0, b_d=44.0, within_deg=5.0):
+def phase_approach(alpha, omega_top, m_d=_P.m_d, b_d=_P.b_d, within_deg=5.0):
     """How near the exact admittance phase is to its high-frequency limit ``-90 alpha`` deg.
 
     ``Y = 1/(m_d (jw)^alpha + b_d jw)`` tends to ``-90 alpha`` deg only where

@@ -2,11 +2,12 @@
 import numpy as np
 
 from ..deprecation import MODEL_ALIASES, with_old_keys
+from ..params import DEFAULT_BAND, DEFAULT_ORDER
 from .build import Section
 
 TITLE = "FO impedance against its approximations (eq. 6-10, Fig. 2)"
 ALPHAS = [1.1, 1.3, 1.5, 1.7, 1.9]
-BAND = (1e-2, 1e3)
+BAND = DEFAULT_BAND  # the toolkit's default Oustaloup filter (band, order N = DEFAULT_ORDER)
 ERROR_BAND = (1e-1, 1e2)
 OMEGA_RANGE = (1e-2, 1e4)  # the plotted grid (full report: POINTS log-spaced points)
 POINTS = 400
@@ -52,9 +53,9 @@ def build(ctx):
 
     points = 120 if ctx.quick else POINTS
     omega = frequency_grid(OMEGA_RANGE[0], OMEGA_RANGE[1], points)
-    default = compare_bode(ImpedanceParams(), omega, band=BAND, order=5, error_band=ERROR_BAND)
+    default = compare_bode(ImpedanceParams(), omega, band=BAND, order=DEFAULT_ORDER, error_band=ERROR_BAND)
     fig_default = ctx.figure(plot_bode_comparison(default), "bode_alpha_1.3", svg=True)
-    comps = [compare_bode(ImpedanceParams(alpha=a), omega, band=BAND, order=5, error_band=ERROR_BAND) for a in ALPHAS]
+    comps = [compare_bode(ImpedanceParams(alpha=a), omega, band=BAND, order=DEFAULT_ORDER, error_band=ERROR_BAND) for a in ALPHAS]
     io_ref = _reference_io(omega)
     fig_orders = ctx.figure(plot_bode_comparison(comps, models=("exact", "beta_mapped"), reference=io_ref,
                                                  title="Fig. 2 analogue: exact FO admittance, beta-mapped model (eq. 9) "
@@ -122,7 +123,7 @@ def build(ctx):
                   if not_flat else f"the exact phase is within 5 deg of -90 alpha deg at {fmt(w_top, 2)} rad/s for every order")
 
     numbers = {
-        "band": list(BAND), "error_band": list(ERROR_BAND), "order": 5,
+        "band": list(BAND), "error_band": list(ERROR_BAND), "order": DEFAULT_ORDER,
         "grid": {"omega_min": OMEGA_RANGE[0], "omega_max": OMEGA_RANGE[1], "points": points},
         # "eq10_implied": the deprecated key of "eq10", kept beside it for readers of numbers.json
         "default_alpha_1.3": {"max_error": with_old_keys(default.max_error(), MODEL_ALIASES),
@@ -207,7 +208,7 @@ def build(ctx):
                f"and the quantity the paper calls effective mass (right, a stiffness): {mass_text}; {damp_text}")
     md = f"""
 The exact admittance `Y = 1/(m_d s^alpha + b_d (s + rho))` (eq. 6, principal branch) against Oustaloup's filter
-and the refined Oustaloup filter (band {BAND[0]:g}-{BAND[1]:g} rad/s, N = 5, i.e. 11 zero/pole pairs; refined with
+and the refined Oustaloup filter (band {BAND[0]:g}-{BAND[1]:g} rad/s, N = {DEFAULT_ORDER}, i.e. {2 * DEFAULT_ORDER + 1} zero/pole pairs; refined with
 b = 10, d = 9 in the published form, which leaves a mid-band gain bias of 20 r log10(d/b) dB), the paper's
 beta-mapped model (eq. 9) and the filter that eq. 10 implies, at the default parameters (m_d = 1, b_d = 44, rho = 0),
 on {points} log-spaced frequencies from {OMEGA_RANGE[0]:g} to {OMEGA_RANGE[1]:g} rad/s.
@@ -235,7 +236,7 @@ phase margin of `k_e Y(jw)` (k_e = 8000 N/m) is
 with the order, the integer-order impedance having the least.
 """
     regenerate = [
-        (f"foanalysis bode --alpha 1.3 --band {BAND[0]:g} {BAND[1]:g} --order 5 --error-band {ERROR_BAND[0]:g} "
+        (f"foanalysis bode --alpha 1.3 --band {BAND[0]:g} {BAND[1]:g} --order {DEFAULT_ORDER} --error-band {ERROR_BAND[0]:g} "
          f"{ERROR_BAND[1]:g} --omega-min {OMEGA_RANGE[0]:g} --omega-max {OMEGA_RANGE[1]:g} --points {points} "
          "--out bode.png", "Bode and error table at alpha = 1.3 (add --json for the numbers)"),
         (f"foanalysis bode --alpha 1.1,1.3,1.5,1.7,1.9 --error-band {ERROR_BAND[0]:g} {ERROR_BAND[1]:g} --out fig2.png",

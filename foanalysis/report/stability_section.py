@@ -64,13 +64,15 @@ def build(ctx):
     betas = [0.2, 0.5, 0.8] if ctx.quick else [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9]
     sig = np.linspace(0.0, 1.0, 51 if ctx.quick else 201)
     onsets, brackets = simulated_onsets(betas, sig, t_end=4.0 if ctx.quick else 8.0)
-    op_label = "operating point of Sec. 4.1 (sigma = 0.05, beta = 0.3, T = 4 ms)"
-    fig = plot_region(region, onsets=onsets, operating_point=(SIGMA_RANGE[1], 0.3), operating_label=op_label)
+    sigma_op, beta_op = SIGMA_RANGE[1], PAPER_DEFAULT.beta  # the operating point of Sec. 4.1
+    op_label = (f"operating point of Sec. 4.1 (sigma = {sigma_op:g}, beta = {beta_op:g}, "
+                f"T = {PAPER_SCENARIO.dt * 1e3:g} ms)")
+    fig = plot_region(region, onsets=onsets, operating_point=(sigma_op, beta_op), operating_label=op_label)
     fig_rel = ctx.figure(fig, "stability_region_sigma_beta", svg=True)
     ctx.progress("  region over (T, sigma)")
     region_T = stability_region("dt", "sigma", x_range=(0.0005, 0.02), y_range=(0.0, 1.0),
                                 points=60 if ctx.quick else 150)
-    fig_T = ctx.figure(plot_region(region_T, operating_point=(PAPER_SCENARIO.dt, SIGMA_RANGE[1]), operating_label=op_label),
+    fig_T = ctx.figure(plot_region(region_T, operating_point=(PAPER_SCENARIO.dt, sigma_op), operating_label=op_label),
                        "stability_region_T_sigma")
 
     exact = bd["sampled_exact"]
@@ -88,8 +90,8 @@ def build(ctx):
     ser = laurent_S()
     tustin_rel = "equals" if abs(disc["tustin"] - s_dom.tustin) <= 1e-6 * s_dom.tustin else "differs from"
     fe_rel = "is below" if disc["forward_euler"] < s_dom.forward_euler_continuous else "is not below"
-    rows = ["| model | sigma bound | contains 0.05 |", "|---|---|---|"]
-    rows += [f"| {k} | {v:.4g} | {'yes' if v > 0.05 else 'no'} |" for k, v in
+    rows = [f"| model | sigma bound | contains {sigma_op:g} |", "|---|---|---|"]
+    rows += [f"| {k} | {v:.4g} | {'yes' if v > sigma_op else 'no'} |" for k, v in
              [("printed eq. 20", bd["printed_eq20"]), ("derived (corrected eq. 17-20)", bd["derived"]),
               ("exact sampled-data (zoh, previous-sample update), law eq. 11", exact),
               ("exact sampled-data, law of eq. 7's gain (no beta(1-beta))", by_law["eq7_gain"])]
@@ -138,7 +140,7 @@ because two different things are called "discretising the loop":
   substitution (kappa = 0, {fmt(s_dom.forward_euler_continuous, 4)}). The exact (zoh) loop, {fmt(exact, 4)}, is none of these; the
   `_current` rows update rho from the current sample instead of the previous one (eq. 11 prints the previous one).
 
-![Stability region over (sigma, beta) at T = 4 ms, m_d = 1, b_d = 44, k_e = 8000: colour is the exact spectral radius (stable below 1); at beta = 0.3 the printed eq. 20 boundary (gold, black-cased) is at sigma = {fmt(bd['printed_eq20'], 3)}, the derived (dashed) at {fmt(bd['derived'], 3)} and the exact (solid) at {fmt(exact, 3)}; the star is the operating point sigma = 0.05, beta = 0.3, {'outside' if bd['printed_eq20'] < 0.05 else 'inside'} the printed bound and {'inside' if exact > 0.05 else 'outside'} the exact one; circles are the simulated onsets of batched time-domain sweeps]({fig_rel})
+![Stability region over (sigma, beta) at T = 4 ms, m_d = 1, b_d = 44, k_e = 8000: colour is the exact spectral radius (stable below 1); at beta = 0.3 the printed eq. 20 boundary (gold, black-cased) is at sigma = {fmt(bd['printed_eq20'], 3)}, the derived (dashed) at {fmt(bd['derived'], 3)} and the exact (solid) at {fmt(exact, 3)}; the star is the operating point sigma = {sigma_op:g}, beta = {beta_op:g}, {'outside' if bd['printed_eq20'] < sigma_op else 'inside'} the printed bound and {'inside' if exact > sigma_op else 'outside'} the exact one; circles are the simulated onsets of batched time-domain sweeps]({fig_rel})
 {ctx.svg_link(fig_rel)}
 
 Simulated onsets: batched sigma sweeps of the time-domain loop (eq. 10 realisation, ideal tracking, constant
@@ -176,7 +178,7 @@ sweep step (near the bound the growth per sample tends to 0, so a finite run can
                    tolerance=f"holds within {100 * BOUND_REL_TOL:g} % of the exact limit and on its safe side, partly "
                              "within it on the unsafe side (our reading: the paper states no accuracy)"),
     ]
-    v, cond = verdict_over_conditions({eq11_name: exact > SIGMA_RANGE[1], eq7_name: by_law["eq7_gain"] > SIGMA_RANGE[1]},
+    v, cond = verdict_over_conditions({eq11_name: exact > sigma_op, eq7_name: by_law["eq7_gain"] > sigma_op},
                                       "the law")
     claims.append(make_claim("Sigma range 0..0.05 of Sec. 4.1 is stable", "0..0.05",
                              f"exact bound {fmt(exact, 4)} ({eq11_name}), {fmt(by_law['eq7_gain'], 4)} ({eq7_name})",

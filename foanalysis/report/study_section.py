@@ -4,6 +4,7 @@ import os
 import shutil
 import tempfile
 
+from ..params import PAPER_DEFAULT, PAPER_SCENARIO
 from .build import Section
 
 TITLE = "Design study: FO-AIC over k_e = 2e3..5e4 N/m with mass and friction known to 20 %"
@@ -62,8 +63,9 @@ def build(ctx):
             worst = f", worst overshoot {ok.max():.3g} N" if ok.size else ""
             cells.append(f"{st.mean():.0%} stable{worst}")
         rows.append(f"| {a:g} | " + " | ".join(cells) + " |")
-    i13 = int(np.argmin(np.abs(alphas - 1.3))) if np.any(np.isclose(alphas, 1.3)) else None
-    paper_range = [j for j, v in enumerate(sigmas) if v <= 0.05]
+    alpha_p, sigma_p = PAPER_DEFAULT.alpha, PAPER_SCENARIO.sigma_max  # the paper's order and top of its sigma range
+    i13 = int(np.argmin(np.abs(alphas - alpha_p))) if np.any(np.isclose(alphas, alpha_p)) else None
+    paper_range = [j for j, v in enumerate(sigmas) if v <= sigma_p]
     frac = None if i13 is None else float(stable[i13][paper_range].mean())
     # Not a claim of the paper (it shows one k_e and the nominal robot): a finding beyond it, stated
     # in the text rather than in the claims table.
@@ -72,7 +74,7 @@ def build(ctx):
     if frac is not None:
         kes = ds_k_e
         per_k = [float(stable[i13][paper_range][:, k].mean()) for k in range(len(kes))]
-        finding = (f"At the paper's alpha = 1.3 and its range sigma <= 0.05: {frac:.0%} of the runs are stable; "
+        finding = (f"At the paper's alpha = {alpha_p:g} and its range sigma <= {sigma_p:g}: {frac:.0%} of the runs are stable; "
                    "per k_e " + ", ".join(f"{k:.3g} N/m: {f:.0%}" for k, f in zip(kes, per_k)) + ".")
     m = s["metrics"]
     ms = s["metrics_stable"] or {}

@@ -6,9 +6,11 @@ Choices the paper leaves open (documented, not tuned):
   Sec. 3.4) with seven triangular sets NB, NM, NS, ZO, PS, PM, PB centred at ``-10, -20/3, ..., 10``,
   each of half-width ``10/3`` (neighbours cross at 0.5; the outer sets peak at the universe edges).
   Inputs are clipped to the universe, so NB/PB act as shoulders.
-* **Input scaling.**  ``x = 10 e_f / X_ef`` and ``dx = 10 de_f / X_def`` with ``X_ef = F_d = 30 N``
+* **Input scaling.**  ``x = 10 e_f / X_ef`` and ``dx = 10 de_f / X_def`` with ``X_ef = |F_d|``
   (the force error at first contact is ``-F_d``, so the largest error just reaches the edge) and
-  ``X_def = 10 F_d / s = 300 N/s`` (a 30 N change within ~0.1 s, the closed-loop contact time scale).
+  ``X_def = 10 |F_d| / s`` (a change of ``F_d`` within ~0.1 s, the closed-loop contact time scale):
+  30 N and 300 N/s at the paper's ``F_d = 30 N`` (:func:`input_scales`).  The simulator takes
+  ``F_d`` from its scenario; a scheduler built directly defaults to the paper's.
 * **Output mapping.**  Eq. 22-23 as printed (``sigma = (B_sigma/10) sigma*``) would map the
   negative sets onto negative update rates, i.e. positive feedback.  Table 1 gives NB for large
   errors (contact transient) and PB near zero error (steady tracking), matching Sec. 2.2's "low
@@ -26,12 +28,14 @@ Choices the paper leaves open (documented, not tuned):
 import numpy as np
 
 from ..errors import ParameterError, check_int, check_positive
+from ..params import PAPER_SCENARIO
 
-__all__ = ["LABELS", "RULE_TABLE", "CENTRES", "memberships", "FuzzyScheduler"]
+__all__ = ["LABELS", "RULE_TABLE", "CENTRES", "DEFAULT_DEFUZZ", "input_scales", "memberships", "FuzzyScheduler"]
 
 LABELS = ("NB", "NM", "NS", "ZO", "PS", "PM", "PB")
 CENTRES = np.linspace(-10.0, 10.0, 7)
 _HALF_WIDTH = 10.0 / 3.0
+DEFAULT_DEFUZZ = "centroid"  # what the text says ("center of gravity"); "weighted" is eq. 21
 
 # Table 1 exactly as printed: rows e_f NB..PB, columns de_f NB..PB.
 RULE_TABLE = (
@@ -44,6 +48,27 @@ RULE_TABLE = (
     ("NB", "NB", "NM", "PM", "NM", "NB", "NB"),
 )
 _RULE_IDX = np.array([[LABELS.index(c) for c in row] for row in RULE_TABLE])
+
+
+def input_scales(F_d):
+    """The default input scales ``(X_ef, X_def) = (|F_d|, 10 |F_d| / s)`` for the force step ``F_d``.
+
+    Parameters
+    ----------
+    F_d : float
+        Desired force step in N.
+
+    Returns
+    -------
+    (float, float)
+        ``X_ef`` in N, ``X_def`` in N/s.
+
+    Examples
+    --------
+    >>> input_scales(30.0)
+    (30.0, 300.0)
+    """
+    return abs(F_d), 10.0 * abs(F_d)
 
 
 def memberships(x):
@@ -69,10 +94,10 @@ class FuzzyScheduler:
     ----------
     sigma_max : float
         Upper update rate (``--sigma`` of the fuzzy controllers), >= ``sigma_min``.
-    X_ef : float
-        Force-error scale in N (default 30).
-    X_def : float
-        Force-error-rate scale in N/s (default 300).
+    X_ef : float, optional
+        Force-error scale in N; default ``|F_d|`` of the paper's scenario, 30 N.
+    X_def : float, optional
+        Force-error-rate scale in N/s; default ``10 |F_d|`` per second, 300 N/s.
     defuzz : {"centroid", "weighted"}
         Centre of gravity (default) or eq. 21 weighted average.
     n_grid : int
@@ -88,13 +113,14 @@ class FuzzyScheduler:
     0.0472
     """
 
-    def __init__(self, sigma_max, X_ef=30.0, X_def=300.0, defuzz="centroid", n_grid=201, sigma_min=0.0):
+    def __init__(self, sigma_max, X_ef=None, X_def=None, defuzz=DEFAULT_DEFUZZ, n_grid=201, sigma_min=0.0):
         self.sigma_max = check_positive("sigma_max", sigma_max, allow_zero=True)
         self.sigma_min = check_positive("sigma_min", sigma_min, allow_zero=True)
         if self.sigma_min > self.sigma_max:
             raise ParameterError(f"sigma_min must be in [0, sigma_max={self.sigma_max:g}], got {self.sigma_min:g}")
-        self.X_ef = check_positive("X_ef", X_ef)
-        self.X_def = check_positive("X_def", X_def)
+        default_ef, default_def = input_scales(PAPER_SCENARIO.F_d)
+        self.X_ef = check_positive("X_ef", default_ef if X_ef is None else X_ef)
+        self.X_def = check_positive("X_def", default_def if X_def is None else X_def)
         if defuzz not in ("centroid", "weighted"):
             raise ParameterError(f"defuzz must be one of centroid, weighted, got {defuzz!r}")
         self.defuzz = defuzz

@@ -32,7 +32,7 @@ import numpy as np
 
 from ..deprecation import oustaloup_settings, realisation_name, renamed_kwargs
 from ..errors import ParameterError, check_int, check_positive
-from ..fractional import gl_weights, oustaloup_zpk
+from ..fractional import DEFAULT_BAND, DEFAULT_ORDER, gl_weights, oustaloup_zpk
 
 __all__ = ["REALISATIONS", "LinearFilter", "GLFilter", "make_filter", "zoh_discretise"]
 
@@ -199,7 +199,7 @@ def _oustaloup(m_d, b_d, k_d, alpha, band, order):
 
 
 @renamed_kwargs(T="dt")
-def make_filter(kind, m_d, b_d, k_d, alpha, dt, n_steps, memory=None, band=(1e-2, 1e3), order=5, N=None):
+def make_filter(kind, m_d, b_d, k_d, alpha, dt, n_steps, memory=None, band=DEFAULT_BAND, order=DEFAULT_ORDER, N=None):
     """Build a batched impedance filter.
 
     Paper: eq. 1, eq. 2, eq. 3, eq. 9, eq. 10
@@ -234,7 +234,7 @@ def make_filter(kind, m_d, b_d, k_d, alpha, dt, n_steps, memory=None, band=(1e-2
     """
     T = check_positive("dt", dt)
     kind = realisation_name(kind, "make_filter(kind)")
-    band, order = oustaloup_settings(band, order, "make_filter", N=N)
+    band, order = oustaloup_settings(band, order, "make_filter", N=N, default_order=DEFAULT_ORDER)
     m_d, b_d, k_d, alpha = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (m_d, b_d, k_d, alpha)))
     m_d, b_d, k_d, alpha = (np.atleast_1d(v).astype(float) for v in (m_d, b_d, k_d, alpha))
     if kind == "io":

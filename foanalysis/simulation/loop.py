@@ -36,12 +36,13 @@ import numpy as np
 
 from ..deprecation import oustaloup_settings, realisation_name
 from ..errors import ParameterError, check_int, check_positive
+from ..fractional import DEFAULT_BAND, DEFAULT_ORDER
 from ..limits import check_simulation, gl_window
 from ..params import ContactScenario, ImpedanceParams
 from ..results import delegate_plot
 from .controllers import get_controller
 from .environment import force_profile, stiffness_profile
-from .fuzzy import FuzzyScheduler
+from .fuzzy import DEFAULT_DEFUZZ, FuzzyScheduler, input_scales
 from .impedance_filters import make_filter
 from .metrics import force_metrics
 
@@ -247,7 +248,7 @@ T_MAX = 0.02  # s, largest controller period the plant integration is made for
 def simulate_batch(groups, params=None, scenario=None, environment="paper", force="step", t_end=10.0,
                    inner=None, approach=None, ideal_tracking=False, friction=True, unilateral=True,
                    memory=None, fuzzy_options=None, env_options=None, force_options=None,
-                   band=(1e-2, 1e3), order=5, per_run=None, oustaloup_band=None, oustaloup_N=None):
+                   band=DEFAULT_BAND, order=DEFAULT_ORDER, per_run=None, oustaloup_band=None, oustaloup_N=None):
     """Simulate all ``groups`` in one batch (one Python loop over time, numpy over the batch).
 
     Paper: eq. 7, eq. 11
@@ -277,7 +278,9 @@ def simulate_batch(groups, params=None, scenario=None, environment="paper", forc
     memory : int, optional
         GL short-memory window (samples); None = full memory.
     fuzzy_options : dict, optional
-        Keyword arguments of :class:`.FuzzyScheduler` (``X_ef``, ``X_def``, ``defuzz``).
+        Keyword arguments of :class:`.FuzzyScheduler` (``X_ef``, ``X_def``, ``defuzz``); the input
+        scales default to ``|F_d|`` and ``10 |F_d|`` per second of ``scenario``
+        (:func:`.fuzzy.input_scales`).
     band, order : (float, float), int
         Oustaloup filter of the ``oustaloup`` realisation: band ``(wb, wh)`` in rad/s and order
         (``2 order + 1`` sections).  ``oustaloup_band``, ``oustaloup_N``: deprecated spellings.
@@ -310,7 +313,8 @@ def simulate_batch(groups, params=None, scenario=None, environment="paper", forc
     inner = InnerLoop() if inner is None else inner
     approach = Approach() if approach is None else approach
     old_band = (None, None) if oustaloup_band is None else oustaloup_band  # deprecated spellings
-    band, order = oustaloup_settings(band, order, "simulate_batch", wb=old_band[0], wh=old_band[1], N=oustaloup_N)
+    band, order = oustaloup_settings(band, order, "simulate_batch", wb=old_band[0], wh=old_band[1], N=oustaloup_N,
+                                     default_order=DEFAULT_ORDER)
     t_end = check_positive("t_end", t_end)
     T = check_positive("dt", sc.dt)
     if T > T_MAX:
@@ -338,6 +342,16 @@ def simulate_batch(groups, params=None, scenario=None, environment="paper", forc
     if "sigma_min" in fuzzy_options:
         raise ParameterError("fuzzy_options must not hold sigma_min: the simulator takes it from scenario.sigma_min "
                              f"(got sigma_min={fuzzy_options['sigma_min']!r})")
+    # the scheduler's input scales follow the scenario's force step unless fuzzy_options give them
+    fuzzy_settings = {**dict(zip(("X_ef", "X_def"), input_scales(sc.F_d))), "defuzz": DEFAULT_DEFUZZ, **fuzzy_options}
+    unit_scheduler = None
+    if any(get_controller(g.controller).fuzzy for g in groups):
+        if sc.F_d == 0.0 and not {"X_ef", "X_def"} <= set(fuzzy_options):
+            raise ParameterError("fuzzy_options must give X_ef and X_def when scenario.F_d = 0 (the default input "
+                                 "scales of the fuzzy scheduler are |F_d| and 10 |F_d| per second)")
+        # one unit scheduler: sigma = sigma_min + (sigma_max - sigma_min) s(e_f, de_f) with s in [0, 1],
+        # so the batch needs no loop over sigma_max
+        unit_scheduler = FuzzyScheduler(1.0, **fuzzy_settings)
 
     col = _per_run_columns(per_run, sum(len(g) for g in groups), p, sc)
     filters, slices, names, reals, start = [], [], [], [], 0
@@ -359,12 +373,10 @@ def simulate_batch(groups, params=None, scenario=None, environment="paper", forc
         names += [spec.name] * nb
         reals += [kind] * nb
         adaptive.append(spec.adaptive)
-        # one unit scheduler per group: sigma = sigma_min + (sigma_max - sigma_min) s(e_f, de_f) with s in [0, 1],
-        # so the batch needs no loop over sigma_max
         if spec.fuzzy and np.any(g.sigma < sc.sigma_min):
             raise ParameterError(f"sigma must be in [sigma_min={sc.sigma_min:g}, inf) for {spec.name} (the top of its "
                                  f"fuzzy schedule), got {g.sigma[g.sigma < sc.sigma_min][0]:g}")
-        sched.append(FuzzyScheduler(1.0, **fuzzy_options) if spec.fuzzy else None)
+        sched.append(unit_scheduler if spec.fuzzy else None)
     B = start
     sigma_param = np.concatenate([g.sigma for g in groups])
     alpha_all = np.concatenate([g.alpha if get_controller(g.controller).fractional else np.full(len(g), 2.0)
@@ -472,7 +484,7 @@ def simulate_batch(groups, params=None, scenario=None, environment="paper", forc
         "approach": {"gap": approach.gap, "speed": approach.speed},
         "impedance": {"m_d": p.m_d, "b_d": p.b_d}, "scenario": {**sc.as_dict(), "T": sc.dt},
         "per_run": sorted(per_run or ()),
-        "fuzzy": {"X_ef": 30.0, "X_def": 300.0, "defuzz": "centroid", **fuzzy_options},
+        "fuzzy": fuzzy_settings,
     }
     return ContactResult(t, force_tr, sigma_tr, pos_tr, cmd_tr, f_d, k_e_tr, names, reals, sigma_param,
                          alpha_all, kd_all, t_div, metrics, settings)
