@@ -15,7 +15,7 @@ from .deprecation import warn_renamed
 from .errors import ParameterError, check_positive, check_range, check_real
 
 __all__ = ["ImpedanceParams", "ContactScenario", "PAPER_DEFAULT", "PAPER_SCENARIO", "QUADRUPED_IMPEDANCE",
-           "DEFAULT_BAND", "DEFAULT_ORDER"]
+           "DEFAULT_BAND", "DEFAULT_ORDER", "SWEEP_RANGES"]
 
 # b_d^2 / (4 m_d) at the paper's m_d = 1, b_d = 44: the critically damped IO impedance m_d s^2 + b_d s + k_d
 # (the paper states no k_d for Sec. 4.1; this is our choice, see foanalysis.simulation.controllers).
@@ -192,3 +192,7 @@ QUADRUPED_IMPEDANCE = ImpedanceParams(m_d=1.0, b_d=50.0, alpha=1.7, k_d=1000.0)
 # re-exports them as fractional.DEFAULT_BAND, fractional.DEFAULT_ORDER.
 DEFAULT_BAND = (1e-2, 1e3)
 DEFAULT_ORDER = 5
+# Default ranges of the batched stability sweeps (foanalysis.simulation.sweep_stability and
+# ``foanalysis simulate sweep``): sigma from 0 to twice the exact bound at the paper's values (0.19), beta
+# across (0, 1).  Here for the same reason: the CLI's help reads them without numpy.
+SWEEP_RANGES = {"sigma": (0.0, 0.4), "beta": (0.05, 0.95)}

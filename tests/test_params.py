@@ -98,7 +98,7 @@ def test_scenario_dt_reaches_the_simulator():
 
 
 def test_defaults_elsewhere_are_read_from_the_parameter_sets():
-    from foanalysis.cli.simulate import _CONTROLLERS
+    from foanalysis.cli import build_parser
     from foanalysis.cli.stability import _MODEL_DEFAULTS
     from foanalysis.regions import DEFAULTS, sigma_bounds
     from foanalysis.simulation.controllers import CONTROLLER_NAMES, DEFAULT_K_D
@@ -109,7 +109,9 @@ def test_defaults_elsewhere_are_read_from_the_parameter_sets():
     assert {k: v for k, v in _MODEL_DEFAULTS.items() if k != "sigma"} == {k: v for k, v in expected.items()
                                                                           if k != "sigma"}
     assert DEFAULT_K_D == PAPER_DEFAULT.k_d
-    assert _CONTROLLERS == CONTROLLER_NAMES
+    sim = next(a for a in build_parser()._subparsers._group_actions[0].choices["simulate"]._actions
+               if "--controller" in a.option_strings)
+    assert sim.help.startswith(f"one of {', '.join(CONTROLLER_NAMES)} or 'all'")
     b = sigma_bounds()
     assert b.params == {"beta": PAPER_DEFAULT.beta, "dt": PAPER_SCENARIO.dt, "m_d": 1.0, "b_d": 44.0, "k_e": 8000.0}
 

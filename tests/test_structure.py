@@ -13,8 +13,8 @@ PACKAGE = pathlib.Path(__file__).resolve().parent.parent / "foanalysis"
 
 # Layers, bottom to top, by the first component below ``foanalysis``; anything not listed is a
 # numeric module (models, analyses, result objects: systems, stability, simulation, ...).
-LAYERS = {"errors": 0, "jsonable": 0, "limits": 0, "deprecation": 0, "params": 1, "plotting": 3, "report": 4, "cli": 5,
-          "__main__": 5}
+LAYERS = {"errors": 0, "jsonable": 0, "limits": 0, "deprecation": 0, "lazy": 0, "params": 1, "plotting": 3,
+          "report": 4, "cli": 5, "__main__": 5}
 NUMERIC = 2
 # (importing module, imported module) pairs that break a rule today, each with its fix.
 KNOWN_EXCEPTIONS = {

@@ -14,14 +14,10 @@ figure (.png/.pdf/.svg) or the JSON document (.json).
 Deprecated spellings that still work (a note on stderr): ``--T`` (now ``--dt``), ``--realisation beta``
 (now ``beta_mapped``).
 """
-from ..params import PAPER_DEFAULT, PAPER_SCENARIO
+from ..params import PAPER_DEFAULT, PAPER_SCENARIO, SWEEP_RANGES
 from .common import add_deprecated_alias, deprecation_note
 
 __all__ = ["register", "run"]
-
-# the controller names of foanalysis.simulation.controllers.CONTROLLER_NAMES (a test keeps them equal):
-# the parser is built without importing numpy
-_CONTROLLERS = ("io-ic", "io-aic", "fuzzy-io-aic", "fo-ic", "fo-aic", "fuzzy-fo-aic")
 
 
 def register(sub):
@@ -32,6 +28,8 @@ def register(sub):
     sub : argparse._SubParsersAction
         The subcommand parsers of the ``foanalysis`` parser.
     """
+    from ..simulation.controllers import ADAPTIVE_NAMES, CONTROLLER_NAMES  # light: no numpy while the parser is built
+
     p = sub.add_parser(
         "simulate",
         help="time-domain contact simulation of Sec. 4.1 (six controllers) and stability sweeps",
@@ -39,7 +37,7 @@ def register(sub):
         "unilateral spring k_e(t), dt = 4 ms). Sub-job 'sweep' runs batched stability sweeps.",
     )
     p.add_argument("--controller", default=None,
-                   help=f"one of {', '.join(_CONTROLLERS)} or 'all' (default fo-aic)")
+                   help=f"one of {', '.join(CONTROLLER_NAMES)} or 'all' (default fo-aic)")
     p.add_argument("--sigma", type=float, default=None,
                    help=f"update rate of eq. 11, >= 0; sigma_max for the fuzzy controllers "
                    f"(default {PAPER_SCENARIO.sigma_max:g})")
@@ -76,11 +74,12 @@ def register(sub):
                      "--out and --json may also be given before 'sweep'; other simulation options are refused.")
     w.add_argument("--param", default="sigma", help="sigma or beta (default sigma)")
     w.add_argument("--range", nargs=2, type=float, metavar=("A", "B"), default=None,
-                   help="sweep range (default 0 0.4 for sigma, 0.05 0.95 for beta)")
+                   help="sweep range (default " + ", ".join(f"{lo:g} {hi:g} for {name}" for name, (lo, hi)
+                                                             in SWEEP_RANGES.items()) + ")")
     w.add_argument("--points", type=int, default=41,
                    help="number of values, >= 2, within the memory/time budget (default 41)")
     w.add_argument("--controller", dest="sw_controller", metavar="CONTROLLER", default=None,
-                   help="adaptive controller: io-aic, fuzzy-io-aic, fo-aic, fuzzy-fo-aic (default fo-aic)")
+                   help=f"adaptive controller: {', '.join(ADAPTIVE_NAMES)} (default fo-aic)")
     w.add_argument("--realisation", dest="sw_realisation", metavar="REALISATION", default=None,
                    help="FO realisation: gl, lubich2, lubich3, oustaloup, beta_mapped, eq10 (default eq10)")
     w.add_argument("--environment", dest="sw_environment", metavar="ENVIRONMENT", default=None,
@@ -166,7 +165,7 @@ def _run_sweep(args):
     _merge_sweep_options(args)
     n = check_int("points", args.points, lo=2)
     if args.range is None:
-        a, b = (0.0, 0.4) if args.param == "sigma" else (0.05, 0.95)
+        a, b = SWEEP_RANGES.get(args.param, SWEEP_RANGES["sigma"])  # a bad --param is named by sweep_stability
     else:
         a, b = args.range
     if not b > a:

@@ -6,12 +6,14 @@ import numpy as np
 
 from ..deprecation import REALISATION_ALIASES, with_old_keys
 from ..params import PAPER_DEFAULT, PAPER_SCENARIO
+from ..simulation.controllers import ADAPTIVE_NAMES, CONTROLLERS, get_controller
 from .build import Section
 
 TITLE = "Contact simulations of Sec. 4.1 (Fig. 3, 7, 8, 9)"
 
-FO_NAMES = ("fo-ic", "fo-aic", "fuzzy-fo-aic")
-ADAPTIVE = ("io-aic", "fuzzy-io-aic", "fo-aic", "fuzzy-fo-aic")
+# from the controller specs' flags, in their order
+FO_NAMES = tuple(n for n, c in CONTROLLERS.items() if c.fractional)  # fo-ic, fo-aic, fuzzy-fo-aic
+ADAPTIVE = ADAPTIVE_NAMES  # io-aic, fuzzy-io-aic, fo-aic, fuzzy-fo-aic
 REALISATION_LABEL = {"gl": "GL operator", "oustaloup": "Oustaloup", "beta_mapped": "beta-mapped (eq. 9)",
                      "eq10": "eq. 10 filter"}
 SIGMAS = (0.01, 0.02, 0.03, 0.04, 0.05)  # the paper's range 0 <= sigma <= 0.05, sampled
@@ -28,9 +30,10 @@ def law_of(controller, realisation):
     realisation : str
         Its FO realisation.
     """
-    if not controller.endswith("aic"):
+    spec = get_controller(controller)
+    if not spec.adaptive:
         return "none (k_d, rho = 0)"
-    if controller.startswith(("fo", "fuzzy-fo")) and realisation == "eq10":
+    if spec.fractional and realisation == "eq10":
         return "eq. 11: rho += sigma beta(1-beta) c / b_d"
     return "eq. 7 gain: rho += sigma c / b_d (no beta(1-beta))"
 

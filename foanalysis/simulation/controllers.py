@@ -21,7 +21,7 @@ from dataclasses import dataclass
 from ..errors import ParameterError
 from ..params import PAPER_DEFAULT
 
-__all__ = ["ControllerSpec", "CONTROLLERS", "CONTROLLER_NAMES", "get_controller", "PAPER_NUMBERS",
+__all__ = ["ControllerSpec", "CONTROLLERS", "CONTROLLER_NAMES", "ADAPTIVE_NAMES", "get_controller", "PAPER_NUMBERS",
            "DEFAULT_K_D"]
 
 DEFAULT_K_D = PAPER_DEFAULT.k_d  # b_d^2 / (4 m_d): critically damped IO impedance m_d s^2 + b_d s + k_d
@@ -69,6 +69,7 @@ CONTROLLERS = {
     "fuzzy-fo-aic": ControllerSpec("fuzzy-fo-aic", "Fuzzy-FO-AIC", True, True, True, "eq. 6 + eq. 11 + Table 1"),
 }
 CONTROLLER_NAMES = tuple(CONTROLLERS)
+ADAPTIVE_NAMES = tuple(n for n, c in CONTROLLERS.items() if c.adaptive)  # those whose sigma matters
 
 # Sec. 4.1, Fig. 7 (overshoot above F_d = 30 N) and Fig. 8 (steady-state tracking error), as printed; the
 # values (and the tolerances they are judged with) live in foanalysis.paper.claims, this is a view of them.
@@ -76,8 +77,8 @@ def _paper_numbers():
     from ..paper.claims import FIG7_OVERSHOOT_N, FIG8_AIC, FIG8_IC
 
     return {c: {"figure_7_overshoot_N": FIG7_OVERSHOOT_N[c].value,
-                "figure_8_steady_state_error_N": list(FIG8_IC.value) if c.endswith("-ic") else FIG8_AIC.value}
-            for c in ("io-ic", "io-aic", "fuzzy-io-aic", "fo-ic", "fo-aic", "fuzzy-fo-aic")}
+                "figure_8_steady_state_error_N": list(FIG8_IC.value) if CONTROLLERS[c].elastic else FIG8_AIC.value}
+            for c in CONTROLLER_NAMES}
 
 
 PAPER_NUMBERS = _paper_numbers()

@@ -16,14 +16,15 @@ import numpy as np
 from ..bounds import sigma_bound_derived, sigma_bound_printed
 from ..errors import ParameterError, check_batch, check_positive, check_real
 from ..limits import check_simulation, gl_window
-from ..params import ContactScenario, ImpedanceParams
+from ..params import SWEEP_RANGES, ContactScenario, ImpedanceParams
 from ..results import delegate_plot
 from .api import run_group
 from .loop import simulate_batch
 
-__all__ = ["SweepResult", "sweep_stability", "SWEEP_PARAMS"]
+__all__ = ["SweepResult", "sweep_stability", "SWEEP_PARAMS", "SWEEP_RANGES"]
 
-SWEEP_PARAMS = ("sigma", "beta")
+SWEEP_PARAMS = tuple(SWEEP_RANGES)  # ("sigma", "beta")
+_DEFAULT_POINTS = {"sigma": 41, "beta": 19}  # steps of 0.01 and 0.05 on the default ranges
 _GROWTH_TOL, _AMP_TOL = 0.05, 1e-3
 
 
@@ -87,8 +88,8 @@ def sweep_stability(param="sigma", values=None, controller="fo-aic", realisation
     ----------
     param : {"sigma", "beta"}
     values : array_like
-        Swept values (sigma >= 0, or beta in (0, 1)); default 41 points on [0, 0.4] for sigma,
-        19 on [0.05, 0.95] for beta.
+        Swept values (sigma >= 0, or beta in (0, 1)); default on :data:`SWEEP_RANGES`: 41 points
+        on [0, 0.4] for sigma, 19 on [0.05, 0.95] for beta.
     controller : str
         An adaptive controller (default ``fo-aic``).
     realisation : str
@@ -116,10 +117,10 @@ def sweep_stability(param="sigma", values=None, controller="fo-aic", realisation
 
     params = ImpedanceParams() if params is None else params
     sc = ContactScenario() if scenario is None else scenario
-    from .controllers import get_controller
+    from .controllers import ADAPTIVE_NAMES, get_controller
 
     if not get_controller(controller).adaptive:
-        raise ParameterError(f"controller must be an adaptive one (io-aic, fuzzy-io-aic, fo-aic, fuzzy-fo-aic) for a "
+        raise ParameterError(f"controller must be an adaptive one ({', '.join(ADAPTIVE_NAMES)}) for a "
                              f"stability sweep (sigma has no effect otherwise), got {controller!r}")
     if param not in SWEEP_PARAMS:
         raise ParameterError(f"param must be one of {', '.join(SWEEP_PARAMS)}, got {param!r}")
@@ -127,7 +128,7 @@ def sweep_stability(param="sigma", values=None, controller="fo-aic", realisation
     sigma = check_positive("sigma", sc.sigma_max if sigma is None else sigma, allow_zero=True)
     check_positive("t_end", t_end)
     if values is None:
-        values = np.linspace(0.0, 0.4, 41) if param == "sigma" else np.linspace(0.05, 0.95, 19)
+        values = np.linspace(*SWEEP_RANGES[param], _DEFAULT_POINTS[param])
     if (isinstance(values, (list, tuple)) and not values) or getattr(values, "size", 1) == 0:
         raise ParameterError(f"values must be a non-empty list of finite numbers, got {values!r}")
     if param == "sigma":

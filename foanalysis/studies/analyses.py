@@ -27,6 +27,7 @@ import numpy as np
 
 from ..errors import ParameterError, check_array, interval_text
 from ..params import PAPER_DEFAULT as _P, PAPER_SCENARIO as _S
+from ..simulation.controllers import CONTROLLER_NAMES
 
 __all__ = ["Param", "Output", "Analysis", "ANALYSES", "get_analysis", "register_analysis"]
 
@@ -297,8 +298,7 @@ _CONTACT = Analysis(
         Param("F_c", _S.F_c, 0.0, lo_open=False, doc="Coulomb friction, N"),
     )},
     options={
-        "controller": ("fo-aic", _choice("controller", ("io-ic", "io-aic", "fuzzy-io-aic", "fo-ic", "fo-aic",
-                                                        "fuzzy-fo-aic"))),
+        "controller": ("fo-aic", _choice("controller", CONTROLLER_NAMES)),
         # "beta": the deprecated name of "beta_mapped" (accepted, with a DeprecationWarning from the simulator)
         "realisation": ("gl", _choice("realisation", ("gl", "oustaloup", "beta_mapped", "eq10", "lubich2", "lubich3",
                                                       "beta"))),
