@@ -6,7 +6,7 @@ settings emit :class:`StabilityWarning` and still run.  A failed internal check 
 :class:`ConsistencyError` (a bug: the CLI shows its traceback).
 
 This is the one module that validates values: scalars (``check_real``, ``check_range``,
-``check_int``), arrays (``check_array``), pairs (``check_pair``) and parameter batches
+``check_int``), arrays (``check_array``), pairs and ordered ranges (``check_pair``) and parameter batches
 (``check_batch``, ``broadcast_shape``, ``broadcast_batches``); the other modules call it, so
 a scalar and an array with the same bad element get the same message.
 """
@@ -265,11 +265,13 @@ def check_fraction(name, value, lo=None, hi=None):
     return frac
 
 
-def check_pair(name, value):
+def check_pair(name, value, ordered=False, message=None):
     """Return the two items of a pair such as a band ``(wb, wh)`` or a range ``(lo, hi)``.
 
-    Only the shape is checked here; each caller checks the two numbers (their range, their order)
-    with its own message.
+    Without ``ordered`` only the shape is checked (each caller checks the two numbers' ranges with
+    its own message).  With ``ordered`` both must be finite real numbers with ``lo < hi``: the one
+    check of an ordered pair, worded by ``message`` (a template with ``{name}``, ``{lo}``, ``{hi}``;
+    default ``"{name} must have lo < hi, got ({lo:g}, {hi:g})"``).
 
     Parameters
     ----------
@@ -277,25 +279,40 @@ def check_pair(name, value):
         Parameter name used in the message.
     value : sequence
         The pair.
+    ordered : bool
+        Also require two finite real numbers ``lo < hi`` (returned as floats).
+    message : str, optional
+        The wording of the ``lo < hi`` failure (a :meth:`str.format` template).
 
     Returns
     -------
     tuple
-        ``(value[0], value[1])``, unconverted.
+        ``(value[0], value[1])``: unconverted, or as floats with ``ordered``.
 
     Raises
     ------
     ParameterError
-        If ``value`` is not a sequence of exactly two items (a string is not).
+        If ``value`` is not a sequence of exactly two items (a string is not), or, with
+        ``ordered``, an item is not a finite real number or ``lo >= hi``.
 
     Examples
     --------
     >>> check_pair("band", [1e-3, 1e3])
     (0.001, 1000.0)
+    >>> check_pair("x range", (0.3, 0.1), ordered=True)
+    Traceback (most recent call last):
+    ...
+    foanalysis.errors.ParameterError: x range must have lo < hi, got (0.3, 0.1)
     """
     if isinstance(value, (str, bytes, dict)) or not hasattr(value, "__len__") or len(value) != 2:
         raise ParameterError(f"{name} must be two numbers (lo, hi), got {value!r}")
-    return value[0], value[1]
+    if not ordered:
+        return value[0], value[1]
+    lo, hi = check_real(name, value[0]), check_real(name, value[1])
+    if not lo < hi:
+        raise ParameterError((message or "{name} must have lo < hi, got ({lo:g}, {hi:g})").format(name=name, lo=lo,
+                                                                                                  hi=hi))
+    return lo, hi
 
 
 def check_real_array(name, value, ndim=None):

@@ -22,7 +22,7 @@ import math
 import numpy as np
 
 from .deprecation import oustaloup_settings, renamed_kwargs
-from .errors import ParameterError, check_int, check_positive, check_real, check_real_array
+from .errors import ParameterError, check_int, check_pair, check_positive, check_real, check_real_array
 from .params import DEFAULT_BAND, DEFAULT_ORDER  # the default Oustaloup band and order, one source
 
 __all__ = [
@@ -189,11 +189,8 @@ def check_band(wb, wh):
     wb, wh : float
         Band edges in rad/s.
     """
-    wb = check_positive("wb", wb)
-    wh = check_positive("wh", wh)
-    if wb >= wh:
-        raise ParameterError(f"band (wb, wh) must have wb < wh, got wb={wb:g} >= wh={wh:g}")
-    return wb, wh
+    return check_pair("band (wb, wh)", (check_positive("wb", wb), check_positive("wh", wh)), ordered=True,
+                      message="{name} must have wb < wh, got wb={lo:g} >= wh={hi:g}")
 
 
 def _check_band(band, order, max_n=MAX_N_ZPK):

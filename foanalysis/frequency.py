@@ -198,10 +198,9 @@ def frequency_grid(omega_min=1e-2, omega_max=1e4, points=400):
     points : int
         Number of points, 2 to :data:`~foanalysis.limits.MAX_GRID_POINTS`.
     """
-    omega_min = check_positive("omega_min", omega_min)
-    omega_max = check_positive("omega_max", omega_max)
-    if omega_min >= omega_max:
-        raise ParameterError(f"omega_min must be < omega_max, got omega_min={omega_min:g} >= omega_max={omega_max:g}")
+    omega_min, omega_max = check_pair("omega_min", (check_positive("omega_min", omega_min),
+                                                    check_positive("omega_max", omega_max)), ordered=True,
+                                      message="{name} must be < omega_max, got omega_min={lo:g} >= omega_max={hi:g}")
     points = check_int("points", points, lo=2, hi=MAX_GRID_POINTS)  # ~450 MiB of responses at the limit
     return np.logspace(np.log10(omega_min), np.log10(omega_max), points)
 
@@ -271,9 +270,8 @@ def compare_bode(params=None, omega=None, band=DEFAULT_BAND, order=DEFAULT_ORDER
     if error_band is None:
         error_band = (float(omega.min()), float(omega.max()))
     else:
-        lo, hi = (check_positive("error_band", error_band[0]), check_positive("error_band", error_band[1]))
-        if lo >= hi:
-            raise ParameterError(f"error_band (lo, hi) must have lo < hi, got lo={lo:g} >= hi={hi:g}")
+        lo, hi = check_pair("error_band (lo, hi)", [check_positive("error_band", v) for v in check_pair(
+            "error_band", error_band)], ordered=True, message="{name} must have lo < hi, got lo={lo:g} >= hi={hi:g}")
         if not np.any((omega >= lo) & (omega <= hi)):
             raise ParameterError(f"error_band must contain at least one grid frequency, got {lo:g}-{hi:g} rad/s "
                                  f"for a grid of {omega.min():g}-{omega.max():g} rad/s")

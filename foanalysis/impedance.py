@@ -21,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .deprecation import oustaloup_settings
-from .errors import ParameterError, check_range
+from .errors import ParameterError, check_array, check_range
 from .fractional import (
     DEFAULT_BAND,
     DEFAULT_ORDER,
@@ -30,6 +30,7 @@ from .fractional import (
     zpk_response,
 )
 from .params import ImpedanceParams
+from .systems.frequency import check_omega
 
 __all__ = [
     "fo_impedance_system",
@@ -62,16 +63,15 @@ def _params(params):
 
 
 def _omega(omega, positive=False):
-    """``omega`` as a finite real float array, or ParameterError naming it.
+    """``omega`` as a finite real float array of its own shape, or ParameterError naming it.
 
-    ``positive``: also require ``omega > 0`` (frequency-response data, powers ``w^(alpha-2)``).
+    ``positive``: frequencies as :func:`~foanalysis.systems.frequency.check_omega` takes them (> 0,
+    inside its range: frequency-response data, powers ``w^(alpha-2)``); otherwise any sign (a
+    negative frequency gives the conjugate).
     """
-    from .errors import check_real_array
-
-    w = check_real_array("omega", omega)
-    if positive and np.any(w <= 0):
-        raise ParameterError(f"omega must be frequencies in (0, inf) rad/s here, got {w[w <= 0][:3].tolist()}")
-    return w
+    if not positive:
+        return check_array("omega", omega)
+    return check_omega(omega).reshape(np.shape(omega))
 
 
 def fo_impedance_system(params=None):
@@ -274,15 +274,29 @@ def effective_damping(omega, params=None):
 def effective_stiffness(omega, params=None):
     """Stiffness-like constant term ``b_d rho`` of ``Re Z`` in N/m (independent of w).
 
+    From ``Re Z(jw) = -m_eff w^2 + b_d rho`` (eq. 8, with :func:`effective_mass`).
+
+    Paper: eq. 8
+
     Parameters
     ----------
     omega : array_like
         Frequencies in rad/s, > 0.
     params : ImpedanceParams, optional
         ``m_d, b_d, alpha, rho`` (and ``k_d``); the paper's defaults when omitted.
+
+    Returns
+    -------
+    ndarray
+        ``b_d rho`` at every frequency (the shape of ``omega``).
+
+    Raises
+    ------
+    ParameterError
+        On frequencies that are not finite numbers in (0, inf) rad/s.
     """
     p = _params(params)
-    return p.b_d * p.rho + 0.0 * np.asarray(omega, dtype=float)
+    return np.full(_omega(omega, positive=True).shape, p.b_d * p.rho)
 
 
 def paper_effective_mass(omega, params=None):

@@ -7,7 +7,7 @@ vectorises.  It was checked before it was trusted (tests): ``E_1(z) = e^z``, ``E
 and in the complex plane, to 1e-13 relative where the value is not tiny.  It is what the closed form
 of the step response of ``1/(s^alpha + 1)``, ``1 - E_alpha(-t^alpha)``, needs.
 """
-from .errors import ParameterError, check_real
+from .errors import ParameterError, check_range, check_real
 
 __all__ = ["mittag_leffler"]
 
@@ -42,9 +42,7 @@ def mittag_leffler(z, alpha, beta=1.0):
     import numpy as np
     import pymittagleffler
 
-    alpha = check_real("alpha", alpha)
-    if not 0 < alpha <= 2:
-        raise ParameterError(f"alpha must be in (0, 2] for mittag_leffler, got {alpha:g}")
+    alpha = check_range("alpha", alpha, 0, 2, hi_open=False, why="for mittag_leffler")
     beta = check_real("beta", beta)
     try:
         arr = np.asarray(z, dtype=complex)

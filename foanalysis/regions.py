@@ -299,9 +299,7 @@ class StabilityRegion:
 def _axis(name, rng, n):
     if rng is None:
         rng = DEFAULT_RANGES[name]
-    lo, hi = (check_real(f"{name} range", v) for v in check_pair(f"{name} range", rng))
-    if not lo < hi:
-        raise ParameterError(f"{name} range must have lo < hi, got ({lo:g}, {hi:g})")
+    lo, hi = check_pair(f"{name} range", rng, ordered=True)
     return np.linspace(lo, hi, n)
 
 

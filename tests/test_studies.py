@@ -46,10 +46,10 @@ BAD = [
     ({**STAB, "sample": {"k_e": {"dist": "cauchy", "low": 1, "high": 2}}}, ParameterError,
      "dist must be one of uniform, normal, loguniform, got 'cauchy'"),
     ({**STAB, "grid": {"alpha": {"linspace": [1.3, 1.3, 4]}}}, ParameterError, r"range is empty \(start = stop = 1.3\)"),
-    ({**STAB, "grid": {"alpha": {"linspace": [1.1, 1.3, 0]}}}, ParameterError, r"count must be an integer in \[1, inf\)"),
+    ({**STAB, "grid": {"alpha": {"linspace": [1.1, 1.3, 0]}}}, ParameterError, r"count must be an integer in \[1, inf\]"),
     ({**STAB, "grid": {"alpha": []}}, ParameterError, "values must be a non-empty list"),
     ({**STAB, "grid": {"alpha": [1.2, 2.4]}}, ParameterError, r"alpha must be in \(1, 2\), got 2.4 \(grid alpha\)"),
-    ({**STAB, "samples": 0}, ParameterError, r"samples must be an integer in \[1, inf\), got 0"),
+    ({**STAB, "samples": 0}, ParameterError, r"samples must be an integer in \[1, inf\], got 0"),
     ({"analysis": "stability", "samples": 5}, ParameterError, r"samples = 5 needs sampled parameters in \[sample\]"),
     ({**STAB, "sample": {"k_e": {"dist": "uniform", "low": 5e4, "high": 2e3}}}, ParameterError,
      "the range is empty: low must be < high"),
@@ -62,7 +62,7 @@ BAD = [
     ({**CONTACT, "fixed": {"controller": "pid"}}, ParameterError, "controller must be one of io-ic"),
     ({**CONTACT, "sample": {**CONTACT["sample"], "samples": 4}}, ParameterError,
      r"samples is not a parameter of the contact analysis.*top-level keys go before the first \[table\]"),
-    ({**CONTACT, "fixed": {"t_end": -1.0}}, ParameterError, r"t_end must be a number in \(0, inf\), got -1.0"),
+    ({**CONTACT, "fixed": {"t_end": -1.0}}, ParameterError, r"t_end must be in \(0, inf\), got -1"),
 ]
 
 

@@ -96,7 +96,7 @@ def run(args):
     """
     import numpy as np
 
-    from ..errors import ParameterError
+    from ..errors import check_range
     from ..frequency import compare_bode, frequency_grid
     from ..params import ImpedanceParams
 
@@ -109,8 +109,7 @@ def run(args):
         return _run_system(args)
     alphas = parse_float_list("alpha", repr(ImpedanceParams().alpha) if args.alpha is None else args.alpha)
     for a in alphas:
-        if not 0 < a < 2:
-            raise ParameterError(f"alpha must be in (0, 2) for bode, got {a:g}")
+        check_range("alpha", a, 0, 2, why="for bode")
     if args.omega is not None:
         import warnings
 

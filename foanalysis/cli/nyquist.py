@@ -39,7 +39,7 @@ def run(args):
     import numpy as np
 
     from ..analysis.bode import nyquist_response
-    from ..errors import ParameterError, check_int
+    from ..errors import check_int, check_pair, check_positive
     from ..systems import fotf
     from .bode import check_out
     from .common import save_figure
@@ -51,9 +51,9 @@ def run(args):
     g = fotf(args.system)
     omega = None
     if args.omega_range:
-        lo, hi = args.omega_range
-        if not (0 < lo < hi):
-            raise ParameterError(f"omega-range must have 0 < LO < HI, got {lo:g} {hi:g}")
+        lo, hi = check_pair("omega-range", args.omega_range, ordered=True,
+                            message="{name} must have 0 < LO < HI, got {lo:g} {hi:g}")
+        check_positive("omega-range", lo)
         omega = np.logspace(np.log10(lo), np.log10(hi), points)
     nyq = nyquist_response(g, omega=omega, points=points)
     if not args.no_plot:

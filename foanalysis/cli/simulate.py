@@ -156,7 +156,7 @@ def _merge_sweep_options(args):
 def _run_sweep(args):
     import numpy as np
 
-    from ..errors import ParameterError, check_int
+    from ..errors import check_int, check_pair
     from ..params import ContactScenario
     from ..simulation import sweep_stability
     from ..plotting.simulation import plot_sweep
@@ -164,12 +164,9 @@ def _run_sweep(args):
 
     _merge_sweep_options(args)
     n = check_int("points", args.points, lo=2)
-    if args.range is None:
-        a, b = SWEEP_RANGES.get(args.param, SWEEP_RANGES["sigma"])  # a bad --param is named by sweep_stability
-    else:
-        a, b = args.range
-    if not b > a:
-        raise ParameterError(f"range must be A B with B > A, got {a:g} {b:g}")
+    # a bad --param is named by sweep_stability
+    a, b = check_pair("range", SWEEP_RANGES.get(args.param, SWEEP_RANGES["sigma"]) if args.range is None
+                      else args.range, ordered=True, message="{name} must be A B with B > A, got {lo:g} {hi:g}")
     out = args.sw_out or args.out  # --out/--json may also be given before "sweep"
     if out:
         _check_out(out)
@@ -213,7 +210,7 @@ def run(args):
         if getattr(args, key) is None:
             setattr(args, key, value)
 
-    from ..errors import ParameterError
+    from ..errors import ParameterError, check_positive
     from ..params import ContactScenario
     from ..plotting.simulation import plot_contact_force
 
@@ -229,12 +226,9 @@ def run(args):
         raise ParameterError(f"controller must be one of {', '.join(CONTROLLER_NAMES)} or all, got {args.controller!r}")
     if args.environment not in ("paper", "step", "ramp", "constant"):
         raise ParameterError(f"environment must be one of paper, step, ramp, constant, got {args.environment!r}")
-    if not args.sigma >= 0:
-        raise ParameterError(f"sigma must be in [0, inf), got {args.sigma:g}")
-    if not args.dt > 0:
-        raise ParameterError(f"dt must be in (0, inf), got {args.dt:g}")
-    if not args.t_end > 0:
-        raise ParameterError(f"t_end must be in (0, inf), got {args.t_end:g}")
+    check_positive("sigma", args.sigma, allow_zero=True)
+    check_positive("dt", args.dt)
+    check_positive("t_end", args.t_end)
     if args.out:
         _check_out(args.out)
     scenario = ContactScenario(dt=args.dt)

@@ -35,7 +35,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..deprecation import oustaloup_settings, realisation_name
-from ..errors import ParameterError, check_int, check_positive
+from ..errors import ParameterError, check_array, check_int, check_positive
 from ..fractional import DEFAULT_BAND, DEFAULT_ORDER
 from ..limits import check_simulation, gl_window
 from ..params import ContactScenario, ImpedanceParams
@@ -231,13 +231,9 @@ def _per_run_columns(per_run, B, p, sc):
         raise ParameterError(f"per_run keys must be among {', '.join(PER_RUN_KEYS)}, got {unknown[0]!r}")
     out = {"m_d": p.m_d, "b_d": p.b_d, "m": sc.m, "m_hat": sc.m_hat, "c_v": sc.c_v, "F_c": sc.F_c, "k_e": sc.k_e}
     for name, value in per_run.items():
-        arr = np.asarray(value, dtype=float)
+        arr = check_array(name, value, lo=0, lo_open=name not in ("c_v", "F_c"))  # friction may be 0
         if arr.shape != (B,):
             raise ParameterError(f"per_run[{name!r}] must have one value per run, shape ({B},), got shape {arr.shape}")
-        zero_ok = name in ("c_v", "F_c")
-        bad = ~np.isfinite(arr) | (arr < 0) | ((arr == 0) & (not zero_ok))
-        if bad.any():
-            check_positive(name, float(arr[bad][0]), allow_zero=zero_ok)
         out[name] = arr
     return out
 

@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import ParameterError, check_array, interval_text
+from ..errors import ParameterError, check_array, check_int, check_positive, interval_text
 from ..params import PAPER_DEFAULT as _P, PAPER_SCENARIO as _S
 from ..simulation.controllers import CONTROLLER_NAMES
 
@@ -173,11 +173,7 @@ def _positive(name, allow_none=False, integer=False):
     def check(value):
         if value is None and allow_none:
             return None
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not value > 0 or not math.isfinite(value):
-            raise ParameterError(f"{name} must be {'an integer' if integer else 'a number'} in (0, inf), got {value!r}")
-        if integer and int(value) != value:
-            raise ParameterError(f"{name} must be an integer in [1, inf), got {value!r}")
-        return int(value) if integer else float(value)
+        return check_int(name, value, lo=1) if integer else check_positive(name, value)
     return check
 
 

@@ -34,12 +34,11 @@ depend on the chunking or the scheduler.
 import hashlib
 import json
 import math
-import numbers
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import ParameterError, ParseError
+from ..errors import ParameterError, ParseError, check_int, check_pair, check_real
 from .analyses import get_analysis
 
 __all__ = ["Study", "load_study", "GRID_KINDS", "DISTRIBUTIONS"]
@@ -49,18 +48,6 @@ DISTRIBUTIONS = ("uniform", "normal", "loguniform")
 _TOP = ("name", "analysis", "outputs", "seed", "samples", "chunk_points", "retries", "max_hours",
         "max_memory_gb", "fixed", "grid", "sample")
 MAX_POINTS = 10**9  # beyond this the coordinates alone stop being small
-
-
-def _num(where, v):
-    if isinstance(v, bool) or not isinstance(v, numbers.Real) or not math.isfinite(float(v)):
-        raise ParameterError(f"{where} must be a finite number, got {v!r}")
-    return float(v)
-
-
-def _count(where, v, lo=1):
-    if isinstance(v, bool) or not isinstance(v, numbers.Real) or float(v) != int(v) or int(v) < lo:
-        raise ParameterError(f"{where} must be an integer in [{lo}, inf), got {v!r}")
-    return int(v)
 
 
 def _grid_values(name, spec):
@@ -74,14 +61,14 @@ def _grid_values(name, spec):
     if kind == "values":
         if not isinstance(args, (list, tuple)) or not args:
             raise ParameterError(f"{where}: values must be a non-empty list, got {args!r}")
-        vals = np.array([_num(where, a) for a in args])
+        vals = np.array([check_real(where, a) for a in args])
         if np.unique(vals).size != vals.size:
             raise ParameterError(f"{where}: values must be distinct, got {list(args)!r}")
         return kind, vals
     if not isinstance(args, (list, tuple)) or len(args) != 3:
         raise ParameterError(f"{where}: {kind} must be [start, stop, count], got {args!r}")
-    a, b = _num(where, args[0]), _num(where, args[1])
-    n = _count(f"{where}: {kind} count", args[2])
+    a, b = check_real(where, args[0]), check_real(where, args[1])
+    n = check_int(f"{where}: {kind} count", args[2], lo=1)
     if n > 1 and a == b:
         raise ParameterError(f"{where}: {kind} range is empty (start = stop = {a:g}) with count {n}")
     if kind == "logspace":
@@ -106,9 +93,10 @@ def _dist(name, spec):
     for k in keys[d]:
         if k not in spec:
             raise ParameterError(f"{where}: {d} needs {k}")
-    out = {"dist": d, **{k: _num(f"{where}: {k}", v) for k, v in spec.items() if k != "dist"}}
-    if d in ("uniform", "loguniform") and not out["low"] < out["high"]:
-        raise ParameterError(f"{where}: the range is empty: low must be < high, got [{out['low']:g}, {out['high']:g}]")
+    out = {"dist": d, **{k: check_real(f"{where}: {k}", v) for k, v in spec.items() if k != "dist"}}
+    if d in ("uniform", "loguniform"):
+        check_pair(where, (out["low"], out["high"]), ordered=True,
+                   message="{name}: the range is empty: low must be < high, got [{lo:g}, {hi:g}]")
     if d == "loguniform" and not out["low"] > 0:
         raise ParameterError(f"{where}: loguniform low must be in (0, inf), got {out['low']:g}")
     if d == "normal":
@@ -224,7 +212,7 @@ class Study:
             if n in an.options:
                 options[n] = an.check_option(n, v)
             else:
-                fixed[n] = float(an.params[n].check(_num(f"fixed {n}", v), f"fixed {n}"))
+                fixed[n] = float(an.params[n].check(check_real(f"fixed {n}", v), f"fixed {n}"))
         grid, grid_spec = {}, {}
         for n, spec in grid_in.items():
             kind, vals = _grid_values(n, spec)
@@ -233,7 +221,7 @@ class Study:
         sample = {n: _dist(n, spec) for n, spec in sample_in.items()}
         samples = d.get("samples", 0)
         if sample:
-            samples = _count("samples", samples)
+            samples = check_int("samples", samples, lo=1)
         elif samples:
             raise ParameterError(f"samples = {samples!r} needs sampled parameters in [sample]")
         outputs = d.get("outputs", list(an.default_outputs or an.outputs))
@@ -248,11 +236,11 @@ class Study:
         st = cls(
             analysis=an.name, name=str(d.get("name", "")), fixed=fixed, options=options, grid=grid,
             grid_spec=grid_spec, sample=sample, samples=samples,
-            seed=_count("seed", d.get("seed", 0), lo=0), outputs=tuple(dict.fromkeys(outputs)),
-            chunk_points=None if chunk is None else _count("chunk_points", chunk),
-            retries=_count("retries", d.get("retries", 2), lo=0),
-            max_hours=_num("max_hours", d.get("max_hours", 24.0)),
-            max_memory_gb=None if d.get("max_memory_gb") is None else _num("max_memory_gb", d["max_memory_gb"]),
+            seed=check_int("seed", d.get("seed", 0), lo=0), outputs=tuple(dict.fromkeys(outputs)),
+            chunk_points=None if chunk is None else check_int("chunk_points", chunk, lo=1),
+            retries=check_int("retries", d.get("retries", 2), lo=0),
+            max_hours=check_real("max_hours", d.get("max_hours", 24.0)),
+            max_memory_gb=None if d.get("max_memory_gb") is None else check_real("max_memory_gb", d["max_memory_gb"]),
         )
         if st.max_hours <= 0:
             raise ParameterError(f"max_hours must be in (0, inf), got {st.max_hours:g}")
