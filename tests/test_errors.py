@@ -153,12 +153,12 @@ def test_loop_parameters_are_validated_once_for_bounds_and_stability():
         spectral_radius(None, 0.3, 0.004, 1, 44, 8e3)
 
 
-def test_run_group_broadcasts_a_batch_and_keeps_its_old_name():
+def test_run_group_broadcasts_a_batch():
     from foanalysis.simulation import api
 
     g = api.run_group("fo-aic", [0.01, 0.05], 1.3, 0.0, "gl")
     assert g.sigma.tolist() == [0.01, 0.05] and g.alpha.tolist() == [1.3, 1.3] and g.k_d.tolist() == [0.0, 0.0]
-    assert api._group is api.run_group  # the private name the tests used before
+    assert not hasattr(api, "_group")  # the old private alias is gone (it was never public)
     with pytest.raises(ParameterError, match=r"sigma, alpha must have shapes that broadcast together"):
         api.run_group("fo-aic", [0.01, 0.05], [1.3, 1.4, 1.5], 0.0, "gl")
     with pytest.raises(ParameterError, match=r"alpha must be in \(1, 2\] for the FO controllers, got 2.5"):

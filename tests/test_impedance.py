@@ -181,6 +181,29 @@ def test_error_atlas_against_closed_forms_and_the_published_filters():
                                np.log10(np.asarray(atlas.models["oustaloup"]["mag_db"])).ravel())
 
 
+@pytest.mark.parametrize("alpha,rho", [(1.3, 0.0), (1.3, 0.7), (1.8, -2.5), (2.0, 1.5)])
+def test_effective_stiffness_is_the_constant_of_re_z(alpha, rho):
+    # oracle: Re Z(jw) with the principal-branch power written out, Z = m_d (jw)^a + b_d (jw + rho); eq. 8 reads
+    # it as -m_eff w^2 + k_eff, so k_eff = Re Z + m_eff w^2 at every w
+    from foanalysis.impedance import effective_stiffness
+
+    p = ImpedanceParams(m_d=1.4, b_d=30.0, alpha=alpha, rho=rho)
+    w = np.array([[0.05, 1.0], [7.0, 300.0]])
+    re_z = (1.4 * w**alpha * np.exp(1j * alpha * np.pi / 2) + 30.0 * (1j * w + rho)).real
+    k = effective_stiffness(w, p)
+    assert k.shape == w.shape
+    np.testing.assert_allclose(k, re_z + effective_mass(w, p) * w**2, rtol=1e-12, atol=1e-9 * np.abs(re_z).max())
+    np.testing.assert_array_equal(k, 30.0 * rho)
+
+
+@pytest.mark.parametrize("bad", [[0.0, 1.0], [-1.0], [np.nan], ["x"]])
+def test_effective_stiffness_validates_omega(bad):
+    from foanalysis.impedance import effective_stiffness
+
+    with pytest.raises(ParameterError, match="omega"):
+        effective_stiffness(bad)
+
+
 @pytest.mark.parametrize("kw,match", [
     (dict(band=(10, 1)), "wb < wh"),
     (dict(order=0), "order"),

@@ -152,17 +152,44 @@ class _quiet:
         self.w.__exit__(*a)
 
 
+def test_write_chunk_writes_its_block_and_marks_it_done(tmp_path):
+    # oracle: the zarr arrays read directly, against values placed by hand
+    import zarr
+
+    from foanalysis.studies.store import STORE_NAME, done_chunks, write_chunk
+
+    folder = str(tmp_path / "w")
+    run_study(STAB, folder, scheduler="serial", progress=False, stop_after=1)
+    with open(os.path.join(folder, "study.json")) as f:
+        rec = json.load(f)
+    st = Study.from_dict(STAB)
+    blocks = chunk_blocks(st.shape, tuple(rec["chunk_shape"]))
+    cid = next(i for i, d in enumerate(done_chunks(folder)) if not d)
+    block = blocks[cid]
+    shape = tuple(b.stop - b.start for b in block)
+    values = {o: np.arange(math.prod(shape), dtype=float).reshape(shape) + k for k, o in enumerate(st.outputs)}
+    before = done_chunks(folder)
+    write_chunk(folder, cid, block, values, st.outputs)
+    g = zarr.open_group(os.path.join(folder, STORE_NAME), mode="r")
+    for o in st.outputs:
+        np.testing.assert_array_equal(np.asarray(g[o][block]), values[o])
+    after = done_chunks(folder)
+    assert after[cid] and not before[cid] and np.array_equal(np.delete(after, cid), np.delete(before, cid))
+    untouched = blocks[next(i for i, d in enumerate(after) if not d)]
+    assert np.all(np.isnan(np.asarray(g[st.outputs[0]][untouched])))
+
+
 def test_per_run_parameters_equal_separate_scenarios():
     from foanalysis.params import ContactScenario, ImpedanceParams
-    from foanalysis.simulation.api import _group
+    from foanalysis.simulation.api import run_group
     from foanalysis.simulation.loop import simulate_batch
 
     cases = [(8000.0, 0.8, 1.0, 1.0, 3.0), (20000.0, 0.7, 1.2, 0.5, 2.0), (4000.0, 0.9, 1.0, 1.5, 4.0)]
     k, m, md, cv, fc = (np.array(c) for c in zip(*cases))
-    g = [_group("fo-aic", [0.05, 0.05, 0.02], [1.3, 1.5, 1.3], 0.0, "gl")]
+    g = [run_group("fo-aic", [0.05, 0.05, 0.02], [1.3, 1.5, 1.3], 0.0, "gl")]
     r = simulate_batch(g, t_end=1.0, per_run={"k_e": k, "m": m, "m_d": md, "c_v": cv, "F_c": fc})
     for i in range(3):
-        gi = [_group("fo-aic", r.sigma_param[i], r.alpha[i], 0.0, "gl")]
+        gi = [run_group("fo-aic", r.sigma_param[i], r.alpha[i], 0.0, "gl")]
         sc = ContactScenario(k_e=k[i], k_e_amplitude=0.1 * k[i], m=m[i], c_v=cv[i], F_c=fc[i])
         ri = simulate_batch(gi, t_end=1.0, scenario=sc, params=ImpedanceParams(m_d=md[i]))
         np.testing.assert_allclose(r.force[i], ri.force[0], rtol=1e-12, atol=1e-10)

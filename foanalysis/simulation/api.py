@@ -54,7 +54,6 @@ def run_group(controller, sigma, alpha, k_d, realisation):
     return RunGroup(spec.name, realisation, s, a, kd)
 
 
-_group = run_group  # the old private name, used by tests
 
 
 def _warn_bounds(groups, params, scenario):

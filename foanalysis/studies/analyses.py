@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import ParameterError, check_array, check_int, check_positive, interval_text
+from ..errors import ParameterError, check_array, check_int, check_positive
 from ..params import PAPER_DEFAULT as _P, PAPER_SCENARIO as _S
 from ..simulation.controllers import CONTROLLER_NAMES
 
@@ -57,10 +57,6 @@ class Param:
     lo_open: bool = True
     hi_open: bool = True
     doc: str = ""
-
-    @property
-    def range_text(self):
-        return interval_text(self.lo, self.hi, self.lo_open, self.hi_open)
 
     def check(self, values, where):
         """Raise ParameterError naming the parameter, the first bad value and the range.
