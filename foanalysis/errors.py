@@ -5,10 +5,13 @@ range, so that the CLI can print it as one line (exit code 2).  Legal but unstab
 settings emit :class:`StabilityWarning` and still run.  A failed internal check raises
 :class:`ConsistencyError` (a bug: the CLI shows its traceback).
 
-This is the one module that validates values: scalars (``check_real``, ``check_range``,
-``check_int``), arrays (``check_array``), pairs and ordered ranges (``check_pair``) and parameter batches
-(``check_batch``, ``broadcast_shape``, ``broadcast_batches``); the other modules call it, so
-a scalar and an array with the same bad element get the same message.
+The validators of foanalysis live here: scalars (``check_real``, ``check_positive``,
+``check_range``, ``check_int``, ``check_fraction``), arrays (``check_array``), pairs and ordered
+ranges (``check_pair``) and parameter batches (``check_batch``, ``broadcast_shape``,
+``broadcast_batches``), so a scalar and an array with the same bad element get the same message.
+Other modules compose them into checks of their own domain (``systems.frequency.check_omega``,
+``fractional.check_band``, ``limits``' budgets) and test membership of a set of names
+(controllers, realisations, options) where they are defined.
 """
 import math
 import numbers

@@ -3,9 +3,9 @@
 The FO ODE ``sum_k a_k D^{alpha_k} y = sum_k b_k D^{beta_k} u`` (transfer function
 ``num(s)/den(s)``, both FO pseudo-polynomials in the syntax of :mod:`foanalysis.fopoly`) with
 zero initial conditions (all memory starts at ``t = 0``) is discretised with the
-Grunwald-Letnikov operator of eq. 1-2 at every sample ``t_n = n h``::
+Grunwald-Letnikov operator of eq. 1-2 at every sample ``t_n = n dt``::
 
-    sum_k a_k h^-alpha_k sum_{i<=n} C_i^{alpha_k} y_{n-i} = sum_k b_k h^-beta_k sum_{i<=n} C_i^{beta_k} u_{n-i}
+    sum_k a_k dt^-alpha_k sum_{i<=n} C_i^{alpha_k} y_{n-i} = sum_k b_k dt^-beta_k sum_{i<=n} C_i^{beta_k} u_{n-i}
 
 i.e. ``A * y = B * u`` (causal convolutions), a lower-triangular Toeplitz system.
 

@@ -4,9 +4,14 @@ Units are SI throughout: masses in kg, impedance mass ``m_d`` in N s^2/m (for
 ``alpha`` other than 2 its unit is N s^alpha/m, see :mod:`foanalysis.impedance`),
 damping in N s/m, stiffness in N/m, times in s, forces in N.
 
-These two parameter sets are the one source of the paper's values: every module that needs a
-default (the simulator, the stability bounds and regions, the CLI, the studies, the report) reads
-:data:`PAPER_DEFAULT` and :data:`PAPER_SCENARIO` instead of writing the numbers again.
+The two parameter sets :data:`PAPER_DEFAULT` and :data:`PAPER_SCENARIO` are the source of the paper's
+Sec. 4.1 values that the modules use as defaults (the simulator and its fuzzy scheduler, the stability
+bounds and regions, the derivation's numbers, the claims, the CLI, the studies, the report), and
+``tests/test_params.py`` scans those modules for literal copies.  Values beyond Sec. 4.1's parameter
+list stay where they are stated (the printed figure numbers in :mod:`foanalysis.paper.claims`, the
+quadruped of Sec. 4.2 below).  The toolkit's own light defaults live here too, so the CLI reads them
+without numpy: the Oustaloup filter (:data:`DEFAULT_BAND`, :data:`DEFAULT_ORDER`) and the sweep
+ranges (:data:`SWEEP_RANGES`).
 """
 import functools
 from dataclasses import dataclass, asdict, replace

@@ -290,10 +290,10 @@ def simulate_batch(groups, params=None, scenario=None, environment="paper", forc
         Keyword arguments of :func:`.environment.stiffness_profile` (``k_high``, ``t_step``, ``t_ramp``).
     force_options : dict, optional
         Keyword arguments of :func:`.environment.force_profile` (``slope_rate``, ``sine_amplitude``, ``sine_freq``).
-    oustaloup_band : (float, float)
-        Band ``(wb, wh)`` in rad/s of the ``oustaloup`` realisation.
-    oustaloup_N : int
-        Its order N (``2N+1`` sections).
+    oustaloup_band : (float, float), optional
+        Deprecated spelling of ``band`` (DeprecationWarning); use ``band``.
+    oustaloup_N : int, optional
+        Deprecated spelling of ``order`` (DeprecationWarning); use ``order``.
 
     Returns
     -------
