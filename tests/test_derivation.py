@@ -333,3 +333,21 @@ def test_the_cli_shows_a_failed_check_as_an_internal_error_with_its_traceback(mo
     err = capsys.readouterr().err
     assert "Traceback" in err and "ConsistencyError: internal check failed: DERIVED_ROWS" in err
     assert "internal error (a bug, not your input)" in err.splitlines()[-1]
+
+
+def test_derivation_sigma_bounds_is_a_result_object_with_deprecated_dict_access():
+    import warnings
+
+    from foanalysis.derivation.variants import DerivedBounds, sigma_bounds
+
+    b = sigma_bounds()
+    assert isinstance(b, DerivedBounds)
+    assert b.as_dict() == {"printed_eq20": b.printed_eq20, "derived": b.derived, "variants": list(b.variants)}
+    with pytest.warns(DeprecationWarning, match=r"result\['derived'\] is deprecated; use result.derived"):
+        assert b["derived"] is b.derived
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert b.derived["formula"] == "b_d*T/((1 - beta)*m_d + b_d*T)"
+        assert [v["name"] for v in b.variants][:2] == ["eq7_gain", "laurent_S"]
+    with pytest.raises(AttributeError):
+        b.derived = {}

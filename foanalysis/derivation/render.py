@@ -48,9 +48,9 @@ def _result():
     for st in steps:
         if st.erratum:
             errata.append({"equation": st.equation, **st.erratum})
-    by_k = {f"{kv:g}": {"printed_eq20": bounds["printed_eq20"]["values_by_k_e"][f"{kv:g}"],
-                        "derived": bounds["derived"]["values_by_k_e"][f"{kv:g}"],
-                        **{v["name"]: v["values_by_k_e"][f"{kv:g}"] for v in bounds["variants"]}}
+    by_k = {f"{kv:g}": {"printed_eq20": bounds.printed_eq20["values_by_k_e"][f"{kv:g}"],
+                        "derived": bounds.derived["values_by_k_e"][f"{kv:g}"],
+                        **{v["name"]: v["values_by_k_e"][f"{kv:g}"] for v in bounds.variants}}
             for kv in K_E_VALUES}
     return {
         "paper": "Fractional-order impedance control (000_c60a2572628b53f4), eq. 1-20",
@@ -62,8 +62,8 @@ def _result():
         "routh_rows": ["s^3", "s^2", "s^1", "s^0"],
         "routh_table": [[sp.sstr(c) for c in row] for row in DERIVED_ROWS],
         "routh_table_printed_eq17": printed_table.as_dict()["table"],
-        "sigma_bound": {"printed_eq20": bounds["printed_eq20"], "derived": bounds["derived"]},
-        "variants": bounds["variants"],
+        "sigma_bound": {"printed_eq20": bounds.printed_eq20, "derived": bounds.derived},
+        "variants": list(bounds.variants),
         "values_by_k_e": by_k,
         "errata": errata,
     }

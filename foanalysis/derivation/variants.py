@@ -4,16 +4,19 @@ Every polynomial case is settled by the Routh routine of :mod:`foanalysis.symbol
 characteristic polynomial built by :func:`~foanalysis.derivation.chain.characteristic`; the
 closed forms of :mod:`foanalysis.bounds` are checked against these formulas in the tests.
 """
+from dataclasses import dataclass
+
 import numpy as np
 import sympy as sp
 
 from ..errors import require
+from ..results import DictAccess
 from ..symbolic import routh_table
 from .chain import (DERIVED_BOUND, S_LAURENT, S_PAPER, characteristic, printed_eq17, printed_eq19, printed_eq20,
                     upper_bound)
 from .model import DEFAULTS, K_E_VALUES, PAPER_SIGMA_RANGE, SYM, is_zero
 
-__all__ = ["sigma_bounds", "bound_entry", "grid_boundary"]
+__all__ = ["DerivedBounds", "sigma_bounds", "bound_entry", "grid_boundary"]
 
 m_d, b_d, k_e, T, sigma, beta, s = (SYM[k] for k in ("m_d", "b_d", "k_e", "T", "sigma", "beta", "s"))
 
@@ -84,17 +87,44 @@ def _poly_bound(poly):
     return b
 
 
+@dataclass(frozen=True)
+class DerivedBounds(DictAccess):
+    """The symbolic sigma bounds of the derivation (see :func:`sigma_bounds`).
+
+    Not :class:`foanalysis.regions.SigmaBounds` (numbers of the exact sampled loop at one parameter
+    set): these are formulas with their values at the Sec. 4.1 stiffnesses.  Dict-style access
+    (``bounds["derived"]``) still works, with a DeprecationWarning.
+
+    Attributes
+    ----------
+    printed_eq20, derived : dict
+        Eq. 20 as printed and the corrected bound, each as :func:`bound_entry` builds it
+        (``formula``, ``value``, ``values_by_k_e``, ``paper_range_inside``, ...).
+    variants : tuple of dict
+        The variants (other gains, S approximations and sign conventions), each a bound entry
+        with ``name`` and ``description``.
+    """
+
+    printed_eq20: dict
+    derived: dict
+    variants: tuple
+
+    def as_dict(self):
+        """``{"printed_eq20": {...}, "derived": {...}, "variants": [...]}`` (the derivation's JSON)."""
+        return {"printed_eq20": self.printed_eq20, "derived": self.derived, "variants": list(self.variants)}
+
+
 def sigma_bounds():
-    """The printed and derived bounds, and the variants, as plain dicts (formulas + numbers).
+    """The printed and derived bounds, and the variants (formulas + numbers).
 
     Paper: eq. 16, eq. 17, eq. 20
 
     Returns
     -------
-    dict
-        ``{"printed_eq20": {...}, "derived": {...}, "variants": [...]}``; each bound has
-        ``formula``, ``value`` (Sec. 4.1, k_e = 8000), ``values_by_k_e`` (7200, 8000, 8800) and
-        ``paper_range_inside`` (is 0..0.05 inside the bound for every k_e).
+    DerivedBounds
+        ``printed_eq20``, ``derived`` and ``variants``; each bound has ``formula``, ``value``
+        (Sec. 4.1, k_e = 8000), ``values_by_k_e`` (7200, 8000, 8800) and ``paper_range_inside``
+        (is 0..0.05 inside the bound for every k_e).
     """
     p17 = printed_eq17()
     printed = bound_entry(printed_eq20(), "b_d*T*beta*(1 - beta)/((1 - beta)*m_d + b_d*T)", p17,
@@ -142,7 +172,7 @@ def sigma_bounds():
     variants.append(dict(name="eq19_as_printed", description="eq. 19's first condition taken literally (k_e "
                          "misplaced); depends on k_e and is dimensionally inconsistent",
                          **bound_entry(b19, "b_d*T*beta*(1 - beta)/((1 - beta)*m_d*k_e + b_d*T)")))
-    return {"printed_eq20": printed, "derived": derived, "variants": variants}
+    return DerivedBounds(printed, derived, tuple(variants))
 
 
 def _exact_s_note():
