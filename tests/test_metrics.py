@@ -56,13 +56,15 @@ def test_frozen_trace_of_a_diverged_run_is_not_read_as_steady():
     assert m["growth_rate"][0] == pytest.approx(2.0, rel=0.1)
 
 
-@pytest.mark.parametrize("sigma", [0.02, 0.03, 0.12, 0.2])
-def test_simulated_rate_is_the_modal_rate_of_the_exact_loop(sigma):
+# measured agreement 2.4e-8, 4.6e-7, 8.6e-4, 5.6e-4: where the second mode's rate is near the dominant one
+# (sigma 0.12, 0.2) it has not died out within the 8 s, so the fitted rate keeps a trace of it
+@pytest.mark.parametrize("sigma,rel", [(0.02, 1e-6), (0.03, 1e-5), (0.12, 2e-3), (0.2, 2e-3)])
+def test_simulated_rate_is_the_modal_rate_of_the_exact_loop(sigma, rel):
     # the ideal-tracking eq. 10 loop is linear: its deviation decays or grows at log(spectral radius)/T
     res = simulate_contact("fo-aic", sigma, realisation="eq10", environment="constant", t_end=8.0,
                            ideal_tracking=True, friction=False, unilateral=False)
     rho = float(stability.spectral_radius(sigma, 0.3, T, 1.0, 44.0, 8000.0))
-    assert res.metrics["growth_rate"][0] == pytest.approx(math.log(rho) / T, rel=0.1)
+    assert res.metrics["growth_rate"][0] == pytest.approx(math.log(rho) / T, rel=rel)
 
 
 def test_sweep_rates_are_not_saturated():
@@ -80,11 +82,13 @@ def test_window_stats_detrended_peak_to_peak():
     f = 30.0 + 2.0 * t + 0.5 * np.sin(2 * math.pi * 3.0 * t)
     st = window_stats(t, f[None, :], 30.0, (1.0, 3.0))
     assert st["p2p_N"][0] > 4.0  # the drift of 4 N over the window dominates the raw peak-to-peak
-    # the least-squares line through a ripple is slightly tilted by it: within 15 % of the ripple's 1 N
-    assert st["p2p_detrended_N"][0] == pytest.approx(1.0, rel=0.15)
+    # oracle: an independent least-squares detrend of the same window (np.polyfit, degree 1)
+    sel = (t >= 1.0) & (t <= 3.0)
+    resid = f[sel] - np.polyval(np.polyfit(t[sel], f[sel], 1), t[sel])
+    assert st["p2p_detrended_N"][0] == pytest.approx(float(np.ptp(resid)), rel=1e-9)
+    assert 0.85 < st["p2p_detrended_N"][0] < 1.15  # the ripple's 1 N, the line slightly tilted by it
     line = window_stats(t, (30.0 + 2.0 * t)[None, :], 30.0, (1.0, 3.0))
     assert line["p2p_detrended_N"][0] == pytest.approx(0.0, abs=1e-9) and line["p2p_N"][0] == pytest.approx(4.0)
-    sel = (t >= 1.0) & (t <= 3.0)
     assert st["rms_N"][0] == pytest.approx(float(np.sqrt(np.mean((f[sel] - 30.0) ** 2))))
 
 

@@ -116,6 +116,67 @@ def test_defaults_elsewhere_are_read_from_the_parameter_sets():
     assert b.params == {"beta": PAPER_DEFAULT.beta, "dt": PAPER_SCENARIO.dt, "m_d": 1.0, "b_d": 44.0, "k_e": 8000.0}
 
 
+# Paper defaults and the toolkit's Oustaloup filter, by parameter name: a module that writes one of these
+# as a literal default (instead of reading params) fails the scan below.
+_READ_FROM_PARAMS = {"m_d", "b_d", "beta", "alpha", "dt", "T", "k_e", "F_d", "X_ef", "X_def", "sigma_max", "band",
+                     "order"}
+_SCANNED = ["derivation/model.py", "paper/measures.py", "paper/claims.py", "simulation/fuzzy.py",
+            "simulation/loop.py", "simulation/impedance_filters.py", "simulation/sweep.py", "fractional.py",
+            "impedance.py", "frequency.py", "analysis/bode.py", "report/stability_section.py",
+            "report/study_section.py", "report/frequency_section.py", "cli/bode.py"]
+_MODULE_CONSTANTS = {"DEFAULTS", "K_E_VALUES", "SIGMA_RANGE", "F_D_N", "BAND"}
+_OTHER_MEANING = {("laurent_S", "order"), ("io_admittance", "order")}  # a series order, the IO model's order 2
+_PAPER_NUMBERS = {0.05, 0.3, 1.3, 44.0, 0.004, 8000.0, 30.0}
+
+
+def _literal_copies(path):
+    """(line, what) of paper values written as literals in ``path``: defaults, module constants, comparisons."""
+    import ast
+
+    def numbers_in(node):
+        return [n.value for n in ast.walk(node) if isinstance(n, ast.Constant) and isinstance(n.value, (int, float))
+                and not isinstance(n.value, bool)]
+
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    out = []
+    for node in ast.walk(tree):
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+            args = node.args.args + node.args.kwonlyargs
+            defaults = [None] * (len(node.args.args) - len(node.args.defaults)) + node.args.defaults \
+                + node.args.kw_defaults
+            out += [(d.lineno, f"{node.name}({a.arg}=...)") for a, d in zip(args, defaults)
+                    if d is not None and a.arg in _READ_FROM_PARAMS and (node.name, a.arg) not in _OTHER_MEANING
+                    and numbers_in(d)]
+        elif isinstance(node, ast.Compare) and "report" in path.parts:
+            out += [(node.lineno, f"comparison with {v}") for v in numbers_in(node) if v in _PAPER_NUMBERS]
+        elif isinstance(node, ast.keyword) and node.arg == "operating_point" and numbers_in(node.value):
+            out.append((node.value.lineno, "operating_point literal"))
+    for node in tree.body:
+        if isinstance(node, ast.Assign) and any(isinstance(t, ast.Name) and t.id in _MODULE_CONSTANTS
+                                                for t in node.targets) and numbers_in(node.value):
+            out.append((node.lineno, f"{node.targets[0].id} = literal"))
+    return out
+
+
+def test_defaults_elsewhere_are_not_literal_copies():
+    import pathlib
+
+    root = pathlib.Path(__file__).resolve().parent.parent / "foanalysis"
+    bad = [f"{rel}:{line}: {what}" for rel in _SCANNED for line, what in _literal_copies(root / rel)]
+    assert not bad, "paper defaults written again instead of read from foanalysis.params:\n" + "\n".join(bad)
+
+
+def test_the_literal_scan_finds_planted_copies(tmp_path):
+    planted = tmp_path / "report" / "x.py"
+    planted.parent.mkdir()
+    planted.write_text("DEFAULTS = {'m_d': 1.0}\nBAND = (1e-2, 1e3)\n"
+                       "def f(w, m_d=1.0, band=(1e-2, 1e3), order=5, other=2.0):\n    return w > 0.05\n"
+                       "g(operating_point=(0.05, 0.3))\n")
+    found = {what for _, what in _literal_copies(planted)}
+    assert found == {"DEFAULTS = literal", "BAND = literal", "f(m_d=...)", "f(band=...)", "f(order=...)",
+                     "comparison with 0.05", "operating_point literal"}
+
+
 def test_plot_labels_are_the_controller_specs_labels():
     from foanalysis.plotting.simulation import plot_contact_force
     from foanalysis.simulation.controllers import CONTROLLERS

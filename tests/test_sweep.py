@@ -27,7 +27,8 @@ def test_measured_growth_rates_follow_the_spectral_radius():
     values = np.array([0.1, 0.15, 0.2, 0.21])
     res = sweep_stability("sigma", values, t_end=4.0, modes=("ideal",))
     pred = np.log(stability.spectral_radius(values, 0.3, 0.004, 1.0, 44.0, 8000.0)) / 0.004
-    np.testing.assert_allclose(res.modes["ideal"]["growth_rate"], pred, rtol=0.1)
+    # measured agreement 2e-3 to 5.6e-3 over the 4 s runs (the non-dominant modes not yet gone)
+    np.testing.assert_allclose(res.modes["ideal"]["growth_rate"], pred, rtol=1e-2)
     np.testing.assert_allclose(res.predicted["growth_rate"], pred, rtol=1e-12)
 
 
