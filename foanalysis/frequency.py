@@ -15,6 +15,7 @@ import numpy as np
 
 from .deprecation import MODEL_ALIASES, AliasDict, with_old_keys
 from .errors import ParameterError, check_int, check_pair, check_positive, check_range
+from .fractional import DEFAULT_BAND, DEFAULT_ORDER
 from .limits import MAX_GRID_POINTS
 from .params import ImpedanceParams
 from .systems.frequency import OMEGA_RANGE, check_omega
@@ -197,10 +198,9 @@ def frequency_grid(omega_min=1e-2, omega_max=1e4, points=400):
     points : int
         Number of points, 2 to :data:`~foanalysis.limits.MAX_GRID_POINTS`.
     """
-    omega_min = check_positive("omega_min", omega_min)
-    omega_max = check_positive("omega_max", omega_max)
-    if omega_min >= omega_max:
-        raise ParameterError(f"omega_min must be < omega_max, got omega_min={omega_min:g} >= omega_max={omega_max:g}")
+    omega_min, omega_max = check_pair("omega_min", (check_positive("omega_min", omega_min),
+                                                    check_positive("omega_max", omega_max)), ordered=True,
+                                      message="{name} must be < omega_max, got omega_min={lo:g} >= omega_max={hi:g}")
     points = check_int("points", points, lo=2, hi=MAX_GRID_POINTS)  # ~450 MiB of responses at the limit
     return np.logspace(np.log10(omega_min), np.log10(omega_max), points)
 
@@ -218,7 +218,7 @@ def _model(name, resp, exact, phase_exact):
     )
 
 
-def compare_bode(params=None, omega=None, band=(1e-2, 1e3), order=5, error_band=None, tol_db=1.0, tol_deg=5.0,
+def compare_bode(params=None, omega=None, band=DEFAULT_BAND, order=DEFAULT_ORDER, error_band=None, tol_db=1.0, tol_deg=5.0,
                  b=10.0, d=9.0):
     """Compare the exact FO admittance with every approximation on one grid.
 
@@ -270,9 +270,8 @@ def compare_bode(params=None, omega=None, band=(1e-2, 1e3), order=5, error_band=
     if error_band is None:
         error_band = (float(omega.min()), float(omega.max()))
     else:
-        lo, hi = (check_positive("error_band", error_band[0]), check_positive("error_band", error_band[1]))
-        if lo >= hi:
-            raise ParameterError(f"error_band (lo, hi) must have lo < hi, got lo={lo:g} >= hi={hi:g}")
+        lo, hi = check_pair("error_band (lo, hi)", [check_positive("error_band", v) for v in check_pair(
+            "error_band", error_band)], ordered=True, message="{name} must have lo < hi, got lo={lo:g} >= hi={hi:g}")
         if not np.any((omega >= lo) & (omega <= hi)):
             raise ParameterError(f"error_band must contain at least one grid frequency, got {lo:g}-{hi:g} rad/s "
                                  f"for a grid of {omega.min():g}-{omega.max():g} rad/s")
@@ -295,8 +294,8 @@ def compare_bode(params=None, omega=None, band=(1e-2, 1e3), order=5, error_band=
                     z, pl, k = sys.zeros(), sys.poles(), _tf_gain(sys)
                     result.models[name] = _model(name, zpk_response(z, pl, k, omega), exact, phase)
     except (np.linalg.LinAlgError, ValueError, ZeroDivisionError, OverflowError) as exc:
-        if isinstance(exc, ParameterError):
-            raise
+        if not _is_overflow(exc):
+            raise  # a bug, or our own ParameterError: not dressed up as overflow
         raise _overflow_error(p, wb, wh, order) from None
     for name, m in result.models.items():
         if not (np.all(np.isfinite(m.response)) and np.all(np.isfinite(m.mag_db))):
@@ -306,6 +305,20 @@ def compare_bode(params=None, omega=None, band=(1e-2, 1e3), order=5, error_band=
             f"beta_mapped (eq. 9) and eq10 (eq. 10) exist only for 1 < alpha < 2; left out at alpha = {p.alpha:g}"
         )
     return result
+
+
+# How numpy, scipy and python-control fail once a coefficient has become inf/NaN or 0 in double
+# precision: the arithmetic errors (math.exp's OverflowError, ZeroDivisionError) and ValueErrors
+# (LinAlgError among them) told apart by their messages; any other ValueError is a bug and surfaces.
+_OVERFLOW_MESSAGES = ("must not contain infs or nans",  # numpy eigvals, numpy.asarray_chkfinite (scipy.linalg)
+                      "has a zero denominator")  # control.TransferFunction of an underflowed denominator
+
+
+def _is_overflow(exc):
+    """True if ``exc`` is how a response leaving double precision fails (not a bug, not our own error)."""
+    if isinstance(exc, (OverflowError, ZeroDivisionError)):
+        return True
+    return not isinstance(exc, ParameterError) and any(m in str(exc).lower() for m in _OVERFLOW_MESSAGES)
 
 
 def _overflow_error(p, wb, wh, order, model=None):
@@ -321,10 +334,12 @@ def _tf_gain(sys):
     """Leading-coefficient gain of a SISO TransferFunction (ratio of leading coefficients)."""
     num = np.trim_zeros(np.atleast_1d(sys.num[0][0]), "f")
     den = np.trim_zeros(np.atleast_1d(sys.den[0][0]), "f")
+    if num.size == 0 or den.size == 0:  # every coefficient underflowed to 0
+        raise OverflowError("every coefficient of the transfer function underflowed to 0")
     return float(num[0] / den[0])
 
 
-def error_atlas(alphas, orders, band=(1e-2, 1e3), error_band=(1e-1, 1e2), points=200, params=None):
+def error_atlas(alphas, orders, band=DEFAULT_BAND, error_band=(1e-1, 1e2), points=200, params=None):
     """Max magnitude/phase error of each approximation against alpha and Oustaloup order N.
 
     Parameters

@@ -4,9 +4,14 @@ Units are SI throughout: masses in kg, impedance mass ``m_d`` in N s^2/m (for
 ``alpha`` other than 2 its unit is N s^alpha/m, see :mod:`foanalysis.impedance`),
 damping in N s/m, stiffness in N/m, times in s, forces in N.
 
-These two parameter sets are the one source of the paper's values: every module that needs a
-default (the simulator, the stability bounds and regions, the CLI, the studies, the report) reads
-:data:`PAPER_DEFAULT` and :data:`PAPER_SCENARIO` instead of writing the numbers again.
+The two parameter sets :data:`PAPER_DEFAULT` and :data:`PAPER_SCENARIO` are the source of the paper's
+Sec. 4.1 values that the modules use as defaults (the simulator and its fuzzy scheduler, the stability
+bounds and regions, the derivation's numbers, the claims, the CLI, the studies, the report), and
+``tests/test_params.py`` scans those modules for literal copies.  Values beyond Sec. 4.1's parameter
+list stay where they are stated (the printed figure numbers in :mod:`foanalysis.paper.claims`, the
+quadruped of Sec. 4.2 below).  The toolkit's own light defaults live here too, so the CLI reads them
+without numpy: the Oustaloup filter (:data:`DEFAULT_BAND`, :data:`DEFAULT_ORDER`) and the sweep
+ranges (:data:`SWEEP_RANGES`).
 """
 import functools
 from dataclasses import dataclass, asdict, replace
@@ -14,7 +19,8 @@ from dataclasses import dataclass, asdict, replace
 from .deprecation import warn_renamed
 from .errors import ParameterError, check_positive, check_range, check_real
 
-__all__ = ["ImpedanceParams", "ContactScenario", "PAPER_DEFAULT", "PAPER_SCENARIO", "QUADRUPED_IMPEDANCE"]
+__all__ = ["ImpedanceParams", "ContactScenario", "PAPER_DEFAULT", "PAPER_SCENARIO", "QUADRUPED_IMPEDANCE",
+           "DEFAULT_BAND", "DEFAULT_ORDER", "SWEEP_RANGES"]
 
 # b_d^2 / (4 m_d) at the paper's m_d = 1, b_d = 44: the critically damped IO impedance m_d s^2 + b_d s + k_d
 # (the paper states no k_d for Sec. 4.1; this is our choice, see foanalysis.simulation.controllers).
@@ -184,3 +190,14 @@ PAPER_DEFAULT = ImpedanceParams()
 PAPER_SCENARIO = ContactScenario()
 # Sec. 4.2, the quadruped's FO impedance at the feet (the printed "beta = 1.7" read as the order alpha)
 QUADRUPED_IMPEDANCE = ImpedanceParams(m_d=1.0, b_d=50.0, alpha=1.7, k_d=1000.0)
+
+# The toolkit's Oustaloup filter when none is given (the paper uses none): band (wb, wh) in rad/s, a decade
+# under the contact dynamics to above the 4 ms sample rate's Nyquist pi/dt = 785 rad/s, and order N (2N+1
+# zero/pole pairs).  Defined here, where the CLI can read them without numpy; foanalysis.fractional
+# re-exports them as fractional.DEFAULT_BAND, fractional.DEFAULT_ORDER.
+DEFAULT_BAND = (1e-2, 1e3)
+DEFAULT_ORDER = 5
+# Default ranges of the batched stability sweeps (foanalysis.simulation.sweep_stability and
+# ``foanalysis simulate sweep``): sigma from 0 to twice the exact bound at the paper's values (0.19), beta
+# across (0, 1).  Here for the same reason: the CLI's help reads them without numpy.
+SWEEP_RANGES = {"sigma": (0.0, 0.4), "beta": (0.05, 0.95)}

@@ -98,7 +98,7 @@ def test_scenario_dt_reaches_the_simulator():
 
 
 def test_defaults_elsewhere_are_read_from_the_parameter_sets():
-    from foanalysis.cli.simulate import _CONTROLLERS
+    from foanalysis.cli import build_parser
     from foanalysis.cli.stability import _MODEL_DEFAULTS
     from foanalysis.regions import DEFAULTS, sigma_bounds
     from foanalysis.simulation.controllers import CONTROLLER_NAMES, DEFAULT_K_D
@@ -109,9 +109,72 @@ def test_defaults_elsewhere_are_read_from_the_parameter_sets():
     assert {k: v for k, v in _MODEL_DEFAULTS.items() if k != "sigma"} == {k: v for k, v in expected.items()
                                                                           if k != "sigma"}
     assert DEFAULT_K_D == PAPER_DEFAULT.k_d
-    assert _CONTROLLERS == CONTROLLER_NAMES
+    sim = next(a for a in build_parser()._subparsers._group_actions[0].choices["simulate"]._actions
+               if "--controller" in a.option_strings)
+    assert sim.help.startswith(f"one of {', '.join(CONTROLLER_NAMES)} or 'all'")
     b = sigma_bounds()
     assert b.params == {"beta": PAPER_DEFAULT.beta, "dt": PAPER_SCENARIO.dt, "m_d": 1.0, "b_d": 44.0, "k_e": 8000.0}
+
+
+# Paper defaults and the toolkit's Oustaloup filter, by parameter name: a module that writes one of these
+# as a literal default (instead of reading params) fails the scan below.
+_READ_FROM_PARAMS = {"m_d", "b_d", "beta", "alpha", "dt", "T", "k_e", "F_d", "X_ef", "X_def", "sigma_max", "band",
+                     "order"}
+_SCANNED = ["derivation/model.py", "paper/measures.py", "paper/claims.py", "simulation/fuzzy.py",
+            "simulation/loop.py", "simulation/impedance_filters.py", "simulation/sweep.py", "fractional.py",
+            "impedance.py", "frequency.py", "analysis/bode.py", "report/stability_section.py",
+            "report/study_section.py", "report/frequency_section.py", "cli/bode.py"]
+_MODULE_CONSTANTS = {"DEFAULTS", "K_E_VALUES", "SIGMA_RANGE", "F_D_N", "BAND"}
+_OTHER_MEANING = {("laurent_S", "order"), ("io_admittance", "order")}  # a series order, the IO model's order 2
+_PAPER_NUMBERS = {0.05, 0.3, 1.3, 44.0, 0.004, 8000.0, 30.0}
+
+
+def _literal_copies(path):
+    """(line, what) of paper values written as literals in ``path``: defaults, module constants, comparisons."""
+    import ast
+
+    def numbers_in(node):
+        return [n.value for n in ast.walk(node) if isinstance(n, ast.Constant) and isinstance(n.value, (int, float))
+                and not isinstance(n.value, bool)]
+
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    out = []
+    for node in ast.walk(tree):
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+            args = node.args.args + node.args.kwonlyargs
+            defaults = [None] * (len(node.args.args) - len(node.args.defaults)) + node.args.defaults \
+                + node.args.kw_defaults
+            out += [(d.lineno, f"{node.name}({a.arg}=...)") for a, d in zip(args, defaults)
+                    if d is not None and a.arg in _READ_FROM_PARAMS and (node.name, a.arg) not in _OTHER_MEANING
+                    and numbers_in(d)]
+        elif isinstance(node, ast.Compare) and "report" in path.parts:
+            out += [(node.lineno, f"comparison with {v}") for v in numbers_in(node) if v in _PAPER_NUMBERS]
+        elif isinstance(node, ast.keyword) and node.arg == "operating_point" and numbers_in(node.value):
+            out.append((node.value.lineno, "operating_point literal"))
+    for node in tree.body:
+        if isinstance(node, ast.Assign) and any(isinstance(t, ast.Name) and t.id in _MODULE_CONSTANTS
+                                                for t in node.targets) and numbers_in(node.value):
+            out.append((node.lineno, f"{node.targets[0].id} = literal"))
+    return out
+
+
+def test_defaults_elsewhere_are_not_literal_copies():
+    import pathlib
+
+    root = pathlib.Path(__file__).resolve().parent.parent / "foanalysis"
+    bad = [f"{rel}:{line}: {what}" for rel in _SCANNED for line, what in _literal_copies(root / rel)]
+    assert not bad, "paper defaults written again instead of read from foanalysis.params:\n" + "\n".join(bad)
+
+
+def test_the_literal_scan_finds_planted_copies(tmp_path):
+    planted = tmp_path / "report" / "x.py"
+    planted.parent.mkdir()
+    planted.write_text("DEFAULTS = {'m_d': 1.0}\nBAND = (1e-2, 1e3)\n"
+                       "def f(w, m_d=1.0, band=(1e-2, 1e3), order=5, other=2.0):\n    return w > 0.05\n"
+                       "g(operating_point=(0.05, 0.3))\n")
+    found = {what for _, what in _literal_copies(planted)}
+    assert found == {"DEFAULTS = literal", "BAND = literal", "f(m_d=...)", "f(band=...)", "f(order=...)",
+                     "comparison with 0.05", "operating_point literal"}
 
 
 def test_plot_labels_are_the_controller_specs_labels():
@@ -130,6 +193,22 @@ def test_scenario_force_and_stiffness_reach_the_simulator(field, value):
     sc = ContactScenario(**{field: value})
     res = simulate_contact("io-ic", scenario=sc, t_end=6.0, **_IDEAL)
     assert res.force[0, -1] == pytest.approx(_eq4_force(484.0, k_e=sc.k_e, F_d=sc.F_d), rel=1e-4)
+
+
+def test_scenario_force_step_sets_the_fuzzy_input_scales():
+    # X_ef = |F_d|, X_def = 10 |F_d| / s (simulation.fuzzy): a scenario with F_d = 20 N schedules as a
+    # scheduler given X_ef = 20, X_def = 200 by hand, and not as the paper's 30, 300
+    sc = ContactScenario(F_d=20.0)
+    res = simulate_contact("fuzzy-fo-aic", scenario=sc, t_end=1.0)
+    by_hand = simulate_contact("fuzzy-fo-aic", scenario=sc, t_end=1.0, fuzzy_options={"X_ef": 20.0, "X_def": 200.0})
+    paper = simulate_contact("fuzzy-fo-aic", scenario=sc, t_end=1.0, fuzzy_options={"X_ef": 30.0, "X_def": 300.0})
+    assert res.settings["fuzzy"] == {"X_ef": 20.0, "X_def": 200.0, "defuzz": "centroid"}
+    np.testing.assert_array_equal(res.sigma, by_hand.sigma)
+    assert np.max(np.abs(res.sigma - paper.sigma)) > 1e-3
+    assert simulate_contact("fuzzy-fo-aic", t_end=0.04).settings["fuzzy"] == {"X_ef": 30.0, "X_def": 300.0,
+                                                                              "defuzz": "centroid"}
+    with pytest.raises(ParameterError, match="fuzzy_options must give X_ef and X_def when scenario.F_d = 0"):
+        simulate_contact("fuzzy-fo-aic", scenario=ContactScenario(F_d=0.0), t_end=0.04)
 
 
 def test_scenario_stiffness_ripple_reaches_the_simulator():

@@ -25,8 +25,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import ParameterError, check_array, interval_text
+from ..errors import ParameterError, check_array, check_int, check_positive
 from ..params import PAPER_DEFAULT as _P, PAPER_SCENARIO as _S
+from ..simulation.controllers import CONTROLLER_NAMES
 
 __all__ = ["Param", "Output", "Analysis", "ANALYSES", "get_analysis", "register_analysis"]
 
@@ -56,10 +57,6 @@ class Param:
     lo_open: bool = True
     hi_open: bool = True
     doc: str = ""
-
-    @property
-    def range_text(self):
-        return interval_text(self.lo, self.hi, self.lo_open, self.hi_open)
 
     def check(self, values, where):
         """Raise ParameterError naming the parameter, the first bad value and the range.
@@ -172,11 +169,7 @@ def _positive(name, allow_none=False, integer=False):
     def check(value):
         if value is None and allow_none:
             return None
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not value > 0 or not math.isfinite(value):
-            raise ParameterError(f"{name} must be {'an integer' if integer else 'a number'} in (0, inf), got {value!r}")
-        if integer and int(value) != value:
-            raise ParameterError(f"{name} must be an integer in [1, inf), got {value!r}")
-        return int(value) if integer else float(value)
+        return check_int(name, value, lo=1) if integer else check_positive(name, value)
     return check
 
 
@@ -297,8 +290,7 @@ _CONTACT = Analysis(
         Param("F_c", _S.F_c, 0.0, lo_open=False, doc="Coulomb friction, N"),
     )},
     options={
-        "controller": ("fo-aic", _choice("controller", ("io-ic", "io-aic", "fuzzy-io-aic", "fo-ic", "fo-aic",
-                                                        "fuzzy-fo-aic"))),
+        "controller": ("fo-aic", _choice("controller", CONTROLLER_NAMES)),
         # "beta": the deprecated name of "beta_mapped" (accepted, with a DeprecationWarning from the simulator)
         "realisation": ("gl", _choice("realisation", ("gl", "oustaloup", "beta_mapped", "eq10", "lubich2", "lubich3",
                                                       "beta"))),
