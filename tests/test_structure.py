@@ -5,6 +5,7 @@
 * each layer imports only downward (DESIGN.md, "One direction of flow").
 """
 import ast
+import functools
 import pathlib
 
 import pytest
@@ -44,6 +45,12 @@ def _with_parents(tree):
     return tree
 
 
+@functools.lru_cache(maxsize=None)
+def _parsed(path):
+    """The package file's syntax tree with parent links, parsed once for all the scans here."""
+    return _with_parents(ast.parse(path.read_text(encoding="utf-8"), filename=str(path)))
+
+
 def _enclosing_function(node):
     """Name of the innermost function around ``node``, or None at module level (class bodies included)."""
     while hasattr(node, "parent"):
@@ -62,8 +69,7 @@ def package_imports(path, text=None):
     """
     source = _module_name(path)
     package = source if path.name == "__init__.py" else source.rpartition(".")[0]
-    text = path.read_text(encoding="utf-8") if text is None else text
-    tree = _with_parents(ast.parse(text, filename=str(path)))
+    tree = _parsed(path) if text is None else _with_parents(ast.parse(text, filename=str(path)))
     out = []
     for node in ast.walk(tree):
         if isinstance(node, ast.Import):
@@ -135,7 +141,7 @@ def test_no_module_imports_private_names_of_another():
 
 def test_the_package_has_no_assert_statements():
     bad = [f"{path.relative_to(PACKAGE.parent)}:{node.lineno}"
-           for path in _sources() for node in ast.walk(ast.parse(path.read_text(encoding="utf-8")))
+           for path in _sources() for node in ast.walk(_parsed(path))
            if isinstance(node, ast.Assert)]
     assert not bad, "assert is stripped by python -O; raise (foanalysis.errors.require) instead:\n" + "\n".join(bad)
 

@@ -89,7 +89,7 @@ def run(args):
 
     from ..errors import ParameterError, StabilityWarning, check_range
     from ..quadruped.run import check_scenario, run_quadruped
-    from .common import emit_json, info, parse_float_list, to_jsonable
+    from .common import deprecation_note, emit_json, info, parse_float_list, to_jsonable
 
     solref = parse_float_list("--solref", args.solref)
     if len(solref) != 2:
@@ -142,9 +142,7 @@ def run(args):
             study.plot().savefig(args.study_out)
             info(f"wrote {args.study_out}")
     if args.json_list:
-        with warnings.catch_warnings():  # shown on stderr even though DeprecationWarning is hidden by default
-            warnings.simplefilter("always", DeprecationWarning)
-            warnings.warn("--json-list is deprecated: use --json (the list is its 'runs' key)", DeprecationWarning)
+        deprecation_note("--json-list", "--json (the list is its 'runs' key)")  # the CLI's one-line note
         emit_json(docs)
         return 0
     if args.json:
