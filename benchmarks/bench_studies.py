@@ -153,7 +153,7 @@ def run(quick=False):
 
     rows = []
     load0 = os.getloadavg()
-    reps = 2 if quick else 3
+    reps = 2 if quick else 5  # best of 5: separate runs of 5-8 s on this shared VM vary by up to 25 %
     # warm-up: imports of xarray/zarr/dask and the kernels' first calls are not a per-point cost
     _study(_contact(8, 1, 0.2))
     _study(_stability(1000, 1) | {"outputs": ["stable"]})
