@@ -89,8 +89,12 @@ def fo_impedance_system(params=None):
     """
     from .systems import FOTF
 
-    p = _params(params)
-    return FOTF.from_terms(num=[(p.m_d, p.alpha), (p.b_d, 1), (p.b_d * p.rho, 0)], name="Z_fo")
+    return FOTF.from_terms(num=_impedance_terms(_params(params)), name="Z_fo")
+
+
+def _impedance_terms(p):
+    """``(coefficient, order)`` terms of ``m_d s^alpha + b_d s + b_d rho`` (eq. 6), for Z and Y."""
+    return [(p.m_d, p.alpha), (p.b_d, 1), (p.b_d * p.rho, 0)]
 
 
 def fo_admittance_system(params=None):
@@ -105,8 +109,7 @@ def fo_admittance_system(params=None):
     """
     from .systems import FOTF
 
-    p = _params(params)
-    return FOTF.from_terms(num=[(1.0, 0)], den=[(p.m_d, p.alpha), (p.b_d, 1), (p.b_d * p.rho, 0)], name="Y_fo")
+    return FOTF.from_terms(num=[(1.0, 0)], den=_impedance_terms(_params(params)), name="Y_fo")
 
 
 def contact_loop(params=None, k_e=None):
