@@ -5,11 +5,23 @@ scaling from 1 to 2 Dask workers.
   cost model), computed (a) by calling the analysis' kernel directly once per chunk (the
   baseline: ``foanalysis.studies.compute_chunk`` = one ``simulate_batch`` / ``spectral_radius`` +
   ``critical_sigma`` call) and (b) by ``run_study`` into a fresh zarr store, serially and on a
-  1-worker local Dask cluster (processes; startup not timed).  ``ratio = kernel / study`` (1 = no
-  overhead; target >= 0.91, i.e. overhead under 10 %).  Two rows each: the kernel timed in separate
-  runs (best of the repeats, interleaved), and the kernel seconds inside the study's own run (timed
-  around ``compute_chunk`` serially, the workers' compute intervals on Dask): on a shared machine the
-  second is the one that load drifting between runs cannot move.
+  1-worker local Dask cluster (``foanalysis.studies.local_cluster``, the one a study starts;
+  startup not timed).  ``ratio = kernel / study`` (1 = no overhead; target >= 0.91, i.e. overhead
+  under 10 %).  Two rows each:
+
+  - *paired*: rounds of (kernel, study) back to back, in ABBA order (kernel first in even rounds,
+    study first in odd ones) so that a drift of the machine's speed hits both sides alike; the
+    row is the round whose ratio is the median.  On this shared VM identical runs of 3-6 s vary
+    by up to 40 %, so a ratio of separately timed bests (the previous design) moved between 0.77
+    and 1.00 from one full run to the next; a paired ratio does not need the load to stay put
+    between runs, only within a round;
+  - *share*: the kernel seconds inside the study's own runs (timed around ``compute_chunk``
+    serially, the workers' compute intervals on Dask) over their wall time: what the study adds
+    on top of its kernel calls, measured in one run.
+* worker row: the contact kernel on one chunk timed in this process and in a Dask worker process,
+  alternately, chunk by chunk (paired), once on a cluster with Dask's default worker environment
+  (``MALLOC_TRIM_THRESHOLD_=65536``) and once on ``local_cluster`` (without it): the evidence for
+  ``foanalysis.studies.execute.WORKER_MALLOC_TRIM``.
 * scaling row: the contact study on a local cluster of 1 and of 2 single-threaded worker
   processes (``ratio = t_1 / t_2``, target >= 1.7).  The machine is shared: the note gives the
   load average before and after, which bounds what 2 cores can show.
@@ -58,15 +70,22 @@ def _direct(study):
     return time.perf_counter() - t0, out
 
 
-def _study(desc, client=None):
+def _study(desc, client=None, paired=False):
     """Wall time of ``run_study`` into a fresh store, its results, and the seconds its chunks spent
     in the batched kernel in that same run (serial: timed around ``compute_chunk``; on Dask: the
-    workers' "compute" intervals from the task stream)."""
+    workers' "compute" intervals from the task stream).
+
+    With ``paired`` (serial only), every chunk's kernel call inside the study is followed at once
+    by a direct call of the kernel on the same columns; the direct calls are timed, returned as a
+    fourth value, and taken out of the study's wall time: kernel inside the study and kernel
+    called directly, chunk by chunk, less than a second apart.
+    """
     import numpy as np
     from foanalysis.studies import execute, open_results, run_study
 
     tmp = tempfile.mkdtemp(prefix="bench_study_")
     inner = [0.0]
+    direct = [0.0]
     plain = execute.compute_chunk
 
     def timed(*args):
@@ -75,13 +94,17 @@ def _study(desc, client=None):
             return plain(*args)
         finally:
             inner[0] += time.perf_counter() - t
+            if paired:
+                t = time.perf_counter()
+                plain(*args)
+                direct[0] += time.perf_counter() - t
 
     try:
         if client is None:
             execute.compute_chunk = timed
             t0 = time.perf_counter()
             run_study(desc, os.path.join(tmp, "s"), scheduler="serial", progress=False)
-            dt = time.perf_counter() - t0
+            dt = time.perf_counter() - t0 - direct[0]
         else:
             from distributed import get_task_stream
 
@@ -92,7 +115,8 @@ def _study(desc, client=None):
             inner[0] = sum(ss["stop"] - ss["start"] for task in ts.data for ss in task["startstops"]
                            if ss["action"] == "compute")
         ds = open_results(os.path.join(tmp, "s"))
-        return dt, {o: np.asarray(ds[o].values) for o in desc["outputs"]}, inner[0]
+        out = {o: np.asarray(ds[o].values) for o in desc["outputs"]}
+        return (dt, out, inner[0], direct[0]) if paired else (dt, out, inner[0])
     finally:
         execute.compute_chunk = plain
         shutil.rmtree(tmp, ignore_errors=True)
@@ -104,48 +128,151 @@ def _diff(a, b):
     return max(float(np.nanmax(np.abs(a[o] - b[o]))) if np.isfinite(a[o]).any() else 0.0 for o in b)
 
 
-def _cluster(n):
+def _cluster(n, dask_default_env=False):
+    """A local cluster of ``n`` workers: the study's own (``local_cluster``), or with Dask's default
+    worker environment (``dask_default_env``)."""
     import logging
 
     from distributed import Client, LocalCluster
+    from foanalysis.studies import local_cluster
 
-    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
-                           silence_logs=logging.ERROR)
+    if dask_default_env:
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
+                               silence_logs=logging.ERROR)
+    else:
+        cluster = local_cluster(n)
     client = Client(cluster)
     client.wait_for_workers(n)
     return cluster, client
 
 
-def _overhead_rows(label, st, desc, reps, baseline, client=None, where="serial"):
-    """Two rows for one study: against the kernel timed separately (best of ``reps`` interleaved),
-    and against the kernel seconds inside the same run (immune to load that drifts between runs)."""
+def _paired(kernel, study, rounds):
+    """``rounds`` rounds of (kernel, study) in ABBA order; ``study()`` returns (its own seconds,
+    result) (its wall time less any paired direct calls), ``kernel()`` its result.  Returns
+    [(t_kernel, t_study, {"k": result, "s": result})]."""
+    out = []
+    for r in range(rounds):
+        t, res = {}, {}
+        for name in (("k", "s") if r % 2 == 0 else ("s", "k")):
+            if name == "k":
+                t0 = time.perf_counter()
+                res["k"] = kernel()
+                t["k"] = time.perf_counter() - t0
+            else:
+                t["s"], res["s"] = study()
+        out.append((t["k"], t["s"], res))
+    return out
+
+
+def _spread(xs):
+    """``"mean m +- h (95 % CI, n runs)"`` of the values ``xs`` (Student t), or the one value."""
+    import statistics
+
+    from scipy.stats import t as student
+
+    if len(xs) < 2:
+        return f"{xs[0]:.3f} (1 run)"
+    m, sd = statistics.mean(xs), statistics.stdev(xs)
+    h = student.ppf(0.975, len(xs) - 1) * sd / len(xs) ** 0.5
+    return f"mean {m:.3f} +- {h:.3f} (95 % CI, {len(xs)} runs)"
+
+
+def _overhead_rows(label, st, desc, rounds, baseline, client=None, where="serial"):
+    """The rows of one study: whole runs paired with the kernel (ABBA), the kernel seconds inside
+    the study's own runs, and (serial) the kernel inside the study against direct calls chunk by
+    chunk (module docstring)."""
     runs = []
+    paired = client is None
 
     def study():
-        dt, out, inner = _study(desc, client)
-        runs.append((dt, inner))
-        return out
+        r = _study(desc, client, paired=paired)
+        runs.append(r[:1] + r[2:])
+        return r[0], r[1]
 
-    best, res = side_by_side({"kernel": lambda: _direct(st), "study": study}, reps, warmup=False, stat="min")
+    pairs = _paired(lambda: _direct(st)[1], study, rounds)
+    ratios = [k / s_ for k, s_, _ in pairs]
+    mid = sorted(range(rounds), key=lambda i: ratios[i])[rounds // 2]
+    tk, ts, res = pairs[mid]
     P = st.points
-    err = _diff(res["study"], res["kernel"][1])
-    t_in, k_in = min(runs)
-    share = k_in / t_in
-    shares = ", ".join(f"{k / t:.3f}" for t, k in runs)
-    rows = [make_row(f"study {label}: per-point cost vs the batched kernel ({where})", f"{P} points",
-                     f"run_study, {where} (per point)", "the kernel per chunk, called directly (per point)",
-                     best["study"] / P, best["kernel"] / P, err, None,
-                     "max |study - kernel| over all points and outputs", target=0.91,
-                     note=(f"best of {reps} interleaved: kernel {best['kernel']:.3f} s, study {best['study']:.3f} s "
-                           "(separate runs: load that changes between them moves this ratio both ways)")),
+    err = _diff(res["s"], res["k"])
+    t_in, k_in = min(runs)[:2]
+    shares = ", ".join(f"{r[1] / r[0]:.3f}" for r in runs)
+    rows = [make_row(f"study {label}: per-point cost vs the batched kernel, whole runs paired ({where})",
+                     f"{P} points", f"run_study, {where} (per point)",
+                     "the kernel per chunk, called directly (per point)",
+                     ts / P, tk / P, err, None, "max |study - kernel| over all points and outputs", target=0.91,
+                     note=(f"median of {rounds} rounds (kernel run, study run; ABBA order): kernel {tk:.3f} s, "
+                           f"study {ts:.3f} s; kernel/study per round {', '.join(f'{x:.3f}' for x in ratios)} "
+                           f"({_spread(ratios)}): runs seconds apart, so a change of the VM's "
+                           "speed between them moves a round's ratio")),
             make_row(f"study {label}: kernel share of the study's own wall time ({where})", f"{P} points",
                      f"run_study, {where} (per point)", f"{baseline} inside that run (per point)",
                      t_in / P, k_in / P, err, None, "max |study - kernel| over all points and outputs",
                      target=0.91,
-                     note=(f"the same runs: wall {t_in:.3f} s, of which {k_in:.3f} s in the kernel; the rest is the "
-                           f"study's own cost (chunk columns, store creation, zarr writes, scheduling); kernel share "
-                           f"per run {shares}"))]
+                     note=(f"the fastest of those runs: wall {t_in:.3f} s, of which {k_in:.3f} s in the kernel; "
+                           f"the rest is the study's own cost (chunk columns, store creation, zarr writes not "
+                           f"hidden behind the next chunk, scheduling); kernel share per run {shares} "
+                           f"({_spread([r[1] / r[0] for r in runs])})"))]
+    if paired:
+        chunk_ratios = sorted((r[2] / r[0], r) for r in runs)
+        ratio, (wall, kin, kdir) = chunk_ratios[len(runs) // 2]
+        rows.append(make_row(f"study {label}: per-point cost vs the batched kernel, paired chunk by chunk ({where})",
+                             f"{P} points", f"run_study, {where} (per point)",
+                             "the kernel called directly on each chunk's columns, right after the study's call "
+                             "(per point)",
+                             wall / P, kdir / P, err, None, "max |study - kernel| over all points and outputs",
+                             target=0.91,
+                             note=(f"median of {len(runs)} runs: study wall {wall:.3f} s (the direct calls taken "
+                                   f"out), kernel inside it {kin:.3f} s, direct calls {kdir:.3f} s (direct/inside "
+                                   f"{kdir / kin:.3f}); direct/study per run "
+                                   f"{', '.join(f'{x:.3f}' for x, _ in chunk_ratios)} "
+                                   f"({_spread([x for x, _ in chunk_ratios])}); direct/inside per run "
+                                   f"{', '.join(f'{r[2] / r[1]:.3f}' for r in runs)}")))
     return rows
+
+
+def _worker_rows(st, rounds):
+    """The contact kernel on each chunk, in this process then in the worker, alternately: once per
+    worker environment (module docstring)."""
+    import statistics
+
+    from foanalysis.studies.execute import chunk_blocks, plan_chunks
+
+    cols = [st.columns(b) for b in chunk_blocks(st.shape, plan_chunks(st.shape, st.chunk_points))]
+    args = (st.analysis, st.options)
+    rows = []
+    for default_env, name in ((True, "Dask's default worker environment (MALLOC_TRIM_THRESHOLD_=65536)"),
+                              (False, "local_cluster (MALLOC_TRIM_THRESHOLD_ unset)")):
+        cluster, client = _cluster(1, dask_default_env=default_env)
+        try:
+            env = next(iter(client.run(lambda: os.environ.get("MALLOC_TRIM_THRESHOLD_")).values()))
+            client.submit(_kernel_seconds, *args, cols[0], st.outputs, pure=False).result()  # warm-up
+            here, there = [], []
+            for _ in range(rounds):
+                for c in cols:
+                    here.append(_kernel_seconds(*args, c, st.outputs))
+                    there.append(client.submit(_kernel_seconds, *args, c, st.outputs, pure=False).result())
+        finally:
+            client.close()
+            cluster.close()
+        ratios = [h / w for h, w in zip(here, there)]
+        med = statistics.median(ratios)
+        rows.append(make_row(f"contact kernel in a Dask worker vs in this process, {name}",
+                             f"{len(ratios)} chunks of {st.chunk_points} runs",
+                             "compute_chunk in the worker (median chunk)", "compute_chunk in this process (median chunk)",
+                             statistics.median(there), statistics.median(here), None, None, "", target=0.91,
+                             note=(f"worker MALLOC_TRIM_THRESHOLD_={env}; per-chunk paired ratios here/worker: median "
+                                   f"{med:.3f}, {_spread(ratios).replace('runs', 'chunks')} (the ratio column is the "
+                                   "ratio of the medians)")))
+    return rows
+
+
+def _kernel_seconds(analysis, options, cols, outputs):
+    from foanalysis.studies import compute_chunk
+
+    t0 = time.perf_counter()
+    compute_chunk(analysis, options, cols, outputs)
+    return time.perf_counter() - t0
 
 
 def run(quick=False):
@@ -153,7 +280,7 @@ def run(quick=False):
 
     rows = []
     load0 = os.getloadavg()
-    reps = 2 if quick else 5  # best of 5: separate runs of 5-8 s on this shared VM vary by up to 25 %
+    reps = 3 if quick else 5  # paired rounds (odd: the median is one round)
     # warm-up: imports of xarray/zarr/dask and the kernels' first calls are not a per-point cost
     _study(_contact(8, 1, 0.2))
     _study(_stability(1000, 1) | {"outputs": ["stable"]})
@@ -170,6 +297,7 @@ def run(quick=False):
     finally:
         client.close()
         cluster.close()
+    rows += _worker_rows(st, 1 if quick else 2)
     # ---------------------------------------------------------------- stability: overhead
     sdesc = _stability(200_000, 2 if quick else 5)
     sdesc["outputs"] = ["stable", "spectral_radius", "critical_sigma", "sigma_margin"]

@@ -285,6 +285,28 @@ def test_interrupted_run_resumes(tmp_path, counting):
     assert r.skipped == done_before and counting["calls"] - calls == 10 - done_before and r.complete
 
 
+def test_failed_background_write_is_raised_not_dropped(tmp_path, monkeypatch):
+    """Serial runs write a chunk on a background thread while the next one computes: a write that
+    fails surfaces as the run's error, and its chunk is not marked done (the rerun computes it)."""
+    from foanalysis.studies import store
+
+    plain = store.Writer.write
+
+    def write(self, cid, block, results, outputs):
+        if cid == 3:
+            raise OSError("disk full (injected)")
+        return plain(self, cid, block, results, outputs)
+
+    monkeypatch.setattr(store.Writer, "write", write)
+    with pytest.raises(OSError, match="disk full"):
+        run_study(STAB, str(tmp_path / "w"), scheduler="serial", progress=False)
+    done = store.done_chunks(str(tmp_path / "w"))
+    assert not done[3] and done[:3].all() and not done[5:].any()  # chunk 4 computed, its write never started
+    monkeypatch.setattr(store.Writer, "write", plain)
+    r = run_study(STAB, str(tmp_path / "w"), scheduler="serial", progress=False)
+    assert sorted(r.computed) == [i for i in range(10) if not done[i]] and r.complete
+
+
 @pytest.mark.parametrize("use_dask", [False, True])
 def test_failing_chunk_is_retried_then_reported(tmp_path, counting, client, use_dask, capsys):
     kw = {"client": client} if use_dask else {"scheduler": "serial"}
@@ -354,6 +376,24 @@ def test_estimates_refuse_before_work(tmp_path):
         run_study({**STAB, "max_memory_gb": 1e-6}, str(tmp_path / "mem"), scheduler="serial", progress=False,
                   stop_after=0)
     assert not (tmp_path / "mem").exists()
+
+
+def test_local_cluster_workers_run_without_malloc_trim(monkeypatch):
+    """The study's local cluster spawns its workers without MALLOC_TRIM_THRESHOLD_, even when an
+    earlier Dask nanny left it in os.environ, and puts this process' value back."""
+    from distributed import Client
+
+    from foanalysis.studies import local_cluster
+
+    monkeypatch.setenv("MALLOC_TRIM_THRESHOLD_", "65536")
+    cluster = local_cluster(1)
+    try:
+        with Client(cluster) as c:
+            env = c.run(lambda: __import__("os").environ.get("MALLOC_TRIM_THRESHOLD_"))
+    finally:
+        cluster.close()
+    assert list(env.values()) == [None]
+    assert os.environ["MALLOC_TRIM_THRESHOLD_"] == "65536"
 
 
 def test_unreachable_scheduler_is_one_error(tmp_path):

@@ -14,12 +14,12 @@ The description format is in :mod:`.spec`, the analyses in :mod:`.analyses`, exe
 estimates, schedulers, retries, resume) in :mod:`.execute`, the file format in :mod:`.store`.
 """
 from .analyses import ANALYSES, Analysis, Output, Param, get_analysis, register_analysis
-from .execute import RunResult, StudyError, compute_chunk, estimate, plan_chunks, run_study
+from .execute import RunResult, StudyError, compute_chunk, estimate, local_cluster, plan_chunks, run_study
 from .spec import DISTRIBUTIONS, GRID_KINDS, Study, load_study
 from .store import open_results
 from .summary import StudyHistogram, StudyMap, completed_mask, histogram, stability_map, summarize
 
 __all__ = ["ANALYSES", "Analysis", "Output", "Param", "get_analysis", "register_analysis", "RunResult",
-           "StudyError", "compute_chunk", "estimate", "plan_chunks", "run_study", "DISTRIBUTIONS",
+           "StudyError", "compute_chunk", "estimate", "local_cluster", "plan_chunks", "run_study", "DISTRIBUTIONS",
            "GRID_KINDS", "Study", "load_study", "open_results", "StudyHistogram", "StudyMap",
            "completed_mask", "histogram", "stability_map", "summarize"]

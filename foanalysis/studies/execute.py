@@ -28,7 +28,8 @@ from . import store
 from .analyses import get_analysis
 from .spec import Study, load_study
 
-__all__ = ["StudyError", "RunResult", "plan_chunks", "estimate", "run_study", "compute_chunk"]
+__all__ = ["StudyError", "RunResult", "plan_chunks", "estimate", "run_study", "compute_chunk", "local_cluster",
+           "WORKER_MALLOC_TRIM"]
 
 
 class StudyError(FOAnalysisError):
@@ -252,23 +253,68 @@ class _Progress:
             self.stream.write("\n")
 
 
-def _connect(scheduler, timeout):
-    """A (client, owned cluster or None, label) for a scheduler argument."""
+#: Environment of the worker processes of :func:`local_cluster`: Dask's default, less
+#: ``MALLOC_TRIM_THRESHOLD_``.  Dask sets it to 65536 so that a long-lived worker returns freed
+#: memory to the OS; setting it at all also switches off glibc's adaptive mmap threshold, so
+#: every array above 128 kB is a fresh mmap whose pages fault in again.  Measured here
+#: (``benchmarks/bench_studies.py``, contact chunks of 256 runs, the same chunk timed in this
+#: process and in a worker, paired): with it the kernel ran 2-13 % slower in the worker (paired
+#: medians 0.98, 0.91, 0.87), without it 1-3 % either way (0.99, 0.99, 1.03).
+WORKER_MALLOC_TRIM = None
+
+
+def local_cluster(n_workers=None):
+    """The ``distributed.LocalCluster`` a study starts: one single-threaded worker process per
+    core (``n_workers``), no dashboard, and worker processes without ``MALLOC_TRIM_THRESHOLD_``
+    (see :data:`WORKER_MALLOC_TRIM`).
+
+    Parameters
+    ----------
+    n_workers : int, optional
+        Worker processes (default: the cores of this machine).
+
+    Raises
+    ------
+    StudyError
+        The cluster could not start (e.g. a script without an ``if __name__ == "__main__":`` guard).
+    """
     try:
-        from distributed import Client, LocalCluster
+        import dask
+        from distributed import LocalCluster
     except ImportError as exc:  # pragma: no cover - a dependency
         raise StudyError(f"dask.distributed is not installed ({exc}); use scheduler='serial'") from None
     import logging
 
+    n = n_workers or os.cpu_count() or 1
+    key = "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_"
+    # A nanny writes its pre-spawn environment into *this* process' os.environ before it spawns
+    # (distributed/nanny.py), so after any default Dask cluster the variable would be inherited
+    # from here; it is taken out while our workers spawn and put back afterwards.
+    inherited = os.environ.pop("MALLOC_TRIM_THRESHOLD_", None)
+    try:
+        # the nanny reads its environment when it is created, so a restarted worker keeps it
+        with dask.config.set({key: WORKER_MALLOC_TRIM}):
+            return LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
+                                silence_logs=logging.ERROR)
+    except Exception as exc:  # noqa: BLE001 - one line instead of the nanny's traceback
+        raise StudyError(f"could not start a local Dask cluster ({type(exc).__name__}: {exc}); worker processes "
+                         "re-import the main script, so call run_study under `if __name__ == \"__main__\":`, "
+                         "or use scheduler='serial'") from None
+    finally:
+        if inherited is not None:
+            os.environ["MALLOC_TRIM_THRESHOLD_"] = inherited
+
+
+def _connect(scheduler, timeout):
+    """A (client, owned cluster or None, label) for a scheduler argument."""
+    try:
+        from distributed import Client
+    except ImportError as exc:  # pragma: no cover - a dependency
+        raise StudyError(f"dask.distributed is not installed ({exc}); use scheduler='serial'") from None
+
     if scheduler in (None, "local"):
         n = os.cpu_count() or 1
-        try:
-            cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
-                                   silence_logs=logging.ERROR)
-        except Exception as exc:  # noqa: BLE001 - one line instead of the nanny's traceback
-            raise StudyError(f"could not start a local Dask cluster ({type(exc).__name__}: {exc}); worker processes "
-                             "re-import the main script, so call run_study under `if __name__ == \"__main__\":`, "
-                             "or use scheduler='serial'") from None
+        cluster = local_cluster(n)
         return Client(cluster), cluster, f"local ({n} worker processes)"
     try:
         client = Client(scheduler, timeout=timeout)
@@ -398,24 +444,47 @@ def _error_text(exc):
 
 
 def _run_serial(study, blocks, todo, writer, result, bar):
+    """Compute the chunks in this process, one after the other.
+
+    A chunk's write (zarr encoding and file I/O, which release the GIL) runs on one background
+    thread while the next chunk computes, as a Dask client writes while its workers compute; at
+    most one write is in flight, and it is finished before this returns or re-raises (an
+    interrupted run loses no computed chunk).
+    """
+    from concurrent.futures import ThreadPoolExecutor
+
     an_opts = study.options
-    for cid in todo:
-        cols = study.columns(blocks[cid])
-        for attempt in range(study.retries + 1):
-            try:
-                res = compute_chunk(study.analysis, an_opts, cols, study.outputs)
-            except Exception as exc:  # a failing chunk is retried, then reported
-                if attempt < study.retries:
-                    result.retried += 1
-                    sys.stderr.write(f"study: chunk {cid} failed ({_error_text(exc)}); retry {attempt + 1}/{study.retries}\n")
-                    continue
-                result.failed[cid] = _error_text(exc)
-                sys.stderr.write(f"study: chunk {cid} failed after {study.retries} retries: {_error_text(exc)}\n")
-                break
-            writer.write(cid, blocks[cid], res, study.outputs)
+    in_flight = []  # [(cid, future)] of the one pending write
+
+    def finish_write():
+        while in_flight:
+            cid, fut = in_flight.pop()
+            fut.result()
             result.computed.append(cid)
             bar.step()
-            break
+
+    with ThreadPoolExecutor(max_workers=1, thread_name_prefix="foanalysis-study-write") as pool:
+        try:
+            for cid in todo:
+                cols = study.columns(blocks[cid])
+                for attempt in range(study.retries + 1):
+                    try:
+                        res = compute_chunk(study.analysis, an_opts, cols, study.outputs)
+                    except Exception as exc:  # a failing chunk is retried, then reported
+                        if attempt < study.retries:
+                            result.retried += 1
+                            sys.stderr.write(f"study: chunk {cid} failed ({_error_text(exc)}); "
+                                             f"retry {attempt + 1}/{study.retries}\n")
+                            continue
+                        result.failed[cid] = _error_text(exc)
+                        sys.stderr.write(f"study: chunk {cid} failed after {study.retries} retries: "
+                                         f"{_error_text(exc)}\n")
+                        break
+                    finish_write()
+                    in_flight.append((cid, pool.submit(writer.write, cid, blocks[cid], res, study.outputs)))
+                    break
+        finally:
+            finish_write()
 
 
 def _run_dask(client, study, blocks, todo, writer, result, bar, n_workers):
