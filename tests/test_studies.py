@@ -41,7 +41,7 @@ def _values(folder, outputs):
 
 # ------------------------------------------------------------------ description
 BAD = [
-    ({"analysis": "nope"}, ParameterError, "analysis must be one of stability, contact, margins, got 'nope'"),
+    ({"analysis": "nope"}, ParameterError, "analysis must be one of stability, contact, margins, system, quadruped, got 'nope'"),
     ({**STAB, "grid": {"gamma": [1, 2]}}, ParameterError, "gamma is not a parameter of the stability analysis"),
     ({**STAB, "sample": {"k_e": {"dist": "cauchy", "low": 1, "high": 2}}}, ParameterError,
      "dist must be one of uniform, normal, loguniform, got 'cauchy'"),
@@ -483,7 +483,7 @@ def test_cli_run_show_json_and_errors(tmp_path, capsys):
     for text, msg in (('analysis = "stability"\n[grid]\nalpha = [1.2, 2.5]\n', "alpha must be in (1, 2), got 2.5"),
                       ('analysis = "contact"\nsamples = 2\n[sample]\nm = { dist = "gamma", low = 1, high = 2 }\n',
                        "dist must be one of uniform, normal, loguniform"),
-                      ('analysis = "margin"\n', "analysis must be one of stability, contact, margins, got 'margin'")):
+                      ('analysis = "margin"\n', "analysis must be one of stability, contact, margins, system, quadruped, got 'margin'")):
         bad.write_text(text)
         code, out, err = _cli(capsys, "study", "run", str(bad), "--out", str(tmp_path / "b"), "--scheduler", "serial")
         assert code == 2 and msg in err and len(err.strip().splitlines()) == 1, err
@@ -518,3 +518,7 @@ def test_example_studies_parse():
     assert small.grid["k_e"][0] == 2e3 and small.grid["k_e"][-1] == pytest.approx(5e4)
     assert full.points > 50 * small.points
     assert load_study(os.path.join(root, "sigma_bound_map.toml")).analysis == "stability"
+    own = load_study(os.path.join(root, "own_system_margins.toml"))
+    assert own.analysis == "system" and own.dims == ("k", "a", "L") and own.points == 96
+    quad = load_study(os.path.join(root, "quadruped_contact_softness.toml"))
+    assert quad.analysis == "quadruped" and quad.dims == ("alpha", "sample") and quad.points == 12

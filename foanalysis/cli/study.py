@@ -29,8 +29,9 @@ def register(sub):
         The subcommand parsers of the ``foanalysis`` parser.
     """
     p = sub.add_parser("study", help="design studies: any analysis over grids and samples, on Dask, resumable",
-                       description="Run an analysis (stability, contact, margins) over parameter grids and "
-                       "Monte-Carlo samples on Dask, store labelled results (xarray/zarr), summarise them.")
+                       description="Run an analysis (stability, contact, margins, system, quadruped) over "
+                       "parameter grids and Monte-Carlo samples on Dask, store labelled results (xarray/zarr), "
+                       "summarise them.")
     s = p.add_subparsers(dest="action", metavar="ACTION")
     r = s.add_parser("run", help="run (or resume) the study described in FILE into --out DIR")
     r.add_argument("file", metavar="FILE", help="study description (TOML)")

@@ -13,13 +13,15 @@ chunk on Dask, stored as a labelled, resumable xarray/zarr dataset.
 The description format is in :mod:`.spec`, the analyses in :mod:`.analyses`, execution (chunks,
 estimates, schedulers, retries, resume) in :mod:`.execute`, the file format in :mod:`.store`.
 """
-from .analyses import ANALYSES, Analysis, Output, Param, get_analysis, register_analysis
+from .analyses import (ANALYSES, Analysis, Output, Param, get_analysis, register_analysis, system_analysis,
+                       system_parameters)
 from .execute import RunResult, StudyError, compute_chunk, estimate, local_cluster, plan_chunks, run_study
 from .spec import DISTRIBUTIONS, GRID_KINDS, Study, load_study
 from .store import open_results
 from .summary import StudyHistogram, StudyMap, completed_mask, histogram, stability_map, summarize
 
-__all__ = ["ANALYSES", "Analysis", "Output", "Param", "get_analysis", "register_analysis", "RunResult",
+__all__ = ["ANALYSES", "Analysis", "Output", "Param", "get_analysis", "register_analysis", "system_analysis",
+           "system_parameters", "RunResult",
            "StudyError", "compute_chunk", "estimate", "local_cluster", "plan_chunks", "run_study", "DISTRIBUTIONS",
            "GRID_KINDS", "Study", "load_study", "open_results", "StudyHistogram", "StudyMap",
            "completed_mask", "histogram", "stability_map", "summarize"]

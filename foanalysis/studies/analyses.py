@@ -1,10 +1,11 @@
 """The analyses a study can run: their parameters (with ranges), options, outputs, cost model and
-the batched kernel that computes one chunk.
+the kernel that computes one chunk.
 
 An analysis maps *columns* (one 1-D array per parameter, all of the chunk's length B) to one 1-D
-array per output.  Every built-in analysis makes **one batched call** of an existing kernel per
-chunk, except ``margins`` (no batched kernel exists for FO margins: it loops over the chunk's
-points, and says so in its cost model):
+array per output.  ``stability`` and ``contact`` make **one batched call** of an existing kernel
+per chunk; ``margins``, ``system`` and ``quadruped`` have no batched kernel (FO margins are found
+per system, a MuJoCo walk runs one robot) and loop over the chunk's points, as their cost models
+say:
 
 ``stability``  exact sampled-data loop of eq. 10-11 (:func:`foanalysis.stability.spectral_radius`,
                :func:`foanalysis.stability.critical_sigma`) and the printed / corrected eq. 20
@@ -12,24 +13,32 @@ points, and says so in its cost model):
 ``contact``    the contact simulator of Sec. 4.1 (:func:`foanalysis.simulation.loop.simulate_batch`,
                per-run ``m_d, b_d, m, m_hat, c_v, F_c, k_e``) and its force metrics
                (:mod:`foanalysis.simulation.metrics`).  Milliseconds per point.
-``margins``    margins and peaks of the contact open loop ``k_e Y(s)``, ``Y = 1/(m_d s^alpha + b_d s)``
-               (:func:`foanalysis.analysis.margins.stability_margins`), one FO system per point.
-               About 0.4 s per point.
+``margins``    margins, peaks and the closed-loop H2 norm of the contact open loop ``k_e Y(s)``,
+               ``Y = 1/(m_d s^alpha + b_d s)`` (:func:`foanalysis.analysis.margins.stability_margins`).
+               About 10-20 ms per point.
+``system``     your own FO system: ``system = "{k}*exp(-{L}s)/({m}s^{a} + 1)"`` in ``[fixed]``, its
+               ``{name}`` placeholders the parameters (:func:`system_analysis`); margins and peaks
+               of it as an open loop, its H-infinity and H2 norms as written.  10-50 ms per point.
+``quadruped``  the quadruped of Sec. 4.2 (:func:`foanalysis.quadruped.run.run_quadruped`): contact
+               softness, gait period, PD gain scale or the FO impedance's parameters against the
+               stance peaks, balance, tracking and falls.  About t_end / 12 s per point.
 
 Every output is stored as float64; booleans (``stable``, ...) as 1.0 / 0.0; NaN means "not
 defined for this point" (a settling time that never comes) -- not "not computed" (that is the
 study's chunk record, see :mod:`.store`).
 """
 import math
-from dataclasses import dataclass, field
+import re
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from ..errors import ParameterError, check_array, check_int, check_positive
-from ..params import PAPER_DEFAULT as _P, PAPER_SCENARIO as _S
+from ..errors import ParameterError, ParseError, check_array, check_int, check_positive
+from ..params import PAPER_DEFAULT as _P, PAPER_SCENARIO as _S, QUADRUPED_IMPEDANCE
 from ..simulation.controllers import CONTROLLER_NAMES
 
-__all__ = ["Param", "Output", "Analysis", "ANALYSES", "get_analysis", "register_analysis"]
+__all__ = ["Param", "Output", "Analysis", "ANALYSES", "get_analysis", "register_analysis", "system_analysis",
+           "system_parameters"]
 
 
 @dataclass(frozen=True)
@@ -127,6 +136,8 @@ class Analysis:
         The kernel takes a whole chunk at once (else one point per call).
     default_outputs : tuple of str
         Outputs kept when the study lists none (empty: all).
+    specialise : callable, optional
+        ``specialise(options) -> Analysis`` when the parameters depend on the options (:meth:`for_options`).
     """
 
     name: str
@@ -139,6 +150,18 @@ class Analysis:
     chunk_points: int
     batched: bool = True
     default_outputs: tuple = field(default=())
+    specialise: object = None
+
+    def for_options(self, options):
+        """The analysis for these options: itself, or (when its parameters depend on an option,
+        as the ``system`` analysis' placeholders do) the one ``specialise(options)`` builds.
+
+        Parameters
+        ----------
+        options : dict
+            The study's options.
+        """
+        return self if self.specialise is None else self.specialise(options)
 
     def check_option(self, name, value):
         """The checked value of option ``name`` (ParameterError listing the options when unknown).
@@ -320,28 +343,57 @@ _CONTACT = Analysis(
 
 
 # --------------------------------------------------------------------------- margins
-def _margins_compute(options, c):
+# (output, worst direction, doc, MarginsResult attribute); flags marked below
+_MARGIN_FIELDS = (
+    ("stable", "", "closed loop G / (1 + G) stable (unit negative feedback)", "stable"),
+    ("phase_margin_deg", "min", "phase margin, deg (NaN: no gain crossover)", "phase_margin_deg"),
+    ("gain_margin", "min", "gain margin (NaN: no phase crossover, infinite)", "gain_margin"),
+    ("delay_margin_s", "min", "delay margin, s (NaN: closed loop unstable or no gain crossover)", "delay_margin"),
+    ("peak_sensitivity", "max", "Ms = max |1/(1+G)|", "peak_sensitivity"),
+    ("peak_complementary_sensitivity", "max", "Mt = max |G/(1+G)|, the H-infinity norm of the closed loop",
+     "peak_complementary_sensitivity"),
+    ("bandwidth", "min", "closed-loop bandwidth, rad/s", "bandwidth"),
+)
+
+
+def _margin_outputs(extra=()):
+    return {o.name: o for o in (
+        *(Output(n, worse, doc, flag=(n == "stable")) for n, worse, doc, _ in _MARGIN_FIELDS), *extra)}
+
+
+def _margin_numbers(L):
+    """``{output: float}`` of :func:`~foanalysis.analysis.margins.stability_margins` of ``L`` (NaN for None)."""
     from ..analysis.margins import stability_margins
+
+    r = stability_margins(L)
+    out = {}
+    for name, _, _, attr in _MARGIN_FIELDS:
+        v = getattr(r, attr)
+        out[name] = math.nan if v is None else float(v)
+    return out, r
+
+
+def _margins_compute(options, c):
+    from ..analysis.norms import h2_norm
     from ..impedance import fo_admittance_system
     from ..params import ImpedanceParams
 
-    names = ("stable", "phase_margin_deg", "gain_margin", "peak_sensitivity",
-             "peak_complementary_sensitivity", "bandwidth")
+    names = [n for n, *_ in _MARGIN_FIELDS] + ["h2_closed_loop"]
     out = {k: np.full(c["alpha"].size, np.nan) for k in names}
     # No batched kernel exists for FO margins: one system per point (see the module docstring).
     for i in range(c["alpha"].size):
         p = ImpedanceParams(m_d=float(c["m_d"][i]), b_d=float(c["b_d"][i]), alpha=float(c["alpha"][i]))
-        r = stability_margins(float(c["k_e"][i]) * fo_admittance_system(p))
-        vals = (r.stable, r.phase_margin_deg, r.gain_margin, r.peak_sensitivity,
-                r.peak_complementary_sensitivity, r.bandwidth)
-        for k, v in zip(names, vals):
-            out[k][i] = np.nan if v is None else float(v)
+        L = float(c["k_e"][i]) * fo_admittance_system(p)
+        nums, _ = _margin_numbers(L)
+        nums["h2_closed_loop"] = h2_norm(L.feedback()) if nums["stable"] == 1.0 else math.inf
+        for k in names:
+            out[k][i] = nums[k]
     return out
 
 
 _MARGINS = Analysis(
     name="margins",
-    doc="margins and sensitivity peaks of the contact open loop k_e / (m_d s^alpha + b_d s)",
+    doc="margins, sensitivity peaks and closed-loop norms of the contact open loop k_e / (m_d s^alpha + b_d s)",
     params={p.name: p for p in (
         Param("alpha", _P.alpha, 0.0, 2.0, hi_open=False, doc="FO order"),
         Param("m_d", _P.m_d, 0.0, doc="desired mass"),
@@ -349,21 +401,211 @@ _MARGINS = Analysis(
         Param("k_e", _S.k_e, 0.0, doc="environment stiffness, N/m"),
     )},
     options={},
-    outputs={o.name: o for o in (
-        Output("stable", "", "closed loop k_e Y / (1 + k_e Y) stable", flag=True),
-        Output("phase_margin_deg", "min", "phase margin, deg"),
-        Output("gain_margin", "min", "gain margin (NaN: no phase crossover)"),
-        Output("peak_sensitivity", "max", "Ms = max |1/(1+L)|"),
-        Output("peak_complementary_sensitivity", "max", "Mt = H-infinity norm of the contact loop"),
-        Output("bandwidth", "min", "closed-loop bandwidth, rad/s"),
-    )},
+    outputs=_margin_outputs((Output("h2_closed_loop", "max", "H2 norm of the contact loop k_e Y / (1 + k_e Y) "
+                                                          "(inf when unstable)"),)),
     compute=_margins_compute,
-    cost=lambda options: (0.5, 0.01, 200_000),
-    chunk_points=4,
+    # measured: ~10-20 ms per point after the first (imports); the per-chunk cost is the loop's
+    cost=lambda options: (0.03, 0.01, 200_000),
+    chunk_points=64,
     batched=False,
 )
 
-ANALYSES = {a.name: a for a in (_STABILITY, _CONTACT, _MARGINS)}
+
+# --------------------------------------------------------------------------- your own FO system
+_PLACEHOLDER = re.compile(r"\{([A-Za-z_][A-Za-z0-9_]*)\}")
+
+
+def _check_system(value):
+    """The ``system`` option: a template in the grammar of :mod:`foanalysis.systems.parse` with
+    ``{name}`` placeholders; parsed once with every placeholder set to 1 to report a syntax error
+    before any work starts."""
+    from ..systems.parse import parse_system
+
+    if value is None:
+        raise ParameterError("the system analysis needs system = \"...\" in [fixed], a template such as "
+                             "\"{k}/({m}s^{a} + {b}s)\" whose {name} placeholders are the parameters")
+    if not isinstance(value, str) or not value.strip():
+        raise ParameterError(f"system must be a non-empty string such as \"{{k}}/({{m}}s^{{a}} + {{b}}s)\", "
+                             f"got {value!r}")
+    names = system_parameters(value)
+    if not names:
+        raise ParameterError(f"system {value!r} has no {{name}} placeholder: nothing to sweep "
+                             "(use 'foanalysis margins' for one system)")
+    try:
+        parse_system(_fill(value, {n: 1.0 for n in names}))
+    except (ParameterError, ParseError) as exc:
+        raise ParameterError(f"system template {value!r} with every placeholder = 1: {exc}") from None
+    return value
+
+
+def system_parameters(template):
+    """The placeholder names of a system template, in order of first appearance.
+
+    Parameters
+    ----------
+    template : str
+        E.g. ``"{k}*exp(-{L}s)/({m}s^{a} + 1)"``.
+
+    Examples
+    --------
+    >>> system_parameters("{k}*exp(-{L}s)/({m}s^{a} + {k})")
+    ['k', 'L', 'm', 'a']
+    """
+    return list(dict.fromkeys(_PLACEHOLDER.findall(template)))
+
+
+def _fill(template, values):
+    # every value in parentheses: a negative coefficient or order stays one atom of the grammar
+    return _PLACEHOLDER.sub(lambda m: f"({float(values[m.group(1)])!r})", template)
+
+
+def system_analysis(template):
+    """The ``system`` analysis for one template: margins, peaks and norms of your own FO system.
+
+    The parameters are the template's placeholders (any real value; the grammar and the system
+    decide what is legal, and a point whose system is not legal gets NaN outputs and a count in
+    ``invalid``); the outputs are those of the ``margins`` analysis for the system as an open loop
+    under unit negative feedback, and the H-infinity and H2 norms of the system as written.
+
+    Parameters
+    ----------
+    template : str
+        The system with ``{name}`` placeholders (:func:`system_parameters`).
+    """
+    _check_system(template)
+    params = {n: Param(n, math.nan, -math.inf, math.inf, doc=f"placeholder {{{n}}} of the system")
+              for n in system_parameters(template)}
+    return replace(_SYSTEM, params=params, specialise=None)
+
+
+def _system_compute(options, c):
+    from ..systems.parse import parse_system
+
+    template = options["system"]
+    names = system_parameters(template)
+    n = next(iter(c.values())).size
+    keys = [k for k, *_ in _MARGIN_FIELDS] + ["hinf_norm", "h2_norm", "invalid"]
+    out = {k: np.full(n, np.nan) for k in keys}
+    out["invalid"][:] = 0.0
+    for i in range(n):  # one system per point: no batched kernel for arbitrary FO systems
+        try:
+            G = parse_system(_fill(template, {k: c[k][i] for k in names}))
+            nums, r = _margin_numbers(G)
+        except (ParameterError, ParseError):  # e.g. a zero divisor or a negative delay at this point
+            out["invalid"][i] = 1.0
+            continue
+        nums["hinf_norm"], nums["h2_norm"] = float(r.hinf_norm), float(r.h2_norm)
+        for k in keys[:-1]:
+            out[k][i] = nums[k]
+    return out
+
+
+
+_SYSTEM = Analysis(
+    name="system",
+    doc="margins, sensitivity peaks and norms of your own FO system, a template with {name} placeholders",
+    params={},
+    options={"system": (None, _check_system)},
+    outputs=_margin_outputs((
+        Output("hinf_norm", "max", "H-infinity norm of the system as written (inf: unstable or improper)"),
+        Output("h2_norm", "max", "H2 norm of the system as written (inf: unstable or too little roll-off)"),
+        Output("invalid", "", "the template gave no legal system at this point (all outputs NaN)", flag=True),
+    )),
+    compute=_system_compute,
+    cost=lambda options: (0.05, 0.01, 200_000),
+    chunk_points=32,
+    batched=False,
+    specialise=lambda options: system_analysis(options.get("system")),
+)
+
+
+# --------------------------------------------------------------------------- quadruped
+# (output, worst direction, doc, flag): the walk metrics of foanalysis.quadruped.run
+_QUADRUPED_FIELDS = (
+    ("mean_stance_peak", "max", "mean of the stance force peaks while trotting, N (Sec. 4.2: 'below 50')", False),
+    ("peak_force", "max", "largest foot force while trotting, N", False),
+    ("landing_peak_N", "max", "largest foot force of the drop, N", False),
+    ("weight_balance", "", "mean vertical contact force / weight while trotting (1 = carried)", False),
+    ("contacts_per_stance", "max", "mean contact episodes per stance (1 = no bounce)", False),
+    ("tracking_rms", "max", "free-air foot tracking RMS, m", False),
+    ("walk_distance_m", "min", "distance walked, m", False),
+    ("pitch_max_abs_rad", "max", "largest |pitch| while trotting, rad", False),
+    ("fell", "", "the robot fell (trunk height or attitude out of range)", True),
+    ("trunk_contact", "", "the trunk touched the ground", True),
+)
+
+
+def _quadruped_compute(options, c):
+    from ..quadruped.controllers import PD_KD, PD_KP
+    from ..quadruped.gait import TrotGait
+    from ..quadruped.run import DEFAULT_SOLREF, run_quadruped
+
+    n = c["alpha"].size
+    out = {k: np.full(n, np.nan) for k, *_ in _QUADRUPED_FIELDS}
+    fo = options["controller"] == "fo"
+    for i in range(n):  # one MuJoCo walk per point: a walk has no batched form
+        kw = {"solref": (float(c["solref_timeconst"][i]), DEFAULT_SOLREF[1]),
+              "gait": TrotGait(period=float(c["period"][i])),
+              "drop_height": float(c["drop_height"][i])}
+        if fo:
+            kw["fo_params"] = {k: float(c[k][i]) for k in ("alpha", "m_d", "b_d", "k_d")}
+        else:
+            scale = float(c["pd_gain_scale"][i])
+            kw["pd_gains"] = (PD_KP * scale, PD_KD * scale)
+        m = run_quadruped(options["controller"], t_end=options["t_end"], model=options["model"],
+                          fo_scheme=options["fo_scheme"], **kw).metrics
+        for k, *_ in _QUADRUPED_FIELDS:
+            v = m.get(k)
+            out[k][i] = np.nan if v is None else float(v)
+    return out
+
+
+def _quadruped_cost(options):
+    # measured: a planar walk runs at ~13-19x real time, the 3d one at ~9-10x (benchmarks/bench_quadruped.py)
+    rtf = 9.0 if options["model"] == "3d" else 12.0
+    return options["t_end"] / rtf, 0.05, 400_000
+
+
+def _t_end_walk(value):
+    from ..errors import check_range
+
+    return check_range("t_end", value, 2.0, 60.0, lo_open=False, hi_open=False,
+                       why="s: the drop, 1 s of settling and at least one trot cycle")
+
+
+def _fo_schemes():
+    from ..online import SCHEMES
+
+    return tuple(SCHEMES)
+
+
+_QUADRUPED = Analysis(
+    name="quadruped",
+    doc="the quadruped of Sec. 4.2 on MuJoCo (drop, settle, trot): contact peaks, balance, tracking, falls",
+    params={p.name: p for p in (
+        Param("solref_timeconst", 0.005, 0.002, 1.0, lo_open=False, hi_open=False,
+              doc="MuJoCo contact time constant, s (>= 2 physics steps)"),
+        Param("period", 0.5, 0.2, 5.0, lo_open=False, hi_open=False, doc="trot period, s"),
+        Param("drop_height", 0.1, 0.0, 0.5, lo_open=False, hi_open=False, doc="gap at release, m"),
+        Param("pd_gain_scale", 1.0, 0.0, doc="both PD gains scaled (controller = pd)"),
+        Param("alpha", QUADRUPED_IMPEDANCE.alpha, 1.0, 2.0, hi_open=False, doc="FO order (controller = fo)"),
+        Param("m_d", QUADRUPED_IMPEDANCE.m_d, 0.0, doc="desired mass (controller = fo)"),
+        Param("b_d", QUADRUPED_IMPEDANCE.b_d, 0.0, lo_open=False, doc="desired damping, N s/m (controller = fo)"),
+        Param("k_d", QUADRUPED_IMPEDANCE.k_d, 0.0, lo_open=False, doc="desired stiffness, N/m (controller = fo)"),
+    )},
+    options={"controller": ("fo", _choice("controller", ("pd", "fo"))),
+             "model": ("planar", _choice("model", ("planar", "3d"))),
+             "t_end": (3.0, _t_end_walk),
+             "fo_scheme": ("gl", lambda v: _choice("fo_scheme", _fo_schemes())(v))},
+    outputs={o.name: o for o in (Output(n, worse, doc, flag=flag) for n, worse, doc, flag in _QUADRUPED_FIELDS)},
+    compute=_quadruped_compute,
+    cost=_quadruped_cost,
+    chunk_points=4,
+    batched=False,
+    default_outputs=("mean_stance_peak", "peak_force", "weight_balance", "tracking_rms", "fell"),
+)
+
+ANALYSES = {a.name: a for a in (_STABILITY, _CONTACT, _MARGINS, _SYSTEM, _QUADRUPED)}
 
 
 def get_analysis(name):

@@ -190,12 +190,16 @@ class Study:
         if unknown:
             raise ParseError(f"unknown key {unknown[0]!r} in the study description; keys: {', '.join(_TOP)}")
         if "analysis" not in d:
-            raise ParseError("the study description needs analysis = \"stability\" | \"contact\" | \"margins\"")
+            raise ParseError("the study description needs analysis = \"stability\" | \"contact\" | \"margins\" | "
+                             "\"system\" | \"quadruped\"")
         an = get_analysis(d["analysis"])
         for table in ("fixed", "grid", "sample"):
             if not isinstance(d.get(table, {}), dict):
                 raise ParseError(f"[{table}] must be a table, got {d[table]!r}")
         fixed_in, grid_in, sample_in = d.get("fixed", {}), d.get("grid", {}), d.get("sample", {})
+        # options first: an analysis' parameters may depend on them (the system analysis' placeholders)
+        an = an.for_options({**{k: v[0] for k, v in an.options.items()},
+                             **{n: an.check_option(n, v) for n, v in fixed_in.items() if n in an.options}})
         known = ", ".join(list(an.params) + list(an.options))
         seen = {}
         for table, names in (("fixed", fixed_in), ("grid", grid_in), ("sample", sample_in)):
@@ -213,6 +217,10 @@ class Study:
                 options[n] = an.check_option(n, v)
             else:
                 fixed[n] = float(an.params[n].check(check_real(f"fixed {n}", v), f"fixed {n}"))
+        unset = [n for n, p in an.params.items() if p.default != p.default and n not in seen]  # NaN: no default
+        if unset:
+            raise ParameterError(f"{unset[0]} has no default in the {an.name} analysis: give it in [fixed], [grid] "
+                                 "or [sample]")
         grid, grid_spec = {}, {}
         for n, spec in grid_in.items():
             kind, vals = _grid_values(n, spec)
@@ -251,6 +259,11 @@ class Study:
 
     # ------------------------------------------------------------------ shape
     @property
+    def analysis_spec(self):
+        """The :class:`~foanalysis.studies.analyses.Analysis` for this study's options (its parameters)."""
+        return get_analysis(self.analysis).for_options(self.options)
+
+    @property
     def dims(self):
         return tuple(self.grid) + (("sample",) if self.sample else ())
 
@@ -267,7 +280,7 @@ class Study:
         cache = getattr(self, "_sample_cache", None)
         if cache is not None:
             return cache
-        an = get_analysis(self.analysis)
+        an = self.analysis_spec
         rng = np.random.default_rng(self.seed)
         out = {}
         for n, dist in self.sample.items():
@@ -284,7 +297,7 @@ class Study:
         block : tuple of slice
             An index block of the study's shape.
         """
-        an = get_analysis(self.analysis)
+        an = self.analysis_spec
         shape = tuple(s.stop - s.start for s in block)
         n = int(np.prod(shape, dtype=np.int64)) if shape else 1
         axes = {d: i for i, d in enumerate(self.dims)}
