@@ -17,14 +17,23 @@ scaling from 1 to 2 Dask workers.
     between runs, only within a round;
   - *share*: the kernel seconds inside the study's own runs (timed around ``compute_chunk``
     serially, the workers' compute intervals on Dask) over their wall time: what the study adds
-    on top of its kernel calls, measured in one run.
+    on top of its kernel calls, measured in one run;
+  - *chunk by chunk* (serial): in the same runs every chunk's kernel call is paired with a direct
+    call on the same columns, next to it (alternately before and after); the direct calls are
+    taken out of the study's wall time, and the row is (direct calls) / (study wall), with the
+    spread over the runs as a 95 % interval.  The two sides of a pair are under a second apart,
+    so this is the estimate that the VM's drifting speed moves least.
 * worker row: the contact kernel on one chunk timed in this process and in a Dask worker process,
   alternately, chunk by chunk (paired), once on a cluster with Dask's default worker environment
   (``MALLOC_TRIM_THRESHOLD_=65536``) and once on ``local_cluster`` (without it): the evidence for
   ``foanalysis.studies.execute.WORKER_MALLOC_TRIM``.
+* composed row (Dask): direct/study = (kernel share of the Dask study's wall time) x (kernel in
+  this process / kernel in a ``local_cluster`` worker, chunk by chunk): each factor from its own
+  paired measurement, so the estimate needs no two runs seconds apart to see the same machine.
 * scaling row: the contact study on a local cluster of 1 and of 2 single-threaded worker
-  processes (``ratio = t_1 / t_2``, target >= 1.7).  The machine is shared: the note gives the
-  load average before and after, which bounds what 2 cores can show.
+  processes (``ratio = t_1 / t_2``, target >= 1.7), both clusters up at once and their runs
+  alternated in ABBA rounds; the row is the median round, the note gives every round.  The
+  machine is shared: when the host takes the second core the ratio falls toward 1.
 
 Accuracy column: max |study value - kernel value| over every point (0 = identical numbers).
 """
@@ -75,10 +84,11 @@ def _study(desc, client=None, paired=False):
     in the batched kernel in that same run (serial: timed around ``compute_chunk``; on Dask: the
     workers' "compute" intervals from the task stream).
 
-    With ``paired`` (serial only), every chunk's kernel call inside the study is followed at once
-    by a direct call of the kernel on the same columns; the direct calls are timed, returned as a
-    fourth value, and taken out of the study's wall time: kernel inside the study and kernel
-    called directly, chunk by chunk, less than a second apart.
+    With ``paired`` (serial only), every chunk's kernel call inside the study is paired with a
+    direct call of the kernel on the same columns, right after it (odd chunks) or right before it
+    (even ones); the direct calls are timed, returned as a fourth value, and taken out of the
+    study's wall time: kernel inside the study and kernel called directly, chunk by chunk, less
+    than a second apart.
     """
     import numpy as np
     from foanalysis.studies import execute, open_results, run_study
@@ -88,16 +98,27 @@ def _study(desc, client=None, paired=False):
     direct = [0.0]
     plain = execute.compute_chunk
 
+    calls = [0]
+
+    def direct_call(args):
+        t = time.perf_counter()
+        plain(*args)
+        direct[0] += time.perf_counter() - t
+
     def timed(*args):
+        # paired: the direct call goes before the study's own call on every other chunk, after it
+        # on the others, so that neither side always meets the caches (or the write in flight) first
+        calls[0] += 1
+        before = paired and calls[0] % 2 == 0
+        if before:
+            direct_call(args)
         t = time.perf_counter()
         try:
             return plain(*args)
         finally:
             inner[0] += time.perf_counter() - t
-            if paired:
-                t = time.perf_counter()
-                plain(*args)
-                direct[0] += time.perf_counter() - t
+            if paired and not before:
+                direct_call(args)
 
     try:
         if client is None:
@@ -218,7 +239,7 @@ def _overhead_rows(label, st, desc, rounds, baseline, client=None, where="serial
         ratio, (wall, kin, kdir) = chunk_ratios[len(runs) // 2]
         rows.append(make_row(f"study {label}: per-point cost vs the batched kernel, paired chunk by chunk ({where})",
                              f"{P} points", f"run_study, {where} (per point)",
-                             "the kernel called directly on each chunk's columns, right after the study's call "
+                             "the kernel called directly on each chunk's columns, next to the study's call "
                              "(per point)",
                              wall / P, kdir / P, err, None, "max |study - kernel| over all points and outputs",
                              target=0.91,
@@ -228,7 +249,7 @@ def _overhead_rows(label, st, desc, rounds, baseline, client=None, where="serial
                                    f"{', '.join(f'{x:.3f}' for x, _ in chunk_ratios)} "
                                    f"({_spread([x for x, _ in chunk_ratios])}); direct/inside per run "
                                    f"{', '.join(f'{r[2] / r[1]:.3f}' for r in runs)}")))
-    return rows
+    return rows, runs
 
 
 def _worker_rows(st, rounds):
@@ -240,7 +261,7 @@ def _worker_rows(st, rounds):
 
     cols = [st.columns(b) for b in chunk_blocks(st.shape, plan_chunks(st.shape, st.chunk_points))]
     args = (st.analysis, st.options)
-    rows = []
+    rows, per_env = [], {}
     for default_env, name in ((True, "Dask's default worker environment (MALLOC_TRIM_THRESHOLD_=65536)"),
                               (False, "local_cluster (MALLOC_TRIM_THRESHOLD_ unset)")):
         cluster, client = _cluster(1, dask_default_env=default_env)
@@ -256,6 +277,7 @@ def _worker_rows(st, rounds):
             client.close()
             cluster.close()
         ratios = [h / w for h, w in zip(here, there)]
+        per_env[default_env] = ratios
         med = statistics.median(ratios)
         rows.append(make_row(f"contact kernel in a Dask worker vs in this process, {name}",
                              f"{len(ratios)} chunks of {st.chunk_points} runs",
@@ -264,7 +286,7 @@ def _worker_rows(st, rounds):
                              note=(f"worker MALLOC_TRIM_THRESHOLD_={env}; per-chunk paired ratios here/worker: median "
                                    f"{med:.3f}, {_spread(ratios).replace('runs', 'chunks')} (the ratio column is the "
                                    "ratio of the medians)")))
-    return rows
+    return rows, per_env
 
 
 def _kernel_seconds(analysis, options, cols, outputs):
@@ -275,53 +297,87 @@ def _kernel_seconds(analysis, options, cols, outputs):
     return time.perf_counter() - t0
 
 
+def _scaling_row(desc, rounds, t_end):
+    """1 -> 2 workers: both clusters up at once, runs alternated in ABBA rounds (module docstring)."""
+    import statistics
+
+    from foanalysis.studies import Study
+
+    load0 = os.getloadavg()
+    clusters = {n: _cluster(n) for n in (1, 2)}
+    try:
+        pairs = []
+        for r in range(rounds):
+            t = {}
+            for n in ((1, 2) if r % 2 == 0 else (2, 1)):
+                t[n] = _study(desc, clusters[n][1])[0]
+            pairs.append((t[1], t[2]))
+    finally:
+        for cluster, client in clusters.values():
+            client.close()
+            cluster.close()
+    load1 = os.getloadavg()
+    ratios = [a / b for a, b in pairs]
+    t1, t2 = pairs[sorted(range(rounds), key=lambda i: ratios[i])[rounds // 2]]
+    pts = Study.from_dict(desc).points
+    return make_row("study contact: scaling 1 -> 2 Dask workers", f"{pts} points",
+                    "LocalCluster 2 worker processes", "LocalCluster 1 worker process", t2, t1, None, None, "",
+                    target=1.7,
+                    note=(f"{pts // 256} chunks of 256 runs of {t_end:g} s; median of {rounds} rounds (1 and 2 "
+                          f"workers, both clusters up, ABBA order): 1 worker {t1:.2f} s, 2 workers {t2:.2f} s; "
+                          f"t1/t2 per round {', '.join(f'{x:.2f}' for x in ratios)} ({_spread(ratios)}, "
+                          f"best {max(ratios):.2f}, mean {statistics.mean(ratios):.2f}); {os.cpu_count()} cores, "
+                          f"load average (1 min) {load0[0]:.2f} before, {load1[0]:.2f} after (the 2 workers "
+                          "themselves make ~2)"))
+
+
+def _composed_row(label, points, runs, here_over_worker):
+    """Dask: direct/study = (kernel share of the study's wall) x (kernel here / kernel in a worker),
+    each factor from its own paired measurement; ``runs`` are the Dask study's (wall, kernel) runs."""
+    import statistics
+
+    shares = [k / t for t, k in runs]
+    share, hw = statistics.mean(shares), statistics.mean(here_over_worker)
+    est = share * hw
+    wall = statistics.median(t for t, _ in runs) / points
+    return make_row(f"study {label}: per-point cost vs the batched kernel, composed (Dask, 1 worker process)",
+                    f"{points} points", "run_study, Dask, 1 worker process (per point, median run)",
+                    "the kernel called directly (per point, = study x the composed ratio)", wall, wall * est,
+                    None, None, "", target=0.91,
+                    note=(f"direct/study = kernel share {share:.3f} ({_spread(shares)}) x kernel here/in a worker "
+                          f"{hw:.3f} ({_spread(here_over_worker).replace('runs', 'chunks')}) = {est:.3f}"))
+
+
 def run(quick=False):
     from foanalysis.studies import Study
 
     rows = []
-    load0 = os.getloadavg()
     reps = 3 if quick else 5  # paired rounds (odd: the median is one round)
     # warm-up: imports of xarray/zarr/dask and the kernels' first calls are not a per-point cost
     _study(_contact(8, 1, 0.2))
     _study(_stability(1000, 1) | {"outputs": ["stable"]})
     # ---------------------------------------------------------------- contact: overhead
-    chunks = 4 if quick else 8
+    chunks = 4 if quick else 8  # even: the chunk-by-chunk pairs put the direct call first on half of them
     t_end = 2.0 if quick else 4.0
     desc = _contact(256, chunks, t_end)
     st = Study.from_dict(desc)
     kernel = "simulate_batch + metrics per chunk"
-    rows += _overhead_rows("contact", st, desc, reps, kernel)
+    rows += _overhead_rows("contact", st, desc, reps, kernel)[0]
     cluster, client = _cluster(1)
     try:
-        rows += _overhead_rows("contact", st, desc, reps, kernel, client, "Dask, 1 worker process")
+        dask_rows, dask_runs = _overhead_rows("contact", st, desc, reps, kernel, client, "Dask, 1 worker process")
     finally:
         client.close()
         cluster.close()
-    rows += _worker_rows(st, 1 if quick else 2)
+    worker_rows, per_env = _worker_rows(st, 1 if quick else 2)
+    rows += dask_rows + [_composed_row("contact", st.points, dask_runs, per_env[False])] + worker_rows
     # ---------------------------------------------------------------- stability: overhead
-    sdesc = _stability(200_000, 2 if quick else 5)
+    sdesc = _stability(200_000, 2 if quick else 6)
     sdesc["outputs"] = ["stable", "spectral_radius", "critical_sigma", "sigma_margin"]
     sst = Study.from_dict(sdesc)
-    rows += _overhead_rows("stability", sst, sdesc, reps, "spectral_radius + critical_sigma per chunk")
+    rows += _overhead_rows("stability", sst, sdesc, reps, "spectral_radius + critical_sigma per chunk")[0]
     # ---------------------------------------------------------------- scaling 1 -> 2 workers
-    sc_desc = _contact(256, 8 if quick else 16, t_end)
-    times = {}
-    for n in (1, 2):
-        cluster, client = _cluster(n)
-        try:
-            times[n] = min(_study(sc_desc, client)[0] for _ in range(reps))
-        finally:
-            client.close()
-            cluster.close()
-    load1 = os.getloadavg()
-    pts = Study.from_dict(sc_desc).points
-    rows.append(make_row("study contact: scaling 1 -> 2 Dask workers", f"{pts} points",
-                         "LocalCluster 2 worker processes", "LocalCluster 1 worker process", times[2], times[1],
-                         None, None, "", target=1.7,
-                         note=(f"{pts // 256} chunks of 256 runs of {t_end:g} s, best of {reps}; 1 worker "
-                               f"{times[1]:.2f} s, 2 workers {times[2]:.2f} s; {os.cpu_count()} cores, load average "
-                               f"(1 min) {load0[0]:.2f} before, {load1[0]:.2f} after (shared machine: other "
-                               "processes take cores from the 2 workers)")))
+    rows.append(_scaling_row(_contact(256, 8 if quick else 16, t_end), reps, t_end))
     return rows
 
 

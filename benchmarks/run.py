@@ -75,6 +75,8 @@ def run_jobs(jobs, quick=False, log=sys.stderr):
 def _fmt_s(v):
     if v is None:
         return "-"
+    if v < 1e-3:
+        return f"{v * 1e6:.2f} us"
     return f"{v * 1e3:.2f} ms" if v < 1.0 else f"{v:.2f} s"
 
 
