@@ -23,10 +23,11 @@ scaling from 1 to 2 Dask workers.
     taken out of the study's wall time, and the row is (direct calls) / (study wall), with the
     spread over the runs as a 95 % interval.  The two sides of a pair are under a second apart,
     so this is the estimate that the VM's drifting speed moves least.
-* worker row: the contact kernel on one chunk timed in this process and in a Dask worker process,
+* worker rows: the contact kernel on one chunk timed in this process and in a Dask worker process,
   alternately, chunk by chunk (paired), once on a cluster with Dask's default worker environment
-  (``MALLOC_TRIM_THRESHOLD_=65536``) and once on ``local_cluster`` (without it): the evidence for
-  ``foanalysis.studies.execute.WORKER_MALLOC_TRIM``.
+  (``MALLOC_TRIM_THRESHOLD_=65536``) and once on ``local_cluster`` (without it), with the minor
+  page faults of each call (``getrusage``; a count, which the VM's drifting speed does not move):
+  the evidence for ``foanalysis.studies.execute.WORKER_MALLOC_TRIM``.
 * composed row (Dask): direct/study = (kernel share of the Dask study's wall time) x (kernel in
   this process / kernel in a ``local_cluster`` worker, chunk by chunk): each factor from its own
   paired measurement, so the estimate needs no two runs seconds apart to see the same machine.
@@ -276,6 +277,8 @@ def _worker_rows(st, rounds):
         finally:
             client.close()
             cluster.close()
+        faults = (statistics.mean(f for _, f in here), statistics.mean(f for _, f in there))
+        here, there = [t for t, _ in here], [t for t, _ in there]
         ratios = [h / w for h, w in zip(here, there)]
         per_env[default_env] = ratios
         med = statistics.median(ratios)
@@ -283,18 +286,24 @@ def _worker_rows(st, rounds):
                              f"{len(ratios)} chunks of {st.chunk_points} runs",
                              "compute_chunk in the worker (median chunk)", "compute_chunk in this process (median chunk)",
                              statistics.median(there), statistics.median(here), None, None, "", target=0.91,
-                             note=(f"worker MALLOC_TRIM_THRESHOLD_={env}; per-chunk paired ratios here/worker: median "
+                             note=(f"worker MALLOC_TRIM_THRESHOLD_={env}; minor page faults per chunk: "
+                                   f"{faults[0]:.0f} here, {faults[1]:.0f} in the worker; per-chunk paired ratios "
+                                   "here/worker: median "
                                    f"{med:.3f}, {_spread(ratios).replace('runs', 'chunks')} (the ratio column is the "
                                    "ratio of the medians)")))
     return rows, per_env
 
 
 def _kernel_seconds(analysis, options, cols, outputs):
+    """Seconds and minor page faults of one ``compute_chunk`` call in the calling process."""
+    import resource
+
     from foanalysis.studies import compute_chunk
 
+    f0 = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
     t0 = time.perf_counter()
     compute_chunk(analysis, options, cols, outputs)
-    return time.perf_counter() - t0
+    return time.perf_counter() - t0, resource.getrusage(resource.RUSAGE_SELF).ru_minflt - f0
 
 
 def _scaling_row(desc, rounds, t_end):

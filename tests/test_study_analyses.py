@@ -143,3 +143,19 @@ def test_quadruped_pd_gain_scale_and_bad_input(tmp_path):
         Study.from_dict({"analysis": "quadruped", "grid": {"solref_timeconst": [0.001]}})
     with pytest.raises(ParameterError, match=r"t_end must be in \[2, 60\]"):
         Study.from_dict({"analysis": "quadruped", "fixed": {"t_end": 1.0}})
+
+
+def test_system_and_margins_on_dask_equal_serial(tmp_path):
+    """The per-point analyses travel to Dask workers (template option included) and give the
+    serial numbers, whatever the chunking."""
+    from distributed import Client, LocalCluster
+
+    desc = {**SYS, "chunk_points": 3}
+    ref = _run(tmp_path, SYS, "ref")
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None) as cluster, \
+            Client(cluster) as client:
+        r = run_study(desc, str(tmp_path / "d"), client=client, progress=False)
+        assert r.complete and r.chunks == 4  # (2, 2, 2) points in chunks of (1, 1, 2): trailing dims first
+        ds = open_results(str(tmp_path / "d"))
+        for o in SYS["outputs"]:
+            np.testing.assert_array_equal(ds[o].values, ref[o].values)

@@ -257,9 +257,10 @@ class _Progress:
 #: ``MALLOC_TRIM_THRESHOLD_``.  Dask sets it to 65536 so that a long-lived worker returns freed
 #: memory to the OS; setting it at all also switches off glibc's adaptive mmap threshold, so
 #: every array above 128 kB is a fresh mmap whose pages fault in again.  Measured here
-#: (``benchmarks/bench_studies.py``, contact chunks of 256 runs, the same chunk timed in this
-#: process and in a worker, paired): with it the kernel ran 2-13 % slower in the worker (paired
-#: medians 0.98, 0.91, 0.87), without it 1-3 % either way (0.99, 0.99, 1.03).
+#: (``benchmarks/bench_studies.py``, worker rows; contact chunks of 256 runs of 4 s): 23 400
+#: minor page faults per chunk in a worker with it, 7 200 without, 9 100 in a plain process.
+#: The time this costs (a few % of a 0.7 s chunk) is below what this shared VM resolves: paired
+#: per-chunk ratios ranged 0.87-1.0 with it and 0.90-1.03 without over five runs.
 WORKER_MALLOC_TRIM = None
 
 
