@@ -44,6 +44,8 @@ def test_system_chunk_equals_direct_margins(tmp_path):
                                   ("h2_norm", "h2_norm"), ("bandwidth", "bandwidth")):
                     want = getattr(r, attr)
                     got = float(pt[out])
+                    if want is None and out in ("phase_margin_deg", "gain_margin", "delay_margin_s"):
+                        want = math.inf if r.stable else None  # a stable loop's missing margin is infinite
                     assert (math.isnan(got) if want is None else got == want), (k, a, L, out, got, want)
     # a delay L only turns the loop's phase: the delay margin drops by exactly L, |G| (so H2) stays
     dm = ds["delay_margin_s"]
@@ -54,17 +56,33 @@ def test_system_chunk_equals_direct_margins(tmp_path):
 
 def test_system_norms_meet_closed_forms(tmp_path):
     """k/(s + 1): H-inf = k, H2 = k/sqrt(2); loop k/(s+1) never crosses -180 deg (gain margin
-    infinite: NaN), and its phase margin is 180 - atan(sqrt(k^2 - 1)) for k > 1."""
+    infinite), and its phase margin is 180 - atan(sqrt(k^2 - 1)) for k > 1 (infinite for k < 1:
+    no gain crossover)."""
     desc = {"analysis": "system", "fixed": {"system": "{k}/(s + 1)"}, "grid": {"k": [0.5, 2.0, 5.0]},
             "outputs": ["hinf_norm", "h2_norm", "gain_margin", "phase_margin_deg", "stable"]}
     ds = _run(tmp_path, desc)
     k = np.array([0.5, 2.0, 5.0])
     np.testing.assert_allclose(ds["hinf_norm"].values, k, rtol=1e-9)
     np.testing.assert_allclose(ds["h2_norm"].values, k / math.sqrt(2), rtol=1e-9)
-    assert np.isnan(ds["gain_margin"].values).all() and (ds["stable"].values == 1).all()
-    assert np.isnan(ds["phase_margin_deg"].values[0])  # |L| < 1 everywhere: no gain crossover
+    assert np.isposinf(ds["gain_margin"].values).all() and (ds["stable"].values == 1).all()
+    assert np.isposinf(ds["phase_margin_deg"].values[0])  # |L| < 1 everywhere: no gain crossover
+    s = summarize(str(tmp_path / "s"))
+    assert s["metrics"]["gain_margin"]["inf"] == 3 and s["metrics"]["gain_margin"]["nan"] == 0
     np.testing.assert_allclose(ds["phase_margin_deg"].values[1:], 180 - np.degrees(np.arctan(np.sqrt(k[1:] ** 2 - 1))),
                                rtol=1e-9)
+
+
+def test_template_legal_only_at_some_values_is_accepted(tmp_path):
+    """1/(s^a - s) is no system at a = 1 (a zero divisor) but is one at a = 0.5, 0.9: the template is
+    accepted and the points run; a point that overflows is flagged invalid, not a failed chunk."""
+    desc = {"analysis": "system", "fixed": {"system": "1/(s^{a} - s)"}, "grid": {"a": [0.5, 1.0, 0.9]},
+            "outputs": ["stable", "invalid"]}
+    ds = _run(tmp_path, desc)
+    assert ds["invalid"].values.tolist() == [0.0, 1.0, 0.0]  # at a = 1 the divisor s - s is zero
+    tiny = {"analysis": "system", "fixed": {"system": "{k}s^{a}"}, "grid": {"k": [1e-8, 1.0], "a": [1e-8]},
+            "outputs": ["hinf_norm", "invalid"]}
+    ds = _run(tmp_path, tiny, "tiny")
+    assert ds["invalid"].values.shape == (2, 1) and np.isfinite(ds["invalid"].values).all()
 
 
 def test_system_point_without_a_legal_system_is_flagged_not_dropped(tmp_path):
@@ -84,6 +102,14 @@ def test_system_point_without_a_legal_system_is_flagged_not_dropped(tmp_path):
     ({"analysis": "system", "fixed": {"system": "{k}/(s + {p})"}, "grid": {"k": [1.0]}}, "p has no default"),
     ({"analysis": "system", "fixed": {"system": "{k}/(s + 1)"}, "grid": {"q": [1.0]}},
      "q is not a parameter of the system analysis; known: k, system"),
+    ({"analysis": "system", "fixed": {"system": "{sample}/(s + {stable})"}}, r"placeholder \{sample\} is a name"),
+    ({"analysis": "system", "fixed": {"system": "{k}/(s + {chunk})"}}, r"placeholder \{chunk\} is a name"),
+    ({"analysis": "quadruped", "fixed": {"controller": "fo"}, "grid": {"pd_gain_scale": [0.5, 1.0]}},
+     "pd_gain_scale is not a parameter of the quadruped analysis"),
+    ({"analysis": "quadruped", "fixed": {"controller": "pd"}, "grid": {"alpha": [1.5]}},
+     "alpha is not a parameter of the quadruped analysis"),
+    ({"analysis": "quadruped", "fixed": {"t_end": 3.0}, "grid": {"period": [0.5, 1.5]}},
+     r"t_end must be at least 1 \+ 2 period = 4 s for period = 1.5 s"),
 ])
 def test_system_bad_descriptions(desc, match):
     with pytest.raises(ParameterError, match=match):
@@ -110,6 +136,11 @@ def test_margins_h2_of_the_contact_loop_meets_closed_form_and_mpmath(tmp_path):
     want = mp.sqrt(mp.quad(t2, [0, 1, 10, 100, 1e3, 1e4, 1e5, mp.inf]) / mp.pi)
     assert h2[0] == pytest.approx(float(want), rel=1e-8)
     assert (ds["stable"].values == 1).all() and (ds["delay_margin_s"].values > 0).all()
+    # alpha = 2: |L(jw)| = k / (w sqrt(m^2 w^2 + b^2)) = 1 at w_c^2 = (sqrt(b^4 + 4 m^2 k^2) - b^2) / (2 m^2),
+    # phase margin pi/2 - atan(m w_c / b), delay margin = phase margin / w_c
+    m, b, k = 0.8, 60.0, 2e4
+    wc = math.sqrt((math.sqrt(b**4 + 4 * m**2 * k**2) - b**2) / (2 * m**2))
+    assert ds["delay_margin_s"].values[1] == pytest.approx((math.pi / 2 - math.atan(m * wc / b)) / wc, rel=1e-9)
 
 
 # ------------------------------------------------------------------ quadruped
@@ -159,3 +190,34 @@ def test_system_and_margins_on_dask_equal_serial(tmp_path):
         ds = open_results(str(tmp_path / "d"))
         for o in SYS["outputs"]:
             np.testing.assert_array_equal(ds[o].values, ref[o].values)
+
+
+def test_resume_refuses_a_reordered_grid_or_sample(tmp_path):
+    """The fingerprint hashes sorted keys; the record's dims and sample order catch a reordered
+    [grid] (a transposed shape) or [sample] (draws given to other parameters)."""
+    from foanalysis.studies import StudyError
+
+    base = {"analysis": "stability", "grid": {"alpha": [1.2, 1.5], "sigma": [0.01, 0.1, 0.5]}}
+    run_study(base, str(tmp_path / "g"), scheduler="serial", progress=False)
+    swapped = {"analysis": "stability", "grid": {"sigma": [0.01, 0.1, 0.5], "alpha": [1.2, 1.5]}}
+    with pytest.raises(StudyError, match=r"dims \['alpha', 'sigma'\], not \['sigma', 'alpha'\]"):
+        run_study(swapped, str(tmp_path / "g"), scheduler="serial", progress=False)
+    samp = {"analysis": "stability", "grid": {"alpha": [1.3]}, "samples": 3, "seed": 1,
+            "sample": {"m_d": {"dist": "uniform", "low": 0.5, "high": 1.0},
+                       "b_d": {"dist": "uniform", "low": 40.0, "high": 60.0}}}
+    run_study(samp, str(tmp_path / "s"), scheduler="serial", progress=False)
+    other = {**samp, "sample": dict(reversed(list(samp["sample"].items())))}
+    with pytest.raises(StudyError, match="sample_order"):
+        run_study(other, str(tmp_path / "s"), scheduler="serial", progress=False)
+
+
+def test_show_without_a_stable_output_maps_the_first_output(tmp_path, capsys):
+    from foanalysis.cli import main
+
+    desc = tmp_path / "m.toml"
+    desc.write_text('analysis = "margins"\noutputs = ["phase_margin_deg"]\n[grid]\nalpha = [1.3, 1.7]\n'
+                    'k_e = [2e3, 5e4]\n')
+    assert main(["study", "run", str(desc), "--out", str(tmp_path / "o"), "--scheduler", "serial"]) == 0
+    capsys.readouterr()
+    assert main(["study", "show", str(tmp_path / "o")]) == 0
+    assert (tmp_path / "o" / "figures" / "map_phase_margin_deg_alpha_k_e_mean.png").exists()

@@ -51,7 +51,8 @@ def register(sub):
     w = s.add_parser("show", help="summary and figures of a study folder")
     w.add_argument("dir", metavar="DIR", help="study folder written by 'study run'")
     w.add_argument("--map", default=None, metavar="X,Y", help="grid parameters of the map (default: the first two)")
-    w.add_argument("--var", default="stable", help="output drawn on the map (default stable)")
+    w.add_argument("--var", default=None, help="output drawn on the map (default: stable when the study has it, "
+                   "else its first flag output, e.g. fell, else its first output)")
     w.add_argument("--reduce", default="mean", help="reduction over the other dims: mean, min or max (default mean)")
     w.add_argument("--no-figures", action="store_true", help="do not write DIR/figures/")
     w.add_argument("--json", action="store_true", help="print the summary as one JSON document")
@@ -70,10 +71,10 @@ def _print_summary(s, stream):
       + (f", {len(s['failed_chunks'])} failed chunks" if s["failed_chunks"] else "") + "\n")
     if s["stable_fraction"] is not None:
         w(f"stable fraction {s['stable_fraction']:.4g}\n")
-    w(f"{'output':<32} {'min':>10} {'p05':>10} {'mean':>10} {'p95':>10} {'max':>10} {'NaN':>6}\n")
+    w(f"{'output':<32} {'min':>10} {'p05':>10} {'mean':>10} {'p95':>10} {'max':>10} {'NaN':>6} {'inf':>6}\n")
     for o, m in s["metrics"].items():
         w(f"{o:<32} {_fmt(m['min']):>10} {_fmt(m['p05']):>10} {_fmt(m['mean']):>10} {_fmt(m['p95']):>10} "
-          f"{_fmt(m['max']):>10} {m['nan']:>6}\n")
+          f"{_fmt(m['max']):>10} {m['nan']:>6} {m.get('inf', 0):>6}\n")
     for param, rows in s["per_parameter"].items():
         w(f"per {param}:\n")
         for row in rows:
@@ -102,13 +103,16 @@ def _figures(folder, summary, map_arg, var, reduce):
             raise ParseError(f"--map must be X,Y (two grid parameters), got {map_arg!r}")
     else:
         xy = grid[:2] if len(grid) >= 2 else None
+    an = get_analysis(summary["analysis"])
+    outputs = summary["description"]["outputs"]
+    if var is None:  # stable if the study has it, else its first flag (quadruped: fell), else its first output
+        var = "stable" if "stable" in outputs else next((o for o in outputs if an.outputs[o].flag), outputs[0])
     if xy:
         m = stability_map(folder, xy[0], xy[1], var=var, reduce=reduce)
         path = os.path.join(folder, "figures", f"map_{var}_{xy[0]}_{xy[1]}_{reduce}.png")
         plot_study_map(m).savefig(path, dpi=100, metadata={"Software": None})
         written.append(path)
-    an = get_analysis(summary["analysis"])
-    for o in summary["description"]["outputs"]:
+    for o in outputs:
         if an.outputs[o].flag:
             continue
         path = os.path.join(folder, "figures", f"hist_{o}.png")

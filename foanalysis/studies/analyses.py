@@ -138,6 +138,9 @@ class Analysis:
         Outputs kept when the study lists none (empty: all).
     specialise : callable, optional
         ``specialise(options) -> Analysis`` when the parameters depend on the options (:meth:`for_options`).
+    check_values : callable, optional
+        ``check_values(options, values)``, ``values = {parameter: every value it takes}``: raises
+        ParameterError for a combination of parameters and options no single range can refuse.
     """
 
     name: str
@@ -151,6 +154,7 @@ class Analysis:
     batched: bool = True
     default_outputs: tuple = field(default=())
     specialise: object = None
+    check_values: object = None
 
     def for_options(self, options):
         """The analysis for these options: itself, or (when its parameters depend on an option,
@@ -160,6 +164,10 @@ class Analysis:
         ----------
         options : dict
             The study's options.
+
+        Returns
+        -------
+        Analysis
         """
         return self if self.specialise is None else self.specialise(options)
 
@@ -346,9 +354,9 @@ _CONTACT = Analysis(
 # (output, worst direction, doc, MarginsResult attribute); flags marked below
 _MARGIN_FIELDS = (
     ("stable", "", "closed loop G / (1 + G) stable (unit negative feedback)", "stable"),
-    ("phase_margin_deg", "min", "phase margin, deg (NaN: no gain crossover)", "phase_margin_deg"),
-    ("gain_margin", "min", "gain margin (NaN: no phase crossover, infinite)", "gain_margin"),
-    ("delay_margin_s", "min", "delay margin, s (NaN: closed loop unstable or no gain crossover)", "delay_margin"),
+    ("phase_margin_deg", "min", "phase margin, deg (inf: stable, no gain crossover)", "phase_margin_deg"),
+    ("gain_margin", "min", "gain margin (inf: stable, no phase crossover)", "gain_margin"),
+    ("delay_margin_s", "min", "delay margin, s (inf: stable, no gain crossover; NaN: unstable)", "delay_margin"),
     ("peak_sensitivity", "max", "Ms = max |1/(1+G)|", "peak_sensitivity"),
     ("peak_complementary_sensitivity", "max", "Mt = max |G/(1+G)|, the H-infinity norm of the closed loop",
      "peak_complementary_sensitivity"),
@@ -362,7 +370,8 @@ def _margin_outputs(extra=()):
 
 
 def _margin_numbers(L):
-    """``{output: float}`` of :func:`~foanalysis.analysis.margins.stability_margins` of ``L`` (NaN for None)."""
+    """``{output: float}`` of :func:`~foanalysis.analysis.margins.stability_margins` of ``L``: a margin
+    the result leaves None is inf for a stable loop (no crossover), NaN otherwise (undefined)."""
     from ..analysis.margins import stability_margins
 
     r = stability_margins(L)
@@ -370,6 +379,12 @@ def _margin_numbers(L):
     for name, _, _, attr in _MARGIN_FIELDS:
         v = getattr(r, attr)
         out[name] = math.nan if v is None else float(v)
+    if r.stable:
+        # a stable loop's missing margin is an infinite one (no crossover: python-control's inf),
+        # not an undefined one, so the worst-case summaries see it as the best case it is
+        for name in ("phase_margin_deg", "gain_margin", "delay_margin_s"):
+            if math.isnan(out[name]):
+                out[name] = math.inf
     return out, r
 
 
@@ -408,11 +423,18 @@ _MARGINS = Analysis(
     cost=lambda options: (0.03, 0.01, 200_000),
     chunk_points=64,
     batched=False,
+    # the outputs it had before delay_margin_s and h2_closed_loop: a stored study that lists none
+    # keeps its fingerprint, so it resumes
+    default_outputs=("stable", "phase_margin_deg", "gain_margin", "peak_sensitivity",
+                     "peak_complementary_sensitivity", "bandwidth"),
 )
 
 
 # --------------------------------------------------------------------------- your own FO system
 _PLACEHOLDER = re.compile(r"\{([A-Za-z_][A-Za-z0-9_]*)\}")
+# names a placeholder may not take: the dataset's own dimensions and variables, the option itself
+_RESERVED = frozenset({"sample", "chunk", "chunk_done", "system", "hinf_norm", "h2_norm", "invalid"}
+                      | {n for n, *_ in _MARGIN_FIELDS})
 
 
 def _check_system(value):
@@ -431,11 +453,20 @@ def _check_system(value):
     if not names:
         raise ParameterError(f"system {value!r} has no {{name}} placeholder: nothing to sweep "
                              "(use 'foanalysis margins' for one system)")
-    try:
-        parse_system(_fill(value, {n: 1.0 for n in names}))
-    except (ParameterError, ParseError) as exc:
-        raise ParameterError(f"system template {value!r} with every placeholder = 1: {exc}") from None
-    return value
+    taken = sorted(set(names) & _RESERVED)
+    if taken:
+        raise ParameterError(f"system placeholder {{{taken[0]}}} is a name the study's dataset uses; rename it "
+                             f"(reserved: {', '.join(sorted(_RESERVED))})")
+    # syntax only: a template legal at some values (1/(s^{a} - s) is not at a = 1) is not refused
+    # here; a point where it is not legal is flagged invalid when it runs
+    errors = []
+    for trial in (1.0, 0.5, 1.7):
+        try:
+            parse_system(_fill(value, {n: trial for n in names}))
+            return value
+        except (ParameterError, ParseError) as exc:
+            errors.append(exc)
+    raise ParameterError(f"system template {value!r} with every placeholder = 1: {errors[0]}") from None
 
 
 def system_parameters(template):
@@ -445,6 +476,10 @@ def system_parameters(template):
     ----------
     template : str
         E.g. ``"{k}*exp(-{L}s)/({m}s^{a} + 1)"``.
+
+    Returns
+    -------
+    list of str
 
     Examples
     --------
@@ -471,6 +506,11 @@ def system_analysis(template):
     ----------
     template : str
         The system with ``{name}`` placeholders (:func:`system_parameters`).
+
+    Returns
+    -------
+    Analysis
+        The ``system`` analysis with one parameter per placeholder.
     """
     _check_system(template)
     params = {n: Param(n, math.nan, -math.inf, math.inf, doc=f"placeholder {{{n}}} of the system")
@@ -491,7 +531,7 @@ def _system_compute(options, c):
         try:
             G = parse_system(_fill(template, {k: c[k][i] for k in names}))
             nums, r = _margin_numbers(G)
-        except (ParameterError, ParseError):  # e.g. a zero divisor or a negative delay at this point
+        except (ParameterError, ArithmeticError, ValueError):  # a zero divisor, a negative delay, an overflow
             out["invalid"][i] = 1.0
             continue
         nums["hinf_norm"], nums["h2_norm"] = float(r.hinf_norm), float(r.h2_norm)
@@ -540,7 +580,7 @@ def _quadruped_compute(options, c):
     from ..quadruped.gait import TrotGait
     from ..quadruped.run import DEFAULT_SOLREF, run_quadruped
 
-    n = c["alpha"].size
+    n = c["period"].size
     out = {k: np.full(n, np.nan) for k, *_ in _QUADRUPED_FIELDS}
     fo = options["controller"] == "fo"
     for i in range(n):  # one MuJoCo walk per point: a walk has no batched form
@@ -579,6 +619,26 @@ def _fo_schemes():
     return tuple(SCHEMES)
 
 
+# the parameters each controller reads: a study that sweeps one the controller ignores is refused
+_QUADRUPED_COMMON = ("solref_timeconst", "period", "drop_height")
+_QUADRUPED_OWN = {"pd": ("pd_gain_scale",), "fo": ("alpha", "m_d", "b_d", "k_d")}
+
+
+def _quadruped_for(options):
+    keep = _QUADRUPED_COMMON + _QUADRUPED_OWN[options["controller"]]
+    return replace(_QUADRUPED, params={n: p for n, p in _QUADRUPED.params.items() if n in keep}, specialise=None)
+
+
+def _quadruped_check(options, values):
+    # the trot is at full stride from t_walk + one ramp cycle = 1 + period; the walk metrics need
+    # at least one full cycle after that
+    period = float(np.max(values["period"]))
+    need = 1.0 + 2.0 * period
+    if options["t_end"] < need:
+        raise ParameterError(f"t_end must be at least 1 + 2 period = {need:g} s for period = {period:g} s "
+                             f"(the ramp to full stride and one full trot cycle), got {options['t_end']:g}")
+
+
 _QUADRUPED = Analysis(
     name="quadruped",
     doc="the quadruped of Sec. 4.2 on MuJoCo (drop, settle, trot): contact peaks, balance, tracking, falls",
@@ -603,6 +663,8 @@ _QUADRUPED = Analysis(
     chunk_points=4,
     batched=False,
     default_outputs=("mean_stance_peak", "peak_force", "weight_balance", "tracking_rms", "fell"),
+    specialise=_quadruped_for,
+    check_values=_quadruped_check,
 )
 
 ANALYSES = {a.name: a for a in (_STABILITY, _CONTACT, _MARGINS, _SYSTEM, _QUADRUPED)}
@@ -614,7 +676,7 @@ def get_analysis(name):
     Parameters
     ----------
     name : str
-        ``"stability"``, ``"contact"``, ``"margins"`` or a registered one.
+        ``"stability"``, ``"contact"``, ``"margins"``, ``"system"``, ``"quadruped"`` or a registered one.
     """
     if name not in ANALYSES:
         raise ParameterError(f"analysis must be one of {', '.join(ANALYSES)}, got {name!r}")

@@ -274,6 +274,11 @@ def local_cluster(n_workers=None):
     n_workers : int, optional
         Worker processes (default: the cores of this machine).
 
+    Returns
+    -------
+    distributed.LocalCluster
+        Started; the caller closes it.
+
     Raises
     ------
     StudyError
@@ -293,7 +298,8 @@ def local_cluster(n_workers=None):
     # from here; it is taken out while our workers spawn and put back afterwards.
     inherited = os.environ.pop("MALLOC_TRIM_THRESHOLD_", None)
     try:
-        # the nanny reads its environment when it is created, so a restarted worker keeps it
+        # the nanny reads its pre-spawn environment when it is created; a worker it restarts later
+        # spawns from this process' os.environ as it is then (with the variable, if it was here)
         with dask.config.set({key: WORKER_MALLOC_TRIM}):
             return LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
                                 silence_logs=logging.ERROR)
@@ -350,7 +356,8 @@ def run_study(study, out, scheduler=None, client=None, progress=True, stop_after
     stop_after : int, optional
         Compute at most this many chunks in this call (the rest on a later call).
     workers : int, optional
-        Workers assumed by the estimate (default: those of the scheduler; cores for "serial").
+        Workers assumed by the estimate (default: those of the scheduler; 1 for "serial"; the cores
+        for a local cluster).
     timeout : float
         Seconds to wait for a remote scheduler.
     version : str, optional
@@ -382,6 +389,14 @@ def run_study(study, out, scheduler=None, client=None, progress=True, stop_after
     if existing is not None and existing.get("fingerprint") != study.fingerprint():
         raise StudyError(f"{out} holds a different study ({existing.get('description', {}).get('name', '')!r}, "
                          f"fingerprint {existing.get('fingerprint')}); use another --out")
+    if existing is not None:
+        # the fingerprint hashes the description with sorted keys: the order of [grid] (the dims)
+        # and of [sample] (which draw goes to which parameter) is checked against the record
+        for key, mine in (("dims", list(study.dims)), ("shape", list(study.shape)),
+                          ("sample_order", list(study.sample))):
+            if key in existing and existing[key] != mine:
+                raise StudyError(f"{out} holds this study with {key} {existing[key]}, not {mine} (the order of "
+                                 "[grid] or [sample] differs); use another --out or the stored order")
     if existing is None and os.path.isdir(out) and os.listdir(out):
         raise StudyError(f"{out} exists and is not a study folder; use an empty or new --out")
 
@@ -395,7 +410,8 @@ def run_study(study, out, scheduler=None, client=None, progress=True, stop_after
     elif client is not None:
         label = "distributed (client)"
     try:
-        n_workers = workers or (_workers(client) if client is not None else (os.cpu_count() or 1))
+        serial = client is None and scheduler == "serial"
+        n_workers = workers or (_workers(client) if client is not None else (1 if serial else (os.cpu_count() or 1)))
         if existing is not None:
             cshape = tuple(existing["chunk_shape"])
             chunk_points = int(np.prod(cshape)) if cshape else 1
@@ -409,7 +425,7 @@ def run_study(study, out, scheduler=None, client=None, progress=True, stop_after
         if existing is None:
             record = {"description": study.describe(), "fingerprint": study.fingerprint(),
                       "foanalysis_version": version, "seed": study.seed, "analysis": study.analysis,
-                      "dims": list(study.dims), "shape": list(study.shape)}
+                      "dims": list(study.dims), "shape": list(study.shape), "sample_order": list(study.sample)}
             store.create_store(out, study, cshape, len(blocks), record)
         done = store.done_chunks(out)
         todo = [i for i in range(len(blocks)) if not done[i]]
@@ -449,8 +465,9 @@ def _run_serial(study, blocks, todo, writer, result, bar):
 
     A chunk's write (zarr encoding and file I/O, which release the GIL) runs on one background
     thread while the next chunk computes, as a Dask client writes while its workers compute; at
-    most one write is in flight, and it is finished before this returns or re-raises (an
-    interrupted run loses no computed chunk).
+    most one write is in flight, and it is finished before this returns or re-raises.  An
+    interrupted run keeps every chunk whose write had started; the chunk being computed when the
+    interrupt came is not marked done and is computed again by the rerun.
     """
     from concurrent.futures import ThreadPoolExecutor
 
@@ -484,8 +501,15 @@ def _run_serial(study, blocks, todo, writer, result, bar):
                     finish_write()
                     in_flight.append((cid, pool.submit(writer.write, cid, blocks[cid], res, study.outputs)))
                     break
-        finally:
-            finish_write()
+        except BaseException:
+            # the first error (an interrupt, a failed write) is the one raised; a write that fails
+            # on the way out is reported, not raised in its place
+            try:
+                finish_write()
+            except Exception as exc:  # noqa: BLE001 - reported; the original error goes on
+                sys.stderr.write(f"study: the last chunk's write failed too: {_error_text(exc)}\n")
+            raise
+        finish_write()
 
 
 def _run_dask(client, study, blocks, todo, writer, result, bar, n_workers):

@@ -3,7 +3,7 @@
 Format (every key but ``analysis`` is optional)::
 
     name = "fo-aic-robustness"          # free text
-    analysis = "contact"                # stability | contact | margins
+    analysis = "contact"                # stability | contact | margins | system | quadruped
     outputs = ["overshoot_N", "stable"] # default: the analysis' default outputs
     seed = 2026                         # seed of the sampled parameters (default 0)
     samples = 32                        # Monte-Carlo sample count (needs [sample])
@@ -254,7 +254,11 @@ class Study:
             raise ParameterError(f"max_hours must be in (0, inf), got {st.max_hours:g}")
         if st.points > MAX_POINTS:
             raise ParameterError(f"the study has {st.points:.3g} points; at most {MAX_POINTS:.0e} are supported")
-        st.sample_values()  # draws once: the sampled values must lie in the parameters' ranges
+        drawn = st.sample_values()  # draws once: the sampled values must lie in the parameters' ranges
+        if an.check_values is not None:
+            an.check_values(options, {n: np.atleast_1d(grid[n] if n in grid else drawn[n] if n in drawn
+                                                       else fixed.get(n, p.default))
+                                      for n, p in an.params.items()})
         return st
 
     # ------------------------------------------------------------------ shape

@@ -6,6 +6,8 @@ time that never comes) are counted in ``nan`` and left out of the statistics.
 """
 from dataclasses import dataclass
 
+import math
+
 import numpy as np
 
 from ..errors import ParameterError
@@ -40,13 +42,16 @@ def completed_mask(folder, ds=None):
 
 
 def _stats(v):
+    # statistics of the finite values; NaN ("not defined here") and +-inf (an infinite margin, an
+    # unstable loop's norm) are counted apart, so an infinite worst case is never silently dropped
     f = v[np.isfinite(v)]
+    n_nan, n_inf = int(np.isnan(v).sum()), int(np.isinf(v).sum())
     if f.size == 0:
         return {"min": None, "max": None, "mean": None, "p05": None, "p95": None, "count": 0,
-                "nan": int(v.size - f.size)}
+                "nan": n_nan, "inf": n_inf}
     p05, p95 = np.percentile(f, [5, 95])
     return {"min": float(f.min()), "max": float(f.max()), "mean": float(f.mean()), "p05": float(p05),
-            "p95": float(p95), "count": int(f.size), "nan": int(v.size - f.size)}
+            "p95": float(p95), "count": int(f.size), "nan": n_nan, "inf": n_inf}
 
 
 def _group_stats(an, values, sel, outputs):
@@ -60,12 +65,13 @@ def _group_stats(an, values, sel, outputs):
         if spec.flag or not spec.worse:
             continue
         v = values[o][sel]
+        q = "p95" if spec.worse == "max" else "p05"
+        bad_inf = np.isposinf(v).any() if spec.worse == "max" else np.isneginf(v).any()
         v = v[np.isfinite(v)]
         if v.size == 0:
-            out[o] = {"worst": None, "mean": None, "p95" if spec.worse == "max" else "p05": None}
+            out[o] = {"worst": math.inf if bad_inf else None, "mean": None, q: None}
             continue
-        worst = float(v.max() if spec.worse == "max" else v.min())
-        q = "p95" if spec.worse == "max" else "p05"
+        worst = math.inf if bad_inf else float(v.max() if spec.worse == "max" else v.min())
         out[o] = {"worst": worst, "mean": float(v.mean()), q: float(np.percentile(v, 95 if q == "p95" else 5))}
     return out
 
@@ -76,7 +82,8 @@ def summarize(folder, sample_bins=4):
     Keys: ``name``, ``analysis``, ``dims``, ``shape``, ``points``, ``completed``, ``chunks``,
     ``chunks_done``, ``failed_chunks``, ``stable_fraction`` (None when the analysis has no
     ``stable`` output among the outputs), ``metrics`` (per output ``min``, ``max``, ``mean``,
-    ``p05``, ``p95``, ``count``, ``nan``; flags as their fraction), ``metrics_stable`` (the same
+    ``p05``, ``p95`` over the finite values, ``count`` of them, ``nan`` and ``inf`` counts; flags as
+    their fraction), ``metrics_stable`` (the same
     over the stable points only; None without a ``stable`` output), ``per_parameter`` (per grid
     value, and per quantile bin of a sampled parameter: ``stable_fraction`` and each metric's
     ``worst``, ``mean`` and ``p95``/``p05`` on the worse side), ``foanalysis_version``, ``seed``,
