@@ -266,8 +266,8 @@ WORKER_MALLOC_TRIM = None
 
 def local_cluster(n_workers=None):
     """The ``distributed.LocalCluster`` a study starts: one single-threaded worker process per
-    core (``n_workers``), no dashboard, and worker processes without ``MALLOC_TRIM_THRESHOLD_``
-    (see :data:`WORKER_MALLOC_TRIM`).
+    core (``n_workers``), its dashboard (if bokeh is installed) on a free port, and worker processes
+    without ``MALLOC_TRIM_THRESHOLD_`` (see :data:`WORKER_MALLOC_TRIM`).
 
     Parameters
     ----------
@@ -301,7 +301,7 @@ def local_cluster(n_workers=None):
         # the nanny reads its pre-spawn environment when it is created; a worker it restarts later
         # spawns from this process' os.environ as it is then (with the variable, if it was here)
         with dask.config.set({key: WORKER_MALLOC_TRIM}):
-            return LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
+            return LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
                                 silence_logs=logging.ERROR)
     except Exception as exc:  # noqa: BLE001 - one line instead of the nanny's traceback
         raise StudyError(f"could not start a local Dask cluster ({type(exc).__name__}: {exc}); worker processes "
