@@ -221,3 +221,19 @@ def test_show_without_a_stable_output_maps_the_first_output(tmp_path, capsys):
     capsys.readouterr()
     assert main(["study", "show", str(tmp_path / "o")]) == 0
     assert (tmp_path / "o" / "figures" / "map_phase_margin_deg_alpha_k_e_mean.png").exists()
+
+
+def test_margins_skips_the_closed_loop_h2_nobody_asked_for(tmp_path, monkeypatch):
+    from foanalysis.analysis import norms
+
+    def boom(g):
+        raise AssertionError("h2_norm called although h2_closed_loop is not an output")
+
+    monkeypatch.setattr(norms, "h2_norm", boom)
+    ds = _run(tmp_path, {"analysis": "margins", "grid": {"alpha": [1.3]}, "outputs": ["phase_margin_deg"]})
+    assert np.isfinite(ds["phase_margin_deg"].values).all()
+    with pytest.raises(AssertionError):  # and it is called when asked (the patch is in effect)
+        from foanalysis.studies import compute_chunk
+
+        compute_chunk("margins", {}, {"alpha": np.array([1.3]), "m_d": np.array([1.0]), "b_d": np.array([44.0]),
+                                      "k_e": np.array([8e3])}, ["h2_closed_loop"])

@@ -141,6 +141,9 @@ class Analysis:
     check_values : callable, optional
         ``check_values(options, values)``, ``values = {parameter: every value it takes}``: raises
         ParameterError for a combination of parameters and options no single range can refuse.
+    takes_outputs : bool
+        ``compute(options, columns, outputs)`` is called with the outputs kept, so that it can skip
+        the costly ones nobody asked for.
     """
 
     name: str
@@ -155,6 +158,7 @@ class Analysis:
     default_outputs: tuple = field(default=())
     specialise: object = None
     check_values: object = None
+    takes_outputs: bool = False
 
     def for_options(self, options):
         """The analysis for these options: itself, or (when its parameters depend on an option,
@@ -388,19 +392,23 @@ def _margin_numbers(L):
     return out, r
 
 
-def _margins_compute(options, c):
+def _margins_compute(options, c, outputs=None):
     from ..analysis.norms import h2_norm
     from ..impedance import fo_admittance_system
     from ..params import ImpedanceParams
 
     names = [n for n, *_ in _MARGIN_FIELDS] + ["h2_closed_loop"]
+    want_h2 = outputs is None or "h2_closed_loop" in outputs  # ~20 % of a point's time: only when asked
     out = {k: np.full(c["alpha"].size, np.nan) for k in names}
     # No batched kernel exists for FO margins: one system per point (see the module docstring).
     for i in range(c["alpha"].size):
         p = ImpedanceParams(m_d=float(c["m_d"][i]), b_d=float(c["b_d"][i]), alpha=float(c["alpha"][i]))
         L = float(c["k_e"][i]) * fo_admittance_system(p)
         nums, _ = _margin_numbers(L)
-        nums["h2_closed_loop"] = h2_norm(L.feedback()) if nums["stable"] == 1.0 else math.inf
+        if want_h2:
+            nums["h2_closed_loop"] = h2_norm(L.feedback()) if nums["stable"] == 1.0 else math.inf
+        else:
+            nums["h2_closed_loop"] = math.nan
         for k in names:
             out[k][i] = nums[k]
     return out
@@ -427,6 +435,7 @@ _MARGINS = Analysis(
     # keeps its fingerprint, so it resumes
     default_outputs=("stable", "phase_margin_deg", "gain_margin", "peak_sensitivity",
                      "peak_complementary_sensitivity", "bandwidth"),
+    takes_outputs=True,
 )
 
 

@@ -201,7 +201,7 @@ def compute_chunk(analysis, options, columns, outputs):
     an = get_analysis(analysis)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        res = an.compute(options, columns)
+        res = an.compute(options, columns, list(outputs)) if an.takes_outputs else an.compute(options, columns)
     n = next(iter(columns.values())).size
     out = {}
     for o in outputs:
