@@ -258,7 +258,8 @@ class _Progress:
 #: memory to the OS; setting it at all also switches off glibc's adaptive mmap threshold, so
 #: every array above 128 kB is a fresh mmap whose pages fault in again.  Measured here
 #: (``benchmarks/bench_studies.py``, worker rows; contact chunks of 256 runs of 4 s): 23 400
-#: minor page faults per chunk in a worker with it, 7 200 without, 9 100 in a plain process.
+#: minor page faults per chunk in a worker with it, 7 200 without (9 100 in a fresh plain process,
+#: a handful once it is warm).
 #: The time this costs (a few % of a 0.7 s chunk) is below what this shared VM resolves: paired
 #: per-chunk ratios ranged 0.87-1.0 with it and 0.90-1.03 without over five runs.
 WORKER_MALLOC_TRIM = None
