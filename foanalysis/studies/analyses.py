@@ -34,6 +34,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ..errors import ParameterError, ParseError, check_array, check_int, check_positive
+from ..online import SCHEMES
 from ..params import PAPER_DEFAULT as _P, PAPER_SCENARIO as _S, QUADRUPED_IMPEDANCE
 from ..simulation.controllers import CONTROLLER_NAMES
 
@@ -622,12 +623,6 @@ def _t_end_walk(value):
                        why="s: the drop, 1 s of settling and at least one trot cycle")
 
 
-def _fo_schemes():
-    from ..online import SCHEMES
-
-    return tuple(SCHEMES)
-
-
 # the parameters each controller reads: a study that sweeps one the controller ignores is refused
 _QUADRUPED_COMMON = ("solref_timeconst", "period", "drop_height")
 _QUADRUPED_OWN = {"pd": ("pd_gain_scale",), "fo": ("alpha", "m_d", "b_d", "k_d")}
@@ -665,7 +660,7 @@ _QUADRUPED = Analysis(
     options={"controller": ("fo", _choice("controller", ("pd", "fo"))),
              "model": ("planar", _choice("model", ("planar", "3d"))),
              "t_end": (3.0, _t_end_walk),
-             "fo_scheme": ("gl", lambda v: _choice("fo_scheme", _fo_schemes())(v))},
+             "fo_scheme": ("gl", _choice("fo_scheme", tuple(SCHEMES)))},
     outputs={o.name: o for o in (Output(n, worse, doc, flag=flag) for n, worse, doc, flag in _QUADRUPED_FIELDS)},
     compute=_quadruped_compute,
     cost=_quadruped_cost,

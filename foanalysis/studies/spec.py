@@ -198,8 +198,9 @@ class Study:
                 raise ParseError(f"[{table}] must be a table, got {d[table]!r}")
         fixed_in, grid_in, sample_in = d.get("fixed", {}), d.get("grid", {}), d.get("sample", {})
         # options first: an analysis' parameters may depend on them (the system analysis' placeholders)
-        an = an.for_options({**{k: v[0] for k, v in an.options.items()},
-                             **{n: an.check_option(n, v) for n, v in fixed_in.items() if n in an.options}})
+        options = {k: v[0] for k, v in an.options.items()}
+        options.update({n: an.check_option(n, v) for n, v in fixed_in.items() if n in an.options})
+        an = an.for_options(options)
         known = ", ".join(list(an.params) + list(an.options))
         seen = {}
         for table, names in (("fixed", fixed_in), ("grid", grid_in), ("sample", sample_in)):
@@ -211,12 +212,8 @@ class Study:
                 if n in seen:
                     raise ParameterError(f"{n} is both in [{seen[n]}] and [{table}]; give it once")
                 seen[n] = table
-        fixed, options = {}, {k: v[0] for k, v in an.options.items()}
-        for n, v in fixed_in.items():
-            if n in an.options:
-                options[n] = an.check_option(n, v)
-            else:
-                fixed[n] = float(an.params[n].check(check_real(f"fixed {n}", v), f"fixed {n}"))
+        fixed = {n: float(an.params[n].check(check_real(f"fixed {n}", v), f"fixed {n}"))
+                 for n, v in fixed_in.items() if n not in an.options}
         unset = [n for n, p in an.params.items() if p.default != p.default and n not in seen]  # NaN: no default
         if unset:
             raise ParameterError(f"{unset[0]} has no default in the {an.name} analysis: give it in [fixed], [grid] "
