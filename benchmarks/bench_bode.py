@@ -4,12 +4,12 @@ Grid: ``omega = logspace(-3, 5, 10^5)`` rad/s (the Oustaloup band is 1e-2..1e3, 
 decade beyond it on each side).
 
 * approximate: Oustaloup's filter of ``s^0.3`` (N = 5, 11 zero/pole pairs; and N = 20, 41 pairs).
-  ours: ``foanalysis.fractional.zpk_response(*oustaloup_zpk(0.3, (1e-2, 1e3), N), omega)``;
+  ours: ``foanalysis.approx.oustaloup.zpk_response(*oustaloup_zpk(0.3, (1e-2, 1e3), N), omega)``;
   peer: ``control.frequency_response(oustaloup(0.3, (1e-2, 1e3), N), omega)``, the same filter as a
   ``control.TransferFunction`` (polynomial coefficients).  Exact: the same rational function
   (same float zeros, poles, gain) evaluated as a product in mpmath at 30 digits on 200 grid points.
 * exact FO admittance ``Y = 1 / (m_d (jw)^1.3 + b_d jw)`` (eq. 6, paper m_d = 1, b_d = 44, rho = 0):
-  ours ``foanalysis.impedance.fo_admittance(omega)``; peer: python-control has no FO model, so its
+  ours ``foanalysis.paper.impedance.fo_admittance(omega)``; peer: python-control has no FO model, so its
   route is ``frequency_response`` of the Oustaloup-approximated admittance
   (``approximate_admittance().tf``, N = 5).  Exact: mpmath at 30 digits on 200 grid points.
   The peer's error there is the approximation's, not round-off: that is the point of the row.
@@ -84,9 +84,9 @@ def _pairs(zeros, poles, gain, omega):
 def run(quick=False):
     import control
     import numpy as np
-    from foanalysis.fractional import oustaloup, oustaloup_zpk, zpk_response
-    from foanalysis.impedance import approximate_admittance, fo_admittance
-    from foanalysis.params import ImpedanceParams
+    from foanalysis.approx.oustaloup import oustaloup, oustaloup_zpk, zpk_response
+    from foanalysis.paper.impedance import approximate_admittance, fo_admittance
+    from foanalysis.paper.params import ImpedanceParams
 
     n = 100_000
     omega = np.logspace(-3, 5, n)

@@ -3,7 +3,7 @@
 Input: ``f(t) = t^2`` sampled at ``N`` points on ``[0, 1]`` (``h = 1/(N-1)``), order 0.5.
 Exact: ``D^0.5 t^2 = Gamma(3) / Gamma(2.5) t^1.5`` (Riemann-Liouville = GL limit, lower terminal 0).
 
-* ours: :func:`foanalysis.fractional.gl_derivative` (zero-padded FFT convolution, eq. 1-2);
+* ours: :func:`foanalysis.approx.oustaloup.gl_derivative` (zero-padded FFT convolution, eq. 1-2);
 * peer: ``differint.differint.GL(0.5, f, 0.0, 1.0, N)`` (differint 1.0.0).  Its source multiplies
   ``rfft(coeffs)`` by ``rfft(f)`` of the same length ``N`` and inverts, i.e. a *circular*
   convolution.  We verify that rather than assume it: its output is compared with the linear GL
@@ -29,7 +29,8 @@ def run(quick=False):
     from scipy.signal import fftconvolve
 
     import differint.differint as df
-    from foanalysis.fractional import gl_derivative, gl_weights
+    from foanalysis.time.gl import gl_derivative
+    from foanalysis.time.weights import gl_weights
 
     n = 100_000
     t = np.linspace(0.0, 1.0, n)

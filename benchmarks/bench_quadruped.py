@@ -25,7 +25,7 @@ TARGET_RTF = 10.0
 def _floor(t_end):
     import mujoco
 
-    from foanalysis.quadruped.model import load_model
+    from foanalysis.paper.quadruped.model import load_model
 
     m = load_model()
     d = mujoco.MjData(m)
@@ -43,7 +43,7 @@ def _floor(t_end):
 
 
 def run(quick=False):
-    from foanalysis.quadruped.run import run_quadruped
+    from foanalysis.paper.quadruped.run import run_quadruped
 
     rows = []
     for c in ("pd", "fo"):

@@ -5,7 +5,7 @@ step ``F_d = 30 N``, friction, inner servo, RK4 plant), controller FO-AIC with t
 (full memory), 2 501 samples per run.  Parameter sets: a 40 x 25 grid, sigma in [0, 0.05] (the
 paper's range) x alpha in [1.1, 1.9].
 
-* ours: ``foanalysis.simulation.simulate_contact("fo-aic", sigma=S, alpha=A)`` with the 1 000
+* ours: ``foanalysis.paper.simulation.simulate_contact("fo-aic", sigma=S, alpha=A)`` with the 1 000
   values as arrays: one Python loop over time, numpy over the batch;
 * baseline: the same function called with scalar ``sigma, alpha``, one run at a time, timed on a
   few dozen of the parameter sets (the table says how many); its median per run is the per-run
@@ -27,7 +27,7 @@ T_END = 10.0
 def run(quick=False):
     import numpy as np
     from foanalysis.errors import StabilityWarning
-    from foanalysis.simulation import simulate_contact
+    from foanalysis.paper.simulation import simulate_contact
 
     sig = np.linspace(0.0, 0.05, 40)
     alp = np.linspace(1.1, 1.9, 25)

@@ -1,10 +1,10 @@
 """Stability region, 200 x 200 grid of exact sampled-data spectral radii: batched against a loop.
 
-* ours: ``foanalysis.regions.stability_region("sigma", "beta", points=200)`` (default ranges
+* ours: ``foanalysis.paper.regions.stability_region("sigma", "beta", points=200)`` (default ranges
   sigma 0-0.5, beta 0.02-0.98, paper values T = 4 ms, m_d = 1, b_d = 44, k_e = 8000): one batched
   ``eigvals`` over 40 000 3x3 ZOH state matrices, plus the three sigma bounds on the grid;
 * baseline: a Python loop over grid points calling the scalar path
-  ``foanalysis.stability.spectral_radius(sigma, beta, ...)`` once per point.  The loop is timed on
+  ``foanalysis.paper.sampled_data.spectral_radius(sigma, beta, ...)`` once per point.  The loop is timed on
   a subset of the grid (every k-th point) and scaled to 40 000 points: the table says so.
 
 Accuracy: both against an independent high-precision re-derivation at a few grid points: the ZOH
@@ -45,8 +45,8 @@ def mp_spectral_radius(sigma, beta, T, m_d, b_d, k_e, dps=30):
 
 def run(quick=False):
     import numpy as np
-    from foanalysis.regions import stability_region
-    from foanalysis.stability import spectral_radius
+    from foanalysis.paper.regions import stability_region
+    from foanalysis.paper.sampled_data import spectral_radius
 
     pts = 200
     n_total = pts * pts

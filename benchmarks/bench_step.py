@@ -1,6 +1,6 @@
 """Step response of ``1/(s^1.3 + 1)`` by the GL scheme: fast Toeplitz solve against the O(N^2) recursion.
 
-* ours: ``foanalysis.fotime.step_response(..., method="fast")`` (the default; at the time of
+* ours: ``foanalysis.time.gl.step_response(..., method="fast")`` (the default; at the time of
   writing a divide-and-conquer lower-triangular Toeplitz solve, halves coupled by FFT
   convolutions, 128-sample leaves solved densely, O(N log^2 N));
 * baseline: the same function with ``method="recursive"``, the full-memory recursion
@@ -54,7 +54,7 @@ def _ml_errors(y, dt):
 
 def _sizes_rows(quick):
     import numpy as np
-    from foanalysis.fotime import step_response
+    from foanalysis.time.gl import step_response
 
     rows = []
     for n in (10_000, 100_000):

@@ -1,7 +1,7 @@
 """Printing helper shared by the derivation scripts (not part of the package)."""
 import textwrap
 
-from foanalysis.derivation import derivation_step
+from foanalysis.paper.derivation import derivation_step
 
 __all__ = ["show"]
 

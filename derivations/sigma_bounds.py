@@ -2,7 +2,7 @@
 
 Run: python derivations/sigma_bounds.py
 """
-from foanalysis.derivation import derivation_result
+from foanalysis.paper.derivation import derivation_result
 
 if __name__ == "__main__":
     res = derivation_result()

@@ -9,7 +9,8 @@ import functools
 import warnings
 
 __all__ = ["warn_renamed", "renamed_kwargs", "pop_renamed", "oustaloup_settings", "REALISATION_ALIASES", "MODEL_ALIASES",
-           "realisation_name", "AliasDict", "with_old_keys"]
+           "realisation_name", "AliasDict", "with_old_keys",
+           "MOVED_MODULES", "moved_module", "MOVED_NAMES", "moved_names_getattr", "MovedModuleFinder", "install_moved_modules"]
 
 # old name -> current name: simulation realisations, frequency-comparison models
 REALISATION_ALIASES = {"beta": "beta_mapped"}
@@ -156,7 +157,7 @@ def oustaloup_settings(band, order, where, wb=None, wh=None, N=None, *, default_
     N : int, optional
         Deprecated keyword of ``order``.
     default_order : int
-        The function's default order (:data:`foanalysis.fractional.DEFAULT_ORDER`), for the old
+        The function's default order (:data:`foanalysis.approx.oustaloup.DEFAULT_ORDER`), for the old
         positional form without ``N``.
 
     Returns
@@ -198,3 +199,170 @@ def realisation_name(name, where="realisation"):
         warn_renamed(name, REALISATION_ALIASES[name], where, stacklevel=4)
         return REALISATION_ALIASES[name]
     return name
+
+
+# --- moved modules -----------------------------------------------------------------------------
+# Old module path -> its place in the layered package (README, "Layout").  One table, one import
+# hook: ``import foanalysis.fotime`` (or ``from foanalysis.simulation.loop import X``) still works,
+# warns once, and returns the very module object of the new place, so every name is the same object.
+# A prefix maps its submodules too (``foanalysis.quadruped.run`` -> ``foanalysis.paper.quadruped.run``).
+# A module whose names went to several places maps to a tuple: the old path is then a module that
+# looks each name up in those places in turn (the same objects; ``__all__`` is their union).
+MOVED_MODULES = {
+    "foanalysis.fopoly": "foanalysis.systems.fopoly",
+    "foanalysis.fostability": "foanalysis.systems.stability",
+    "foanalysis.fostability_results": "foanalysis.systems.stability_results",
+    "foanalysis.fractional": ("foanalysis.approx.oustaloup", "foanalysis.time.weights", "foanalysis.time.gl",
+                              "foanalysis.systems.frequency"),
+    "foanalysis.systems.approx": "foanalysis.approx.realise",
+    "foanalysis.systems.exact": "foanalysis.time.exact",
+    "foanalysis.systems.timeresp": "foanalysis.time.responses",
+    "foanalysis.fotime": ("foanalysis.time.gl", "foanalysis.time.convolution"),
+    "foanalysis.lubich": "foanalysis.time.lubich",
+    "foanalysis.online": "foanalysis.time.online",
+    "foanalysis.mittag_leffler": "foanalysis.time.mittag_leffler",
+    "foanalysis.symbolic": "foanalysis.analysis.routh",
+    "foanalysis.params": "foanalysis.paper.params",
+    "foanalysis.impedance": "foanalysis.paper.impedance",
+    "foanalysis.frequency": "foanalysis.paper.comparison",
+    "foanalysis.bounds": "foanalysis.paper.bounds",
+    "foanalysis.stability": "foanalysis.paper.sampled_data",
+    "foanalysis.regions": "foanalysis.paper.regions",
+    "foanalysis.derivation": "foanalysis.paper.derivation",
+    "foanalysis.simulation": "foanalysis.paper.simulation",
+    "foanalysis.quadruped": "foanalysis.paper.quadruped",
+}
+
+
+# (old module, name) -> new module, for single names that left a module that stays: the old module's
+# ``__getattr__ = moved_names_getattr(__name__)`` answers them (a lower layer then names no upper one).
+MOVED_NAMES = {
+    ("foanalysis.plotting.quadruped", "render_quadruped_frames"): "foanalysis.paper.quadruped.render",
+}
+
+
+def moved_names_getattr(module):
+    """A module ``__getattr__`` that returns the names :data:`MOVED_NAMES` moved out of ``module``.
+
+    The name itself is the deprecated alias (it warns when used), so this lookup does not warn.
+
+    Parameters
+    ----------
+    module : str
+        The old module's ``__name__``.
+    """
+
+    def __getattr__(name):
+        new = MOVED_NAMES.get((module, name))
+        if new is None:
+            raise AttributeError(f"module {module!r} has no attribute {name!r}")
+        import importlib
+
+        return getattr(importlib.import_module(new), name)
+
+    return __getattr__
+
+
+def moved_module(name):
+    """The current path of a moved module (``"foanalysis.lubich"`` -> ``"foanalysis.time.lubich"``), or None.
+
+    Parameters
+    ----------
+    name : str
+        An absolute module path; a submodule of a moved package maps with it.
+
+    Returns
+    -------
+    str, tuple of str, or None
+        The new path; a tuple of paths for a module whose names were split between several.
+
+    Examples
+    --------
+    >>> moved_module("foanalysis.quadruped.run"), moved_module("foanalysis.systems.fotf")
+    ('foanalysis.paper.quadruped.run', None)
+    >>> moved_module("foanalysis.fotime")
+    ('foanalysis.time.gl', 'foanalysis.time.convolution')
+    """
+    head, tail = name, ""
+    while head:
+        if head in MOVED_MODULES:
+            new = MOVED_MODULES[head]
+            return new + tail if isinstance(new, str) else (new if not tail else new[0] + tail)
+        head, dot, last = head.rpartition(".")
+        tail = f".{last}{tail}" if dot else tail
+    return None
+
+
+class _SplitModule:
+    """Stand-in for an old module whose names now live in several modules (looked up in order)."""
+
+    def __init__(self, old, places):
+        import importlib
+        import types
+
+        modules = [importlib.import_module(p) for p in places]
+        self.module = types.ModuleType(old, f"Deprecated: the names of {old} are now in {', '.join(places)}.")
+        self.module.__all__ = sorted({n for m in modules for n in getattr(m, "__all__", ())})
+
+        def __getattr__(name):
+            for m in modules:
+                if hasattr(m, name):
+                    return getattr(m, name)
+            raise AttributeError(f"module {old!r} has no attribute {name!r}")
+
+        self.module.__getattr__ = __getattr__
+
+
+class _AliasLoader:
+    """Loads an old module path as the module of its new place (which keeps its own ``__spec__``)."""
+
+    def __init__(self, old, new):
+        self.old, self.new = old, new
+        self.spec = None
+
+    def create_module(self, spec):
+        import importlib
+
+        place = self.new if isinstance(self.new, str) else ", ".join(self.new)
+        warnings.warn(f"module {self.old} is deprecated: it is now {place}", DeprecationWarning, stacklevel=2)
+        if not isinstance(self.new, str):
+            return _SplitModule(self.old, self.new).module
+        module = importlib.import_module(self.new)
+        self.spec = module.__spec__
+        return module
+
+    def exec_module(self, module):
+        # the import system set __spec__ to the alias's spec: give a moved module its own back
+        if self.spec is not None:
+            module.__spec__ = self.spec
+
+
+class MovedModuleFinder:
+    """A ``sys.meta_path`` finder for the old paths of :data:`MOVED_MODULES` (first in the path, so a
+    submodule of an old package path is never loaded a second time under its old name)."""
+
+    @staticmethod
+    def find_spec(fullname, path=None, target=None):
+        """The alias spec of ``fullname`` if it is an old path, else None (the usual finders go on).
+
+        Parameters
+        ----------
+        fullname : str
+            The module path being imported.
+        path, target : object
+            Unused (the ``MetaPathFinder`` protocol).
+        """
+        new = moved_module(fullname)
+        if new is None:
+            return None
+        import importlib.util
+
+        return importlib.util.spec_from_loader(fullname, _AliasLoader(fullname, new))
+
+
+def install_moved_modules():
+    """Put :class:`MovedModuleFinder` first on ``sys.meta_path`` (once)."""
+    import sys
+
+    if not any(f is MovedModuleFinder for f in sys.meta_path):
+        sys.meta_path.insert(0, MovedModuleFinder)

@@ -1,6 +1,6 @@
 """Lazy re-exports: a package's public names imported from their modules on first use.
 
-So ``import foanalysis`` (and ``import foanalysis.simulation``) imports none of numpy, scipy, sympy,
+So ``import foanalysis`` (and ``import foanalysis.paper.simulation``) imports none of numpy, scipy, sympy,
 control or matplotlib until a name that needs them is used.
 """
 import importlib

@@ -5,9 +5,9 @@ deprecated dict indexing of results that used to be dicts.
 the plotting function when called (numeric modules never import matplotlib or
 :mod:`foanalysis.plotting` at import time) and draws the result with it.
 
-:func:`~foanalysis.frequency.error_atlas`, :func:`~foanalysis.fostability.matignon_test`,
-:func:`~foanalysis.fostability.argument_principle_test` and
-:func:`~foanalysis.regions.s_domain_bounds` returned dicts; they return frozen dataclasses now.
+:func:`~foanalysis.paper.comparison.error_atlas`, :func:`~foanalysis.systems.stability.matignon_test`,
+:func:`~foanalysis.systems.stability.argument_principle_test` and
+:func:`~foanalysis.paper.regions.s_domain_bounds` returned dicts; they return frozen dataclasses now.
 Code written against the dicts (``atlas["models"]``, ``r.matignon["n_unstable"]``,
 ``bounds.get("tustin")``) keeps working through :class:`DictAccess`, which warns once per call
 site that the keys are deprecated in favour of the attributes.
@@ -54,7 +54,7 @@ class DictAccess:
     Examples
     --------
     >>> import warnings
-    >>> from foanalysis.regions import s_domain_bounds
+    >>> from foanalysis.paper.regions import s_domain_bounds
     >>> b = s_domain_bounds(0.3, 0.004, 1.0, 44.0)
     >>> with warnings.catch_warnings():
     ...     warnings.simplefilter("ignore", DeprecationWarning)

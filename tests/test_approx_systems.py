@@ -223,7 +223,7 @@ def test_delayed_integer_order_system_state_space(pade):
 
 @pytest.mark.parametrize("nz, npole", [(0, 1), (1, 1), (3, 4), (5, 5), (4, 7), (7, 8)])
 def test_second_order_sections_multiply_back_to_the_polynomials(nz, npole):
-    from foanalysis.systems.approx import second_order_sections
+    from foanalysis.approx.realise import second_order_sections
 
     rng = np.random.default_rng(nz * 10 + npole)
 

@@ -6,11 +6,23 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from foanalysis.bounds import (exact_s_root_shift, sigma_bound_derived, sigma_bound_eq19_as_printed,
-                               sigma_bound_integral_law, sigma_bound_laurent, sigma_bound_printed)
-from foanalysis.derivation.chain import (DERIVED_BOUND, S_LAURENT, S_PAPER, characteristic, printed_eq17,
-                                         printed_eq20)
-from foanalysis.derivation.model import SYM
+from foanalysis.paper.bounds import (
+    exact_s_root_shift,
+    sigma_bound_derived,
+    sigma_bound_eq19_as_printed,
+    sigma_bound_integral_law,
+    sigma_bound_laurent,
+    sigma_bound_printed,
+)
+from foanalysis.paper.derivation.chain import (
+    DERIVED_BOUND,
+    S_LAURENT,
+    S_PAPER,
+    characteristic,
+    printed_eq17,
+    printed_eq20,
+)
+from foanalysis.paper.derivation.model import SYM
 from foanalysis.errors import ParameterError
 
 beta, T, m_d, b_d, k_e, sigma, s = (SYM[k] for k in ("beta", "T", "m_d", "b_d", "k_e", "sigma", "s"))

@@ -226,7 +226,7 @@ def test_printed_kd_and_law_commands_reproduce_their_rows(simulation):
 
 
 def test_printed_stability_command_reproduces_the_bounds_table():
-    from foanalysis.regions import sigma_bounds
+    from foanalysis.paper.regions import sigma_bounds
 
     doc = _run_json(["stability", "--json"])
     bd = sigma_bounds().as_dict()  # what stability_section tabulates (sigma_bounds() at the defaults)

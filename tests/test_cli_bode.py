@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from foanalysis.cli import main
-from foanalysis.impedance import fo_admittance
-from foanalysis.params import ImpedanceParams
+from foanalysis.paper.impedance import fo_admittance
+from foanalysis.paper.params import ImpedanceParams
 
 
 def _run(capsys, *argv):
@@ -46,7 +46,7 @@ def test_bode_below_one_notes_on_stderr(capsys):
 
 
 def test_bode_figure_data(tmp_path):
-    from foanalysis.frequency import compare_bode
+    from foanalysis.paper.comparison import compare_bode
     from foanalysis.plotting.bode import plot_bode_comparison
 
     comp = compare_bode(omega=np.logspace(-1, 2, 20))

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from foanalysis.deprecation import AliasDict, with_old_keys
-from foanalysis.params import ContactScenario
+from foanalysis.paper.params import ContactScenario
 
 
 def _same_warning(call):
@@ -41,7 +41,7 @@ def test_contact_scenario_T_is_a_deprecated_dt():
 
 
 def test_simulate_contact_T_keyword_warns_and_equals_dt():
-    from foanalysis.simulation import simulate_contact
+    from foanalysis.paper.simulation import simulate_contact
 
     old = _same_warning(lambda: simulate_contact("fo-aic", T=0.002, t_end=0.02))
     new = simulate_contact("fo-aic", dt=0.002, t_end=0.02)
@@ -51,7 +51,7 @@ def test_simulate_contact_T_keyword_warns_and_equals_dt():
 
 @pytest.mark.parametrize("func,args", [("critical_sigma", (0.3,)), ("spectral_radius", (0.05, 0.3))])
 def test_stability_functions_take_T_as_a_deprecated_dt(func, args):
-    import foanalysis.stability as S
+    import foanalysis.paper.sampled_data as S
 
     f = getattr(S, func)
     kw = dict(m_d=1.0, b_d=44.0, k_e=8000.0)
@@ -61,14 +61,14 @@ def test_stability_functions_take_T_as_a_deprecated_dt(func, args):
 @pytest.mark.parametrize("name", ["sigma_bound_printed", "sigma_bound_derived", "sigma_bound_laurent",
                                   "sigma_bound_integral_law"])
 def test_bounds_take_T_as_a_deprecated_dt(name):
-    import foanalysis.bounds as B
+    import foanalysis.paper.bounds as B
 
     f = getattr(B, name)
     assert _same_warning(lambda: f(0.3, T=0.004, m_d=1.0, b_d=44.0)) == f(0.3, dt=0.004, m_d=1.0, b_d=44.0)
 
 
 def test_regions_accept_T_as_a_deprecated_dt():
-    from foanalysis.regions import s_domain_bounds, sigma_bounds, stability_region
+    from foanalysis.paper.regions import s_domain_bounds, sigma_bounds, stability_region
 
     assert _same_warning(lambda: sigma_bounds(T=0.002)).as_dict() == sigma_bounds(dt=0.002).as_dict()
     assert sigma_bounds().as_dict()["params"]["T"] == 0.004  # deprecated JSON key beside "dt"
@@ -82,7 +82,7 @@ def test_regions_accept_T_as_a_deprecated_dt():
 
 
 def test_make_filter_old_keywords():
-    from foanalysis.simulation import make_filter
+    from foanalysis.paper.simulation import make_filter
 
     a = _same_warning(lambda: make_filter("oustaloup", 1.0, 44.0, 0.0, 1.3, T=0.004, n_steps=10, N=3))
     b = make_filter("oustaloup", 1.0, 44.0, 0.0, 1.3, dt=0.004, n_steps=10, order=3)
@@ -94,7 +94,7 @@ def test_make_filter_old_keywords():
 
 # ------------------------------------------------------------------ Oustaloup settings: band, order
 def test_simulate_batch_oustaloup_band_and_N_are_deprecated_band_and_order():
-    from foanalysis.simulation import simulate_contact
+    from foanalysis.paper.simulation import simulate_contact
 
     old = _same_warning(lambda: simulate_contact("fo-aic", realisation="oustaloup", t_end=0.1,
                                                  oustaloup_band=(1e-1, 1e2), oustaloup_N=3))
@@ -105,7 +105,7 @@ def test_simulate_batch_oustaloup_band_and_N_are_deprecated_band_and_order():
 
 
 def test_approximate_admittance_old_keywords():
-    from foanalysis.impedance import approximate_admittance
+    from foanalysis.paper.impedance import approximate_admittance
 
     old = _same_warning(lambda: approximate_admittance(method="oustaloup", wb=1e-1, wh=1e2, N=3))
     new = approximate_admittance(method="oustaloup", band=(1e-1, 1e2), order=3)
@@ -114,7 +114,7 @@ def test_approximate_admittance_old_keywords():
 
 # ------------------------------------------------------------------ model names: beta_mapped, eq10
 def test_realisation_beta_is_a_deprecated_beta_mapped():
-    from foanalysis.simulation import simulate_contact
+    from foanalysis.paper.simulation import simulate_contact
 
     old = _same_warning(lambda: simulate_contact("fo-aic", realisation="beta", t_end=0.1))
     new = simulate_contact("fo-aic", realisation="beta_mapped", t_end=0.1)
@@ -123,7 +123,7 @@ def test_realisation_beta_is_a_deprecated_beta_mapped():
 
 
 def test_frequency_model_eq10_implied_is_a_deprecated_eq10():
-    from foanalysis.frequency import compare_bode
+    from foanalysis.paper.comparison import compare_bode
 
     comp = compare_bode(omega=[1.0, 10.0])
     assert "eq10" in comp.models and "eq10_implied" not in list(comp.models)
@@ -178,9 +178,9 @@ def test_cli_sweep_json_keeps_the_T_key(capsys):
 
 
 def test_quadruped_fo_impedance_h_and_control_period_are_deprecated_dt():
-    from foanalysis.quadruped.controllers import FO_PARAMS, FOImpedance
-    from foanalysis.quadruped.run import check_scenario
-    from foanalysis.params import QUADRUPED_IMPEDANCE
+    from foanalysis.paper.quadruped.controllers import FO_PARAMS, FOImpedance
+    from foanalysis.paper.quadruped.run import check_scenario
+    from foanalysis.paper.params import QUADRUPED_IMPEDANCE
 
     assert FO_PARAMS == {"m_d": 1.0, "b_d": 50.0, "k_d": 1000.0, "alpha": 1.7}  # Sec. 4.2
     assert QUADRUPED_IMPEDANCE.alpha == FO_PARAMS["alpha"]
@@ -193,9 +193,9 @@ def test_quadruped_fo_impedance_h_and_control_period_are_deprecated_dt():
 
 
 @pytest.mark.parametrize("module,name,args", [
-    ("foanalysis.online", "system_sequence", ([(2.0, 0.5), (1.0, 0.0)], 6)),
-    ("foanalysis.fotime", "gl_system_sequence", ("s^0.5 + 1", 6)),
-    ("foanalysis.lubich", "lubich_system_sequence", ("s^0.5 + 1", 6)),
+    ("foanalysis.time.online", "system_sequence", ([(2.0, 0.5), (1.0, 0.0)], 6)),
+    ("foanalysis.time.gl", "gl_system_sequence", ("s^0.5 + 1", 6)),
+    ("foanalysis.time.lubich", "lubich_system_sequence", ("s^0.5 + 1", 6)),
 ])
 def test_time_stepping_kernels_take_h_as_a_deprecated_dt(module, name, args):
     import importlib
@@ -208,7 +208,7 @@ def test_time_stepping_kernels_take_h_as_a_deprecated_dt(module, name, args):
 
 def test_warnings_of_simulate_contact_still_point_at_the_caller():
     from foanalysis.errors import StabilityWarning
-    from foanalysis.simulation import simulate_contact
+    from foanalysis.paper.simulation import simulate_contact
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")

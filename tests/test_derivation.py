@@ -8,11 +8,18 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from foanalysis.derivation import derivation_markdown, derivation_result, derivation_steps
-from foanalysis.derivation.chain import (DERIVED_BOUND, DERIVED_EQ17, S_PAPER, characteristic,
-                                         printed_eq17, printed_eq19, printed_eq20)
-from foanalysis.derivation.model import SYM
-from foanalysis.derivation.prelim import admittance_eq9, admittance_eq10
+from foanalysis.paper.derivation import derivation_markdown, derivation_result, derivation_steps
+from foanalysis.paper.derivation.chain import (
+    DERIVED_BOUND,
+    DERIVED_EQ17,
+    S_PAPER,
+    characteristic,
+    printed_eq17,
+    printed_eq19,
+    printed_eq20,
+)
+from foanalysis.paper.derivation.model import SYM
+from foanalysis.paper.derivation.prelim import admittance_eq9, admittance_eq10
 
 m_d, b_d, k_e, T, sigma, beta, s, rho, alpha = (SYM[k] for k in
                                                   ("m_d", "b_d", "k_e", "T", "sigma", "beta", "s", "rho", "alpha"))
@@ -48,7 +55,7 @@ def test_verdicts(steps, eq, agrees):
 
 
 def test_eq2_recursion_gives_signed_binomials_symbolically_and_numerically():
-    from foanalysis.fractional import gl_weights
+    from foanalysis.time.weights import gl_weights
 
     c = sp.Integer(1)
     for i in range(1, 9):
@@ -72,8 +79,8 @@ def test_eq4_steady_state_by_direct_algebra(steps):
 def test_eq8_identity_numerically_on_principal_branch(steps):
     # the derivation's printed and derived eq. 8, and the package's Z(jw) and effective mass/damping,
     # against eq. 8 as printed and (jw)^alpha evaluated here by numpy (principal branch)
-    from foanalysis.impedance import effective_damping, effective_mass, fo_impedance
-    from foanalysis.params import ImpedanceParams
+    from foanalysis.paper.impedance import effective_damping, effective_mass, fo_impedance
+    from foanalysis.paper.params import ImpedanceParams
 
     rng = np.random.default_rng(0)
     w, md, bd, r = rng.uniform(0.1, 50, 30), 1.3, 44.0, 0.7
@@ -107,7 +114,7 @@ def test_eq9_and_eq10_are_parallel_and_series_connections():
 
 
 def test_eq15_sign_convention_is_forced(steps):
-    from foanalysis.derivation.chain import _eq15_expr, c
+    from foanalysis.paper.derivation.chain import _eq15_expr, c
 
     t = SYM["t"]
     # e_f = f_e - f_d (= -c) gives +k_e c as printed; e_f = f_d - f_e would give a negative stiffness
@@ -156,7 +163,7 @@ def test_eq20_printed_is_routh_of_printed_eq17_and_derived_is_ours():
 def test_exact_S_series_shows_paper_approximation_constant_is_wrong():
     # mpmath oracle 1/expm1(x), x = Ts, against the derivation's S_EXACT, its Laurent series and the
     # paper's S: S_exact - (1/x - 1/2 + x/12) = -x^3/720 + O(x^5); S_paper - S_exact -> -1/2
-    from foanalysis.derivation.chain import S_EXACT, laurent_S_exact
+    from foanalysis.paper.derivation.chain import S_EXACT, laurent_S_exact
 
     lead = laurent_S_exact()
     for x in ("1e-2", "1e-3"):
@@ -236,7 +243,7 @@ def test_cli_json_markdown_and_bad_flags(capsys):
 
 
 def test_derivation_step_rejects_unknown_equation():
-    from foanalysis.derivation import derivation_step
+    from foanalysis.paper.derivation import derivation_step
     from foanalysis.errors import ParameterError
 
     with pytest.raises(ParameterError, match=r"equation must be one of 1..20, got '21'"):
@@ -286,7 +293,7 @@ def test_eq7_is_not_the_image_of_eq11():
     g = sigma * beta * (1 - beta) / b_d
     E_f = sp.Symbol("E_f")
     image = g * (1 / z) / (1 - 1 / z) * (-E_f)
-    from foanalysis.derivation import derivation_step
+    from foanalysis.paper.derivation import derivation_step
 
     st = derivation_step("7")
     assert zero(sp.cancel(st.derived - image))
@@ -296,7 +303,7 @@ def test_eq7_is_not_the_image_of_eq11():
 # ---------------------------------------------------------------- runtime checks survive python -O
 def _break_derived_rows(monkeypatch):
     """Plant an error in the stored readable Routh rows that eq. 18 checks against the computation."""
-    from foanalysis.derivation import chain
+    from foanalysis.paper.derivation import chain
 
     rows = [list(r) for r in chain.DERIVED_ROWS]
     rows[2][0] = rows[2][0] + 1  # the s^1 entry, off by one
@@ -316,7 +323,7 @@ def test_the_check_is_kept_under_python_O():
     import subprocess
     import sys
 
-    code = ("import foanalysis.derivation.chain as c\n"
+    code = ("import foanalysis.paper.derivation.chain as c\n"
             "c.DERIVED_ROWS = [list(r) for r in c.DERIVED_ROWS]; c.DERIVED_ROWS[2][0] += 1\n"
             "try:\n    c.derived_routh_rows()\nexcept Exception as e:\n    print(type(e).__name__)\n")
     out = subprocess.run([sys.executable, "-O", "-c", code], capture_output=True, text=True, timeout=120)
@@ -324,11 +331,11 @@ def test_the_check_is_kept_under_python_O():
 
 
 def test_the_cli_shows_a_failed_check_as_an_internal_error_with_its_traceback(monkeypatch, capsys):
-    import foanalysis.derivation
+    import foanalysis.paper.derivation
     from foanalysis.cli import main
 
     chain = _break_derived_rows(monkeypatch)
-    monkeypatch.setattr(foanalysis.derivation, "derivation_result", lambda: chain.derived_routh_rows())
+    monkeypatch.setattr(foanalysis.paper.derivation, "derivation_result", lambda: chain.derived_routh_rows())
     assert main(["derive"]) == 1
     err = capsys.readouterr().err
     assert "Traceback" in err and "ConsistencyError: internal check failed: DERIVED_ROWS" in err
@@ -338,7 +345,7 @@ def test_the_cli_shows_a_failed_check_as_an_internal_error_with_its_traceback(mo
 def test_derivation_sigma_bounds_is_a_result_object_with_deprecated_dict_access():
     import warnings
 
-    from foanalysis.derivation.variants import DerivedBounds, sigma_bounds
+    from foanalysis.paper.derivation.variants import DerivedBounds, sigma_bounds
 
     b = sigma_bounds()
     assert isinstance(b, DerivedBounds)

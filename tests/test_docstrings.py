@@ -120,11 +120,11 @@ PUBLIC = _public_objects()
 
 def test_the_walk_finds_the_public_api():
     # the lazily re-exported API and methods of the systems-first objects are all in the walk
-    for name in ("foanalysis.fostability.fo_stability", "foanalysis.systems.fotf.FOTF.step_response",
-                 "foanalysis.frequency.compare_bode", "foanalysis.simulation.fuzzy.FuzzyScheduler.__call__"):
+    for name in ("foanalysis.systems.stability.fo_stability", "foanalysis.systems.fotf.FOTF.step_response",
+                 "foanalysis.paper.comparison.compare_bode", "foanalysis.paper.simulation.fuzzy.FuzzyScheduler.__call__"):
         assert name in PUBLIC
     assert len(PUBLIC) > 300
-    assert any(n.startswith("foanalysis.quadruped.") for n in PUBLIC)
+    assert any(n.startswith("foanalysis.paper.quadruped.") for n in PUBLIC)
 
 
 @pytest.mark.parametrize("qualname", sorted(PUBLIC))

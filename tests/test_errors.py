@@ -3,7 +3,7 @@ import math
 import pytest
 
 from foanalysis.errors import ParameterError, check_int, check_positive, check_range, check_real
-from foanalysis.params import ContactScenario, ImpedanceParams
+from foanalysis.paper.params import ContactScenario, ImpedanceParams
 
 
 @pytest.mark.parametrize("value", [math.nan, math.inf, -math.inf, "abc", None])
@@ -46,9 +46,19 @@ from hypothesis import strategies as st  # noqa: E402
 
 from fractions import Fraction  # noqa: E402
 
-from foanalysis.errors import (ConsistencyError, FOAnalysisError, broadcast_batches, broadcast_shape,  # noqa: E402
-                               check_array, check_batch, check_fraction, check_pair, check_real_array, interval_text,
-                               require)
+from foanalysis.errors import (
+    ConsistencyError,
+    FOAnalysisError,
+    broadcast_batches,
+    broadcast_shape,
+    check_array,
+    check_batch,
+    check_fraction,
+    check_pair,
+    check_real_array,
+    interval_text,
+    require,
+)
 
 ENDS = st.sampled_from([None, -1.0, 0.0, 0.5, 2.0])
 
@@ -139,8 +149,8 @@ def test_require_raises_a_consistency_error_that_is_not_a_user_error():
 
 # ---------------------------------------------------------------- validators the modules share
 def test_loop_parameters_are_validated_once_for_bounds_and_stability():
-    from foanalysis.bounds import sigma_bound_derived
-    from foanalysis.stability import spectral_radius
+    from foanalysis.paper.bounds import sigma_bound_derived
+    from foanalysis.paper.sampled_data import spectral_radius
 
     for call in (lambda b: sigma_bound_derived(b, 0.004, 1, 44), lambda b: spectral_radius(0.1, b, 0.004, 1, 44, 8e3)):
         with pytest.raises(ParameterError, match=r"^beta must be in \(0, 1\) \(beta = alpha - 1 of eq. 9\), got 1.2$"):
@@ -154,7 +164,7 @@ def test_loop_parameters_are_validated_once_for_bounds_and_stability():
 
 
 def test_run_group_broadcasts_a_batch():
-    from foanalysis.simulation import api
+    from foanalysis.paper.simulation import api
 
     g = api.run_group("fo-aic", [0.01, 0.05], 1.3, 0.0, "gl")
     assert g.sigma.tolist() == [0.01, 0.05] and g.alpha.tolist() == [1.3, 1.3] and g.k_d.tolist() == [0.0, 0.0]

@@ -8,7 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from foanalysis.errors import ParameterError, ParseError
-from foanalysis.fopoly import FOPoly, exact_order, fraction_gcd, parse_fo_poly
+from foanalysis.systems.fopoly import FOPoly, exact_order, fraction_gcd, parse_fo_poly
 
 
 # (text, expected terms by descending order) -- written by hand from the syntax rules

@@ -10,8 +10,8 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from foanalysis.errors import ParameterError, ParseError
-from foanalysis.fopoly import FOPoly
-from foanalysis.fostability import argument_principle_test, fo_stability, matignon_test
+from foanalysis.systems.fopoly import FOPoly
+from foanalysis.systems.stability import argument_principle_test, fo_stability, matignon_test
 
 
 def _unstable_count_s_alpha_plus_1(alpha):
@@ -55,7 +55,7 @@ def test_sqrt_factored_closed_form(a, b):
 def test_reported_zeros_are_zeros_by_mpmath(text):
     # every zero reported on the principal sheet makes P vanish, evaluated independently at
     # 30 digits with mpmath's principal-branch power
-    from foanalysis.fopoly import parse_fo_poly
+    from foanalysis.systems.fopoly import parse_fo_poly
 
     p = parse_fo_poly(text)
     r = fo_stability(p)

@@ -542,7 +542,7 @@ def test_delay_argument_principle_counts_the_zero_at_the_origin(text, n_unstable
 
 def test_delay_argument_principle_and_the_pseudo_polynomial_test_agree_without_delays():
     # the one counting kernel: with all delays 0 the quasi-polynomial count is the FO one
-    from foanalysis.fostability import argument_principle_test
+    from foanalysis.systems.stability import argument_principle_test
     from foanalysis.systems.roots import delay_argument_principle
 
     for text in ("s^2.2 + 0.5s^0.9 + 1", "s^1.5 - 2s + 3", "s^3 + s^1.7 + 2s^0.5"):

@@ -12,14 +12,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from foanalysis.errors import ParameterError, ParseError, StabilityWarning
-from foanalysis.fotime import (
-    _recursive_solve,
-    forced_response,
-    gl_system_sequence,
-    series_inverse,
-    step_response,
-    toeplitz_solve,
-)
+from foanalysis.time.convolution import recursive_solve as _recursive_solve, series_inverse, toeplitz_solve
+from foanalysis.time.gl import forced_response, gl_system_sequence, step_response
 
 
 def mittag_leffler(alpha, z, dps=40):
@@ -120,7 +114,7 @@ def test_num_equal_den_is_identity():
 def test_fractional_integrator_matches_gl_weights():
     # 1/s^0.5 applied to a step is GL of order -0.5: h^0.5 * cumsum of C^{-0.5}, and tends to
     # 2 sqrt(t/pi) (closed form of the half-integral of 1).
-    from foanalysis.fractional import gl_weights
+    from foanalysis.time.weights import gl_weights
 
     dt = 1e-3
     with pytest.warns(StabilityWarning, match="s = 0"):
@@ -161,7 +155,7 @@ def test_toeplitz_solve_against_dense_triangular(n, seed):
 @pytest.mark.parametrize("alpha", [0.3, 1.0, 1.7, 2.4])
 def test_series_inverse_of_gl_weights(alpha):
     # (1 - x)^alpha has the inverse series (1 - x)^-alpha: GL weights of order -alpha
-    from foanalysis.fractional import gl_weights
+    from foanalysis.time.weights import gl_weights
 
     g = series_inverse(gl_weights(alpha, 3000), 3000)
     ref = gl_weights(-alpha, 3000)
@@ -170,7 +164,7 @@ def test_series_inverse_of_gl_weights(alpha):
 
 
 def test_gl_system_sequence_combines_terms():
-    from foanalysis.fractional import gl_weights
+    from foanalysis.time.weights import gl_weights
 
     seq = gl_system_sequence("2 s^1.5 + 3", 50, 0.01)
     # GL of order 0 is the identity (weights 1, 0, 0, ...): the constant only moves seq[0]
@@ -215,7 +209,7 @@ def test_bad_time_arguments(kwargs, match):
 ])
 def test_non_numeric_inputs_are_parameter_errors(u, match):
     # these reached numpy as a bare ValueError/TypeError before the one validator family
-    from foanalysis.fotime import forced_response
+    from foanalysis.time.gl import forced_response
 
     with pytest.raises(ParameterError, match=match):
         forced_response("1", "s^1.3 + 1", np.linspace(0, 1, 11), u)
@@ -291,8 +285,8 @@ def test_cli_bad_input_one_line_exit_2(argv, match):
 
 def test_docstrings_state_the_solver_as_it_is():
     # the block size and the complexity class the docs give are the code's (they drifted once)
-    from foanalysis import fotime
+    from foanalysis.time import convolution, gl as fotime
 
-    assert f"{fotime._LEAF}-sample blocks solved densely): O(N log^2 N)" in fotime.__doc__
-    assert f"blocks of {fotime._LEAF} samples" in fotime.toeplitz_solve.__doc__
+    assert f"{convolution._LEAF}-sample blocks solved densely): O(N log^2 N)" in fotime.__doc__
+    assert f"blocks of {convolution._LEAF} samples" in convolution.toeplitz_solve.__doc__
     assert "O(N log^2 N) Toeplitz solve (default)" in fotime.forced_response.__doc__

@@ -7,10 +7,10 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from foanalysis.errors import ParameterError
-from foanalysis.fractional import (
-    fractional_power,
-    gl_derivative,
-    gl_weights,
+from foanalysis.systems.frequency import fractional_power
+from foanalysis.time.gl import gl_derivative
+from foanalysis.time.weights import gl_weights
+from foanalysis.approx.oustaloup import (
     oustaloup,
     oustaloup_zpk,
     refined_oustaloup,
@@ -197,7 +197,7 @@ def test_oustaloup_bad_input(kw, match):
 
 @pytest.mark.parametrize("func", ["oustaloup_zpk", "refined_oustaloup_zpk", "oustaloup", "refined_oustaloup"])
 def test_oustaloup_old_spellings_warn_and_give_the_same_filter(func):
-    import foanalysis.fractional as F
+    import foanalysis.approx.oustaloup as F
 
     f = getattr(F, func)
     new = f(0.4, band=(1e-2, 1e2), order=3)

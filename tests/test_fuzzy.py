@@ -5,7 +5,7 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from foanalysis.errors import ParameterError
-from foanalysis.simulation.fuzzy import CENTRES, LABELS, RULE_TABLE, FuzzyScheduler, memberships
+from foanalysis.paper.simulation.fuzzy import CENTRES, LABELS, RULE_TABLE, FuzzyScheduler, memberships
 
 # Table 1 of the paper, retyped from the print row by row (e_f NB..PB; columns de_f NB..PB).
 PRINTED = """NB NB NM PM NM NB NB

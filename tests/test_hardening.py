@@ -411,14 +411,14 @@ def test_gl_derivative_validates_its_inputs():
     ("s^", "s + 1", ParseError, "num: cannot parse"),
 ])
 def test_step_response_names_the_bad_argument(num, den, exc, match):
-    from foanalysis.fotime import step_response
+    from foanalysis.time.gl import step_response
 
     with pytest.raises(exc, match=match):
         step_response(num, den, 1.0, 0.1)
 
 
 def test_oustaloup_transfer_function_order_is_capped_and_zpk_stays_accurate():
-    from foanalysis.fractional import oustaloup, oustaloup_zpk, zpk_response
+    from foanalysis.approx.oustaloup import oustaloup, oustaloup_zpk, zpk_response
 
     with pytest.raises(ParameterError, match=r"order must be an integer in \[1, 20\] for a TransferFunction"):
         oustaloup(0.5, (1e-2, 1e3), 30)
@@ -452,7 +452,7 @@ def test_frequency_responses_refuse_nan_zero_negative_and_conjugate_documented()
 # --------------------------------------------------------------------------- honest small things
 
 def test_gl_step_response_starts_at_zero_for_strictly_proper():
-    from foanalysis.fotime import step_response
+    from foanalysis.time.gl import step_response
 
     _, y = step_response("1", "s^1.3 + 1", 1.0, 1e-2)
     assert y[0] == 0.0
@@ -462,7 +462,7 @@ def test_gl_step_response_starts_at_zero_for_strictly_proper():
 
 def test_overflowing_response_is_said_not_printed_as_nan(capsys):
     from foanalysis.errors import StabilityWarning
-    from foanalysis.fotime import step_response
+    from foanalysis.time.gl import step_response
 
     with pytest.warns(StabilityWarning, match="overflows double precision"):
         res = step_response("1", "s^1.3 - 1", 1000.0, 0.01)

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from foanalysis.errors import ParameterError
-from foanalysis.frequency import compare_bode, frequency_grid
-from foanalysis.impedance import (
+from foanalysis.paper.comparison import compare_bode, frequency_grid
+from foanalysis.paper.impedance import (
     approximate_admittance,
     beta_mapped_admittance,
     effective_damping,
@@ -20,8 +20,8 @@ from foanalysis.impedance import (
     paper_effective_damping,
     paper_effective_mass,
 )
-from foanalysis.params import ImpedanceParams
-from foanalysis.fractional import zpk_response
+from foanalysis.paper.params import ImpedanceParams
+from foanalysis.approx.oustaloup import zpk_response
 
 W = np.logspace(-2, 4, 61)
 
@@ -149,7 +149,7 @@ def test_compare_bode_plot_method_draws_the_comparison():
 
 
 def test_error_atlas_against_closed_forms_and_the_published_filters():
-    from foanalysis.frequency import ErrorAtlas, error_atlas
+    from foanalysis.paper.comparison import ErrorAtlas, error_atlas
 
     alphas, orders, eb = [1.3, 1.6], [3], (1e-1, 1e2)
     atlas = error_atlas(alphas, orders, band=(1e-2, 1e3), error_band=eb, points=15)
@@ -185,7 +185,7 @@ def test_error_atlas_against_closed_forms_and_the_published_filters():
 def test_effective_stiffness_is_the_constant_of_re_z(alpha, rho):
     # oracle: Re Z(jw) with the principal-branch power written out, Z = m_d (jw)^a + b_d (jw + rho); eq. 8 reads
     # it as -m_eff w^2 + k_eff, so k_eff = Re Z + m_eff w^2 at every w
-    from foanalysis.impedance import effective_stiffness
+    from foanalysis.paper.impedance import effective_stiffness
 
     p = ImpedanceParams(m_d=1.4, b_d=30.0, alpha=alpha, rho=rho)
     w = np.array([[0.05, 1.0], [7.0, 300.0]])
@@ -198,7 +198,7 @@ def test_effective_stiffness_is_the_constant_of_re_z(alpha, rho):
 
 @pytest.mark.parametrize("bad", [[0.0, 1.0], [-1.0], [np.nan], ["x"]])
 def test_effective_stiffness_validates_omega(bad):
-    from foanalysis.impedance import effective_stiffness
+    from foanalysis.paper.impedance import effective_stiffness
 
     with pytest.raises(ParameterError, match="omega"):
         effective_stiffness(bad)
@@ -230,7 +230,7 @@ def test_compare_bode_overflow_is_said_in_one_message(kw):
 @pytest.mark.parametrize("exc", [ValueError("operands could not be broadcast together"),
                                  np.linalg.LinAlgError("Singular matrix"), IndexError("index 0 is out of bounds")])
 def test_compare_bode_does_not_dress_a_bug_as_overflow(monkeypatch, exc):
-    import foanalysis.impedance as imp
+    import foanalysis.paper.impedance as imp
 
     def broken(*args, **kwargs):
         raise exc

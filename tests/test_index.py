@@ -73,15 +73,15 @@ def test_parse_tag_refuses_what_it_cannot_read(text):
 
 
 def test_a_tag_for_an_item_the_paper_does_not_print_fails_collection(monkeypatch):
-    from foanalysis import impedance
+    from foanalysis.paper import impedance
 
     monkeypatch.setattr(impedance.fo_impedance, "__doc__", impedance.fo_impedance.__doc__ + "\n    Paper: eq. 24\n")
-    with pytest.raises(ValueError, match=r"foanalysis.impedance.fo_impedance: the paper prints no eq. 24"):
+    with pytest.raises(ValueError, match=r"foanalysis.paper.impedance.fo_impedance: the paper prints no eq. 24"):
         ix.collect()
 
 
 def test_a_removed_tag_makes_the_committed_index_stale(monkeypatch, collected):
-    from foanalysis.simulation import fuzzy
+    from foanalysis.paper.simulation import fuzzy
 
     doc = fuzzy.memberships.__doc__
     monkeypatch.setattr(fuzzy.memberships, "__doc__", doc.replace("Paper: Fig. 4", ""))

@@ -19,8 +19,9 @@ import sympy as sp
 
 import foanalysis
 from foanalysis.errors import ParameterError, StabilityWarning
-from foanalysis.fractional import gl_weights
-from foanalysis.lubich import STARTING_CORRECTION, lubich_weights
+from foanalysis.time.weights import gl_weights
+from foanalysis.time.lubich import STARTING_CORRECTION
+from foanalysis.time.weights import lubich_weights
 
 M = mp.mpf
 

@@ -5,7 +5,7 @@ import mpmath
 import numpy as np
 import pytest
 
-from foanalysis import stability
+from foanalysis.paper import sampled_data as stability
 from foanalysis.paper import measures as M
 
 

@@ -1,12 +1,12 @@
-"""Growth-rate estimator and window statistics of foanalysis.simulation.metrics (issue 13)."""
+"""Growth-rate estimator and window statistics of foanalysis.paper.simulation.metrics (issue 13)."""
 import math
 
 import numpy as np
 import pytest
 
-from foanalysis import stability
-from foanalysis.simulation import simulate_contact, sweep_stability
-from foanalysis.simulation.metrics import envelope_growth_rate, force_metrics, settle_after, window_stats
+from foanalysis.paper import sampled_data as stability
+from foanalysis.paper.simulation import simulate_contact, sweep_stability
+from foanalysis.paper.simulation.metrics import envelope_growth_rate, force_metrics, settle_after, window_stats
 
 T = 0.004
 

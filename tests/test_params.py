@@ -1,4 +1,4 @@
-"""The parameter sets of foanalysis.params are the one source: every field changes what it should.
+"""The parameter sets of foanalysis.paper.params are the one source: every field changes what it should.
 
 Each test changes one field of ``ImpedanceParams`` / ``ContactScenario`` away from the paper's value
 and checks the simulated (or computed) result against a closed form or a hand derivation, so a
@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from foanalysis.errors import ParameterError
-from foanalysis.params import PAPER_DEFAULT, PAPER_SCENARIO, ContactScenario, ImpedanceParams
-from foanalysis.simulation import compare_controllers, fig9_scenario, kd_sweep, simulate_contact
+from foanalysis.paper.params import PAPER_DEFAULT, PAPER_SCENARIO, ContactScenario, ImpedanceParams
+from foanalysis.paper.simulation import compare_controllers, fig9_scenario, kd_sweep, simulate_contact
 
 _IDEAL = dict(environment="constant", ideal_tracking=True, friction=False)
 
@@ -100,8 +100,8 @@ def test_scenario_dt_reaches_the_simulator():
 def test_defaults_elsewhere_are_read_from_the_parameter_sets():
     from foanalysis.cli import build_parser
     from foanalysis.cli.stability import _MODEL_DEFAULTS
-    from foanalysis.regions import DEFAULTS, sigma_bounds
-    from foanalysis.simulation.controllers import CONTROLLER_NAMES, DEFAULT_K_D
+    from foanalysis.paper.regions import DEFAULTS, sigma_bounds
+    from foanalysis.paper.simulation.controllers import CONTROLLER_NAMES, DEFAULT_K_D
 
     expected = {"sigma": PAPER_SCENARIO.sigma_max, "beta": PAPER_DEFAULT.beta, "dt": PAPER_SCENARIO.dt,
                 "m_d": PAPER_DEFAULT.m_d, "b_d": PAPER_DEFAULT.b_d, "k_e": PAPER_SCENARIO.k_e}
@@ -120,9 +120,10 @@ def test_defaults_elsewhere_are_read_from_the_parameter_sets():
 # as a literal default (instead of reading params) fails the scan below.
 _READ_FROM_PARAMS = {"m_d", "b_d", "beta", "alpha", "dt", "T", "k_e", "F_d", "X_ef", "X_def", "sigma_max", "band",
                      "order"}
-_SCANNED = ["derivation/model.py", "paper/measures.py", "paper/claims.py", "simulation/fuzzy.py",
-            "simulation/loop.py", "simulation/impedance_filters.py", "simulation/sweep.py", "fractional.py",
-            "impedance.py", "frequency.py", "analysis/bode.py", "report/stability_section.py",
+_SCANNED = ["paper/derivation/model.py", "paper/measures.py", "paper/claims.py", "paper/simulation/fuzzy.py",
+            "paper/simulation/loop.py", "paper/simulation/impedance_filters.py", "paper/simulation/sweep.py",
+            "approx/oustaloup.py", "approx/realise.py", "paper/impedance.py", "paper/comparison.py", "paper/studies.py",
+            "analysis/bode.py", "report/stability_section.py",
             "report/study_section.py", "report/frequency_section.py", "cli/bode.py"]
 _MODULE_CONSTANTS = {"DEFAULTS", "K_E_VALUES", "SIGMA_RANGE", "F_D_N", "BAND"}
 _OTHER_MEANING = {("laurent_S", "order"), ("io_admittance", "order")}  # a series order, the IO model's order 2
@@ -163,7 +164,7 @@ def test_defaults_elsewhere_are_not_literal_copies():
 
     root = pathlib.Path(__file__).resolve().parent.parent / "foanalysis"
     bad = [f"{rel}:{line}: {what}" for rel in _SCANNED for line, what in _literal_copies(root / rel)]
-    assert not bad, "paper defaults written again instead of read from foanalysis.params:\n" + "\n".join(bad)
+    assert not bad, "paper defaults written again instead of read from foanalysis.paper.params:\n" + "\n".join(bad)
 
 
 def test_the_literal_scan_finds_planted_copies(tmp_path):
@@ -179,7 +180,7 @@ def test_the_literal_scan_finds_planted_copies(tmp_path):
 
 def test_plot_labels_are_the_controller_specs_labels():
     from foanalysis.plotting.simulation import plot_contact_force
-    from foanalysis.simulation.controllers import CONTROLLERS
+    from foanalysis.paper.simulation.controllers import CONTROLLERS
 
     res = compare_controllers(t_end=0.04)
     fig = plot_contact_force(res)

@@ -16,13 +16,12 @@ from hypothesis import strategies as st
 import mujoco  # noqa: E402  (a dependency: never skip)
 
 from foanalysis.errors import ParameterError  # noqa: E402
-from foanalysis.quadruped.contacts import foot_forces  # noqa: E402
-from foanalysis.quadruped.controllers import FOAdmittance, FOImpedance  # noqa: E402
-from foanalysis.quadruped.gait import TrotGait  # noqa: E402
-from foanalysis.quadruped.metrics import (  # noqa: E402
-    contact_episodes, landing_metrics, moving_average, walking_metrics)
-from foanalysis.quadruped.model import DIMS, LEGS, leg_fk, leg_ik, leg_index, load_model  # noqa: E402
-from foanalysis.quadruped.run import run_quadruped  # noqa: E402
+from foanalysis.paper.quadruped.contacts import foot_forces  # noqa: E402
+from foanalysis.paper.quadruped.controllers import FOAdmittance, FOImpedance  # noqa: E402
+from foanalysis.paper.quadruped.gait import TrotGait  # noqa: E402
+from foanalysis.paper.quadruped.metrics import contact_episodes, landing_metrics, moving_average, walking_metrics
+from foanalysis.paper.quadruped.model import DIMS, LEGS, leg_fk, leg_ik, leg_index, load_model  # noqa: E402
+from foanalysis.paper.quadruped.run import run_quadruped  # noqa: E402
 
 G = 9.81
 
@@ -383,15 +382,15 @@ def test_offscreen_frames_or_clean_skip():
     # Skip only when the machine has no off-screen GL (probed on its own); a crash of the renderer
     # on a machine that has GL fails the test.
     env = dict(__import__("os").environ, MUJOCO_GL="egl")
-    probe = subprocess.run([sys.executable, "-c", "from foanalysis.quadruped.render import gl_available\n"
+    probe = subprocess.run([sys.executable, "-c", "from foanalysis.paper.quadruped.render import gl_available\n"
                             "ok, why = gl_available(); print(ok, why)"], capture_output=True, text=True, env=env)
     assert probe.returncode == 0, probe.stderr
     if not probe.stdout.startswith("True"):
         pytest.skip(f"no off-screen GL here: {probe.stdout.strip()[-200:]}")
     code = (
         "import warnings\n"
-        "from foanalysis.quadruped.run import run_quadruped\n"
-        "from foanalysis.quadruped.render import render_result_frames\n"
+        "from foanalysis.paper.quadruped.run import run_quadruped\n"
+        "from foanalysis.paper.quadruped.render import render_result_frames\n"
         "from foanalysis.plotting.quadruped import render_quadruped_frames\n"
         "r = run_quadruped('pd', t_end=0.2, drop_height=0.0)\n"
         "fr = render_result_frames(r, times=(0.0, 0.2), width=64, height=48)\n"
@@ -524,7 +523,7 @@ def test_old_forms_still_run():
 
 
 def test_gait_checks_count_bounces_on_synthetic_signals():
-    from foanalysis.quadruped.metrics import gait_checks
+    from foanalysis.paper.quadruped.metrics import gait_checks
 
     dt, T = 1e-3, 0.5
     t = np.arange(0.0, 2 * T + dt / 2, dt)  # two whole cycles
@@ -554,7 +553,7 @@ def test_fo_force_law_on_a_fixed_leg_against_closed_form(alpha):
     # The leg is held still; its foot reference is offset by a constant e0 (and, on the second axis,
     # a ramp): the commanded torques must equal J^T F with F = -(m_d D^alpha e + k_d e), D^alpha by
     # the GL sums in closed form and J from the two-link kinematics (neither from the package).
-    from foanalysis.quadruped.controllers import direct_fo_torques
+    from foanalysis.paper.quadruped.controllers import direct_fo_torques
 
     m_d, b_d, k_d, h, n = 1.0, 50.0, 1000.0, 0.004, 12
     m = load_model(servos=False)
@@ -592,7 +591,7 @@ def test_higher_order_fo_schemes_converge_on_a_ramp(scheme):
 
 
 def test_study_verdict_thresholds_and_a_tiny_parallel_study():
-    from foanalysis.quadruped.study import sensitivity_study, study_verdict
+    from foanalysis.paper.quadruped.study import sensitivity_study, study_verdict
 
     assert [study_verdict(f) for f in (1.0, 0.8, 0.5, 0.2, 0.0, None)] == [
         "holds", "holds", "inconclusive", "does not hold", "does not hold", "inconclusive"]
@@ -644,8 +643,8 @@ def test_cartesian_fo_force_on_a_fixed_leg_against_closed_form(alpha):
     # sample, so m_d D^(alpha-1) edot is c m_d h^(1-alpha) sum_{i<=n} w_i^(alpha-1), whose partial
     # sums are (-1)^n binom(alpha - 2, n).  MuJoCo's own actuator force (newest term as the actuator
     # damping, memory in ctrl) must equal -(k_d e + b_d c + that) after every control sample.
-    from foanalysis.quadruped.cartesian import CartesianLegControl
-    from foanalysis.quadruped.controllers import FOVelocityImpedance
+    from foanalysis.paper.quadruped.cartesian import CartesianLegControl
+    from foanalysis.paper.quadruped.controllers import FOVelocityImpedance
 
     m_d, b_d, k_d, h, n, c = 1.0, 50.0, 1000.0, 0.004, 10, 0.05
     m = load_model(servos=False)
@@ -675,7 +674,7 @@ def test_cartesian_fo_force_on_a_fixed_leg_against_closed_form(alpha):
 
 @pytest.mark.parametrize("pitch, roll", [(0.1, 0.0), (0.0, 0.05), (-0.07, 0.0)])
 def test_trunk_state_of_the_3d_model_from_its_quaternion(pitch, roll):
-    from foanalysis.quadruped.model import trunk_state
+    from foanalysis.paper.quadruped.model import trunk_state
 
     m = load_model(kind="3d")
     d = mujoco.MjData(m)
@@ -712,8 +711,8 @@ def test_3d_model_has_mini_cheetah_abad_joints_and_the_paper_masses():
 
 
 def test_3d_stance_forces_make_the_asked_force_and_moments_on_four_feet():
-    from foanalysis.quadruped.cartesian import CartesianLegControl
-    from foanalysis.quadruped.model import trunk_state
+    from foanalysis.paper.quadruped.cartesian import CartesianLegControl
+    from foanalysis.paper.quadruped.model import trunk_state
 
     m = load_model(servos=False, kind="3d")
     d = mujoco.MjData(m)
@@ -764,7 +763,7 @@ def test_3d_walk_balance_contacts_progress_roll(walk_runs_3d, controller):
     # stance peak stays within 3 times it and the largest within 4 times (the planar walk: 1.6-2.5 times)
     static = 6 * G / 2
     assert m["mean_stance_peak"] < 3 * static and m["peak_force"] < 4 * static
-    from foanalysis.quadruped.metrics import walk_failures
+    from foanalysis.paper.quadruped.metrics import walk_failures
 
     assert walk_failures(m, 6 * G) == []
 
@@ -779,7 +778,7 @@ def test_3d_slow_trot_warns_with_the_failed_checks():
 
 
 def test_walk_failures_names_each_failed_check():
-    from foanalysis.quadruped.metrics import walk_failures
+    from foanalysis.paper.quadruped.metrics import walk_failures
 
     ok = {"weight_balance": 1.01, "contacts_per_stance_max": 1, "fell": False, "trunk_contact": False,
           "peak_force": 100.0, "roll_max_abs_rad": 0.05}
@@ -792,7 +791,7 @@ def test_walk_failures_names_each_failed_check():
 
 
 def test_matched_tuning_equalises_free_air_tracking():
-    from foanalysis.quadruped.study import matched_tuning
+    from foanalysis.paper.quadruped.study import matched_tuning
 
     m = matched_tuning(t_end=2.0, iterations=5)
     assert 0.25 < m["pd_gain_scale"] < 1.0  # with the paper's gains PD tracks tighter than FO

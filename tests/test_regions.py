@@ -16,8 +16,8 @@ import sympy as sp
 from foanalysis.cli import main
 from foanalysis.errors import ParameterError, StabilityWarning
 from foanalysis.plotting.stability import plot_region
-from foanalysis.regions import DEFAULT_RANGES, UNITS, VARIABLES, s_domain_bounds, sigma_bounds, stability_region
-from foanalysis.stability import critical_sigma, spectral_radius
+from foanalysis.paper.regions import DEFAULT_RANGES, UNITS, VARIABLES, s_domain_bounds, sigma_bounds, stability_region
+from foanalysis.paper.sampled_data import critical_sigma, spectral_radius
 
 PAPER = dict(beta=0.3, dt=0.004, m_d=1.0, b_d=44.0, k_e=8000.0)
 

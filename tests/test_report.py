@@ -75,7 +75,7 @@ def test_no_float_noise_in_the_text(quick_report):
 
 
 def test_report_numbers_agree_with_the_library(quick_report):
-    from foanalysis.frequency import compare_bode
+    from foanalysis.paper.comparison import compare_bode
     from foanalysis.report.frequency_section import BAND, ERROR_BAND
 
     numbers = json.loads((quick_report / "numbers.json").read_text())

@@ -10,11 +10,17 @@ import numpy as np
 import pytest
 
 from foanalysis.errors import ParameterError, StabilityWarning
-from foanalysis.params import ContactScenario
-from foanalysis.simulation import (CONTROLLER_NAMES, compare_controllers, force_metrics, kd_sweep, make_filter,
-                                   simulate_contact)
-from foanalysis.simulation.environment import force_profile, stiffness_profile
-from foanalysis.simulation.impedance_filters import zoh_discretise
+from foanalysis.paper.params import ContactScenario
+from foanalysis.paper.simulation import (
+    CONTROLLER_NAMES,
+    compare_controllers,
+    force_metrics,
+    kd_sweep,
+    make_filter,
+    simulate_contact,
+)
+from foanalysis.paper.simulation.environment import force_profile, stiffness_profile
+from foanalysis.paper.simulation.impedance_filters import zoh_discretise
 
 
 def _open_loop_step(kind, m, b, k, alpha, T, t_end, **kw):
@@ -133,7 +139,7 @@ def test_eq10_loop_reproduces_exact_discrete_model(sigma):
 
 @pytest.mark.parametrize("sigma", [0.12, 0.2, 0.21])
 def test_simulated_growth_rate_matches_spectral_radius(sigma):
-    from foanalysis import stability
+    from foanalysis.paper import sampled_data as stability
     rho = stability.spectral_radius(sigma, 0.3, 0.004, 1.0, 44.0, 8000.0)
     res = simulate_contact("fo-aic", sigma, realisation="eq10", environment="constant", t_end=4.0,
                            ideal_tracking=True, friction=False, unilateral=False)
@@ -161,7 +167,7 @@ def test_adaptive_controllers_remove_the_steady_error(controller):
 
 
 def test_full_loop_approaches_ideal_tracking_with_a_stiff_servo():
-    from foanalysis.simulation import InnerLoop
+    from foanalysis.paper.simulation import InnerLoop
 
     ideal = simulate_contact("fo-aic", 0.05, environment="constant", t_end=1.0, ideal_tracking=True, friction=False)
     errs = []
@@ -191,7 +197,7 @@ def test_unilateral_contact_force_never_negative_and_divergence_is_clean():
 
 
 def test_stability_warning_above_the_exact_bound():
-    from foanalysis import stability
+    from foanalysis.paper import sampled_data as stability
     crit = stability.critical_sigma(0.3, 0.004, 1.0, 44.0, 8000.0)
     with pytest.warns(StabilityWarning, match=rf"sigma=0.195 for fo-aic \(eq10\) is at or above the exact "
                                               rf"sampled-data bound {crit:.4g} .*corrected derivation 0.2009"):
@@ -315,7 +321,7 @@ def test_figure_is_drawn_from_the_result():
 def test_scenario_figures_and_out_files(tmp_path, capsys):
     from foanalysis.cli import main
     from foanalysis.plotting.simulation import plot_fig3, plot_fig9
-    from foanalysis.simulation import fig3_scenario, fig9_scenario
+    from foanalysis.paper.simulation import fig3_scenario, fig9_scenario
 
     f3 = fig3_scenario(orders=(1.3, 1.7), t_end=0.2)
     assert set(f3) == {"step", "slope", "sine"}
@@ -343,7 +349,7 @@ def test_scenario_figures_and_out_files(tmp_path, capsys):
 ])
 def test_sample_period_checked_against_plant_and_duration(kw, match):
     from foanalysis.errors import ParameterError
-    from foanalysis.simulation import simulate_contact
+    from foanalysis.paper.simulation import simulate_contact
 
     with pytest.raises(ParameterError, match=match):
         simulate_contact("fo-aic", 0.05, **kw)
@@ -351,7 +357,7 @@ def test_sample_period_checked_against_plant_and_duration(kw, match):
 
 def test_diverged_run_warns_and_has_no_settling_or_steady_metrics():
     from foanalysis.errors import StabilityWarning
-    from foanalysis.simulation import simulate_contact
+    from foanalysis.paper.simulation import simulate_contact
 
     with pytest.warns(StabilityWarning, match="diverged"):
         res = simulate_contact("io-aic", sigma=5.0, t_end=1.0)
@@ -361,7 +367,7 @@ def test_diverged_run_warns_and_has_no_settling_or_steady_metrics():
 
 
 def test_settling_needs_a_dwell_in_band():
-    from foanalysis.simulation.metrics import force_metrics
+    from foanalysis.paper.simulation.metrics import force_metrics
 
     t = np.linspace(0.0, 4.0, 1001)
     f = np.full((1, t.size), 30.0)

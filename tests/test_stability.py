@@ -1,4 +1,4 @@
-"""Exact sampled-data stability (foanalysis.stability) against independent oracles.
+"""Exact sampled-data stability (foanalysis.paper.sampled_data) against independent oracles.
 
 Oracles: a brute-force time-domain iteration of each recursion written directly from the
 difference equations (RK4 for the ZOH filter, explicit/implicit Euler and trapezoidal steps),
@@ -14,7 +14,7 @@ import sympy as sp
 from hypothesis import given, settings, strategies as st
 
 from foanalysis.errors import ParameterError
-from foanalysis.stability import (
+from foanalysis.paper.sampled_data import (
     METHODS,
     UPDATES,
     characteristic_polynomial,
@@ -391,7 +391,7 @@ def test_paper_approximation_is_the_backward_euler_loop():
     assert ratio.free_symbols == set() and ratio != 0
     # ... yet its |z| < 1 region, |1 - T w| > 1, is larger than Re w < 0: the discrete loop's bound is
     # above the Routh bound of eq. 17 (= derived)
-    from foanalysis.bounds import sigma_bound_derived
+    from foanalysis.paper.bounds import sigma_bound_derived
 
     assert critical_sigma(*_args(p), method="backward_euler") > float(sigma_bound_derived(*_args(p)[:4]))
 
@@ -399,7 +399,7 @@ def test_paper_approximation_is_the_backward_euler_loop():
 @pytest.mark.parametrize("beta", [1e-9, 1e-6, 1e-3])
 def test_critical_sigma_at_tiny_beta_matches_bisection_of_the_spectral_radius(beta):
     # A crossing near z = +1 (cos theta -> 1) must not be rejected as round-off.
-    from foanalysis.stability import critical_sigma, spectral_radius
+    from foanalysis.paper.sampled_data import critical_sigma, spectral_radius
 
     lo, hi = 0.0, 1.0
     assert spectral_radius(hi, beta, 0.004, 1.0, 44.0, 8000.0) > 1.0

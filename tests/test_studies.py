@@ -11,8 +11,20 @@ import numpy as np
 import pytest
 
 from foanalysis.errors import ParameterError, ParseError
-from foanalysis.studies import (ANALYSES, Study, StudyError, get_analysis, histogram, load_study, open_results,
-                                plan_chunks, register_analysis, run_study, stability_map, summarize)
+from foanalysis.studies import (
+    ANALYSES,
+    Study,
+    StudyError,
+    get_analysis,
+    histogram,
+    load_study,
+    open_results,
+    plan_chunks,
+    register_analysis,
+    run_study,
+    stability_map,
+    summarize,
+)
 from foanalysis.studies.execute import chunk_blocks
 
 STAB = {"analysis": "stability", "chunk_points": 40, "seed": 3,
@@ -104,8 +116,8 @@ def test_chunks_tile_the_index_space():
 
 # ------------------------------------------------------------------ values against the kernels
 def test_stability_chunks_equal_direct_kernel_calls(tmp_path):
-    from foanalysis.bounds import sigma_bound_printed
-    from foanalysis.stability import critical_sigma, spectral_radius
+    from foanalysis.paper.bounds import sigma_bound_printed
+    from foanalysis.paper.sampled_data import critical_sigma, spectral_radius
 
     st = Study.from_dict(STAB)
     run_study(st, str(tmp_path / "s"), scheduler="serial", progress=False)
@@ -123,8 +135,8 @@ def test_stability_chunks_equal_direct_kernel_calls(tmp_path):
 
 def test_contact_chunk_equals_the_scenario_api(tmp_path):
     """Each point of the study equals one simulate_contact run with that point's scenario."""
-    from foanalysis.params import ContactScenario
-    from foanalysis.simulation import simulate_contact
+    from foanalysis.paper.params import ContactScenario
+    from foanalysis.paper.simulation import simulate_contact
 
     st = Study.from_dict(CONTACT)
     run_study(st, str(tmp_path / "c"), scheduler="serial", progress=False)
@@ -180,9 +192,9 @@ def test_write_chunk_writes_its_block_and_marks_it_done(tmp_path):
 
 
 def test_per_run_parameters_equal_separate_scenarios():
-    from foanalysis.params import ContactScenario, ImpedanceParams
-    from foanalysis.simulation.api import run_group
-    from foanalysis.simulation.loop import simulate_batch
+    from foanalysis.paper.params import ContactScenario, ImpedanceParams
+    from foanalysis.paper.simulation.api import run_group
+    from foanalysis.paper.simulation.loop import simulate_batch
 
     cases = [(8000.0, 0.8, 1.0, 1.0, 3.0), (20000.0, 0.7, 1.2, 0.5, 2.0), (4000.0, 0.9, 1.0, 1.5, 4.0)]
     k, m, md, cv, fc = (np.array(c) for c in zip(*cases))
@@ -403,7 +415,7 @@ def test_unreachable_scheduler_is_one_error(tmp_path):
 
 # ------------------------------------------------------------------ summaries and figures
 def test_summary_numbers_against_numpy(tmp_path):
-    from foanalysis.stability import spectral_radius
+    from foanalysis.paper.sampled_data import spectral_radius
 
     run_study(STAB, str(tmp_path / "s"), scheduler="serial", progress=False)
     s = summarize(str(tmp_path / "s"))
@@ -423,7 +435,7 @@ def test_summary_numbers_against_numpy(tmp_path):
 
 def test_stability_map_and_histogram(tmp_path):
     from foanalysis.plotting.studies import plot_study_histogram, plot_study_map
-    from foanalysis.stability import spectral_radius
+    from foanalysis.paper.sampled_data import spectral_radius
 
     run_study(STAB, str(tmp_path / "s"), scheduler="serial", progress=False)
     ds = open_results(str(tmp_path / "s"))
@@ -496,8 +508,8 @@ def test_cli_run_show_json_and_errors(tmp_path, capsys):
 
 def test_margins_chunk_equals_direct_calls(tmp_path):
     from foanalysis.analysis.margins import stability_margins
-    from foanalysis.impedance import fo_admittance_system
-    from foanalysis.params import ImpedanceParams
+    from foanalysis.paper.impedance import fo_admittance_system
+    from foanalysis.paper.params import ImpedanceParams
 
     desc = {"analysis": "margins", "grid": {"alpha": [1.3, 1.8]}, "fixed": {"k_e": 2e4}}
     run_study(desc, str(tmp_path / "m"), scheduler="serial", progress=False)

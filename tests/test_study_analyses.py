@@ -145,8 +145,8 @@ def test_margins_h2_of_the_contact_loop_meets_closed_form_and_mpmath(tmp_path):
 
 # ------------------------------------------------------------------ quadruped
 def test_quadruped_chunk_equals_direct_runs(tmp_path):
-    from foanalysis.quadruped.gait import TrotGait
-    from foanalysis.quadruped.run import run_quadruped
+    from foanalysis.paper.quadruped.gait import TrotGait
+    from foanalysis.paper.quadruped.run import run_quadruped
 
     desc = {"analysis": "quadruped", "fixed": {"t_end": 2.0, "controller": "fo"},
             "grid": {"alpha": [1.5, 1.9], "period": [0.5]},
@@ -162,8 +162,8 @@ def test_quadruped_chunk_equals_direct_runs(tmp_path):
 
 
 def test_quadruped_pd_gain_scale_and_bad_input(tmp_path):
-    from foanalysis.quadruped.controllers import PD_KD, PD_KP
-    from foanalysis.quadruped.run import run_quadruped
+    from foanalysis.paper.quadruped.controllers import PD_KD, PD_KP
+    from foanalysis.paper.quadruped.run import run_quadruped
 
     desc = {"analysis": "quadruped", "fixed": {"t_end": 2.0, "controller": "pd"}, "grid": {"pd_gain_scale": [0.5]},
             "outputs": ["tracking_rms"]}

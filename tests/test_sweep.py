@@ -1,13 +1,13 @@
-"""Batched stability sweeps against the exact sampled-data bound of foanalysis.stability."""
+"""Batched stability sweeps against the exact sampled-data bound of foanalysis.paper.sampled_data."""
 import json
 
 import numpy as np
 import pytest
 
 from foanalysis.errors import ParameterError
-from foanalysis.simulation import sweep_stability
+from foanalysis.paper.simulation import sweep_stability
 
-from foanalysis import stability  # noqa: E402
+from foanalysis.paper import sampled_data as stability  # noqa: E402
 
 
 def test_sigma_sweep_brackets_the_exact_critical_sigma():
@@ -86,7 +86,7 @@ def test_cli_sweep_bad_range(capsys):
 
 def test_sweep_rejects_non_adaptive_controller():
     from foanalysis.errors import ParameterError
-    from foanalysis.simulation import sweep_stability
+    from foanalysis.paper.simulation import sweep_stability
 
     with pytest.raises(ParameterError, match="controller must be an adaptive one"):
         sweep_stability("sigma", [0.0, 0.1], controller="io-ic", t_end=1.0)

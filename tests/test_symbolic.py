@@ -6,7 +6,7 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from foanalysis.errors import ParameterError, ParseError
-from foanalysis.symbolic import EPSILON, routh_table, routh_conditions
+from foanalysis.analysis.routh import EPSILON, routh_table, routh_conditions
 
 s = sp.Symbol("s")
 

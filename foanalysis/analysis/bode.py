@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..fractional import DEFAULT_BAND, DEFAULT_ORDER
+from ..approx.oustaloup import DEFAULT_BAND, DEFAULT_ORDER
 
 __all__ = ["SystemBode", "system_bode", "NyquistResponse", "nyquist_response"]
 
@@ -81,7 +81,7 @@ def system_bode(g, omega, approximations=(), band=DEFAULT_BAND, order=DEFAULT_OR
         Filter band (rad/s) and N.
     """
     from ..errors import ParameterError
-    from ..systems.approx import approximate
+    from ..approx.realise import approximate
     from ..systems.fotf import as_fotf
     from ..systems.frequency import check_omega
 

@@ -14,7 +14,7 @@ def register(sub):
     sub : argparse._SubParsersAction
         The subcommand parsers of the ``foanalysis`` parser.
     """
-    from ..params import DEFAULT_BAND, DEFAULT_ORDER
+    from ..paper.params import DEFAULT_BAND, DEFAULT_ORDER
 
     p = sub.add_parser(
         "bode",
@@ -97,8 +97,8 @@ def run(args):
     import numpy as np
 
     from ..errors import check_range
-    from ..frequency import compare_bode, frequency_grid
-    from ..params import ImpedanceParams
+    from ..paper.comparison import compare_bode, frequency_grid
+    from ..paper.params import ImpedanceParams
 
     if not args.no_plot:
         check_out(args.out)
@@ -148,12 +148,12 @@ def _run_system(args):
 
     from ..analysis.bode import system_bode
     from ..errors import ParameterError
-    from ..frequency import frequency_grid
+    from ..paper.comparison import frequency_grid
     from ..systems import fotf
 
     if args.alpha is not None:
         raise ParameterError("--alpha selects the paper's admittance; it cannot be combined with a SYSTEM")
-    from ..params import PAPER_DEFAULT as P
+    from ..paper.params import PAPER_DEFAULT as P
 
     for flag, value, default in (("--m-d", args.m_d, P.m_d), ("--b-d", args.b_d, P.b_d), ("--rho", args.rho, P.rho)):
         if value != default:

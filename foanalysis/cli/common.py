@@ -115,16 +115,16 @@ def add_deprecated_alias(parser, old, new, dest, **kwargs):
 
 
 def add_impedance_options(parser, defaults=None):
-    """Add --m-d, --b-d options (paper Sec. 4.1 defaults, from foanalysis.params).
+    """Add --m-d, --b-d options (paper Sec. 4.1 defaults, from foanalysis.paper.params).
 
     Parameters
     ----------
     parser : argparse.ArgumentParser
         The subcommand's parser.
     defaults : dict, optional
-        Not used (the paper's values in foanalysis.params are the defaults); kept for callers.
+        Not used (the paper's values in foanalysis.paper.params are the defaults); kept for callers.
     """
-    from ..params import PAPER_DEFAULT as P
+    from ..paper.params import PAPER_DEFAULT as P
 
     parser.add_argument("--m-d", type=float, default=P.m_d, help=f"desired mass m_d (default {P.m_d:g})")
     parser.add_argument("--b-d", type=float, default=P.b_d, help=f"desired damping b_d in N s/m (default {P.b_d:g})")

@@ -64,7 +64,7 @@ def run(args):
     args : argparse.Namespace
         The parsed command line.
     """
-    from ..derivation import derivation_markdown, derivation_result
+    from ..paper.derivation import derivation_markdown, derivation_result
 
     if args.markdown:
         sys.stdout.write(derivation_markdown())

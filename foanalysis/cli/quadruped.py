@@ -88,7 +88,7 @@ def run(args):
         os.environ.setdefault("MUJOCO_GL", "egl")  # read when MuJoCo is first imported
 
     from ..errors import ParameterError, StabilityWarning, check_range
-    from ..quadruped.run import check_scenario, run_quadruped
+    from ..paper.quadruped.run import check_scenario, run_quadruped
     from .common import deprecation_note, emit_json, info, parse_float_list, to_jsonable
 
     solref = parse_float_list("--solref", args.solref)
@@ -134,7 +134,7 @@ def run(args):
         _write_frames(results, args.frames)
     study = None
     if args.study:
-        from ..quadruped.study import sensitivity_study
+        from ..paper.quadruped.study import sensitivity_study
 
         info("running the sensitivity study (2 workers) ...")
         study = sensitivity_study()
@@ -162,7 +162,7 @@ def _write_frames(results, folder):
     import os
     import warnings
 
-    from ..quadruped.render import gl_available, render_result_frames
+    from ..paper.quadruped.render import gl_available, render_result_frames
     from .common import info
 
     ok, why = gl_available()

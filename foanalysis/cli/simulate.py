@@ -14,7 +14,7 @@ figure (.png/.pdf/.svg) or the JSON document (.json).
 Deprecated spellings that still work (a note on stderr): ``--T`` (now ``--dt``), ``--realisation beta``
 (now ``beta_mapped``).
 """
-from ..params import PAPER_DEFAULT, PAPER_SCENARIO, SWEEP_RANGES
+from ..paper.params import PAPER_DEFAULT, PAPER_SCENARIO, SWEEP_RANGES
 from .common import add_deprecated_alias, deprecation_note
 
 __all__ = ["register", "run"]
@@ -28,7 +28,7 @@ def register(sub):
     sub : argparse._SubParsersAction
         The subcommand parsers of the ``foanalysis`` parser.
     """
-    from ..simulation.controllers import ADAPTIVE_NAMES, CONTROLLER_NAMES  # light: no numpy while the parser is built
+    from ..paper.simulation.controllers import ADAPTIVE_NAMES, CONTROLLER_NAMES  # light: no numpy while the parser is built
 
     p = sub.add_parser(
         "simulate",
@@ -157,8 +157,8 @@ def _run_sweep(args):
     import numpy as np
 
     from ..errors import check_int, check_pair
-    from ..params import ContactScenario
-    from ..simulation import sweep_stability
+    from ..paper.params import ContactScenario
+    from ..paper.simulation import sweep_stability
     from ..plotting.simulation import plot_sweep
     from .common import emit_json
 
@@ -211,13 +211,13 @@ def run(args):
             setattr(args, key, value)
 
     from ..errors import ParameterError, check_positive
-    from ..params import ContactScenario
+    from ..paper.params import ContactScenario
     from ..plotting.simulation import plot_contact_force
 
     if args.defuzz not in DEFUZZ:
         raise ParameterError(f"defuzz must be one of {', '.join(DEFUZZ)}, got {args.defuzz!r}")
-    from ..simulation import CONTROLLER_NAMES, PAPER_NUMBERS, compare_controllers
-    from ..simulation.loop import InnerLoop  # noqa: F401  (documented defaults)
+    from ..paper.simulation import CONTROLLER_NAMES, PAPER_NUMBERS, compare_controllers
+    from ..paper.simulation.loop import InnerLoop  # noqa: F401  (documented defaults)
     from .common import emit_json
 
     name = args.controller.strip().lower()

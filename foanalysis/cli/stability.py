@@ -9,13 +9,13 @@ import argparse
 import sys
 import warnings
 
-from ..params import PAPER_DEFAULT, PAPER_SCENARIO
+from ..paper.params import PAPER_DEFAULT, PAPER_SCENARIO
 from .common import add_deprecated_alias, deprecation_note, emit_json, info, save_figure
 
 __all__ = ["register", "run"]
 
 _REGION_DEFAULT_OUT = "stability_region.png"
-# Copies of foanalysis.regions.VARIABLES / DEFAULT_RANGES (a test keeps them equal): the parser
+# Copies of foanalysis.paper.regions.VARIABLES / DEFAULT_RANGES (a test keeps them equal): the parser
 # is built without importing numpy.  "T" is the deprecated name of "dt" (still accepted, with a note).
 _VARIABLES = ("sigma", "beta", "dt", "m_d", "b_d", "k_e")
 _RANGES_HELP = "sigma 0..0.5, beta 0.02..0.98, dt 0.0005..0.02, m_d 0.1..5, b_d 5..200, k_e 500..50000"
@@ -113,8 +113,8 @@ def _with_old_keys(params):
 
 def _at_sigma(sigma, bounds):
     from ..errors import StabilityWarning, check_positive
-    from ..regions import variant_key
-    from ..stability import METHODS, UPDATES, spectral_radius
+    from ..paper.regions import variant_key
+    from ..paper.sampled_data import METHODS, UPDATES, spectral_radius
 
     sigma = check_positive("sigma", sigma, allow_zero=True)
     p = bounds.params
@@ -153,7 +153,7 @@ def _bounds_text(doc):
 
 
 def _run_bounds(args):
-    from ..regions import sigma_bounds
+    from ..paper.regions import sigma_bounds
     from .common import check_output_path
 
     if args.out:
@@ -177,7 +177,7 @@ def _run_bounds(args):
     (sys.stderr if args.json else sys.stdout).write(_bounds_text(doc) + "\n")
     if args.out:
         from ..plotting.stability import plot_region
-        from ..regions import stability_region
+        from ..paper.regions import stability_region
 
         fixed = dict(_model(args))
         fixed.pop("beta")
@@ -190,7 +190,7 @@ def _run_bounds(args):
 
 def _run_region(args):
     from ..errors import ParameterError
-    from ..regions import stability_region
+    from ..paper.regions import stability_region
     from .common import check_output_path
 
     for role in ("x", "y"):
@@ -231,7 +231,7 @@ def _run_region(args):
 
 
 def _run_fo(args):
-    from ..fostability import fo_stability
+    from ..systems.stability import fo_stability
 
     if args.out:
         warnings.warn("--out is not used by 'stability fo' (it writes no figure); ignored")

@@ -100,7 +100,7 @@ def run(args):
         raise ParameterError('a system is needed: SYSTEM (e.g. "1/(s^1.3 + 1)") or --den')
     num = "1" if args.num is None else args.num
     if args.method in ("fast", "recursive"):
-        from ..fotime import check_method_cost, check_time, step_response
+        from ..time.gl import check_method_cost, check_time, step_response
 
         check_method_cost(args.method, check_time(args.t_end, args.dt)[2] + 1)  # before the progress line
         _progress(args)
@@ -139,7 +139,7 @@ def _progress(args):
 def _system_response(args, system, kind):
     import numpy as np
 
-    from ..fotime import check_time
+    from ..time.gl import check_time
     from ..systems import fotf
 
     g = fotf(system)

@@ -5,9 +5,20 @@ the derivation chain (:data:`.claims.TEXT_ERRATA`).
 
 Report sections only render what these functions return.
 """
-from .claims import (  # noqa: F401
-    KINDS, PRINTED, VERDICTS, PrintedValue, count_verdicts, make_claim, verdict_all, verdict_fraction,
-    verdict_over_conditions, verdict_monotonic, verdict_param_interval, verdict_ranking, verdict_value,
+from .claims import (
+    KINDS,
+    PRINTED,
+    VERDICTS,
+    PrintedValue,
+    count_verdicts,
+    make_claim,
+    verdict_all,
+    verdict_fraction,
+    verdict_over_conditions,
+    verdict_monotonic,
+    verdict_param_interval,
+    verdict_ranking,
+    verdict_value,
 )
 
 __all__ = ["KINDS", "PRINTED", "VERDICTS", "PrintedValue", "count_verdicts", "make_claim", "verdict_all",

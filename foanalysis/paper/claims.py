@@ -25,7 +25,7 @@ import math
 from dataclasses import dataclass
 
 from ..errors import ParameterError
-from ..params import PAPER_SCENARIO
+from .params import PAPER_SCENARIO
 
 __all__ = [
     "VERDICTS", "KINDS", "HOLDS", "PrintedValue", "PRINTED", "FIG7_OVERSHOOT_N", "FIG7_RANKING", "FIG7_WINDOW_S",

@@ -15,7 +15,7 @@ import math
 import numpy as np
 
 from ..deprecation import renamed_kwargs
-from ..params import PAPER_DEFAULT as _P, PAPER_SCENARIO as _S
+from .params import PAPER_DEFAULT as _P, PAPER_SCENARIO as _S
 
 __all__ = ["contact_phase_margin", "ordering_ranges", "phase_approach", "w_plane_explanation", "laurent_S",
            "exact_bound_by_law", "eq8_identity_error"]
@@ -145,7 +145,7 @@ def w_plane_explanation(sigma, beta=_P.beta, dt=_S.dt, m_d=_P.m_d, b_d=_P.b_d, k
 
     The corrected eq. 17 ``(1-beta) m_d T w^3 + b_d T w^2 + beta(1-beta) k_e T (1-sigma) w +
     beta(1-beta) k_e sigma`` is, in ``w = (z-1)/(Tz)``, the characteristic polynomial of the loop
-    whose filter is discretised by backward Euler (:mod:`foanalysis.stability`).  Routh asks for
+    whose filter is discretised by backward Euler (:mod:`foanalysis.paper.sampled_data`).  Routh asks for
     ``Re w < 0``; the discrete loop is stable iff ``|z| = 1/|1 - wT| < 1``, i.e. ``|1 - wT| > 1``, a
     region that contains the left half-plane and more.  Between the two bounds a root has
     ``Re w > 0`` and ``|1 - wT| > 1``: unstable by Routh, stable as a sampled loop.  ``dt`` is the
@@ -217,7 +217,7 @@ def exact_bound_by_law(beta=_P.beta, dt=_S.dt, m_d=_P.m_d, b_d=_P.b_d, k_e=_S.k_
     dict
         ``{"eq11": float, "eq7_gain": float}``.
     """
-    from ..stability import critical_sigma
+    from .sampled_data import critical_sigma
 
     crit = float(np.asarray(critical_sigma(beta, dt, m_d, b_d, k_e)))
     return {"eq11": crit, "eq7_gain": crit * beta * (1.0 - beta)}

@@ -114,7 +114,7 @@ def plot_error_atlas(atlas, fig=None):
     Parameters
     ----------
     atlas : ErrorAtlas or dict
-        From :func:`foanalysis.frequency.error_atlas`; a dict with its keys (``alpha``, ``order``,
+        From :func:`foanalysis.paper.comparison.error_atlas`; a dict with its keys (``alpha``, ``order``,
         ``band``, ``error_band``, ``models``) is accepted too.  Models that do not depend on N
         (beta-mapped) are shown as one row repeated.
     fig : matplotlib.figure.Figure, optional
@@ -154,7 +154,7 @@ def plot_effective_parameters(data, fig=None):
     """Effective mass and damping of the FO impedance against frequency, our reading and the paper's.
 
     ``data = {"omega": [...], "alpha": [...], "mass": 2-D, "damping": 2-D, "paper_mass": 2-D}``
-    (rows per alpha), as built by the report from :mod:`foanalysis.impedance`.
+    (rows per alpha), as built by the report from :mod:`foanalysis.paper.impedance`.
 
     Paper: eq. 8
 

@@ -1,7 +1,7 @@
 """Quadruped figures: the Fig. 11 analogue (vertical foot forces against time, PD vs FO impedance,
 stance phases shaded), the sensitivity study, and pre-rendered frames.  Drawing only: every figure
 is made from a result object (or frames) its caller passes."""
-__all__ = ["plot_quadruped_forces", "plot_quadruped_frames", "plot_quadruped_study", "render_quadruped_frames",
+__all__ = ["plot_quadruped_forces", "plot_quadruped_frames", "plot_quadruped_study",
            "LEG_COLOURS", "STANCE_SHADE"]
 
 import numpy as np
@@ -16,7 +16,7 @@ def plot_quadruped_forces(results, ax=None, output_dt=0.004, paper=None):
     Parameters
     ----------
     results : QuadrupedResult or sequence of QuadrupedResult
-        From :func:`foanalysis.quadruped.run.run_quadruped`.
+        From :func:`foanalysis.paper.quadruped.run.run_quadruped`.
     ax : matplotlib Axes or sequence of Axes, optional
         One Axes per run; a new Figure with stacked panels is made when omitted.
     output_dt : float
@@ -90,7 +90,7 @@ def plot_quadruped_study(study, fig=None, paper=(70.0, 50.0)):
     Parameters
     ----------
     study : QuadrupedStudy
-        From :func:`foanalysis.quadruped.study.sensitivity_study`.
+        From :func:`foanalysis.paper.quadruped.study.sensitivity_study`.
     fig : matplotlib Figure, optional
         Drawn into (one panel per varied group); a new Figure when omitted.
     paper : (float, float)
@@ -131,41 +131,13 @@ def plot_quadruped_study(study, fig=None, paper=(70.0, 50.0)):
     return fig
 
 
-def render_quadruped_frames(result, times=(0.0, 0.15, 1.0, 2.0, 3.0), width=480, height=320):
-    """Deprecated: use :func:`foanalysis.quadruped.render.render_result_frames`.
-
-    Rendering needs the MuJoCo model, which the plotting layer does not load; this alias forwards
-    to the quadruped layer and emits a DeprecationWarning.
-
-    Parameters
-    ----------
-    result : QuadrupedResult
-        A recorded run.
-    times : sequence of float
-        Requested times (s).
-    width, height : int
-        Image size in pixels.
-
-    Returns
-    -------
-    list of (float, ndarray)
-    """
-    import warnings
-
-    warnings.warn("foanalysis.plotting.quadruped.render_quadruped_frames is deprecated; use "
-                  "foanalysis.quadruped.render.render_result_frames", DeprecationWarning, stacklevel=2)
-    from ..quadruped.render import render_result_frames
-
-    return render_result_frames(result, times, width, height)
-
-
 def plot_quadruped_frames(frames, ax=None):
     """Draw pre-rendered frames side by side (drawing only: the caller renders them).
 
     Parameters
     ----------
     frames : list of (float, ndarray)
-        ``(t, rgb image)`` pairs, e.g. from :func:`foanalysis.quadruped.render.render_frames`.
+        ``(t, rgb image)`` pairs, e.g. from :func:`foanalysis.paper.quadruped.render.render_frames`.
     ax : sequence of matplotlib Axes, optional
         One Axes per frame; a new Figure with one row is made when omitted.
 
@@ -186,3 +158,9 @@ def plot_quadruped_frames(frames, ax=None):
         a.set_title(f"t = {t:.2f} s")
         a.set_axis_off()
     return fig
+
+
+# the old name render_quadruped_frames: now foanalysis.paper.quadruped.render (rendering loads a model)
+from ..deprecation import moved_names_getattr  # noqa: E402
+
+__getattr__ = moved_names_getattr(__name__)

@@ -1,7 +1,7 @@
 """Contact-simulation figures (analogues of Fig. 3, 7, 8, 9) drawn from result objects.
 
-Every function draws a :class:`foanalysis.simulation.ContactResult` (or a dict of them, or a
-:class:`foanalysis.simulation.SweepResult`) into ``ax=``/new Agg Figures; nothing is computed
+Every function draws a :class:`foanalysis.paper.simulation.ContactResult` (or a dict of them, or a
+:class:`foanalysis.paper.simulation.SweepResult`) into ``ax=``/new Agg Figures; nothing is computed
 here beyond selecting samples.
 """
 import numpy as np
@@ -40,7 +40,7 @@ def _label(result, i, by="controller"):
 
 def _controller_label(name):
     """The paper's label of a controller (``fo-aic`` -> ``FO-AIC``), from its one definition."""
-    from ..simulation.controllers import CONTROLLERS
+    from ..paper.simulation.controllers import CONTROLLERS
 
     spec = CONTROLLERS.get(name)
     return spec.label if spec is not None else name
@@ -126,7 +126,7 @@ def plot_fig7(result, window=(0.0, 1.5)):
     Parameters
     ----------
     result : ContactResult
-        From :func:`~foanalysis.simulation.compare_controllers`.
+        From :func:`~foanalysis.paper.simulation.compare_controllers`.
     window : (float, float)
         The contact transient, s.
     """
@@ -162,7 +162,7 @@ def plot_fig8(result, window):
     Parameters
     ----------
     result : ContactResult
-        From :func:`~foanalysis.simulation.compare_controllers`.
+        From :func:`~foanalysis.paper.simulation.compare_controllers`.
     window : (float, float)
         The steady-state window, s.
     """
@@ -204,7 +204,7 @@ def plot_fig3(results, inset=None):
     Parameters
     ----------
     results : dict
-        ``{"step", "slope", "sine"}`` -> ContactResult, from :func:`~foanalysis.simulation.fig3_scenario`.
+        ``{"step", "slope", "sine"}`` -> ContactResult, from :func:`~foanalysis.paper.simulation.fig3_scenario`.
     inset : (float, float), optional
         Time window of the zoom panels, s.
     """
@@ -242,7 +242,7 @@ def plot_fig9(results):
     Parameters
     ----------
     results : dict
-        ``{"step", "ramp"}`` -> ContactResult, from :func:`~foanalysis.simulation.fig9_scenario`.
+        ``{"step", "ramp"}`` -> ContactResult, from :func:`~foanalysis.paper.simulation.fig9_scenario`.
     """
     from matplotlib.figure import Figure
 
@@ -284,7 +284,7 @@ def plot_sweep(sweep, ax=None, title=None):
     Parameters
     ----------
     sweep : SweepResult
-        From :func:`~foanalysis.simulation.sweep_stability`.
+        From :func:`~foanalysis.paper.simulation.sweep_stability`.
     ax : matplotlib.axes.Axes, optional
         Drawn into; a new Figure is made when omitted.
     title : str, optional

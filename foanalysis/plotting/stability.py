@@ -1,6 +1,6 @@
 """Stability-region figure: exact spectral radius with the printed, derived and exact boundaries.
 
-Draws a :class:`foanalysis.regions.StabilityRegion`; computes nothing.
+Draws a :class:`foanalysis.paper.regions.StabilityRegion`; computes nothing.
 """
 import numpy as np
 
@@ -29,7 +29,7 @@ def plot_region(result, ax=None, onsets=None, operating_point=None, operating_la
     Parameters
     ----------
     result : StabilityRegion
-        From :func:`foanalysis.regions.stability_region`.
+        From :func:`foanalysis.paper.regions.stability_region`.
     ax : matplotlib.axes.Axes, optional
         Axes to draw into; a new Agg :class:`~matplotlib.figure.Figure` is made when omitted.
     onsets : sequence of (x, y), optional
@@ -48,7 +48,7 @@ def plot_region(result, ax=None, onsets=None, operating_point=None, operating_la
     from matplotlib.figure import Figure
     from matplotlib.lines import Line2D
 
-    from ..regions import UNITS
+    from ..paper.regions import UNITS
 
     if ax is None:
         fig = Figure(figsize=(7, 5), layout="constrained")

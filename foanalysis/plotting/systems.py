@@ -1,7 +1,7 @@
 """Figures of any FO system: Bode (continuous phase), Nyquist, time responses.
 
 Each draws a result object of :mod:`foanalysis.analysis.bode` or
-:mod:`foanalysis.systems.timeresp`; nothing is computed here.  python-control's own
+:mod:`foanalysis.time.responses`; nothing is computed here.  python-control's own
 ``bode_plot``/``nyquist_plot``/``nichols_plot`` take ``G.frequency_response(w)`` directly; these
 figures add what they lack for FO systems (the continuous phase anchored at the exact asymptote,
 approximation errors, both Nyquist branches of an exact response).
@@ -93,8 +93,8 @@ def plot_time_response(res, ax=None):
     Parameters
     ----------
     res : SystemTimeResponse or FOTimeResponse
-        From :mod:`foanalysis.systems.timeresp` (titled with its kind and system) or
-        :func:`foanalysis.fotime.step_response` / ``forced_response`` (titled ``num / den``).
+        From :mod:`foanalysis.time.responses` (titled with its kind and system) or
+        :func:`foanalysis.time.gl.step_response` / ``forced_response`` (titled ``num / den``).
     ax : matplotlib.axes.Axes, optional
         Drawn into; a new Figure is made when omitted.
 

@@ -2,7 +2,7 @@
 import re
 
 from ..errors import require
-from .build import Section
+from .section import Section
 
 TITLE = "Derivation of the stability analysis (eq. 1-20) and errata"
 
@@ -26,9 +26,9 @@ def build(ctx):
     Parameters
     ----------
     ctx : ReportContext
-        Output folder, quick flag and progress printer (:class:`~foanalysis.report.build.ReportContext`).
+        Output folder, quick flag and progress printer (:class:`~foanalysis.report.section.ReportContext`).
     """
-    from ..derivation import derivation_markdown, derivation_result
+    from ..paper.derivation import derivation_markdown, derivation_result
     from ..paper.claims import TEXT_ERRATA, fmt, make_claim
     from ..paper.measures import laurent_S
 

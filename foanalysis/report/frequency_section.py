@@ -2,8 +2,8 @@
 import numpy as np
 
 from ..deprecation import MODEL_ALIASES, with_old_keys
-from ..params import DEFAULT_BAND, DEFAULT_ORDER
-from .build import Section
+from ..paper.params import DEFAULT_BAND, DEFAULT_ORDER
+from .section import Section
 
 TITLE = "FO impedance against its approximations (eq. 6-10, Fig. 2)"
 ALPHAS = [1.1, 1.3, 1.5, 1.7, 1.9]
@@ -28,8 +28,8 @@ def _table(comp):
 
 def _reference_io(omega):
     """The integer-order admittance (alpha = 2, eq. 5) the paper's Fig. 2 compares against."""
-    from ..impedance import fo_admittance
-    from ..params import ImpedanceParams
+    from ..paper.impedance import fo_admittance
+    from ..paper.params import ImpedanceParams
 
     y = fo_admittance(omega, ImpedanceParams(alpha=2.0))
     return {"omega": omega, "mag_db": 20 * np.log10(np.abs(y)), "phase_deg": np.degrees(np.angle(y)),
@@ -42,13 +42,13 @@ def build(ctx):
     Parameters
     ----------
     ctx : ReportContext
-        Output folder, quick flag and progress printer (:class:`~foanalysis.report.build.ReportContext`).
+        Output folder, quick flag and progress printer (:class:`~foanalysis.report.section.ReportContext`).
     """
-    from ..frequency import compare_bode, error_atlas, frequency_grid
-    from ..impedance import effective_damping, effective_mass, paper_effective_mass
+    from ..paper.comparison import compare_bode, error_atlas, frequency_grid
+    from ..paper.impedance import effective_damping, effective_mass, paper_effective_mass
     from ..paper.claims import fmt, make_claim, verdict_all, verdict_band_coverage, verdict_monotonic
     from ..paper.measures import contact_phase_margin, eq8_identity_error, ordering_ranges, phase_approach
-    from ..params import ImpedanceParams
+    from ..paper.params import ImpedanceParams
     from ..plotting.bode import plot_bode_comparison, plot_effective_parameters, plot_error_atlas
 
     points = 120 if ctx.quick else POINTS

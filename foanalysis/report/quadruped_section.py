@@ -1,6 +1,6 @@
 """Report section: the quadruped walking experiment of Sec. 4.2 on MuJoCo (Fig. 11 analogue) and
 the sensitivity study that judges its claims over the settings the paper does not state."""
-from .build import Section
+from .section import Section
 
 TITLE = "Quadruped walking on MuJoCo (Sec. 4.2, Fig. 11)"
 
@@ -11,7 +11,7 @@ def _fmt(v):
 
 def _over_settings(study, holds):
     # the study's own rule (fraction of settings) for any per-setting outcome
-    from ..quadruped.study import study_verdict
+    from ..paper.quadruped.study import study_verdict
 
     rows = [r for r in study.rows if r["fo_below_pd"] is not None]
     yes = [f"{r['parameter']} = {r['value']:g}" for r in rows if holds(r)]
@@ -28,13 +28,13 @@ def build(ctx):
     Parameters
     ----------
     ctx : ReportContext
-        Output folder, quick flag and progress printer (:class:`~foanalysis.report.build.ReportContext`).
+        Output folder, quick flag and progress printer (:class:`~foanalysis.report.section.ReportContext`).
     """
     from ..paper import claims as P
     from ..paper.claims import fmt, make_claim
     from ..plotting.quadruped import plot_quadruped_forces
-    from ..quadruped.run import DEFAULT_SOLREF, run_quadruped
-    from ..quadruped.study import HOLDS_FRACTION, NOT_HOLDS_FRACTION, sensitivity_study
+    from ..paper.quadruped.run import DEFAULT_SOLREF, run_quadruped
+    from ..paper.quadruped.study import HOLDS_FRACTION, NOT_HOLDS_FRACTION, sensitivity_study
 
     ctx.progress("  PD and FO runs")
     runs = {c: run_quadruped(c, t_end=5.0, drop_height=0.1) for c in ("pd", "fo")}
@@ -128,7 +128,7 @@ Cheetah's leg lengths and drive (hip and knee joints, spherical feet; sources in
 touch-down velocity). Both controllers are impedances of the foot about its gait reference with the same feed-forward
 (leg gravity, swing inertia, stance forces holding trunk height and pitch): PD kp = 1e3 N/m, kd = 1e2 N s/m against
 the FO impedance m_d = 1, b_d = 50, k_d = 1000, alpha = 1.7 (the paper's "beta = 1.7" read as the order), the
-Grunwald-Letnikov operator on the foot velocity. Form and reasons: `foanalysis.quadruped.cartesian`.
+Grunwald-Letnikov operator on the foot velocity. Form and reasons: `foanalysis.paper.quadruped.cartesian`.
 
 {chr(10).join(rows)}
 

@@ -5,9 +5,9 @@ Runs the simulations, renders tables and figures; every verdict comes from :mod:
 import numpy as np
 
 from ..deprecation import REALISATION_ALIASES, with_old_keys
-from ..params import PAPER_DEFAULT, PAPER_SCENARIO
-from ..simulation.controllers import ADAPTIVE_NAMES, CONTROLLERS, get_controller
-from .build import Section
+from ..paper.params import PAPER_DEFAULT, PAPER_SCENARIO
+from ..paper.simulation.controllers import ADAPTIVE_NAMES, CONTROLLERS, get_controller
+from .section import Section
 
 TITLE = "Contact simulations of Sec. 4.1 (Fig. 3, 7, 8, 9)"
 
@@ -21,7 +21,7 @@ K_D_VALUES = (25.0, 50.0, 75.0, 100.0, 150.0, 250.0, PAPER_DEFAULT.k_d, 1000.0, 
 
 
 def law_of(controller, realisation):
-    """Which adaptive law a simulated controller uses (module docstring of foanalysis.simulation.controllers).
+    """Which adaptive law a simulated controller uses (module docstring of foanalysis.paper.simulation.controllers).
 
     Parameters
     ----------
@@ -40,7 +40,7 @@ def law_of(controller, realisation):
 
 def _subset(res, start, n):
     """Runs ``start..start+n`` of a batch as a result of their own (traces and metrics sliced)."""
-    from ..simulation.loop import ContactResult
+    from ..paper.simulation.loop import ContactResult
 
     sl = slice(start, start + n)
     return ContactResult(res.t, res.force[sl], res.sigma[sl], res.position[sl], res.command[sl], res.f_d, res.k_e,
@@ -58,16 +58,16 @@ def build(ctx):
     Parameters
     ----------
     ctx : ReportContext
-        Output folder, quick flag and progress printer (:class:`~foanalysis.report.build.ReportContext`).
+        Output folder, quick flag and progress printer (:class:`~foanalysis.report.section.ReportContext`).
     """
     from ..paper import claims as P
     from ..paper.claims import fmt, make_claim
     from ..plotting.simulation import plot_fig3, plot_fig7, plot_fig8, plot_fig9, plot_sweep
-    from ..simulation import compare_controllers, fig3_scenario, fig9_scenario, sweep_stability
-    from ..simulation.api import run_group
-    from ..simulation.controllers import CONTROLLER_NAMES
-    from ..simulation.loop import simulate_batch
-    from ..simulation.metrics import settle_after, window_stats
+    from ..paper.simulation import compare_controllers, fig3_scenario, fig9_scenario, sweep_stability
+    from ..paper.simulation.api import run_group
+    from ..paper.simulation.controllers import CONTROLLER_NAMES
+    from ..paper.simulation.loop import simulate_batch
+    from ..paper.simulation.metrics import settle_after, window_stats
 
     # Quick mode: shorter runs, the steady and tracking windows moved to their ends (not the paper's windows).
     t_end = 4.0 if ctx.quick else P.FIG8_WINDOW_S[1]
@@ -86,7 +86,7 @@ def build(ctx):
     blocks["factor"] = [(c, sigma * factor, "gl") for c in ADAPTIVE]
     blocks["sigma"] = [(c, np.array(SIGMAS), "gl") for c in ADAPTIVE]
     groups = [run_group(c, s_, alpha, DEFAULT_K_D, r) for b in blocks.values() for c, s_, r in b]
-    # and the k_d sweep of IO-IC / FO-IC (as foanalysis.simulation.kd_sweep builds it)
+    # and the k_d sweep of IO-IC / FO-IC (as foanalysis.paper.simulation.kd_sweep builds it)
     kd_values = np.array(K_D_VALUES)
     groups += [run_group("io-ic", 0.0, 2.0, kd_values, "gl"), run_group("fo-ic", 0.0, alpha, kd_values, "gl")]
     allrun = simulate_batch(groups, t_end=t_end)
@@ -418,7 +418,7 @@ position-based impedance scheme with an inner position controller, a unilateral 
 k_e = 8000 + 800 sin(pi t/2) N/m, the controller at T = 4 ms, F_d = 30 N step, sigma = 0.05 (sigma_max for the
 fuzzy ones), FO impedance by the Grunwald-Letnikov operator (alpha = 1.3), k_d = {DEFAULT_K_D:g} N/m for IO-IC and
 FO-IC (the paper gives none: b_d^2/(4 m_d), the critically damped IO impedance). Modelling choices are in
-`foanalysis simulate --help` and the `foanalysis.simulation` docstrings.
+`foanalysis simulate --help` and the `foanalysis.paper.simulation` docstrings.
 
 **Which adaptive law.** The simulator writes the law in force units, `w_k = w_(k-1) + sigma c_(k-1)` with the
 compensation force `w` = (damping of the filter) x rho. For the eq. 10 filter (damping b_d/(beta(1-beta))) that is eq. 11

@@ -1,8 +1,8 @@
 """Report section: exact sampled-data stability, the region over (sigma, beta), simulated onsets on it."""
 import numpy as np
 
-from ..params import PAPER_DEFAULT, PAPER_SCENARIO
-from .build import Section
+from ..paper.params import PAPER_DEFAULT, PAPER_SCENARIO
+from .section import Section
 
 TITLE = "Exact stability: sampled-data loop, regions, simulated onsets"
 
@@ -27,7 +27,7 @@ def simulated_onsets(betas, sigma_values, t_end, mode="ideal"):
     mode : {"ideal", "full"}
         Ideal tracking or the full plant.
     """
-    from ..simulation import sweep_stability
+    from ..paper.simulation import sweep_stability
 
     onsets, brackets = [], []
     for beta in betas:
@@ -47,13 +47,19 @@ def build(ctx):
     Parameters
     ----------
     ctx : ReportContext
-        Output folder, quick flag and progress printer (:class:`~foanalysis.report.build.ReportContext`).
+        Output folder, quick flag and progress printer (:class:`~foanalysis.report.section.ReportContext`).
     """
-    from ..paper.claims import (BOUND_REL_TOL, SIGMA_RANGE, fmt, make_claim, verdict_bound_accuracy,
-                                verdict_over_conditions)
+    from ..paper.claims import (
+        BOUND_REL_TOL,
+        SIGMA_RANGE,
+        fmt,
+        make_claim,
+        verdict_bound_accuracy,
+        verdict_over_conditions,
+    )
     from ..paper.measures import exact_bound_by_law, laurent_S, w_plane_explanation
     from ..plotting.stability import plot_region
-    from ..regions import s_domain_bounds, sigma_bounds, stability_region
+    from ..paper.regions import s_domain_bounds, sigma_bounds, stability_region
 
     bounds = sigma_bounds()
     bd = bounds.as_dict()
@@ -124,7 +130,7 @@ because two different things are called "discretising the loop":
 
 - *Substituting an approximation of S = 1/(e^(Ts) - 1) into the transfer function and applying Routh* (the paper's
   route) keeps the filter continuous and asks for roots in the left half s-plane. With S ~ 1/(Ts) + kappa the bound is
-  b_d T/((1-beta) m_d - kappa b_d T) (`foanalysis.regions.s_domain_bounds`): kappa = -1, the paper's
+  b_d T/((1-beta) m_d - kappa b_d T) (`foanalysis.paper.regions.s_domain_bounds`): kappa = -1, the paper's
   (1 - Ts)/(Ts), gives {fmt(s_dom.backward_euler_paper, 4)}; kappa = -1/2, the true constant term of the Laurent
   series {' + '.join(f'({c}) x^{k}' for c, k in zip(ser['exact'], (-1, 0, 1)))} (x = Ts), gives
   {fmt(s_dom.tustin, 4)}; kappa = 0 (a continuous integral law) gives {fmt(s_dom.forward_euler_continuous, 4)}.

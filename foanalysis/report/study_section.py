@@ -4,8 +4,8 @@ import os
 import shutil
 import tempfile
 
-from ..params import PAPER_DEFAULT, PAPER_SCENARIO
-from .build import Section
+from ..paper.params import PAPER_DEFAULT, PAPER_SCENARIO
+from .section import Section
 
 TITLE = "Design study: FO-AIC over k_e = 2e3..5e4 N/m with mass and friction known to 20 %"
 
@@ -29,7 +29,7 @@ def build(ctx):
     Parameters
     ----------
     ctx : ReportContext
-        Output folder, quick flag and progress printer (:class:`~foanalysis.report.build.ReportContext`).
+        Output folder, quick flag and progress printer (:class:`~foanalysis.report.section.ReportContext`).
     """
     import numpy as np
 

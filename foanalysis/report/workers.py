@@ -98,7 +98,7 @@ def _main(argv):
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent reports Ctrl-C and kills us
     warnings.filterwarnings("ignore", category=RuntimeWarning)  # as in the CLI: numpy internals
     name, folder, quick, result = argv
-    from .build import build_section
+    from .section import build_section
 
     section = build_section(name, folder, quick == "1")
     tmp = result + ".part"

@@ -13,8 +13,16 @@ chunk on Dask, stored as a labelled, resumable xarray/zarr dataset.
 The description format is in :mod:`.spec`, the analyses in :mod:`.analyses`, execution (chunks,
 estimates, schedulers, retries, resume) in :mod:`.execute`, the file format in :mod:`.store`.
 """
-from .analyses import (ANALYSES, Analysis, Output, Param, get_analysis, register_analysis, system_analysis,
-                       system_parameters)
+from .analyses import (
+    ANALYSES,
+    Analysis,
+    Output,
+    Param,
+    get_analysis,
+    register_analysis,
+    system_analysis,
+    system_parameters,
+)
 from .execute import RunResult, StudyError, compute_chunk, estimate, local_cluster, plan_chunks, run_study
 from .spec import DISTRIBUTIONS, GRID_KINDS, Study, load_study
 from .store import open_results

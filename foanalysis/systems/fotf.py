@@ -233,7 +233,7 @@ class FOTF:
 
     def commensurate_order(self):
         """Exact base order ``q = gcd`` of every order of ``N`` and ``D`` (Fraction)."""
-        from ..fopoly import fraction_gcd
+        from .fopoly import fraction_gcd
 
         return fraction_gcd([abs(a) for a in self._num.orders + self._den.orders])
 
@@ -425,7 +425,7 @@ class FOTF:
     def approximate(self, method="oustaloup", band=(1e-2, 1e3), order=5, **kw):
         """Integer-order python-control ``StateSpace`` with each ``s^a`` replaced by its filter.
 
-        See :func:`foanalysis.systems.approx.approximate`; ``.approximation(...)`` returns the
+        See :func:`foanalysis.approx.realise.approximate`; ``.approximation(...)`` returns the
         full result (zeros, poles, gain, the error against the exact response).
 
         Parameters
@@ -437,12 +437,12 @@ class FOTF:
         order : int
             ``N``: ``2N+1`` zero/pole pairs per fractional power.
         **kw
-            Passed on to :func:`~foanalysis.systems.approx.approximate` (``b``, ``d``, ``pade``).
+            Passed on to :func:`~foanalysis.approx.realise.approximate` (``b``, ``d``, ``pade``).
         """
         return self.approximation(method, band, order, **kw).ss
 
     def approximation(self, method="oustaloup", band=(1e-2, 1e3), order=5, **kw):
-        """:class:`~foanalysis.systems.approx.Approximation` of this system.
+        """:class:`~foanalysis.approx.realise.Approximation` of this system.
 
         Parameters
         ----------
@@ -453,9 +453,9 @@ class FOTF:
         order : int
             ``N``: ``2N+1`` zero/pole pairs per fractional power.
         **kw
-            Passed on to :func:`~foanalysis.systems.approx.approximate`.
+            Passed on to :func:`~foanalysis.approx.realise.approximate`.
         """
-        from .approx import approximate
+        from ..approx.realise import approximate
 
         return approximate(self, method=method, band=band, order=order, **kw)
 
@@ -465,7 +465,7 @@ class FOTF:
         ``method``: "fast"/"gl" (Grunwald-Letnikov, first order), "lubich1|2|3" (convolution
         quadrature of order 1-3), "exact" (inverse Laplace, ~1e-14, any times >= 0, with
         ``.error_estimate``); ``ic``: initial conditions, Caputo (``y(0), y'(0)``) or with
-        ``ic_form="rl"`` Riemann-Liouville (see :func:`foanalysis.systems.timeresp.system_response`).
+        ``ic_form="rl"`` Riemann-Liouville (see :func:`foanalysis.time.responses.system_response`).
 
         Parameters
         ----------
@@ -478,7 +478,7 @@ class FOTF:
         ic_form : {"caputo", "rl"}
             How ``ic`` is read: Caputo values ``y(0), y'(0), ...`` or Riemann-Liouville.
         """
-        from .timeresp import system_response
+        from ..time.responses import system_response
 
         return system_response(self, t, "step", method=method, ic=ic, ic_form=ic_form)
 
@@ -496,7 +496,7 @@ class FOTF:
         ic_form : {"caputo", "rl"}
             How ``ic`` is read.
         """
-        from .timeresp import system_response
+        from ..time.responses import system_response
 
         return system_response(self, t, "impulse", method=method, ic=ic, ic_form=ic_form)
 
@@ -516,7 +516,7 @@ class FOTF:
         ic_form : {"caputo", "rl"}
             How ``ic`` is read.
         """
-        from .timeresp import system_response
+        from ..time.responses import system_response
 
         return system_response(self, t, "forced", u=u, method=method, ic=ic, ic_form=ic_form)
 
@@ -555,7 +555,7 @@ fotf = FOTF
 
 
 def _text(x):
-    from ..fopoly import order_text
+    from .fopoly import order_text
 
     return order_text(x)
 
@@ -578,7 +578,7 @@ def as_fotf(value, name="system"):
 
 
 def _coerce(value):
-    from ..fopoly import FOPoly
+    from .fopoly import FOPoly
 
     one = QuasiPoly.from_terms([(0, 0, 1.0)])
     if isinstance(value, FOTF):

@@ -6,9 +6,9 @@ low-frequency asymptote ``arg(c_N / c_D) + (a_N - a_D) pi/2`` of the lowest-orde
 """
 import math
 
-from ..errors import ParameterError, check_array
+from ..errors import ParameterError, check_array, check_real
 
-__all__ = ["check_omega", "continuous_phase", "default_range", "OMEGA_RANGE"]
+__all__ = ["check_omega", "continuous_phase", "default_range", "fractional_power", "OMEGA_RANGE"]
 
 OMEGA_RANGE = (1e-30, 1e30)  # rad/s: every term of a system with orders <= 10 stays finite in logs
 
@@ -139,3 +139,36 @@ def default_range(g, decades=3.0):
     lo = max(min(corners) / f, OMEGA_RANGE[0] * 10)
     hi = min(max(corners) * f, OMEGA_RANGE[1] / 10)
     return lo, hi
+
+
+def fractional_power(omega, alpha):
+    """Return ``(j omega)^alpha`` on the principal branch, vectorised.
+
+    Parameters
+    ----------
+    omega : array_like
+        Angular frequencies in rad/s (any sign).
+    alpha : float
+        Real order.
+
+    Returns
+    -------
+    ndarray of complex
+        ``|omega|^alpha exp(j sign(omega) alpha pi / 2)`` (eq. 8); 0 at ``omega = 0`` for
+        ``alpha > 0``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> np.round(fractional_power([1.0, -4.0], 1.5), 12)   # e^{+-j 3 pi/4} |w|^1.5
+    array([-0.70710678+0.70710678j, -5.65685425-5.65685425j])
+    """
+    import numpy as np
+
+    omega = np.asarray(omega, dtype=float)
+    alpha = check_real("alpha", alpha)
+    # cos/sin of the exact angle avoid the rounding of (1j*w)**alpha near integer alpha.
+    angle = np.sign(omega) * alpha * math.pi / 2.0
+    with np.errstate(divide="ignore"):
+        mag = np.abs(omega) ** alpha
+    return mag * (np.cos(angle) + 1j * np.sin(angle))

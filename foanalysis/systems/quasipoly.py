@@ -1,6 +1,6 @@
 """Quasi-polynomials ``sum_k c_k s^{a_k} exp(-L_k s)``: the numerators and denominators of FO systems.
 
-A :class:`QuasiPoly` generalises :class:`~foanalysis.fopoly.FOPoly` by a delay per term, so that a
+A :class:`QuasiPoly` generalises :class:`~foanalysis.systems.fopoly.FOPoly` by a delay per term, so that a
 loop closed around a delay (``1 + 2 exp(-0.3 s)/(1.5 s^0.8 + 1)``) stays an exact object instead
 of a silent Pade approximation.  Orders ``a_k`` and delays ``L_k`` are held EXACT as
 :class:`fractions.Fraction` (from their decimal text, ``1.798 -> 899/500``), so like terms
@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 
 from ..errors import ParameterError, check_fraction, check_real
-from ..fopoly import FOPoly, number_text as _num, order_text as _order_text
+from .fopoly import FOPoly, number_text as _num, order_text as _order_text
 
 __all__ = ["QuasiPoly", "exact_value"]
 
@@ -89,7 +89,7 @@ class QuasiPoly:
 
     @classmethod
     def from_fopoly(cls, poly):
-        """The delay-free quasi-polynomial of an :class:`~foanalysis.fopoly.FOPoly`.
+        """The delay-free quasi-polynomial of an :class:`~foanalysis.systems.fopoly.FOPoly`.
 
         Parameters
         ----------
@@ -125,7 +125,7 @@ class QuasiPoly:
         return any(L != 0 for L in self.delays)
 
     def to_fopoly(self):
-        """The :class:`~foanalysis.fopoly.FOPoly` of a delay-free quasi-polynomial with orders >= 0."""
+        """The :class:`~foanalysis.systems.fopoly.FOPoly` of a delay-free quasi-polynomial with orders >= 0."""
         if self.has_delay:
             raise ParameterError(f"{self} has delayed terms: it is not an FO pseudo-polynomial")
         return FOPoly.from_terms([(a, c) for a, _, c in self.terms])

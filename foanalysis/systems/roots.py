@@ -1,6 +1,6 @@
 """Poles, zeros and stability of FO systems, delays in the loop included.
 
-* Delay-free denominators: :func:`foanalysis.fostability.fo_stability` (Matignon's theorem with the
+* Delay-free denominators: :func:`foanalysis.systems.stability.fo_stability` (Matignon's theorem with the
   exact commensurate order, checked by the argument principle).
 * Denominators with delays (a loop closed around ``exp(-L s)``): the argument principle on the
   quasi-polynomial ``D(j w) = sum c_k (j w)^{a_k} exp(-j w L_k)`` along the imaginary axis.  It
@@ -55,7 +55,7 @@ def system_stability(g):
         The system.
     """
     if not g.den.has_delay:
-        from ..fostability import fo_stability
+        from .stability import fo_stability
 
         den = g.den.to_fopoly()
         if den.degree == 0:
@@ -88,7 +88,7 @@ def system_roots(poly, which, g, max_degree=2000):
     """
     import numpy as np
 
-    from ..fostability import matignon_test
+    from .stability import matignon_test
 
     if poly.has_delay:
         raise ParameterError(f"{'poles' if which == 'den' else 'zeros'} of {g} are not supported: the "
@@ -123,7 +123,7 @@ def delay_argument_principle(den, tol=math.pi / 4, max_rounds=60):
     Returns
     -------
     ArgumentPrincipleResult
-        As :func:`foanalysis.fostability.argument_principle_test` (``stable``, ``n_unstable``: None
+        As :func:`foanalysis.systems.stability.argument_principle_test` (``stable``, ``n_unstable``: None
         if a zero is on the axis, ``zero_at_origin``, ``on_axis``, ``winding_count``,
         ``omega_range`` in log10 rad/s, ``n_points``); indexing it like the dict returned before
         still works (DeprecationWarning).
@@ -135,7 +135,7 @@ def delay_argument_principle(den, tol=math.pi / 4, max_rounds=60):
         2 000 000 grid points.
     """
 
-    from ..fostability import ArgumentPrincipleResult, argument_principle_count
+    from .stability import ArgumentPrincipleResult, argument_principle_count
 
     amin = min(den.orders)
     top = den.terms[0]

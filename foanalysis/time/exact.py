@@ -1,0 +1,372 @@
+"""Exact time responses of LTI FO systems by a numerical inverse Laplace transform.
+
+``y(t) = (1/2 pi i) int e^{st} F(s) ds`` with ``F = G(s)/s`` (step) or ``G(s)`` (impulse), computed
+as Garrappa (2015) does for Mittag-Leffler functions: the poles of ``G`` on the principal sheet
+(:meth:`FOTF.poles`, Matignon's ``w = s^q``) are taken out explicitly.  Each pole, or cluster of
+poles (a multiple pole split by the root solver, or distinct close poles), is enclosed by a small
+circle; by Cauchy's integral the trapezoid rule on it gives the cluster's whole singular part
+``S(s) = sum_k w_k/(s - z_k)`` and its exact inverse transform ``sum_k w_k e^{z_k t}``
+(:class:`PoleCircle`), so poles on or right of the imaginary axis (marginal, unstable systems) are
+computed, not refused.  What remains, ``F - S``, has singularities only on the branch cut
+``(-inf, 0]`` and is integrated on the hyperbola of Weideman & Trefethen (2007)
+
+    ``s(u) = mu (1 + sin(i u - a))``,  trapezoid rule with step ``h`` on ``u = -N h .. N h``,
+
+one contour per octave of ``t`` (``t_max / t_min <= 2``) with ``a = 1.3``, ``mu = 2 N / t_max``,
+``h = 1.3 / N``, ``N = 32`` (chosen by a parameter scan against Mittag-Leffler values for orders
+0.5-1.9: max error 2e-15 on an octave).  ``F`` is evaluated once per contour (65 nodes), and the
+sum is one product over the times in the octave (conjugate nodes paired): on a uniform grid the
+exponentials factor as ``exp(s t_b) exp(s j dt)`` (anchors every 32 samples times one block of
+offsets), so 10^4 time points cost about 1/30 of one exponential per node ``u >= 0`` and point;
+other grids take one exponential per node and point.  The error estimate is the
+difference with ``N = 20`` on the same contours (on every 8th time, interpolated).  An input/output delay ``L`` shifts the response (zero before ``L``); ``t = 0`` is
+the initial-value limit ``lim s F(s)``.
+"""
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import ParameterError, check_array, require
+
+__all__ = ["exact_response", "PoleCircle", "check_times"]
+
+_A, _MU, _H = 1.3, 2.0, 1.3
+_N, _N_CHECK = 32, 20
+_CIRCLE = 64  # trapezoid nodes on the circle around a pole
+
+
+def _clusters(poles, tol=1e-3):
+    """Groups of poles within ``tol`` (relative) of each other: ``[(centre, spread)]``.
+
+    A multiple pole comes back from the root solver split by ~eps^(1/m) (6e-6 for a triple pole,
+    ~1e-4 for a quadruple one); a group is handled by one circle around it, which is exact for a
+    multiple pole and for distinct close poles alike (no residues that cancel, no truncated series).
+    """
+    used = np.zeros(poles.size, dtype=bool)
+    out = []
+    for i, p in enumerate(poles):
+        if used[i]:
+            continue
+        close = (~used) & (np.abs(poles - p) <= tol * max(abs(p), 1e-300))
+        used |= close
+        centre = complex(np.mean(poles[close]))
+        out.append((centre, float(np.max(np.abs(poles[close] - centre)))))
+    return out
+
+
+@dataclass
+class PoleCircle:
+    """Trapezoid nodes ``z_k`` on a circle around one pole cluster and the weights ``F(z_k)(z_k - c)/n``.
+
+    With them the cluster's whole singular part is ``S(s) = sum_k w_k / (s - z_k)`` (Cauchy's
+    integral, for ``s`` outside the circle) and its inverse transform is
+    ``L^-1[S](t) = sum_k w_k e^{z_k t}``: exact for a multiple pole and for distinct close poles, on
+    either side of the inversion contour.
+
+    Attributes
+    ----------
+    centre : complex
+        Centre of the circle (the cluster's mean pole).
+    radius : float
+        Radius, enclosing the whole cluster and no other singularity.
+    z : ndarray of complex
+        Trapezoid nodes on the circle.
+    w : ndarray of complex
+        Weights ``F(z_k)(z_k - c)/n``.
+    """
+
+    centre: complex
+    radius: float
+    z: np.ndarray
+    w: np.ndarray
+
+    def singular(self, s):
+        """The cluster's singular part ``S(s) = sum_k w_k / (s - z_k)``, shape (M,).
+
+        Parameters
+        ----------
+        s : ndarray of complex, shape (M,)
+            Points outside the circle.
+        """
+        return (self.w[None, :] / (s[:, None] - self.z[None, :])).sum(axis=1)
+
+
+def _octaves(t):
+    """Upper ends ``lo`` of the octaves ``(lo/2, lo]`` that hold times of ``t``, from ``max t`` down."""
+    out = []
+    lo, tmin = float(np.max(t)), float(np.min(t))
+    require(tmin > 0, "contour sums get times > 0 only (t = 0 is the initial value)")
+    while True:
+        if np.any((t <= lo) & (t > lo / 2)):
+            out.append(lo)
+        if lo / 2 < tmin:
+            return out
+        lo /= 2
+
+
+def _hyperbola(mu, n=201):
+    """The hyperbola of scale ``mu``, sampled finely over (and a margin beyond) the nodes' span."""
+    u = np.linspace(-1.5 * _H, 1.5 * _H, n)
+    return mu * (1 + np.sin(1j * u - _A))
+
+
+# contour scale factors tried, nearest first: mu = f 2N/t_max keeps the N = 32 error below 3e-13 for
+# 0.9 <= f <= 2.5 (3e-15 at f = 1), measured against Mittag-Leffler values as for the parameters
+_FACTORS = (1.0, 1.12, 0.9, 1.25, 1.4, 1.6, 1.8, 2.0, 2.25, 2.5)
+
+
+def _plan(t, clusters, base_radius):
+    """``{(lo, N): mu}`` for every octave and both contour sizes, each moved off the pole clusters.
+
+    A hyperbola passing near a cluster sees the ring of trapezoid nodes around it as poles; the
+    scale is the nearest in :data:`_FACTORS` whose curve keeps 3 radii from every cluster (or the one
+    that keeps the most).
+    """
+    plan = {}
+    cen = np.array([c for c, _ in clusters], dtype=complex)
+    for lo in _octaves(t):
+        for n in (_N, _N_CHECK):
+            mu0 = _MU * n / lo
+            best, best_ratio = mu0, -1.0
+            for f in _FACTORS:
+                if cen.size == 0:
+                    break
+                hyp = _hyperbola(mu0 * f)
+                ratio = float(np.min(np.min(np.abs(hyp[:, None] - cen[None, :]), axis=0) / base_radius))
+                if ratio > best_ratio:
+                    best, best_ratio = mu0 * f, ratio
+                if ratio >= 3.0:
+                    break
+            plan[(lo, n)] = best
+    return plan
+
+
+def _pole_circles(F, clusters, t_max, plan, shrink=1.0):
+    """One :class:`PoleCircle` per cluster (see :func:`_base_radius`), shrunk to a third of its
+    distance to every planned hyperbola, and never below four times the cluster's spread."""
+    out = []
+    hyps = [_hyperbola(mu) for mu in set(plan.values())]
+    for (c, spread), rho0 in zip(clusters, _base_radius(clusters, t_max)):
+        d = min((float(np.min(np.abs(h - c))) for h in hyps), default=math.inf)
+        rho = max(min(rho0, d / 3.0) * shrink, 4 * spread)
+        n = int(min(4096, max(_CIRCLE, 2 ** math.ceil(math.log2(max(1.0, 8 * rho * t_max))))))
+        theta = 2 * math.pi * (np.arange(n) + 0.5) / n
+        z = c + rho * np.exp(1j * theta)
+        out.append(PoleCircle(c, rho, z, F(z) * (z - c) / n))
+    return out
+
+
+def _base_radius(clusters, t_max):
+    """A quarter of the gap to every other singularity (other clusters, the branch point ``s = 0``,
+    the cut) and at most ``2 / t_max`` (so the terms ``w_k e^{z_k t}`` grow at most ``e^2`` above the sum
+    they cancel to, and the trapezoid sum of ``e^{zt}`` converges with ``n >= 8 rho t`` nodes); at
+    least four times the cluster's spread."""
+    cen = np.array([c for c, _ in clusters], dtype=complex)
+    out = []
+    for k, (c, spread) in enumerate(clusters):
+        others = np.delete(cen, k)
+        gaps = [abs(c)]
+        if c.imag != 0 or c.real < 0:
+            gaps.append(abs(c.imag) if c.real < 0 else abs(c))  # distance to the cut (-inf, 0]
+        if others.size:
+            gaps.append(float(np.min(np.abs(others - c))))
+        rho = min(0.25 * min(g for g in gaps if g > 0), 2.0 / max(t_max, 1e-300))
+        out.append(max(rho, 4 * spread))
+    return np.array(out)
+
+
+def _pole_roundoff(circles, t):
+    """Round-off bound of :func:`_pole_terms`: ``8 eps sqrt(n) sum_k |w_k| e^{Re z_k t}`` per cluster."""
+    y = np.zeros(t.shape)
+    for pc in circles:
+        mag = np.abs(pc.w)[None, :] * np.exp(np.outer(t, pc.z.real))
+        y += 8 * np.finfo(float).eps * math.sqrt(pc.z.size) * mag.sum(axis=1)
+    return y
+
+
+def _pole_terms(circles, t):
+    """``sum_clusters L^-1[S](t)``, real part; a cluster and its conjugate add up to twice one."""
+    y = np.zeros(t.shape)
+    for pc in circles:
+        if pc.centre.imag < 0:
+            continue
+        factor = 2.0 if pc.centre.imag > 0 else 1.0
+        y += factor * _sum_exp(t, pc.z, pc.w)
+    return y
+
+
+def _sum_exp(t, s, w, block=32):
+    """``Re sum_k w_k exp(s_k t)`` for each ``t``.
+
+    On a uniform run of times ``t_b + j dt`` the exponentials factor exactly as
+    ``exp(s t_b) exp(s j dt)``: exponentials on a coarse grid of anchors and on one block of
+    offsets, then one complex matrix product, with two roundings per term (no recurrence that
+    accumulates error).  Other grids take the direct exponentials.
+    """
+    n = t.size
+    if n >= 4 * block:
+        dt = (t[-1] - t[0]) / (n - 1)
+        j = np.arange(n)
+        if dt > 0 and np.max(np.abs(t - (t[0] + j * dt))) <= 1e-13 * max(abs(t[-1]), 1.0):
+            nb = -(-n // block)
+            anchors = np.exp(np.outer(t[0] + np.arange(nb) * block * dt, s)) * w
+            offsets = np.exp(np.outer(np.arange(block) * dt, s))
+            # a plain product-sum, not BLAS: threaded zgemm on small blocks is 40x slower on a busy machine
+            return np.einsum("bk,jk->bj", anchors, offsets).real.ravel()[:n]
+    return np.einsum("tk,k->t", np.exp(np.outer(t, s)), w).real
+
+
+def _contour(Fr, t, N, plan):
+    """Trapezoid sums on one hyperbola per octave of ``t`` (all ``t > 0``).
+
+    Nodes ``u`` and ``-u`` carry conjugate terms for a real system, so only ``u >= 0`` is summed:
+    ``y = Re(term_0) + 2 Re(sum_{k >= 1} term_k)``.
+    """
+    y = np.zeros(t.shape)
+    h = _H / N
+    u = np.arange(0, N + 1) * h
+    weight = np.full(N + 1, 2.0)
+    weight[0] = 1.0
+    lo = max(k[0] for k in plan)  # the octaves of the whole grid (a subsample shares them)
+    tmin = float(t.min())
+    require(tmin > 0, "contour sums get times > 0 only (t = 0 is the initial value)")
+    while True:
+        sel = (t <= lo) & (t > lo / 2)
+        if sel.any():
+            mu = plan[(lo, N)]
+            s = mu * (1 + np.sin(1j * u - _A))
+            ds = 1j * mu * np.cos(1j * u - _A)
+            w = Fr(s) * ds * (weight * h / (2j * math.pi))
+            y[sel] = _sum_exp(t[sel], s, w)
+        if lo / 2 < tmin:
+            break
+        lo /= 2
+    return y
+
+
+def _delay_free_response(num, den, t, kind):
+    """Exact response of ``num/den`` (delay-free QuasiPolys) at times ``t > 0``, and its error estimate."""
+    from ..systems.fotf import FOTF
+
+    g = FOTF.from_quasipolys(num, den)
+    poles = g.poles()
+    poles = poles[poles != 0]  # the branch point / a pole at the origin stays inside the contour
+    k = 1 if kind == "step" else 0
+
+    def F(s):
+        s = np.asarray(s, dtype=complex)
+        return g(s) / s**k
+
+    t_max = float(np.max(t))
+    clusters = _clusters(np.asarray(poles, dtype=complex))
+    plan = _plan(t, clusters, _base_radius(clusters, t_max))
+    circles = _pole_circles(F, clusters, t_max, plan)
+    check = _pole_circles(F, clusters, t_max, plan, shrink=0.7)
+
+    def Fr(s):
+        out = F(s)
+        for pc in circles:
+            out = out - pc.singular(s)
+        return out
+
+    with np.errstate(over="ignore", invalid="ignore"):
+        pole_part = _pole_terms(circles, t)
+        y = pole_part + _contour(Fr, t, _N, plan)
+        # error estimate: the coarser contour on every 8th time (the estimate varies slowly in t),
+        # plus the change of the pole terms when their circles shrink
+        idx = np.unique(np.concatenate((np.arange(0, t.size, 8), [t.size - 1])))
+        diff = np.abs(y[idx] - pole_part[idx] - _contour(Fr, t[idx], _N_CHECK, plan))
+        diff = diff + np.abs(pole_part[idx] - _pole_terms(check, t[idx])) + _pole_roundoff(circles, t[idx])
+    if not (np.all(np.isfinite(y)) and np.all(np.isfinite(diff))):
+        raise ParameterError(f"the response of {g} overflows on these times (an unstable system growing beyond "
+                             "the float range): shorten t")
+    order = np.argsort(t[idx])
+    err = np.interp(t, t[idx][order], diff[order])
+    return y, err, circles
+
+
+def _initial_value(g, kind):
+    """``lim_{t -> 0+} y(t) = lim_{s -> inf} s F(s)``: 0, ``G(inf)`` (step) or the impulse's limit."""
+    r = g.relative_degree
+    cn = sum(c for a, _, c in g.num.terms if a == g.num.degree)
+    cd = sum(c for a, _, c in g.den.terms if a == g.den.degree)
+    if kind == "step":
+        return 0.0 if r > 0 else cn / cd
+    if r > 1:
+        return 0.0
+    if r == 1:
+        return cn / cd
+    return math.copysign(math.inf, cn / cd)  # impulse of relative degree < 1: t^(r-1) singular at 0
+
+
+def check_times(t):
+    """Times of an exact response: a non-empty 1-D array of finite times >= 0 s.
+
+    Parameters
+    ----------
+    t : array_like
+        Times in s.
+
+    Returns
+    -------
+    numpy.ndarray
+
+    Raises
+    ------
+    ParameterError
+        Naming ``t``, the first bad time or the wrong shape.
+    """
+    t = check_array("t", t, lo=0, lo_open=False, why="s", ndim=1)
+    if t.size == 0:
+        raise ParameterError("t must be a non-empty 1-D array of times, got shape (0,)")
+    return t
+
+
+def exact_response(g, t, kind="step"):
+    """Exact step or impulse response of ``g`` at times ``t`` (any order, not necessarily uniform).
+
+    Parameters
+    ----------
+    g : FOTF
+    t : array_like
+        Times >= 0 (s), finite.
+    kind : {"step", "impulse"}
+
+    Returns
+    -------
+    y, error_estimate : ndarray
+        The response and a per-point estimate of its error (difference of two contour sizes).
+
+    Raises
+    ------
+    ParameterError
+        Delays in the denominator, roots beyond the Matignon degree limit, improper systems,
+        bad times.
+    """
+    t = check_times(t)
+    if g.den.has_delay:
+        raise ParameterError(f"exact responses of {g} are not supported: its denominator carries delays")
+    if g.relative_degree < 0:
+        raise ParameterError(f"{g} is improper (relative degree {float(g.relative_degree):g} < 0): its "
+                             f"{kind} response holds derivatives of a Dirac impulse")
+    if kind == "impulse" and g.relative_degree == 0 and not g.is_zero:
+        raise ParameterError(f"the impulse response of {g} holds a Dirac impulse (it is not strictly proper): "
+                             "take its step response")
+    y = np.zeros(t.shape)
+    err = np.zeros(t.shape)
+    if g.is_zero:
+        return y, err
+    for L, part in g.num.by_delay().items():
+        tau = t - float(L)
+        pos = tau > 0
+        if pos.any():
+            yp, ep, _ = _delay_free_response(part, g.den, tau[pos], kind)
+            y[pos] += yp
+            err[pos] += ep
+        at0 = tau == 0
+        if at0.any():
+            from ..systems.fotf import FOTF
+
+            y[at0] += _initial_value(FOTF.from_quasipolys(part, g.den), kind)
+    return y, err

@@ -1,0 +1,299 @@
+"""Time responses of FO systems through the object: step, impulse and forced responses.
+
+The solver is today's Grunwald-Letnikov scheme of :mod:`foanalysis.time.gl` (first order in the
+step, zero initial conditions, O(N log^2 N)).  A numerator with delays
+``sum_L N_L(s) exp(-L s)`` is the superposition of the delay-free responses of ``N_L / D``
+shifted by ``L``: exact on the grid when every ``L`` is a whole number of steps, refused
+otherwise (an interpolated shift would be a silent approximation).
+"""
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import ParameterError, check_array
+
+__all__ = ["SystemTimeResponse", "system_response"]
+
+KINDS = ("step", "impulse", "forced")
+
+
+@dataclass
+class SystemTimeResponse:
+    """Time response of an :class:`~foanalysis.systems.FOTF`; unpacks as ``t, y``.
+
+    Attributes
+    ----------
+    t, y, u : ndarray
+        Times (s), output, input samples.
+    system : FOTF
+    kind : {"step", "impulse", "forced"}
+    method : str
+    scheme : str
+    error_estimate : ndarray or None
+        Pointwise error bound of the "exact" method (None for the stepping methods).
+    """
+
+    t: np.ndarray
+    y: np.ndarray
+    u: np.ndarray
+    system: object
+    kind: str
+    method: str
+    scheme: str = "Grunwald-Letnikov, full memory, first order in dt"
+    error_estimate: object = None
+
+    def __iter__(self):
+        yield self.t
+        yield self.y
+
+    @property
+    def dt(self):
+        return float(self.t[1] - self.t[0]) if self.t.size > 1 else None
+
+    def as_dict(self):
+        return {"t": self.t, "y": self.y, "system": str(self.system), "kind": self.kind,
+                "dt": self.dt, "method": self.method, "scheme": self.scheme,
+                "error_estimate": None if self.error_estimate is None else float(np.max(self.error_estimate))}
+
+    def plot(self, ax=None):
+        """Draw ``y(t)`` (see :func:`foanalysis.plotting.systems.plot_time_response`).
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Drawn into; a new Figure is made when omitted.
+        """
+        from ..plotting.systems import plot_time_response
+
+        return plot_time_response(self, ax=ax)
+
+
+METHODS = ("fast", "gl", "recursive", "lubich1", "lubich2", "lubich3", "exact")
+SCHEMES = {
+    "fast": "Grunwald-Letnikov, full memory, first order in dt",
+    "gl": "Grunwald-Letnikov, full memory, first order in dt",
+    "recursive": "Grunwald-Letnikov, full memory, first order in dt (O(N^2) reference recursion)",
+    "lubich1": "Lubich convolution quadrature, BDF1 (order 1)",
+    "lubich2": "Lubich convolution quadrature, BDF2 with the Jin-Lazarov-Zhou starting correction (order 2)",
+    "lubich3": "Lubich convolution quadrature, BDF3 with the Jin-Lazarov-Zhou starting correction (order 3)",
+}
+
+
+def system_response(g, t, kind, u=None, method="fast", ic=None, ic_form="caputo"):
+    """Step, impulse or forced response of ``g`` on the grid ``t`` (see module docstring).
+
+    Parameters
+    ----------
+    g : FOTF
+    t : array_like
+        Times from 0, uniform for the time-stepping methods; any times >= 0 for ``"exact"``.
+    kind : {"step", "impulse", "forced"}
+    u : array_like, optional
+        Input samples (``forced``).
+    method : {"fast", "gl", "recursive", "lubich1", "lubich2", "lubich3", "exact"}
+        ``fast``/``gl``: Grunwald-Letnikov (first order, the paper's scheme); ``lubich<p>``:
+        convolution quadrature of order p (:mod:`foanalysis.time.lubich`); ``exact``: inverse Laplace
+        transform to ~1e-14 with an error estimate (:mod:`foanalysis.time.exact`).
+    ic : sequence of float, optional
+        Caputo initial conditions ``y(0), y'(0), ...`` of the FO differential equation
+        ``D(d/dt) y = N(d/dt) u`` of the stored numerator and denominator (one value per integer
+        part of the highest order; zeros when omitted).  Their effect is the impulse response of
+        ``P_ic(s) / D(s)``, ``P_ic = sum_k a_k sum_{j < ceil(a_k)} y^{(j)}(0) s^{a_k - 1 - j}``.
+    ic_form : {"caputo", "rl"}
+        ``"rl"``: ``ic`` holds the Riemann-Liouville initial values ``[D^{a-1-j} y](0+)``,
+        ``j = 0 .. ceil(a) - 1``, of the highest-order term ``a_top s^a`` (the lower-order terms'
+        fractional integrals then vanish at 0, ``y ~ t^(a-1)``), so
+        ``P_ic = a_top sum_j [D^{a-1-j} y](0+) s^j``.  Such responses are singular at ``t = 0`` when
+        ``a < ceil(a)``: use ``method="exact"``.
+
+    Raises
+    ------
+    ParameterError
+        Delays in the denominator, a delay that is not a whole number of steps, an impulse
+        response of a system that is not strictly proper, a bad grid/input/method.
+    """
+    if kind not in KINDS:
+        raise ParameterError(f"kind must be one of {', '.join(KINDS)}, got {kind!r}")
+    if method not in METHODS:
+        raise ParameterError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
+    if g.den.has_delay:
+        raise ParameterError(f"time responses of {g} are not supported: its denominator carries delays "
+                             "(a loop closed around a delay); simulate the loop in time instead")
+    if g.relative_degree < 0:
+        raise ParameterError(f"{g} is improper (relative degree {float(g.relative_degree):g} < 0): its {kind} "
+                             "response holds derivatives of a Dirac impulse")
+    if method == "exact":
+        res = _exact(g, t, kind, u)
+    else:
+        res = _stepped(g, t, kind, u, method)
+    _warn_delay_beyond(g, res.t)
+    if ic_form not in ("caputo", "rl"):
+        raise ParameterError(f"ic_form must be 'caputo' or 'rl', got {ic_form!r}")
+    if ic is not None:
+        h = _ic_system(g, ic, ic_form)
+        if h is not None:
+            import warnings
+
+            from ..errors import StabilityWarning
+
+            with warnings.catch_warnings():
+                # the initial-condition system P_ic/D may carry a pole at 0 from s^(a-1-j) that the
+                # response does not have; the system's own stability was judged above
+                warnings.simplefilter("ignore", StabilityWarning)
+                extra = system_response(h, res.t, "impulse", method=method)
+            res.y = res.y + extra.y
+            if res.error_estimate is not None and extra.error_estimate is not None:
+                res.error_estimate = res.error_estimate + extra.error_estimate
+    return res
+
+
+def _warn_delay_beyond(g, t):
+    import warnings
+
+    if t.size and float(g.delay) > float(np.max(t)):
+        warnings.warn(f"the delay {float(g.delay):g} s of {g} exceeds the last time {float(np.max(t)):g} s: the "
+                      "response is zero on the whole grid", UserWarning, stacklevel=4)
+
+
+def _warn_unstable(g, kind):
+    import warnings
+
+    from ..errors import StabilityWarning
+
+    if not g.is_zero and not g.stability().stable:
+        warnings.warn(f"{g} is not stable: its {kind} response does not settle", StabilityWarning, stacklevel=5)
+
+
+def _ic_system(g, ic, form="caputo"):
+    """``P_ic(s) / D(s)`` of Caputo or Riemann-Liouville initial conditions (None when all zero)."""
+    from ..systems.fotf import FOTF
+    from ..systems.quasipoly import QuasiPoly
+
+    try:
+        values = [float(v) for v in np.atleast_1d(np.asarray(ic, dtype=float))]
+    except (TypeError, ValueError):
+        raise ParameterError(f"ic must be a sequence of numbers y(0), y'(0), ..., got {ic!r}") from None
+    need = math.ceil(g.den.degree) if g.den.degree > 0 else 0
+    if len(values) > max(need, 1) or not all(math.isfinite(v) for v in values):
+        raise ParameterError(f"ic must hold at most {max(need, 1)} finite value(s) (y(0), ..., derivatives "
+                             f"below the highest order {float(g.den.degree):g}), got {values}")
+    terms = []
+    if form == "rl":
+        top = g.den.terms[0]
+        terms = [(j, 0, top[2] * v) for j, v in enumerate(values) if v != 0.0]
+    else:
+        for a, _, c in g.den.terms:
+            for j in range(math.ceil(a)):
+                if j < len(values) and values[j] != 0.0:
+                    terms.append((a - 1 - j, 0, c * values[j]))
+    p = QuasiPoly.from_terms(terms)
+    if p.is_zero:
+        return None
+    return FOTF.from_quasipolys(p, g.den)
+
+
+def _stepped(g, t, kind, u, method):
+    """Grunwald-Letnikov or Lubich time stepping on a uniform grid (delays as exact shifts)."""
+    from .gl import check_time_grid, forced_response
+
+    t = check_array("t", t)
+    if t.ndim != 1 or t.size < 2:
+        raise ParameterError(f"t must be a 1-D array of at least 2 times, got shape {t.shape}")
+    dt = float(t[1] - t[0])
+    lubich = method.startswith("lubich")
+    gl = "fast" if method == "gl" else method
+    if kind == "impulse":
+        if g.relative_degree <= 0:
+            raise ParameterError(f"the impulse response of {g} holds a Dirac impulse (it is not strictly "
+                                 "proper): take its step response")
+        if lubich:
+            if g.relative_degree < 1:
+                raise ParameterError(f"the impulse response of {g} is singular at t = 0 (relative degree "
+                                     f"{float(g.relative_degree):g} < 1): use method='exact'")
+            res = _stepped(_times_s(g), t, "step", None, method)  # impulse of G = step of s G
+            res.system, res.kind, res.u = g, "impulse", np.zeros(t.size)
+            return res
+        u = np.zeros(t.size)
+        u[0] = 1.0 / dt if dt > 0 else 0.0  # discrete unit impulse: GL then converges at first order
+    elif kind == "step":
+        u = np.ones(t.size)
+    elif u is None:
+        raise ParameterError("forced_response needs the input samples u")
+    den = g.den.to_fopoly()
+    y = np.zeros(t.size)
+    t, u = check_time_grid(t, u)  # uniform, from 0, finite, bounded: for every method
+    if lubich:
+        _warn_unstable(g, kind)  # (the GL path warns inside fotime.forced_response)
+    if g.is_zero:
+        return SystemTimeResponse(t, y, u, g, kind, method, SCHEMES[method])
+    for L, part in g.num.by_delay().items():
+        steps = float(L) / dt if dt > 0 else 0.0
+        k = round(steps)
+        if abs(steps - k) > 1e-9 * max(1.0, steps):
+            raise ParameterError(f"delay {float(L):g} s must be a whole number of steps dt = {dt:g} s "
+                                 f"(got {steps:.6g} steps)")
+        if k >= t.size:
+            continue
+        if lubich:
+            from .lubich import lubich_solve
+
+            # G = G(inf) + G_sp: the feedthrough exactly, convolution quadrature on the strictly
+            # proper rest (its starting correction assumes a kernel that decays at infinity)
+            direct, rest = _split_feedthrough(part, g.den)
+            yp = direct * u
+            if not rest.is_zero:
+                yp[1:] += lubich_solve(rest.to_fopoly(), den, u, dt, int(method[-1]))
+        else:
+            yp = forced_response(part.to_fopoly(), den, t, u, method=gl).y
+        y[k:] += yp[: t.size - k]
+    if not np.all(np.isfinite(y)):
+        raise ParameterError(f"the {kind} response of {g} overflows on this grid (the system is unstable and "
+                             "grows beyond the float range): shorten t")
+    return SystemTimeResponse(t, y, u, g, kind, method, SCHEMES[method])
+
+
+def _fotf(num, den):
+    from ..systems.fotf import FOTF
+
+    return FOTF.from_quasipolys(num, den)
+
+
+def _times_s(g):
+    """``s G(s)``: its step response is the impulse response of ``G``."""
+    return _fotf(g.num.shift(order=1), g.den)
+
+
+def _split_feedthrough(num, den):
+    """``num/den = c + rest/den`` with ``c = G(inf)`` (0 unless biproper) and ``rest`` of lower order."""
+    from ..systems.quasipoly import QuasiPoly
+
+    if num.degree < den.degree:
+        return 0.0, num
+    top = den.degree
+    c = sum(k for a, _, k in num.terms if a == top) / sum(k for a, _, k in den.terms if a == top)
+    rest = QuasiPoly.from_terms([(a, L, k) for a, L, k in (num - den * c).terms if a != top])
+    return c, rest
+
+
+EXACT_SCHEME = ("exact: inverse Laplace transform, poles on the principal sheet by Cauchy circles, "
+                "the branch cut on Weideman-Trefethen hyperbolas (N = 32 per octave of t)")
+
+
+def _exact(g, t, kind, u=None):
+    from .exact import check_times, exact_response
+
+    if kind == "forced":
+        # the free response (u = 0, initial conditions only) is exact; other inputs are convolutions
+        zero = u is not None and np.shape(u) == np.shape(t) and not np.any(check_array("u", u))
+        if not zero:
+            raise ParameterError("method='exact' gives step and impulse responses and the free response (u = 0 "
+                                 "with ic=); for an arbitrary input use method='fast' or 'lubich2'/'lubich3'")
+        t = check_times(t)
+        return SystemTimeResponse(t, np.zeros(t.size), np.zeros(t.size), g, kind, "exact", EXACT_SCHEME,
+                                  np.zeros(t.size))
+    y, err = exact_response(g, t, kind)
+    t = np.asarray(t, dtype=float)
+    _warn_unstable(g, kind)
+    u = np.ones(t.size) if kind == "step" else np.zeros(t.size)
+    return SystemTimeResponse(t, y, u, g, kind, "exact", EXACT_SCHEME, err)
