@@ -20,9 +20,9 @@ _LAZY = {
     "PAPER_DEFAULT": "paper.params",
     "PAPER_SCENARIO": "paper.params",
     # fractional operators
-    "fractional_power": "approx.oustaloup",
-    "gl_weights": "approx.oustaloup",
-    "gl_derivative": "approx.oustaloup",
+    "fractional_power": "systems.frequency",
+    "gl_weights": "time.weights",
+    "gl_derivative": "time.gl",
     "oustaloup": "approx.oustaloup",
     "refined_oustaloup": "approx.oustaloup",
     "oustaloup_zpk": "approx.oustaloup",

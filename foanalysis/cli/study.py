@@ -29,7 +29,7 @@ def register(sub):
         The subcommand parsers of the ``foanalysis`` parser.
     """
     p = sub.add_parser("study", help="design studies: any analysis over grids and samples, on Dask, resumable",
-                       description="Run an analysis (stability, contact, margins, system, quadruped) over "
+                       description="Run an analysis (system, stability, contact, margins, quadruped) over "
                        "parameter grids and Monte-Carlo samples on Dask, store labelled results (xarray/zarr), "
                        "summarise them.")
     s = p.add_subparsers(dest="action", metavar="ACTION")

@@ -128,7 +128,7 @@ Cheetah's leg lengths and drive (hip and knee joints, spherical feet; sources in
 touch-down velocity). Both controllers are impedances of the foot about its gait reference with the same feed-forward
 (leg gravity, swing inertia, stance forces holding trunk height and pitch): PD kp = 1e3 N/m, kd = 1e2 N s/m against
 the FO impedance m_d = 1, b_d = 50, k_d = 1000, alpha = 1.7 (the paper's "beta = 1.7" read as the order), the
-Grunwald-Letnikov operator on the foot velocity. Form and reasons: `foanalysis.paper.quadruped.cartesian`.
+Grunwald-Letnikov operator on the foot velocity. Form and reasons: `foanalysis.quadruped.cartesian`.
 
 {chr(10).join(rows)}
 

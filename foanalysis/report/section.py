@@ -94,6 +94,13 @@ class ReportContext:
 
 
 def progress_printer(stream):
+    """A ``progress(msg)`` callable writing ``[  12.3 s] msg`` lines (seconds since this call).
+
+    Parameters
+    ----------
+    stream : file-like
+        Where the lines go (stderr for the CLI), flushed after each.
+    """
     t0 = time.monotonic()
 
     def progress(msg):

@@ -418,7 +418,7 @@ position-based impedance scheme with an inner position controller, a unilateral 
 k_e = 8000 + 800 sin(pi t/2) N/m, the controller at T = 4 ms, F_d = 30 N step, sigma = 0.05 (sigma_max for the
 fuzzy ones), FO impedance by the Grunwald-Letnikov operator (alpha = 1.3), k_d = {DEFAULT_K_D:g} N/m for IO-IC and
 FO-IC (the paper gives none: b_d^2/(4 m_d), the critically damped IO impedance). Modelling choices are in
-`foanalysis simulate --help` and the `foanalysis.paper.simulation` docstrings.
+`foanalysis simulate --help` and the `foanalysis.simulation` docstrings.
 
 **Which adaptive law.** The simulator writes the law in force units, `w_k = w_(k-1) + sigma c_(k-1)` with the
 compensation force `w` = (damping of the filter) x rho. For the eq. 10 filter (damping b_d/(beta(1-beta))) that is eq. 11

@@ -130,7 +130,7 @@ because two different things are called "discretising the loop":
 
 - *Substituting an approximation of S = 1/(e^(Ts) - 1) into the transfer function and applying Routh* (the paper's
   route) keeps the filter continuous and asks for roots in the left half s-plane. With S ~ 1/(Ts) + kappa the bound is
-  b_d T/((1-beta) m_d - kappa b_d T) (`foanalysis.paper.regions.s_domain_bounds`): kappa = -1, the paper's
+  b_d T/((1-beta) m_d - kappa b_d T) (`foanalysis.regions.s_domain_bounds`): kappa = -1, the paper's
   (1 - Ts)/(Ts), gives {fmt(s_dom.backward_euler_paper, 4)}; kappa = -1/2, the true constant term of the Laurent
   series {' + '.join(f'({c}) x^{k}' for c, k in zip(ser['exact'], (-1, 0, 1)))} (x = Ts), gives
   {fmt(s_dom.tustin, 4)}; kappa = 0 (a continuous integral law) gives {fmt(s_dom.forward_euler_continuous, 4)}.

@@ -197,6 +197,15 @@ class Analysis:
 
 
 def choice(name, allowed):
+    """A :class:`Param` check accepting only the listed values.
+
+    Parameters
+    ----------
+    name : str
+        The parameter's name, used in the error message.
+    allowed : sequence
+        The allowed values.
+    """
     def check(value):
         if value not in allowed:
             raise ParameterError(f"{name} must be one of {', '.join(map(str, allowed))}, got {value!r}")
@@ -205,6 +214,17 @@ def choice(name, allowed):
 
 
 def positive(name, allow_none=False, integer=False):
+    """A :class:`Param` check accepting a positive number (or integer >= 1).
+
+    Parameters
+    ----------
+    name : str
+        The parameter's name, used in the error message.
+    allow_none : bool
+        Also accept None (an option left unset).
+    integer : bool
+        Require an integer >= 1.
+    """
     def check(value):
         if value is None and allow_none:
             return None
@@ -213,6 +233,13 @@ def positive(name, allow_none=False, integer=False):
 
 
 def as_flag(x):
+    """A boolean output as floats (1.0 / 0.0), the store's one dtype for outputs.
+
+    Parameters
+    ----------
+    x : array_like of bool
+        The flags.
+    """
     return np.asarray(x, dtype=float)
 
 
@@ -231,13 +258,28 @@ MARGIN_FIELDS = (
 
 
 def margin_outputs(extra=()):
+    """``{name: Output}`` of the margins of :data:`MARGIN_FIELDS`, then ``extra``.
+
+    Parameters
+    ----------
+    extra : sequence of Output
+        Further outputs of an analysis that reports margins.
+    """
     return {o.name: o for o in (
         *(Output(n, worse, doc, flag=(n == "stable")) for n, worse, doc, _ in MARGIN_FIELDS), *extra)}
 
 
 def margin_numbers(L):
-    """``{output: float}`` of :func:`~foanalysis.analysis.margins.stability_margins` of ``L``: a margin
-    the result leaves None is inf for a stable loop (no crossover), NaN otherwise (undefined)."""
+    """``{output: float}`` of :func:`~foanalysis.analysis.margins.stability_margins` of ``L``.
+
+    A margin the result leaves None is inf for a stable loop (no crossover), NaN otherwise
+    (undefined).
+
+    Parameters
+    ----------
+    L : FOTF
+        The loop transfer function (unit negative feedback).
+    """
     from ..analysis.margins import stability_margins
 
     r = stability_margins(L)

@@ -120,7 +120,15 @@ def toeplitz_solve(A, r):
 
 
 def recursive_solve(A, r):
-    """Full-memory recursion ``y_n = (r_n - sum_{i>=1} A_i y_{n-i}) / A_0``, O(N^2) reference."""
+    """Full-memory recursion ``y_n = (r_n - sum_{i>=1} A_i y_{n-i}) / A_0``, O(N^2) reference.
+
+    Parameters
+    ----------
+    A : ndarray, shape (N,)
+        The lower-triangular Toeplitz system's first column, ``A[0] != 0``.
+    r : ndarray, shape (N,)
+        Right-hand side.
+    """
     import numpy as np
 
     n = r.size

@@ -387,7 +387,7 @@ def _eq18():
                 "from the array of the corrected eq. 17 only through eq. 17.")
     step.erratum = {"printed": "; ".join(str(r) for r in printed_eq18()),
                     "correct": "; ".join(str(r) for r in pretty),
-                    "evidence": "Routh array (foanalysis.analysis.routh.routh_table) of the printed eq. 17 equals the print; "
+                    "evidence": "Routh array (foanalysis.symbolic.routh_table) of the printed eq. 17 equals the print; "
                                 "of the corrected eq. 17 it is the 'correct' rows", "own_error": False}
     return step
 
