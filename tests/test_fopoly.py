@@ -189,3 +189,50 @@ def test_str_of_non_terminating_order():
     assert str(p) == "s^(1/3) - 2"
     assert parse_fo_poly(str(p)) == p
     assert math.isclose(float(p.orders[0]), 1 / 3)
+
+
+# --- one type, one grammar ------------------------------------------------------------------
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.tuples(_order_text, st.floats(0.01, 100) | st.floats(-100, -0.01)),
+                min_size=1, max_size=5, unique_by=lambda t: F(t[0])))
+def test_pseudo_polynomial_is_the_system_grammar_restricted(terms):
+    # Oracle: the general grammar of foanalysis.systems.parse reads the same text as a system
+    # whose numerator is the polynomial and whose denominator is 1, so the two parsers cannot
+    # drift apart.
+    from foanalysis.systems.parse import parse_system
+
+    text = " ".join(f"{'-' if c < 0 else '+'} {abs(c)!r}*s^{o}" for o, c in terms)
+    p = parse_fo_poly(text)
+    g = parse_system(text)
+    assert g.den.terms == ((0, 0, 1.0),)
+    assert [(a, c) for a, L, c in g.num.terms if L == 0] == list(p.terms)
+    assert p.quasi.pseudo_terms() == p.terms
+
+
+def test_evaluation_at_zero_keeps_the_constant_term():
+    # closed form: P(0) is the constant coefficient (0^0 = 1, 0^a = 0 for a > 0), for the view
+    # and the quasi-polynomial it is built on, with and without a delayed constant
+    from foanalysis.systems.quasipoly import QuasiPoly
+
+    assert parse_fo_poly("s^0.5 - 3").quasi(0.0) == -3.0
+    assert QuasiPoly.from_terms([(0, 0, -3.0), (0, 1, 5.0), (F(1, 2), 0, 1.0)])(0.0) == 2.0
+
+
+@pytest.mark.parametrize("text, match", [
+    ("exp(-s) + 1", "position 1"), ("1/(s + 1)", "position 2"), ("(s + 1)", "position 1"),
+    ("s^(-1)", "non-negative order"),
+])
+def test_system_grammar_outside_the_polynomial_rule_is_refused(text, match):
+    with pytest.raises(ParseError, match=match):
+        parse_fo_poly(text)
+
+
+def test_pseudo_terms_refuses_what_is_not_a_pseudo_polynomial():
+    from foanalysis.systems.quasipoly import QuasiPoly
+
+    with pytest.raises(ParameterError, match="delayed terms"):
+        QuasiPoly.from_terms([(1, 0.5, 1.0)]).pseudo_terms()
+    with pytest.raises(ParameterError, match=r"order must be in \[0, 1000\], got -0.5"):
+        QuasiPoly.from_terms([(-0.5, 1.0), (0, 1.0)]).pseudo_terms()
+    with pytest.raises(ParameterError, match="identically zero"):
+        QuasiPoly.from_terms([]).pseudo_terms()

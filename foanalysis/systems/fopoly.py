@@ -16,25 +16,25 @@ Syntax
 * like orders are merged; orders are kept EXACT as :class:`fractions.Fraction` from their
   decimal text (``1.798 -> 899/500``), so the commensurate base order is an exact gcd.
 
+The text is read by the one scanner of :mod:`foanalysis.systems.parse` (its ``poly`` rule), and
+the polynomial is a :class:`~foanalysis.systems.quasipoly.QuasiPoly` without delays: :class:`FOPoly`
+is that quasi-polynomial's ``(order, coefficient)`` view, kept because the stability results, the
+Grunwald-Letnikov responses and :func:`parse_fo_poly` have returned it.  It holds no evaluation,
+text or validation of its own.
+
 Errors raise :class:`~foanalysis.errors.ParseError` giving the 1-based character position.
 """
-import math
-import re
-import sys
 from dataclasses import dataclass
-from fractions import Fraction
 
-from ..errors import ParameterError, ParseError, check_fraction, check_real
+from ..errors import ParameterError, ParseError, check_fraction
+from .parse import parse_monomials
+from .quasipoly import MAX_ORDER, MIN_ORDER_GAP, QuasiPoly, fraction_gcd, number_text, order_text
 
 __all__ = ["FOPoly", "parse_fo_poly", "exact_order", "fraction_gcd"]
 
-_NUMBER = re.compile(r"(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?")
-# Orders beyond this are not physical and would make the w-polynomial absurdly long.
-_MAX_ORDER = Fraction(1000)
-# Smallest positive order, and smallest gap between two orders, that double precision
-# resolves: the argument principle works with ln w up to ~1/gap and with float orders, so
-# orders closer than this (or s^1e-400, which is 0.0 as a float) are refused, not rounded.
-MIN_ORDER_GAP = 1e-12
+# the names this module has held, now shared with QuasiPoly
+_MAX_ORDER = MAX_ORDER
+_SHARED = (MIN_ORDER_GAP, fraction_gcd, number_text, order_text)
 
 
 def exact_order(value, name="order"):
@@ -56,28 +56,15 @@ def exact_order(value, name="order"):
     ParameterError
         If the value is not a finite real number in ``[0, 1000]``.
     """
-    return check_fraction(name, value, 0, _MAX_ORDER)
-
-
-def fraction_gcd(values):
-    """Exact gcd of non-negative fractions (``gcd(11/5, 9/10) = 1/10``); 0 if all are 0.
-
-    Parameters
-    ----------
-    values : iterable of Fraction
-        Non-negative fractions.
-    """
-    g = Fraction(0)
-    for v in values:
-        # gcd(a/b, c/d) = gcd(ad, cb) / (bd), reduced by Fraction.
-        g = Fraction(math.gcd(g.numerator * v.denominator, v.numerator * g.denominator),
-                     g.denominator * v.denominator)
-    return g
+    return check_fraction(name, value, 0, MAX_ORDER)
 
 
 @dataclass(frozen=True)
 class FOPoly:
     """An FO pseudo-polynomial ``sum_k a_k s^{alpha_k}``, orders exact, terms by descending order.
+
+    The ``(order, coefficient)`` view of a delay-free :class:`~foanalysis.systems.quasipoly.QuasiPoly`
+    with orders >= 0 (:attr:`quasi`), which does its evaluation, text and checks.
 
     Parameters
     ----------
@@ -103,7 +90,6 @@ class FOPoly:
             On a negative, non-finite or huge order, a non-finite coefficient, or if every
             coefficient is zero.
         """
-        merged = {}
         try:
             pairs = [tuple(pair) for pair in pairs]
         except TypeError:
@@ -111,15 +97,13 @@ class FOPoly:
         for pair in pairs:
             if len(pair) != 2:
                 raise ParameterError(f"terms must be (order, coefficient) pairs, got {pair!r}")
-        for order, coef in pairs:
-            o = exact_order(order)
-            c = check_real(f"coefficient of s^{o}", coef)
-            merged[o] = merged.get(o, 0.0) + c
-        terms = tuple((o, c) for o, c in sorted(merged.items(), reverse=True) if c != 0.0)
-        if not terms:
-            raise ParameterError("the FO polynomial is identically zero")
-        _check_order_gaps([o for o, _ in terms])
-        return cls(terms)
+        # the orders' own range first (an FO pseudo-polynomial has none below 0), then the one type
+        return cls(QuasiPoly.from_terms([(exact_order(o), c) for o, c in pairs]).pseudo_terms())
+
+    @property
+    def quasi(self):
+        """The same polynomial as a :class:`~foanalysis.systems.quasipoly.QuasiPoly` (no delays)."""
+        return QuasiPoly.from_fopoly(self)
 
     @property
     def orders(self):
@@ -139,11 +123,11 @@ class FOPoly:
     @property
     def is_integer_order(self):
         """True if every order is an integer (an ordinary polynomial)."""
-        return all(o.denominator == 1 for o in self.orders)
+        return self.quasi.is_integer_order
 
     def commensurate_order(self):
         """Exact base order ``q = gcd(alpha_k)`` (Fraction); 0 for a constant."""
-        return fraction_gcd(self.orders)
+        return self.quasi.commensurate_order()
 
     def __call__(self, s):
         """Evaluate ``P(s)`` on the principal branch ``s^a = |s|^a e^{j a arg s}``, vectorised.
@@ -155,35 +139,10 @@ class FOPoly:
         s : complex or array_like of complex
             The points.
         """
-        import numpy as np
-
-        s = np.asarray(s, dtype=complex)
-        mag = np.abs(s)
-        ang = np.angle(s)
-        out = np.zeros(s.shape, dtype=complex)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            logmag = np.log(mag)
-            for o, c in self.terms:  # loop over the few terms, vectorised over s
-                a = float(o)
-                if a == 0.0:
-                    out += c
-                else:
-                    term = np.exp(a * logmag + 1j * a * ang)
-                    out += c * np.where(mag == 0.0, 0.0, term)
-        return out
+        return self.quasi(s)
 
     def __str__(self):
-        parts = []
-        for i, (o, c) in enumerate(self.terms):
-            sign = "-" if c < 0 else "+"
-            mag = abs(c)
-            if o == 0:
-                body = _num(mag)
-            else:
-                coef = "" if mag == 1.0 else f"{_num(mag)} "
-                body = f"{coef}s" if o == 1 else f"{coef}s^{_order_text(o)}"
-            parts.append((("-" if sign == "-" else "") if i == 0 else f" {sign} ") + body)
-        return "".join(parts)
+        return self.quasi.text(times=" ")
 
     def as_dict(self):
         """Plain-data form: orders as exact strings and floats, coefficients."""
@@ -193,145 +152,6 @@ class FOPoly:
             "orders_exact": [str(o) for o in self.orders],
             "coefficients": list(self.coefficients),
         }
-
-
-def _sci(frac, digits=6):
-    """Decimal text of an exact Fraction, also where float() underflows (1e-400)."""
-    from decimal import Context, Decimal
-
-    ctx = Context(prec=digits)
-    return f"{ctx.divide(Decimal(frac.numerator), Decimal(frac.denominator)):g}"
-
-
-def _check_order_gaps(orders):
-    """Refuse orders (descending, exact) that double precision cannot tell apart (MIN_ORDER_GAP)."""
-    floats = [float(o) for o in orders]
-    for (hi, fh), (lo, fl) in zip(zip(orders, floats), zip(orders[1:], floats[1:])):
-        if fh - fl < MIN_ORDER_GAP * max(1.0, fh):
-            what = (f"positive orders must be at least {MIN_ORDER_GAP:g}, got s^{_sci(hi)}" if lo == 0
-                    else f"two orders must differ by at least {MIN_ORDER_GAP:g} (relative), got "
-                    f"s^{_sci(hi, 17)} and s^{_sci(lo, 17)}")
-            raise ParameterError(f"{what} (closer orders are not resolved in double precision)")
-
-
-def number_text(x):
-    """Shortest text that round-trips the float (``0.8``, ``1000``, ``1e-05``)."""
-    r = repr(float(x))
-    return r[:-2] if r.endswith(".0") else r
-
-
-def order_text(o):
-    """Decimal text of an exact order if it terminates, else ``p/q``."""
-    d = o.denominator
-    while d % 2 == 0:
-        d //= 2
-    while d % 5 == 0:
-        d //= 5
-    if d != 1:
-        return f"({o})"
-    # terminating decimal: print exactly
-    k = 0
-    while (o * 10**k).denominator != 1:
-        k += 1
-    n = int(o * 10**k)
-    text = str(n).rjust(k + 1, "0")
-    return text if k == 0 else f"{text[:-k]}.{text[-k:]}"
-
-
-class _Scanner:
-    def __init__(self, text):
-        self.text = text
-        self.pos = 0
-
-    def skip(self):
-        while self.pos < len(self.text) and self.text[self.pos].isspace():
-            self.pos += 1
-
-    def peek(self):
-        self.skip()
-        return self.text[self.pos] if self.pos < len(self.text) else ""
-
-    def fail(self, what):
-        found = repr(self.text[self.pos]) if self.pos < len(self.text) else "end of input"
-        raise ParseError(
-            f"cannot parse FO polynomial {self.text!r}: expected {what} at position "
-            f"{self.pos + 1}, found {found}"
-        )
-
-    def number(self):
-        self.skip()
-        m = _NUMBER.match(self.text, self.pos)
-        if not m:
-            return None
-        self.pos = m.end()
-        return m.group(0), m.start()
-
-    def power_sign(self):
-        self.skip()
-        if self.text.startswith("**", self.pos):
-            self.pos += 2
-            return True
-        if self.text.startswith("^", self.pos):
-            self.pos += 1
-            return True
-        return False
-
-
-def _parse_order(sc):
-    paren = sc.peek() == "("
-    if paren:
-        sc.pos += 1
-    if sc.peek() in "+-" and sc.peek():
-        sc.fail("a non-negative order")
-    got = sc.number()
-    if got is None:
-        sc.fail("an order (a non-negative decimal number)")
-    text, start = got
-    order = Fraction(text)
-    if paren:
-        if sc.peek() == "/":  # exact rational order, e.g. s^(1/3)
-            sc.pos += 1
-            den = sc.number()
-            if den is None or Fraction(den[0]) == 0:
-                if den is not None:
-                    sc.pos = den[1]  # point at the zero, not past it
-                sc.fail("a non-zero denominator after '/'")
-            order = order / Fraction(den[0])
-        if sc.peek() != ")":
-            sc.fail("')'")
-        sc.pos += 1
-    if order > _MAX_ORDER:
-        raise ParseError(f"order {text} at position {start + 1} is above the limit {_MAX_ORDER}")
-    return order
-
-
-def _parse_term(sc, sign):
-    got = sc.number()
-    coef = 1.0
-    if got is not None:
-        text, start = got
-        coef = float(text)
-        if not math.isfinite(coef):
-            raise ParseError(f"coefficient {text} at position {start + 1} is not finite")
-        if coef < sys.float_info.min and Fraction(text) != 0:
-            raise ParseError(f"coefficient {text} at position {start + 1} underflows double precision "
-                             f"(non-zero coefficients must be at least {sys.float_info.min:.3g} in magnitude)")
-    nxt = sc.peek()
-    if nxt == "*" and not sc.text.startswith("**", sc.pos):
-        if got is None:
-            sc.fail("a coefficient before '*'")
-        sc.pos += 1
-        if sc.peek() != "s":
-            sc.fail("'s' after '*'")
-        nxt = "s"
-    if nxt == "s":
-        sc.pos += 1
-        order = _parse_order(sc) if sc.power_sign() else Fraction(1)
-    elif got is None:
-        sc.fail("a number or 's'")
-    else:
-        order = Fraction(0)
-    return order, sign * coef
 
 
 def parse_fo_poly(poly):
@@ -363,27 +183,9 @@ def parse_fo_poly(poly):
     """
     if isinstance(poly, FOPoly):
         return poly
-    if not isinstance(poly, str):
-        if isinstance(poly, (list, tuple)):
-            return FOPoly.from_terms(poly)
-        raise ParseError(f"FO polynomial must be a string, got {type(poly).__name__}")
-    sc = _Scanner(poly)
-    terms = []
-    first = True
-    while True:
-        c = sc.peek()
-        if c == "":
-            if first:
-                sc.fail("a term")
-            break
-        sign = 1.0
-        if c in "+-":
-            sign = -1.0 if c == "-" else 1.0
-            sc.pos += 1
-        elif not first:
-            sc.fail("'+' or '-' between terms")
-        terms.append(_parse_term(sc, sign))
-        first = False
+    if isinstance(poly, (list, tuple)):
+        return FOPoly.from_terms(poly)
+    terms = parse_monomials(poly, "FO polynomial")
     try:
         return FOPoly.from_terms(terms)
     except ParameterError as exc:

@@ -123,7 +123,7 @@ def default_range(g, decades=3.0):
         How far the range extends beyond the outermost corners.
     """
     if g.is_zero:
-        from ..errors import ParameterError, check_array
+        from ..errors import ParameterError
 
         raise ParameterError("the zero system has no corner frequencies to choose a range from; give the "
                              "frequency range (--omega-range)")

@@ -17,6 +17,14 @@ Grammar (spaces anywhere between tokens)::
   an integer power (``(s + 1)^2``, ``(s^0.5 + 1)^-1``).
 * ``exp(-L s)`` is a delay of ``L >= 0`` seconds; ``exp(+L s)`` is a prediction and refused.
 
+FO pseudo-polynomials (:func:`foanalysis.systems.fopoly.parse_fo_poly`) are the subset of this
+grammar without division, parentheses or delays, each term a monomial of non-negative order::
+
+    poly     := ['+'|'-'] monomial (('+'|'-') monomial)*
+    monomial := number | [number ['*']] 's' [('^'|'**') order]      order := exponent without a sign
+
+read by the same scanner, so the two agree on numbers, orders and positions.
+
 Errors raise :class:`~foanalysis.errors.ParseError` with the 1-based position of the offending
 character.
 """
@@ -26,7 +34,7 @@ from fractions import Fraction
 
 from ..errors import ParameterError, ParseError
 
-__all__ = ["parse_system", "GRAMMAR"]
+__all__ = ["parse_system", "parse_monomials", "GRAMMAR"]
 
 GRAMMAR = (
     "numbers (2, .5, 1e-3), s, ^ or ** (orders exact: s^2.2, s^(1/3), s^-0.5 = 1/s^0.5), * and /, "
@@ -36,10 +44,15 @@ GRAMMAR = (
 _NUMBER = re.compile(r"(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?")
 
 
+# Orders beyond this are not physical (and s^1000 overflows every float at |s| > 2).
+MAX_ORDER = Fraction(1000)
+
+
 class _Parser:
-    def __init__(self, text):
+    def __init__(self, text, kind="system"):
         self.text = text
         self.pos = 0
+        self.kind = kind  # what the error messages say is being parsed
 
     # --- scanning ----------------------------------------------------------------------------
     def peek(self):
@@ -56,7 +69,7 @@ class _Parser:
             self.pos = at
         self.peek()
         found = repr(self.text[self.pos]) if self.pos < len(self.text) else "end of input"
-        raise ParseError(f"cannot parse system {self.text!r}: expected {what} at position "
+        raise ParseError(f"cannot parse {self.kind} {self.text!r}: expected {what} at position "
                          f"{self.pos + 1}, found {found}")
 
     def expect(self, token, what=None):
@@ -143,19 +156,26 @@ class _Parser:
         except ParameterError as exc:
             raise ParseError(f"cannot parse system {self.text!r} at position {start + 1}: {exc}") from None
 
-    def exponent(self):
+    def exponent(self, signed=True):
         paren = self.peek() == "("
         if paren:
             self.pos += 1
         sign = 1
         if self.peek() in ("+", "-") and self.peek():
+            if not signed:
+                self.fail("a non-negative order")
             sign = -1 if self.peek() == "-" else 1
             self.pos += 1
         got = self.number()
         if got is None:
-            self.fail("an order (a decimal number)")
-        self.value(*got)  # an order that overflows or underflows is an error, not inf or 0
+            self.fail("an order (a decimal number)" if signed else "an order (a non-negative decimal number)")
+        if signed:
+            self.value(*got)  # an order that overflows or underflows is an error, not inf or 0
+        # (a pseudo-polynomial's order is checked exactly: the limit above, the resolvable gap
+        # MIN_ORDER_GAP when the polynomial is built, which also names s^1e-400)
         order = Fraction(got[0])
+        if not signed and order > MAX_ORDER:
+            raise ParseError(f"order {got[0]} at position {got[1] + 1} is above the limit {MAX_ORDER}")
         if paren:
             if self.peek() == "/":
                 self.pos += 1
@@ -165,6 +185,44 @@ class _Parser:
                 order /= Fraction(den[0])
             self.expect(")", "')'")
         return sign * order
+
+    def monomials(self):
+        """``[(order, coefficient)]`` of a pseudo-polynomial (the ``poly`` rule of the module docstring)."""
+        terms = []
+        while True:
+            c = self.peek()
+            if c == "":
+                if not terms:
+                    self.fail("a term")
+                return terms
+            sign = 1.0
+            if c in "+-":
+                sign = -1.0 if c == "-" else 1.0
+                self.pos += 1
+            elif terms:
+                self.fail("'+' or '-' between terms")
+            terms.append(self.monomial(sign))
+
+    def monomial(self, sign):
+        got = self.number()
+        coef = 1.0 if got is None else self.value(*got)
+        if self.peek() == "*" and not self.startswith("**"):
+            if got is None:
+                self.fail("a coefficient before '*'")
+            self.pos += 1
+            if self.peek() != "s":
+                self.fail("'s' after '*'")
+        if self.peek() == "s":
+            self.pos += 1
+            order = Fraction(1)
+            if self.startswith("**") or self.startswith("^"):
+                self.pos += 2 if self.startswith("**") else 1
+                order = self.exponent(signed=False)
+        elif got is None:
+            self.fail("a number or 's'")
+        else:
+            order = Fraction(0)
+        return order, sign * coef
 
     def atom(self):
         """``(FOTF, is_the_symbol_s)``."""
@@ -276,3 +334,27 @@ def parse_system(text):
     if p.peek() != "":
         p.fail("an operator (+ - * / ^) or the end")
     return result
+
+
+def parse_monomials(text, kind="FO polynomial"):
+    """The ``(order, coefficient)`` terms of a pseudo-polynomial in this module's grammar, as written.
+
+    Terms are returned in the order written, like orders not merged (the caller builds and checks
+    the polynomial: :meth:`foanalysis.systems.fopoly.FOPoly.from_terms`).
+
+    Parameters
+    ----------
+    text : str
+        E.g. ``"0.8*s^2.2 - 0.5 s^0.9 + 1"``.
+    kind : str
+        What the error messages call the text.
+
+    Raises
+    ------
+    ParseError
+        On text outside the ``poly`` rule (with the 1-based position), a number that overflows or
+        underflows, an order above 1000.
+    """
+    if not isinstance(text, str):
+        raise ParseError(f"{kind} must be a string, got {type(text).__name__}")
+    return _Parser(text, kind).monomials()

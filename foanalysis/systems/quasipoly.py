@@ -1,25 +1,33 @@
-"""Quasi-polynomials ``sum_k c_k s^{a_k} exp(-L_k s)``: the numerators and denominators of FO systems.
+"""Quasi-polynomials ``sum_k c_k s^{a_k} exp(-L_k s)``: the one polynomial type of FO systems.
 
-A :class:`QuasiPoly` generalises :class:`~foanalysis.systems.fopoly.FOPoly` by a delay per term, so that a
-loop closed around a delay (``1 + 2 exp(-0.3 s)/(1.5 s^0.8 + 1)``) stays an exact object instead
-of a silent Pade approximation.  Orders ``a_k`` and delays ``L_k`` are held EXACT as
+The numerators and denominators of :class:`~foanalysis.systems.FOTF`, the characteristic
+polynomials of the stability tests and the time-stepping schemes are quasi-polynomials.  A delay
+per term lets a loop closed around a delay (``1 + 2 exp(-0.3 s)/(1.5 s^0.8 + 1)``) stay an exact
+object instead of a silent Pade approximation.  Orders ``a_k`` and delays ``L_k`` are held EXACT as
 :class:`fractions.Fraction` (from their decimal text, ``1.798 -> 899/500``), so like terms
 collect exactly and the commensurate base order is an exact gcd; coefficients are floats.
 
 Orders may be negative inside a quasi-polynomial (``1 + 2 s^-0.5``); :class:`~foanalysis.systems.FOTF`
-cancels the common power of ``s`` so that every stored order is ``>= 0``.
+cancels the common power of ``s`` so that every stored order is ``>= 0``.  The delay-free case with
+orders ``>= 0`` is an FO pseudo-polynomial (eq. 6's ``m_d s^alpha + b_d s + k_e``):
+:meth:`QuasiPoly.pseudo_terms` checks it, and :class:`~foanalysis.systems.fopoly.FOPoly` is its
+``(order, coefficient)`` view kept for the functions that have returned it.
 """
+import math
 from dataclasses import dataclass
 from fractions import Fraction
 
 from ..errors import ParameterError, check_fraction, check_real
-from .fopoly import FOPoly, number_text as _num, order_text as _order_text
 
-__all__ = ["QuasiPoly", "exact_value"]
+__all__ = ["QuasiPoly", "exact_value", "fraction_gcd", "number_text", "order_text"]
 
 # Orders beyond this are not physical (and s^1000 overflows every float at |s| > 2).
 MAX_ORDER = Fraction(1000)
 MAX_DELAY = Fraction(10**6)  # s
+# Smallest positive order, and smallest gap between two orders, that double precision
+# resolves: the argument principle works with ln w up to ~1/gap and with float orders, so
+# orders closer than this (or s^1e-400, which is 0.0 as a float) are refused, not rounded.
+MIN_ORDER_GAP = 1e-12
 
 
 def exact_value(value, name):
@@ -35,6 +43,77 @@ def exact_value(value, name):
         Parameter name used in the error message.
     """
     return check_fraction(name, value)
+
+
+def fraction_gcd(values):
+    """Exact gcd of non-negative fractions (``gcd(11/5, 9/10) = 1/10``); 0 if all are 0.
+
+    Parameters
+    ----------
+    values : iterable of Fraction
+        Non-negative fractions.
+    """
+    g = Fraction(0)
+    for v in values:
+        # gcd(a/b, c/d) = gcd(ad, cb) / (bd), reduced by Fraction.
+        g = Fraction(math.gcd(g.numerator * v.denominator, v.numerator * g.denominator),
+                     g.denominator * v.denominator)
+    return g
+
+
+def number_text(x):
+    """Shortest text that round-trips the float (``0.8``, ``1000``, ``1e-05``).
+
+    Parameters
+    ----------
+    x : float
+        The number.
+    """
+    r = repr(float(x))
+    return r[:-2] if r.endswith(".0") else r
+
+
+def order_text(o):
+    """Decimal text of an exact order if it terminates, else ``(p/q)``.
+
+    Parameters
+    ----------
+    o : Fraction
+        A non-negative order.
+    """
+    d = o.denominator
+    while d % 2 == 0:
+        d //= 2
+    while d % 5 == 0:
+        d //= 5
+    if d != 1:
+        return f"({o})"
+    # terminating decimal: print exactly
+    k = 0
+    while (o * 10**k).denominator != 1:
+        k += 1
+    n = int(o * 10**k)
+    text = str(n).rjust(k + 1, "0")
+    return text if k == 0 else f"{text[:-k]}.{text[-k:]}"
+
+
+def _sci(frac, digits=6):
+    """Decimal text of an exact Fraction, also where float() underflows (1e-400)."""
+    from decimal import Context, Decimal
+
+    ctx = Context(prec=digits)
+    return f"{ctx.divide(Decimal(frac.numerator), Decimal(frac.denominator)):g}"
+
+
+def _check_order_gaps(orders):
+    """Refuse orders (descending, exact) that double precision cannot tell apart (MIN_ORDER_GAP)."""
+    floats = [float(o) for o in orders]
+    for (hi, fh), (lo, fl) in zip(zip(orders, floats), zip(orders[1:], floats[1:])):
+        if fh - fl < MIN_ORDER_GAP * max(1.0, fh):
+            what = (f"positive orders must be at least {MIN_ORDER_GAP:g}, got s^{_sci(hi)}" if lo == 0
+                    else f"two orders must differ by at least {MIN_ORDER_GAP:g} (relative), got "
+                    f"s^{_sci(hi, 17)} and s^{_sci(lo, 17)}")
+            raise ParameterError(f"{what} (closer orders are not resolved in double precision)")
 
 
 @dataclass(frozen=True)
@@ -89,7 +168,7 @@ class QuasiPoly:
 
     @classmethod
     def from_fopoly(cls, poly):
-        """The delay-free quasi-polynomial of an :class:`~foanalysis.systems.fopoly.FOPoly`.
+        """The quasi-polynomial of an :class:`~foanalysis.systems.fopoly.FOPoly` (the same terms).
 
         Parameters
         ----------
@@ -124,11 +203,42 @@ class QuasiPoly:
     def has_delay(self):
         return any(L != 0 for L in self.delays)
 
-    def to_fopoly(self):
-        """The :class:`~foanalysis.systems.fopoly.FOPoly` of a delay-free quasi-polynomial with orders >= 0."""
+    @property
+    def is_integer_order(self):
+        """True if every order is an integer (an ordinary polynomial, or quasi-polynomial)."""
+        return all(a.denominator == 1 for a in self.orders)
+
+    def commensurate_order(self):
+        """Exact base order ``q = gcd(|a_k|)`` (Fraction); 0 for a constant or the zero polynomial."""
+        return fraction_gcd(abs(a) for a in self.orders)
+
+    def pseudo_terms(self):
+        """``((order, coefficient), ...)`` of an FO pseudo-polynomial, checked.
+
+        A pseudo-polynomial is delay-free, not zero, with orders ``>= 0`` that double precision
+        tells apart (:data:`MIN_ORDER_GAP`): what the stability tests and the time-stepping schemes
+        take.
+
+        Raises
+        ------
+        ParameterError
+            Naming what is not a pseudo-polynomial about it.
+        """
         if self.has_delay:
             raise ParameterError(f"{self} has delayed terms: it is not an FO pseudo-polynomial")
-        return FOPoly.from_terms([(a, c) for a, _, c in self.terms])
+        if self.is_zero:
+            raise ParameterError("the FO polynomial is identically zero")
+        if self.orders[-1] < 0:
+            raise ParameterError(f"order must be in [0, {MAX_ORDER}], got {float(self.orders[-1]):g} "
+                                 f"(an FO pseudo-polynomial has no negative powers of s)")
+        _check_order_gaps(self.orders)
+        return tuple((a, c) for a, _, c in self.terms)
+
+    def to_fopoly(self):
+        """The :class:`~foanalysis.systems.fopoly.FOPoly` view of a pseudo-polynomial (:meth:`pseudo_terms`)."""
+        from .fopoly import FOPoly
+
+        return FOPoly(self.pseudo_terms())
 
     def by_delay(self):
         """``{delay: QuasiPoly}`` of the delay-free parts, ``self = sum_L part_L exp(-L s)``."""
@@ -214,14 +324,26 @@ class QuasiPoly:
             logs = np.log(s)
             e, sign = self.log_terms(logs, s)
             terms = sign * np.exp(e)
-            # s = 0: s^0 = 1, s^a = 0 (a > 0), s^a = inf (a < 0)
+            # s = 0: s^0 = 1 (the term is its coefficient), s^a = 0 (a > 0), s^a = inf (a < 0)
             a = np.array([float(x) for x in self.orders]).reshape((-1,) + (1,) * s.ndim)
-            at0 = np.where(a == 0, sign, np.where(a > 0, 0.0, np.inf * sign))
+            c = np.array(self.coefficients).reshape(a.shape)
+            at0 = np.where(a == 0, c, np.where(a > 0, 0.0, np.inf * sign))
             terms = np.where(s == 0, at0, terms)
         return terms.sum(axis=0)
 
     # --- text --------------------------------------------------------------------------------
     def __str__(self):
+        return self.text()
+
+    def text(self, times="*"):
+        """The quasi-polynomial as text in the grammar of :mod:`foanalysis.systems.parse`.
+
+        Parameters
+        ----------
+        times : str
+            Between a coefficient and its power of ``s``: ``"*"`` (``0.8*s^2.2``) or ``" "``
+            (``0.8 s^2.2``, how FO pseudo-polynomials have printed).
+        """
         if self.is_zero:
             return "0"
         parts = []
@@ -231,18 +353,18 @@ class QuasiPoly:
             if a != 0:
                 factors.append("s" if a == 1 else f"s^{_signed_order(a)}")
             if L != 0:
-                factors.append(f"exp(-{_order_text(L)}s)")
+                factors.append(f"exp(-{order_text(L)}s)")
             if not factors:
-                body = _num(mag)
+                body = number_text(mag)
             else:
-                body = ("" if mag == 1.0 else f"{_num(mag)}*") + "*".join(factors)
+                body = ("" if mag == 1.0 else f"{number_text(mag)}{times}") + "*".join(factors)
             sign = "-" if c < 0 else "+"
             parts.append((("-" if c < 0 else "") if i == 0 else f" {sign} ") + body)
         return "".join(parts)
 
 
 def _signed_order(a):
-    text = _order_text(abs(a))
+    text = order_text(abs(a))
     if a < 0:
         return f"(-{text.strip('()')})" if text.startswith("(") else f"-{text}"
     return text
