@@ -290,3 +290,22 @@ def test_docstrings_state_the_solver_as_it_is():
     assert f"{convolution._LEAF}-sample blocks solved densely): O(N log^2 N)" in fotime.__doc__
     assert f"blocks of {convolution._LEAF} samples" in convolution.toeplitz_solve.__doc__
     assert "O(N log^2 N) Toeplitz solve (default)" in fotime.forced_response.__doc__
+
+
+@pytest.mark.parametrize("num, den, method", [
+    ("1", "s^1.3 + 1", "fast"), ("s^0.5 + 2", "0.8s^2.2 + 0.5s^0.9 + 1", "recursive"), ("s", "s^2 + s", "fast"),
+])
+def test_old_num_den_path_is_the_system_objects_path(num, den, method):
+    # One time-stepping path: the (num, den) functions and G.step_response give the same samples.
+    # The oracle for the values is elsewhere (closed forms in this file); here the identity of the
+    # two entry points, within round-off of the common power of s that the object cancels.
+    import numpy as np
+
+    from foanalysis.systems import fotf
+    from foanalysis.systems.fopoly import parse_fo_poly
+    from foanalysis.time.gl import step_response
+
+    old = step_response(num, den, 2.0, 1e-2, method=method)
+    new = fotf(f"({num})/({den})").step_response(old.t, method=method)
+    assert np.allclose(old.y, new.y, rtol=1e-12, atol=1e-14)
+    assert str(old.num) == str(parse_fo_poly(num)) and str(old.den) == str(parse_fo_poly(den))

@@ -314,11 +314,18 @@ def forced_response(num, den, t, u, method="fast"):
     """
     import numpy as np
 
+    from ..systems.fotf import FOTF
+    from .responses import stepped_response
+
     nump, denp = _check_system(num, den)
     t, u = check_time_grid(t, u)
     dt = float(t[1] - t[0])
-    with np.errstate(all="ignore"):
-        y = gl_solve(nump, denp, u, dt, method)  # first: its errors (dt, overflow) come before any warning
+    if method not in _METHODS:
+        raise ParameterError(f"method must be one of {', '.join(_METHODS)}, got {method!r}")
+    # a thin call into the system object's path; this function keeps its own warnings and its
+    # NaN-from-the-overflow result, which callers of the (num, den) form have relied on
+    g = FOTF.from_quasipolys(nump.quasi, denp.quasi)
+    y = stepped_response(g, t, "forced", u, method, checked=False).y  # first: its errors come before any warning
     _warn_if_unstable(denp)
     overflow_at = None
     bad = ~np.isfinite(y) | (np.abs(y) > 1e300)

@@ -13,7 +13,7 @@ import numpy as np
 
 from ..errors import ParameterError, check_array
 
-__all__ = ["SystemTimeResponse", "system_response"]
+__all__ = ["SystemTimeResponse", "system_response", "stepped_response"]
 
 KINDS = ("step", "impulse", "forced")
 
@@ -126,7 +126,7 @@ def system_response(g, t, kind, u=None, method="fast", ic=None, ic_form="caputo"
     if method == "exact":
         res = _exact(g, t, kind, u)
     else:
-        res = _stepped(g, t, kind, u, method)
+        res = stepped_response(g, t, kind, u, method)
     _warn_delay_beyond(g, res.t)
     if ic_form not in ("caputo", "rl"):
         raise ParameterError(f"ic_form must be 'caputo' or 'rl', got {ic_form!r}")
@@ -193,9 +193,32 @@ def _ic_system(g, ic, form="caputo"):
     return FOTF.from_quasipolys(p, g.den)
 
 
-def _stepped(g, t, kind, u, method):
-    """Grunwald-Letnikov or Lubich time stepping on a uniform grid (delays as exact shifts)."""
-    from .gl import check_time_grid, forced_response
+def stepped_response(g, t, kind, u=None, method="fast", checked=True):
+    """Grunwald-Letnikov or Lubich time stepping of ``g`` on a uniform grid (delays as exact shifts).
+
+    The one time-stepping path: :func:`system_response` (and so ``G.step_response``) and the
+    older :func:`foanalysis.time.gl.step_response` / ``forced_response`` of ``(num, den)`` come here.
+
+    Parameters
+    ----------
+    g : FOTF
+        Delay-free denominator, relative degree >= 0 (:func:`system_response` checks both).
+    t : array_like
+        Uniform times from 0.
+    kind : {"step", "impulse", "forced"}
+    u : array_like, optional
+        Input samples (``forced``).
+    method : {"fast", "gl", "recursive", "lubich1", "lubich2", "lubich3"}
+    checked : bool
+        True: warn if ``g`` is unstable and raise if the response leaves the float range.
+        False: neither; the samples are returned as computed (inf/NaN included), for a caller
+        that reports both its own way.
+
+    Returns
+    -------
+    SystemTimeResponse
+    """
+    from .gl import check_time_grid, gl_solve
 
     t = check_array("t", t)
     if t.ndim != 1 or t.size < 2:
@@ -211,7 +234,7 @@ def _stepped(g, t, kind, u, method):
             if g.relative_degree < 1:
                 raise ParameterError(f"the impulse response of {g} is singular at t = 0 (relative degree "
                                      f"{float(g.relative_degree):g} < 1): use method='exact'")
-            res = _stepped(_times_s(g), t, "step", None, method)  # impulse of G = step of s G
+            res = stepped_response(_times_s(g), t, "step", None, method, checked)  # impulse of G = step of s G
             res.system, res.kind, res.u = g, "impulse", np.zeros(t.size)
             return res
         u = np.zeros(t.size)
@@ -223,8 +246,6 @@ def _stepped(g, t, kind, u, method):
     den = g.den.to_fopoly()
     y = np.zeros(t.size)
     t, u = check_time_grid(t, u)  # uniform, from 0, finite, bounded: for every method
-    if lubich:
-        _warn_unstable(g, kind)  # (the GL path warns inside fotime.forced_response)
     if g.is_zero:
         return SystemTimeResponse(t, y, u, g, kind, method, SCHEMES[method])
     for L, part in g.num.by_delay().items():
@@ -245,8 +266,12 @@ def _stepped(g, t, kind, u, method):
             if not rest.is_zero:
                 yp[1:] += lubich_solve(rest.to_fopoly(), den, u, dt, int(method[-1]))
         else:
-            yp = forced_response(part.to_fopoly(), den, t, u, method=gl).y
+            with np.errstate(all="ignore"):  # an unstable response may overflow: judged below
+                yp = gl_solve(part.to_fopoly(), den, u, dt, gl)
         y[k:] += yp[: t.size - k]
+    if not checked:
+        return SystemTimeResponse(t, y, u, g, kind, method, SCHEMES[method])
+    _warn_unstable(g, kind)  # after the solve: its errors (dt, cost) come before any warning
     if not np.all(np.isfinite(y)):
         raise ParameterError(f"the {kind} response of {g} overflows on this grid (the system is unstable and "
                              "grows beyond the float range): shorten t")
