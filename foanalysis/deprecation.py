@@ -313,6 +313,24 @@ class _SplitModule:
         self.module.__getattr__ = __getattr__
 
 
+def _loading_submodule_of(package):
+    """True while the import system loads a submodule of ``package`` (it imports the package first).
+
+    Read from the import system's own frames (the ``name`` being found and loaded); where they do
+    not show it, the answer is False and the package warns as well (two warnings, none lost).
+    """
+    import sys
+
+    frame = sys._getframe(1)
+    while frame is not None:
+        if frame.f_code.co_name == "_find_and_load":
+            name = frame.f_locals.get("name")
+            if isinstance(name, str) and name.startswith(package + "."):
+                return True
+        frame = frame.f_back
+    return False
+
+
 class _AliasLoader:
     """Loads an old module path as the module of its new place (which keeps its own ``__spec__``)."""
 
@@ -324,7 +342,10 @@ class _AliasLoader:
         import importlib
 
         place = self.new if isinstance(self.new, str) else ", ".join(self.new)
-        warnings.warn(f"module {self.old} is deprecated: it is now {place}", DeprecationWarning, stacklevel=2)
+        if not _loading_submodule_of(self.old):
+            # one warning per import statement: ``import foanalysis.simulation.loop`` names the
+            # submodule's new place, not also the package's it passes through
+            warnings.warn(f"module {self.old} is deprecated: it is now {place}", DeprecationWarning, stacklevel=2)
         if not isinstance(self.new, str):
             return _SplitModule(self.old, self.new).module
         module = importlib.import_module(self.new)

@@ -1,4 +1,5 @@
-"""Analyses of FO systems on their exact responses: margins, norms."""
+"""Analyses of FO systems on their exact responses: margins, norms, Routh-Hurwitz (layer 4: may import
+the ground, systems, approx and time)."""
 from .margins import MarginsResult, stability_margins
 from .norms import NormResult, h2_norm, hinf_norm, system_norms
 

@@ -7,7 +7,7 @@ damping in N s/m, stiffness in N/m, times in s, forces in N.
 The two parameter sets :data:`PAPER_DEFAULT` and :data:`PAPER_SCENARIO` are the source of the paper's
 Sec. 4.1 values that the modules use as defaults (the simulator and its fuzzy scheduler, the stability
 bounds and regions, the derivation's numbers, the claims, the CLI, the studies, the report), and
-``tests/test_params.py`` scans those modules for literal copies.  Values beyond Sec. 4.1's parameter
+``tests/paper/test_params.py`` scans those modules for literal copies.  Values beyond Sec. 4.1's parameter
 list stay where they are stated (the printed figure numbers in :mod:`foanalysis.paper.claims`, the
 quadruped of Sec. 4.2 below).  The toolkit's own light defaults live here too, so the CLI reads them
 without numpy: the Oustaloup filter (:data:`DEFAULT_BAND`, :data:`DEFAULT_ORDER`) and the sweep

@@ -477,7 +477,7 @@ def test_cli_run_show_json_and_errors(tmp_path, capsys):
     f.write_text('analysis = "stability"\nchunk_points = 20\n[grid]\nalpha = { linspace = [1.1, 1.9, 4] }\n'
                  'sigma = { logspace = [1e-3, 1.0, 10] }\n')
     # the real entry point once, as a user runs it
-    env = {**os.environ, "PYTHONPATH": os.path.dirname(os.path.dirname(os.path.abspath(__file__)))}
+    env = {**os.environ, "PYTHONPATH": os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))}
     r = subprocess.run([sys.executable, "-m", "foanalysis", "study", "run", str(f), "--out", str(tmp_path / "o"),
                         "--scheduler", "serial", "--json"], capture_output=True, text=True, env=env, timeout=120)
     assert r.returncode == 0, r.stderr
@@ -523,7 +523,7 @@ def test_margins_chunk_equals_direct_calls(tmp_path):
 
 
 def test_example_studies_parse():
-    root = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "studies")
+    root = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "studies")
     small = load_study(os.path.join(root, "fo_aic_robustness.toml"))
     full = load_study(os.path.join(root, "fo_aic_robustness_full.toml"))
     assert small.analysis == full.analysis == "contact" and small.options["controller"] == "fo-aic"

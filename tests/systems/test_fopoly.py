@@ -63,6 +63,11 @@ BAD_TABLE = [
     ("s^2 s", "position 5"),
     ("inf s", "position 1"),
     ("nan", "position 1"),
+    # the system grammar outside the pseudo-polynomial rule
+    ("exp(-s) + 1", "position 1"),
+    ("1/(s + 1)", "position 2"),
+    ("(s + 1)", "position 1"),
+    ("s^(-1)", "position 4"),
 ]
 
 
@@ -216,15 +221,6 @@ def test_evaluation_at_zero_keeps_the_constant_term():
 
     assert parse_fo_poly("s^0.5 - 3").quasi(0.0) == -3.0
     assert QuasiPoly.from_terms([(0, 0, -3.0), (0, 1, 5.0), (F(1, 2), 0, 1.0)])(0.0) == 2.0
-
-
-@pytest.mark.parametrize("text, match", [
-    ("exp(-s) + 1", "position 1"), ("1/(s + 1)", "position 2"), ("(s + 1)", "position 1"),
-    ("s^(-1)", "non-negative order"),
-])
-def test_system_grammar_outside_the_polynomial_rule_is_refused(text, match):
-    with pytest.raises(ParseError, match=match):
-        parse_fo_poly(text)
 
 
 def test_pseudo_terms_refuses_what_is_not_a_pseudo_polynomial():

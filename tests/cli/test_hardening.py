@@ -21,7 +21,7 @@ import pytest
 from foanalysis.cli import main
 from foanalysis.errors import ParameterError, ParseError
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 MEMORY_LIMIT = 800 * 2**20  # the toolkit imports in ~300 MiB; every refusal must fit beside them
 
 

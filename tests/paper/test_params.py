@@ -162,7 +162,7 @@ def _literal_copies(path):
 def test_defaults_elsewhere_are_not_literal_copies():
     import pathlib
 
-    root = pathlib.Path(__file__).resolve().parent.parent / "foanalysis"
+    root = pathlib.Path(__file__).resolve().parents[2] / "foanalysis"
     bad = [f"{rel}:{line}: {what}" for rel in _SCANNED for line, what in _literal_copies(root / rel)]
     assert not bad, "paper defaults written again instead of read from foanalysis.paper.params:\n" + "\n".join(bad)
 

@@ -10,7 +10,7 @@ import pathlib
 
 import pytest
 
-PACKAGE = pathlib.Path(__file__).resolve().parent.parent / "foanalysis"
+PACKAGE = pathlib.Path(__file__).resolve().parents[2] / "foanalysis"
 
 # Layers, bottom to top, by the first component below ``foanalysis`` (README, "Layout"): the ground
 # modules, the toolbox (systems, approximations, time responses, analyses, design, identification),
@@ -269,3 +269,16 @@ def test_the_root_holds_only_the_ground_modules():
 def test_every_package_is_in_a_layer():
     for path in _sources():
         _layer(_module_name(path))  # raises for a module outside the layers
+
+
+def test_the_test_layout_mirrors_the_package_layout():
+    # tests/<layer>/ for each package a test exercises (tests/ground/ for the root modules); a test
+    # file at the top of tests/ or in a folder no package has would say nothing of where it belongs
+    tests = PACKAGE.parent / "tests"
+    packages = {p.parent.name for p in PACKAGE.glob("*/__init__.py")} | {"ground"}
+    stray = sorted(p.name for p in tests.glob("test_*.py"))
+    folders = {p.parent.name for p in tests.glob("*/test_*.py")}
+    assert not stray, f"test files outside a layer folder: {stray}"
+    assert folders <= packages, f"test folders without a package: {sorted(folders - packages)}"
+    names = [p.name for p in tests.rglob("test_*.py")]
+    assert len(names) == len(set(names)), "test file names must be unique (pytest's default import mode)"
