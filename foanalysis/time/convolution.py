@@ -19,13 +19,16 @@ def causal_convolve(a, b, n):
     """
     import numpy as np
 
-    from scipy.fft import irfft, next_fast_len, rfft
+    from scipy.fft import fft, ifft, irfft, next_fast_len, rfft
 
     a = a[:n]
     b = b[:n]
     # Direct convolution beats an FFT for short blocks (measured crossover near 2^15 products).
     if a.size * b.size <= _DIRECT:
         return np.convolve(a, b)[:n]
+    if np.iscomplexobj(a) or np.iscomplexobj(b):
+        size = next_fast_len(a.size + b.size - 1)
+        return ifft(fft(a, size) * fft(b, size))[:n]
     size = next_fast_len(a.size + b.size - 1, real=True)
     return irfft(rfft(a, size) * rfft(b, size), size)[:n]
 
@@ -74,34 +77,38 @@ def toeplitz_solve(A, r):
     Parameters
     ----------
     A : ndarray, shape (>= N,)
-        First column of the Toeplitz matrix, ``A[0] != 0``.
+        First column of the Toeplitz matrix, ``A[0] != 0`` (real or complex).
     r : ndarray, shape (N,)
+        Right-hand side (real or complex; the result is complex if either is).
 
     Returns
     -------
     ndarray, shape (N,)
     """
     import numpy as np
-    from scipy.fft import irfft, next_fast_len, rfft
+    from scipy.fft import fft, ifft, irfft, next_fast_len, rfft
     from scipy.linalg import solve_triangular, toeplitz
 
-    r = np.array(r, dtype=float)
+    cplx = np.iscomplexobj(A) or np.iscomplexobj(r)
+    dtype = complex if cplx else float
+    r = np.array(r, dtype=dtype)
     n = r.size
-    A = np.concatenate((A[:n], np.zeros(max(0, n - A.size))))
+    A = np.concatenate((np.asarray(A[:n], dtype=dtype), np.zeros(max(0, n - A.size), dtype=dtype)))
     leaf = min(_LEAF, n)
-    T = toeplitz(A[:leaf], np.zeros(leaf))  # every leaf block has the same matrix
-    y = np.zeros(n)
-    spectra = {}  # block length -> (FFT size, rfft of A[:length]): A's part is reused at every level
+    T = toeplitz(A[:leaf], np.zeros(leaf, dtype=dtype))  # every leaf block has the same matrix
+    y = np.zeros(n, dtype=dtype)
+    spectra = {}  # block length -> (FFT size, FFT of A[:length]): A's part is reused at every level
+    forward, inverse = (fft, lambda x, size: ifft(x, size)) if cplx else (rfft, irfft)
 
     def correction(length, yb):
         # first `length` samples of A[:length] * yb; only the tail beyond len(yb) is used
         if length * yb.size <= _DIRECT:
             return np.convolve(A[:length], yb)[:length]
         if length not in spectra:
-            size = next_fast_len(length + yb.size - 1, real=True)
-            spectra[length] = (size, rfft(A[:length], size))
+            size = next_fast_len(length + yb.size - 1, real=not cplx)
+            spectra[length] = (size, forward(A[:length], size))
         size, fa = spectra[length]
-        return irfft(fa * rfft(yb, size), size)[:length]
+        return inverse(fa * forward(yb, size), size)[:length]
 
     def solve(lo, hi):
         if hi - lo <= leaf:
@@ -132,7 +139,7 @@ def recursive_solve(A, r):
     import numpy as np
 
     n = r.size
-    y = np.zeros(n)
+    y = np.zeros(n, dtype=complex if np.iscomplexobj(A) or np.iscomplexobj(r) else float)
     a_rev = A[::-1]  # a_rev[n-1-i] = A[i]: the history sum is one contiguous slice
     for k in range(n):
         hist = np.dot(a_rev[n - 1 - k: n - 1], y[:k]) if k else 0.0

@@ -217,24 +217,14 @@ def gl_solve(nump, denp, u, dt, method="fast"):
     method : {"fast", "recursive"}
         O(N log^2 N) Toeplitz solve or the O(N^2) recursion.
     """
-    import numpy as np
-
-    from .convolution import causal_convolve, recursive_solve, toeplitz_solve
+    from .sections import realise, solve_realisation
 
     if method not in _METHODS:
         raise ParameterError(f"method must be one of {', '.join(_METHODS)}, got {method!r}")
     n = u.size
     check_method_cost(method, n)
-    A = gl_system_sequence(denp, n, dt)
-    if A[0] == 0.0 or abs(A[0]) < 1e-14 * np.abs(A[: min(n, 64)]).max():
-        raise ParameterError(
-            f"dt = {dt:g} makes the leading GL coefficient sum_k a_k dt^-alpha_k of den vanish; "
-            "choose another dt")
-    B = gl_system_sequence(nump, n, dt)
-    scale = A[0]  # normalise so that A[0] = 1: keeps FFT round-off relative to O(1) numbers
-    A = A / scale
-    r = causal_convolve(B / scale, u, n)
-    y = (toeplitz_solve if method == "fast" else recursive_solve)(A, r)
+    # the cascade of low-order sections in s^q, not the expanded denominator (foanalysis.time.sections)
+    y = solve_realisation(realise(nump, denp), u, dt, "gl", method)
     if nump.degree < denp.degree:
         # Strictly proper: the exact response starts at y(0) = 0 (zero initial conditions, a
         # bounded input, no direct feed-through).  The scheme's own first value B_0 u_0/A_0 =

@@ -83,9 +83,7 @@ def lubich_solve(num, den, u, dt, order):
     for j, a in enumerate(STARTING_CORRECTION[order], start=1):
         if j <= m:
             f[j - 1] += a * u[0]
-    A = lubich_system_sequence(den, m, dt, order)
-    if A[0] == 0.0 or not np.isfinite(A[0]):
-        raise ParameterError(f"step dt = {dt:g} makes the leading coefficient of den vanish; choose another step")
-    B = lubich_system_sequence(num, m, dt, order)
-    scale = A[0]
-    return toeplitz_solve(A / scale, causal_convolve(B / scale, f, m))
+    from .sections import realise, solve_realisation
+
+    # the cascade of low-order sections in s^q, not the expanded denominator (foanalysis.time.sections)
+    return solve_realisation(realise(parse_fo_poly(num), parse_fo_poly(den)), f, dt, f"lubich{order}")

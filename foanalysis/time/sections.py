@@ -1,0 +1,220 @@
+"""Well-conditioned time stepping: a commensurate system as a cascade of low-order sections in ``lambda = s^q``.
+
+Every time-stepping scheme here (Grunwald-Letnikov, Lubich's BDF-p) replaces ``s^a`` by a discrete
+operator ``delta^a`` whose generating functions multiply exactly (``delta^a delta^b = delta^(a+b)``),
+so the scheme of ``N(s)/D(s)`` with ``D = a_n prod_i (lambda - p_i)``, ``lambda = s^q``, IS the cascade
+of the schemes of its factors: the same discrete solution.  Computed from the expanded form
+``sum_k a_k dt^(-k q) w^(k q)``, it is not: the Toeplitz column then holds numbers of size
+``dt^-n`` whose rounding moves an ``m``-fold discrete root by ``eps^(1/m)``, more than the step
+itself for ``1/(s+1)^6`` at ``dt = 1e-3`` (the recursion then grows as ``1e40``).  A cascade of
+first-order sections in ``lambda`` (poles and zeros by ``numpy.roots`` on the
+polynomial in ``lambda``, each zero paired with its nearest pole) keeps every section's
+coefficients of size ``dt^-q`` and its root exact to round-off.
+
+An integer-order system is factored in ``s`` itself, down to first-order recursions: each pole
+``p`` gives the scheme's polynomial ``delta_p(zeta)/dt - p`` in the shift ``zeta`` (degree p of the
+BDF-p scheme), whose roots ``zeta_r`` give the recursions ``y_n = x_n + y_(n-1)/zeta_r``
+(``scipy.signal.lfilter``, O(N), complex).  A second-order section in direct form would not do:
+two close poles (a double pole split by round-off) put two roots within ``dt |p1 - p2|`` of each
+other near ``zeta = 1``, and their rounding then grows like ``eps N^2`` (measured: 9e-7 on
+``1/(s+1)^6`` with BDF3 at ``dt = 1e-4``).  Fractional sections are full-memory Toeplitz solves
+(O(N log^2 N) each).  Systems of degree above
+:data:`MAX_SECTION_DEGREE` in ``lambda`` (incommensurate orders such as ``s^1.798``, q = 1/500) are
+stepped in the expanded form, which the result states (:meth:`Realisation.describe`) and the
+step-doubling error estimate of :mod:`foanalysis.time.responses` checks.
+"""
+from dataclasses import dataclass
+from fractions import Fraction
+
+import numpy as np
+
+from ..errors import ParameterError
+from ..systems.quasipoly import fraction_gcd
+
+__all__ = ["MAX_SECTION_DEGREE", "Realisation", "realise", "solve_realisation"]
+
+# Degree in lambda = s^q up to which a system is factored (numpy.roots is backward stable there;
+# beyond, the w-polynomial of an incommensurate system is long and sparse and its roots mostly lie
+# on the non-principal sheets).
+MAX_SECTION_DEGREE = 64
+
+
+@dataclass(frozen=True)
+class Realisation:
+    """How a pseudo-polynomial ratio ``num/den`` is stepped.
+
+    Attributes
+    ----------
+    q : Fraction
+        Base order, ``lambda = s^q``.
+    num, den : tuple of (Fraction, float)
+        The pseudo-polynomials' terms (order, coefficient), for the expanded form.
+    zeros, poles : ndarray of complex or None
+        Roots in ``lambda`` of the numerator and denominator, one first-order section per pole;
+        None for the expanded form.
+    gain : float
+        Ratio of their leading coefficients in ``lambda``.
+    """
+
+    q: Fraction
+    num: tuple
+    den: tuple
+    zeros: object = None
+    poles: object = None
+    gain: float = 1.0
+
+    @property
+    def sectioned(self):
+        return self.poles is not None
+
+    def describe(self):
+        """One line: ``"3 sections in s^1"`` or ``"expanded form (degree 899 in s^(1/500))"``."""
+        q = str(self.q) if self.q.denominator == 1 else f"({self.q})"
+        if self.sectioned and self.q == 1:
+            return f"{len(self.poles)} first-order recursion(s) in s"
+        if self.sectioned:
+            return f"{len(self.poles)} first-order section(s) in s^{q}"
+        degree = int(self.den[0][0] / self.q) if self.q else 0
+        return f"expanded form (degree {degree} in s^{q})"
+
+
+def _dense(terms, q, degree):
+    """Coefficients of ``sum c lambda^(a/q)``, descending powers of ``lambda``, length ``degree + 1``."""
+    out = np.zeros(degree + 1)
+    for a, c in terms:
+        out[degree - int(a / q)] += c
+    return out
+
+
+def realise(num, den, max_degree=MAX_SECTION_DEGREE):
+    """The realisation of ``num/den`` that the stepping schemes run (module docstring).
+
+    Parameters
+    ----------
+    num, den : FOPoly
+        Pseudo-polynomials, ``den`` of the higher order.
+    max_degree : int
+        Largest degree of ``den`` in ``lambda = s^q`` that is factored.
+
+    Returns
+    -------
+    Realisation
+    """
+    q = fraction_gcd([o for o, _ in num.terms] + [o for o, _ in den.terms])
+    if q.denominator == 1 or q == 0:
+        q = Fraction(1)  # an integer-order system (or a constant): factored in s, first-order recursions
+    nd, nn = int(den.degree / q), int(num.degree / q)
+    if nd > max_degree:
+        return Realisation(q, num.terms, den.terms)
+    dc, nc = _dense(den.terms, q, nd), _dense(num.terms, q, nn)
+    with np.errstate(all="ignore"):
+        zeros, poles = np.roots(nc), np.roots(dc)
+    if not (np.all(np.isfinite(poles)) and np.all(np.isfinite(zeros))):
+        return Realisation(q, num.terms, den.terms)
+    return Realisation(q, num.terms, den.terms, zeros, poles, nc[0] / dc[0])
+
+
+# delta_p(zeta) = sum_{j=1..p} (1 - zeta)^j / j, ascending powers of the shift zeta (BDF-p; p = 1: GL)
+_BDF = {1: (1.0, -1.0), 2: (1.5, -2.0, 0.5), 3: (11.0 / 6.0, -3.0, 1.5, -1.0 / 3.0)}
+
+
+def _factor_roots(root, dt, p):
+    """``(c, rho)``: ``delta_p(zeta)/dt - root = c prod_r (1 - zeta/rho_r)``."""
+    poly = np.array(_BDF[p], dtype=complex) / dt
+    poly[0] -= root
+    rho = np.roots(poly[::-1])
+    return poly[0], rho
+
+
+def _integer_cascade(real, f, dt, p):
+    """First-order recursions of an integer-order realisation (module docstring), real output."""
+    from scipy.signal import lfilter
+
+    y = np.asarray(f, dtype=complex) * real.gain
+    pole_factors = [_factor_roots(r, dt, p) for r in real.poles]
+    zero_factors = [_factor_roots(r, dt, p) for r in real.zeros]
+    for k, (cp, rho_p) in enumerate(pole_factors):
+        _check_leading(np.array([cp]), dt, "gl" if p == 1 else "lubich")
+        cz, rho_z = zero_factors[k] if k < len(zero_factors) else (1.0, ())
+        # interleaved: every stage is a proper first-order (or BDF-p) factor, bounded on its own
+        y = y * (cz / cp)
+        for j, r in enumerate(rho_p):
+            b = [1.0, -1.0 / rho_z[j]] if j < len(rho_z) else [1.0]
+            y = lfilter(b, [1.0, -1.0 / r], y)
+    return y.real
+
+
+def solve_realisation(real, f, dt, scheme="gl", method="fast"):
+    """``y = T(A)^-1 T(B) f`` of the realisation: the scheme's samples of ``num/den`` driven by ``f``.
+
+    Parameters
+    ----------
+    real : Realisation
+        From :func:`realise`.
+    f : ndarray, shape (N,)
+        The scheme's right-hand side (the input samples, with a starting correction for Lubich).
+    dt : float
+        Step, > 0.
+    scheme : {"gl", "lubich1", "lubich2", "lubich3"}
+    method : {"fast", "recursive"}
+        Toeplitz solve of the full-memory sections: O(N log^2 N), or the O(N^2) reference recursion.
+
+    Raises
+    ------
+    ParameterError
+        If ``dt`` makes the leading coefficient of a section (or of the expanded denominator) vanish.
+    """
+    from .convolution import causal_convolve, recursive_solve, toeplitz_solve
+    from .weights import system_sequence
+
+    n = f.size
+    solve = toeplitz_solve if method == "fast" else recursive_solve
+    if not real.sectioned:
+        A = system_sequence([(c, float(o)) for o, c in real.den], n, dt, scheme)[0]
+        B = system_sequence([(c, float(o)) for o, c in real.num], n, dt, scheme)[0]
+        _check_leading(A, dt, scheme)
+        return solve(A / A[0], causal_convolve(B / A[0], f, n))
+    if real.q == 1:
+        return _integer_cascade(real, f, dt, 1 if scheme == "gl" else int(scheme[-1]))
+    return _fractional_cascade(real, f, dt, scheme, solve)
+
+
+def _pairs(zeros, poles):
+    """Each zero with the nearest unused pole (a biproper section), then the poles left alone."""
+    left = list(range(len(poles)))
+    out = []
+    for z in sorted(zeros, key=lambda z: (abs(z), z.imag)):
+        k = min(left, key=lambda i: abs(poles[i] - z))
+        left.remove(k)
+        out.append((z, poles[k]))
+    return out + [(None, poles[k]) for k in left]
+
+
+def _fractional_cascade(real, f, dt, scheme, solve):
+    """First-order sections in ``lambda = s^q``, complex: ``(lambda - z)/(lambda - p) = 1 + (p - z)/(lambda - p)``.
+
+    Each section is one Toeplitz solve with the column ``dt^-q w^(q) - p delta_0``: its roots are
+    the pole's own, exact to round-off, and its kernel grows no faster than ``t^(q-1)`` (a
+    second-order section in ``lambda`` grows like ``t^(2q-1)`` and its solve loses that factor: 1e-5
+    on ``1/((s^1.5+1)(s^1.5+2)(s^1.5+0.5))`` with BDF3 at dt = 1e-3, against 3e-10 here).
+    """
+    from .weights import system_sequence
+
+    n = f.size
+    W = system_sequence([(1.0, float(real.q))], n, dt, scheme)[0]  # the column of lambda itself
+    y = np.asarray(f, dtype=float) * real.gain
+    for z, p in _pairs(real.zeros, real.poles):
+        A = W.astype(complex)
+        A[0] -= p
+        _check_leading(A, dt, scheme)
+        v = solve(A / A[0], y / A[0])
+        y = v if z is None else y + (p - z) * v
+    return np.real(y)
+
+
+def _check_leading(A, dt, scheme):
+    if A[0] == 0.0 or not np.isfinite(A[0]) or abs(A[0]) < 1e-14 * np.abs(A[: min(A.size, 64)]).max():
+        what = "GL coefficient sum_k a_k dt^-alpha_k" if scheme == "gl" else "coefficient"
+        raise ParameterError(f"dt = {dt:g} makes the leading {what} of den (or of one of its first-order "
+                             "sections) vanish; choose another dt")
+
