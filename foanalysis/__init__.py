@@ -15,6 +15,7 @@ _LAZY = {
     "ParameterError": "errors",
     "ParseError": "errors",
     "StabilityWarning": "errors",
+    "AccuracyWarning": "errors",
     "ImpedanceParams": "paper.params",
     "ContactScenario": "paper.params",
     "PAPER_DEFAULT": "paper.params",

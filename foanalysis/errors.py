@@ -10,7 +10,7 @@ The validators of foanalysis live here: scalars (``check_real``, ``check_positiv
 ranges (``check_pair``) and parameter batches (``check_batch``, ``broadcast_shape``,
 ``broadcast_batches``), so a scalar and an array with the same bad element get the same message.
 Other modules compose them into checks of their own domain (``systems.frequency.check_omega``,
-``fractional.check_band``, ``limits``' budgets) and test membership of a set of names
+``approx.oustaloup.check_band``, ``limits``' budgets) and test membership of a set of names
 (controllers, realisations, options) where they are defined.
 """
 import math
@@ -22,6 +22,7 @@ __all__ = [
     "ParseError",
     "ConsistencyError",
     "StabilityWarning",
+    "AccuracyWarning",
     "require",
     "check_real",
     "check_positive",
@@ -60,6 +61,10 @@ class ConsistencyError(RuntimeError):
 
 class StabilityWarning(UserWarning):
     """A legal setting that the analysis predicts to be unstable."""
+
+
+class AccuracyWarning(UserWarning):
+    """A result whose own error estimate exceeds the tolerance it was asked for (it is still returned, flagged)."""
 
 
 def require(condition, what):

@@ -4,17 +4,21 @@
     foanalysis step --num "1" --den "s^1.3 + 1" --t-end 5 --dt 1e-3      (today's form, kept)
     foanalysis impulse "1/(s^1.3 + 1)" --method lubich2
 
-``--json`` prints ``{"t": [...], "y": [...], "method": ..., "error_estimate": ...}`` (the error
-estimate is a number for ``--method exact``, null for the time-stepping schemes, whose error is
-of order dt^p); ``--out`` writes the samples as CSV (``.csv``) or JSON (any other suffix).
+``--json`` prints ``{"t": [...], "y": [...], "method": ..., "error_estimate": ..., "tol": ...,
+"within_tol": ..., "method_choice": ...}``: the error estimate of the exact method (two contours)
+or of a stepping scheme (step doubling, ``|y_dt - y_2dt|``), judged against ``--tol`` (relative to
+max |y|; a miss warns on stderr).  The default ``--method auto`` takes the exact method where its
+estimate meets the tolerance and Lubich's third-order scheme otherwise, and says which in
+``method_choice``.  ``--out`` writes the samples as CSV (``.csv``) or JSON (any other suffix).
 """
 
 __all__ = ["register", "run", "run_impulse", "METHOD_HELP"]
 
-METHODS = ["fast", "gl", "recursive", "lubich1", "lubich2", "lubich3", "exact"]
-METHOD_HELP = ("fast/gl: Grunwald-Letnikov, first order, O(N log^2 N) (default); recursive: the same by the "
-               "O(N^2) reference recursion; lubich1|lubich2|lubich3: Lubich convolution quadrature of order "
-               "1-3; exact: inverse Laplace transform (~1e-14, with an error estimate)")
+METHODS = ["auto", "fast", "gl", "recursive", "lubich1", "lubich2", "lubich3", "exact"]
+METHOD_HELP = ("auto (default): exact where its error estimate meets --tol, else lubich3 (the choice is printed); "
+               "fast/gl: Grunwald-Letnikov, first order, O(N log^2 N), the paper's scheme; recursive: the same by "
+               "the O(N^2) reference recursion; lubich1|lubich2|lubich3: Lubich convolution quadrature of order "
+               "1-3; exact: inverse Laplace transform (~1e-14). Every method reports an error estimate")
 _SYSTEM_HELP = ('optional FO system, e.g. "1/(s^1.3 + 1)" or "2*exp(-0.3s)/(1.5s^0.8 + 1)" (grammar: numbers, '
                 's, ^ or **, * /, + -, parentheses, exp(-L s); for the time-stepping methods L must be a whole '
                 'number of dt)')
@@ -32,7 +36,10 @@ def _add_common(p, with_num_den):
     p.add_argument("--dt", type=float, default=1e-3,
                    help="time step in s, (0, t_end]; t_end/dt + 1 at most 2e7 samples, within the "
                    "memory budget (default 1e-3)")
-    p.add_argument("--method", choices=METHODS, default="fast", help=METHOD_HELP)
+    p.add_argument("--method", choices=METHODS, default="auto", help=METHOD_HELP)
+    p.add_argument("--tol", type=float, default=None,
+                   help="relative tolerance of the error estimate (of max |y|); given, it also chooses the step of "
+                   "a stepping method (the step halved until it is met; default: 1e-8, warn only)")
     p.add_argument("--json", action="store_true",
                    help='print {"t": [...], "y": [...], "method": ..., "error_estimate": ...} as one JSON document '
                    "on stdout (the scheme on stderr)")
@@ -104,7 +111,8 @@ def run(args):
 
         check_method_cost(args.method, check_time(args.t_end, args.dt)[2] + 1)  # before the progress line
         _progress(args)
-        return _emit(args, step_response(num, args.den, args.t_end, args.dt, method=args.method))
+        return _emit(args, step_response(num, args.den, args.t_end, args.dt, method=args.method,
+                                         tol=args.tol))
     from ..systems import fotf
     from ..systems.fotf import as_fotf
 
@@ -147,8 +155,8 @@ def _system_response(args, system, kind):
     _progress(args)
     t = np.linspace(0.0, t_end, n + 1)
     if kind == "step":
-        return g.step_response(t, method=args.method)
-    return g.impulse_response(t, method=args.method)
+        return g.step_response(t, method=args.method, tol=args.tol)
+    return g.impulse_response(t, method=args.method, tol=args.tol)
 
 
 def _label(res):
@@ -174,13 +182,18 @@ def _emit(args, res):
                 json.dump(to_jsonable(doc), fh)
         info(f"wrote {args.out}")
     if args.json:
-        info(f"{kind} response of {_label(res)}: {doc['scheme']}, dt = {res.dt:g} s, method {res.method}")
-        emit_json({"t": doc["t"], "y": doc["y"], "method": res.method, "error_estimate": err})
+        info(f"{kind} response of {_label(res)}: {doc['scheme']}, dt = {res.dt:g} s, method {res.method}"
+             + (f" ({doc['method_choice']})" if doc.get("method_choice") else ""))
+        emit_json({"t": doc["t"], "y": doc["y"], "method": res.method, "error_estimate": err,
+                   "tol": doc.get("tol"), "within_tol": doc.get("within_tol"),
+                   "method_choice": doc.get("method_choice")})
         return 0
     t, y = res
     print(f"{kind} response of {_label(res)}")
     est = "" if err is None else f", error estimate {err:.2g}"
     print(f"  {doc['scheme']}, dt = {res.dt:g} s, {t.size} samples, method {res.method}{est}")
+    if doc.get("method_choice"):
+        print(f"  {doc['method_choice']}")
     k = max(1, (t.size - 1) // 10)
     print("       t [s]          y")
     for i in list(range(0, t.size, k)) + ([t.size - 1] if (t.size - 1) % k else []):

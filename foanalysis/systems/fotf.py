@@ -459,12 +459,14 @@ class FOTF:
 
         return approximate(self, method=method, band=band, order=order, **kw)
 
-    def step_response(self, t, method="fast", ic=None, ic_form="caputo"):
+    def step_response(self, t, method="auto", ic=None, ic_form="caputo", tol=None):
         """Unit-step response at times ``t``; unpacks as ``t, y``.
 
-        ``method``: "fast"/"gl" (Grunwald-Letnikov, first order), "lubich1|2|3" (convolution
-        quadrature of order 1-3), "exact" (inverse Laplace, ~1e-14, any times >= 0, with
-        ``.error_estimate``); ``ic``: initial conditions, Caputo (``y(0), y'(0)``) or with
+        ``method``: "auto" (default: "exact" where its error estimate meets ``tol``, else
+        "lubich3"; the choice in ``.method_choice``), "fast"/"gl" (Grunwald-Letnikov, first order,
+        the paper's scheme), "lubich1|2|3" (convolution quadrature of order 1-3), "exact" (inverse
+        Laplace, ~1e-14, any times >= 0); every result carries ``.error_estimate`` and
+        ``.within_tol``.  ``ic``: initial conditions, Caputo (``y(0), y'(0)``) or with
         ``ic_form="rl"`` Riemann-Liouville (see :func:`foanalysis.time.responses.system_response`).
 
         Parameters
@@ -472,17 +474,20 @@ class FOTF:
         t : array_like
             Times in s (uniform from 0 for the stepping methods, any times >= 0 for "exact").
         method : str
-            "fast"/"gl", "recursive", "lubich1"-"lubich3" or "exact".
+            "auto", "fast"/"gl", "recursive", "lubich1"-"lubich3" or "exact".
         ic : sequence of float, optional
             Initial conditions (zero when omitted).
         ic_form : {"caputo", "rl"}
             How ``ic`` is read: Caputo values ``y(0), y'(0), ...`` or Riemann-Liouville.
+        tol : float, optional
+            Relative tolerance of the error estimate; given, it chooses the step of a stepping
+            method (default: judged against 1e-8, the grid's step).
         """
         from ..time.responses import system_response
 
-        return system_response(self, t, "step", method=method, ic=ic, ic_form=ic_form)
+        return system_response(self, t, "step", method=method, ic=ic, ic_form=ic_form, tol=tol)
 
-    def impulse_response(self, t, method="fast", ic=None, ic_form="caputo"):
+    def impulse_response(self, t, method="auto", ic=None, ic_form="caputo", tol=None):
         """Impulse response (strictly proper systems) at times ``t``; unpacks as ``t, y``.
 
         Parameters
@@ -495,12 +500,14 @@ class FOTF:
             Initial conditions.
         ic_form : {"caputo", "rl"}
             How ``ic`` is read.
+        tol : float, optional
+            As in :meth:`step_response`.
         """
         from ..time.responses import system_response
 
-        return system_response(self, t, "impulse", method=method, ic=ic, ic_form=ic_form)
+        return system_response(self, t, "impulse", method=method, ic=ic, ic_form=ic_form, tol=tol)
 
-    def forced_response(self, t, u, method="fast", ic=None, ic_form="caputo"):
+    def forced_response(self, t, u, method="auto", ic=None, ic_form="caputo", tol=None):
         """Response to input samples ``u`` on a uniform grid ``t``; unpacks as ``t, y``.
 
         Parameters
@@ -510,15 +517,17 @@ class FOTF:
         u : array_like
             Input samples ``u(t_n)``, same length as ``t``.
         method : str
-            As in :meth:`step_response` (not "exact").
+            As in :meth:`step_response` ("auto" is "lubich3" here; "exact" only for ``u = 0``).
         ic : sequence of float, optional
             Initial conditions.
         ic_form : {"caputo", "rl"}
             How ``ic`` is read.
+        tol : float, optional
+            Relative tolerance the error estimate is judged against (default 1e-8).
         """
         from ..time.responses import system_response
 
-        return system_response(self, t, "forced", u=u, method=method, ic=ic, ic_form=ic_form)
+        return system_response(self, t, "forced", u=u, method=method, ic=ic, ic_form=ic_form, tol=tol)
 
     def margins(self, omega_range=None):
         """:func:`foanalysis.analysis.margins.stability_margins` of this open loop.

@@ -230,7 +230,9 @@ def matignon_test(poly, max_degree=MAX_DEGREE, solver="auto"):
     roots = np.concatenate((nz, np.zeros(low, dtype=complex)))
     out["root_solver"] = solver
     ang = np.abs(np.angle(roots))
-    sheet = (ang < float(qt) * math.pi) & (roots != 0)
+    # the principal sheet |arg s| < pi is |arg w| < q pi; an integer q has no cut (s^1 is single
+    # valued), so there the negative real axis, arg w = pi, holds poles too
+    sheet = ((ang < float(qt) * math.pi) | (qt.denominator == 1)) & (roots != 0)
     roots[sheet] = _polish(p.coefficients, sdeg, roots[sheet])
     ang = np.abs(np.angle(roots))
     thr = float(qt) * math.pi / 2

@@ -37,59 +37,108 @@ _CIRCLE = 64  # trapezoid nodes on the circle around a pole
 
 
 def _clusters(poles, tol=1e-3):
-    """Groups of poles within ``tol`` (relative) of each other: ``[(centre, spread)]``.
+    """Groups of poles that belong together: ``[(centre, spread)]``.
 
     A multiple pole comes back from the root solver split by ~eps^(1/m) (6e-6 for a triple pole,
-    ~1e-4 for a quadruple one); a group is handled by one circle around it, which is exact for a
-    multiple pole and for distinct close poles alike (no residues that cancel, no truncated series).
+    0.09 for a 12-fold one, 0.4 for a 20-fold one); a group is handled by one circle around it,
+    which is exact for a multiple pole and for distinct close poles alike (no residues that
+    cancel, no truncated series).  A pole joins a group of ``m`` when ``m`` poles (itself included)
+    lie within ``8 eps^(1/m) |p|`` of it -- the diameter of the ring an ``m``-fold root splits into,
+    with a margin for the binomial size of its coefficients -- or within ``tol`` (relative).
     """
+    eps = np.finfo(float).eps
     used = np.zeros(poles.size, dtype=bool)
     out = []
-    for i, p in enumerate(poles):
+    for i in np.argsort(-np.abs(poles), kind="stable"):
         if used[i]:
             continue
-        close = (~used) & (np.abs(poles - p) <= tol * max(abs(p), 1e-300))
-        used |= close
-        centre = complex(np.mean(poles[close]))
-        out.append((centre, float(np.max(np.abs(poles[close] - centre)))))
+        p = poles[i]
+        free = ~used
+        d = np.abs(poles - p)
+        scale = max(abs(p), 1e-300)
+        members = free & (d <= tol * scale)
+        split = False  # a multiple pole split by round-off (not distinct close poles)
+        for m in range(2, int(free.sum()) + 1):
+            near = free & (d <= 8.0 * eps ** (1.0 / m) * scale)
+            if near.sum() >= m and near.sum() >= members.sum():
+                members, split = near | members, True
+        used |= members
+        centre = complex(np.mean(poles[members]))
+        spread = float(np.max(np.abs(poles[members] - centre)))
+        if abs(centre.imag) <= max(spread, 1e-12 * abs(centre)):
+            # a real pole, or a ring around one: self-conjugate, counted once (not as a pair)
+            centre = complex(centre.real, 0.0)
+            spread = float(np.max(np.abs(poles[members] - centre)))
+        out.append((centre, spread, int(members.sum()), split))
     return out
 
 
 @dataclass
 class PoleCircle:
-    """Trapezoid nodes ``z_k`` on a circle around one pole cluster and the weights ``F(z_k)(z_k - c)/n``.
+    """A circle around one pole cluster, its trapezoid nodes ``z_k`` and the cluster's Laurent principal part.
 
-    With them the cluster's whole singular part is ``S(s) = sum_k w_k / (s - z_k)`` (Cauchy's
-    integral, for ``s`` outside the circle) and its inverse transform is
-    ``L^-1[S](t) = sum_k w_k e^{z_k t}``: exact for a multiple pole and for distinct close poles, on
-    either side of the inversion contour.
+    The trapezoid rule on the circle gives the Laurent coefficients of ``F`` about the centre ``c``,
+    ``a_j = (1/n) sum_k F(z_k) (z_k - c)^j``, ``j = 1 .. J`` (Cauchy's integral); the cluster's
+    singular part is ``S(s) = sum_j a_j / (s - c)^j`` and its inverse transform the closed form
+    ``L^-1[S](t) = e^{ct} sum_j a_j t^(j-1) / (j-1)!``: a pole of any multiplicity, or distinct close
+    poles, on either side of the inversion contour.  The circle is as large as the gap to every
+    other singularity allows (half of it), because ``F`` is evaluated from its expanded polynomials,
+    whose rounding relative to ``|D(z)| ~ rho^m`` near an ``m``-fold pole falls as ``rho`` grows
+    (a sum of ``w_k e^{z_k t}`` over the nodes instead would grow as ``e^{rho t}`` against the
+    result).  ``J`` is the cluster's size plus the terms its spread needs.
 
     Attributes
     ----------
     centre : complex
-        Centre of the circle (the cluster's mean pole).
+        Centre of the circle (the cluster's mean pole; exactly real for a self-conjugate cluster).
     radius : float
         Radius, enclosing the whole cluster and no other singularity.
     z : ndarray of complex
         Trapezoid nodes on the circle.
     w : ndarray of complex
-        Weights ``F(z_k)(z_k - c)/n``.
+        Weights ``F(z_k)(z_k - c)/n`` (``a_j = sum_k w_k (z_k - c)^(j-1)``).
+    a : ndarray of complex
+        Laurent coefficients ``a_1 .. a_J``.
     """
 
     centre: complex
     radius: float
     z: np.ndarray
     w: np.ndarray
+    a: np.ndarray = None
 
     def singular(self, s):
-        """The cluster's singular part ``S(s) = sum_k w_k / (s - z_k)``, shape (M,).
+        """The cluster's singular part ``S(s) = sum_j a_j / (s - c)^j``, shape (M,).
 
         Parameters
         ----------
         s : ndarray of complex, shape (M,)
-            Points outside the circle.
+            Points away from the centre.
         """
-        return (self.w[None, :] / (s[:, None] - self.z[None, :])).sum(axis=1)
+        x = 1.0 / (np.asarray(s, dtype=complex) - self.centre)
+        out = np.zeros(x.shape, dtype=complex)
+        for aj in self.a[::-1]:  # Horner in 1/(s - c)
+            out = (out + aj) * x
+        return out
+
+    def inverse(self, t):
+        """``L^-1[S](t) = e^{ct} sum_j a_j t^(j-1)/(j-1)!`` (complex), terms formed in logs (no overflow).
+
+        Parameters
+        ----------
+        t : ndarray
+            Times > 0.
+        """
+        from scipy.special import gammaln
+
+        t = np.asarray(t, dtype=float)
+        j = np.arange(self.a.size)
+        with np.errstate(divide="ignore"):
+            logt = np.log(t)
+        # a_j t^(j-1)/(j-1)! e^{ct}: the growth and decay of the factors combined before exp
+        expo = np.outer(logt, j) - gammaln(j + 1)[None, :] + np.outer(t, np.full(j.size, self.centre))
+        expo[:, 0] = t * self.centre  # t^0 at t = 0 too
+        return (np.exp(expo) * self.a[None, :]).sum(axis=1)
 
 
 def _octaves(t):
@@ -124,7 +173,7 @@ def _plan(t, clusters, base_radius):
     that keeps the most).
     """
     plan = {}
-    cen = np.array([c for c, _ in clusters], dtype=complex)
+    cen = np.array([c for c, *_ in clusters], dtype=complex)
     for lo in _octaves(t):
         for n in (_N, _N_CHECK):
             mu0 = _MU * n / lo
@@ -142,46 +191,73 @@ def _plan(t, clusters, base_radius):
     return plan
 
 
-def _pole_circles(F, clusters, t_max, plan, shrink=1.0):
-    """One :class:`PoleCircle` per cluster (see :func:`_base_radius`), shrunk to a third of its
-    distance to every planned hyperbola, and never below four times the cluster's spread."""
+def _pole_circles(F, clusters, t_max, plan, shrink=1.0, cut=True):
+    """One :class:`PoleCircle` per cluster, radius from :func:`_base_radius` (times ``shrink``) and
+    never below twice the cluster's spread, with enough nodes that the trapezoid rule's aliasing,
+    ``(spread/rho)^n + (rho/gap)^n``, is below round-off.
+
+    The Laurent series is cut after the cluster's size at the last coefficient that stands above
+    the round-off of its own trapezoid sum (``1e3 eps max|F| rho^j``): the terms that a centre off
+    the true pole by ``delta`` needs (``a_1 delta^(j-1)``), and no noise that ``t^(j-1)/(j-1)!`` would
+    amplify.
+    """
     out = []
-    hyps = [_hyperbola(mu) for mu in set(plan.values())]
-    for (c, spread), rho0 in zip(clusters, _base_radius(clusters, t_max)):
-        d = min((float(np.min(np.abs(h - c))) for h in hyps), default=math.inf)
-        rho = max(min(rho0, d / 3.0) * shrink, 4 * spread)
-        n = int(min(4096, max(_CIRCLE, 2 ** math.ceil(math.log2(max(1.0, 8 * rho * t_max))))))
+    eps = np.finfo(float).eps
+    for (c, spread, size, split), (rho0, gap) in zip(clusters, _base_radius(clusters, t_max, cut)):
+        rho = max(rho0 * shrink, (2 if split else 4) * spread)
+        need = _CIRCLE
+        for ratio in (spread / rho, rho / gap if gap > 0 else 0.0):
+            if 0 < ratio < 1:
+                need = max(need, math.ceil(37.0 / -math.log(ratio)))
+        n = int(min(8192, max(need, 2 * size + 130)))
         theta = 2 * math.pi * (np.arange(n) + 0.5) / n
         z = c + rho * np.exp(1j * theta)
-        out.append(PoleCircle(c, rho, z, F(z) * (z - c) / n))
+        fz = F(z)
+        w = fz * (z - c) / n
+        jmax = min(n // 2, size + 64)
+        powers = np.exp(np.outer(np.arange(jmax), np.log(z - c)))  # (z - c)^(j-1), j = 1..jmax
+        a = powers @ w
+        floor = 1e3 * eps * float(np.max(np.abs(fz))) * rho ** np.arange(1, jmax + 1)
+        above = np.flatnonzero(np.abs(a) > floor)
+        J = max(size, int(above[-1]) + 1 if above.size else 1)
+        out.append(PoleCircle(c, rho, z, w, a[:J]))
     return out
 
 
-def _base_radius(clusters, t_max):
-    """A quarter of the gap to every other singularity (other clusters, the branch point ``s = 0``,
-    the cut) and at most ``2 / t_max`` (so the terms ``w_k e^{z_k t}`` grow at most ``e^2`` above the sum
-    they cancel to, and the trapezoid sum of ``e^{zt}`` converges with ``n >= 8 rho t`` nodes); at
-    least four times the cluster's spread."""
-    cen = np.array([c for c, _ in clusters], dtype=complex)
+def _base_radius(clusters, t_max, cut=True):
+    """``(rho, gap)`` per cluster: ``gap`` the distance to every other singularity (other clusters, the
+    branch point or pole ``s = 0``, the cut of an FO system).
+
+    A simple pole, or distinct close poles: ``rho`` a quarter of the gap and at most ``2 / t_max``
+    (at least four times the spread), where the Laurent coefficients stand far above the round-off of
+    their sums and a noisy term grows at most ``e^2`` over the times.  A multiple pole split by
+    round-off: half the gap (at least twice the spread), because ``F`` comes from expanded polynomials whose rounding
+    against ``|D| ~ rho^m`` near an ``m``-fold pole falls as the circle grows (measured on
+    ``1/(s+1)^5``: 1e-5 with the small circle, 1e-13 with the large one)."""
+    cen = np.array([c for c, *_ in clusters], dtype=complex)
     out = []
-    for k, (c, spread) in enumerate(clusters):
+    for k, (c, spread, size, split) in enumerate(clusters):
         others = np.delete(cen, k)
         gaps = [abs(c)]
-        if c.imag != 0 or c.real < 0:
+        if cut and (c.imag != 0 or c.real < 0):
             gaps.append(abs(c.imag) if c.real < 0 else abs(c))  # distance to the cut (-inf, 0]
         if others.size:
             gaps.append(float(np.min(np.abs(others - c))))
-        rho = min(0.25 * min(g for g in gaps if g > 0), 2.0 / max(t_max, 1e-300))
-        out.append(max(rho, 4 * spread))
-    return np.array(out)
+        gap = min((g for g in gaps if g > 0), default=math.inf)
+        if split:
+            rho = 0.5 * gap if math.isfinite(gap) else 1.0
+        else:
+            rho = min(0.25 * gap, 2.0 / max(t_max, 1e-300))
+        out.append((max(rho, (2 if split else 4) * spread), gap))
+    return out
 
 
 def _pole_roundoff(circles, t):
-    """Round-off bound of :func:`_pole_terms`: ``8 eps sqrt(n) sum_k |w_k| e^{Re z_k t}`` per cluster."""
+    """Round-off bound of :func:`_pole_terms`: ``8 eps sum_j |a_j| t^(j-1)/(j-1)! e^{Re c t}`` per cluster."""
     y = np.zeros(t.shape)
     for pc in circles:
-        mag = np.abs(pc.w)[None, :] * np.exp(np.outer(t, pc.z.real))
-        y += 8 * np.finfo(float).eps * math.sqrt(pc.z.size) * mag.sum(axis=1)
+        mag = PoleCircle(pc.centre.real, pc.radius, pc.z, pc.w, np.abs(pc.a)).inverse(t).real
+        y += 8 * np.finfo(float).eps * np.abs(mag) * (2.0 if pc.centre.imag else 1.0)
     return y
 
 
@@ -192,7 +268,7 @@ def _pole_terms(circles, t):
         if pc.centre.imag < 0:
             continue
         factor = 2.0 if pc.centre.imag > 0 else 1.0
-        y += factor * _sum_exp(t, pc.z, pc.w)
+        y += factor * pc.inverse(t).real
     return y
 
 
@@ -260,9 +336,10 @@ def _delay_free_response(num, den, t, kind):
 
     t_max = float(np.max(t))
     clusters = _clusters(np.asarray(poles, dtype=complex))
-    plan = _plan(t, clusters, _base_radius(clusters, t_max))
-    circles = _pole_circles(F, clusters, t_max, plan)
-    check = _pole_circles(F, clusters, t_max, plan, shrink=0.7)
+    cut = not (g.num.is_integer_order and g.den.is_integer_order)  # a rational F has no branch cut
+    plan = _plan(t, clusters, np.array([r for r, _ in _base_radius(clusters, t_max, cut)]))
+    circles = _pole_circles(F, clusters, t_max, plan, cut=cut)
+    check = _pole_circles(F, clusters, t_max, plan, shrink=0.7, cut=cut)
 
     def Fr(s):
         out = F(s)
@@ -277,8 +354,12 @@ def _delay_free_response(num, den, t, kind):
         # plus the change of the pole terms when their circles shrink
         idx = np.unique(np.concatenate((np.arange(0, t.size, 8), [t.size - 1])))
         diff = np.abs(y[idx] - pole_part[idx] - _contour(Fr, t[idx], _N_CHECK, plan))
-        diff = diff + np.abs(pole_part[idx] - _pole_terms(check, t[idx])) + _pole_roundoff(circles, t[idx])
+        # (three times the change: a circle 0.7 times as large need not show all of the error)
+        diff = diff + 3.0 * np.abs(pole_part[idx] - _pole_terms(check, t[idx])) + _pole_roundoff(circles, t[idx])
     if not (np.all(np.isfinite(y)) and np.all(np.isfinite(diff))):
+        if g.stability().stable:
+            raise ParameterError(f"the exact method cannot resolve the poles of {g} (a cluster of {max((c[2] for c in clusters), default=0)} "
+                                 "poles its circles cannot separate from the other singularities): use method='lubich3'")
         raise ParameterError(f"the response of {g} overflows on these times (an unstable system growing beyond "
                              "the float range): shorten t")
     order = np.argsort(t[idx])

@@ -68,6 +68,12 @@ class FOTimeResponse:
     method : str
     overflow_at : float or None
         Time (s) from which ``y`` left double precision (NaN there), or None.
+    error_estimate : ndarray or None
+        Step-doubling estimate ``|y_dt - y_2dt|`` (None after an overflow or on fewer than 5 samples).
+    tol : float or None
+        Relative tolerance it was judged against.
+    within_tol : bool or None
+        ``max(error_estimate) <= tol * max|y|`` (False warns).
     """
 
     t: object
@@ -78,6 +84,9 @@ class FOTimeResponse:
     dt: float
     method: str
     overflow_at: float = None  # time (s) from which y left double precision (NaN there), or None
+    error_estimate: object = None
+    tol: object = None
+    within_tol: object = None
 
     def __iter__(self):
         # python-control's TimeResponseData habit: ``t, y = step_response(...)``.
@@ -85,10 +94,14 @@ class FOTimeResponse:
         yield self.y
 
     def as_dict(self):
+        import numpy as np
+
         return {"t": self.t, "y": self.y, "num": str(self.num), "den": str(self.den),
                 "dt": self.dt, "method": self.method,
                 "scheme": "Grunwald-Letnikov, full memory, first order in dt",
-                "overflow_at": self.overflow_at}
+                "overflow_at": self.overflow_at,
+                "error_estimate": None if self.error_estimate is None else float(np.max(self.error_estimate)),
+                "tol": self.tol, "within_tol": self.within_tol}
 
     plot = delegate_plot("systems.plot_time_response")
 
@@ -271,7 +284,7 @@ def check_time_grid(t, u):
     return t, u
 
 
-def forced_response(num, den, t, u, method="fast"):
+def forced_response(num, den, t, u, method="fast", tol=None):
     """Response of ``num(s)/den(s)`` to samples ``u`` on a uniform grid ``t`` (zero ICs).
 
     Parameters
@@ -285,6 +298,9 @@ def forced_response(num, den, t, u, method="fast"):
         Input samples ``u(t_n)`` (finite).
     method : {"fast", "recursive"}
         O(N log^2 N) Toeplitz solve (default) or the O(N^2) full-memory recursion.
+    tol : float, optional
+        Relative tolerance the step-doubling error estimate is judged against (default 1e-8; a
+        miss warns, :class:`~foanalysis.errors.AccuracyWarning`).
 
     Returns
     -------
@@ -328,10 +344,19 @@ def forced_response(num, den, t, u, method="fast"):
         overflow_at = float(t[first])
         warnings.warn(f"the response of ({nump}) / ({denp}) overflows double precision at t = {overflow_at:g} s "
                       "(unstable); its samples from there are NaN (null in JSON)", StabilityWarning, stacklevel=2)
-    return FOTimeResponse(t=t, y=y, u=u, num=nump, den=denp, dt=dt, method=method, overflow_at=overflow_at)
+    res = FOTimeResponse(t=t, y=y, u=u, num=nump, den=denp, dt=dt, method=method, overflow_at=overflow_at)
+    if overflow_at is None and t.size >= 5:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            coarse = stepped_response(g, t[::2], "forced", u[::2], method, checked=False).y
+        res.error_estimate = np.interp(t, t[::2], np.abs(y[::2] - coarse))
+    from .responses import DEFAULT_TOL, judge_accuracy
+
+    judge_accuracy(res, DEFAULT_TOL if tol is None else check_positive("tol", tol), stacklevel=3)
+    return res
 
 
-def step_response(num, den, t_end, dt, method="fast"):
+def step_response(num, den, t_end, dt, method="fast", tol=None):
     """Unit-step response of ``num(s)/den(s)`` by the GL scheme (zero ICs, ``u(t) = 1, t >= 0``).
 
     Parameters
@@ -343,6 +368,8 @@ def step_response(num, den, t_end, dt, method="fast"):
     dt : float
         Step, ``0 < dt <= t_end``, with ``t_end/dt`` an integer.
     method : {"fast", "recursive"}
+    tol : float, optional
+        As in :func:`forced_response`.
 
     Returns
     -------
@@ -361,7 +388,7 @@ def step_response(num, den, t_end, dt, method="fast"):
     method = str(method)
     # linspace puts t_end exactly at the end; its spacing t_end/n equals dt to 1e-9
     t = np.linspace(0.0, t_end, n + 1)
-    return forced_response(num, den, t, np.ones(n + 1), method=method)
+    return forced_response(num, den, t, np.ones(n + 1), method=method, tol=tol)
 
 
 _check_time = check_time

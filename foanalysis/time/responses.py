@@ -13,7 +13,7 @@ import numpy as np
 
 from ..errors import ParameterError, check_array
 
-__all__ = ["SystemTimeResponse", "system_response", "stepped_response"]
+__all__ = ["SystemTimeResponse", "system_response", "stepped_response", "judge_accuracy"]
 
 KINDS = ("step", "impulse", "forced")
 
@@ -31,7 +31,15 @@ class SystemTimeResponse:
     method : str
     scheme : str
     error_estimate : ndarray or None
-        Pointwise error bound of the "exact" method (None for the stepping methods).
+        Pointwise error estimate: the contour difference of the "exact" method, the step-doubling
+        difference ``|y_dt - y_2dt|`` of the stepping methods (an upper estimate of the error of
+        ``y_dt`` for a scheme of order >= 1 in its asymptotic range); None where none could be formed.
+    tol : float or None
+        The relative tolerance the response was judged against.
+    within_tol : bool or None
+        ``max(error_estimate) <= tol * max|y|``; False also warns (:class:`~foanalysis.errors.AccuracyWarning`).
+    method_choice : str or None
+        Why this method (``method="auto"``), or None when the method was asked for.
     """
 
     t: np.ndarray
@@ -42,6 +50,9 @@ class SystemTimeResponse:
     method: str
     scheme: str = "Grunwald-Letnikov, full memory, first order in dt"
     error_estimate: object = None
+    tol: object = None
+    within_tol: object = None
+    method_choice: object = None
 
     def __iter__(self):
         yield self.t
@@ -54,7 +65,8 @@ class SystemTimeResponse:
     def as_dict(self):
         return {"t": self.t, "y": self.y, "system": str(self.system), "kind": self.kind,
                 "dt": self.dt, "method": self.method, "scheme": self.scheme,
-                "error_estimate": None if self.error_estimate is None else float(np.max(self.error_estimate))}
+                "error_estimate": None if self.error_estimate is None else float(np.max(self.error_estimate)),
+                "tol": self.tol, "within_tol": self.within_tol, "method_choice": self.method_choice}
 
     def plot(self, ax=None):
         """Draw ``y(t)`` (see :func:`foanalysis.plotting.systems.plot_time_response`).
@@ -69,7 +81,11 @@ class SystemTimeResponse:
         return plot_time_response(self, ax=ax)
 
 
-METHODS = ("fast", "gl", "recursive", "lubich1", "lubich2", "lubich3", "exact")
+METHODS = ("auto", "fast", "gl", "recursive", "lubich1", "lubich2", "lubich3", "exact")
+# the order p of each stepping scheme (the step-doubling estimate and the refinement use it)
+ORDER = {"fast": 1, "gl": 1, "recursive": 1, "lubich1": 1, "lubich2": 2, "lubich3": 3}
+DEFAULT_TOL = 1e-8  # relative to max |y|: the default bar of the accuracy warning
+_MAX_REFINED_SAMPLES = 4_000_000  # internal grid of a tol-driven refinement
 SCHEMES = {
     "fast": "Grunwald-Letnikov, full memory, first order in dt",
     "gl": "Grunwald-Letnikov, full memory, first order in dt",
@@ -80,7 +96,7 @@ SCHEMES = {
 }
 
 
-def system_response(g, t, kind, u=None, method="fast", ic=None, ic_form="caputo"):
+def system_response(g, t, kind, u=None, method="auto", ic=None, ic_form="caputo", tol=None):
     """Step, impulse or forced response of ``g`` on the grid ``t`` (see module docstring).
 
     Parameters
@@ -91,10 +107,15 @@ def system_response(g, t, kind, u=None, method="fast", ic=None, ic_form="caputo"
     kind : {"step", "impulse", "forced"}
     u : array_like, optional
         Input samples (``forced``).
-    method : {"fast", "gl", "recursive", "lubich1", "lubich2", "lubich3", "exact"}
-        ``fast``/``gl``: Grunwald-Letnikov (first order, the paper's scheme); ``lubich<p>``:
-        convolution quadrature of order p (:mod:`foanalysis.time.lubich`); ``exact``: inverse Laplace
-        transform to ~1e-14 with an error estimate (:mod:`foanalysis.time.exact`).
+    method : {"auto", "fast", "gl", "recursive", "lubich1", "lubich2", "lubich3", "exact"}
+        ``auto`` (default): the most accurate method that applies and meets ``tol`` -- ``exact`` for
+        step and impulse responses whose error estimate meets it, else ``lubich3`` (then ``gl``),
+        the choice stated in ``method_choice``; ``fast``/``gl``: Grunwald-Letnikov (first order,
+        the paper's scheme); ``lubich<p>``: convolution quadrature of order p
+        (:mod:`foanalysis.time.lubich`); ``exact``: inverse Laplace transform to ~1e-14 with an
+        error estimate (:mod:`foanalysis.time.exact`).  Every stepping method runs the
+        well-conditioned sectioned realisation of :mod:`foanalysis.time.sections` and carries a
+        step-doubling error estimate.
     ic : sequence of float, optional
         Caputo initial conditions ``y(0), y'(0), ...`` of the FO differential equation
         ``D(d/dt) y = N(d/dt) u`` of the stored numerator and denominator (one value per integer
@@ -106,12 +127,27 @@ def system_response(g, t, kind, u=None, method="fast", ic=None, ic_form="caputo"
         fractional integrals then vanish at 0, ``y ~ t^(a-1)``), so
         ``P_ic = a_top sum_j [D^{a-1-j} y](0+) s^j``.  Such responses are singular at ``t = 0`` when
         ``a < ceil(a)``: use ``method="exact"``.
+    tol : float, optional
+        Relative tolerance, ``max(error_estimate) <= tol * max|y|``.  Given, it also chooses the
+        step of a stepping method for step and impulse responses: the step is halved (an internal
+        grid, sampled back at ``t``) until the estimate meets it or the grid reaches 4e6 samples.
+        Omitted, responses are judged against 1e-8 and the step is the grid's.
+
+    Returns
+    -------
+    SystemTimeResponse
+        With ``error_estimate``, ``tol``, ``within_tol`` (False warns) and ``method_choice``.
 
     Raises
     ------
     ParameterError
         Delays in the denominator, a delay that is not a whole number of steps, an impulse
-        response of a system that is not strictly proper, a bad grid/input/method.
+        response of a system that is not strictly proper, a bad grid/input/method/tol.
+
+    Warns
+    -----
+    AccuracyWarning
+        When the error estimate exceeds the tolerance (the result is returned, flagged).
     """
     if kind not in KINDS:
         raise ParameterError(f"kind must be one of {', '.join(KINDS)}, got {kind!r}")
@@ -123,10 +159,16 @@ def system_response(g, t, kind, u=None, method="fast", ic=None, ic_form="caputo"
     if g.relative_degree < 0:
         raise ParameterError(f"{g} is improper (relative degree {float(g.relative_degree):g} < 0): its {kind} "
                              "response holds derivatives of a Dirac impulse")
-    if method == "exact":
+    from ..errors import check_positive
+
+    target = DEFAULT_TOL if tol is None else check_positive("tol", tol)
+    if method == "auto":
+        res = _auto(g, t, kind, u, target, refine=tol is not None)
+    elif method == "exact":
         res = _exact(g, t, kind, u)
     else:
-        res = stepped_response(g, t, kind, u, method)
+        res = _estimated(g, t, kind, u, method, target, refine=tol is not None)
+    method = res.method  # what the initial conditions' part is computed with
     _warn_delay_beyond(g, res.t)
     if ic_form not in ("caputo", "rl"):
         raise ParameterError(f"ic_form must be 'caputo' or 'rl', got {ic_form!r}")
@@ -145,7 +187,120 @@ def system_response(g, t, kind, u=None, method="fast", ic=None, ic_form="caputo"
             res.y = res.y + extra.y
             if res.error_estimate is not None and extra.error_estimate is not None:
                 res.error_estimate = res.error_estimate + extra.error_estimate
+    judge_accuracy(res, target)
     return res
+
+
+def judge_accuracy(res, tol, stacklevel=4):
+    """Set ``res.tol`` and ``res.within_tol``; warn when the estimate exceeds ``tol * max|y|``.
+
+    Parameters
+    ----------
+    res : SystemTimeResponse or FOTimeResponse
+        A response with ``error_estimate`` (None: not judged), ``y``, ``kind``/``method``.
+    tol : float
+        Relative tolerance.
+    stacklevel : int
+        Of the :class:`~foanalysis.errors.AccuracyWarning`.
+    """
+    import warnings
+
+    from ..errors import AccuracyWarning
+
+    res.tol = float(tol)
+    if res.error_estimate is None or res.y.size == 0:
+        res.within_tol = None
+        return
+    est = float(np.max(res.error_estimate))
+    finite = np.isfinite(res.y)
+    scale = float(np.max(np.abs(res.y[finite]))) if finite.any() else math.inf
+    res.within_tol = bool(est <= tol * scale) if math.isfinite(scale) else False
+    if not res.within_tol:
+        hint = ("the inverse Laplace transform cannot resolve the poles of this system well (a cluster of "
+                "many poles): use method='lubich3'" if res.method == "exact" else
+                "use a smaller dt, a higher-order method or tol= to choose the step")
+        what = getattr(res, "system", None) or f"({res.num}) / ({res.den})"
+        warnings.warn(f"the {getattr(res, 'kind', 'step')} response of {what} by {res.method} has an error estimate "
+                      f"of {est:.2g}, above tol x max|y| = {tol:g} x {scale:.3g}; {hint}", AccuracyWarning,
+                      stacklevel=stacklevel)
+
+
+def _estimated(g, t, kind, u, method, tol, refine=False):
+    """A stepping method's response with its step-doubling estimate; with ``refine``, the step halved
+    until the estimate meets ``tol`` (step and impulse responses)."""
+    res = _with_estimate(g, t, kind, u, method)
+    if not refine or kind == "forced":
+        return res
+    t = res.t
+    m = 1
+    while not _meets(res, tol) and (t.size - 1) * m * 2 + 1 <= _MAX_REFINED_SAMPLES:
+        m *= 2
+        fine = _with_estimate(g, np.linspace(0.0, float(t[-1]), (t.size - 1) * m + 1), kind, None, method)
+        res = SystemTimeResponse(t, fine.y[::m], np.ones(t.size) if kind == "step" else np.zeros(t.size), g, kind,
+                                 method, f"{fine.scheme} (internal step dt/{m}, chosen by tol)",
+                                 None if fine.error_estimate is None else fine.error_estimate[::m])
+    return res
+
+
+def _meets(res, tol):
+    if res.error_estimate is None:
+        return True
+    return float(np.max(res.error_estimate)) <= tol * float(np.max(np.abs(res.y)))
+
+
+def _with_estimate(g, t, kind, u, method):
+    """:func:`stepped_response` and its step-doubling estimate ``|y_dt - y_2dt|`` (interpolated between
+    the even samples; None when the doubled step cannot hold the system's delays)."""
+    import warnings
+
+    res = stepped_response(g, t, kind, u, method)
+    if res.t.size < 5:
+        return res
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # the stability of g was judged on the run above
+            coarse = stepped_response(g, res.t[::2], kind, res.u[::2] if kind == "forced" else None, method)
+    except ParameterError:
+        return res
+    res.error_estimate = np.interp(res.t, res.t[::2], np.abs(res.y[::2] - coarse.y))
+    return res
+
+
+def _auto(g, t, kind, u, tol, refine):
+    """``method="auto"``: exact where it applies and meets ``tol``, else lubich3, else gl (module docstring)."""
+    import warnings
+
+    from ..errors import StabilityWarning
+
+    reasons = []
+    exact_res = None
+    if kind != "forced":
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", StabilityWarning)  # said once, below
+                exact_res = _exact(g, t, kind, u)
+            if _meets(exact_res, tol):
+                exact_res.method_choice = "auto: exact (the inverse Laplace transform meets tol)"
+                _warn_unstable(g, kind)
+                return exact_res
+            reasons.append(f"exact: error estimate {float(np.max(exact_res.error_estimate)):.2g} above tol")
+        except ParameterError as exc:
+            reasons.append(f"exact: {exc}")
+    else:
+        reasons.append("exact: not for an arbitrary input")
+    for method in ("lubich3", "fast"):
+        try:
+            res = _estimated(g, t, kind, u, method, tol, refine)
+        except ParameterError as exc:
+            reasons.append(f"{method}: {exc}")
+            continue
+        res.method_choice = f"auto: {method} ({'; '.join(reasons)})"
+        return res
+    if exact_res is not None:
+        exact_res.method_choice = f"auto: exact, the only method that applies ({'; '.join(reasons[1:])})"
+        _warn_unstable(g, kind)
+        return exact_res
+    raise ParameterError(f"no method gives the {kind} response of {g}: " + "; ".join(reasons))
 
 
 def _warn_delay_beyond(g, t):
