@@ -36,7 +36,7 @@ __all__ = ["main", "discover", "run_jobs", "format_table"]
 _THREAD_VARS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
 
 # Preferred order of the table; other bench_*.py files follow alphabetically.
-ORDER = ["gl", "step", "exact", "bode", "fotf", "stability", "simulation", "cli", "quadruped", "studies"]
+ORDER = ["gl", "step", "sections", "exact", "bode", "fotf", "stability", "simulation", "cli", "quadruped", "studies"]
 
 
 def discover():

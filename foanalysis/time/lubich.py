@@ -26,7 +26,6 @@ import numpy as np
 from ..deprecation import renamed_kwargs
 from ..errors import ParameterError, check_int
 from ..systems.fopoly import parse_fo_poly
-from .convolution import causal_convolve, toeplitz_solve
 from .weights import lubich_weights, system_sequence
 
 __all__ = ["lubich_weights", "lubich_system_sequence", "lubich_solve", "STARTING_CORRECTION", "ORDERS"]

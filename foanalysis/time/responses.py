@@ -1,7 +1,11 @@
 """Time responses of FO systems through the object: step, impulse and forced responses.
 
-The solver is today's Grunwald-Letnikov scheme of :mod:`foanalysis.time.gl` (first order in the
-step, zero initial conditions, O(N log^2 N)).  A numerator with delays
+The methods: the exact inverse Laplace transform (:mod:`foanalysis.time.exact`), the Grunwald-Letnikov
+scheme of :mod:`foanalysis.time.gl` (first order, the paper's) and Lubich's convolution quadrature of
+orders 1-3 (:mod:`foanalysis.time.lubich`), the schemes on the sectioned realisation of
+:mod:`foanalysis.time.sections` (zero initial conditions).  ``method="auto"`` takes the exact method
+where its error estimate meets the tolerance and the third-order scheme otherwise; every result
+carries an error estimate (step doubling for the schemes) judged against the tolerance.  A numerator with delays
 ``sum_L N_L(s) exp(-L s)`` is the superposition of the delay-free responses of ``N_L / D``
 shifted by ``L``: exact on the grid when every ``L`` is a whole number of steps, refused
 otherwise (an interpolated shift would be a silent approximation).

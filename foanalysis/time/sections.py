@@ -179,36 +179,88 @@ def solve_realisation(real, f, dt, scheme="gl", method="fast"):
     return _fractional_cascade(real, f, dt, scheme, solve)
 
 
-def _pairs(zeros, poles):
-    """Each zero with the nearest unused pole (a biproper section), then the poles left alone."""
-    left = list(range(len(poles)))
-    out = []
-    for z in sorted(zeros, key=lambda z: (abs(z), z.imag)):
-        k = min(left, key=lambda i: abs(poles[i] - z))
-        left.remove(k)
-        out.append((z, poles[k]))
-    return out + [(None, poles[k]) for k in left]
+def _groups(zeros, poles):
+    """Pole groups of the cascade, each with the zeros it takes: ``[(poles, zeros)]``.
+
+    A real pole, or a conjugate pair whose imaginary part is not below 1e-6 of its modulus (one
+    complex solve serves both: for a real input the conjugate section's output is the conjugate);
+    the poles of a pair closer to the real axis (a double real pole split by round-off) go alone,
+    one complex section each.  Conjugate zero pairs go to pole pairs, real zeros to real poles or
+    pairs, nearest first; zeros left over go to the lone sections.
+    """
+    poles = list(poles)
+    real_p = [p for p in poles if p.imag == 0]
+    upper = [p for p in poles if p.imag > 0]
+    groups = []
+    lone = []
+    for p in upper:
+        if abs(p.imag) >= 1e-6 * abs(p):
+            groups.append([[p, p.conjugate()], []])
+        else:
+            lone += [p, p.conjugate()]
+    groups += [[[p], []] for p in real_p]
+    zeros = sorted(zeros, key=lambda z: (abs(z.imag) > 0, abs(z)))
+    rest = []
+    for z in [z for z in zeros if z.imag >= 0]:
+        pair = z.imag > 0
+        free = [g for g in groups if len(g[1]) + (2 if pair else 1) <= len(g[0])
+                and not (pair and len(g[0]) == 1) and not (len(g[0]) == 2 and g[1] and g[1][0].imag != 0)]
+        if not free:
+            rest += [z, z.conjugate()] if pair else [z]
+            continue
+        g = min(free, key=lambda g: abs(g[0][0] - z))
+        g[1] += [z, z.conjugate()] if pair else [z]
+    lone_groups = [[[p], []] for p in lone]
+    # zeros without a group: one to each lone section, then to real single poles still free, and a
+    # last resort (a complex zero with only real poles left) the plain complex cascade
+    for z in rest:
+        free = [g for g in lone_groups + groups if len(g[0]) == 1 and not g[1]]
+        if free:
+            free[0][1].append(z)
+        else:
+            lone_groups.append([[], [z]])
+    return groups + lone_groups
 
 
 def _fractional_cascade(real, f, dt, scheme, solve):
-    """First-order sections in ``lambda = s^q``, complex: ``(lambda - z)/(lambda - p) = 1 + (p - z)/(lambda - p)``.
+    """First-order sections in ``lambda = s^q``: ``(lambda - z)/(lambda - p) = 1 + (p - z)/(lambda - p)``.
 
     Each section is one Toeplitz solve with the column ``dt^-q w^(q) - p delta_0``: its roots are
     the pole's own, exact to round-off, and its kernel grows no faster than ``t^(q-1)`` (a
     second-order section in ``lambda`` grows like ``t^(2q-1)`` and its solve loses that factor: 1e-5
-    on ``1/((s^1.5+1)(s^1.5+2)(s^1.5+0.5))`` with BDF3 at dt = 1e-3, against 3e-10 here).
+    on ``1/((s^1.5+1)(s^1.5+2)(s^1.5+0.5))`` with BDF3 at dt = 1e-3, against 3e-10 here).  A real
+    pole is a real solve; a conjugate pair one complex solve, ``y = x + 2 Re(r v)`` with the pair's
+    residue ``r`` (:func:`_groups`).
     """
     from .weights import system_sequence
 
     n = f.size
     W = system_sequence([(1.0, float(real.q))], n, dt, scheme)[0]  # the column of lambda itself
-    y = np.asarray(f, dtype=float) * real.gain
-    for z, p in _pairs(real.zeros, real.poles):
-        A = W.astype(complex)
-        A[0] -= p
+
+    def section(p, x):
+        A = W.astype(complex) if p.imag else W.copy()
+        A[0] -= p if p.imag else p.real
         _check_leading(A, dt, scheme)
-        v = solve(A / A[0], y / A[0])
-        y = v if z is None else y + (p - z) * v
+        return solve(A / A[0], x / A[0])
+
+    y = np.asarray(f, dtype=float) * real.gain
+    for poles, zeros in _groups(real.zeros, real.poles):
+        if len(poles) == 2:  # a conjugate pair on a real signal
+            p, pc = poles
+            num = np.prod([p - z for z in zeros]) if zeros else 1.0
+            r = num / (p - pc)
+            v = section(p, y)
+            y = (y if len(zeros) == 2 else 0.0) + 2.0 * np.real(r * v)
+        elif poles:
+            (p,) = poles
+            v = section(p, y)
+            y = v if not zeros else y + (p - zeros[0]) * v
+        else:  # a zero without a pole of its own (see _groups): multiply by (lambda - z)
+            from .convolution import causal_convolve
+
+            B = W.astype(complex)
+            B[0] -= zeros[0]
+            y = causal_convolve(B, y, n)
     return np.real(y)
 
 

@@ -276,7 +276,7 @@ def test_step_response_against_mittag_leffler_first_order(alpha):
     errs = []
     for dt in (0.01, 0.005, 0.0025):
         t = np.arange(0, 2 + dt / 2, dt)
-        tt, y = G.step_response(t)
+        tt, y = G.step_response(t, method="gl")  # the first-order scheme (the default is "auto")
         assert np.array_equal(tt, t)
         errs.append(np.abs(y[[round(x / dt) for x in times]] - ref))
     errs = np.array(errs)
@@ -288,7 +288,7 @@ def test_step_response_against_mittag_leffler_first_order(alpha):
 def test_integer_limit_step_response():
     # alpha = 1: 1 - exp(-t)
     t = np.arange(0, 3, 0.001)
-    y = fotf("1/(s+1)").step_response(t).y
+    y = fotf("1/(s+1)").step_response(t, method="fast").y
     assert np.max(np.abs(y - (1 - np.exp(-t)))) < 1e-3
 
 
@@ -300,7 +300,7 @@ def test_impulse_response_against_mittag_leffler():
     errs = []
     for dt in (0.01, 0.005):
         t = np.arange(0, 2 + dt / 2, dt)
-        y = G.impulse_response(t).y
+        y = G.impulse_response(t, method="fast").y
         errs.append(np.abs(y[[round(x / dt) for x in times]] - ref))
     assert np.all(errs[1] < 0.01)
     assert np.all(errs[0] / errs[1] > 1.8)
@@ -309,39 +309,39 @@ def test_impulse_response_against_mittag_leffler():
 def test_whole_step_delay_shifts_exactly():
     dt = 0.01
     t = np.arange(0, 3, dt)
-    y0 = fotf("1/(s^0.8+1)").step_response(t).y
-    y1 = fotf("exp(-0.5s)/(s^0.8+1)").step_response(t).y
+    y0 = fotf("1/(s^0.8+1)").step_response(t, method="fast").y
+    y1 = fotf("exp(-0.5s)/(s^0.8+1)").step_response(t, method="fast").y
     assert np.all(y1[:50] == 0.0)
     assert np.array_equal(y1[50:], y0[:-50])
     # two delays in the numerator superpose: (1 + exp(-0.5 s)) G
-    y2 = fotf("(1 + exp(-0.5s))/(s^0.8+1)").step_response(t).y
+    y2 = fotf("(1 + exp(-0.5s))/(s^0.8+1)").step_response(t, method="fast").y
     assert np.allclose(y2, y0 + y1, rtol=0, atol=1e-14)
     with pytest.raises(ParameterError, match="whole number of steps"):
-        fotf("exp(-0.5s)/(s^0.8+1)").step_response(np.arange(0, 3, 0.03))
+        fotf("exp(-0.5s)/(s^0.8+1)").step_response(np.arange(0, 3, 0.03), method="fast")
 
 
 def test_forced_response_with_unit_input_is_the_step():
     G = fotf("(s^0.5 + 2)/(s^1.5 + 3s^0.5 + 1)")
     t = np.arange(0, 2, 0.005)
-    t1, y1 = G.forced_response(t, np.ones_like(t))
-    assert np.allclose(y1, G.step_response(t).y, rtol=0, atol=1e-14)
+    t1, y1 = G.forced_response(t, np.ones_like(t), method="fast")
+    assert np.allclose(y1, G.step_response(t, method="fast").y, rtol=0, atol=1e-14)
     # linearity: input 2 sin t against twice the response to sin t
     u = np.sin(t)
-    assert np.allclose(G.forced_response(t, 2 * u).y, 2 * G.forced_response(t, u).y, rtol=1e-12, atol=1e-14)
+    assert np.allclose(G.forced_response(t, 2 * u, method="fast").y, 2 * G.forced_response(t, u, method="fast").y, rtol=1e-12, atol=1e-14)
 
 
 def test_time_response_refusals():
     t = np.arange(0, 1, 0.01)
     with pytest.raises(ParameterError, match="Dirac"):
-        fotf("(s^0.5+2)/(s^0.5+1)").impulse_response(t)
+        fotf("(s^0.5+2)/(s^0.5+1)").impulse_response(t, method="fast")
     with pytest.raises(ParameterError, match="Dirac"):
-        fotf("2").impulse_response(t)
+        fotf("2").impulse_response(t, method="fast")
     with pytest.raises(ParameterError, match="denominator carries delays"):
-        feedback(fotf("exp(-0.1s)/(s+1)")).step_response(t)
+        feedback(fotf("exp(-0.1s)/(s+1)")).step_response(t, method="fast")
     with pytest.raises(ParameterError, match="u"):
-        fotf("1/(s+1)").forced_response(t, None)
+        fotf("1/(s+1)").forced_response(t, None, method="fast")
     with pytest.raises(ParameterError, match="1-D"):
-        fotf("1/(s+1)").step_response([0.0])
+        fotf("1/(s+1)").step_response([0.0], method="fast")
 
 
 def test_biproper_step_against_erfc_closed_form():
@@ -352,7 +352,7 @@ def test_biproper_step_against_erfc_closed_form():
     errs = []
     for dt in (0.01, 0.005, 0.0025):
         t = np.arange(0, 1 + dt / 2, dt)
-        y = G.step_response(t).y
+        y = G.step_response(t, method="fast").y
         errs.append(np.abs(y[[round(x / dt) for x in times]] - ref))
     errs = np.array(errs)
     assert np.all(errs[-1] < 0.01)
@@ -365,7 +365,7 @@ def test_biproper_step_against_erfc_closed_form():
                                np.array([0, np.nan])])
 def test_time_grid_must_be_uniform_from_zero(t):
     with pytest.raises(ParameterError, match="uniformly spaced|finite"):
-        fotf("1/(s^0.8+1)").step_response(t)
+        fotf("1/(s^0.8+1)").step_response(t, method="fast")
 
 
 # --- method="exact" (the lead's later addition): against the same oracles, to near machine precision ------

@@ -58,10 +58,13 @@ RUNS = {
     "step_multi_delay": ("step", "2*exp(-0.7s)/(s^1.5+s^0.7+3)", "--method", "exact", "--t-end", "2.7",
                          "--dt", "0.1", "--json"),
     "impulse_default": ("impulse", "1/(s^1.3+1)", "--t-end", "3", "--json"),
+    "impulse_gl": ("impulse", "1/(s^1.3+1)", "--method", "gl", "--t-end", "3", "--json"),
     "impulse_exact": ("impulse", "1/(s^1.3+1)", "--method", "exact", "--t-end", "3", "--dt", "0.5", "--json"),
     "impulse_lubich3": ("impulse", "1/(s^1.3+1)", "--method", "lubich3", "--t-end", "3", "--dt", "0.01", "--json"),
-    "today_json": ("step", "--num", "1", "--den", "s^1.3 + 1", "--t-end", "3", "--dt", "1e-3", "--json"),
-    "today_text": ("step", "--num", "1", "--den", "s^1.3 + 1", "--t-end", "1", "--dt", "0.1"),
+    "today_json": ("step", "--num", "1", "--den", "s^1.3 + 1", "--t-end", "3", "--dt", "1e-3", "--method", "fast",
+                   "--json"),
+    "today_text": ("step", "--num", "1", "--den", "s^1.3 + 1", "--t-end", "1", "--dt", "0.1", "--method", "fast"),
+    "today_auto": ("step", "--num", "1", "--den", "s^1.3 + 1", "--t-end", "3", "--dt", "1e-3", "--json"),
     "bad_impulse": ("impulse", "(s+1)/(s+2)", "--json"),
     "bad_parse": ("step", "1/(s+1", "--method", "exact", "--json"),
 }
@@ -82,7 +85,7 @@ def doc_of(runs, key):
     p = runs[key]
     assert p.returncode == 0, p.stderr
     doc = json.loads(p.stdout)  # exactly one JSON document on stdout
-    assert set(doc) == {"t", "y", "method", "error_estimate"}
+    assert set(doc) == {"t", "y", "method", "error_estimate", "tol", "within_tol", "method_choice"}
     return doc
 
 
@@ -111,13 +114,23 @@ def test_step_exact_json_multi_term_with_delay_against_invertlaplace(runs):
     assert isinstance(doc["error_estimate"], float) and doc["error_estimate"] < 1e-9
 
 
-def test_impulse_json_default_method_is_first_order_gl(runs):
+def test_impulse_json_default_method_is_auto_and_says_so(runs):
+    # the default takes the most accurate method that meets the tolerance (here the exact one) and
+    # states the choice; the paper's first-order GL scheme stays one flag away
     doc = doc_of(runs, "impulse_default")
     t, y = np.array(doc["t"]), np.array(doc["y"])
-    assert t.size == 3001 and doc["method"] == "fast" and doc["error_estimate"] is None
     idx = [1000, 2000, 3000]
     ref = np.array([ml_impulse("1.3", t[i]) for i in idx])
-    assert np.max(np.abs(y[idx] - ref)) < 1e-3  # first order in dt = 1e-3 (measured 4.5e-4)
+    assert doc["method"] == "exact" and doc["method_choice"].startswith("auto: exact")
+    assert np.max(np.abs(y[idx] - ref)) < 1e-11 and doc["within_tol"] is True and doc["tol"] == 1e-8
+    gl = doc_of(runs, "impulse_gl")
+    assert gl["method"] == "gl" and gl["method_choice"] is None
+    err = np.max(np.abs(np.array(gl["y"])[idx] - ref))
+    assert err < 1e-3  # first order in dt = 1e-3 (measured 4.5e-4)
+    # its step-doubling estimate |y_dt - y_2dt| covers the error (its maximum is near t = 0, where
+    # the response is singular like t^0.3), and misses the tolerance
+    assert isinstance(gl["error_estimate"], float) and err < gl["error_estimate"] < 0.1
+    assert gl["within_tol"] is False and "warning: the impulse response" in runs["impulse_gl"].stderr
 
 
 @pytest.mark.parametrize("key, dt, tol", [("impulse_exact", 0.5, 1e-12), ("impulse_lubich3", 0.01, 1e-5)])
@@ -129,19 +142,23 @@ def test_impulse_json_exact_and_lubich3(runs, key, dt, tol):
     ref = np.array([ml_impulse("1.3", t[i]) for i in idx])
     assert np.max(np.abs(y[idx] - ref)) < tol
     assert y[0] == 0.0  # relative degree 1.3 > 1: the impulse response starts at 0
-    if key == "impulse_exact":
-        assert isinstance(doc["error_estimate"], float) and math.isfinite(doc["error_estimate"])
-    else:
-        assert doc["error_estimate"] is None
+    # every method carries an estimate: the exact one's contour difference, lubich3's step doubling
+    assert isinstance(doc["error_estimate"], float) and math.isfinite(doc["error_estimate"])
+    if key == "impulse_lubich3":
+        assert np.max(np.abs(y[idx] - ref)) <= doc["error_estimate"]
 
 
 def test_today_num_den_form_keeps_working(runs):
     doc = doc_of(runs, "today_json")
     t, y = np.array(doc["t"]), np.array(doc["y"])
-    assert t.size == 3001 and doc["method"] == "fast" and doc["error_estimate"] is None
+    assert t.size == 3001 and doc["method"] == "fast"
     idx = [1000, 2000, 3000]
     ref = np.array([ml_step("1.3", t[i]) for i in idx])
     assert np.max(np.abs(y[idx] - ref)) < 2e-3  # first order in dt
+    assert isinstance(doc["error_estimate"], float) and doc["within_tol"] is False
+    auto = doc_of(runs, "today_auto")  # the same form under the default method: the exact response
+    assert auto["method"] == "exact"
+    assert np.max(np.abs(np.array(auto["y"])[idx] - ref)) < 1e-11
     text = runs["today_text"]
     assert text.returncode == 0 and "step response" in text.stdout and "method fast" in text.stdout
     rows = [ln.split() for ln in text.stdout.splitlines()[3:]]

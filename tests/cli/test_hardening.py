@@ -469,9 +469,14 @@ def test_overflowing_response_is_said_not_printed_as_nan(capsys):
     # the zero s = 1 of s^1.3 - 1 makes y ~ e^t: it passes 1e300 near t = ln(1e300) = 690.8
     assert 600 < res.overflow_at < 720
     assert np.all(np.isfinite(res.y[res.t < res.overflow_at])) and np.all(np.isnan(res.y[res.t >= res.overflow_at]))
-    assert main(["step", "--den", "s^1.3 - 1", "--t-end", "1000", "--dt", "0.01"]) == 0
+    assert main(["step", "--den", "s^1.3 - 1", "--t-end", "1000", "--dt", "0.01", "--method", "fast"]) == 0
     out = capsys.readouterr().out
     assert "nan" not in out.lower() and "inf" not in out.lower() and "overflow" in out
+    # the default method refuses it in one line (every method overflows), never a silent NaN
+    assert main(["step", "--den", "s^1.3 - 1", "--t-end", "1000", "--dt", "0.01"]) == 2
+    lines = capsys.readouterr().err.strip().splitlines()
+    errors = [ln for ln in lines if "error:" in ln]
+    assert len(errors) == 1 and "overflows" in errors[0] and all(ln.startswith("warning:") for ln in lines[:-1])
 
 
 def test_diverged_simulation_table_has_no_nan(capsys):
