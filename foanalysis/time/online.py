@@ -14,6 +14,13 @@ eq. 2 (``scheme="gl"``) or Lubich's BDF-p weights (``"lubich2"``, ``"lubich3"``,
 Full memory (O(n) per sample, one dot product over the history) or a short-memory window of
 ``memory`` past samples (the "forgetting factor" of Sec. 2.1).  Batched: ``A`` has one row per
 channel (or one row shared by all).
+
+The kernel takes the expanded sequence, not the cascade of :mod:`foanalysis.time.sections` (a
+cascade would cost one history sum per section and sample).  For the laws it runs, the impedance
+polynomials ``m_d s^alpha + b_d s + k_d`` of the simulator and the quadruped (``alpha <= 2``), that
+form is well conditioned: it agrees with the sectioned realisation to 1e-12 at the simulator's
+``dt = 4 ms`` and to 5e-10 at ``dt = 1e-4`` for ``alpha = 1.1 .. 2`` with ``k_d = b_d^2/(4 m_d)``
+(checked in ``tests/time/test_sections.py``).  High-order systems belong to the offline responses.
 """
 import numpy as np
 

@@ -218,3 +218,23 @@ def test_incommensurate_systems_use_the_expanded_form_and_say_so():
     assert not real.sectioned and "expanded form (degree 899" in real.describe()
     real = realise(parse_fo_poly("1"), parse_fo_poly("s^3 + 3s^2 + 3s + 1"))
     assert real.sectioned and real.describe() == "3 first-order recursion(s) in s"
+
+
+@pytest.mark.parametrize("alpha", [1.3, 1.9, 2.0])
+@pytest.mark.parametrize("dt, bound", [(4e-3, 1e-11), (1e-4, 2e-9)])
+def test_online_kernel_laws_are_well_conditioned_in_expanded_form(alpha, dt, bound):
+    # The one online kernel runs the paper's impedance laws m_d s^alpha + b_d s + k_d from their
+    # expanded sequence, sample by sample (no cascade: the simulator steps one sample at a time).
+    # Checked here against the sectioned realisation, at the simulator's dt and 40 times finer,
+    # k_d = b_d^2 / (4 m_d) included (a double root at alpha = 2, the critically damped case).
+    from foanalysis.systems.fopoly import FOPoly
+    from foanalysis.time.online import OnlineToeplitz, system_sequence
+    from foanalysis.time.sections import realise, solve_realisation
+
+    n = 2000
+    den = FOPoly.from_terms([(alpha, 1.0), (1, 44.0), (0, 484.0)])
+    for scheme in ("gl", "lubich2", "lubich3"):
+        kernel = OnlineToeplitz(system_sequence([(1.0, alpha), (44.0, 1.0), (484.0, 0.0)], n, dt, scheme)[0], n)
+        online = np.array([kernel.solve(1.0)[0] for _ in range(n)])
+        sectioned = solve_realisation(realise(FOPoly.from_terms([(0, 1.0)]), den), np.ones(n), dt, scheme)
+        assert np.max(np.abs(online - sectioned)) <= bound * np.max(np.abs(sectioned)), scheme
