@@ -191,7 +191,7 @@ def _plan(t, clusters, base_radius):
     return plan
 
 
-def _pole_circles(F, clusters, t_max, plan, shrink=1.0, cut=True):
+def _pole_circles(F, clusters, t_max, plan, shrink=1.0, cut=True, near=None):
     """One :class:`PoleCircle` per cluster, radius from :func:`_base_radius` (times ``shrink``) and
     never below twice the cluster's spread, with enough nodes that the trapezoid rule's aliasing,
     ``(spread/rho)^n + (rho/gap)^n``, is below round-off.
@@ -204,7 +204,18 @@ def _pole_circles(F, clusters, t_max, plan, shrink=1.0, cut=True):
     out = []
     eps = np.finfo(float).eps
     for (c, spread, size, split), (rho0, gap) in zip(clusters, _base_radius(clusters, t_max, cut)):
-        rho = max(rho0 * shrink, (2 if split else 4) * spread)
+        f_here = near(c) if (split and near is not None) else None
+        if f_here is not None:
+            # evaluated in Taylor form, F is accurate up to the true (multiple) pole: the circle
+            # need not enclose the ring the root solver split it into, only stay clear of the rest;
+            # as large as that allows, since the trapezoid sum of a_j carries max|F| rho^j against
+            # a_m ~ rho^(j-m) max|F| rho^m (0.8: an amplification of 1.25^(m-1), 1e6 at m = 64);
+            # but its noise grows as rho^(1-m) e^((Re c + rho) t): where Re c + rho > 0 (a pole on or
+            # right of the axis, or close to it), rho ~ (m - 1)/t_max balances the two
+            grow = max(0.9 * -c.real if c.real < 0 else 0.0, (size - 1) / t_max, 2.0 / t_max)
+            rho = min(0.8 * gap, grow) * shrink
+        else:
+            rho = max(rho0 * shrink, (2 if split else 4) * spread)
         need = _CIRCLE
         for ratio in (spread / rho, rho / gap if gap > 0 else 0.0):
             if 0 < ratio < 1:
@@ -212,7 +223,7 @@ def _pole_circles(F, clusters, t_max, plan, shrink=1.0, cut=True):
         n = int(min(8192, max(need, 2 * size + 130)))
         theta = 2 * math.pi * (np.arange(n) + 0.5) / n
         z = c + rho * np.exp(1j * theta)
-        fz = F(z)
+        fz = (f_here or F)(z)
         w = fz * (z - c) / n
         jmax = min(n // 2, size + 64)
         powers = np.exp(np.outer(np.arange(jmax), np.log(z - c)))  # (z - c)^(j-1), j = 1..jmax
@@ -321,6 +332,65 @@ def _contour(Fr, t, N, plan):
     return y
 
 
+def _taylor_shift(coefs, centre):
+    """Coefficients ``d_k`` of ``P(x) = sum_k d_k (x - centre)^k``, computed exactly, then rounded.
+
+    ``coefs`` are the float coefficients of ``P`` in ascending powers (exact binary rationals),
+    ``centre`` a complex float; Horner's synthetic division in exact Gaussian rationals, so a
+    multiple root near ``centre`` does not cancel the digits of the expanded form away.
+    """
+    from fractions import Fraction
+
+    cr, ci = Fraction(centre.real), Fraction(centre.imag)
+    re = [Fraction(float(c)) for c in coefs]
+    im = [Fraction(0)] * len(re)
+    out = []
+    n = len(re)
+    for k in range(n):
+        # divide the current polynomial (coefficients k.. of the remainder chain) by (x - centre)
+        acc_r, acc_i = Fraction(0), Fraction(0)
+        new_r, new_i = [Fraction(0)] * (n - k), [Fraction(0)] * (n - k)
+        for j in range(n - 1, k - 1, -1):
+            acc_r, acc_i = re[j] + acc_r * cr - acc_i * ci, im[j] + acc_r * ci + acc_i * cr
+            new_r[j - k], new_i[j - k] = acc_r, acc_i
+        out.append(complex(float(new_r[0]), float(new_i[0])))  # P^(k)(centre)/k!
+        re = [Fraction(0)] * (k + 1) + new_r[1:]
+        im = [Fraction(0)] * (k + 1) + new_i[1:]
+    return np.array(out)
+
+
+def _near_cluster(g, k, centre):
+    """``F(s) = g(s)/s^k`` with the denominator in Taylor form about the cluster (in ``lambda = s^q``).
+
+    Near an ``m``-fold pole the expanded denominator loses ``m`` times the digits of its terms;
+    ``sum_k d_k (lambda - lambda_c)^k`` with exact ``d_k`` keeps them (measured on ``1/(s+1)^12``:
+    4.6e-6 from the expanded form, 3e-13 from this one).  None when the denominator's degree in
+    ``lambda`` is beyond 64 (the Taylor shift would be long).
+    """
+    from ..systems.quasipoly import fraction_gcd
+
+    q = fraction_gcd(list(g.den.orders))
+    if q == 0 or g.den.degree / q > 64:
+        return None
+    n = int(g.den.degree / q)
+    coefs = np.zeros(n + 1)
+    for a, _, c in g.den.terms:
+        coefs[int(a / q)] += c
+    lam_c = complex(centre) ** float(q) if q != 1 else complex(centre)
+    d = _taylor_shift(coefs, lam_c)
+
+    def F(s):
+        s = np.asarray(s, dtype=complex)
+        lam = s if q == 1 else np.exp(float(q) * np.log(s))
+        x = lam - lam_c
+        den = np.zeros(s.shape, dtype=complex)
+        for dk in d[::-1]:
+            den = den * x + dk
+        return g.num(s) / den / s**k
+
+    return F
+
+
 def _delay_free_response(num, den, t, kind):
     """Exact response of ``num/den`` (delay-free QuasiPolys) at times ``t > 0``, and its error estimate."""
     from ..systems.fotf import FOTF
@@ -330,16 +400,41 @@ def _delay_free_response(num, den, t, kind):
     poles = poles[poles != 0]  # the branch point / a pole at the origin stays inside the contour
     k = 1 if kind == "step" else 0
 
-    def F(s):
+    def expanded(s):
         s = np.asarray(s, dtype=complex)
         return g(s) / s**k
 
     t_max = float(np.max(t))
     clusters = _clusters(np.asarray(poles, dtype=complex))
+    cache = {}
+
+    def near(c):  # the Taylor form about a split cluster, shared by every use
+        if c not in cache:
+            cache[c] = _near_cluster(g, k, c)
+        return cache[c]
+
+    split = [c for c, _, _, is_split in clusters if is_split and near(c) is not None]
+
+    def F(s):
+        # near a multiple pole (closer to it than to the origin, the expanded form's own centre)
+        # the Taylor form of the nearest one; elsewhere the expanded polynomials
+        s = np.asarray(s, dtype=complex)
+        if not split:
+            return expanded(s)
+        cen = np.array(split)
+        d = np.abs(s[..., None] - cen)
+        which = np.argmin(d, axis=-1)
+        out = expanded(s)
+        for i, c in enumerate(split):
+            sel = (which == i) & (d[..., i] < np.abs(s))
+            if sel.any():
+                out[sel] = near(c)(s[sel])
+        return out
+
     cut = not (g.num.is_integer_order and g.den.is_integer_order)  # a rational F has no branch cut
     plan = _plan(t, clusters, np.array([r for r, _ in _base_radius(clusters, t_max, cut)]))
-    circles = _pole_circles(F, clusters, t_max, plan, cut=cut)
-    check = _pole_circles(F, clusters, t_max, plan, shrink=0.7, cut=cut)
+    circles = _pole_circles(F, clusters, t_max, plan, cut=cut, near=near)
+    check = _pole_circles(F, clusters, t_max, plan, shrink=0.7, cut=cut, near=near)
 
     def Fr(s):
         out = F(s)

@@ -152,7 +152,7 @@ def test_random_stable_systems_against_partial_fractions(pairs, method):
     assert err <= 1.5 * np.max(r.error_estimate) + FLOOR
 
 
-@pytest.mark.parametrize("k", [1, 2, 3, 5, 6, 8])
+@pytest.mark.parametrize("k", [1, 2, 3, 5, 6, 8, 12, 16, 20])
 def test_exact_method_on_repeated_poles(k):
     t = np.array([0.5, 1.0, 2.0, 4.0, 8.0, 16.0, 40.0])
     r = fotf(f"1/(s+1)^{k}").step_response(t, method="exact")
@@ -160,10 +160,10 @@ def test_exact_method_on_repeated_poles(k):
     assert err < 1e-9 and err <= np.max(r.error_estimate) + 1e-13
 
 
-@pytest.mark.parametrize("k", [12, 16, 20])
+@pytest.mark.parametrize("k", [32, 64])
 def test_exact_method_is_right_or_says_so(k):
-    # beyond ~10-fold poles the expanded denominator cannot be evaluated accurately near the pole:
-    # the result is then flagged and warned about, never a silent number
+    # at 64-fold poles the Laurent sums carry 1.25^63 of their round-off: the result is then
+    # flagged and warned about, never a silent number
     t = np.array([0.5, 1.0, 2.0, 4.0, 8.0, 16.0, 40.0])
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
@@ -179,8 +179,11 @@ def test_auto_chooses_exact_or_a_high_order_scheme_and_says_which():
     assert r6.method == "exact" and r6.method_choice.startswith("auto: exact") and r6.within_tol
     assert np.max(np.abs(r6.y - repeated_pole_step(6, t))) < 1e-10
     r20 = fotf("1/(s+1)^20").step_response(t)
-    assert r20.method == "lubich3" and "exact: error estimate" in r20.method_choice
     assert np.max(np.abs(r20.y - repeated_pole_step(20, t))) < 1e-8
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", AccuracyWarning)
+        r64 = fotf("1/(s+1)^64").step_response(t)  # the exact method cannot: the scheme takes over
+    assert r64.method == "lubich3" and "exact: error estimate" in r64.method_choice
     # a forced response has no exact method: the third-order scheme with its estimate
     u = np.sin(t)
     rf = fotf("1/(s+1)^3").forced_response(t, u)
