@@ -324,7 +324,8 @@ def _axis_phase(orders, coefs, log_lo, log_hi, tol=math.pi / 4, max_rounds=60, d
     val, rel = _axis_values(orders, coefs, lw, delays)
     stalled = False
     for _ in range(max_rounds):
-        step = np.angle(val[1:] / val[:-1])
+        with np.errstate(divide="ignore", invalid="ignore"):  # a zero on the axis: judged as on_axis
+            step = np.angle(val[1:] / val[:-1])
         bad = np.abs(step) > tol
         if not bad.any():
             break
@@ -440,8 +441,9 @@ def argument_principle_count(orders, coefs, log_lo, log_hi, zero_at_origin, labe
     asym = math.atan2(0.0, coefs[0]) + orders[0] * math.pi / 2
     phi_inf = phi_hi + math.remainder(asym - phi_hi, 2 * math.pi)
     z = orders[0] / 2 - (phi_inf - phi0) / math.pi
-    on_axis = bool(stalled or rel_min <= 1e-12)
-    n_rhp = int(round(z))
+    # a zero exactly on a sampled axis point leaves the phase undefined there (z NaN): on the axis
+    on_axis = bool(stalled or rel_min <= 1e-12 or not math.isfinite(z))
+    n_rhp = int(round(z)) if math.isfinite(z) else 0
     require(on_axis or abs(z - n_rhp) <= 1e-6, f"the argument principle closes (winding {z:.6f}) for {label}")
     n_unstable = None if on_axis else n_rhp + (1 if zero_at_origin else 0)
     return ArgumentPrincipleResult(stable=bool(not on_axis and n_unstable == 0), n_unstable=n_unstable,

@@ -398,6 +398,12 @@ def _delay_free_response(num, den, t, kind):
     g = FOTF.from_quasipolys(num, den)
     poles = g.poles()
     poles = poles[poles != 0]  # the branch point / a pole at the origin stays inside the contour
+    cut = not (g.num.is_integer_order and g.den.is_integer_order)  # a rational F has no branch cut
+    if cut:
+        # a pole of an integer-order denominator on the negative real axis lies on the cut of a
+        # fractional numerator: no circle can hold it apart from the cut, the contour takes it
+        on_cut = (poles.real < 0) & (np.abs(poles.imag) <= 1e-12 * np.abs(poles))
+        poles = poles[~on_cut]
     k = 1 if kind == "step" else 0
 
     def expanded(s):
@@ -431,7 +437,6 @@ def _delay_free_response(num, den, t, kind):
                 out[sel] = near(c)(s[sel])
         return out
 
-    cut = not (g.num.is_integer_order and g.den.is_integer_order)  # a rational F has no branch cut
     plan = _plan(t, clusters, np.array([r for r, _ in _base_radius(clusters, t_max, cut)]))
     circles = _pole_circles(F, clusters, t_max, plan, cut=cut, near=near)
     check = _pole_circles(F, clusters, t_max, plan, shrink=0.7, cut=cut, near=near)
@@ -449,8 +454,7 @@ def _delay_free_response(num, den, t, kind):
         # plus the change of the pole terms when their circles shrink
         idx = np.unique(np.concatenate((np.arange(0, t.size, 8), [t.size - 1])))
         diff = np.abs(y[idx] - pole_part[idx] - _contour(Fr, t[idx], _N_CHECK, plan))
-        # (three times the change: a circle 0.7 times as large need not show all of the error)
-        diff = diff + 3.0 * np.abs(pole_part[idx] - _pole_terms(check, t[idx])) + _pole_roundoff(circles, t[idx])
+        diff = diff + np.abs(pole_part[idx] - _pole_terms(check, t[idx])) + _pole_roundoff(circles, t[idx])
     if not (np.all(np.isfinite(y)) and np.all(np.isfinite(diff))):
         if g.stability().stable:
             raise ParameterError(f"the exact method cannot resolve the poles of {g} (a cluster of {max((c[2] for c in clusters), default=0)} "

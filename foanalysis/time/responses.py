@@ -237,7 +237,8 @@ def _estimated(g, t, kind, u, method, tol, refine=False):
         return res
     t = res.t
     m = 1
-    while not _meets(res, tol) and (t.size - 1) * m * 2 + 1 <= _MAX_REFINED_SAMPLES:
+    while (res.error_estimate is not None and not _meets(res, tol)
+           and (t.size - 1) * m * 2 + 1 <= _MAX_REFINED_SAMPLES):
         m *= 2
         fine = _with_estimate(g, np.linspace(0.0, float(t[-1]), (t.size - 1) * m + 1), kind, None, method)
         res = SystemTimeResponse(t, fine.y[::m], np.ones(t.size) if kind == "step" else np.zeros(t.size), g, kind,
@@ -247,9 +248,15 @@ def _estimated(g, t, kind, u, method, tol, refine=False):
 
 
 def _meets(res, tol):
+    """The estimate meets ``tol * max|y|`` (a response without an estimate does not)."""
     if res.error_estimate is None:
-        return True
+        return False
     return float(np.max(res.error_estimate)) <= tol * float(np.max(np.abs(res.y)))
+
+
+def _estimate(res):
+    """The largest error estimate of a response (inf without one), for choosing between methods."""
+    return math.inf if res.error_estimate is None else float(np.max(res.error_estimate))
 
 
 def _with_estimate(g, t, kind, u, method):
@@ -264,9 +271,21 @@ def _with_estimate(g, t, kind, u, method):
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # the stability of g was judged on the run above
             coarse = stepped_response(g, res.t[::2], kind, res.u[::2] if kind == "forced" else None, method)
+        res.error_estimate = np.interp(res.t, res.t[::2], np.abs(res.y[::2] - coarse.y))
+        return res
+    except ParameterError:
+        pass  # 2 dt cannot hold a delay of an odd number of steps, or hits a vanishing coefficient
+    if kind == "forced":
+        return res  # the input between its samples is unknown
+    # the half step instead (a delay of k steps is 2k of them): Richardson, e_dt ~ (y_dt - y_dt/2) 2^p/(2^p - 1)
+    p = ORDER[method]
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            fine = stepped_response(g, np.linspace(0.0, float(res.t[-1]), 2 * res.t.size - 1), kind, None, method)
     except ParameterError:
         return res
-    res.error_estimate = np.interp(res.t, res.t[::2], np.abs(res.y[::2] - coarse.y))
+    res.error_estimate = np.abs(res.y - fine.y[::2]) * 2.0**p / (2.0**p - 1.0)
     return res
 
 
@@ -294,11 +313,20 @@ def _auto(g, t, kind, u, tol, refine):
         reasons.append("exact: not for an arbitrary input")
     for method in ("lubich3", "fast"):
         try:
-            res = _estimated(g, t, kind, u, method, tol, refine)
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", StabilityWarning)  # said once, below
+                res = _estimated(g, t, kind, u, method, tol, refine)
         except ParameterError as exc:
             reasons.append(f"{method}: {exc}")
             continue
+        if exact_res is not None and _estimate(exact_res) <= _estimate(res):
+            # neither meets tol: the smaller estimate wins (the exact method's is often pessimistic)
+            exact_res.method_choice = (f"auto: exact, whose error estimate {_estimate(exact_res):.2g} is below "
+                                       f"{method}'s {_estimate(res):.2g} (neither meets tol)")
+            _warn_unstable(g, kind)
+            return exact_res
         res.method_choice = f"auto: {method} ({'; '.join(reasons)})"
+        _warn_unstable(g, kind)
         return res
     if exact_res is not None:
         exact_res.method_choice = f"auto: exact, the only method that applies ({'; '.join(reasons[1:])})"

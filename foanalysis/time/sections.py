@@ -127,20 +127,27 @@ def _factor_roots(root, dt, p):
 
 
 def _integer_cascade(real, f, dt, p):
-    """First-order recursions of an integer-order realisation (module docstring), real output."""
+    """First-order recursions of an integer-order realisation (module docstring), real output.
+
+    A zero's factor ``delta_p(zeta)/dt - z`` is applied as it stands, a finite filter of degree p
+    (its constant term vanishes at ``z = delta_p(0)/dt``: then it is a shift, not a root at 0); a
+    pole's factor as its first-order recursions.
+    """
     from scipy.signal import lfilter
 
     y = np.asarray(f, dtype=complex) * real.gain
-    pole_factors = [_factor_roots(r, dt, p) for r in real.poles]
-    zero_factors = [_factor_roots(r, dt, p) for r in real.zeros]
-    for k, (cp, rho_p) in enumerate(pole_factors):
+    zeros = list(real.zeros)
+    for k, root in enumerate(real.poles):
+        cp, rho_p = _factor_roots(root, dt, p)
         _check_leading(np.array([cp]), dt, "gl" if p == 1 else "lubich")
-        cz, rho_z = zero_factors[k] if k < len(zero_factors) else (1.0, ())
-        # interleaved: every stage is a proper first-order (or BDF-p) factor, bounded on its own
-        y = y * (cz / cp)
-        for j, r in enumerate(rho_p):
-            b = [1.0, -1.0 / rho_z[j]] if j < len(rho_z) else [1.0]
-            y = lfilter(b, [1.0, -1.0 / r], y)
+        if k < len(zeros):
+            # interleaved: every stage a proper factor, bounded on its own
+            zpoly = np.array(_BDF[p], dtype=complex) / dt
+            zpoly[0] -= zeros[k]
+            y = lfilter(zpoly, [1.0], y)
+        y = y / cp
+        for r in rho_p:
+            y = lfilter([1.0], [1.0, -1.0 / r], y)
     return y.real
 
 

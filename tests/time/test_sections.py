@@ -241,3 +241,57 @@ def test_online_kernel_laws_are_well_conditioned_in_expanded_form(alpha, dt, bou
         online = np.array([kernel.solve(1.0)[0] for _ in range(n)])
         sectioned = solve_realisation(realise(FOPoly.from_terms([(0, 1.0)]), den), np.ones(n), dt, scheme)
         assert np.max(np.abs(online - sectioned)) <= bound * np.max(np.abs(sectioned)), scheme
+
+
+# review findings of the sectioned stepping and the estimates, each against its oracle
+def test_zero_where_the_scheme_factor_has_no_constant_term():
+    # (s - 100)/(s + 1)^2 at dt = 0.01: the GL factor 1/dt - z vanishes (a one-step shift, not a
+    # root at 0); it raised "overflows" before. Oracle: partial fractions by hand,
+    # y = -100 + e^-t (100 + 101 t)
+    t = grid(1e-3, 5.0)
+    ref = -100.0 + np.exp(-t) * (100.0 + 101.0 * t)
+    for method, p in STEPPING.items():
+        errs = []
+        for dt in (1e-2, 1e-3):
+            tt = grid(dt, 5.0)
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", AccuracyWarning)
+                y = fotf("(s-100)/(s+1)^2").step_response(tt, method=method).y
+            at = np.arange(0, tt.size, round(0.1 / dt))  # t = 0, 0.1, ..., 5 on both grids
+            errs.append(np.max(np.abs(y[at] - (-100.0 + np.exp(-tt[at]) * (100.0 + 101.0 * tt[at])))))
+        assert errs[1] < 2.0 * errs[0] / 10.0**p + FLOOR, (method, errs)
+    assert ref[-1] < 0
+
+
+def test_estimate_where_the_doubled_step_cannot_hold_the_delay():
+    # 15 steps of 0.02 s: 2 dt cannot hold it, the half step can; tol= then chooses the step
+    t = np.arange(251) * 0.02
+    r = fotf("exp(-0.3s)/(s+1)^4").step_response(t, method="lubich3", tol=1e-7)
+    tau = np.clip(t - 0.3, 0.0, None)
+    ref = 1 - np.exp(-tau) * (1 + tau + tau**2 / 2 + tau**3 / 6)
+    assert r.error_estimate is not None and r.within_tol
+    assert np.max(np.abs(r.y - ref)) < 1e-7
+
+
+def test_fractional_numerator_over_a_real_pole_is_exact_and_not_flagged():
+    # s^0.5/(s+1): the pole s = -1 sits on the cut of s^0.5, which the contour takes
+    t = np.array([0.5, 1.0, 2.0, 4.0])
+    with mp.workdps(30):
+        ref = np.array([float(mp.invertlaplace(lambda s: mp.sqrt(s) / (s * (s + 1)), x, method="talbot")) for x in t])
+    r = fotf("s^0.5/(s+1)").step_response(t, method="exact")
+    assert np.max(np.abs(r.y - ref)) < 1e-12 and r.within_tol
+
+
+def test_auto_keeps_the_exact_result_when_its_estimate_is_the_smaller():
+    t = grid(1e-2, 5.0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", AccuracyWarning)
+        r = fotf("1/s^2").step_response(t)
+    assert r.method == "exact" and np.max(np.abs(r.y - t**2 / 2)) < 1e-10
+
+
+def test_a_zero_on_the_axis_grid_is_marginal_not_a_crash():
+    # 1/(s^2+1)^3: its argument principle met the zero exactly (NaN phase); the GL response runs
+    with pytest.warns(StabilityWarning):
+        r = fotf("1/(s^2+1)^3").step_response(grid(1e-2, 5.0), method="gl")
+    assert np.all(np.isfinite(r.y))
