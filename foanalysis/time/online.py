@@ -15,8 +15,10 @@ Full memory (O(n) per sample, one dot product over the history) or a short-memor
 ``memory`` past samples (the "forgetting factor" of Sec. 2.1).  Batched: ``A`` has one row per
 channel (or one row shared by all).
 
-The kernel takes the expanded sequence, not the cascade of :mod:`foanalysis.time.sections` (a
-cascade would cost one history sum per section and sample).  For the laws it runs, the impedance
+:class:`OnlineToeplitz` takes an expanded sequence; :class:`OnlineSystem` steps a whole system
+``num/den`` on the cascade of :mod:`foanalysis.time.sections`, equal to the offline response to
+round-off (a block of a loop that is stepped sample by sample).  The paper's laws stay on the
+expanded sequence (a cascade would cost one history sum per section and sample); for them, the impedance
 polynomials ``m_d s^alpha + b_d s + k_d`` of the simulator and the quadruped (``alpha <= 2``), that
 form is well conditioned: it agrees with the sectioned realisation to 1e-12 at the simulator's
 ``dt = 4 ms`` and to 5e-10 at ``dt = 1e-4`` for ``alpha = 1.1 .. 2`` with ``k_d = b_d^2/(4 m_d)``
@@ -27,7 +29,7 @@ import numpy as np
 from ..errors import ParameterError, check_int
 from .weights import SCHEMES, system_sequence
 
-__all__ = ["OnlineToeplitz", "system_sequence", "SCHEMES"]
+__all__ = ["OnlineToeplitz", "OnlineSystem", "system_sequence", "SCHEMES"]
 
 
 
@@ -110,3 +112,172 @@ class OnlineToeplitz:
     def last(self):
         """The newest sample (zeros before the first)."""
         return self.hist[:, self.n - 1].copy() if self.n else np.zeros(self.channels)
+
+
+class OnlineSystem:
+    """``y_n`` of ``num(s)/den(s)`` driven by ``u_n``, one sample at a time, on the sectioned realisation.
+
+    The online form of :func:`foanalysis.time.responses.stepped_response`: the same scheme (GL or
+    Lubich's BDF-p with its starting correction), the same cascade of first-order sections in
+    ``s^q`` (:mod:`foanalysis.time.sections`), so a high-order block of a loop stepped sample by
+    sample is as well conditioned as the offline response, and equal to it to round-off.  Each
+    fractional section keeps its full history (O(n) per sample and section); integer-order
+    sections are first-order recursions (O(1)).
+
+    Parameters
+    ----------
+    num, den : str or FOPoly
+        Pseudo-polynomials, ``den`` of the higher (or equal) order.
+    dt : float
+        Step in s, > 0.
+    n_steps : int
+        Samples that will be taken (sizes the histories).
+    scheme : {"gl", "lubich1", "lubich2", "lubich3"}
+
+    Examples
+    --------
+    >>> sysn = OnlineSystem("1", "s^2 + 2 s + 1", 1e-2, 1001, scheme="lubich2")
+    >>> y = [sysn.step(1.0) for _ in range(1001)]
+    >>> round(y[-1], 6)   # 1 - 11 e^-10 = 0.9995006
+    0.999501
+    """
+
+    def __init__(self, num, den, dt, n_steps, scheme="gl"):
+        from ..errors import check_positive
+        from ..systems.fopoly import parse_fo_poly
+        from .lubich import STARTING_CORRECTION
+        from .sections import realise
+
+        if scheme not in SCHEMES:
+            raise ParameterError(f"scheme must be one of {', '.join(SCHEMES)}, got {scheme!r}")
+        nump, denp = parse_fo_poly(num), parse_fo_poly(den)
+        if nump.degree > denp.degree:
+            raise ParameterError(f"num/den must be proper: the order of num ({float(nump.degree):g}) must be <= "
+                                 f"that of den ({float(denp.degree):g})")
+        self.dt = check_positive("dt", dt)
+        self.n_steps = check_int("n_steps", n_steps, lo=1)
+        self.scheme = scheme
+        self.p = 1 if scheme == "gl" else int(scheme[-1])
+        self.lubich = scheme != "gl"
+        self.strictly_proper = nump.degree < denp.degree
+        self.direct = 0.0
+        if self.lubich and not self.strictly_proper:
+            # as offline: the feedthrough G(inf) exactly, the scheme on the strictly proper rest
+            top = denp.degree
+            self.direct = dict(nump.terms).get(top, 0.0) / dict(denp.terms)[top]
+            rest = [(o, c - (self.direct * dict(denp.terms).get(o, 0.0))) for o, c in
+                    {**dict(denp.terms), **dict(nump.terms)}.items() if o != top]
+            rest = [(o, c) for o, c in rest if c != 0.0]
+            nump = parse_fo_poly(rest) if rest else None
+        self.correction = STARTING_CORRECTION[self.p] if self.lubich else ()
+        self.zero_rest = nump is None
+        self.n = 0
+        self.n_inner = 0  # samples fed to the realisation (Lubich's start at t_1)
+        self.u0 = 0.0
+        if not self.zero_rest:
+            self.real = realise(nump, denp)
+            self._build(self.real)
+
+    # --- stages ----------------------------------------------------------------------------
+    def _build(self, real):
+        from .sections import BDF_POLYNOMIALS, pole_groups, factor_roots
+
+        n = self.n_steps
+        self.kind = "expanded" if not real.sectioned else ("integer" if real.q == 1 else "fractional")
+        if self.kind == "expanded":
+            self.A = system_sequence([(c, float(o)) for o, c in real.den], n, self.dt, self.scheme)[0]
+            self.B = system_sequence([(c, float(o)) for o, c in real.num], n, self.dt, self.scheme)[0]
+            self.hx, self.hy = np.zeros(n), np.zeros(n)
+        elif self.kind == "integer":
+            self.stages = []
+            zeros = list(real.zeros)
+            for k, root in enumerate(real.poles):
+                cp, rho = factor_roots(root, self.dt, self.p)
+                zpoly = None
+                if k < len(zeros):
+                    zpoly = np.array(BDF_POLYNOMIALS[self.p], dtype=complex) / self.dt
+                    zpoly[0] -= zeros[k]
+                self.stages.append({"zpoly": zpoly, "zhist": np.zeros(self.p + 1, dtype=complex), "cp": cp,
+                                    "inv": 1.0 / np.asarray(rho), "state": np.zeros(len(rho), dtype=complex)})
+        else:
+            W = system_sequence([(1.0, float(real.q))], n, self.dt, self.scheme)[0]
+            self.W_rev = W[1:][::-1].copy()  # W_{n-1} .. W_1: the history sum is one dot product
+            self.W0 = W[0]
+            self.groups = []
+            for poles, zeros in pole_groups(real.zeros, real.poles):
+                if not poles:
+                    raise ParameterError("the online kernel cannot place a zero without a pole of its own "
+                                         "(a complex zero pair over real poles only); use the offline response")
+                p = poles[0]
+                self.groups.append({"p": p, "poles": poles, "zeros": zeros, "A0": self.W0 - p,
+                                    "hist": np.zeros(n, dtype=complex if p.imag else float)})
+        self.gain = real.gain
+
+    def _fractional(self, x, n):
+        y = x * self.gain
+        for g in self.groups:
+            past = float(0) if n == 0 else np.dot(self.W_rev[self.n_steps - 1 - n:], g["hist"][:n])
+            v = (y - past) / g["A0"]
+            g["hist"][n] = v
+            if len(g["poles"]) == 2:
+                p, pc = g["poles"]
+                r = (np.prod([p - z for z in g["zeros"]]) if g["zeros"] else 1.0) / (p - pc)
+                y = (y if len(g["zeros"]) == 2 else 0.0) + 2.0 * np.real(r * v)
+            else:
+                y = v if not g["zeros"] else y + (g["p"] - g["zeros"][0]) * v
+        return float(np.real(y))
+
+    def _integer(self, x):
+        y = complex(x * self.gain)
+        for st in self.stages:
+            if st["zpoly"] is not None:
+                st["zhist"] = np.roll(st["zhist"], 1)
+                st["zhist"][0] = y
+                y = complex(np.dot(st["zpoly"], st["zhist"]))
+            y = y / st["cp"]
+            for i, inv in enumerate(st["inv"]):
+                y = y + st["state"][i] * inv
+                st["state"][i] = y
+        return float(y.real)
+
+    def _expanded(self, x, n):
+        self.hx[n] = x
+        acc = np.dot(self.B[:n + 1], self.hx[n::-1])
+        if n:
+            acc -= np.dot(self.A[1:n + 1], self.hy[n - 1::-1])
+        y = acc / self.A[0]
+        self.hy[n] = y
+        return float(y)
+
+    def _advance(self, x):
+        k = self.n_inner
+        self.n_inner = k + 1
+        if k >= self.n_steps:
+            raise ParameterError(f"history full: n_steps must be > {self.n_steps} for this run")
+        if self.kind == "expanded":
+            return self._expanded(x, k)
+        if self.kind == "integer":
+            return self._integer(x)
+        return self._fractional(x, k)
+
+    def step(self, u):
+        """Take the input sample ``u_n`` and return the output ``y_n``.
+
+        Parameters
+        ----------
+        u : float
+            The input at ``t_n = n dt``.
+        """
+        u = float(u)
+        n = self.n
+        if n >= self.n_steps:
+            raise ParameterError(f"history full: n_steps must be > {self.n_steps} for this run")
+        self.n += 1
+        if not self.lubich:
+            y = self._advance(u)
+            return 0.0 if (n == 0 and self.strictly_proper) else y
+        if n == 0:
+            self.u0 = u
+            return self.direct * u
+        f = u + (self.correction[n - 1] * self.u0 if n - 1 < len(self.correction) else 0.0)
+        return self.direct * u + (0.0 if self.zero_rest else self._advance(f))

@@ -31,7 +31,8 @@ import numpy as np
 from ..errors import ParameterError
 from ..systems.quasipoly import fraction_gcd
 
-__all__ = ["MAX_SECTION_DEGREE", "Realisation", "realise", "solve_realisation"]
+__all__ = ["MAX_SECTION_DEGREE", "BDF_POLYNOMIALS", "Realisation", "realise", "solve_realisation", "factor_roots",
+           "pole_groups"]
 
 # Degree in lambda = s^q up to which a system is factored (numpy.roots is backward stable there;
 # beyond, the w-polynomial of an incommensurate system is long and sparse and its roots mostly lie
@@ -115,12 +116,22 @@ def realise(num, den, max_degree=MAX_SECTION_DEGREE):
 
 
 # delta_p(zeta) = sum_{j=1..p} (1 - zeta)^j / j, ascending powers of the shift zeta (BDF-p; p = 1: GL)
-_BDF = {1: (1.0, -1.0), 2: (1.5, -2.0, 0.5), 3: (11.0 / 6.0, -3.0, 1.5, -1.0 / 3.0)}
+BDF_POLYNOMIALS = {1: (1.0, -1.0), 2: (1.5, -2.0, 0.5), 3: (11.0 / 6.0, -3.0, 1.5, -1.0 / 3.0)}
 
 
-def _factor_roots(root, dt, p):
-    """``(c, rho)``: ``delta_p(zeta)/dt - root = c prod_r (1 - zeta/rho_r)``."""
-    poly = np.array(_BDF[p], dtype=complex) / dt
+def factor_roots(root, dt, p):
+    """``(c, rho)``: ``delta_p(zeta)/dt - root = c prod_r (1 - zeta/rho_r)``.
+
+    Parameters
+    ----------
+    root : complex
+        A pole or zero of the system.
+    dt : float
+        Step, > 0.
+    p : {1, 2, 3}
+        BDF order (1: Grunwald-Letnikov).
+    """
+    poly = np.array(BDF_POLYNOMIALS[p], dtype=complex) / dt
     poly[0] -= root
     rho = np.roots(poly[::-1])
     return poly[0], rho
@@ -138,11 +149,11 @@ def _integer_cascade(real, f, dt, p):
     y = np.asarray(f, dtype=complex) * real.gain
     zeros = list(real.zeros)
     for k, root in enumerate(real.poles):
-        cp, rho_p = _factor_roots(root, dt, p)
+        cp, rho_p = factor_roots(root, dt, p)
         _check_leading(np.array([cp]), dt, "gl" if p == 1 else "lubich")
         if k < len(zeros):
             # interleaved: every stage a proper factor, bounded on its own
-            zpoly = np.array(_BDF[p], dtype=complex) / dt
+            zpoly = np.array(BDF_POLYNOMIALS[p], dtype=complex) / dt
             zpoly[0] -= zeros[k]
             y = lfilter(zpoly, [1.0], y)
         y = y / cp
@@ -186,7 +197,7 @@ def solve_realisation(real, f, dt, scheme="gl", method="fast"):
     return _fractional_cascade(real, f, dt, scheme, solve)
 
 
-def _groups(zeros, poles):
+def pole_groups(zeros, poles):
     """Pole groups of the cascade, each with the zeros it takes: ``[(poles, zeros)]``.
 
     A real pole, or a conjugate pair whose imaginary part is not below 1e-6 of its modulus (one
@@ -194,6 +205,11 @@ def _groups(zeros, poles):
     the poles of a pair closer to the real axis (a double real pole split by round-off) go alone,
     one complex section each.  Conjugate zero pairs go to pole pairs, real zeros to real poles or
     pairs, nearest first; zeros left over go to the lone sections.
+
+    Parameters
+    ----------
+    zeros, poles : sequence of complex
+        Roots in ``lambda`` of the numerator and the denominator (conjugates paired).
     """
     poles = list(poles)
     real_p = [p for p in poles if p.imag == 0]
@@ -237,7 +253,7 @@ def _fractional_cascade(real, f, dt, scheme, solve):
     second-order section in ``lambda`` grows like ``t^(2q-1)`` and its solve loses that factor: 1e-5
     on ``1/((s^1.5+1)(s^1.5+2)(s^1.5+0.5))`` with BDF3 at dt = 1e-3, against 3e-10 here).  A real
     pole is a real solve; a conjugate pair one complex solve, ``y = x + 2 Re(r v)`` with the pair's
-    residue ``r`` (:func:`_groups`).
+    residue ``r`` (:func:`pole_groups`).
     """
     from .weights import system_sequence
 
@@ -251,7 +267,7 @@ def _fractional_cascade(real, f, dt, scheme, solve):
         return solve(A / A[0], x / A[0])
 
     y = np.asarray(f, dtype=float) * real.gain
-    for poles, zeros in _groups(real.zeros, real.poles):
+    for poles, zeros in pole_groups(real.zeros, real.poles):
         if len(poles) == 2:  # a conjugate pair on a real signal
             p, pc = poles
             num = np.prod([p - z for z in zeros]) if zeros else 1.0
@@ -262,7 +278,7 @@ def _fractional_cascade(real, f, dt, scheme, solve):
             (p,) = poles
             v = section(p, y)
             y = v if not zeros else y + (p - zeros[0]) * v
-        else:  # a zero without a pole of its own (see _groups): multiply by (lambda - z)
+        else:  # a zero without a pole of its own (see pole_groups): multiply by (lambda - z)
             from .convolution import causal_convolve
 
             B = W.astype(complex)

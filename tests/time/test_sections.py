@@ -295,3 +295,26 @@ def test_a_zero_on_the_axis_grid_is_marginal_not_a_crash():
     with pytest.warns(StabilityWarning):
         r = fotf("1/(s^2+1)^3").step_response(grid(1e-2, 5.0), method="gl")
     assert np.all(np.isfinite(r.y))
+
+
+ONLINE = [("1", "(s+1)^12"), ("s - 100", "s^2 + 2s + 1"), ("s^2 + s + 4", "(s+1)^3*(s+2)"), ("1", "(s^0.8+1)^5"),
+          ("s^0.5 + 2", "s^1.5 + 3 s^0.5 + 1"), ("s^0.5 + 3", "s^0.5 + 1"), ("1", "s^1.798 + 44 s + 8000")]
+
+
+@pytest.mark.parametrize("num, den", ONLINE, ids=[f"({a})/({b})" for a, b in ONLINE])
+def test_online_system_steps_the_offline_scheme_sample_by_sample(num, den):
+    # the one online kernel on the sectioned realisation: the offline response to round-off,
+    # integer (first-order recursions), fractional (sections) and expanded (degree 899) alike;
+    # the offline response is itself checked against closed forms above
+    from foanalysis.time.online import OnlineSystem
+
+    g = fotf(f"({num})/({den})")
+    t = grid(1e-2, 3.0)
+    u = np.cos(t) + 0.5
+    for scheme in ("gl", "lubich2", "lubich3"):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", AccuracyWarning)
+            off = g.forced_response(t, u, method=scheme).y
+        sysn = OnlineSystem(g.num.to_fopoly(), g.den.to_fopoly(), 1e-2, t.size, scheme=scheme)
+        on = np.array([sysn.step(x) for x in u])
+        assert np.max(np.abs(on - off)) <= 1e-11 * max(1.0, np.max(np.abs(off))), scheme
