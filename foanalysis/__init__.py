@@ -3,6 +3,9 @@
 The public API is re-exported lazily: ``import foanalysis`` imports none of numpy, scipy,
 sympy, control or matplotlib; the first use of a name imports its module.
 """
+import sys as _sys
+import types as _types
+
 from .deprecation import MOVED_MODULES, install_moved_modules
 from .lazy import lazy_exports
 
@@ -129,3 +132,19 @@ _OLD_MODULES = tuple(sorted(name.split(".")[1] for name in MOVED_MODULES
                             if name.count(".") == 1 and name.split(".")[1] not in _LAZY))
 
 __getattr__, __dir__ = lazy_exports(globals(), _LAZY, _OLD_MODULES)
+
+
+class _Root(_types.ModuleType):
+    """The package module: an old submodule path never hides a public name of the same spelling.
+
+    Importing a submodule makes it an attribute of its parent; ``foanalysis.mittag_leffler`` (the old
+    module) would then replace the function ``foanalysis.mittag_leffler`` for the rest of the process.
+    """
+
+    def __setattr__(self, name, value):
+        if name in _LAZY and isinstance(value, _types.ModuleType):
+            return
+        super().__setattr__(name, value)
+
+
+_sys.modules[__name__].__class__ = _Root

@@ -294,23 +294,73 @@ def moved_module(name):
 
 
 class _SplitModule:
-    """Stand-in for an old module whose names now live in several modules (looked up in order)."""
+    """Stand-in for an old module whose names now live in several modules (looked up in order).
+
+    Its names are the objects of their new modules; setting one (``mock.patch``) sets it where it
+    lives, so the code that uses it sees the change.
+    """
 
     def __init__(self, old, places):
         import importlib
         import types
 
         modules = [importlib.import_module(p) for p in places]
-        self.module = types.ModuleType(old, f"Deprecated: the names of {old} are now in {', '.join(places)}.")
-        self.module.__all__ = sorted({n for m in modules for n in getattr(m, "__all__", ())})
+        names = sorted({n for m in modules for n in getattr(m, "__all__", ())})
 
-        def __getattr__(name):
+        def owner(name):
             for m in modules:
-                if hasattr(m, name):
-                    return getattr(m, name)
-            raise AttributeError(f"module {old!r} has no attribute {name!r}")
+                if name in getattr(m, "__all__", ()) or (not name.startswith("_") and hasattr(m, name)):
+                    return m
+            return None
 
-        self.module.__getattr__ = __getattr__
+        class Split(types.ModuleType):
+            def __getattr__(self, name):
+                m = owner(name)
+                if m is None:
+                    raise AttributeError(f"module {old!r} has no attribute {name!r} (its names are now in "
+                                         f"{', '.join(places)})")
+                return getattr(m, name)
+
+            def __setattr__(self, name, value):
+                m = owner(name)
+                if m is None or name.startswith("__"):
+                    super().__setattr__(name, value)
+                else:
+                    setattr(m, name, value)
+
+            def __delattr__(self, name):
+                m = owner(name)
+                if m is None:
+                    super().__delattr__(name)
+                else:
+                    delattr(m, name)
+
+            def __dir__(self):
+                return names
+
+        self.module = Split(old, f"Deprecated: the names of {old} are now in {', '.join(places)}.")
+        object.__setattr__(self.module, "__all__", names)
+
+
+def _warning_stacklevel():
+    """The stack level of the code that imports: past the import system, importlib and foanalysis's own
+    lazy lookups (a warning attributed to ``importlib/__init__.py`` is hidden by the default filters)."""
+    import os
+    import sys
+
+    here = os.path.dirname(os.path.abspath(__file__))
+    skip = (os.path.join(here, "deprecation.py"), os.path.join(here, "lazy.py"), os.path.join(here, "__init__.py"))
+    level, frame = 1, sys._getframe(1)
+    while frame is not None:
+        name = frame.f_code.co_filename
+        if "importlib" in name and "_bootstrap" in name:
+            frame = frame.f_back  # warnings.warn skips these frames itself when it counts the level
+            continue
+        if not (os.path.basename(os.path.dirname(name)) == "importlib" or name in skip):
+            return level
+        level += 1
+        frame = frame.f_back
+    return 2
 
 
 def _loading_submodule_of(package):
@@ -345,7 +395,8 @@ class _AliasLoader:
         if not _loading_submodule_of(self.old):
             # one warning per import statement: ``import foanalysis.simulation.loop`` names the
             # submodule's new place, not also the package's it passes through
-            warnings.warn(f"module {self.old} is deprecated: it is now {place}", DeprecationWarning, stacklevel=2)
+            warnings.warn(f"module {self.old} is deprecated: it is now {place}", DeprecationWarning,
+                          stacklevel=_warning_stacklevel())
         if not isinstance(self.new, str):
             return _SplitModule(self.old, self.new).module
         module = importlib.import_module(self.new)
@@ -356,6 +407,32 @@ class _AliasLoader:
         # the import system set __spec__ to the alias's spec: give a moved module its own back
         if self.spec is not None:
             module.__spec__ = self.spec
+
+    def get_code(self, fullname):
+        """The new module's code (``python -m`` on an old path runs the new module), or None for a split one.
+
+        Parameters
+        ----------
+        fullname : str
+            The old path.
+        """
+        if not isinstance(self.new, str):
+            return None
+        warnings.warn(f"module {self.old} is deprecated: it is now {self.new}", DeprecationWarning, stacklevel=2)
+        # run the new module under its own name, so that its relative imports resolve
+        return compile(f"import runpy\nrunpy.run_module({self.new!r}, run_name='__main__', alter_sys=True)\n",
+                       f"<{self.old} -> {self.new}>", "exec")
+
+    def get_data(self, path):
+        """The bytes of a data file of the new place (``pkgutil.get_data`` on an old package path).
+
+        Parameters
+        ----------
+        path : str
+            The file, as ``pkgutil`` forms it from the module's ``__file__``.
+        """
+        with open(path, "rb") as fh:
+            return fh.read()
 
 
 class MovedModuleFinder:

@@ -169,3 +169,49 @@ def test_every_shipped_root_name_still_answers(name):
         # a function or class: the object defined in its (new) module, not a copy
         assert getattr(importlib.import_module(home), obj.__name__) is obj
     assert name in dir(foanalysis)
+
+
+def _fresh_python(code):
+    import subprocess
+
+    return subprocess.run([sys.executable, "-W", "always", "-c", code], capture_output=True, text=True, timeout=120)
+
+
+def test_an_old_module_never_hides_the_root_name_it_shares():
+    # foanalysis.mittag_leffler is a function and was a module: importing the module path must
+    # not replace the function on the package (the import system sets submodules on their parent)
+    p = _fresh_python("import foanalysis.mittag_leffler, foanalysis, math\n"
+                      "v = foanalysis.mittag_leffler(1.0, 1.0)\n"
+                      "print(abs(complex(v) - math.e) < 1e-12)")
+    assert p.returncode == 0 and p.stdout.strip() == "True", p.stderr
+
+
+def test_patching_a_name_of_a_split_module_patches_where_it_lives():
+    from unittest import mock
+
+    for name in [n for n in sys.modules if n in SHIPPED]:
+        del sys.modules[name]
+    with pytest.warns(DeprecationWarning):
+        old = importlib.import_module("foanalysis.fotime")
+    gl = importlib.import_module("foanalysis.time.gl")
+    real = gl.step_response
+    with mock.patch("foanalysis.fotime.step_response", "patched"):
+        assert gl.step_response == "patched"
+    assert gl.step_response is real and old.step_response is real
+    assert set(SHIPPED["foanalysis.fotime"]) <= set(dir(old))
+
+
+def test_data_files_and_python_m_through_old_paths():
+    p = _fresh_python("import pkgutil\nprint(len(pkgutil.get_data('foanalysis.quadruped', 'quadruped.xml') or b''))")
+    assert p.returncode == 0 and int(p.stdout) > 1000, p.stderr
+    import subprocess
+
+    q = subprocess.run([sys.executable, "-W", "always", "-m", "foanalysis.lubich"], capture_output=True, text=True,
+                       timeout=120)
+    assert q.returncode == 0 and "foanalysis.time.lubich" in q.stderr
+
+
+def test_the_warning_points_at_the_importing_line():
+    # attributed to importlib/__init__.py, the default filters would hide it in __main__
+    p = _fresh_python("from foanalysis import lubich")
+    assert p.stderr.startswith("<string>:1: DeprecationWarning: module foanalysis.lubich"), p.stderr
