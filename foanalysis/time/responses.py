@@ -36,8 +36,9 @@ class SystemTimeResponse:
     scheme : str
     error_estimate : ndarray or None
         Pointwise error estimate: the contour difference of the "exact" method, the step-doubling
-        difference ``|y_dt - y_2dt|`` of the stepping methods (an upper estimate of the error of
-        ``y_dt`` for a scheme of order >= 1 in its asymptotic range); None where none could be formed.
+        difference ``|y_dt - y_2dt|`` of the stepping methods (``(2^p - 1)`` times the error of
+        ``y_dt`` in its asymptotic range; doubled for the first-order schemes); None where none
+        could be formed.
     tol : float or None
         The relative tolerance the response was judged against.
     within_tol : bool or None
@@ -271,7 +272,10 @@ def _with_estimate(g, t, kind, u, method):
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # the stability of g was judged on the run above
             coarse = stepped_response(g, res.t[::2], kind, res.u[::2] if kind == "forced" else None, method)
-        res.error_estimate = np.interp(res.t, res.t[::2], np.abs(res.y[::2] - coarse.y))
+        # |y_dt - y_2dt| = (2^p - 1) e_dt in the asymptotic range: for p = 1 it is the error itself,
+        # with no margin, so twice it (singular responses leave that range near t = 0: 3.5x measured)
+        margin = 2.0 if ORDER[method] == 1 else 1.0
+        res.error_estimate = margin * np.interp(res.t, res.t[::2], np.abs(res.y[::2] - coarse.y))
         return res
     except ParameterError:
         pass  # 2 dt cannot hold a delay of an odd number of steps, or hits a vanishing coefficient
