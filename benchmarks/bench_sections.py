@@ -7,7 +7,9 @@
 
 Both run the Grunwald-Letnikov scheme on the same step input at equal N (horizon 10 s).  Exact
 values: ``1/(s^1.3+1)`` by the Mittag-Leffler series (mpmath, 40 digits), ``1/(s+1)^6`` by
-``1 - e^-t sum_{j<6} t^j/j!``, ``1/(s^0.8+1)^5`` by mpmath's Talbot inversion at 30 digits.  The
+``1 - e^-t sum_{j<6} t^j/j!``, ``1/(s^0.8+1)^5`` and ``1/(0.8s^2.2+0.5s^0.9+1)`` by mpmath's Talbot
+inversion at 30 digits.  "ours" is what the toolkit runs at that step: the sections, or the expanded form
+where :func:`foanalysis.time.sections.expanded_roundoff` judges it well conditioned.  The
 last rows are the error-against-step curves of old and new on ``1/(s+1)^6``, GL and BDF3.
 """
 import math
@@ -29,9 +31,10 @@ def _exact(name):
         from bench_step import mittag_leffler
 
         return [1.0 - mittag_leffler(1.3, -x**1.3) for x in POINTS]
+    den = {"1/(s^0.8+1)^5": lambda s: (s ** mp.mpf(0.8) + 1) ** 5,
+           "1/(0.8s^2.2+0.5s^0.9+1)": lambda s: mp.mpf(0.8) * s ** mp.mpf(2.2) + mp.mpf(0.5) * s ** mp.mpf(0.9) + 1}[name]
     with mp.workdps(30):
-        return [float(mp.invertlaplace(lambda s: 1 / (s * (s ** mp.mpf(0.8) + 1) ** 5), x, method="talbot"))
-                for x in POINTS]
+        return [float(mp.invertlaplace(lambda s: 1 / (s * den(s)), x, method="talbot")) for x in POINTS]
 
 
 def _solvers(name, n, scheme):
@@ -45,7 +48,8 @@ def _solvers(name, n, scheme):
     g = fotf(name)
     num, den = g.num.to_fopoly(), g.den.to_fopoly()
     dt = T_END / n
-    new, old = realise(num, den), realise(num, den, max_degree=0)
+    # ours: what the toolkit runs at this step (sections, or the expanded form where it is well conditioned)
+    new, old = realise(num, den, dt=dt, scheme=scheme), realise(num, den, max_degree=0)
     if scheme == "gl":
         u = np.ones(n + 1)
         return (lambda: solve_realisation(new, u, dt, scheme)), (lambda: solve_realisation(old, u, dt, scheme)), dt, new
@@ -73,7 +77,7 @@ def run(quick=False):
     import warnings
 
     rows = []
-    for name in ("1/(s^1.3+1)", "1/(s+1)^6", "1/(s^0.8+1)^5"):
+    for name in ("1/(s^1.3+1)", "1/(s+1)^6", "1/(s^0.8+1)^5", "1/(0.8s^2.2+0.5s^0.9+1)"):
         exact = _exact(name)
         for n in ((10_000,) if quick else (10_000, 100_000)):
             ours, base, dt, real = _solvers(name, n, "gl")

@@ -237,7 +237,7 @@ def gl_solve(nump, denp, u, dt, method="fast"):
     n = u.size
     check_method_cost(method, n)
     # the cascade of low-order sections in s^q, not the expanded denominator (foanalysis.time.sections)
-    y = solve_realisation(realise(nump, denp), u, dt, "gl", method)
+    y = solve_realisation(realise(nump, denp, dt=dt, scheme="gl"), u, dt, "gl", method)
     if nump.degree < denp.degree:
         # Strictly proper: the exact response starts at y(0) = 0 (zero initial conditions, a
         # bounded input, no direct feed-through).  The scheme's own first value B_0 u_0/A_0 =

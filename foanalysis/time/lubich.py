@@ -85,4 +85,5 @@ def lubich_solve(num, den, u, dt, order):
     from .sections import realise, solve_realisation
 
     # the cascade of low-order sections in s^q, not the expanded denominator (foanalysis.time.sections)
-    return solve_realisation(realise(parse_fo_poly(num), parse_fo_poly(den)), f, dt, f"lubich{order}")
+    return solve_realisation(realise(parse_fo_poly(num), parse_fo_poly(den), dt=dt, scheme=f"lubich{order}"), f, dt,
+                             f"lubich{order}")

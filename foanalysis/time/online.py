@@ -175,7 +175,7 @@ class OnlineSystem:
         self.n_inner = 0  # samples fed to the realisation (Lubich's start at t_1)
         self.u0 = 0.0
         if not self.zero_rest:
-            self.real = realise(nump, denp)
+            self.real = realise(nump, denp, dt=self.dt, scheme=scheme)  # the offline choice, the same numbers
             self._build(self.real)
 
     # --- stages ----------------------------------------------------------------------------

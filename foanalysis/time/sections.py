@@ -31,8 +31,8 @@ import numpy as np
 from ..errors import ParameterError
 from ..systems.quasipoly import fraction_gcd
 
-__all__ = ["MAX_SECTION_DEGREE", "BDF_POLYNOMIALS", "Realisation", "realise", "solve_realisation", "factor_roots",
-           "pole_groups"]
+__all__ = ["MAX_SECTION_DEGREE", "BDF_POLYNOMIALS", "EXPANDED_SHARE", "Realisation", "realise", "solve_realisation",
+           "factor_roots", "pole_groups", "expanded_roundoff"]
 
 # Degree in lambda = s^q up to which a system is factored (numpy.roots is backward stable there;
 # beyond, the w-polynomial of an incommensurate system is long and sparse and its roots mostly lie
@@ -55,6 +55,9 @@ class Realisation:
         None for the expanded form.
     gain : float
         Ratio of their leading coefficients in ``lambda``.
+    roundoff : float or None
+        Where a fractional system is stepped in expanded form because it is well conditioned at
+        this step: the bound of :func:`expanded_roundoff` that allowed it.
     """
 
     q: Fraction
@@ -63,6 +66,7 @@ class Realisation:
     zeros: object = None
     poles: object = None
     gain: float = 1.0
+    roundoff: object = None  # the expanded form's round-off bound, where it was judged small enough
 
     @property
     def sectioned(self):
@@ -76,6 +80,8 @@ class Realisation:
         if self.sectioned:
             return f"{len(self.poles)} first-order section(s) in s^{q}"
         degree = int(self.den[0][0] / self.q) if self.q else 0
+        if self.roundoff is not None:
+            return f"expanded form (degree {degree} in s^{q}; well conditioned at this step: round-off bound {self.roundoff:.1e})"
         return f"expanded form (degree {degree} in s^{q})"
 
 
@@ -87,7 +93,45 @@ def _dense(terms, q, degree):
     return out
 
 
-def realise(num, den, max_degree=MAX_SECTION_DEGREE):
+# A fractional system keeps the expanded form (one Toeplitz solve instead of one per pole or pair)
+# when the round-off bound of :func:`expanded_roundoff` is at most this fraction of the scheme's own
+# error scale ``(dt w)^p`` (``w`` the modulus of its fastest root in s).  The bound is pessimistic by
+# about 10x (1.5e-8 where expanded and sectioned agree to 1.1e-9), so the round-off stays about 1 %
+# of the truncation error or below.
+EXPANDED_SHARE = 0.1
+
+
+def expanded_roundoff(den, dt, scheme="gl"):
+    """Bound on the relative round-off of stepping ``den`` in its expanded form: ``eps S / min |D|``.
+
+    The expanded Toeplitz column ``sum_k a_k dt^-alpha_k w^(alpha_k)`` is rounded relative to its
+    largest terms, ``S = sum_k |a_k| (c_p / dt)^alpha_k`` on the unit circle (``c_p = max |delta_p|``:
+    2 for GL, 4 for BDF2, 6.37 for BDF3), against the scheme's symbol ``D(delta_p(e^{i theta})/dt)``,
+    whose smallest modulus over the circle sets how far the rounding moves the discrete roots.
+    ``1/(s+1)^6`` at dt = 1e-3 (GL): 1.4e4 (the expanded form diverges); ``0.8 s^2.2 + 0.5 s^0.9 + 1``:
+    1.5e-8 (it agrees with the sections to 1.1e-9); ``(s^0.8+1)^5``: 3.6e-3 (off by 3e-5).
+
+    Parameters
+    ----------
+    den : FOPoly
+        The denominator.
+    dt : float
+        Step, > 0.
+    scheme : {"gl", "lubich1", "lubich2", "lubich3"}
+    """
+    p = 1 if scheme == "gl" else int(scheme[-1])
+    coef = np.array(BDF_POLYNOMIALS[p])
+    theta = np.pi * np.concatenate((10.0 ** np.linspace(-7, 0, 400), [1.0]))
+    zeta = np.exp(1j * theta)
+    symbol = np.polyval(coef[::-1], zeta) / dt  # delta_p(zeta)/dt
+    c_p = float(np.max(np.abs(np.polyval(coef[::-1], zeta))))
+    big = sum(abs(c) * (c_p / dt) ** float(o) for o, c in den.terms)
+    with np.errstate(all="ignore"):
+        smallest = float(np.min(np.abs(den(symbol))))
+    return float(np.finfo(float).eps * big / smallest) if smallest > 0 else float("inf")
+
+
+def realise(num, den, max_degree=MAX_SECTION_DEGREE, dt=None, scheme="gl"):
     """The realisation of ``num/den`` that the stepping schemes run (module docstring).
 
     Parameters
@@ -96,6 +140,12 @@ def realise(num, den, max_degree=MAX_SECTION_DEGREE):
         Pseudo-polynomials, ``den`` of the higher order.
     max_degree : int
         Largest degree of ``den`` in ``lambda = s^q`` that is factored.
+    dt : float, optional
+        The step: given, a fractional system whose expanded form is well conditioned at it
+        (:func:`expanded_roundoff` at most :data:`EXPANDED_SHARE` of ``(dt w)^p``) keeps that form,
+        one solve instead of one per pole or conjugate pair.
+    scheme : {"gl", "lubich1", "lubich2", "lubich3"}
+        The scheme, for that judgement.
 
     Returns
     -------
@@ -112,6 +162,12 @@ def realise(num, den, max_degree=MAX_SECTION_DEGREE):
         zeros, poles = np.roots(nc), np.roots(dc)
     if not (np.all(np.isfinite(poles)) and np.all(np.isfinite(zeros))):
         return Realisation(q, num.terms, den.terms)
+    if dt is not None and q != 1 and nd > 1:
+        p = 1 if scheme == "gl" else int(scheme[-1])
+        fastest = float(np.max(np.abs(poles))) ** (1.0 / float(q)) if poles.size else 0.0
+        bound = expanded_roundoff(den, dt, scheme)
+        if bound <= max(1e-12, EXPANDED_SHARE * (dt * fastest) ** p):
+            return Realisation(q, num.terms, den.terms, roundoff=bound)
     return Realisation(q, num.terms, den.terms, zeros, poles, nc[0] / dc[0])
 
 

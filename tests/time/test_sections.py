@@ -317,4 +317,27 @@ def test_online_system_steps_the_offline_scheme_sample_by_sample(num, den):
             off = g.forced_response(t, u, method=scheme).y
         sysn = OnlineSystem(g.num.to_fopoly(), g.den.to_fopoly(), 1e-2, t.size, scheme=scheme)
         on = np.array([sysn.step(x) for x in u])
-        assert np.max(np.abs(on - off)) <= 1e-11 * max(1.0, np.max(np.abs(off))), scheme
+        # round-off apart: the sections' own, or the bound of an expanded form judged well conditioned
+        bound = 1e-11 + 10 * (getattr(getattr(sysn, "real", None), "roundoff", None) or 0.0)
+        assert np.max(np.abs(on - off)) <= bound * max(1.0, np.max(np.abs(off))), scheme
+
+
+def test_well_conditioned_fractional_systems_keep_the_expanded_form_and_agree_with_the_sections():
+    # one solve instead of 22 for 0.8 s^2.2 + 0.5 s^0.9 + 1 (q = 1/10) where the expanded form is
+    # well conditioned at the step; the clustered (s^0.8+1)^5 from dt = 1e-3 down
+    from foanalysis.systems.fopoly import parse_fo_poly
+    from foanalysis.time.sections import realise, solve_realisation
+
+    one = parse_fo_poly("1")
+    den = parse_fo_poly("0.8s^2.2 + 0.5s^0.9 + 1")
+    for dt in (1e-2, 1e-3, 1e-4):
+        chosen = realise(one, den, dt=dt, scheme="gl")
+        assert not chosen.sectioned and chosen.roundoff < 0.1 * dt
+        u = np.ones(2001)
+        a = solve_realisation(chosen, u, dt, "gl")
+        b = solve_realisation(realise(one, den), u, dt, "gl")
+        assert np.max(np.abs(a - b)) <= chosen.roundoff * np.max(np.abs(b))
+    assert realise(one, den, dt=1e-3, scheme="lubich3").sectioned  # 2e-7 against BDF3's 1e-9 errors
+    clustered = parse_fo_poly("s^4 + 5s^3.2 + 10s^2.4 + 10s^1.6 + 5s^0.8 + 1")
+    assert all(realise(one, clustered, dt=dt, scheme="gl").sectioned for dt in (1e-3, 1e-4))
+    assert not realise(one, clustered, dt=1e-2, scheme="gl").sectioned  # 5e-9 against GL's 1e-3: kept
