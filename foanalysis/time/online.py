@@ -24,6 +24,8 @@ form is well conditioned: it agrees with the sectioned realisation to 1e-12 at t
 ``dt = 4 ms`` and to 5e-10 at ``dt = 1e-4`` for ``alpha = 1.1 .. 2`` with ``k_d = b_d^2/(4 m_d)``
 (checked in ``tests/time/test_sections.py``).  High-order systems belong to the offline responses.
 """
+import math
+
 import numpy as np
 
 from ..errors import ParameterError, check_int
@@ -164,9 +166,10 @@ class OnlineSystem:
         if self.lubich and not self.strictly_proper:
             # as offline: the feedthrough G(inf) exactly, the scheme on the strictly proper rest
             top = denp.degree
-            self.direct = dict(nump.terms).get(top, 0.0) / dict(denp.terms)[top]
-            rest = [(o, c - (self.direct * dict(denp.terms).get(o, 0.0))) for o, c in
-                    {**dict(denp.terms), **dict(nump.terms)}.items() if o != top]
+            numd, dend = dict(nump.terms), dict(denp.terms)
+            self.direct = numd.get(top, 0.0) / dend[top]
+            # num - G(inf) den, over the orders of both (an order of den alone gives -G(inf) c_den)
+            rest = [(o, numd.get(o, 0.0) - self.direct * dend.get(o, 0.0)) for o in set(numd) | set(dend) if o != top]
             rest = [(o, c) for o, c in rest if c != 0.0]
             nump = parse_fo_poly(rest) if rest else None
         self.correction = STARTING_CORRECTION[self.p] if self.lubich else ()
@@ -205,18 +208,22 @@ class OnlineSystem:
             self.W0 = W[0]
             self.groups = []
             for poles, zeros in pole_groups(real.zeros, real.poles):
-                if not poles:
-                    raise ParameterError("the online kernel cannot place a zero without a pole of its own "
-                                         "(a complex zero pair over real poles only); use the offline response")
-                p = poles[0]
-                self.groups.append({"p": p, "poles": poles, "zeros": zeros, "A0": self.W0 - p,
-                                    "hist": np.zeros(n, dtype=complex if p.imag else float)})
+                # complex histories throughout: a complex zero on a real pole's section makes the
+                # signals after it complex (their imaginary parts cancel only at the end)
+                p = poles[0] if poles else None
+                self.groups.append({"p": p, "poles": poles, "zeros": zeros,
+                                    "A0": None if p is None else self.W0 - p, "hist": np.zeros(n, dtype=complex)})
         self.gain = real.gain
 
     def _fractional(self, x, n):
         y = x * self.gain
         for g in self.groups:
-            past = float(0) if n == 0 else np.dot(self.W_rev[self.n_steps - 1 - n:], g["hist"][:n])
+            past = 0.0 if n == 0 else np.dot(self.W_rev[self.n_steps - 1 - n:], g["hist"][:n])
+            if not g["poles"]:
+                # a zero without a pole of its own (as offline): the operator lambda - z applied to y
+                g["hist"][n] = y
+                y = past + (self.W0 - g["zeros"][0]) * y
+                continue
             v = (y - past) / g["A0"]
             g["hist"][n] = v
             if len(g["poles"]) == 2:
@@ -269,6 +276,8 @@ class OnlineSystem:
             The input at ``t_n = n dt``.
         """
         u = float(u)
+        if not math.isfinite(u):
+            raise ParameterError(f"u must be a finite number, got {u!r}")
         n = self.n
         if n >= self.n_steps:
             raise ParameterError(f"history full: n_steps must be > {self.n_steps} for this run")

@@ -95,9 +95,10 @@ def _dense(terms, q, degree):
 
 # A fractional system keeps the expanded form (one Toeplitz solve instead of one per pole or pair)
 # when the round-off bound of :func:`expanded_roundoff` is at most this fraction of the scheme's own
-# error scale ``(dt w)^p`` (``w`` the modulus of its fastest root in s).  The bound is pessimistic by
-# about 10x (1.5e-8 where expanded and sectioned agree to 1.1e-9), so the round-off stays about 1 %
-# of the truncation error or below.
+# error scale ``(dt w)^p``, ``w`` the modulus of its SLOWEST root in s (a fast pole would allow a
+# large share while the response is set by slow, clustered ones: (s^0.8+1)^3 (s^0.8+100) with BDF3
+# lost 100x).  The bound is of the order of the measured round-off (0.1x .. 2x of it), so the
+# round-off stays within a few per cent of the truncation error.
 EXPANDED_SHARE = 0.1
 
 
@@ -109,7 +110,8 @@ def expanded_roundoff(den, dt, scheme="gl"):
     2 for GL, 4 for BDF2, 6.37 for BDF3), against the scheme's symbol ``D(delta_p(e^{i theta})/dt)``,
     whose smallest modulus over the circle sets how far the rounding moves the discrete roots.
     ``1/(s+1)^6`` at dt = 1e-3 (GL): 1.4e4 (the expanded form diverges); ``0.8 s^2.2 + 0.5 s^0.9 + 1``:
-    1.5e-8 (it agrees with the sections to 1.1e-9); ``(s^0.8+1)^5``: 3.6e-3 (off by 3e-5).
+    1.5e-8 (it agrees with the sections to 1.1e-9); ``(s^0.8+1)^5``: 3.6e-3 (off by 3e-5).  A bound
+    of the order of the actual round-off, not a strict one (measured 0.1x to 2x of it).
 
     Parameters
     ----------
@@ -142,7 +144,8 @@ def realise(num, den, max_degree=MAX_SECTION_DEGREE, dt=None, scheme="gl"):
         Largest degree of ``den`` in ``lambda = s^q`` that is factored.
     dt : float, optional
         The step: given, a fractional system whose expanded form is well conditioned at it
-        (:func:`expanded_roundoff` at most :data:`EXPANDED_SHARE` of ``(dt w)^p``) keeps that form,
+        (:func:`expanded_roundoff` at most :data:`EXPANDED_SHARE` of ``(dt w)^p``, ``w`` its slowest
+        root in s) keeps that form,
         one solve instead of one per pole or conjugate pair.
     scheme : {"gl", "lubich1", "lubich2", "lubich3"}
         The scheme, for that judgement.
@@ -164,9 +167,9 @@ def realise(num, den, max_degree=MAX_SECTION_DEGREE, dt=None, scheme="gl"):
         return Realisation(q, num.terms, den.terms)
     if dt is not None and q != 1 and nd > 1:
         p = 1 if scheme == "gl" else int(scheme[-1])
-        fastest = float(np.max(np.abs(poles))) ** (1.0 / float(q)) if poles.size else 0.0
+        slowest = float(np.min(np.abs(poles))) ** (1.0 / float(q)) if poles.size else 0.0
         bound = expanded_roundoff(den, dt, scheme)
-        if bound <= max(1e-12, EXPANDED_SHARE * (dt * fastest) ** p):
+        if bound <= max(1e-12, EXPANDED_SHARE * (dt * slowest) ** p):
             return Realisation(q, num.terms, den.terms, roundoff=bound)
     return Realisation(q, num.terms, den.terms, zeros, poles, nc[0] / dc[0])
 

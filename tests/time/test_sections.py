@@ -298,7 +298,11 @@ def test_a_zero_on_the_axis_grid_is_marginal_not_a_crash():
 
 
 ONLINE = [("1", "(s+1)^12"), ("s - 100", "s^2 + 2s + 1"), ("s^2 + s + 4", "(s+1)^3*(s+2)"), ("1", "(s^0.8+1)^5"),
-          ("s^0.5 + 2", "s^1.5 + 3 s^0.5 + 1"), ("s^0.5 + 3", "s^0.5 + 1"), ("1", "s^1.798 + 44 s + 8000")]
+          ("s^0.5 + 2", "s^1.5 + 3 s^0.5 + 1"), ("s^0.5 + 3", "s^0.5 + 1"), ("1", "s^1.798 + 44 s + 8000"),
+          # review: biproper with an order of den alone (Lubich's feedthrough split), a complex zero on
+          # real-pole sections, a zero without a pole of its own
+          ("s^0.5", "s^0.5 + 1"), ("s^2 + 1", "s^2 + 3s + 2"), ("s + 1", "s^1.5 + 6 s + 11 s^0.5 + 6"),
+          ("s^1.5 + 0.01 s + 0.0004 s^0.5 + 0.000004", "s^1.5 + 0.12 s + 0.0022 s^0.5 + 0.00002")]
 
 
 @pytest.mark.parametrize("num, den", ONLINE, ids=[f"({a})/({b})" for a, b in ONLINE])
@@ -341,3 +345,15 @@ def test_well_conditioned_fractional_systems_keep_the_expanded_form_and_agree_wi
     clustered = parse_fo_poly("s^4 + 5s^3.2 + 10s^2.4 + 10s^1.6 + 5s^0.8 + 1")
     assert all(realise(one, clustered, dt=dt, scheme="gl").sectioned for dt in (1e-3, 1e-4))
     assert not realise(one, clustered, dt=1e-2, scheme="gl").sectioned  # 5e-9 against GL's 1e-3: kept
+
+
+def test_stiff_systems_are_sectioned_by_their_slow_poles():
+    # (s^0.8+1)^3 (s^0.8+100): the fast pole must not buy the expanded form for the slow cluster
+    # (BDF3 at dt = 1e-3 was 9.6e-7 off with it, 7.8e-9 sectioned); oracle: the exact method
+    g = fotf("1/(s^3.2 + 103 s^2.4 + 303 s^1.6 + 301 s^0.8 + 100)")
+    t = grid(1e-3, 10.0)
+    ref = g.step_response(t[::500], method="exact").y
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", AccuracyWarning)
+        y = g.step_response(t, method="lubich3").y
+    assert np.max(np.abs(y[::500] - ref)) < 2e-8 * np.max(np.abs(ref))
