@@ -345,12 +345,10 @@ def forced_response(num, den, t, u, method="fast", tol=None):
         warnings.warn(f"the response of ({nump}) / ({denp}) overflows double precision at t = {overflow_at:g} s "
                       "(unstable); its samples from there are NaN (null in JSON)", StabilityWarning, stacklevel=2)
     res = FOTimeResponse(t=t, y=y, u=u, num=nump, den=denp, dt=dt, method=method, overflow_at=overflow_at)
-    if overflow_at is None and t.size >= 5:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            coarse = stepped_response(g, t[::2], "forced", u[::2], method, checked=False).y
-        res.error_estimate = np.interp(t, t[::2], np.abs(y[::2] - coarse))
-    from .responses import DEFAULT_TOL, judge_accuracy
+    from .responses import DEFAULT_TOL, judge_accuracy, step_doubling_estimate
+
+    if overflow_at is None:
+        res.error_estimate = step_doubling_estimate(g, t, y, u, "forced", method, checked=False)
 
     judge_accuracy(res, DEFAULT_TOL if tol is None else check_positive("tol", tol), stacklevel=3)
     return res

@@ -29,6 +29,7 @@ import math
 import numpy as np
 
 from ..errors import ParameterError, check_int
+from .sections import group_output
 from .weights import SCHEMES, system_sequence
 
 __all__ = ["OnlineToeplitz", "OnlineSystem", "system_sequence", "SCHEMES"]
@@ -164,14 +165,11 @@ class OnlineSystem:
         self.strictly_proper = nump.degree < denp.degree
         self.direct = 0.0
         if self.lubich and not self.strictly_proper:
+            from .responses import split_feedthrough
+
             # as offline: the feedthrough G(inf) exactly, the scheme on the strictly proper rest
-            top = denp.degree
-            numd, dend = dict(nump.terms), dict(denp.terms)
-            self.direct = numd.get(top, 0.0) / dend[top]
-            # num - G(inf) den, over the orders of both (an order of den alone gives -G(inf) c_den)
-            rest = [(o, numd.get(o, 0.0) - self.direct * dend.get(o, 0.0)) for o in set(numd) | set(dend) if o != top]
-            rest = [(o, c) for o, c in rest if c != 0.0]
-            nump = parse_fo_poly(rest) if rest else None
+            self.direct, rest = split_feedthrough(nump.quasi, denp.quasi)
+            nump = None if rest.is_zero else rest.to_fopoly()
         self.correction = STARTING_CORRECTION[self.p] if self.lubich else ()
         self.zero_rest = nump is None
         self.n = 0
@@ -183,7 +181,7 @@ class OnlineSystem:
 
     # --- stages ----------------------------------------------------------------------------
     def _build(self, real):
-        from .sections import BDF_POLYNOMIALS, pole_groups, factor_roots
+        from .sections import BDF_POLYNOMIALS, factor_roots, pole_groups
 
         n = self.n_steps
         self.kind = "expanded" if not real.sectioned else ("integer" if real.q == 1 else "fractional")
@@ -226,12 +224,7 @@ class OnlineSystem:
                 continue
             v = (y - past) / g["A0"]
             g["hist"][n] = v
-            if len(g["poles"]) == 2:
-                p, pc = g["poles"]
-                r = (np.prod([p - z for z in g["zeros"]]) if g["zeros"] else 1.0) / (p - pc)
-                y = (y if len(g["zeros"]) == 2 else 0.0) + 2.0 * np.real(r * v)
-            else:
-                y = v if not g["zeros"] else y + (g["p"] - g["zeros"][0]) * v
+            y = group_output(g["poles"], g["zeros"], y, v)
         return float(np.real(y))
 
     def _integer(self, x):

@@ -17,7 +17,8 @@ import numpy as np
 
 from ..errors import ParameterError, check_array
 
-__all__ = ["SystemTimeResponse", "system_response", "stepped_response", "judge_accuracy"]
+__all__ = ["SystemTimeResponse", "system_response", "stepped_response", "step_doubling_estimate",
+           "judge_accuracy", "split_feedthrough"]
 
 KINDS = ("step", "impulse", "forced")
 
@@ -261,36 +262,59 @@ def _estimate(res):
 
 
 def _with_estimate(g, t, kind, u, method):
-    """:func:`stepped_response` and its step-doubling estimate ``|y_dt - y_2dt|`` (interpolated between
-    the even samples; None when the doubled step cannot hold the system's delays)."""
+    """:func:`stepped_response` and its :func:`step_doubling_estimate`."""
+    res = stepped_response(g, t, kind, u, method)
+    res.error_estimate = step_doubling_estimate(g, res.t, res.y, res.u, kind, method)
+    return res
+
+
+def step_doubling_estimate(g, t, y, u, kind, method, checked=True):
+    """Error estimate of the stepped samples ``y`` of ``g`` on ``t``: ``|y_dt - y_2dt|``, or the half step.
+
+    ``|y_dt - y_2dt| = (2^p - 1) e_dt`` in the asymptotic range, interpolated between the even
+    samples; for ``p = 1`` that is the error itself, with no margin, so twice it (singular responses
+    leave that range near t = 0: 3.5x measured).  Where 2 dt cannot hold the system (a delay of an
+    odd number of steps, a vanishing coefficient), the half step (Richardson,
+    ``e_dt ~ |y_dt - y_dt/2| 2^p/(2^p - 1)``; step and impulse responses only).
+
+    Parameters
+    ----------
+    g : FOTF
+    t, y, u : ndarray
+        The grid, the samples and the input of the response.
+    kind : {"step", "impulse", "forced"}
+    method : str
+        The stepping method (:data:`ORDER`).
+    checked : bool
+        As in :func:`stepped_response` for the extra run.
+
+    Returns
+    -------
+    ndarray or None
+        None on fewer than 5 samples, or where neither grid can hold the system.
+    """
     import warnings
 
-    res = stepped_response(g, t, kind, u, method)
-    if res.t.size < 5:
-        return res
-    try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")  # the stability of g was judged on the run above
-            coarse = stepped_response(g, res.t[::2], kind, res.u[::2] if kind == "forced" else None, method)
-        # |y_dt - y_2dt| = (2^p - 1) e_dt in the asymptotic range: for p = 1 it is the error itself,
-        # with no margin, so twice it (singular responses leave that range near t = 0: 3.5x measured)
-        margin = 2.0 if ORDER[method] == 1 else 1.0
-        res.error_estimate = margin * np.interp(res.t, res.t[::2], np.abs(res.y[::2] - coarse.y))
-        return res
-    except ParameterError:
-        pass  # 2 dt cannot hold a delay of an odd number of steps, or hits a vanishing coefficient
-    if kind == "forced":
-        return res  # the input between its samples is unknown
-    # the half step instead (a delay of k steps is 2k of them): Richardson, e_dt ~ (y_dt - y_dt/2) 2^p/(2^p - 1)
+    if t.size < 5:
+        return None
     p = ORDER[method]
     try:
         with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            fine = stepped_response(g, np.linspace(0.0, float(res.t[-1]), 2 * res.t.size - 1), kind, None, method)
+            warnings.simplefilter("ignore")  # the stability of g was judged on the run itself
+            coarse = stepped_response(g, t[::2], kind, u[::2] if kind == "forced" else None, method, checked)
+        margin = 2.0 if p == 1 else 1.0
+        return margin * np.interp(t, t[::2], np.abs(y[::2] - coarse.y))
     except ParameterError:
-        return res
-    res.error_estimate = np.abs(res.y - fine.y[::2]) * 2.0**p / (2.0**p - 1.0)
-    return res
+        pass
+    if kind == "forced":
+        return None  # the input between its samples is unknown
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            fine = stepped_response(g, np.linspace(0.0, float(t[-1]), 2 * t.size - 1), kind, None, method, checked)
+    except ParameterError:
+        return None
+    return np.abs(y - fine.y[::2]) * 2.0**p / (2.0**p - 1.0)
 
 
 def _auto(g, t, kind, u, tol, refine):
@@ -452,7 +476,7 @@ def stepped_response(g, t, kind, u=None, method="fast", checked=True):
 
             # G = G(inf) + G_sp: the feedthrough exactly, convolution quadrature on the strictly
             # proper rest (its starting correction assumes a kernel that decays at infinity)
-            direct, rest = _split_feedthrough(part, g.den)
+            direct, rest = split_feedthrough(part, g.den)
             yp = direct * u
             if not rest.is_zero:
                 yp[1:] += lubich_solve(rest.to_fopoly(), den, u, dt, int(method[-1]))
@@ -480,8 +504,19 @@ def _times_s(g):
     return _fotf(g.num.shift(order=1), g.den)
 
 
-def _split_feedthrough(num, den):
-    """``num/den = c + rest/den`` with ``c = G(inf)`` (0 unless biproper) and ``rest`` of lower order."""
+def split_feedthrough(num, den):
+    """``num/den = c + rest/den`` with ``c = G(inf)`` (0 unless biproper) and ``rest`` of lower order.
+
+    Parameters
+    ----------
+    num, den : QuasiPoly
+        Numerator (delays allowed) and delay-free denominator.
+
+    Returns
+    -------
+    (float, QuasiPoly)
+        ``c`` and ``rest``.
+    """
     from ..systems.quasipoly import QuasiPoly
 
     if num.degree < den.degree:

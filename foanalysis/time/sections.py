@@ -32,7 +32,7 @@ from ..errors import ParameterError
 from ..systems.quasipoly import fraction_gcd
 
 __all__ = ["MAX_SECTION_DEGREE", "BDF_POLYNOMIALS", "EXPANDED_SHARE", "Realisation", "realise", "solve_realisation",
-           "factor_roots", "pole_groups", "expanded_roundoff"]
+           "factor_roots", "pole_groups", "group_output", "expanded_roundoff"]
 
 # Degree in lambda = s^q up to which a system is factored (numpy.roots is backward stable there;
 # beyond, the w-polynomial of an incommensurate system is long and sparse and its roots mostly lie
@@ -327,16 +327,8 @@ def _fractional_cascade(real, f, dt, scheme, solve):
 
     y = np.asarray(f, dtype=float) * real.gain
     for poles, zeros in pole_groups(real.zeros, real.poles):
-        if len(poles) == 2:  # a conjugate pair on a real signal
-            p, pc = poles
-            num = np.prod([p - z for z in zeros]) if zeros else 1.0
-            r = num / (p - pc)
-            v = section(p, y)
-            y = (y if len(zeros) == 2 else 0.0) + 2.0 * np.real(r * v)
-        elif poles:
-            (p,) = poles
-            v = section(p, y)
-            y = v if not zeros else y + (p - zeros[0]) * v
+        if poles:
+            y = group_output(poles, zeros, y, section(poles[0], y))
         else:  # a zero without a pole of its own (see pole_groups): multiply by (lambda - z)
             from .convolution import causal_convolve
 
@@ -344,6 +336,26 @@ def _fractional_cascade(real, f, dt, scheme, solve):
             B[0] -= zeros[0]
             y = causal_convolve(B, y, n)
     return np.real(y)
+
+
+def group_output(poles, zeros, x, v):
+    """The output of one pole group of :func:`pole_groups` from its input ``x`` and ``v = x/(lambda - p)``.
+
+    A real pole: ``v``, or ``x + (p - z) v`` with a zero.  A conjugate pair on a real signal:
+    ``(x) + 2 Re(r v)`` with the pair's residue ``r = prod(p - z) / (p - conj p)`` (``x`` with two zeros).
+
+    Parameters
+    ----------
+    poles, zeros : list of complex
+        The group.
+    x, v : ndarray or complex
+        The group's input and its first pole's section output (samples or one sample).
+    """
+    if len(poles) == 2:
+        p, pc = poles
+        r = (np.prod([p - z for z in zeros]) if zeros else 1.0) / (p - pc)
+        return (x if len(zeros) == 2 else 0.0) + 2.0 * np.real(r * v)
+    return v if not zeros else x + (poles[0] - zeros[0]) * v
 
 
 def _check_leading(A, dt, scheme):
