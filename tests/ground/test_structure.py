@@ -268,7 +268,7 @@ def test_the_root_holds_only_the_ground_modules():
 
 def test_every_package_is_in_a_layer():
     for path in _sources():
-        _layer(_module_name(path))  # raises for a module outside the layers
+        assert _layer(_module_name(path)) is not None  # _layer raises for a module outside the layers
 
 
 def test_the_test_layout_mirrors_the_package_layout():

@@ -327,7 +327,8 @@ def test_caputo_ic_of_a_stable_system_gives_no_stability_warning():
     # whose s^-0.5 numerator became a pole at 0; 2 E_0.5(-t^0.5) settles (fixed in 3e2701f)
     with warnings.catch_warnings():
         warnings.simplefilter("error", StabilityWarning)
-        foanalysis.fotf("1/(s^0.5+1)").step_response(np.array([0.5, 2.0]), method="exact", ic=[2.0])
+        r = foanalysis.fotf("1/(s^0.5+1)").step_response(np.array([0.5, 2.0]), method="exact", ic=[2.0])
+    assert np.all(np.isfinite(r.y))
 
 
 def test_caputo_ic_three_values_above_order_two():

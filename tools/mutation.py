@@ -1,0 +1,234 @@
+"""Mutation testing of the core packages, on a sampled set of mutants (issue 29).
+
+Plants small, realistic bugs (mutmut's mutants: a flipped comparison, a changed constant, a
+swapped operator, a dropped argument, a changed string) one at a time in the core packages,
+runs the tests that exercise the mutated function, and writes the kill rate per package to
+``docs/mutation.md``.  It is run on demand by a developer, never in CI (it takes minutes)::
+
+    pip install -e ".[test,mutation]"
+    python tools/mutation.py                      # the committed table: 40 mutants per package
+    python tools/mutation.py --per-package 10     # a quick look
+    python tools/mutation.py --survivors          # also print the diff of every survivor
+
+How it works
+------------
+1. The tracked files of the working tree are copied to a scratch folder (mutmut writes a
+   ``mutants/`` tree beside the sources; the developer's tree is never touched).
+2. ``mutmut run`` with a pattern that matches nothing generates every mutant of the packages
+   in ``[tool.mutmut] only_mutate`` (``pyproject.toml``) and records which tests call which
+   function (one instrumented run of the suite); it then stops on the empty selection.
+3. A fixed-seed sample of ``--per-package`` mutants is drawn from each package of
+   :data:`PACKAGES`, and ``mutmut run NAMES...`` runs exactly those: each mutant runs only the
+   tests that call its function, in a forked process, stopping at the first failure.
+4. Mutants listed in ``tools/mutation_equivalent.toml`` (with the reason each one cannot be
+   told apart from the original by any test) leave the denominator; the table lists them.
+
+The kill rate is ``killed / (sampled - equivalent)``; a mutant that no test reaches ("no tests")
+or that survives counts against it.  Timeouts count as killed (mutmut's convention: an infinite
+loop is a detected bug).
+"""
+from __future__ import annotations
+
+import argparse
+import fnmatch
+import json
+import random
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+import tomllib
+from datetime import datetime, timezone
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+MUTMUT_VERSION = "3.8.1"
+
+#: Core packages (the issue's list) and the files of each, as globs relative to the repo root.
+PACKAGES = {
+    "systems": ["foanalysis/systems/*.py"],
+    "time": ["foanalysis/time/*.py"],
+    "analysis": ["foanalysis/analysis/*.py"],
+    "approx": ["foanalysis/approx/*.py"],
+    "studies (store, summary)": ["foanalysis/studies/store.py", "foanalysis/studies/summary.py"],
+    "paper claims": ["foanalysis/paper/claims.py"],
+    "quadruped metrics": ["foanalysis/paper/quadruped/metrics.py"],
+}
+
+# mutmut's exit codes (mutmut.stats.status_by_exit_code), folded into the four columns we report.
+_STATUS = {1: "killed", 3: "killed", 0: "survived", 5: "no tests", 33: "no tests",
+           36: "timeout", 24: "timeout", -24: "timeout", 152: "timeout", 255: "timeout"}
+
+
+def _check_mutmut():
+    try:
+        from importlib.metadata import version
+        found = version("mutmut")
+    except Exception:
+        sys.exit("tools/mutation.py needs mutmut: pip install -e '.[mutation]'")
+    if found != MUTMUT_VERSION:
+        # the sampling reads mutmut's .meta files; their layout is that of the pinned version
+        print(f"warning: mutmut {found} installed, the script was written for {MUTMUT_VERSION}",
+              file=sys.stderr)
+
+
+def copy_tree(dest):
+    """Copy the tracked files of the working tree (with uncommitted edits) into ``dest``."""
+    files = subprocess.run(["git", "ls-files", "-z"], cwd=ROOT, check=True,
+                           capture_output=True).stdout.decode().split("\0")
+    for name in filter(None, files):
+        src = ROOT / name
+        if src.is_file():
+            (dest / name).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(src, dest / name)
+
+
+def _module_file(mutant):
+    """``foanalysis/time/gl.py`` for a mutant name ``foanalysis.time.gl.x_func__mutmut_3``."""
+    module = mutant.split(".x")[0] if ".x" in mutant else mutant.rsplit(".", 1)[0]
+    return module.replace(".", "/") + ".py"
+
+
+def package_of(mutant):
+    path = _module_file(mutant)
+    for name, globs in PACKAGES.items():
+        if any(fnmatch.fnmatch(path, g) for g in globs):
+            return name
+    return None
+
+
+def all_mutants(work):
+    """Every generated mutant name, from the ``.meta`` files mutmut writes beside each module."""
+    names = []
+    for meta in sorted((work / "mutants").rglob("*.py.meta")):
+        names += sorted(json.loads(meta.read_text())["exit_code_by_key"])
+    return names
+
+
+def results(work, names):
+    """Exit code of each mutant in ``names`` after ``mutmut run``."""
+    codes = {}
+    for meta in (work / "mutants").rglob("*.py.meta"):
+        codes.update(json.loads(meta.read_text())["exit_code_by_key"])
+    return {n: codes.get(n) for n in names}
+
+
+def sample(names, per_package, seed):
+    """A fixed-seed sample of ``per_package`` mutants of each package (all of them if fewer)."""
+    by_package = {p: [] for p in PACKAGES}
+    for n in names:
+        p = package_of(n)
+        if p is not None:
+            by_package[p].append(n)
+    rng = random.Random(seed)
+    return {p: sorted(rng.sample(v, min(per_package, len(v)))) for p, v in by_package.items()}
+
+
+def load_equivalent():
+    path = ROOT / "tools" / "mutation_equivalent.toml"
+    if not path.exists():
+        return {}
+    return tomllib.loads(path.read_text()).get("equivalent", {})
+
+
+def mutant_diff(work, name):
+    out = subprocess.run(["mutmut", "show", name], cwd=work, capture_output=True, text=True).stdout
+    return "\n".join(line for line in out.splitlines() if line[:1] in "+-" and line[:3] not in ("+++", "---"))
+
+
+def table(chosen, codes, equivalent, command, seconds, commit):
+    rows = ["| package | sampled | killed | survived | no tests | equivalent | kill rate |",
+            "| --- | ---: | ---: | ---: | ---: | ---: | ---: |"]
+    tot = dict(sampled=0, killed=0, survived=0, none=0, eq=0)
+    for p, names in chosen.items():
+        c = dict(sampled=len(names), killed=0, survived=0, none=0, eq=0)
+        for n in names:
+            if n in equivalent:
+                c["eq"] += 1
+                continue
+            status = _STATUS.get(codes[n], "survived")
+            if status in ("killed", "timeout"):
+                c["killed"] += 1
+            elif status == "no tests":
+                c["none"] += 1
+            else:
+                c["survived"] += 1
+        for k in tot:
+            tot[k] += c[k]
+        denom = c["sampled"] - c["eq"]
+        rate = f"{100 * c['killed'] / denom:.0f} %" if denom else "n/a"
+        rows.append(f"| {p} | {c['sampled']} | {c['killed']} | {c['survived']} | {c['none']} | {c['eq']} | {rate} |")
+    denom = tot["sampled"] - tot["eq"]
+    rows.append(f"| **all** | {tot['sampled']} | {tot['killed']} | {tot['survived']} | {tot['none']} | "
+                f"{tot['eq']} | {100 * tot['killed'] / max(denom, 1):.0f} % |")
+    head = [
+        "# Mutation testing of the core packages",
+        "",
+        "Generated by `tools/mutation.py` (do not edit by hand); regenerate with",
+        "",
+        f"    {command}",
+        "",
+        f"Commit {commit}, mutmut {MUTMUT_VERSION}, {datetime.now(timezone.utc):%Y-%m-%d}, "
+        f"{seconds / 60:.1f} min on this machine.",
+        "Each package's mutants are a fixed-seed sample of all mutmut generates for its files; a",
+        "mutant runs the tests that call its function and is *killed* when one fails (timeouts",
+        "count as killed). Kill rate = killed / (sampled - equivalent). Equivalent mutants are",
+        "listed in `tools/mutation_equivalent.toml` with the reason no test can tell them apart.",
+        "",
+    ]
+    return head + rows
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--per-package", type=int, default=40, help="mutants sampled per package (default 40)")
+    ap.add_argument("--seed", type=int, default=29, help="sampling seed (default 29)")
+    ap.add_argument("--workdir", type=Path, help="scratch folder to reuse (default: a new temporary one)")
+    ap.add_argument("--out", type=Path, default=ROOT / "docs" / "mutation.md")
+    ap.add_argument("--survivors", action="store_true", help="print the diff of every surviving mutant")
+    ap.add_argument("--max-children", type=int, default=2)
+    args = ap.parse_args(argv)
+    if args.per_package < 1:
+        ap.error(f"--per-package must be an integer >= 1, got {args.per_package}")
+    _check_mutmut()
+    t0 = time.perf_counter()
+    work = args.workdir or Path(tempfile.mkdtemp(prefix="foanalysis-mutation-"))
+    work.mkdir(parents=True, exist_ok=True)
+    copy_tree(work)
+    run = ["mutmut", "run", "--max-children", str(args.max_children)]
+    print(f"generating mutants and recording test coverage in {work} ...", flush=True)
+    subprocess.run(run + ["__no_such_mutant__"], cwd=work, capture_output=True)
+    names = all_mutants(work)
+    if not names:
+        sys.exit(f"mutmut generated no mutants in {work}; run `mutmut run` there to see why")
+    chosen = sample(names, args.per_package, args.seed)
+    flat = [n for v in chosen.values() for n in v]
+    print(f"{len(names)} mutants generated; running {len(flat)} sampled ...", flush=True)
+    subprocess.run(run + flat, cwd=work, stdout=subprocess.DEVNULL)
+    codes = results(work, flat)
+    equivalent = load_equivalent()
+    seconds = time.perf_counter() - t0
+    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True,
+                            text=True).stdout.strip()
+    dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=ROOT,
+                           capture_output=True, text=True).stdout.strip()
+    command = "python tools/mutation.py" + (f" --per-package {args.per_package}" if args.per_package != 40 else "") \
+        + (f" --seed {args.seed}" if args.seed != 29 else "")
+    lines = table(chosen, codes, equivalent, command, seconds, commit + (" (with uncommitted edits)" if dirty else ""))
+    survivors = [n for n in flat if n not in equivalent and _STATUS.get(codes[n], "survived") in ("survived", "no tests")]
+    lines += ["", "## Equivalent mutants", ""]
+    lines += [f"- `{n}`: {equivalent[n]}" for n in flat if n in equivalent] or ["(none in this sample)"]
+    lines += ["", "## Surviving mutants (tests to write)", ""]
+    lines += [f"- `{n}` ({_STATUS.get(codes[n], 'survived')})" for n in survivors] or ["(none)"]
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    args.out.write_text("\n".join(lines) + "\n")
+    print("\n".join(lines[lines.index("| package | sampled | killed | survived | no tests | equivalent | kill rate |"):]))
+    if args.survivors:
+        for n in survivors:
+            print(f"\n### {n}\n{mutant_diff(work, n)}")
+    print(f"\nwrote {args.out}; scratch folder {work}")
+
+
+if __name__ == "__main__":
+    main()
