@@ -8,7 +8,6 @@ and says so).  The scan reads the test files' syntax trees; nothing is imported 
 import ast
 from pathlib import Path
 
-import pytest
 
 TESTS = Path(__file__).resolve().parents[1]
 
