@@ -32,10 +32,11 @@ def register(sub):
                    "to overlay (default 1.3); not with SYSTEM")
     add_impedance_options(p)
     p.add_argument("--rho", type=float, default=0.0, help="constant damping compensation rho (default 0)")
-    p.add_argument("--band", nargs=2, type=float, metavar=("WB", "WH"), default=DEFAULT_BAND,
-                   help=f"Oustaloup band in rad/s, 0 < WB < WH (default {DEFAULT_BAND[0]:g} {DEFAULT_BAND[1]:g})")
+    p.add_argument("--band", nargs="+", metavar="WB WH", default=DEFAULT_BAND,
+                   help=f"Oustaloup band in rad/s, 0 < WB < WH, as two numbers or WB,WH (as discretise takes it; "
+                   f"default {DEFAULT_BAND[0]:g} {DEFAULT_BAND[1]:g})")
     p.add_argument("--order", type=int, default=DEFAULT_ORDER,
-                   help=f"Oustaloup order N, 1-200: 2N+1 zero/pole pairs (default {DEFAULT_ORDER})")
+                   help=f"Oustaloup order N, 1-200 (1-50 with SYSTEM): 2N+1 zero/pole pairs (default {DEFAULT_ORDER})")
     p.add_argument("--omega-min", type=float, default=1e-2, help="grid start, rad/s, 1e-30..1e30 (default 0.01)")
     p.add_argument("--omega-max", type=float, default=1e4, help="grid end, rad/s, 1e-30..1e30 (default 1e4)")
     p.add_argument("--points", type=int, default=400,
@@ -73,6 +74,19 @@ def _num(v, spec):
     return format(v, spec) if math.isfinite(v) else "undefined".rjust(int(width) if width else 0)
 
 
+def _band(value):
+    """``--band`` as a float pair: ``["1", "10"]`` or ``["1,10"]``; a ParseError naming it otherwise."""
+    from ..errors import ParseError
+
+    if isinstance(value, tuple):  # the default
+        return value
+    text = ",".join(value)
+    items = parse_float_list("band", text)
+    if len(items) != 2:
+        raise ParseError(f"band must be two numbers WB WH (or WB,WH) with 0 < WB < WH, got {' '.join(value)!r}")
+    return tuple(items)
+
+
 def check_out(path):
     """Fail before any work on an output path that cannot be written (one line, exit 2).
 
@@ -100,6 +114,7 @@ def run(args):
     from ..paper.comparison import compare_bode, frequency_grid
     from ..paper.params import ImpedanceParams
 
+    args.band = _band(args.band)
     if not args.no_plot:
         check_out(args.out)
         from ..limits import check_plot_points
@@ -158,6 +173,14 @@ def _run_system(args):
     for flag, value, default in (("--m-d", args.m_d, P.m_d), ("--b-d", args.b_d, P.b_d), ("--rho", args.rho, P.rho)):
         if value != default:
             raise ParameterError(f"{flag} belongs to the paper's admittance; it has no meaning with a SYSTEM")
+    # Checked here, not left to system_bode's per-method notes: those are for systems a method does
+    # not fit (delays, integer orders); a bad --band or --order is the user's, and exits 2 as in
+    # the paper mode.  50 is the bound of approx.realise.approximate.
+    from ..approx.oustaloup import check_band
+    from ..errors import check_int
+
+    check_band(*args.band)
+    check_int("order", args.order, lo=1, hi=50)
     g = fotf(args.system)
     if args.omega is not None:
         omega = np.asarray(parse_float_list("omega", args.omega))
