@@ -1,7 +1,7 @@
 """`foanalysis study`: design studies over parameter grids and Monte-Carlo samples, on Dask.
 
-    foanalysis study run FILE --out DIR [--scheduler ADDRESS|local|serial] [--timeout S] [--chunk-points N]
-                         [--stop-after N] [--quiet] [--json]
+    foanalysis study run FILE --out DIR [--scheduler ADDRESS|auto|local|serial] [--workers N] [--timeout S]
+                         [--chunk-points N] [--stop-after N] [--quiet] [--json]
     foanalysis study show DIR [--map X,Y] [--var stable] [--reduce mean|min|max] [--no-figures] [--json]
 
 ``run`` computes the chunks of the study described in FILE (TOML, see
@@ -9,7 +9,10 @@
 on stderr; ``show`` prints the summary of DIR and writes its figures to DIR/figures/.  ``--json``
 prints the summary as one document: ``points``, ``completed``, ``stable_fraction``, ``metrics``
 (per output ``min``, ``max``, ``mean``, ``p05``, ``p95``), ``per_parameter`` and, for ``run``,
-``run`` (chunks computed, skipped, failed, the estimate).  Exit code 1 when chunks failed after
+``run`` (chunks computed, skipped, failed, the estimate); ``damaged_chunks`` lists chunks marked
+done whose data are missing or unreadable (``show`` says so on stderr; ``run`` computes them
+again).  A damaged or half-created DIR is one line on stderr and exit code 2 (``run`` rebuilds
+what the store allows).  Exit code 1 when chunks failed after
 their retries (listed on stderr and in DIR/failed.json), 2 on bad input.
 """
 import os
@@ -36,11 +39,16 @@ def register(sub):
     r = s.add_parser("run", help="run (or resume) the study described in FILE into --out DIR")
     r.add_argument("file", metavar="FILE", help="study description (TOML)")
     r.add_argument("--out", required=True, metavar="DIR", help="study folder (created, or resumed)")
-    r.add_argument("--scheduler", default="local", metavar="ADDRESS",
-                   help="dask.distributed scheduler address (tcp://host:8786), 'local' (default: a local "
-                   "cluster, one worker process per core) or 'serial' (this process, no Dask)")
+    r.add_argument("--scheduler", default="auto", metavar="ADDRESS",
+                   help="dask.distributed scheduler address (tcp://host:8786), 'local' (a local cluster, one "
+                   "worker process per core), 'serial' (this process, no Dask) or 'auto' (default: serial when "
+                   "the estimated work is under a few seconds, where a cluster's start-up costs more than it "
+                   "saves, else local)")
+    r.add_argument("--workers", type=int, default=None, metavar="N",
+                   help="worker processes of the local cluster (with 'auto': 1 runs serially, more starts "
+                   "the cluster; default: one per core)")
     r.add_argument("--timeout", type=float, default=10.0, metavar="SECONDS",
-                   help="seconds to wait for a remote scheduler (default 10)")
+                   help="seconds to wait for a remote scheduler, in (0, inf) (default 10)")
     r.add_argument("--chunk-points", type=int, default=None, metavar="N",
                    help="points per chunk (default: the study's chunk_points, else from the cost model)")
     r.add_argument("--stop-after", type=int, default=None, metavar="N",
@@ -121,6 +129,28 @@ def _figures(folder, summary, map_arg, var, reduce):
     return written
 
 
+def _check_flags(args):
+    """The numbers of ``run`` named by their flags (argparse takes nan, inf and negatives)."""
+    import math
+
+    from ..errors import ParameterError
+
+    if args.stop_after is not None and args.stop_after < 0:
+        raise ParameterError(f"--stop-after must be an integer in [0, inf), got {args.stop_after}")
+    if args.workers is not None and args.workers < 1:
+        raise ParameterError(f"--workers must be an integer in [1, inf), got {args.workers}")
+    if not (math.isfinite(args.timeout) and args.timeout > 0):
+        raise ParameterError(f"--timeout must be a number of seconds in (0, inf), got {args.timeout:g}")
+
+
+def _report_damaged(s):
+    bad = s.get("damaged_chunks") or {}
+    if bad:
+        first = next(iter(bad.items()))
+        info(f"warning: {len(bad)} chunk(s) marked done have missing or damaged data and are not counted "
+             f"(chunk {first[0]}: {first[1]}); 'study run FILE --out DIR' computes them again")
+
+
 def run(args):
     """Run ``foanalysis study`` with the parsed ``args``; return the exit code.
 
@@ -135,6 +165,7 @@ def run(args):
     from ..studies import load_study, run_study, summarize
 
     if args.action == "run":
+        _check_flags(args)
         study = load_study(args.file)
         if args.chunk_points is not None:
             from ..errors import ParameterError
@@ -143,7 +174,7 @@ def run(args):
                 raise ParameterError(f"--chunk-points must be an integer in [1, inf), got {args.chunk_points}")
             study.chunk_points = args.chunk_points
         res = run_study(study, args.out, scheduler=args.scheduler, progress=not args.quiet,
-                        stop_after=args.stop_after, timeout=args.timeout)
+                        stop_after=args.stop_after, timeout=args.timeout, workers=args.workers)
         s = summarize(args.out)
         s["run"] = {"computed_chunks": len(res.computed), "skipped_chunks": res.skipped, "retried": res.retried,
                     "failed_chunks": {str(k): v for k, v in res.failed.items()}, "seconds": res.seconds,
@@ -161,6 +192,7 @@ def run(args):
             return 1
         return 0
     s = summarize(args.dir)
+    _report_damaged(s)
     if not args.no_figures:
         for path in _figures(args.dir, s, args.map, args.var, args.reduce):
             info(f"wrote {path}")

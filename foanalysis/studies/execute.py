@@ -5,16 +5,22 @@
 * **Estimate** (:func:`estimate`): time from the analysis' cost model over the workers, memory of
   one chunk per worker and of the results; a study above ``max_hours`` or the free memory is
   refused with the estimate before anything is computed or written.
-* **Schedulers**: ``None``/``"local"`` starts a ``distributed.LocalCluster`` (one single-threaded
-  worker process per core, no setup); ``"serial"`` computes in this process without Dask (the
-  reference of the identity tests); any other string is the address of a running
-  ``dask.distributed`` scheduler; or pass ``client=`` (a ``distributed.Client``).
+* **Schedulers**: ``None``/``"auto"`` (the default) computes serially when the estimated work is
+  below :data:`SERIAL_BREAK_EVEN_S` (a cluster's start-up would cost more than it saves) and
+  starts a local cluster above; ``"local"`` starts a ``distributed.LocalCluster`` (one
+  single-threaded worker process per core, no setup); ``"serial"`` computes in this process
+  without Dask (the reference of the identity tests); any other string is the address of a
+  running ``dask.distributed`` scheduler; or pass ``client=`` (a ``distributed.Client``).
 * **Resume**: a folder that already holds the same study (same fingerprint) computes only the
-  chunks not marked done; a different study there is refused.
+  chunks not done (marked done *and* with every output's data there and readable: a chunk whose
+  file was deleted or damaged is computed again); a different study there is refused; a folder
+  whose creation was stopped half-way is created again, a lost or damaged ``study.json`` is
+  rebuilt from the store's attributes.
 * **Failures**: a chunk that raises is re-run up to ``retries`` times, then recorded in
   ``DIR/failed.json`` and in the returned :class:`RunResult` (never dropped silently); the other
   chunks go on.
 """
+import contextlib
 import math
 import os
 import sys
@@ -23,17 +29,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import FOAnalysisError, ParameterError
+from ..errors import ParameterError
 from . import store
 from .analyses import get_analysis
-from .spec import Study, load_study
+from .spec import Study, load_study, memory_limit
+from .store import StudyError
 
 __all__ = ["StudyError", "RunResult", "plan_chunks", "estimate", "run_study", "compute_chunk", "local_cluster",
-           "WORKER_MALLOC_TRIM"]
-
-
-class StudyError(FOAnalysisError):
-    """A study cannot run: scheduler unreachable, estimate over the limits, folder holds another study."""
+           "WORKER_MALLOC_TRIM", "SERIAL_BREAK_EVEN_S", "choose_scheduler"]
 
 
 @dataclass
@@ -153,15 +156,6 @@ def estimate(study, workers, chunk_points):
     }
 
 
-def _available_memory():
-    try:
-        import psutil
-
-        return psutil.virtual_memory().available
-    except Exception:  # pragma: no cover - psutil ships with distributed
-        return None
-
-
 def _check_estimate(study, est):
     hours = est["seconds"] / 3600.0
     if hours > study.max_hours:
@@ -169,10 +163,7 @@ def _check_estimate(study, est):
                          f"({est['points']} points, {est['chunks']} chunks); max_hours is {study.max_hours:g}: "
                          "use fewer points, more workers or raise max_hours")
     need = max(est["memory_bytes"], est["result_bytes"])
-    limit = None if study.max_memory_gb is None else study.max_memory_gb * 1e9
-    avail = _available_memory()
-    if limit is None and avail is not None:
-        limit = 0.8 * avail
+    limit = memory_limit(study.max_memory_gb)
     if limit is not None and need > limit:
         raise StudyError(f"the study needs an estimated {need / 1e9:.3g} GB (chunks in flight "
                          f"{est['memory_bytes'] / 1e9:.3g} GB, results {est['result_bytes'] / 1e9:.3g} GB); "
@@ -265,10 +256,63 @@ class _Progress:
 WORKER_MALLOC_TRIM = None
 
 
+#: Estimated serial seconds below which the default scheduler (``"auto"``) computes in this
+#: process instead of starting a local cluster: the cluster's start-up (worker processes, and
+#: in each of them the imports of the first chunk) plus its close cost more than the second
+#: core saves.  ``benchmarks/bench_studies.py`` (break-even rows, 2 cores) measured the
+#: start-up of a 2-worker ``local_cluster`` study at about 3 s over its serial compute halved;
+#: two workers win when ``t_serial / 2 + start-up < t_serial``, i.e. ``t_serial > 2 x start-up``.
+SERIAL_BREAK_EVEN_S = 6.0
+
+
+@contextlib.contextmanager
+def _sigint_deferred():
+    """A Ctrl-C while Dask closes is held, then raised (a close cut half-way prints tracebacks)."""
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    hit = []
+    previous = signal.signal(signal.SIGINT, lambda *a: hit.append(1))
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    if hit:
+        raise KeyboardInterrupt
+
+
+@contextlib.contextmanager
+def _sigint_ignored_by_children():
+    """Worker processes spawned meanwhile start with SIGINT ignored.
+
+    A Ctrl-C in a terminal goes to the whole process group: worker processes that take it die
+    with a KeyboardInterrupt traceback each, while this process closes them anyway.  An ignored
+    signal is the one disposition a child keeps through ``exec`` (Python then installs no
+    KeyboardInterrupt handler), and dispositions are per process, so the Dask threads that spawn
+    the workers see it (a blocked mask does not reach them: Dask's IO-loop threads run with an
+    empty one).  The price: a Ctrl-C during the start (about a second) is ignored too.
+    """
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
 def local_cluster(n_workers=None):
     """The ``distributed.LocalCluster`` a study starts: one single-threaded worker process per
-    core (``n_workers``), its dashboard (if bokeh is installed) on a free port, and worker processes
-    without ``MALLOC_TRIM_THRESHOLD_`` (see :data:`WORKER_MALLOC_TRIM`).
+    core (``n_workers``), its dashboard (if bokeh is installed) on a free port, worker processes
+    without ``MALLOC_TRIM_THRESHOLD_`` (see :data:`WORKER_MALLOC_TRIM`) and deaf to SIGINT (a
+    Ctrl-C stops this process, which closes them: one line, no worker traceback).
 
     Parameters
     ----------
@@ -301,7 +345,7 @@ def local_cluster(n_workers=None):
     try:
         # the nanny reads its pre-spawn environment when it is created; a worker it restarts later
         # spawns from this process' os.environ as it is then (with the variable, if it was here)
-        with dask.config.set({key: WORKER_MALLOC_TRIM}):
+        with dask.config.set({key: WORKER_MALLOC_TRIM}), _sigint_ignored_by_children():
             return LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
                                 silence_logs=logging.ERROR)
     except Exception as exc:  # noqa: BLE001 - one line instead of the nanny's traceback
@@ -313,17 +357,19 @@ def local_cluster(n_workers=None):
             os.environ["MALLOC_TRIM_THRESHOLD_"] = inherited
 
 
-def _connect(scheduler, timeout):
+def _connect(scheduler, timeout, n_workers=None):
     """A (client, owned cluster or None, label) for a scheduler argument."""
     try:
         from distributed import Client
     except ImportError as exc:  # pragma: no cover - a dependency
         raise StudyError(f"dask.distributed is not installed ({exc}); use scheduler='serial'") from None
 
-    if scheduler in (None, "local"):
-        n = os.cpu_count() or 1
+    if scheduler == "local":
+        n = n_workers or os.cpu_count() or 1
         cluster = local_cluster(n)
-        return Client(cluster), cluster, f"local ({n} worker processes)"
+        with _sigint_deferred():
+            client = Client(cluster)
+        return client, cluster, f"local ({n} worker processes)"
     try:
         client = Client(scheduler, timeout=timeout)
     except (OSError, TimeoutError, ValueError) as exc:
@@ -332,11 +378,124 @@ def _connect(scheduler, timeout):
     return client, None, f"distributed ({scheduler})"
 
 
+def _close(client, owned):
+    """Close a client (and the cluster this call started) without letting a Ctrl-C cut it."""
+    import logging
+
+    with _sigint_deferred():
+        # a worker closed with a task in flight logs its cancellation; nothing to tell the user
+        quiet = [logging.getLogger(n) for n in ("distributed", "tornado", "asyncio")]
+        levels = [q.level for q in quiet]
+        for q in quiet:
+            q.setLevel(logging.CRITICAL)
+        try:
+            if owned is not None:
+                # workers of our own cluster log their heartbeats failing while the scheduler
+                # goes first: nothing the user can act on
+                with contextlib.suppress(Exception):
+                    client.run(_silence_logs)
+            client.close()
+            if owned is not None:
+                owned.close()
+        finally:
+            for q, lv in zip(quiet, levels):
+                q.setLevel(lv)
+
+
+def _silence_logs():
+    import logging
+
+    for name in ("distributed", "tornado", "asyncio"):
+        logging.getLogger(name).setLevel(logging.CRITICAL)
+
+
 def _workers(client):
     try:
         return max(1, sum(client.nthreads().values()))
     except Exception:  # pragma: no cover
         return 1
+
+
+def choose_scheduler(study, chunks, chunk_points, workers=None):
+    """``"serial"`` or ``"local"`` for the default scheduler (``"auto"``).
+
+    Serial when the estimated serial time of the chunks to compute is under
+    :data:`SERIAL_BREAK_EVEN_S`, when this machine has one core, or when ``workers`` is 1; a
+    local cluster otherwise (``workers`` above 1 asks for one).
+
+    Parameters
+    ----------
+    study : Study
+        The study.
+    chunks : int
+        Chunks to compute.
+    chunk_points : int
+        Points per chunk.
+    workers : int, optional
+        Worker processes asked for.
+    """
+    if workers is not None:
+        return "serial" if workers == 1 else "local"
+    if (os.cpu_count() or 1) < 2:
+        return "serial"
+    per_point, per_chunk, _ = get_analysis(study.analysis).cost(study.options)
+    serial_s = min(study.points, chunks * chunk_points) * per_point + chunks * per_chunk
+    return "serial" if serial_s < SERIAL_BREAK_EVEN_S else "local"
+
+
+def _check_run_args(scheduler, stop_after, workers, timeout):
+    if stop_after is not None and (isinstance(stop_after, bool) or not isinstance(stop_after, (int, np.integer))
+                                   and not (isinstance(stop_after, float) and stop_after.is_integer())
+                                   or stop_after < 0):
+        raise ParameterError(f"stop_after must be an integer in [0, inf), got {stop_after!r}")
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, (int, np.integer))
+                                or workers < 1):
+        raise ParameterError(f"workers must be an integer in [1, inf), got {workers!r}")
+    if isinstance(timeout, bool) or not isinstance(timeout, (int, float, np.floating, np.integer)) \
+            or not (math.isfinite(timeout) and timeout > 0):
+        raise ParameterError(f"timeout must be a number of seconds in (0, inf), got {timeout!r}")
+    if scheduler is not None and (not isinstance(scheduler, str) or not scheduler.strip()):
+        raise ParameterError(f"scheduler must be 'auto', 'local', 'serial' or a scheduler address, got {scheduler!r}")
+
+
+def _existing(out, study):
+    """The record of ``out`` for ``study`` (None for a new folder), after the checks that the
+    folder holds this study; repairs what a killed run or a lost record left (said on stderr)."""
+    state = store.folder_state(out)
+    if state == "foreign":
+        raise StudyError(f"{out} exists and is not a study folder; use an empty or new --out")
+    if state == "new":
+        return None
+    try:
+        existing = store.read_record(out) if state == "study" else None
+    except StudyError as exc:
+        existing, damaged = None, str(exc).split(";")[0]
+    else:
+        damaged = None
+    if existing is None:
+        # study.json lost or damaged, or a creation killed half-way: the store's attributes repeat
+        # the record when the store was finished; a skeleton without them holds no results yet
+        existing = store.recover_record(out) if os.path.isdir(os.path.join(out, store.STORE_NAME)) else None
+        if existing is not None and existing.get("fingerprint") == study.fingerprint():
+            store.write_record(out, existing)
+            sys.stderr.write(f"study: {damaged or os.path.join(out, store.RECORD_NAME) + ' was missing'}; "
+                             "rebuilt it from study.zarr\n")
+        elif existing is None:
+            sys.stderr.write(f"study: {damaged or out + ' was left half-created by a stopped run'}; "
+                             "creating it again\n")
+            store.remove_partial(out)
+            return None
+    if existing.get("fingerprint") != study.fingerprint():
+        raise StudyError(f"{out} holds a different study ({existing.get('description', {}).get('name', '')!r}, "
+                         f"fingerprint {existing.get('fingerprint')}); use another --out")
+    # the fingerprint hashes the description with sorted keys: the order of [grid] (the dims)
+    # and of [sample] (which draw goes to which parameter) is checked against the record
+    for key, mine in (("dims", list(study.dims)), ("shape", list(study.shape)),
+                      ("sample_order", list(study.sample))):
+        if key in existing and existing[key] != mine:
+            raise StudyError(f"{out} holds this study with {key} {existing[key]}, not {mine} (the order of "
+                             "[grid] or [sample] differs); use another --out or the stored order")
+    return existing
 
 
 def run_study(study, out, scheduler=None, client=None, progress=True, stop_after=None, workers=None,
@@ -349,18 +508,19 @@ def run_study(study, out, scheduler=None, client=None, progress=True, stop_after
         A :class:`Study`, its description dict, or the path of a TOML file.
     out : str
         Study folder (:mod:`.store`); created, or resumed when it holds the same study.
-    scheduler : None, "local", "serial" or str
-        See the module docstring; ignored when ``client`` is given.
+    scheduler : None, "auto", "local", "serial" or str
+        See the module docstring; ignored when ``client`` is given.  ``None`` is ``"auto"``:
+        serial below :data:`SERIAL_BREAK_EVEN_S` of estimated work, a local cluster above.
     client : distributed.Client, optional
     progress : bool
         Progress bar on stderr.
     stop_after : int, optional
         Compute at most this many chunks in this call (the rest on a later call).
     workers : int, optional
-        Workers assumed by the estimate (default: those of the scheduler; 1 for "serial"; the cores
-        for a local cluster).
+        Workers assumed by the estimate and, for a local cluster this call starts, its worker
+        processes (default: those of the scheduler; 1 for "serial"; the cores for a local cluster).
     timeout : float
-        Seconds to wait for a remote scheduler.
+        Seconds to wait for a remote scheduler, in (0, inf).
     version : str, optional
         Package version written into the record (default: ``foanalysis.__version__``).
 
@@ -372,42 +532,27 @@ def run_study(study, out, scheduler=None, client=None, progress=True, stop_after
     ------
     StudyError
         Unreachable scheduler, estimate above ``max_hours`` or the free memory, ``out`` holding a
-        different study.
+        different study or something else, a damaged store.
     ParameterError, ParseError
-        Bad description.
+        Bad description or argument.
     """
     t0 = time.monotonic()
+    _check_run_args(scheduler, stop_after, workers, timeout)
     if isinstance(study, str):
         study = load_study(study)
     elif isinstance(study, dict):
         study = Study.from_dict(study)
-    if stop_after is not None and (int(stop_after) != stop_after or stop_after < 0):
-        raise ParameterError(f"stop_after must be an integer in [0, inf), got {stop_after!r}")
     if version is None:
         from .. import __version__ as version
+    scheduler = "auto" if scheduler is None else scheduler.strip()
 
-    existing = store.read_record(out)
-    if existing is not None and existing.get("fingerprint") != study.fingerprint():
-        raise StudyError(f"{out} holds a different study ({existing.get('description', {}).get('name', '')!r}, "
-                         f"fingerprint {existing.get('fingerprint')}); use another --out")
-    if existing is not None:
-        # the fingerprint hashes the description with sorted keys: the order of [grid] (the dims)
-        # and of [sample] (which draw goes to which parameter) is checked against the record
-        for key, mine in (("dims", list(study.dims)), ("shape", list(study.shape)),
-                          ("sample_order", list(study.sample))):
-            if key in existing and existing[key] != mine:
-                raise StudyError(f"{out} holds this study with {key} {existing[key]}, not {mine} (the order of "
-                                 "[grid] or [sample] differs); use another --out or the stored order")
-    if existing is None and os.path.isdir(out) and os.listdir(out):
-        raise StudyError(f"{out} exists and is not a study folder; use an empty or new --out")
-
+    existing = _existing(out, study)
     owned = None
     label = "serial"
-    if client is None and scheduler != "serial":
+    if client is None and scheduler not in ("serial", "local", "auto"):
         # a remote scheduler is contacted first: the estimate needs its worker count; a local
         # cluster is started only after the estimate passed
-        if scheduler not in (None, "local"):
-            client, owned, label = _connect(scheduler, timeout)
+        client, owned, label = _connect(scheduler, timeout)
     elif client is not None:
         label = "distributed (client)"
     try:
@@ -420,21 +565,41 @@ def run_study(study, out, scheduler=None, client=None, progress=True, stop_after
             chunk_points = study.chunk_points or default_chunk_points(study, n_workers)
             cshape = plan_chunks(study.shape, chunk_points)
             chunk_points = int(np.prod(cshape)) if cshape else 1
+        todo_estimate = None
+        if client is None and scheduler == "auto":
+            # the chunks this call would compute decide (a resume has fewer left)
+            todo_estimate = math.ceil(study.points / chunk_points)
+        blocks = None
+        if existing is not None:
+            blocks = chunk_blocks(study.shape, cshape)
+            done, problems, _ = store.check_chunks(out, study.outputs, existing, values=False)
+            if problems:
+                first = min(problems)
+                sys.stderr.write(f"study: {len(problems)} chunk(s) marked done have missing or damaged data "
+                                 f"(chunk {first}: {problems[first]}); computing them again\n")
+                store.Writer(out).unmark(problems)
+            todo_estimate = len(blocks) - int(done.sum())
+        if todo_estimate is not None and client is None and scheduler == "auto":
+            left = todo_estimate if stop_after is None else min(todo_estimate, int(stop_after))
+            scheduler = choose_scheduler(study, left, chunk_points, workers)
+            if scheduler == "serial":
+                serial, n_workers = True, 1
         est = estimate(study, n_workers, chunk_points)
         _check_estimate(study, est)
-        blocks = chunk_blocks(study.shape, cshape)
+        if blocks is None:
+            blocks = chunk_blocks(study.shape, cshape)
         if existing is None:
             record = {"description": study.describe(), "fingerprint": study.fingerprint(),
                       "foanalysis_version": version, "seed": study.seed, "analysis": study.analysis,
                       "dims": list(study.dims), "shape": list(study.shape), "sample_order": list(study.sample)}
             store.create_store(out, study, cshape, len(blocks), record)
-        done = store.done_chunks(out)
+            done = np.zeros(len(blocks), bool)
         todo = [i for i in range(len(blocks)) if not done[i]]
         if stop_after is not None:
             todo = todo[:int(stop_after)]
         result = RunResult(out, study.points, len(blocks), cshape, skipped=int(done.sum()), estimate=est)
-        if todo and client is None and scheduler != "serial":
-            client, owned, label = _connect(scheduler, timeout)
+        if todo and client is None and not serial:
+            client, owned, label = _connect(scheduler, timeout, n_workers)
         result.scheduler = label
         bar = _Progress(len(blocks), int(done.sum()), progress)
         writer = store.Writer(out)
@@ -449,10 +614,9 @@ def run_study(study, out, scheduler=None, client=None, progress=True, stop_after
         result.failed = {**failed_before, **result.failed}
     finally:
         if owned is not None:
-            client.close()
-            owned.close()
+            _close(client, owned)
         elif client is not None and label.startswith("distributed (") and label != "distributed (client)":
-            client.close()
+            _close(client, None)
     result.seconds = time.monotonic() - t0
     return result
 

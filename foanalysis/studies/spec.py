@@ -41,13 +41,69 @@ import numpy as np
 from ..errors import ParameterError, ParseError, check_int, check_pair, check_real
 from .analyses import get_analysis
 
-__all__ = ["Study", "load_study", "GRID_KINDS", "DISTRIBUTIONS"]
+__all__ = ["Study", "load_study", "GRID_KINDS", "DISTRIBUTIONS", "MAX_POINTS", "memory_limit"]
 
 GRID_KINDS = ("linspace", "logspace", "values")
 DISTRIBUTIONS = ("uniform", "normal", "loguniform")
 _TOP = ("name", "analysis", "outputs", "seed", "samples", "chunk_points", "retries", "max_hours",
         "max_memory_gb", "fixed", "grid", "sample")
 MAX_POINTS = 10**9  # beyond this the coordinates alone stop being small
+# Bytes per coordinate value while the grid and the sample are built: the float64 value and the
+# temporaries of a draw (a truncated normal's uniform draw, ppf and its intermediates).
+_COORD_BYTES = 32
+
+
+def memory_limit(max_memory_gb=None):
+    """Bytes a study may use: ``max_memory_gb``, else 80 % of the memory free now (None if unknown).
+
+    Parameters
+    ----------
+    max_memory_gb : float, optional
+        The study's own limit.
+    """
+    if max_memory_gb is not None:
+        return max_memory_gb * 1e9
+    try:
+        import psutil
+
+        return 0.8 * psutil.virtual_memory().available
+    except Exception:  # pragma: no cover - psutil ships with distributed
+        return None
+
+
+def _spec_count(spec):
+    """The number of values a grid entry will have, read from the entry without building it
+    (None when the entry is malformed: :func:`_grid_values` then says why)."""
+    if isinstance(spec, (list, tuple)):
+        return len(spec)
+    if isinstance(spec, dict) and len(spec) == 1:
+        kind, args = next(iter(spec.items()))
+        if kind == "values" and isinstance(args, (list, tuple)):
+            return len(args)
+        if kind in ("linspace", "logspace") and isinstance(args, (list, tuple)) and len(args) == 3:
+            n = args[2]
+            if isinstance(n, int) and not isinstance(n, bool) and n >= 1:
+                return n
+    return None
+
+
+def _check_sizes(grid_in, samples, n_sampled, max_memory_gb):
+    """Refuse a study whose size (from the description's counts alone) is beyond the point cap or
+    whose coordinates would not fit in memory, before any array is built."""
+    counts = {n: _spec_count(spec) for n, spec in grid_in.items()}
+    sizes = [c for c in counts.values() if c is not None] + ([samples] if n_sampled else [])
+    points = math.prod(sizes)  # Python integers: no overflow
+    if points > MAX_POINTS:
+        dims = " x ".join([f"{n}={c}" for n, c in counts.items() if c is not None]
+                          + ([f"samples={samples}"] if n_sampled else []))
+        raise ParameterError(f"the study has {points:.3g} points ({dims}); at most {MAX_POINTS:.0e} are supported")
+    need = _COORD_BYTES * (sum(c for c in counts.values() if c is not None) + samples * n_sampled)
+    limit = memory_limit(max_memory_gb)
+    if limit is not None and need > limit:
+        raise ParameterError(f"the study's coordinates need about {need / 1e9:.3g} GB to build "
+                             f"({samples} samples of {n_sampled} parameter(s), grids of "
+                             f"{sum(c for c in counts.values() if c is not None)} values); {limit / 1e9:.3g} GB is "
+                             "available: use fewer samples or grid values")
 
 
 def _grid_values(name, spec):
@@ -218,17 +274,21 @@ class Study:
         if unset:
             raise ParameterError(f"{unset[0]} has no default in the {an.name} analysis: give it in [fixed], [grid] "
                                  "or [sample]")
+        samples = d.get("samples", 0)
+        if sample_in:
+            samples = check_int("samples", samples, lo=1)
+        elif samples:
+            raise ParameterError(f"samples = {samples!r} needs sampled parameters in [sample]")
+        max_gb = None if d.get("max_memory_gb") is None else check_real("max_memory_gb", d["max_memory_gb"])
+        if max_gb is not None and not max_gb > 0:
+            raise ParameterError(f"max_memory_gb must be in (0, inf), got {max_gb:g}")
+        _check_sizes(grid_in, samples, len(sample_in), max_gb)
         grid, grid_spec = {}, {}
         for n, spec in grid_in.items():
             kind, vals = _grid_values(n, spec)
             grid[n] = an.params[n].check(vals, f"grid {n}")
             grid_spec[n] = spec if isinstance(spec, dict) else {"values": list(spec)}
         sample = {n: _dist(n, spec) for n, spec in sample_in.items()}
-        samples = d.get("samples", 0)
-        if sample:
-            samples = check_int("samples", samples, lo=1)
-        elif samples:
-            raise ParameterError(f"samples = {samples!r} needs sampled parameters in [sample]")
         outputs = d.get("outputs", list(an.default_outputs or an.outputs))
         if isinstance(outputs, str):
             outputs = [outputs]
@@ -245,7 +305,7 @@ class Study:
             chunk_points=None if chunk is None else check_int("chunk_points", chunk, lo=1),
             retries=check_int("retries", d.get("retries", 2), lo=0),
             max_hours=check_real("max_hours", d.get("max_hours", 24.0)),
-            max_memory_gb=None if d.get("max_memory_gb") is None else check_real("max_memory_gb", d["max_memory_gb"]),
+            max_memory_gb=max_gb,
         )
         if st.max_hours <= 0:
             raise ParameterError(f"max_hours must be in (0, inf), got {st.max_hours:g}")

@@ -9,7 +9,8 @@ Layout of ``DIR``::
                         ``chunk``, one zarr chunk per element) marks the chunks written; the
                         attributes record the description (JSON), its fingerprint, the package
                         version, the seed, the chunk shape.
-    DIR/study.json      the same record, for a reader without zarr
+    DIR/study.json      the same record, for a reader without zarr; written last, atomically, so a
+                        folder without it is half-created (rebuilt by the next run)
     DIR/failed.json     chunks that failed after their retries, with the error (absent if none)
 
 Why xarray + zarr: labelled N-D arrays with coordinates (``ds.sel(alpha=1.3)``) are what a user
@@ -20,19 +21,59 @@ arrays), so a remote cluster needs no shared file system.
 """
 import json
 import os
+import shutil
 
 import numpy as np
 
-from ..errors import ParameterError
+from ..errors import FOAnalysisError, ParameterError
 
-__all__ = ["STORE_NAME", "create_store", "read_record", "write_chunk", "done_chunks", "open_results",
-           "write_failed", "read_failed"]
+__all__ = ["STORE_NAME", "RECORD_NAME", "StudyError", "create_store", "read_record", "folder_state",
+           "recover_record", "write_chunk", "done_chunks", "check_chunks", "open_results", "write_failed",
+           "read_failed", "Writer"]
 
 STORE_NAME = "study.zarr"
+RECORD_NAME = "study.json"
+#: What a study folder may hold besides the user's own figures: a name outside these (and the
+#: ``.partial`` names of a creation in progress) makes the folder "not a study folder".
+_OURS = (STORE_NAME, RECORD_NAME, "failed.json", "figures")
+_PARTIAL = ".partial"
+
+
+class StudyError(FOAnalysisError):
+    """A study cannot run or be read: scheduler unreachable, estimate over the limits, folder
+    holds another study, a damaged or half-created folder."""
 
 
 def _path(folder):
     return os.path.join(folder, STORE_NAME)
+
+
+def folder_state(folder):
+    """What ``folder`` holds: ``"new"`` (absent or empty), ``"study"`` (a record and a store),
+    ``"partial"`` (only what a creation killed half-way leaves: a store without its record, or
+    ``.partial`` names) or ``"foreign"`` (anything else).
+
+    Parameters
+    ----------
+    folder : str
+        A folder that may hold a study.
+    """
+    if not os.path.isdir(folder):
+        return "new"
+    names = set(os.listdir(folder))
+    if not names:
+        return "new"
+    if STORE_NAME in names and RECORD_NAME in names:
+        return "study"
+    ours = {n for n in names if n in _OURS or (n.endswith(_PARTIAL) and n[:-len(_PARTIAL)] in _OURS)}
+    if ours == names and (names - {"failed.json", "figures"}):
+        return "partial"
+    return "foreign"
+
+
+def _damaged(path, what):
+    return StudyError(f"{path} is damaged ({what}); rerun 'foanalysis study run FILE --out DIR' with the study's "
+                      "file to rebuild it")
 
 
 def read_record(folder):
@@ -42,16 +83,95 @@ def read_record(folder):
     ----------
     folder : str
         A folder that may hold a study.
+
+    Raises
+    ------
+    StudyError
+        ``study.json`` is there but is not a record (not JSON, truncated, keys missing).
     """
-    p = os.path.join(folder, "study.json")
+    p = os.path.join(folder, RECORD_NAME)
     if not os.path.exists(p) or not os.path.exists(_path(folder)):
         return None
-    with open(p) as f:
-        return json.load(f)
+    try:
+        with open(p, encoding="utf-8") as f:
+            rec = json.load(f)
+    except (ValueError, UnicodeDecodeError) as exc:  # JSONDecodeError is a ValueError
+        raise _damaged(p, f"not JSON: {' '.join(str(exc).split())[:120]}") from None
+    missing = [k for k in ("description", "fingerprint", "analysis", "dims", "shape", "chunk_shape")
+               if not isinstance(rec, dict) or k not in rec]
+    if missing:
+        raise _damaged(p, f"no {missing[0]!r} in the record")
+    return rec
+
+
+def recover_record(folder):
+    """The record rebuilt from the store's attributes (which repeat it), or None when the store
+    has none (a skeleton whose creation was killed).
+
+    Parameters
+    ----------
+    folder : str
+        A folder holding ``study.zarr``.
+    """
+    import zarr
+
+    try:
+        g = zarr.open_group(_path(folder), mode="r")
+        attrs = dict(g.attrs)
+        n_chunks = int(g["chunk_done"].shape[0])
+        rec = {k: v for k, v in attrs.items() if k != "study_description"}
+        rec["description"] = json.loads(attrs["study_description"])
+    except Exception:  # noqa: BLE001 - any unreadable piece means: nothing to recover
+        return None
+    if not all(k in rec for k in ("fingerprint", "analysis", "dims", "shape", "chunk_shape")):
+        return None
+    rec["n_chunks"] = n_chunks
+    return rec
+
+
+def write_record(folder, record):
+    """Write ``study.json`` atomically (a temporary name, flushed, then renamed into place).
+
+    Parameters
+    ----------
+    folder : str
+        The study folder.
+    record : dict
+        The record.
+    """
+    p = os.path.join(folder, RECORD_NAME)
+    tmp = p + _PARTIAL
+    with open(tmp, "w", encoding="utf-8") as f:
+        json.dump(record, f, indent=1, sort_keys=True)
+        f.flush()
+        os.fsync(f.fileno())
+    os.replace(tmp, p)
+
+
+def remove_partial(folder):
+    """Remove what a killed creation left in ``folder`` (only names this module writes; call it
+    only when :func:`folder_state` says ``"partial"``).
+
+    Parameters
+    ----------
+    folder : str
+        A half-created study folder.
+    """
+    for name in os.listdir(folder):
+        if name in (STORE_NAME, RECORD_NAME, "failed.json") or name.endswith(_PARTIAL):
+            p = os.path.join(folder, name)
+            if os.path.isdir(p):
+                shutil.rmtree(p)
+            else:
+                os.remove(p)
 
 
 def create_store(folder, study, cshape, n_chunks, record):
     """Write the skeleton (coordinates, empty chunked outputs, attributes); no output data.
+
+    The store is written under a temporary name and renamed into place, then the record is
+    written (atomically) last: a folder with ``study.json`` is complete, and a creation killed
+    half-way leaves a folder that :func:`folder_state` calls ``"partial"`` (rebuilt by the next run).
 
     Parameters
     ----------
@@ -84,25 +204,63 @@ def create_store(folder, study, cshape, n_chunks, record):
     ds = xr.Dataset(data, coords=coords, attrs=attrs)
     enc = {o: {"chunks": cshape or None} for o in study.outputs}
     enc["chunk_done"] = {"chunks": (1,)}
-    ds.to_zarr(_path(folder), mode="w", compute=False, encoding=enc, consolidated=False)
-    with open(os.path.join(folder, "study.json"), "w") as f:
-        json.dump({**record, "chunk_shape": list(cshape), "n_chunks": n_chunks}, f, indent=1, sort_keys=True)
+    tmp = _path(folder) + _PARTIAL
+    if os.path.exists(tmp):
+        shutil.rmtree(tmp)
+    ds.to_zarr(tmp, mode="w", compute=False, encoding=enc, consolidated=False)
+    if os.path.exists(_path(folder)):
+        shutil.rmtree(_path(folder))
+    os.replace(tmp, _path(folder))
+    write_record(folder, {**record, "chunk_shape": list(cshape), "n_chunks": n_chunks})
+
+
+def _open(folder, mode="r"):
+    import zarr
+
+    try:
+        return zarr.open_group(_path(folder), mode=mode)
+    except Exception as exc:  # noqa: BLE001 - one line naming the file instead of zarr's traceback
+        raise _damaged(_path(folder), f"{type(exc).__name__}: {' '.join(str(exc).split())[:120]}") from None
+
+
+def _array(group, folder, name):
+    try:
+        return group[name]
+    except Exception as exc:  # noqa: BLE001
+        raise _damaged(os.path.join(_path(folder), name, "zarr.json"),
+                       f"{type(exc).__name__}: {' '.join(str(exc).split())[:120]}") from None
 
 
 class Writer:
-    """Writes finished chunks into an existing store (zarr directly: no metadata rewrite)."""
+    """Writes finished chunks into an existing store (zarr directly: no metadata rewrite).
+
+    Every chunk file is written whole, even when all its values are NaN (zarr would otherwise
+    skip it, or delete the previous one, and a missing file could not be told from lost data),
+    each through zarr's own temporary-file-and-rename; the chunk's mark in ``chunk_done`` is
+    written only after all its outputs, so a chunk marked done always has its data on disk.
+    """
 
     def __init__(self, folder):
-        import zarr
+        self.group = _open(folder, "r+")
+        self.arrays = {}
 
-        self.group = zarr.open_group(_path(folder), mode="r+")
+    def _get(self, name):
+        a = self.arrays.get(name)
+        if a is None:
+            a = self.arrays[name] = self.group[name].with_config({"write_empty_chunks": True})
+        return a
 
     def write(self, cid, block, results, outputs):
+        shape = tuple(s.stop - s.start for s in block)
         for o in outputs:
-            shape = tuple(s.stop - s.start for s in block)
-            self.group[o][block] = np.asarray(results[o], dtype=float).reshape(shape)
+            self._get(o)[block] = np.asarray(results[o], dtype=float).reshape(shape)
         # marked only after the data: an interrupted write is recomputed, never half-trusted
-        self.group["chunk_done"][cid] = 1
+        self._get("chunk_done")[cid] = 1
+
+    def unmark(self, cids):
+        """Clear the done marks of ``cids`` (their data are missing or damaged)."""
+        for cid in cids:
+            self._get("chunk_done")[int(cid)] = 0
 
 
 def write_chunk(folder, cid, block, results, outputs):
@@ -125,16 +283,97 @@ def write_chunk(folder, cid, block, results, outputs):
 
 
 def done_chunks(folder):
-    """Boolean array: which chunks are written.
+    """Boolean array: which chunks are marked written (the marks alone; :func:`check_chunks`
+    checks them against the data).
 
     Parameters
     ----------
     folder : str
         A study folder written by :func:`~foanalysis.studies.run_study`.
     """
-    import zarr
+    g = _open(folder)
+    try:
+        return np.asarray(_array(g, folder, "chunk_done")[:]) == 1
+    except StudyError:
+        raise
+    except Exception as exc:  # noqa: BLE001
+        raise _damaged(os.path.join(_path(folder), "chunk_done"),
+                       f"{type(exc).__name__}: {' '.join(str(exc).split())[:120]}") from None
 
-    return np.asarray(zarr.open_group(_path(folder), mode="r")["chunk_done"][:]) == 1
+
+def _chunk_files(folder, name):
+    """Relative keys of the chunk files present for array ``name`` (one directory walk)."""
+    root = os.path.join(_path(folder), name)
+    keys = set()
+    for d, _, files in os.walk(root):
+        rel = os.path.relpath(d, root)
+        for f in files:
+            if f != "zarr.json" and not f.endswith(_PARTIAL) and not f.startswith("."):
+                keys.add(f if rel == "." else f"{rel}/{f}".replace(os.sep, "/"))
+    return keys
+
+
+def check_chunks(folder, outputs, record=None, values=True):
+    """The done marks checked against the data.
+
+    A chunk marked done counts only when every output's chunk file is there and decodes; the
+    others are returned as problems (a deleted file would otherwise read as NaN, a truncated one
+    raise in the middle of a read).
+
+    Parameters
+    ----------
+    folder : str
+        A study folder written by :func:`~foanalysis.studies.run_study`.
+    outputs : sequence of str
+        The outputs checked.
+    record : dict, optional
+        The folder's record (default: read it).
+    values : bool
+        Return the outputs' values too (NaN in the chunks that are not done).
+
+    Returns
+    -------
+    done : ndarray of bool
+        The chunks marked done whose data are all there.
+    problems : dict
+        ``{chunk id: what is wrong}`` of the chunks marked done whose data are not.
+    arrays : dict
+        ``{output: ndarray}`` (empty without ``values``).
+    """
+    from .execute import chunk_blocks
+
+    rec = record or read_record(folder)
+    shape, cshape = tuple(rec["shape"]), tuple(rec["chunk_shape"])
+    marked = done_chunks(folder)
+    blocks = chunk_blocks(shape, cshape)
+    grid = tuple(-(-n // c) for n, c in zip(shape, cshape))
+    g = _open(folder)
+    problems, arrays = {}, {}
+    for o in outputs:
+        arr = _array(g, folder, o)
+        present = _chunk_files(folder, o)
+        for cid in np.flatnonzero(marked):
+            key = arr.metadata.encode_chunk_key(np.unravel_index(cid, grid) if grid else ())
+            if key not in present:
+                problems.setdefault(int(cid), f"{os.path.join(STORE_NAME, o, key)} is missing")
+        try:  # one read of the whole array; chunk by chunk only to find a damaged one
+            arrays[o] = np.asarray(arr[...], dtype=float)
+        except Exception:  # noqa: BLE001 - zarr/numcodecs raise several kinds on a damaged chunk
+            out = np.full(shape, np.nan)
+            for cid in np.flatnonzero(marked):
+                try:
+                    out[blocks[cid]] = arr[blocks[cid]]
+                except Exception as exc:  # noqa: BLE001
+                    key = arr.metadata.encode_chunk_key(np.unravel_index(cid, grid) if grid else ())
+                    problems.setdefault(int(cid), f"{os.path.join(STORE_NAME, o, key)} is damaged "
+                                        f"({type(exc).__name__}: {' '.join(str(exc).split())[:80]})")
+            arrays[o] = out
+    done = marked.copy()
+    done[list(problems)] = False
+    for cid in problems:  # what a missing file reads as (NaN) is not a result either
+        for o in arrays:
+            arrays[o][blocks[cid]] = np.nan
+    return done, problems, (arrays if values else {})
 
 
 def open_results(folder):
@@ -149,13 +388,32 @@ def open_results(folder):
     ------
     ParameterError
         ``folder`` holds no study.
+    StudyError
+        ``folder`` is a half-created or damaged study folder.
     """
     import xarray as xr
 
-    if read_record(folder) is None:
+    if check_readable(folder) is None:
         raise ParameterError(f"--out/DIR must be a folder written by 'foanalysis study run', got {folder!r} "
-                             f"(no {STORE_NAME} and study.json there)")
-    return xr.open_zarr(_path(folder), consolidated=False)
+                             f"(no {STORE_NAME} and {RECORD_NAME} there)")
+    try:
+        return xr.open_zarr(_path(folder), consolidated=False)
+    except Exception as exc:  # noqa: BLE001 - one line naming the store instead of a traceback
+        raise _damaged(_path(folder), f"{type(exc).__name__}: {' '.join(str(exc).split())[:120]}") from None
+
+
+def check_readable(folder):
+    """The record of a folder to read (None when it holds no study at all).
+
+    Raises
+    ------
+    StudyError
+        A half-created folder (a run killed while creating it) or a damaged record.
+    """
+    if folder_state(folder) == "partial":
+        raise StudyError(f"{folder} is a half-created study folder (the run that created it was stopped before it "
+                         "finished); rerun 'foanalysis study run FILE --out DIR' to rebuild it")
+    return read_record(folder)
 
 
 def write_failed(folder, failed):
@@ -187,5 +445,8 @@ def read_failed(folder):
     p = os.path.join(folder, "failed.json")
     if not os.path.exists(p):
         return {}
-    with open(p) as f:
-        return {int(k): v for k, v in json.load(f).items()}
+    try:
+        with open(p, encoding="utf-8") as f:
+            return {int(k): v for k, v in json.load(f).items()}
+    except (ValueError, UnicodeDecodeError, AttributeError) as exc:
+        raise _damaged(p, f"not a record of failed chunks: {' '.join(str(exc).split())[:120]}") from None

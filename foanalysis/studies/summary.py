@@ -22,23 +22,31 @@ REDUCTIONS = ("mean", "min", "max")
 
 
 def completed_mask(folder, ds=None):
-    """Boolean array over the study's shape: the points of finished chunks.
+    """Boolean array over the study's shape: the points of finished chunks (marked done, with
+    their data there and readable).
 
     Parameters
     ----------
     folder : str
         A study folder written by :func:`~foanalysis.studies.run_study`.
     ds : xarray.Dataset, optional
-        Not used (the record and the chunk marks decide); kept for callers.
+        Not used (the record, the chunk marks and the data decide); kept for callers.
     """
-    rec = store.read_record(folder)
+    return _load(folder, values=False)[1]
+
+
+def _load(folder, values=True):
+    """(record, completed mask, checked values, problems) of a study folder: one read of the data."""
+    rec = store.check_readable(folder)
+    if rec is None:
+        store.open_results(folder)  # raises the "not a study folder" error
     shape = tuple(rec["shape"])
-    done = store.done_chunks(folder)
+    done, problems, arrays = store.check_chunks(folder, rec["description"]["outputs"], rec, values=values)
     mask = np.zeros(shape, bool)
     for cid, block in enumerate(chunk_blocks(shape, tuple(rec["chunk_shape"]))):
         if done[cid]:
             mask[block] = True
-    return mask
+    return rec, mask, arrays, problems
 
 
 def _stats(v):
@@ -80,7 +88,9 @@ def summarize(folder, sample_bins=4):
     """Summary numbers of a study folder (the ``study show --json`` document).
 
     Keys: ``name``, ``analysis``, ``dims``, ``shape``, ``points``, ``completed``, ``chunks``,
-    ``chunks_done``, ``failed_chunks``, ``stable_fraction`` (None when the analysis has no
+    ``chunks_done`` (marked done with their data there), ``failed_chunks``, ``damaged_chunks``
+    (``{chunk id: what is wrong}``: marked done, but a file missing or unreadable; not counted as
+    completed, computed again by the next run), ``stable_fraction`` (None when the analysis has no
     ``stable`` output among the outputs), ``metrics`` (per output ``min``, ``max``, ``mean``,
     ``p05``, ``p95`` over the finite values, ``count`` of them, ``nan`` and ``inf`` counts; flags as
     their fraction), ``metrics_stable`` (the same
@@ -96,13 +106,11 @@ def summarize(folder, sample_bins=4):
     sample_bins : int
         Bins per sampled parameter of ``per_parameter``.
     """
+    rec, mask, values, problems = _load(folder)
     ds = store.open_results(folder)
-    rec = store.read_record(folder)
     desc = rec["description"]
     an = get_analysis(rec["analysis"])
     outputs = [o for o in desc["outputs"]]
-    mask = completed_mask(folder)
-    values = {o: np.asarray(ds[o].values, dtype=float) for o in outputs}
     comp = {o: v[mask] for o, v in values.items()}
     metrics = {}
     for o in outputs:
@@ -150,7 +158,9 @@ def summarize(folder, sample_bins=4):
     return {
         "name": desc.get("name", ""), "analysis": rec["analysis"], "dims": dims, "shape": list(rec["shape"]),
         "points": int(mask.size), "completed": int(mask.sum()), "chunks": int(done.size),
-        "chunks_done": int(done.sum()), "failed_chunks": {str(k): v for k, v in sorted(failed.items())},
+        "chunks_done": int(done.sum()) - len(problems),
+        "failed_chunks": {str(k): v for k, v in sorted(failed.items())},
+        "damaged_chunks": {str(k): v for k, v in sorted(problems.items())},
         "stable_fraction": stable, "metrics": metrics, "metrics_stable": metrics_stable, "per_parameter": per,
         "foanalysis_version": rec.get("foanalysis_version"), "seed": rec.get("seed"),
         "fingerprint": rec.get("fingerprint"), "description": desc,
@@ -224,8 +234,8 @@ def stability_map(folder, x, y, var="stable", reduce="mean"):
         raise ParameterError(f"map variable must be one of the study outputs {outs}, got {var!r}")
     if reduce not in REDUCTIONS:
         raise ParameterError(f"reduce must be one of {', '.join(REDUCTIONS)}, got {reduce!r}")
-    mask = completed_mask(folder)
-    da = ds[var].where(mask)
+    _, mask, values, _ = _load(folder)
+    da = ds[var].copy(data=values[var]).where(mask)
     others = tuple(d for d in rec["dims"] if d not in (x, y))
     with np.errstate(all="ignore"):
         red = getattr(da, reduce)(dim=others, skipna=True) if others else da
@@ -270,12 +280,14 @@ def histogram(folder, var, bins=30):
     bins : int
         Number of bins.
     """
-    ds = store.open_results(folder)
-    rec = store.read_record(folder)
+    rec = store.check_readable(folder)
+    if rec is None:
+        store.open_results(folder)  # raises the "not a study folder" error
     if var not in rec["description"]["outputs"]:
         raise ParameterError(f"histogram variable must be one of the study outputs "
                              f"{', '.join(rec['description']['outputs'])}, got {var!r}")
-    v = np.asarray(ds[var].values, float)[completed_mask(folder)]
+    _, mask, values, _ = _load(folder)
+    v = values[var][mask]
     f = v[np.isfinite(v)]
     counts, edges = np.histogram(f, bins=bins) if f.size else (np.zeros(bins, int), np.linspace(0, 1, bins + 1))
     return StudyHistogram(var, edges, counts, int(v.size - f.size))
