@@ -4,7 +4,10 @@
 ``G(s) = N(s) / D(s)`` with ``N``, ``D`` quasi-polynomials ``sum c_k s^{a_k} exp(-L_k s)``
 (:class:`~foanalysis.systems.quasipoly.QuasiPoly`): real coefficients, orders and delays exact.
 An integer-order system is an FOTF whose orders are integers, so python-control's
-``TransferFunction`` objects and plain numbers compose with it.
+``TransferFunction`` objects and plain numbers compose with it.  Once python-control is imported an
+FOTF *is* a ``control.TransferFunction`` (:mod:`foanalysis.systems.citizen` says why and how), so
+``control.bode_plot(G)``, ``nyquist_plot``, ``nichols_plot``, ``frequency_response``, ``series``,
+``parallel``, ``tf / G`` and ``control.feedback(G, tf)`` take it.
 
 Normalisation rule (applied to every FOTF, so equal systems print equally):
 
@@ -28,12 +31,13 @@ import operator
 from fractions import Fraction
 
 from ..errors import ParameterError
+from .citizen import ControlCitizen, install, roots_or_not_implemented
 from .quasipoly import QuasiPoly, exact_value
 
 __all__ = ["FOTF", "fotf", "feedback", "series", "parallel", "as_fotf"]
 
 
-class FOTF:
+class FOTF(ControlCitizen):
     """A SISO fractional-order transfer function ``N(s)/D(s)``, delays allowed.
 
     Parameters
@@ -166,6 +170,8 @@ class FOTF:
         import control
         import numpy as np
 
+        if isinstance(sys, FOTF):  # an FOTF is a control.TransferFunction too: nothing to convert
+            return FOTF(sys, name=name)
         if isinstance(sys, control.StateSpace):
             sys = control.ss2tf(sys)
         if not isinstance(sys, control.TransferFunction):
@@ -238,7 +244,7 @@ class FOTF:
         return fraction_gcd([abs(a) for a in self._num.orders + self._den.orders])
 
     # --- evaluation --------------------------------------------------------------------------
-    def __call__(self, s):
+    def __call__(self, s, squeeze=None, warn_infinite=True):
         """``G(s)`` at complex points on the principal branch ``|arg s| <= pi``, vectorised.
 
         Terms are combined in the log domain (the largest term scaled to 1), so high orders and
@@ -248,6 +254,11 @@ class FOTF:
         ----------
         s : complex or array_like of complex
             Points on the principal sheet.
+        squeeze : bool, optional
+            python-control's convention: ``False`` gives shape ``(1, 1) + s.shape``, ``True``
+            squeezes; ``None`` (default) gives the shape of ``s``.
+        warn_infinite : bool
+            Accepted for python-control; a pole evaluates to ``inf`` without a warning.
         """
         import numpy as np
 
@@ -258,7 +269,11 @@ class FOTF:
         if np.isnan(arr).any():  # a NaN point is a caller's bug: say so rather than return NaN (issue 28)
             raise ParameterError(f"s must be complex numbers, got NaN in {s!r}")
         out = _evaluate(self._num, self._den, arr)
-        return complex(out) if arr.ndim == 0 else out
+        if squeeze is False:
+            return out.reshape((1, 1) + arr.shape)
+        if squeeze:
+            out = np.squeeze(out)
+        return complex(out) if out.ndim == 0 else out
 
     def freqresp(self, omega):
         """``G(j omega)`` for real ``omega`` (rad/s; negative frequencies give the conjugate).
@@ -283,60 +298,16 @@ class FOTF:
         name : str, optional
             Name of the ``FrequencyResponseData`` (default: the system's name).
         squeeze : bool, optional
-            Accepted for ``control.frequency_response(G, omega)``, which passes it; a SISO
-            response has one shape, so it changes nothing.
+            Stored in the result as python-control's ``LTI.frequency_response`` does (it shapes
+            what the result unpacks to: ``mag, phase, omega``).
         """
         import control
 
         from .frequency import check_omega
 
         w = check_omega(omega)
-        return control.FrequencyResponseData(self.freqresp(w), w, name=name or self.name)
-
-    # --- the protocol python-control's functions dispatch on (issue 28) ----------------------
-    # ``control.series``, ``control.parallel`` and ``control.frequency_response(G, omega)`` call
-    # these by name on any system; an FOTF is SISO and continuous-time.
-    dt = 0
-    ninputs = 1
-    noutputs = 1
-
-    def issiso(self):
-        """True: an FOTF is single-input single-output."""
-        return True
-
-    def isctime(self, strict=False):
-        """True: an FOTF is continuous-time.
-
-        Parameters
-        ----------
-        strict : bool
-            python-control's flag (an FOTF's timebase is always set: ``dt = 0``).
-        """
-        return True
-
-    def isdtime(self, strict=False):
-        """False: an FOTF is continuous-time.
-
-        Parameters
-        ----------
-        strict : bool
-            python-control's flag (an FOTF's timebase is always set: ``dt = 0``).
-        """
-        return False
-
-    def update_names(self, **kwargs):
-        """Rename the system as ``control.series(..., name=...)`` does; signal names do not apply.
-
-        Parameters
-        ----------
-        **kwargs
-            ``name`` only (``inputs``/``outputs``/``states`` name signals an FOTF does not carry).
-        """
-        name = kwargs.pop("name", None)
-        if kwargs:
-            raise ParameterError(f"an FOTF has no named signals: {', '.join(sorted(kwargs))} cannot be set")
-        if name is not None:
-            self.name = str(name)
+        return control.FrequencyResponseData(self.freqresp(w), w, name=name or self.name, return_magphase=True,
+                                             squeeze=squeeze)
 
     def phase(self, omega, deg=True):
         """Continuous (unwrapped) phase on a grid, anchored to the exact low-frequency asymptote.
@@ -352,8 +323,14 @@ class FOTF:
 
         return continuous_phase(self, omega, deg=deg)
 
-    def dcgain(self):
-        """``G(0)`` (the limit ``s -> 0``): finite, 0, or inf for a pole at the origin."""
+    def dcgain(self, warn_infinite=False):
+        """``G(0)`` (the limit ``s -> 0``): finite, 0, or inf for a pole at the origin.
+
+        Parameters
+        ----------
+        warn_infinite : bool
+            Accepted for python-control (an infinite gain is returned without a warning).
+        """
         return _limit_at_zero(self)
 
     # --- arithmetic --------------------------------------------------------------------------
@@ -422,7 +399,7 @@ class FOTF:
         return FOTF.from_quasipolys(QuasiPoly.from_terms([((a - b) * q, (L - M) * q, ratio ** float(q))]),
                           QuasiPoly.from_terms([(0, 0, 1.0)]))
 
-    def feedback(self, other=1, sign=-1):
+    def feedback(self, other=1, sign=-1, **kwargs):
         """Closed loop ``G / (1 - sign G H)`` (negative feedback by default), exactly.
 
         Parameters
@@ -431,8 +408,12 @@ class FOTF:
             The feedback path ``H`` (default 1).
         sign : {-1, 1}
             -1 negative feedback (default), +1 positive.
+        **kwargs
+            ``name=`` of the closed loop (``control.feedback(G, H, name=...)`` passes it).
         """
-        return feedback(self, other, sign)
+        loop = feedback(self, other, sign)
+        loop.update_names(**kwargs)
+        return loop
 
     # --- text --------------------------------------------------------------------------------
     def __str__(self):
@@ -454,14 +435,14 @@ class FOTF:
 
         cache = self.__dict__.setdefault("_cache", {})
         if "poles" not in cache:
-            cache["poles"] = system_roots(self._den, "den", self)
+            cache["poles"] = roots_or_not_implemented(system_roots, self._den, "den", self)
         return cache["poles"].copy()
 
     def zeros(self):
         """Zeros on the principal sheet of the delay-free numerator (commensurate orders)."""
         from .roots import system_roots
 
-        return system_roots(self.num_nodelay, "num", self)
+        return roots_or_not_implemented(system_roots, self.num_nodelay, "num", self)
 
     def stability(self):
         """Full verdict of the denominator: :class:`~foanalysis.systems.roots.SystemStability` (cached)."""
@@ -655,6 +636,7 @@ class FOTF:
 
 
 fotf = FOTF
+install()  # an FOTF is a control.TransferFunction once python-control is imported (citizen.py)
 
 
 def _text(x):

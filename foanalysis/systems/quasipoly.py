@@ -331,6 +331,19 @@ class QuasiPoly:
             terms = np.where(s == 0, at0, terms)
         return terms.sum(axis=0)
 
+    # python-control reads ``TransferFunction.num``/``.den`` as nested coefficient lists; an FOTF (a
+    # TransferFunction subclass) hands it this quasi-polynomial: refuse by name, as a ValueError so
+    # that ``StateSpace / G`` falls back to ``G.__rtruediv__`` (see systems/citizen.py)
+    def __iter__(self):
+        from .citizen import coefficients_refused
+
+        raise coefficients_refused()
+
+    def __getitem__(self, key):
+        from .citizen import coefficients_refused
+
+        raise coefficients_refused()
+
     # --- text --------------------------------------------------------------------------------
     def __str__(self):
         return self.text()

@@ -394,10 +394,8 @@ def test_python_control_transfer_function_both_orders():
         assert_pointwise(got, want, rtol=1e-10)
 
 
-@pytest.mark.xfail(strict=True, raises=TypeError,
-                   reason="doubt: tf / G raises TypeError inside python-control (TransferFunction.__truediv__ "
-                   "converts instead of returning NotImplemented), so FOTF.__rtruediv__ is never reached")
 def test_python_control_tf_divided_by_fotf():
+    # an FOTF subclasses control.TransferFunction, so Python tries FOTF.__rtruediv__ first
     tf = control.tf([1], [1, 1])
     got = tf / fotf("s^0.5 + 1")
     assert_pointwise(got, lambda s: 1 / ((s + 1) * (P(s, "0.5") + 1)))
