@@ -18,8 +18,16 @@ order; the correction of Jin, Lazarov & Zhou (2017, SIAM J. Sci. Comput. 39, A31
 the first ``p - 1`` input samples get ``a_j u(0)`` added, ``a = (1/2)`` for p = 2 and
 ``(11/12, -5/12)`` for p = 3, the coefficients that make
 ``delta_p(z) (z/(1 - z) + sum_j a_j z^j) = 1 + O((1 - z)^p)`` (a test checks this identity with sympy).
-For inputs that are smooth after the jump the order is p when ``u - u(0)`` vanishes to order p - 1 at
-0, and at least 2 in general.
+A ramp start ``u'(0) != 0`` cuts BDF-3 back to second order as well (issue 28: measured 2.0 on
+``1/(s^0.5 + 1)`` with ``u = t`` and ``u = sin t``): its identity
+``delta_3(z)^2 (z/(1 - z)^2 + b_1 z) = 1 + O((1 - z)^3)`` needs ``b_1 = 1/12`` (``b = ()`` for p <= 2;
+the ``t^2`` term and higher need nothing, a test checks both with sympy), so :func:`lubich_solve` also
+adds ``b_1 (u_1 - u_0)`` to the first sample.  ``u_1 - u_0 = h u'(0) + h^2 u''(0)/2 + ...``: its error
+is a multiple of ``z`` of size h^2, which ``delta_3^3`` (the ``t^2`` term's identity) turns into
+``O((1 - z)^3)``, so order 3 holds, and the estimate is causal (the online kernel applies it at its
+first step, and stays equal to this offline solve).  With both corrections the order is p for inputs
+smooth on ``[0, t]``.  ``simulate_loop``'s external inputs and delayed systems (``time.delayed``)
+carry the step correction alone: there BDF-3 stays second order for inputs with ``u'(0) != 0``.
 """
 import numpy as np
 
@@ -28,11 +36,14 @@ from ..errors import ParameterError, check_int
 from ..systems.fopoly import parse_fo_poly
 from .weights import lubich_weights, system_sequence
 
-__all__ = ["lubich_weights", "lubich_system_sequence", "lubich_solve", "STARTING_CORRECTION", "ORDERS"]
+__all__ = ["lubich_weights", "lubich_system_sequence", "lubich_solve", "STARTING_CORRECTION", "SLOPE_CORRECTION",
+           "ORDERS"]
 
 ORDERS = (1, 2, 3)
 # Jin, Lazarov & Zhou (2017), Table 1: a_j^{(k)} for the f(0) term, j = 1..k-1.
 STARTING_CORRECTION = {1: (), 2: (0.5,), 3: (11.0 / 12.0, -5.0 / 12.0)}
+# b_j of the h u'(0) term, j = 1..: from the identity of the module docstring (JLZ 2017 give the same).
+SLOPE_CORRECTION = {1: (), 2: (), 3: (1.0 / 12.0,)}
 
 
 @renamed_kwargs(h="dt")
@@ -59,8 +70,9 @@ def lubich_system_sequence(poly, n, dt, order):
 def lubich_solve(num, den, u, dt, order):
     """Samples ``y_1 .. y_M`` of ``num/den`` driven by ``u_0 .. u_M`` (``u_0`` the value at t = 0+), step ``dt``.
 
-    Convolution quadrature with the starting correction of the module docstring; ``y_0`` is not
-    computed here (it is the initial value).
+    Convolution quadrature with the starting corrections of the module docstring (the step
+    ``u(0)`` and, for order 3, the slope ``u'(0)``); ``y_0`` is not computed here (it is the
+    initial value).
 
     Parameters
     ----------
@@ -82,6 +94,11 @@ def lubich_solve(num, den, u, dt, order):
     for j, a in enumerate(STARTING_CORRECTION[order], start=1):
         if j <= m:
             f[j - 1] += a * u[0]
+    if SLOPE_CORRECTION[order]:
+        slope = u[1] - u[0]  # h u'(0) + O(h^2), enough for order 3 (module docstring)
+        for j, b in enumerate(SLOPE_CORRECTION[order], start=1):
+            if j <= m:
+                f[j - 1] += b * slope
     from .sections import realise, solve_realisation
 
     # the cascade of low-order sections in s^q, not the expanded denominator (foanalysis.time.sections)

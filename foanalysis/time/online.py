@@ -148,7 +148,7 @@ class OnlineSystem:
     def __init__(self, num, den, dt, n_steps, scheme="gl"):
         from ..errors import check_positive
         from ..systems.fopoly import parse_fo_poly
-        from .lubich import STARTING_CORRECTION
+        from .lubich import SLOPE_CORRECTION, STARTING_CORRECTION
         from .sections import realise
 
         if scheme not in SCHEMES:
@@ -171,6 +171,7 @@ class OnlineSystem:
             self.direct, rest = split_feedthrough(nump.quasi, denp.quasi)
             nump = None if rest.is_zero else rest.to_fopoly()
         self.correction = STARTING_CORRECTION[self.p] if self.lubich else ()
+        self.slope_correction = SLOPE_CORRECTION[self.p] if self.lubich else ()
         self.zero_rest = nump is None
         self.n = 0
         self.n_inner = 0  # samples fed to the realisation (Lubich's start at t_1)
@@ -282,4 +283,6 @@ class OnlineSystem:
             self.u0 = u
             return self.direct * u
         f = u + (self.correction[n - 1] * self.u0 if n - 1 < len(self.correction) else 0.0)
+        if n - 1 < len(self.slope_correction):  # lubich3's slope term b_1 (u_1 - u_0), as offline
+            f += self.slope_correction[n - 1] * (u - self.u0)
         return self.direct * u + (0.0 if self.zero_rest else self._advance(f))

@@ -124,3 +124,61 @@ def test_a_nan_never_comes_silently(monkeypatch):
     monkeypatch.setattr(pymittagleffler, "mittag_leffler", lambda z, a, b: np.full(np.shape(z), np.nan + 0j))
     with pytest.warns(RuntimeWarning, match="NaN at z = "):
         mittag_leffler(0.5, 0.8)
+
+
+# --- lubich3 on inputs with u'(0) != 0 -------------------------------------------------------
+
+
+def test_slope_correction_is_the_one_the_bdf_identity_needs():
+    """delta_p(z)^(m+1) (sum_n n^m z^n / m! + corrections) = 1 + O((1 - z)^p), derived with sympy."""
+    import sympy as sp
+
+    from foanalysis.time.lubich import SLOPE_CORRECTION
+
+    z, x = sp.symbols("z x")  # x = 1 - z
+
+    def residual(p, m, corr):
+        delta = sum((1 - z) ** i / sp.Integer(i) for i in range(1, p + 1))
+        moment = z / (1 - z)  # sum_{n>=1} n^m z^n = (z d/dz)^m z/(1 - z)
+        for _ in range(m):
+            moment = z * sp.diff(moment, z)
+        expr = delta ** (m + 1) * (moment / sp.factorial(m) + sum(c * z ** j for j, c in enumerate(corr, 1)))
+        return sp.expand(sp.series(sp.simplify(expr.subs(z, 1 - x)), x, 0, p).removeO() - 1)
+
+    b = sp.Symbol("b")
+    assert sp.solve(residual(3, 1, [b]), b) == [sp.Rational(1, 12)]
+    assert abs(SLOPE_CORRECTION[3][0] - 1 / 12) < 1e-16
+    assert residual(3, 1, []) != 0  # uncorrected: second order (what issue 28 measured)
+    for p, m in [(2, 1), (3, 2), (3, 3)]:
+        assert residual(p, m, []) == 0  # nothing needed there
+    # The causal estimate h u'(0) ~ u_1 - u_0 errs by c h^2 z, harmless to the t^2 term at order 3.
+    assert residual(3, 2, [sp.Symbol("c")]) == 0
+    assert SLOPE_CORRECTION[1] == SLOPE_CORRECTION[2] == ()
+
+
+def _ramp_exact(t):
+    # Y = 1/(s^2 (s^0.5 + 1)): L[t^(b-1) E_{a,b}(-t^a)] = s^(a-b)/(s^a + 1) with a = 0.5, b = 2.5.
+    return float(t ** 1.5 * _series(-mp.sqrt(t), 0.5, 2.5).real)
+
+
+def _sin_exact(t):
+    return float(mp.invertlaplace(lambda s: 1 / ((s * s + 1) * (mp.sqrt(s) + 1)), t, method="talbot"))
+
+
+@pytest.mark.parametrize("name,u,exact", [("ramp", lambda t: t, _ramp_exact), ("sin", np.sin, _sin_exact)])
+def test_lubich3_is_third_order_on_inputs_that_start_as_a_ramp(name, u, exact):
+    from foanalysis import fotf
+
+    g = fotf("1/(s^0.5+1)")
+    times = (1.0, 2.0)
+    with mp.workdps(30):
+        ref = np.array([exact(x) for x in times])
+    errors = []
+    for n in (40, 80, 160):
+        t = np.arange(2 * n + 1) / n
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # the step-doubling estimate's own verdict is not the point
+            y = g.forced_response(t, u(t), method="lubich3").y
+        errors.append(np.max(np.abs(y[[n * int(x) for x in times]] - ref)))
+    orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
+    assert np.all(orders > 2.7), (errors, orders)  # 2.0 before the slope correction
