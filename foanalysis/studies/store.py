@@ -28,7 +28,7 @@ import numpy as np
 from ..errors import FOAnalysisError, ParameterError
 
 __all__ = ["STORE_NAME", "RECORD_NAME", "StudyError", "create_store", "read_record", "folder_state",
-           "recover_record", "write_chunk", "done_chunks", "check_chunks", "open_results", "write_failed",
+           "recover_record", "write_chunk", "done_chunks", "check_chunks", "read_coords", "open_results", "write_failed",
            "read_failed", "Writer"]
 
 STORE_NAME = "study.zarr"
@@ -166,12 +166,23 @@ def remove_partial(folder):
                 os.remove(p)
 
 
+def _nan_fill_attr():
+    # xarray's encoding of a float64 NaN _FillValue in a zarr v3 attribute: base64 of its bytes
+    import base64
+
+    return base64.b64encode(np.array(np.nan, dtype="<f8").tobytes()).decode()
+
+
 def create_store(folder, study, cshape, n_chunks, record):
     """Write the skeleton (coordinates, empty chunked outputs, attributes); no output data.
 
-    The store is written under a temporary name and renamed into place, then the record is
-    written (atomically) last: a folder with ``study.json`` is complete, and a creation killed
-    half-way leaves a folder that :func:`folder_state` calls ``"partial"`` (rebuilt by the next run).
+    The layout is the one ``xarray.Dataset.to_zarr(..., compute=False)`` writes for the dataset
+    (a test compares every node's metadata with xarray's own), written with zarr alone: a serial
+    study then imports neither xarray nor dask.array, about half a second each of a small
+    study's wall time.  The store is written under a temporary name and renamed into place,
+    then the record is written (atomically) last: a folder with ``study.json`` is complete, and
+    a creation killed half-way leaves a folder that :func:`folder_state` calls ``"partial"``
+    (rebuilt by the next run).
 
     Parameters
     ----------
@@ -186,32 +197,63 @@ def create_store(folder, study, cshape, n_chunks, record):
     record : dict
         The ``study.json`` record.
     """
+    import zarr
+
+    os.makedirs(folder, exist_ok=True)
+    tmp = _path(folder) + _PARTIAL
+    if os.path.exists(tmp):
+        shutil.rmtree(tmp)
+    attrs = {"study_description": json.dumps(record["description"], sort_keys=True),
+             **{k: v for k, v in record.items() if k != "description"}}
+    attrs["chunk_shape"] = list(cshape)
+    g = zarr.open_group(tmp, mode="w", zarr_format=3, attributes=attrs)
+    nan = {"_FillValue": _nan_fill_attr()}
+
+    def array(name, dims, shape, chunks, dtype, fill, attributes, values=None):
+        a = g.create_array(name, shape=shape, chunks=chunks, dtype=dtype, fill_value=fill,
+                           dimension_names=dims, attributes=attributes)
+        if values is not None:
+            a[...] = values
+
+    for n, v in study.grid.items():
+        v = np.asarray(v, dtype=float)
+        array(n, (n,), v.shape, v.shape, "float64", np.nan, nan, v)
+    sampled = {}
+    if study.sample:
+        array("sample", ("sample",), (study.samples,), (study.samples,), "int64", 0, {},
+              np.arange(study.samples))
+        sampled = study.sample_values()
+        for n, v in sampled.items():
+            array(n, ("sample",), v.shape, v.shape, "float64", np.nan, nan, np.asarray(v, dtype=float))
+    out_attrs = {**nan, **({"coordinates": " ".join(sorted(sampled))} if sampled else {})}
+    for o in study.outputs:
+        array(o, study.dims, study.shape, cshape, "float64", np.nan, out_attrs)
+    array("chunk_done", ("chunk",), (n_chunks,), (1,), "int8", 0, {})
+    if os.path.exists(_path(folder)):
+        shutil.rmtree(_path(folder))
+    os.replace(tmp, _path(folder))
+    write_record(folder, {**record, "chunk_shape": list(cshape), "n_chunks": n_chunks})
+
+
+def _create_store_xarray(folder, study, cshape, n_chunks, record):
+    """The skeleton as xarray writes it (the oracle of :func:`create_store`'s layout; tests only)."""
     import dask.array as da
     import xarray as xr
 
-    os.makedirs(folder, exist_ok=True)
     coords = {n: (n, np.asarray(v, dtype=float)) for n, v in study.grid.items()}
     if study.sample:
         coords["sample"] = ("sample", np.arange(study.samples))
         for n, v in study.sample_values().items():
             coords[n] = ("sample", v)
-    shape = study.shape
-    data = {o: (study.dims, da.full(shape, np.nan, chunks=cshape or (), dtype=float)) for o in study.outputs}
+    data = {o: (study.dims, da.full(study.shape, np.nan, chunks=cshape or (), dtype=float)) for o in study.outputs}
     data["chunk_done"] = (("chunk",), da.zeros(n_chunks, dtype=np.int8, chunks=1))
     attrs = {"study_description": json.dumps(record["description"], sort_keys=True),
              **{k: v for k, v in record.items() if k != "description"}}
     attrs["chunk_shape"] = list(cshape)
-    ds = xr.Dataset(data, coords=coords, attrs=attrs)
     enc = {o: {"chunks": cshape or None} for o in study.outputs}
     enc["chunk_done"] = {"chunks": (1,)}
-    tmp = _path(folder) + _PARTIAL
-    if os.path.exists(tmp):
-        shutil.rmtree(tmp)
-    ds.to_zarr(tmp, mode="w", compute=False, encoding=enc, consolidated=False)
-    if os.path.exists(_path(folder)):
-        shutil.rmtree(_path(folder))
-    os.replace(tmp, _path(folder))
-    write_record(folder, {**record, "chunk_shape": list(cshape), "n_chunks": n_chunks})
+    xr.Dataset(data, coords=coords, attrs=attrs).to_zarr(_path(folder), mode="w", compute=False, encoding=enc,
+                                                         consolidated=False)
 
 
 def _open(folder, mode="r"):
@@ -374,6 +416,29 @@ def check_chunks(folder, outputs, record=None, values=True):
         for o in arrays:
             arrays[o][blocks[cid]] = np.nan
     return done, problems, (arrays if values else {})
+
+
+def read_coords(folder, names):
+    """``{name: float ndarray}``: coordinate arrays of the store, read with zarr (no xarray).
+
+    Parameters
+    ----------
+    folder : str
+        A study folder written by :func:`~foanalysis.studies.run_study`.
+    names : sequence of str
+        Grid parameters and sampled parameters.
+    """
+    g = _open(folder)
+    out = {}
+    for n in names:
+        try:
+            out[n] = np.asarray(_array(g, folder, n)[...], dtype=float)
+        except StudyError:
+            raise
+        except Exception as exc:  # noqa: BLE001
+            raise _damaged(os.path.join(_path(folder), n), f"{type(exc).__name__}: "
+                           f"{' '.join(str(exc).split())[:120]}") from None
+    return out
 
 
 def open_results(folder):

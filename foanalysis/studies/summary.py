@@ -4,9 +4,9 @@
 Only points of finished chunks count (``completed``); NaN outputs of finished points (a settling
 time that never comes) are counted in ``nan`` and left out of the statistics.
 """
-from dataclasses import dataclass
-
 import math
+import warnings
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -107,8 +107,8 @@ def summarize(folder, sample_bins=4):
         Bins per sampled parameter of ``per_parameter``.
     """
     rec, mask, values, problems = _load(folder)
-    ds = store.open_results(folder)
     desc = rec["description"]
+    coords = store.read_coords(folder, [d for d in rec["dims"] if d != "sample"] + list(desc["sample"]))
     an = get_analysis(rec["analysis"])
     outputs = [o for o in desc["outputs"]]
     comp = {o: v[mask] for o, v in values.items()}
@@ -130,7 +130,7 @@ def summarize(folder, sample_bins=4):
     for i, d in enumerate(dims):
         if d == "sample":
             continue
-        coord = np.asarray(ds[d].values)
+        coord = coords[d]
         rows = []
         for j, val in enumerate(coord):
             sel = np.zeros(mask.shape, bool)
@@ -142,7 +142,7 @@ def summarize(folder, sample_bins=4):
     if "sample" in dims:
         axis = dims.index("sample")
         for name in desc["sample"]:
-            v = np.asarray(ds[name].values, dtype=float)
+            v = coords[name]
             edges = np.quantile(v, np.linspace(0, 1, sample_bins + 1))
             rows = []
             for b in range(sample_bins):
@@ -221,27 +221,31 @@ def stability_map(folder, x, y, var="stable", reduce="mean"):
     ParameterError
         ``x``/``y`` not grid parameters of the study (or equal), ``var`` not an output, unknown ``reduce``.
     """
-    ds = store.open_results(folder)
-    rec = store.read_record(folder)
+    rec = store.check_readable(folder)
+    if rec is None:
+        store.open_results(folder)  # raises the "not a study folder" error
     grid_dims = [d for d in rec["dims"] if d != "sample"]
     for name, v in (("x", x), ("y", y)):
         if v not in grid_dims:
             raise ParameterError(f"map {name} must be one of the grid parameters {', '.join(grid_dims) or '(none)'}, got {v!r}")
     if x == y:
         raise ParameterError(f"map x and y must differ, got {x!r} twice")
-    if var not in ds.data_vars or var == "chunk_done":
+    if var not in rec["description"]["outputs"]:
         outs = ", ".join(rec["description"]["outputs"])
         raise ParameterError(f"map variable must be one of the study outputs {outs}, got {var!r}")
     if reduce not in REDUCTIONS:
         raise ParameterError(f"reduce must be one of {', '.join(REDUCTIONS)}, got {reduce!r}")
     _, mask, values, _ = _load(folder)
-    da = ds[var].copy(data=values[var]).where(mask)
-    others = tuple(d for d in rec["dims"] if d not in (x, y))
-    with np.errstate(all="ignore"):
-        red = getattr(da, reduce)(dim=others, skipna=True) if others else da
-    red = red.transpose(y, x)
-    return StudyMap(x, y, np.asarray(ds[x].values, float), np.asarray(ds[y].values, float),
-                    np.asarray(red.values, float), var, reduce, others)
+    dims = list(rec["dims"])
+    others = tuple(d for d in dims if d not in (x, y))
+    v = np.where(mask, values[var], np.nan)
+    with warnings.catch_warnings(), np.errstate(all="ignore"):
+        warnings.simplefilter("ignore", RuntimeWarning)  # an all-NaN slice (nothing finished there) is NaN
+        red = getattr(np, "nan" + reduce)(v, axis=tuple(dims.index(d) for d in others)) if others else v
+    if dims.index(x) < dims.index(y):
+        red = red.T  # rows are y
+    coords = store.read_coords(folder, [x, y])
+    return StudyMap(x, y, coords[x], coords[y], np.asarray(red, float), var, reduce, others)
 
 
 @dataclass

@@ -53,7 +53,8 @@ def _values(folder, outputs):
 
 # ------------------------------------------------------------------ description
 BAD = [
-    ({"analysis": "nope"}, ParameterError, "analysis must be one of system, stability, contact, margins, quadruped, got 'nope'"),
+    # the list goes on with analyses registered later (the paper's own): only its start is fixed
+    ({"analysis": "nope"}, ParameterError, "analysis must be one of system, stability, contact, margins, quadruped.*, got 'nope'"),
     ({**STAB, "grid": {"gamma": [1, 2]}}, ParameterError, "gamma is not a parameter of the stability analysis"),
     ({**STAB, "sample": {"k_e": {"dist": "cauchy", "low": 1, "high": 2}}}, ParameterError,
      "dist must be one of uniform, normal, loguniform, got 'cauchy'"),
@@ -495,7 +496,7 @@ def test_cli_run_show_json_and_errors(tmp_path, capsys):
     for text, msg in (('analysis = "stability"\n[grid]\nalpha = [1.2, 2.5]\n', "alpha must be in (1, 2), got 2.5"),
                       ('analysis = "contact"\nsamples = 2\n[sample]\nm = { dist = "gamma", low = 1, high = 2 }\n',
                        "dist must be one of uniform, normal, loguniform"),
-                      ('analysis = "margin"\n', "analysis must be one of system, stability, contact, margins, quadruped, got 'margin'")):
+                      ('analysis = "margin"\n', "analysis must be one of system, stability, contact, margins, quadruped")):
         bad.write_text(text)
         code, out, err = _cli(capsys, "study", "run", str(bad), "--out", str(tmp_path / "b"), "--scheduler", "serial")
         assert code == 2 and msg in err and len(err.strip().splitlines()) == 1, err

@@ -343,9 +343,9 @@ def test_ctrl_c_under_the_local_cluster_is_one_line(tmp_path):
     130 with the one line "interrupted", no worker traceback; the folder resumes."""
     pytest.importorskip("distributed")
     f = tmp_path / "c.toml"
-    # 2000 one-point chunks: a few seconds of Dask tasks, so the signal lands mid-run
-    f.write_text('analysis = "stability"\nchunk_points = 1\n[grid]\nalpha = { linspace = [1.1, 1.9, 40] }\n'
-                 'sigma = { logspace = [1e-3, 1.0, 50] }\n')
+    # 200 one-point chunks: the signal comes at 10 %, with 180 Dask tasks (a second at least) to go
+    f.write_text('analysis = "stability"\nchunk_points = 1\n[grid]\nalpha = { linspace = [1.1, 1.9, 10] }\n'
+                 'sigma = { logspace = [1e-3, 1.0, 20] }\n')
     env = {**os.environ, "PYTHONPATH": ROOT}
     p = subprocess.Popen([sys.executable, "-m", "foanalysis", "study", "run", str(f), "--out", str(tmp_path / "o"),
                           "--scheduler", "local", "--workers", "2"], env=env, stdout=subprocess.PIPE,
@@ -354,7 +354,7 @@ def test_ctrl_c_under_the_local_cluster_is_one_line(tmp_path):
     try:
         for line in p.stderr:  # progress lines: one per 10 % when stderr is not a terminal
             lines.append(line)
-            if re.search(r"\] [1-9][0-9]*/2000 chunks", line):
+            if re.search(r"\] [1-9][0-9]*/200 chunks", line):
                 break
         os.killpg(p.pid, signal.SIGINT)
         _, rest = p.communicate(timeout=120)
@@ -366,7 +366,7 @@ def test_ctrl_c_under_the_local_cluster_is_one_line(tmp_path):
     other = [ln for ln in err.splitlines() if not ln.startswith("study [")]
     assert p.returncode == 130 and other == ["interrupted"], err
     s = summarize(str(tmp_path / "o"))
-    assert 0 < s["chunks_done"] < 2000 and not s["damaged_chunks"]
+    assert 0 < s["chunks_done"] < 200 and not s["damaged_chunks"]
 
 
 # ------------------------------------------------------------------ serial below the break-even
@@ -392,3 +392,53 @@ def test_default_scheduler_is_serial_below_the_break_even(monkeypatch, tmp_path)
     monkeypatch.setattr(execute, "local_cluster", lambda *a, **k: started.append(1) or 1 / 0)
     r = run_study(STAB, str(tmp_path / "a"), progress=False)  # default scheduler, a tiny study
     assert r.scheduler == "serial" and r.complete and not started
+
+
+# ------------------------------------------------------------------ the store without xarray
+@pytest.mark.parametrize("desc", [
+    {**STAB, "sample": {**STAB["sample"], "m_d": {"dist": "uniform", "low": 0.5, "high": 2.0}}},
+    {"analysis": "stability", "grid": {"sigma": [0.01, 0.1]}},
+    {"analysis": "stability"},
+])
+def test_store_layout_is_the_one_xarray_writes(desc, tmp_path):
+    """The skeleton written with zarr alone against ``xarray.Dataset.to_zarr`` of the same dataset:
+    the same nodes, the same metadata and coordinate bytes, an identical dataset read back."""
+    import xarray as xr
+
+    from foanalysis.studies.execute import chunk_blocks, plan_chunks
+
+    st = Study.from_dict(desc)
+    cs = plan_chunks(st.shape, 7)
+    n = len(chunk_blocks(st.shape, cs))
+    rec = {"description": st.describe(), "fingerprint": st.fingerprint(), "analysis": st.analysis,
+           "dims": list(st.dims), "shape": list(st.shape)}
+    ours, theirs = tmp_path / "ours", tmp_path / "xr"
+    store.create_store(str(ours), st, cs, n, rec)
+    theirs.mkdir()
+    store._create_store_xarray(str(theirs), st, cs, n, rec)
+
+    def files(root):
+        base = root / store.STORE_NAME
+        return {str(p.relative_to(base)): p for p in base.rglob("*") if p.is_file()}
+
+    a, b = files(ours), files(theirs)
+    assert sorted(a) == sorted(b)
+    for key in a:
+        x, y = a[key].read_bytes(), b[key].read_bytes()
+        if key.endswith("zarr.json"):
+            x, y = json.loads(x), json.loads(y)
+        assert x == y, key
+    xr.testing.assert_identical(xr.open_zarr(str(ours / store.STORE_NAME), consolidated=False),
+                                xr.open_zarr(str(theirs / store.STORE_NAME), consolidated=False))
+
+
+def test_serial_run_and_summary_import_neither_xarray_nor_dask_array(tmp_path):
+    code = ("import sys, json; from foanalysis.studies import run_study, summarize; "
+            f"d = json.loads({json.dumps(json.dumps(STAB))}); "
+            f"run_study(d, {str(tmp_path / 's')!r}, scheduler='serial', progress=False); "
+            f"summarize({str(tmp_path / 's')!r}); "
+            "print(sorted(m for m in ('xarray', 'dask.array', 'distributed') if m in sys.modules))")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120,
+                       env={**os.environ, "PYTHONPATH": ROOT})
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip() == "[]"
