@@ -86,7 +86,70 @@ def run(quick=False):
                      target=50.0, note=note),
             make_row("stability_region (radii + 3 sigma-bound grids)", size, "stability_region",
                      "loop of scalar spectral_radius", med["region"], t_loop, ours_err, peer_err, kind,
-                     target=50.0, note="same loop baseline; ours also computes eq. 20, derived and exact-sampled bounds")]
+                     target=50.0, note="same loop baseline; ours also computes eq. 20, derived and exact-sampled bounds"),
+            *fo_rows(quick)]
+
+
+FO_POLY = [("1.234", 1.0), ("0.567", 2.0), ("0", 3.0)]  # issue 28: s^1.234 + 2 s^0.567 + 3
+
+
+def _companion_verdict(terms, step):
+    """FOMCON's ``isstable``: orders rounded to ``step``, roots of the dense Q (companion eigenvalues)."""
+    import math
+
+    import numpy as np
+
+    degs = [int(round(float(a) / step)) for a, _ in terms]
+    c = np.zeros(degs[0] + 1)
+    for d, v in zip(degs, (v for _, v in terms)):
+        c[degs[0] - d] = v
+    w = np.roots(c)
+    return bool(np.all(np.abs(np.angle(w)) > step * math.pi / 2)), degs[0]
+
+
+def fo_rows(quick=False):
+    """Matignon's test of ``s^1.234 + 2 s^0.567 + 3`` against the companion eigenproblem (FOMCON's way).
+
+    * ours: ``fo_stability`` (the zeros on the principal sheet only, ``systems/sheet_roots.py``, plus the
+      argument principle along the imaginary axis), exact orders (q = 0.001, degree 1234 in w);
+    * baselines: ``numpy.roots`` of the dense Q with the orders rounded to 0.01 (degree 123, what
+      FOMCON's ``isstable`` solves) and to 0.001 (degree 1234, the exact companion eigenproblem; timed
+      once, and with ``--quick`` estimated from degree 400 by the cubic law, the note says so); the
+      previous default (Aberth on every root of Q) in the note.
+    """
+    from foanalysis.systems.fopoly import FOPoly
+    from foanalysis.systems.stability import fo_stability, matignon_test
+
+    poly = FOPoly.from_terms(FO_POLY)
+    med, res = side_by_side({"ours": lambda: fo_stability(poly),
+                             "fomcon": lambda: _companion_verdict(FO_POLY, 0.01),
+                             "aberth": lambda: matignon_test(poly, solver="aberth")},
+                            repeats={"ours": 21 if quick else 51, "fomcon": 7 if quick else 21, "aberth": 3})
+    ours = res["ours"]
+    verdicts = {ours.stable, ours.argument_principle.stable, res["aberth"].stable, res["fomcon"][0]}
+    if len(verdicts) != 1:
+        raise AssertionError(f"verdicts differ: {verdicts}")
+    if quick:
+        import numpy as np
+
+        from _timing import time_once
+
+        t400, _ = time_once(lambda: np.roots(np.r_[1.0, np.zeros(399), 3.0]))
+        t_exact, how = t400 * (1234 / 400) ** 3, "estimated from degree 400 x (1234/400)^3"
+    else:
+        from _timing import time_once
+
+        t_exact, _ = time_once(lambda: _companion_verdict(FO_POLY, 0.001))
+        how = "timed once"
+    note = (f"same verdict ({ours.stable}) by all; previous default (Aberth, all 1234 roots) {med['aberth']:.3f} s "
+            f"= {med['aberth'] / med['ours']:.0f}x ours")
+    job = "FO stability of s^1.234 + 2 s^0.567 + 3 (Matignon, q = 0.001)"
+    return [make_row(job, "degree 1234", "fo_stability (principal-sheet zeros)",
+                     "companion eigenvalues, orders rounded to 0.01 (FOMCON isstable, degree 123)",
+                     med["ours"], med["fomcon"], target=1.0, note=note),
+            make_row(job, "degree 1234", "fo_stability (principal-sheet zeros)",
+                     "companion eigenvalues, orders rounded to 0.001 (exact, degree 1234)",
+                     med["ours"], t_exact, target=1.0, note=how)]
 
 
 if __name__ == "__main__":

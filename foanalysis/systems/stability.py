@@ -138,11 +138,12 @@ def _polish(coefs, degs, roots, steps=3):
     r = np.array(roots, dtype=complex)
     if r.size == 0:
         return r
-    for _ in range(steps):
-        ratio, rel = _newton_ratio(coefs, degs, r)
-        cand = r - ratio
-        _, rel_c = _newton_ratio(coefs, degs, cand)
-        r = np.where(rel_c < rel, cand, r)
+    with np.errstate(all="ignore"):  # Q' = 0 at a multiple root: that candidate is NaN, not kept
+        for _ in range(steps):
+            ratio, rel = _newton_ratio(coefs, degs, r)
+            cand = r - ratio
+            _, rel_c = _newton_ratio(coefs, degs, cand)
+            r = np.where(rel_c < rel, cand, r)
     return r
 
 
@@ -186,8 +187,8 @@ def matignon_test(poly, max_degree=MAX_DEGREE, solver="auto"):
         return MatignonResult(**out)
     low = degs[-1]  # w^low factors out: exact zero roots (s = 0)
     sdeg = [d - low for d in degs]
-    if solver not in ("auto", "dense", "aberth"):
-        raise ParameterError(f"solver must be one of auto, dense, aberth, got {solver!r}")
+    if solver not in ("auto", "dense", "aberth", "sheet"):
+        raise ParameterError(f"solver must be one of auto, dense, aberth, sheet, got {solver!r}")
     k_terms = len(sdeg)
     if solver == "auto" and n - low > _DENSE_DEGREE and k_terms > _SPARSE_TERMS:
         # Aberth's Newton ratios cost O(n K): fast only for a sparse Q; a dense one is fine
@@ -208,14 +209,28 @@ def matignon_test(poly, max_degree=MAX_DEGREE, solver="auto"):
         raise ParameterError(f"solver='dense' on degree {n - low} would need a {n - low} x {n - low} companion "
                              f"matrix ({8 * (n - low) ** 2 / 2**20:.0f} MiB, ~{(n - low) ** 3:.2g} flops; limit degree "
                              f"{2 * _DENSE_MAX}); use 'auto'")
-    if solver == "aberth" or (solver == "auto" and n - low > _DENSE_DEGREE):
+    sheet_x = None
+    if solver == "sheet" or (solver == "auto" and n - low > _DENSE_DEGREE):
+        # only the roots of Q on the principal sheet, at a cost free of n (sheet_roots); when
+        # they cannot all be found, every root of Q as before
+        from .sheet_roots import sheet_zeros
+
+        sheet_x = sheet_zeros([float(o - p.orders[-1]) for o in p.orders], list(p.coefficients))
+        if sheet_x is None and solver == "sheet":
+            out.update(applicable=False, note="the zeros on the principal sheet could not all be found")
+            return MatignonResult(**out)
+    if sheet_x is None and (solver == "aberth" or (solver == "auto" and n - low > _DENSE_DEGREE)):
         from ..limits import check_cost
 
         # measured: ~6 s at degree 10000 (O(n^2) per sweep, tens of sweeps)
         check_cost(f"Matignon's test at degree {n - low} in w (max_degree = {max_degree})",
                    nbytes=16.0 * 512 * (n - low) * 4, seconds=6e-8 * (n - low) ** 2,
                    hint=f"keep max_degree at most {MAX_DEGREE}; the argument principle decides alone above it")
-    if solver == "dense" or (solver == "auto" and n - low <= _DENSE_DEGREE):
+    if sheet_x is not None:
+        # w = s^qt = exp(qt x): |arg w| = qt |Im x| < qt pi, on the sheet by construction
+        nz = np.exp(float(qt) * sheet_x)
+        solver = "Newton on the principal sheet (zeros counted by the argument principle along the cut)"
+    elif solver == "dense" or (solver == "auto" and n - low <= _DENSE_DEGREE):
         dense = np.zeros(n - low + 1)
         for d, c in zip(sdeg, p.coefficients):
             dense[n - low - d] = c
@@ -240,6 +255,12 @@ def matignon_test(poly, max_degree=MAX_DEGREE, solver="auto"):
     tol = _ANGLE_TOL * max(thr, 1e-300) + 1e-12
     unstable = zero | (ang <= thr + tol)
     marginal = zero | (np.abs(ang - thr) <= tol)
+    if sheet_x is not None:
+        # the roots off the sheet were not computed: they have |arg w| >= qt pi = 2 thr, so a
+        # margin of thr bounds theirs from below
+        out["note"] = ("roots of Q off the principal sheet not computed (|arg w| >= q pi there); "
+                       "min_margin_rad is over the sheet's roots and at most q pi/2")
+    margins = np.concatenate((np.where(zero, -thr, ang - thr), [thr] if sheet_x is not None else []))
     order = np.argsort(np.where(zero, -1.0, ang), kind="stable")
     listed = order if n <= _LIST_ALL else order[(sheet | zero)[order]]
     # s = w^(1/q); |s| may exceed the float range for fine q (|w| = 3, q = 1/1000): inf then
@@ -252,7 +273,7 @@ def matignon_test(poly, max_degree=MAX_DEGREE, solver="auto"):
         stable=bool(not unstable.any()),
         n_unstable=int(unstable.sum()),
         marginal=bool(marginal.any()),
-        min_margin_rad=float(np.min(np.where(zero, -thr, ang - thr))),
+        min_margin_rad=float(np.min(margins)),
         roots_w=[[float(z.real), float(z.imag)] for z in roots[listed]],
         abs_arg_rad=[float(a) for a in np.where(zero, 0.0, ang)[listed]],
         roots_listed="all" if n <= _LIST_ALL else "principal sheet (|arg w| < q pi) only",
@@ -272,8 +293,8 @@ _AP_MAX_POINTS = 2_000_000
 _AP_CHUNK = 1_000_000
 
 
-def _axis_values(orders, coefs, logw, delays=None):
-    """``P(j w) / S(w)`` with ``S = max_k |a_k| w^{alpha_k} > 0`` at ``w = exp(logw)``.
+def _axis_values(orders, coefs, logw, delays=None, angle=math.pi / 2):
+    """``P(j w) / S(w)`` (``P(w e^{i angle}) / S(w)`` for another ray) with ``S = max_k |a_k| w^{alpha_k} > 0`` at ``w = exp(logw)``.
 
     Scaling by a positive ``S`` leaves the phase unchanged and keeps the evaluation finite
     at ``w = 1e-1000`` or ``1e+1000`` (fine base orders put the ends of the axis there).
@@ -290,7 +311,7 @@ def _axis_values(orders, coefs, logw, delays=None):
     val = np.empty(logw.size, dtype=complex)
     rel_out = np.empty(logw.size)
     rows = max(1, _AP_CHUNK // o.size)
-    rot = np.sign(c) * np.exp(1j * o * math.pi / 2)
+    rot = np.sign(c) * np.exp(1j * o * angle)
     logc = np.log(np.abs(c))
     for i in range(0, logw.size, rows):
         logmag = o * logw[i:i + rows, None] + logc
@@ -302,13 +323,16 @@ def _axis_values(orders, coefs, logw, delays=None):
     return val, rel_out
 
 
-def _axis_phase(orders, coefs, log_lo, log_hi, tol=math.pi / 4, max_rounds=60, delays=None, start=None):
+def _axis_phase(orders, coefs, log_lo, log_hi, tol=math.pi / 4, max_rounds=60, delays=None, start=None,
+                angle=math.pi / 2):
     """Continuous ``arg P(j w)`` on a log grid over ``[lo, hi]``, refined where it turns fast.
 
     Returns the grid (ln w), the phase steps, the smallest relative ``|P|`` and whether the
     refinement stalled on a jump of ~pi (a zero on the imaginary axis).  Only the new
     midpoints are evaluated at each refinement round.  ``delays`` as in :func:`_axis_values`;
-    ``start`` overrides the number of starting points (a delay needs points per turn of ``L w``).
+    ``start`` overrides the number of starting points (a delay needs points per turn of ``L w``);
+    ``angle`` the ray ``s = w e^{i angle}`` (the imaginary axis by default; the cut of the principal
+    sheet, ``-pi``, for :mod:`foanalysis.systems.sheet_roots`).
 
     Raises
     ------
@@ -321,7 +345,7 @@ def _axis_phase(orders, coefs, log_lo, log_hi, tol=math.pi / 4, max_rounds=60, d
     if start is None:
         start = int(min(200 * decades, _AP_START, max(2000, _AP_WORK // max(1, len(orders))))) + 1
     lw = np.linspace(log_lo, log_hi, start)
-    val, rel = _axis_values(orders, coefs, lw, delays)
+    val, rel = _axis_values(orders, coefs, lw, delays, angle)
     stalled = False
     for _ in range(max_rounds):
         with np.errstate(divide="ignore", invalid="ignore"):  # a zero on the axis: judged as on_axis
@@ -340,7 +364,7 @@ def _axis_phase(orders, coefs, log_lo, log_hi, tol=math.pi / 4, max_rounds=60, d
                 f"the argument principle would need more than {_AP_MAX_POINTS} frequency points for this "
                 f"polynomial (limit {_AP_MAX_POINTS}); its phase turns too often between 10^{log_lo / math.log(10):.3g} "
                 f"and 10^{log_hi / math.log(10):.3g} rad/s")
-        v_new, rel_new = _axis_values(orders, coefs, mids, delays)
+        v_new, rel_new = _axis_values(orders, coefs, mids, delays, angle)
         lw = np.concatenate((lw, mids))
         val = np.concatenate((val, v_new))
         rel = np.concatenate((rel, rel_new))
@@ -383,16 +407,30 @@ def argument_principle_test(poly):
                                        on_axis=False, winding_count=0.0, omega_range=None, n_points=0)
     orders = [float(o) for o in red.orders]
     coefs = list(red.coefficients)
+    log_lo, log_hi = dominance_range(orders, coefs)
+    return argument_principle_count(orders, coefs, log_lo, log_hi, amin > 0, str(p))
+
+
+def dominance_range(orders, coefs):
+    """``(ln lo, ln hi)``: below ``|s| = lo`` the constant term dominates 4:1, above ``hi`` the top one.
+
+    In logs, because fine orders put ``lo`` and ``hi`` far outside the float range (module
+    docstring); widened by a factor ``e`` each side.
+
+    Parameters
+    ----------
+    orders : sequence of float
+        Decreasing, the last 0 (the factor ``s^amin`` split off).
+    coefs : sequence of float
+        Their non-zero coefficients.
+    """
     k = len(orders) - 1
     la_top, la0 = math.log(abs(coefs[0])), math.log(abs(coefs[-1]))
-    # Below lo the constant dominates 4:1, above hi the top term does (module docstring);
-    # in logs, because fine orders put lo and hi far outside the float range.
     log_lo = min((math.log(0.25 / k) + la0 - math.log(abs(c))) / o
                  for o, c in zip(orders[:-1], coefs[:-1]))
     log_hi = max((math.log(k / 0.25) + math.log(abs(c)) - la_top) / (orders[0] - o)
                  for o, c in zip(orders[1:], coefs[1:]))
-    log_lo, log_hi = min(log_lo, log_hi) - 1.0, max(log_lo, log_hi) + 1.0
-    return argument_principle_count(orders, coefs, log_lo, log_hi, amin > 0, str(p))
+    return min(log_lo, log_hi) - 1.0, max(log_lo, log_hi) + 1.0
 
 
 def argument_principle_count(orders, coefs, log_lo, log_hi, zero_at_origin, label, delays=None, start=None):

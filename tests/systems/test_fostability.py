@@ -175,10 +175,11 @@ def test_fine_base_order_both_methods():
 
 
 def test_fine_base_order_paper_like():
-    # q = 1/1000, degree 2200 in w (sparse Aberth path); s^2.2 is beyond alpha = 2 but the
+    # q = 1/1000, degree 2200 in w (sparse path); s^2.2 is beyond alpha = 2 but the
     # s^0.901 term is not enough: two zeros in the right half-plane by both methods
     r = fo_stability("0.8 s^2.2 - 0.5s^0.901 + s^0.001 + 1")
-    assert r.matignon.degree_w == 2200 and "Aberth" in r.matignon.root_solver
+    # (issue 28: the auto solver finds only the roots on the principal sheet; Aberth is its fallback)
+    assert r.matignon.degree_w == 2200 and "principal sheet" in r.matignon.root_solver
     assert r.matignon.n_unstable == r.argument_principle.n_unstable == 2
 
 
