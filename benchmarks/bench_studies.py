@@ -36,10 +36,24 @@ scaling from 1 to 2 Dask workers.
   alternated in ABBA rounds; the row is the median round, the note gives every round.  The
   machine is shared: when the host takes the second core the ratio falls toward 1.
 
+* break-even rows (issue 28): the 96-point margins study (alpha 12 x k_e 8, one
+  ``stability_margins`` call per point), each variant in a fresh interpreter as a user runs it,
+  the variants alternated in ABBA rounds: a direct loop over the chunks (``compute_chunk``, the
+  baseline), ``run_study`` serial, on a forced 2-worker local cluster, and with the default
+  scheduler (``"auto"``); ``ratio = direct / study``.  Then the start-up a local cluster adds over
+  a serial run (start 2 workers, import the analysis in each, close), measured in its own fresh
+  process, and the per-point cost of the kernel: with 2 workers the cluster pays off when
+  ``t_serial / 2 + start-up < t_serial``, i.e. ``t_serial > 2 x start-up``, which is
+  ``foanalysis.studies.execute.SERIAL_BREAK_EVEN_S``.
+
 Accuracy column: max |study value - kernel value| over every point (0 = identical numbers).
 """
+import json
 import os
 import shutil
+import statistics
+import subprocess
+import sys
 import tempfile
 import time
 
@@ -357,6 +371,122 @@ def _composed_row(label, points, runs, here_over_worker):
                           f"{hw:.3f} ({_spread(here_over_worker).replace('runs', 'chunks')}) = {est:.3f}"))
 
 
+MARGINS_96 = {"name": "bench-break-even", "analysis": "margins",
+              "grid": {"alpha": {"linspace": [1.1, 1.9, 12]}, "k_e": {"logspace": [2e3, 5e4, 8]}}}
+
+# Each variant is one fresh interpreter (imports included, as a user's run); it prints its own
+# wall time from its first line and its results' checksum.
+_VARIANT = """
+import time; t0 = time.perf_counter()
+import json, os, sys, tempfile
+import numpy as np
+desc = json.loads(sys.argv[1]); how = sys.argv[2]
+if __name__ == "__main__":
+    if how == "direct":
+        from foanalysis.studies import Study, compute_chunk
+        from foanalysis.studies.execute import chunk_blocks, default_chunk_points, plan_chunks
+        st = Study.from_dict(desc)
+        out = {o: np.full(st.shape, np.nan) for o in st.outputs}
+        for b in chunk_blocks(st.shape, plan_chunks(st.shape, default_chunk_points(st, 1))):
+            res = compute_chunk(st.analysis, st.options, st.columns(b), st.outputs)
+            for o in st.outputs:
+                out[o][b] = res[o].reshape(tuple(s.stop - s.start for s in b))
+    else:
+        import zarr
+        from foanalysis.studies import run_study
+        folder = os.path.join(tempfile.mkdtemp(prefix="bench_be_"), "s")
+        kw = {"serial": {"scheduler": "serial"}, "local": {"scheduler": "local", "workers": 2},
+              "auto": {}}[how]
+        r = run_study(desc, folder, progress=False, **kw)
+        g = zarr.open_group(os.path.join(folder, "study.zarr"), mode="r")
+        with open(os.path.join(folder, "study.json")) as f:
+            out = {o: np.asarray(g[o][...]) for o in json.load(f)["description"]["outputs"]}
+        print("SCHEDULER", r.scheduler)
+    wall = time.perf_counter() - t0
+    print("RESULT", json.dumps({"wall": wall, "sum": {o: float(np.nansum(np.where(np.isinf(v), 0, v)))
+                                                      for o, v in sorted(out.items())}}))
+"""
+
+_STARTUP = """
+import time, json
+if __name__ == "__main__":
+    from distributed import Client
+    from foanalysis.studies import local_cluster
+    t0 = time.perf_counter()
+    cluster = local_cluster(2)
+    client = Client(cluster)
+    client.wait_for_workers(2)
+    t1 = time.perf_counter()
+    # what a worker's first margins chunk imports before its first point
+    def imports():
+        import importlib
+        for m in ("foanalysis.paper.studies", "foanalysis.analysis.margins"):
+            importlib.import_module(m)
+    client.run(imports)
+    t2 = time.perf_counter()
+    client.close(); cluster.close()
+    t3 = time.perf_counter()
+    print("RESULT", json.dumps({"start": t1 - t0, "imports": t2 - t1, "close": t3 - t2, "total": t3 - t0}))
+"""
+
+
+def _fresh(code, *args):
+    """Run ``code`` in a fresh interpreter; its RESULT line (dict), its SCHEDULER line, and its
+    wall time seen from outside (interpreter start included)."""
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(
+        [os.path.dirname(os.path.dirname(os.path.abspath(__file__))), os.environ.get("PYTHONPATH", "")])}
+    t0 = time.perf_counter()
+    r = subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True, env=env, timeout=900)
+    wall = time.perf_counter() - t0
+    if r.returncode != 0:
+        raise RuntimeError(f"fresh-process run failed: {r.stderr[-500:]}")
+    lines = dict(ln.split(" ", 1) for ln in r.stdout.splitlines() if ln.startswith(("RESULT ", "SCHEDULER ")))
+    return json.loads(lines["RESULT"]), lines.get("SCHEDULER", "-"), wall
+
+
+def _break_even_rows(rounds):
+    from foanalysis.studies import Study, get_analysis
+    from foanalysis.studies.execute import SERIAL_BREAK_EVEN_S
+
+    desc = json.dumps(MARGINS_96)
+    names = ("direct", "serial", "local", "auto")
+    walls = {n: [] for n in names}
+    sched, sums = {}, {}
+    for r in range(rounds):
+        for n in (names if r % 2 == 0 else names[::-1]):
+            res, sched[n], wall = _fresh(_VARIANT, desc, n)
+            walls[n].append(wall)
+            sums[n] = res["sum"]
+    ups = [_fresh(_STARTUP)[0] for _ in range(rounds)]
+    st = Study.from_dict(MARGINS_96)
+    P = st.points
+    err = max(abs(sums[n][o] - sums["direct"][o]) for n in names for o in sums["direct"])
+    ratios = {n: [d / w for d, w in zip(walls["direct"], walls[n])] for n in names[1:]}
+    rows = []
+    for n, label in (("serial", "run_study serial"), ("local", "run_study on a forced 2-worker local cluster"),
+                     ("auto", "run_study, default scheduler")):
+        i = sorted(range(rounds), key=lambda k: ratios[n][k])[rounds // 2]
+        rows.append(make_row(f"study margins, 96 points, fresh process: {label} vs a direct loop", f"{P} points",
+                             f"{label} ({sched[n]})", "compute_chunk over the same chunks, direct loop",
+                             walls[n][i], walls["direct"][i], err, None,
+                             "max |checksum study - direct| over the outputs", target=0.91 if n != "local" else None,
+                             note=(f"median of {rounds} ABBA rounds of fresh interpreters (imports included); "
+                                   f"study/direct per round {', '.join(f'{1 / x:.2f}' for x in ratios[n])}")))
+    start = statistics.median(u["total"] for u in ups)
+    per_point = statistics.median(walls["direct"]) / P  # imports spread over the points: an upper bound
+    cost = get_analysis("margins").cost(st.options)[0]
+    rows.append(make_row("local cluster start-up over a serial run (2 workers: start, analysis imports, close)",
+                         "2 workers", "local_cluster(2) + Client + imports + close", "-", start, None, None, None,
+                         "", note=(f"median of {rounds} fresh processes: "
+                                   + "; ".join(f"start {u['start']:.2f} s, imports {u['imports']:.2f} s, close "
+                                               f"{u['close']:.2f} s" for u in ups)
+                                   + f". Break-even (2 workers): t_serial > 2 x {start:.2f} = {2 * start:.1f} s; "
+                                   f"SERIAL_BREAK_EVEN_S = {SERIAL_BREAK_EVEN_S:g} s; per point (direct loop, "
+                                   f"imports included) {per_point * 1e3:.1f} ms, the cost model says "
+                                   f"{cost * 1e3:.0f} ms: break-even at ~{2 * start / cost:.0f} margins points")))
+    return rows
+
+
 def run(quick=False):
     from foanalysis.studies import Study
 
@@ -387,10 +517,13 @@ def run(quick=False):
     rows += _overhead_rows("stability", sst, sdesc, reps, "spectral_radius + critical_sigma per chunk")[0]
     # ---------------------------------------------------------------- scaling 1 -> 2 workers
     rows.append(_scaling_row(_contact(256, 8 if quick else 16, t_end), reps, t_end))
+    # ---------------------------------------------------------------- serial/Dask break-even
+    rows += _break_even_rows(1 if quick else 3)
     return rows
 
 
 if __name__ == "__main__":
-    import json
-
-    print(json.dumps(run(quick=True), indent=1))
+    if sys.argv[1:] == ["break-even"]:  # these rows alone (about 2 minutes on 2 shared cores)
+        print(json.dumps(_break_even_rows(3), indent=1))
+    else:
+        print(json.dumps(run(quick=True), indent=1))

@@ -466,25 +466,28 @@ def _existing(out, study):
         raise StudyError(f"{out} exists and is not a study folder; use an empty or new --out")
     if state == "new":
         return None
-    try:
-        existing = store.read_record(out) if state == "study" else None
-    except StudyError as exc:
-        existing, damaged = None, str(exc).split(";")[0]
-    else:
-        damaged = None
-    if existing is None:
-        # study.json lost or damaged, or a creation killed half-way: the store's attributes repeat
-        # the record when the store was finished; a skeleton without them holds no results yet
+    if state == "study":
+        try:
+            existing = store.read_record(out)
+        except StudyError as exc:
+            # the store's attributes repeat the record: a damaged study.json is rebuilt from them
+            existing = store.recover_record(out)
+            if existing is None:
+                raise StudyError(f"{str(exc).split(';')[0]}, and study.zarr cannot rebuild it; use another "
+                                 "--out") from None
+            if existing.get("fingerprint") == study.fingerprint():
+                store.write_record(out, existing)
+                sys.stderr.write(f"study: {str(exc).split(';')[0]}; rebuilt it from study.zarr\n")
+    else:  # "partial": a creation stopped half-way, or a record deleted by hand
         existing = store.recover_record(out) if os.path.isdir(os.path.join(out, store.STORE_NAME)) else None
-        if existing is not None and existing.get("fingerprint") == study.fingerprint():
-            store.write_record(out, existing)
-            sys.stderr.write(f"study: {damaged or os.path.join(out, store.RECORD_NAME) + ' was missing'}; "
-                             "rebuilt it from study.zarr\n")
-        elif existing is None:
-            sys.stderr.write(f"study: {damaged or out + ' was left half-created by a stopped run'}; "
-                             "creating it again\n")
+        if existing is None:  # a skeleton without its attributes holds no results yet
+            sys.stderr.write(f"study: {out} was left half-created by a stopped run; creating it again\n")
             store.remove_partial(out)
             return None
+        if existing.get("fingerprint") == study.fingerprint():
+            store.write_record(out, existing)
+            sys.stderr.write(f"study: {os.path.join(out, store.RECORD_NAME)} was missing; rebuilt it from "
+                             "study.zarr\n")
     if existing.get("fingerprint") != study.fingerprint():
         raise StudyError(f"{out} holds a different study ({existing.get('description', {}).get('name', '')!r}, "
                          f"fingerprint {existing.get('fingerprint')}); use another --out")
