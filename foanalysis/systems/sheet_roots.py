@@ -26,7 +26,7 @@ Cost: the phase scan (~1000 points of ``K`` terms) and ``~N x 30`` Newton steps,
 """
 import math
 
-__all__ = ["sheet_zero_count", "sheet_zeros"]
+__all__ = ["sheet_zero_count", "sheet_zeros", "upper_hull"]
 
 # Newton on F(x): steps, and the relative residual |F| / sum |terms| a zero must reach.
 _STEPS = 60
@@ -67,17 +67,23 @@ def sheet_zero_count(orders, coefs):
     return int(round(n))
 
 
-def _newton_polygon_guesses(orders, coefs):
-    """Starting points ``x = ln s`` in (and just beyond) the strip, one per balance of two hull terms."""
-    import numpy as np
-
-    pts = sorted(zip(orders, np.log(np.abs(coefs)), np.sign(coefs)))
+def upper_hull(points):
+    """The upper convex hull of ``(x, y, ...)`` tuples by increasing ``x`` (monotone chain): the
+    Newton polygon of ``log |c_k|`` against the orders."""
     hull = []
-    for p in pts:  # upper convex hull of (a_k, log|c_k|), monotone chain
+    for p in sorted(points):
         while len(hull) >= 2 and (hull[-1][0] - hull[-2][0]) * (p[1] - hull[-2][1]) \
                 >= (hull[-1][1] - hull[-2][1]) * (p[0] - hull[-2][0]):
             hull.pop()
         hull.append(p)
+    return hull
+
+
+def _newton_polygon_guesses(orders, coefs):
+    """Starting points ``x = ln s`` in (and just beyond) the strip, one per balance of two hull terms."""
+    import numpy as np
+
+    hull = upper_hull(zip(orders, np.log(np.abs(coefs)), np.sign(coefs)))
     x = []
     for (a0, l0, s0), (a1, l1, s1) in zip(hull[:-1], hull[1:]):
         m = a1 - a0

@@ -80,13 +80,9 @@ def _initial_guesses(coefs, degs):
     """Starting points on the circles of the Newton polygon of ``log|c_k|`` against ``n_k``."""
     import numpy as np
 
-    pts = sorted(zip(degs, np.log(np.abs(coefs))))
-    hull = []
-    for p in pts:  # upper convex hull (monotone chain)
-        while len(hull) >= 2 and (hull[-1][0] - hull[-2][0]) * (p[1] - hull[-2][1]) \
-                >= (hull[-1][1] - hull[-2][1]) * (p[0] - hull[-2][0]):
-            hull.pop()
-        hull.append(p)
+    from .sheet_roots import upper_hull
+
+    hull = upper_hull(zip(degs, np.log(np.abs(coefs))))
     z = []
     for (n0, l0), (n1, l1) in zip(hull[:-1], hull[1:]):
         m = n1 - n0
