@@ -14,6 +14,13 @@ decade beyond it on each side).
   (``approximate_admittance().tf``, N = 5).  Exact: mpmath at 30 digits on 200 grid points.
   The peer's error there is the approximation's, not round-off: that is the point of the row.
 
+* python-control's ``bode_plot`` of an FO system (issue 28): ``control.bode_plot(G)`` of the exact
+  ``G = 1 / (m_d s^1.3 + b_d s)`` (an FOTF is a ``control.TransferFunction``) against
+  ``control.bode_plot`` of its Oustaloup approximation ``G.approximate("oustaloup", (1e-2, 1e3), 5)``
+  (a ``StateSpace``), each drawn on a new figure that is then closed; once on python-control's
+  default grid (its own choice from poles and zeros) and once on 10^3 given frequencies.  Error:
+  the plotted magnitude against the mpmath FO admittance at 200 of the given frequencies.
+
 Errors are max relative errors ``|H - H_exact| / |H_exact|`` at the check points.
 """
 from _timing import make_row, side_by_side
@@ -81,6 +88,57 @@ def _pairs(zeros, poles, gain, omega):
     return h
 
 
+def _plotted_magnitude(sys, omega=None):
+    """``control.bode_plot(sys[, omega])`` on a new figure, closed after; (omega, |H|) as drawn."""
+    import control
+    import matplotlib.pyplot as plt
+
+    plt.figure()
+    cp = control.bode_plot(sys, omega, dB=False)
+    (line,) = cp.axes[0, 0].get_lines()
+    out = line.get_xdata(), line.get_ydata()
+    plt.close(cp.figure)
+    return out
+
+
+def bode_plot_rows(quick=False):
+    """python-control's ``bode_plot`` of an FO system against that of its N = 5 Oustaloup approximation."""
+    import control
+    import matplotlib
+    import numpy as np
+
+    matplotlib.use("Agg")
+    from foanalysis import fotf
+    from foanalysis.paper.params import ImpedanceParams
+
+    params = ImpedanceParams()
+    G = fotf(f"1/({params.m_d:g}*s^{params.alpha:g} + {params.b_d:g}*s)")
+    approx = G.approximate("oustaloup", band=BAND, order=5)
+    omega = np.logspace(-3, 5, 1000)
+    check = np.linspace(0, omega.size - 1, 200).astype(int)
+    exact = np.abs(_mp_fo_admittance(omega[check], params.alpha, params.m_d, params.b_d))
+    reps = 5 if quick else 15
+    rows = []
+    for label, w in (("default grid", None), ("10^3 given frequencies", omega)):
+        med, res = side_by_side({"ours": lambda: _plotted_magnitude(G, w), "control": lambda: _plotted_magnitude(approx, w)},
+                                repeats=reps)
+        errs = (None, None) if w is None else tuple(_rel(res[k][1][check], exact) for k in ("ours", "control"))
+        # what bode_plot computes before it draws: python-control's own frequency_response on its grid
+        calc, _ = side_by_side({"ours": lambda: control.frequency_response(G, res["ours"][0]),
+                                "control": lambda: control.frequency_response(approx, res["control"][0])}, repeats=reps)
+        note = (f"grids: FOTF {res['ours'][0][0]:.3g}..{res['ours'][0][-1]:.3g} rad/s, Oustaloup N=5 "
+                f"{type(approx).__name__} ({approx.nstates} states) {res['control'][0][0]:.3g}..{res['control'][0][-1]:.3g} "
+                f"rad/s, {res['ours'][0].size} points each; figure creation and drawing included in both; the response "
+                f"alone (control.frequency_response on the same grid): {calc['ours'] * 1e3:.2f} ms vs "
+                f"{calc['control'] * 1e3:.2f} ms, ratio {calc['control'] / calc['ours']:.1f}x")
+        rows.append(make_row(f"control.bode_plot of an FO system, {label}", res["ours"][0].size,
+                             "control.bode_plot(FOTF)", "control.bode_plot(Oustaloup N=5 StateSpace)", med["ours"],
+                             med["control"], errs[0], errs[1],
+                             "max rel. error of the plotted |G| vs mpmath FO admittance (200 points)" if w is not None
+                             else "", target=1.0, note=note))
+    return rows
+
+
 def run(quick=False):
     import control
     import numpy as np
@@ -129,10 +187,17 @@ def run(quick=False):
                          "control.frequency_response (Oustaloup TF)", med["ours"], med["control"],
                          _rel(res["ours"][check], exact), _rel(peer[check], exact),
                          "max rel. error vs mpmath exact FO admittance (200 points)", target=1.0, note=note))
-    return rows
+    return rows + bode_plot_rows(quick)
 
 
 if __name__ == "__main__":
     import json
 
-    print(json.dumps(run(quick=True), indent=1))
+    import sys
+
+    # ``--bode-plot``: only the bode_plot rows, with their ratio on stderr
+    rows = bode_plot_rows(quick=True) if "--bode-plot" in sys.argv else run(quick=True)
+    for r in rows:
+        print(f"{r['job']}: ratio {r['ratio']:.2f} (ours {r['ours_s'] * 1e3:.1f} ms, control {r['baseline_s'] * 1e3:.1f} ms)",
+              file=sys.stderr)
+    print(json.dumps(rows, indent=1))

@@ -55,7 +55,15 @@ class RootsUnavailable(ParameterError, NotImplementedError):
 
 
 def roots_or_not_implemented(find, *args):
-    """``find(*args)``, its ``ParameterError`` re-raised as :class:`RootsUnavailable` (same message)."""
+    """``find(*args)``, its ``ParameterError`` re-raised as :class:`RootsUnavailable` (same message).
+
+    Parameters
+    ----------
+    find : callable
+        The root finder (``foanalysis.systems.roots.system_roots``).
+    *args
+        Its arguments.
+    """
     try:
         return find(*args)
     except RootsUnavailable:
@@ -90,6 +98,12 @@ class ControlCitizen(_WithoutControl):
 
     Mixed into :class:`~foanalysis.systems.fotf.FOTF`; needs its ``__call__``, ``dcgain``,
     ``relative_degree``, ``num``/``den`` and ``to_control``.
+
+    Parameters
+    ----------
+    *args, **kwargs
+        The signature of ``control.TransferFunction``'s constructor once re-based; never called
+        (an FOTF is built by its own ``__init__`` or ``from_quasipolys``).
     """
 
     # an FOTF is SISO, continuous-time, without states; python-control reads these names
@@ -141,15 +155,39 @@ class ControlCitizen(_WithoutControl):
             self.name = str(name)
 
     def set_inputs(self, inputs, prefix="u"):
-        """Refused: an FOTF has one unnamed input (python-control's setter would change ``ninputs``)."""
+        """Refused: an FOTF has one unnamed input (python-control's setter would change ``ninputs``).
+
+        Parameters
+        ----------
+        inputs : int or list of str
+            What python-control would set.
+        prefix : str
+            Its signal-name prefix.
+        """
         raise ParameterError(f"an FOTF has one input and no signal names: inputs cannot be set to {inputs!r}")
 
     def set_outputs(self, outputs, prefix="y"):
-        """Refused: an FOTF has one unnamed output."""
+        """Refused: an FOTF has one unnamed output.
+
+        Parameters
+        ----------
+        outputs : int or list of str
+            What python-control would set.
+        prefix : str
+            Its signal-name prefix.
+        """
         raise ParameterError(f"an FOTF has one output and no signal names: outputs cannot be set to {outputs!r}")
 
     def set_states(self, states, prefix="x"):
-        """Refused: an FOTF has no states."""
+        """Refused: an FOTF has no states.
+
+        Parameters
+        ----------
+        states : int or list of str
+            What python-control would set.
+        prefix : str
+            Its signal-name prefix.
+        """
         raise ParameterError(f"an FOTF has no states: states cannot be set to {states!r}")
 
     # --- evaluation in python-control's shapes -------------------------------------------------
@@ -231,7 +269,13 @@ class ControlCitizen(_WithoutControl):
 
     # --- conversions -------------------------------------------------------------------------
     def to_tf(self, *args, **kwargs):
-        """``control.TransferFunction`` of an integer-order, delay-free system (else refused)."""
+        """``control.TransferFunction`` of an integer-order, delay-free system (else refused).
+
+        Parameters
+        ----------
+        *args, **kwargs
+            python-control's ``tf()`` options; none apply (refused if given).
+        """
         if args or kwargs:
             raise ParameterError("to_tf of an FOTF takes no arguments")
         if not self.is_integer_order or self.num.has_delay or self.den.has_delay:
@@ -239,7 +283,13 @@ class ControlCitizen(_WithoutControl):
         return self.to_control()
 
     def to_ss(self, *args, **kwargs):
-        """``control.StateSpace`` of an integer-order, delay-free system (else refused)."""
+        """``control.StateSpace`` of an integer-order, delay-free system (else refused).
+
+        Parameters
+        ----------
+        *args, **kwargs
+            As :meth:`to_tf`.
+        """
         import control
 
         return control.ss(self.to_tf(*args, **kwargs))
@@ -274,23 +324,53 @@ class ControlCitizen(_WithoutControl):
         raise refuse("coefficient truncation", _APPROXIMATE)
 
     def minreal(self, tol=None):
-        """Refused: there is no FO ``minreal`` (the normal form cancels only powers of s and delays)."""
+        """Refused: there is no FO ``minreal`` (the normal form cancels only powers of s and delays).
+
+        Parameters
+        ----------
+        tol : float, optional
+            python-control's tolerance (unused).
+        """
         raise refuse("minreal", "an FOTF cancels common powers of s and common delays itself, nothing else")
 
     def sample(self, Ts, method="zoh", alpha=None, prewarp_frequency=None, name=None, copy_names=True, **kwargs):
-        """Refused: python-control's discretisations are polynomial; use ``G.discretise(dt)``."""
+        """Refused: python-control's discretisations are polynomial; use ``G.discretise(dt)``.
+
+        Parameters
+        ----------
+        Ts, method, alpha, prewarp_frequency, name, copy_names, **kwargs
+            python-control's ``sample`` arguments (unused).
+        """
         raise refuse("sample", "use G.discretise(dt) (FO discretisation with its error over the band)")
 
     def returnScipySignalLTI(self, strict=True):
-        """Refused: scipy.signal systems are rational."""
+        """Refused: scipy.signal systems are rational.
+
+        Parameters
+        ----------
+        strict : bool
+            python-control's flag (unused).
+        """
         raise refuse("returnScipySignalLTI", _APPROXIMATE)
 
     def append(self, other):
-        """Refused: an FOTF is SISO (python-control's ``append`` builds a MIMO coefficient array)."""
+        """Refused: an FOTF is SISO (python-control's ``append`` builds a MIMO coefficient array).
+
+        Parameters
+        ----------
+        other : system
+            What would be appended.
+        """
         raise refuse("append (a MIMO coefficient array)", _APPROXIMATE)
 
     def initial_response(self, *args, **kwargs):
-        """Refused: python-control's initial response needs a state space; see ``G.forced_response``."""
+        """Refused: python-control's initial response needs a state space; see ``G.forced_response``.
+
+        Parameters
+        ----------
+        *args, **kwargs
+            python-control's ``initial_response`` arguments (unused).
+        """
         raise refuse("initial_response (a state-space simulation)",
                      "use G.forced_response(t, 0 * t, ic=...) for the free response from initial conditions")
 
