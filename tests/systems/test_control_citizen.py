@@ -139,6 +139,9 @@ def test_bode_plot_of_an_fo_system_draws_its_exact_response():
     assert np.allclose(magd, np.abs(g_half(1j * wd)), rtol=1e-13)
     (_, delayed), _ = _bode_lines(fotf("1/(s^0.5 + exp(-s))"), omega=W, dB=False)
     assert np.allclose(delayed, np.abs(1 / ((1j * W) ** 0.5 + np.exp(-1j * W))), rtol=1e-12)
+    # a loop closed around a delay has no finite pole list: python-control's default range skips it
+    (wl, loop), _ = _bode_lines(fotf("1/(s^0.5 + exp(-s))"), dB=False)
+    assert wl.size > 100 and np.allclose(loop, np.abs(1 / ((1j * wl) ** 0.5 + np.exp(-1j * wl))), rtol=1e-12)
 
 
 def test_nichols_and_frequency_response_of_an_fo_system():
