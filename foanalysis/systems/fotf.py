@@ -324,14 +324,16 @@ class FOTF(ControlCitizen):
         return continuous_phase(self, omega, deg=deg)
 
     def dcgain(self, warn_infinite=False):
-        """``G(0)`` (the limit ``s -> 0``): finite, 0, or inf for a pole at the origin.
+        """``G(0)`` (the limit ``s -> 0``), a real float: finite, 0, or +-inf for a pole at the origin.
+
+        Real, as python-control's ``dcgain`` of a real system (real coefficients make ``G(0)`` real).
 
         Parameters
         ----------
         warn_infinite : bool
             Accepted for python-control (an infinite gain is returned without a warning).
         """
-        return _limit_at_zero(self)
+        return _limit_at_zero(self).real
 
     # --- arithmetic --------------------------------------------------------------------------
     def __neg__(self):

@@ -74,7 +74,7 @@ def test_subclassing_waits_for_python_control_to_be_imported():
             "assert isinstance(G, control.TransferFunction); print(control.dcgain(G))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr
-    assert complex(out.stdout.strip()) == 1.0
+    assert float(out.stdout.strip()) == 1.0
 
 
 # --- integer-order systems: every call equals python-control's on the TransferFunction ---------
@@ -109,7 +109,7 @@ def test_frequency_response_evaluation_and_gains_equal_python_control(pair):
         assert a.shape == b.shape and np.allclose(a, b, rtol=1e-12)
     assert np.allclose(g.horner(s), tf.horner(s), rtol=1e-12)
     assert control.evalfr(g, 2j) == pytest.approx(control.evalfr(tf, 2j), rel=1e-13)
-    assert control.dcgain(g) == control.dcgain(tf)
+    assert control.dcgain(g) == control.dcgain(tf) and type(control.dcgain(g)) is float  # real, as python-control's
     bw_ours, bw_theirs = control.bandwidth(g), control.bandwidth(tf)
     assert (math.isnan(bw_ours) and math.isnan(bw_theirs)) or bw_ours == pytest.approx(bw_theirs, rel=1e-9)
     assert np.allclose(g.to_tf()(s), tf(s), rtol=1e-12) and np.allclose(g.to_ss()(s), tf(s), rtol=1e-9)
