@@ -1,6 +1,22 @@
 """Fixtures shared by every test module."""
+import os
+import subprocess
+
 import mpmath
 import pytest
+
+if os.environ.get("MUTANT_UNDER_TEST") == "stats":
+    # tools/mutation.py: mutmut's stats phase records, in this process, which tests call which
+    # function; a child process (a CLI test's `python -m foanalysis`) would try to record too and
+    # fail, finding no mutmut configuration in its working folder.  Children run unrecorded.
+    _popen_init = subprocess.Popen.__init__
+
+    def _unrecorded_popen_init(self, *args, env=None, **kwargs):
+        env = dict(os.environ if env is None else env)
+        env.pop("MUTANT_UNDER_TEST", None)
+        _popen_init(self, *args, env=env, **kwargs)
+
+    subprocess.Popen.__init__ = _unrecorded_popen_init
 
 # mpmath's working precision when the test session starts (before any test module is imported).
 _SESSION_PREC = mpmath.mp.prec

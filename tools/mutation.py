@@ -12,8 +12,9 @@ runs the tests that exercise the mutated function, and writes the kill rate per 
 
 How it works
 ------------
-1. The tracked files of the working tree are copied to a scratch folder (mutmut writes a
-   ``mutants/`` tree beside the sources; the developer's tree is never touched).
+1. The committed tree (``HEAD``; ``--worktree`` for the files as they are) is copied to a scratch
+   folder (mutmut writes a ``mutants/`` tree beside the sources; the developer's tree is never
+   touched).
 2. ``mutmut run`` with a pattern that matches nothing generates every mutant of the packages
    in ``[tool.mutmut] only_mutate`` (``pyproject.toml``) and records which tests call which
    function (one instrumented run of the suite); it then stops on the empty selection.
@@ -73,9 +74,17 @@ def _check_mutmut():
               file=sys.stderr)
 
 
-def copy_tree(dest):
-    """Copy the tracked files of the working tree (with uncommitted edits) into ``dest``."""
-    files = subprocess.run(["git", "ls-files", "-z"], cwd=ROOT, check=True,
+def copy_tree(dest, worktree=False):
+    """Copy the committed tree (``HEAD``) into ``dest``; with ``worktree``, the working tree's files.
+
+    The default measures a commit, which the table names; ``worktree`` takes the tracked and the
+    untracked, not ignored, files as they are now (uncommitted edits included).
+    """
+    if not worktree:
+        archive = subprocess.run(["git", "archive", "HEAD"], cwd=ROOT, check=True, capture_output=True).stdout
+        subprocess.run(["tar", "-x", "-C", str(dest)], input=archive, check=True)
+        return
+    files = subprocess.run(["git", "ls-files", "-z", "-c", "-o", "--exclude-standard"], cwd=ROOT, check=True,
                            capture_output=True).stdout.decode().split("\0")
     for name in filter(None, files):
         src = ROOT / name
@@ -188,6 +197,8 @@ def main(argv=None):
     ap.add_argument("--out", type=Path, default=ROOT / "docs" / "mutation.md")
     ap.add_argument("--survivors", action="store_true", help="print the diff of every surviving mutant")
     ap.add_argument("--max-children", type=int, default=2)
+    ap.add_argument("--worktree", action="store_true",
+                    help="mutate the working tree as it is (default: the committed HEAD)")
     args = ap.parse_args(argv)
     if args.per_package < 1:
         ap.error(f"--per-package must be an integer >= 1, got {args.per_package}")
@@ -195,17 +206,22 @@ def main(argv=None):
     t0 = time.perf_counter()
     work = args.workdir or Path(tempfile.mkdtemp(prefix="foanalysis-mutation-"))
     work.mkdir(parents=True, exist_ok=True)
-    copy_tree(work)
+    if not (work / "pyproject.toml").exists():  # a reused scratch folder keeps its mutants and coverage
+        copy_tree(work, args.worktree)
     run = ["mutmut", "run", "--max-children", str(args.max_children)]
     print(f"generating mutants and recording test coverage in {work} ...", flush=True)
-    subprocess.run(run + ["__no_such_mutant__"], cwd=work, capture_output=True)
+    gen = subprocess.run(run + ["__no_such_mutant__"], cwd=work, capture_output=True, text=True)
+    if not (work / "mutants" / "mutmut-stats.json").exists():
+        sys.exit(f"mutmut could not record which tests call which function in {work}:\n{gen.stdout[-3000:]}")
     names = all_mutants(work)
     if not names:
         sys.exit(f"mutmut generated no mutants in {work}; run `mutmut run` there to see why")
     chosen = sample(names, args.per_package, args.seed)
     flat = [n for v in chosen.values() for n in v]
     print(f"{len(names)} mutants generated; running {len(flat)} sampled ...", flush=True)
-    subprocess.run(run + flat, cwd=work, stdout=subprocess.DEVNULL)
+    done = subprocess.run(run + flat, cwd=work, capture_output=True, text=True)
+    if done.returncode != 0:
+        sys.exit(f"mutmut run failed (exit {done.returncode}) in {work}:\n{done.stdout[-3000:]}{done.stderr[-3000:]}")
     codes = results(work, flat)
     equivalent = load_equivalent()
     seconds = time.perf_counter() - t0
@@ -215,7 +231,8 @@ def main(argv=None):
                            capture_output=True, text=True).stdout.strip()
     command = "python tools/mutation.py" + (f" --per-package {args.per_package}" if args.per_package != 40 else "") \
         + (f" --seed {args.seed}" if args.seed != 29 else "")
-    lines = table(chosen, codes, equivalent, command, seconds, commit + (" (with uncommitted edits)" if dirty else ""))
+    lines = table(chosen, codes, equivalent, command, seconds,
+                  commit + (" plus the working tree's edits" if args.worktree and dirty else ""))
     survivors = [n for n in flat if n not in equivalent and _STATUS.get(codes[n], "survived") in ("survived", "no tests")]
     lines += ["", "## Equivalent mutants", ""]
     lines += [f"- `{n}`: {equivalent[n]}" for n in flat if n in equivalent] or ["(none in this sample)"]
