@@ -9,7 +9,13 @@ Two families (Chen & Moore 2002; Al-Alaoui 1993; Vinagre et al. 2000):
     ``prewarp = w0``; ``c = 2/dt`` without), a root ``r`` goes to ``(c + r)/(c - r)``, each pole in
     excess of the zeros brings a zero at ``z = -1``;
   - ``"oustaloup-matched"``: ``r -> exp(r dt)`` (FOMCON's ``doustafod``), excess poles give zeros
-    at ``z = -1``, the gain matched at the band's geometric centre.
+    at ``z = -1``, the gain matched at the band's geometric centre;
+  - ``"zoh"``: the zero-order-hold equivalent ``(1 - z^-1) Z{G_a(s)/s}`` of the realisation ``G_a``,
+    by ``control.sample_system(..., "zoh")`` (a matrix exponential) of its balanced state space of
+    second-order sections (the hold of a cascade is not the cascade of the holds, so the sections
+    are sampled as one system); the poles are ``exp(p dt)`` exactly, the zeros those of the sampled
+    state space, the gain matched at the band's centre.  The hold's half-sample delay
+    ``exp(-j w dt/2)`` is part of the reported error (it is what a ZOH controller does).
 
 * **direct**: each ``s^a = s^n s^f`` (``n = floor a``) replaced by a generating function
   ``w(z^-1)^a`` with ``x = z^-1``: Tustin ``w = (2/dt)(1 - x)/(1 + x)``, Al-Alaoui
@@ -19,6 +25,13 @@ Two families (Chen & Moore 2002; Al-Alaoui 1993; Vinagre et al. 2000):
   continued-fraction expansion of Chen & Moore, equal to the diagonal Pade approximant), or its
   power series truncated after ``x^order`` (``"tustin-pse"``, ``"euler-pse"``: FIR; for Euler the
   Grunwald-Letnikov weights ``(-1)^k C(f, k)``).
+
+* **FIR** (short-memory principle, :mod:`.fir`): each whole ``s^a`` (integer part included) replaced
+  by the first ``memory`` weights of ``(1 - x)^a / dt^a`` (``"gl-fir"``, Grunwald-Letnikov) or of
+  Lubich's BDF2 ``((3/2)(1 - x)(1 - x/3))^a / dt^a`` (``"lubich-fir"``); ``order`` is not used.  A
+  system ``N/D`` with a monomial ``D`` (an FOPID) is then one FIR of ``memory`` taps; otherwise the
+  ratio of the two truncated series (IIR, its stability checked).  Its response is evaluated on the
+  series themselves (``.series``), not on the roots.
 
 The response is evaluated in product form on ``z = exp(j w dt)`` and compared with the exact
 ``G(j w)`` (the ``G(e^{j w dt})``-aligned continuous response), in dB and degrees, over the band.
@@ -32,12 +45,14 @@ import numpy as np
 
 from ..errors import ParameterError, check_int, check_positive
 from .defaults import DEFAULT_BAND, DEFAULT_ORDER
+from .fir import DEFAULT_MEMORY, binomial_series, fir_weights
 
 __all__ = ["DiscreteApproximation", "discretise", "discretisation", "generating_series", "generating_pade",
            "DISCRETE_METHODS"]
 
-DISCRETE_METHODS = ("oustaloup-bilinear", "oustaloup-matched", "tustin-cfe", "al-alaoui-cfe", "tustin-pse",
-                    "euler-pse")
+DISCRETE_METHODS = ("oustaloup-bilinear", "oustaloup-matched", "zoh", "tustin-cfe", "al-alaoui-cfe", "tustin-pse",
+                    "euler-pse", "gl-fir", "lubich-fir")
+_FIR = {"gl-fir": "gl", "lubich-fir": "lubich2"}
 # x-coefficient ``a`` of the rule's denominator (1 + a x) and the scale of ``w`` times dt
 _RULES = {"tustin": (1.0, 2.0), "al-alaoui": (1.0 / 7.0, 8.0 / 7.0), "euler": (0.0, 1.0)}
 
@@ -46,14 +61,6 @@ def _rule(name):
     if name not in _RULES:
         raise ParameterError(f"rule must be one of {', '.join(_RULES)}, got {name!r}")
     return _RULES[name]
-
-
-def _binomial_series(alpha, n):
-    """``C(alpha, k)`` for ``k = 0..n`` by the recurrence ``C(a, k) = C(a, k-1) (a - k + 1)/k``."""
-    out = np.ones(n + 1)
-    for k in range(1, n + 1):
-        out[k] = out[k - 1] * (alpha - k + 1) / k
-    return out
 
 
 def generating_series(alpha, n, rule="tustin"):
@@ -76,8 +83,8 @@ def generating_series(alpha, n, rule="tustin"):
     a, _ = _rule(rule)
     n = check_int("n", n, lo=0)
     k = np.arange(n + 1)
-    first = _binomial_series(alpha, n) * (-1.0) ** k        # (1 - x)^alpha
-    second = _binomial_series(-alpha, n) * a ** k           # (1 + a x)^-alpha
+    first = binomial_series(alpha, n) * (-1.0) ** k        # (1 - x)^alpha
+    second = binomial_series(-alpha, n) * a ** k           # (1 + a x)^-alpha
     return np.convolve(first, second)[: n + 1]
 
 
@@ -149,6 +156,8 @@ def _indirect(g, dt, method, band, order, prewarp, rolloff):
         # gain of prod (s - r) under s = c (z-1)/(z+1): k prod(c - z_i) / prod(c - p_i), in logs
         k = ap.gain * np.exp(np.sum(np.log(c - zc)) - np.sum(np.log(c - pc)))
         k = float(k.real)
+    elif method == "zoh":
+        zd, pd, k = _zoh(ap, dt, wm)
     else:
         zd = np.concatenate((np.exp(zc * dt), -np.ones(excess)))
         pd = np.exp(pc * dt)
@@ -157,15 +166,40 @@ def _indirect(g, dt, method, band, order, prewarp, rolloff):
     return _clean(zd), _clean(pd), k, ap
 
 
-def _direct(g, dt, method, band, order):
+def _zoh(ap, dt, wm):
+    """Zeros, poles, gain of the ZOH equivalent of the balanced sections ``ap.ss`` (module docstring)."""
+    import control
+
+    sampled = control.sample_system(ap.ss, dt, "zoh")
+    A, B, C, D = (np.asarray(m, dtype=float) for m in (sampled.A, sampled.B, sampled.C, sampled.D))
+    pd = np.exp(np.asarray(ap.poles, complex) * dt)
+    zd = np.asarray(sampled.zeros(), dtype=complex)
+    zd = zd[np.isfinite(zd)]
+    z0 = np.exp(1j * wm * dt)
+    # the sampled state space at z0 by one linear solve (no polynomial): the gain's reference
+    val = (C @ np.linalg.solve(z0 * np.eye(A.shape[0]) - A, B) + D)[0, 0]
+    return zd, pd, float(_gain_at(zd, pd, z0, val).real)
+
+
+def _direct(g, dt, method, band, order, memory=DEFAULT_MEMORY):
     P = np.polynomial.polynomial
-    rule = {"tustin-cfe": "tustin", "al-alaoui-cfe": "al-alaoui", "tustin-pse": "tustin", "euler-pse": "euler"}[method]
+    rule = {"tustin-cfe": "tustin", "al-alaoui-cfe": "al-alaoui", "tustin-pse": "tustin", "euler-pse": "euler"
+            }.get(method, "euler")
     a, scale = _rule(rule)
     scale = scale / dt
-    orders = sorted({t[0] for t in g.num_nodelay.terms} | {t[0] for t in g.den.terms})
+    num_terms = [(a_, c) for a_, _, c in g.num_nodelay.terms]
+    den_terms = [(a_, c) for a_, _, c in g.den.terms]
+    if method in _FIR and len(den_terms) == 1:
+        # over a monomial c s^lam (an FOPID as parsed): each term's own power, one FIR, no ratio of series
+        lam, cd = den_terms[0]
+        num_terms, den_terms = [(a_ - lam, c / cd) for a_, c in num_terms], [(0, 1.0)]
+    orders = sorted({t[0] for t in num_terms} | {t[0] for t in den_terms})
     parts = {}
     for alpha in orders:
         n, f = math.floor(alpha), alpha - math.floor(alpha)
+        if method in _FIR:  # the whole power, integer part included (its series is exact)
+            parts[alpha] = (fir_weights(float(alpha), memory, _FIR[method]) / dt ** float(alpha), np.ones(1))
+            continue
         if f == 0:
             p, q = np.ones(1), np.ones(1)
         elif method.endswith("cfe"):
@@ -179,16 +213,16 @@ def _direct(g, dt, method, band, order):
     common = {}
     for alpha, (p, q) in parts.items():
         common[alpha] = q
-    def combine(poly):
+    def combine(terms):
         out = np.zeros(1)
-        for alpha, _, c in poly.terms:
+        for alpha, c in terms:
             term = float(c) * parts[alpha][0]
             for beta, q in common.items():
                 if beta != alpha:
                     term = P.polymul(term, q)
             out = P.polyadd(out, term)
         return out
-    num, den = combine(g.num_nodelay), combine(g.den)
+    num, den = combine(num_terms), combine(den_terms)
     def roots_in_z(c):
         c = np.trim_zeros(np.where(np.abs(c) > 1e-14 * np.max(np.abs(c)), c, 0.0), "b")
         lead0 = np.flatnonzero(c)[0]        # x^lead0 factor: lead0 poles at z = 0
@@ -204,7 +238,7 @@ def _direct(g, dt, method, band, order):
     z0 = np.exp(1j * wm * dt)
     val = P.polyval(1.0 / z0, num) / P.polyval(1.0 / z0, den)
     k = _gain_at(zd, pd, z0, val)
-    return _clean(zd), _clean(pd), float(k.real), None
+    return _clean(zd), _clean(pd), float(k.real), (num, den)
 
 
 @dataclass
@@ -229,6 +263,11 @@ class DiscreteApproximation:
         Pre-warping frequency of ``"oustaloup-bilinear"``.
     continuous : Approximation or None
         The continuous realisation behind an indirect method.
+    series : (ndarray, ndarray) or None
+        Numerator and denominator in ``x = z^-1`` (ascending) of the FIR methods: their truncated
+        series, on which :meth:`response` is evaluated.
+    memory : int or None
+        Taps per power of the FIR methods (the memory length is ``memory * dt`` s).
     """
 
     system: object
@@ -241,6 +280,8 @@ class DiscreteApproximation:
     gain: float
     prewarp: object = None
     continuous: object = None
+    series: object = None
+    memory: object = None
 
     @property
     def stable(self):
@@ -259,6 +300,16 @@ class DiscreteApproximation:
         """python-control ``StateSpace`` (``dt`` set): the cascade of the second-order sections."""
         import control
 
+        if self.series is not None and np.size(self.series[1]) == 1:
+            # an FIR: the shift register of its taps (exact; no roots, no sections)
+            taps = np.asarray(self.series[0], dtype=float) / float(self.series[1][0])
+            m = taps.size - 1
+            if m == 0:
+                return control.ss([], [], [], [[taps[0]]], self.dt)
+            A = np.eye(m, k=-1)
+            B = np.zeros((m, 1))
+            B[0, 0] = 1.0
+            return control.ss(A, B, taps[1:][None, :], [[taps[0]]], self.dt)
         blocks = [control.tf2ss(control.tf(row[:3], row[3:], self.dt)) for row in self.sos]
         out = blocks[0]
         for blk in blocks[1:]:
@@ -274,8 +325,35 @@ class DiscreteApproximation:
             Frequencies in rad/s.
         """
         z = np.exp(1j * np.asarray(omega, dtype=float) * self.dt)
+        if self.series is not None:
+            P = np.polynomial.polynomial
+            return P.polyval(1.0 / z, self.series[0]) / P.polyval(1.0 / z, self.series[1])
         return self.gain * np.exp(np.sum(np.log(z[:, None] - self.zeros[None, :]), axis=1)
                                   - np.sum(np.log(z[:, None] - self.poles[None, :]), axis=1))
+
+    def precision(self, n_steps=10_000, formats=("float32", "q7.24"), signal="step", seed=0):
+        """The sections run in ``formats`` against float64 (:func:`.precision.precision_report`).
+
+        Parameters
+        ----------
+        n_steps : int
+            Samples of the run.
+        formats : sequence of str
+            ``"float32"``, ``"float64"`` or fixed point ``"qM.N"`` (``M`` integer, ``N`` fraction
+            bits; round to nearest, saturate).
+        signal : {"step", "noise"} or array_like
+            The input.
+        seed : int
+            Seed of ``"noise"``.
+
+        Returns
+        -------
+        dict
+            ``{fmt: {"max_error", "relative_error", "saturations"}, "peak", "n_steps", "signal"}``.
+        """
+        from .precision import precision_report
+
+        return precision_report(self.sos, n_steps, formats, signal, seed)
 
     def error(self, omega=None):
         """Errors against the exact ``G(j omega)``: ``{"omega", "mag_db", "phase_deg", "max_mag_db", "max_phase_deg"}``.
@@ -296,7 +374,7 @@ class DiscreteApproximation:
 
 
 def discretisation(system, dt, method="oustaloup-bilinear", order=DEFAULT_ORDER, band=None, prewarp=None,
-                   rolloff=None):
+                   rolloff=None, memory=None):
     """Discrete-time realisation of ``system`` at sample time ``dt`` (module docstring), full result.
 
     Parameters
@@ -309,7 +387,7 @@ def discretisation(system, dt, method="oustaloup-bilinear", order=DEFAULT_ORDER,
         One of :data:`DISCRETE_METHODS`.
     order : int
         Oustaloup ``N`` (1..50) for the indirect methods; CFE degree (1..20) or last series power
-        (1..1000) per fractional power for the direct ones.
+        (1..1000) per fractional power for the direct ones; not used by the FIR methods.
     band : (float, float), optional
         ``(wb, wh)`` in rad/s, ``wh`` below Nyquist ``pi/dt``; default ``(1e-2, min(1e3, pi/(2 dt)))``.
         The Oustaloup band of the indirect methods, and the band of the reported error.
@@ -318,6 +396,10 @@ def discretisation(system, dt, method="oustaloup-bilinear", order=DEFAULT_ORDER,
     rolloff : float, optional
         Corner of the roll-off poles of an improper realisation (indirect methods), as in
         :func:`.realise.approximate`.
+    memory : int, optional
+        Taps kept per power by ``"gl-fir"`` and ``"lubich-fir"`` (1..100000; default
+        :data:`.fir.DEFAULT_MEMORY` = 200): the memory length ``memory * dt`` s of the short-memory
+        principle.  The other methods refuse it.
 
     Returns
     -------
@@ -351,17 +433,25 @@ def discretisation(system, dt, method="oustaloup-bilinear", order=DEFAULT_ORDER,
         raise ParameterError(f"{g} has a delay: discretise the delay-free part and add z^-k for the delay")
     if g.is_zero:
         raise ParameterError("the zero system needs no discretisation")
-    if method.startswith("oustaloup"):
+    if memory is not None and method not in _FIR:
+        raise ParameterError(f"memory is the FIR length of {' and '.join(_FIR)}, not a setting of {method}")
+    series = None
+    if method.startswith("oustaloup") or method == "zoh":
         order = check_int("order", order, lo=1, hi=50)
         if prewarp is not None:
             prewarp = check_positive("prewarp", prewarp)
             if prewarp >= math.pi / dt:
                 raise ParameterError(f"prewarp must lie below Nyquist pi/dt = {math.pi / dt:g} rad/s, got {prewarp:g}")
         z, p, k, ap = _indirect(g, dt, method, band, order, prewarp, rolloff)
+    elif method in _FIR:
+        memory = check_int("memory", DEFAULT_MEMORY if memory is None else memory, lo=1, hi=100_000)
+        z, p, k, series = _direct(g, dt, method, band, order, memory)
+        ap = None
     else:
         order = check_int("order", order, lo=1, hi=20 if method.endswith("cfe") else 1000)
-        z, p, k, ap = _direct(g, dt, method, band, order)
-    out = DiscreteApproximation(g, method, dt, order, band, z, p, k, prewarp, ap)
+        z, p, k, _ = _direct(g, dt, method, band, order)
+        ap = None
+    out = DiscreteApproximation(g, method, dt, order, band, z, p, k, prewarp, ap, series, memory)
     if not out.stable:
         import warnings
 
@@ -373,7 +463,8 @@ def discretisation(system, dt, method="oustaloup-bilinear", order=DEFAULT_ORDER,
     return out
 
 
-def discretise(system, dt, method="oustaloup-bilinear", order=DEFAULT_ORDER, band=None, prewarp=None, rolloff=None):
+def discretise(system, dt, method="oustaloup-bilinear", order=DEFAULT_ORDER, band=None, prewarp=None, rolloff=None,
+               memory=None):
     """Discrete-time python-control ``StateSpace`` (``dt`` set) of ``system``: :func:`discretisation`'s ``.sys``.
 
     Parameters
@@ -392,5 +483,7 @@ def discretise(system, dt, method="oustaloup-bilinear", order=DEFAULT_ORDER, ban
         Pre-warping frequency of ``"oustaloup-bilinear"``.
     rolloff : float, optional
         Corner of the roll-off poles of an improper realisation.
+    memory : int, optional
+        Taps per power of the FIR methods.
     """
-    return discretisation(system, dt, method, order, band, prewarp, rolloff).sys
+    return discretisation(system, dt, method, order, band, prewarp, rolloff, memory).sys

@@ -191,7 +191,8 @@ def charef_zpk(alpha, pole, band=DEFAULT_BAND, ripple_db=1.0):
     ripple in dB and ``N`` the least number of poles reaching ``wh`` (Charef et al. 1992); unit DC
     gain.  The gain stays within ``y`` dB of the exact one up to ``wh / 10`` (tests); near ``wh``
     the last pole makes it roll off at -20 dB/decade instead of ``-20 alpha``.  Not a filter of
-    ``s^f``, so not one of :func:`.realise.approximate`'s methods.
+    ``s^f`` itself: :func:`.realise.approximate`'s ``"charef"`` builds one from it, the fractional
+    zero ``(1 + s/pT)^f = (1 + s/pT) / (1 + s/pT)^(1-f)`` with ``pT`` two decades below the band.
 
     Parameters
     ----------

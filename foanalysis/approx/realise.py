@@ -29,7 +29,7 @@ from .defaults import DEFAULT_BAND, DEFAULT_ORDER
 __all__ = ["Approximation", "approximate", "pseudo_rational_roots", "second_order_sections", "zpk_to_ss",
            "METHODS"]
 
-METHODS = ("oustaloup", "refined_oustaloup", "cfe", "matsuda", "carlson")
+METHODS = ("oustaloup", "refined_oustaloup", "cfe", "matsuda", "carlson", "charef")
 
 
 def _filters(method, band, order, b, d):
@@ -43,10 +43,31 @@ def _filters(method, band, order, b, d):
             return oustaloup_zpk(float(f), band, order)
         if method == "refined_oustaloup":
             return refined_oustaloup_zpk(float(f), band, order, b=b, d=d)
+        if method == "charef":
+            return _charef_filter(float(f), band, order)
         # biproper filters of s^f from :mod:`.methods` (N zeros and poles; carlson: iterations)
         return getattr(methods, f"{method}_zpk")(float(f), band, order)
 
     return build
+
+
+def _charef_filter(f, band, order):
+    """Charef's filter of ``s^f``, ``0 < f < 1``: the fractional zero ``pT^f (1 + s/pT)^f`` with ``pT = wb/100``.
+
+    ``(1 + s/pT)^f = (1 + s/pT) / (1 + s/pT)^(1 - f)``: one real zero at ``-pT`` times Charef's
+    singularity-function approximation of the fractional pole of order ``1 - f``
+    (:func:`.methods.charef_zpk`, reaching ``10 wh``), whose ripple ``y`` is chosen so that about
+    ``2 order + 1`` poles cover the band (Oustaloup's count): ``y = 10 a (1 - a) log10(10 wh / pT) / (2 order)``,
+    ``a = 1 - f``.  Above ``pT`` it is ``s^f`` within the ripple (0.3 deg of phase from ``pT`` at ``wb``).
+    """
+    from .methods import charef_zpk
+
+    wb, wh = band
+    a, pt = 1.0 - f, wb / 100.0
+    ripple = 10.0 * a * (1.0 - a) * math.log10(10.0 * wh / pt) / (2 * order)
+    z, p, k = charef_zpk(a, pt, (wb, 10.0 * wh), ripple_db=ripple)
+    # (1 + s/pT) pT^f * k prod(s - z)/prod(s - p): the leading coefficient k pT^(f - 1)
+    return np.concatenate((z, [-pt])), p, k * pt ** (f - 1.0)
 
 
 def _groups(poly):
@@ -433,13 +454,15 @@ def approximate(system, method="oustaloup", band=DEFAULT_BAND, order=DEFAULT_ORD
     ----------
     system : FOTF or str
         The FO system.
-    method : {"oustaloup", "refined_oustaloup", "cfe", "matsuda", "carlson"}
-        The filter of each ``s^f`` (:mod:`.oustaloup`, :mod:`.methods`).
+    method : {"oustaloup", "refined_oustaloup", "cfe", "matsuda", "carlson", "charef"}
+        The filter of each ``s^f`` (:mod:`.oustaloup`, :mod:`.methods`; ``"charef"``: the
+        fractional zero ``(wb/100)^f (1 + 100 s/wb)^f`` by Charef's singularity functions).
     band : (float, float)
         Filter band ``(wb, wh)`` in rad/s, ``0 < wb < wh``.
     order : int
         ``N`` in 1..50: ``2N+1`` zero/pole pairs per fractional power (Oustaloup); ``N`` pairs,
-        1..12 (CFE, Matsuda); Newton iterations, 1..3 (Carlson, fractional parts ``1/m`` only).
+        1..12 (CFE, Matsuda); Newton iterations, 1..3 (Carlson, fractional parts ``1/m`` only);
+        about ``2N+1`` poles over the band (Charef, which sets its ripple from it).
     b, d : float
         Weights of the refined filter (Xue et al.: 10 and 9).
     pade : int, optional

@@ -13,7 +13,7 @@ import warnings
 __all__ = ["main", "build_parser"]
 
 # Order = order in --help.
-_JOBS = ["report", "bode", "margins", "nyquist", "derive", "stability", "simulate", "step", "simulate_loop", "tune", "identify", "discretise",
+_JOBS = ["report", "bode", "margins", "nyquist", "derive", "stability", "simulate", "step", "simulate_loop", "tune", "identify", "approximate", "discretise",
          "quadruped", "study"]
 
 

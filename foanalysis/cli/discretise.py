@@ -5,7 +5,8 @@
 
 ``--json`` keys: ``method``, ``dt``, ``order``, ``sos`` (rows ``b0 b1 b2 1 a1 a2``), ``num``, ``den``
 (the multiplied-out z^-1 coefficients, for reference: run the sections), ``max_error_db``,
-``max_error_deg`` and ``band`` (where that error holds), ``stable``.  ``--export c|python|json --out
+``max_error_deg`` and ``band`` (where that error holds), ``stable``; ``memory`` (FIR methods);
+``precision`` with ``--precision float32,q7.24`` (each format's error against float64).  ``--export c|python|json --out
 DIR`` writes ``DIR/<name>.c`` (``.py``, ``.json``).
 """
 
@@ -14,7 +15,8 @@ __all__ = ["register", "run"]
 _SUFFIX = {"c": ".c", "python": ".py", "json": ".json"}
 # foanalysis.approx.discretise.DISCRETE_METHODS, spelled here: that module imports numpy, and building
 # the parser must not (``foanalysis --help`` starts light; a test keeps the two equal)
-METHODS = ("oustaloup-bilinear", "oustaloup-matched", "tustin-cfe", "al-alaoui-cfe", "tustin-pse", "euler-pse")
+METHODS = ("oustaloup-bilinear", "oustaloup-matched", "zoh", "tustin-cfe", "al-alaoui-cfe", "tustin-pse", "euler-pse",
+           "gl-fir", "lubich-fir")
 
 
 def register(sub):
@@ -34,12 +36,18 @@ def register(sub):
     p.add_argument("controller", help='the system, e.g. "1.2 + 0.8s^-0.9 + 0.3s^0.7" or "s^0.5"')
     p.add_argument("--dt", type=float, required=True, help="sample time in s")
     p.add_argument("--method", choices=list(METHODS), default="oustaloup-bilinear",
-                   help="indirect (oustaloup-bilinear, oustaloup-matched) or direct (CFE / power series of Tustin, "
-                   "Al-Alaoui, Euler) (default oustaloup-bilinear)")
+                   help="indirect (oustaloup-bilinear, oustaloup-matched, zoh), direct (CFE / power series of Tustin, "
+                   "Al-Alaoui, Euler) or FIR (gl-fir, lubich-fir) (default oustaloup-bilinear)")
     p.add_argument("--order", type=int, default=5, help="Oustaloup N, or the expansion order (default 5)")
     p.add_argument("--band", default=None, metavar="WB,WH", help="band in rad/s below Nyquist pi/dt, e.g. 0.01,100")
     p.add_argument("--rolloff", type=float, default=None,
                    help="an improper controller's roll-off: real poles at -ROLLOFF rad/s above the band")
+    p.add_argument("--memory", type=int, default=None,
+                   help="taps per power of gl-fir and lubich-fir (the memory length MEMORY*dt s; default 200)")
+    p.add_argument("--precision", default=None, metavar="FORMATS",
+                   help="run the sections in these formats against float64, e.g. float32,q7.24 (qM.N: M integer, "
+                   "N fraction bits, round to nearest, saturate)")
+    p.add_argument("--precision-steps", type=int, default=10000, help="samples of the --precision run (default 10000)")
     p.add_argument("--export", choices=sorted(_SUFFIX), default=None, help="write the realisation as code")
     p.add_argument("--out", metavar="DIR", default=None, help="folder of --export (default: the current one)")
     p.add_argument("--name", default="fo_filter", help="identifier of the exported code (default fo_filter)")
@@ -75,6 +83,8 @@ def run(args):
         raise ParameterError("--out names the folder of --export: give --export c|python|json")
     G = fotf(args.controller)
     kw = {} if args.rolloff is None else {"rolloff": args.rolloff}
+    if args.memory is not None:
+        kw["memory"] = args.memory
     d = discretisation(G, args.dt, args.method, order=args.order, band=None if band is None else tuple(band), **kw)
     err = d.error()
     sos = d.sos
@@ -95,6 +105,11 @@ def run(args):
     doc = {"method": d.method, "dt": d.dt, "order": d.order, "sos": sos.tolist(), "num": num.tolist(),
            "den": den.tolist(), "max_error_db": float(err["max_mag_db"]), "max_error_deg": float(err["max_phase_deg"]),
            "band": list(d.band), "stable": d.stable}
+    if d.memory is not None:
+        doc["memory"] = d.memory
+    if args.precision:
+        formats = [f.strip() for f in args.precision.split(",") if f.strip()]
+        doc["precision"] = d.precision(n_steps=args.precision_steps, formats=formats)
     if args.json:
         emit_json(doc)
         return 0
@@ -102,6 +117,13 @@ def run(args):
           f"{'stable' if d.stable else 'NOT stable'}")
     print(f"  error against the exact response over {d.band[0]:g}..{d.band[1]:g} rad/s: "
           f"{doc['max_error_db']:.3g} dB, {doc['max_error_deg']:.3g} deg")
+    if "precision" in doc:
+        pr = doc["precision"]
+        print(f"  precision over {pr['n_steps']} samples of a {pr['signal']} (peak |y| = {pr['peak']:.6g}):")
+        for f in formats:
+            r = pr[f]
+            print(f"    {f:>8}: max error {r['max_error']:.3g} ({r['relative_error']:.3g} of the peak)"
+                  + (f", {r['saturations']} saturations" if r["saturations"] else ""))
     for row in sos:
         print("  " + " ".join(f"{v: .10g}" for v in row))
     return 0

@@ -129,13 +129,13 @@ def test_unstable_realisation_is_reported():
 def test_discretise_returns_the_python_control_system():
     sysd = discretise("1/(s^0.5 + 1)", 0.01, order=4, band=(0.01, 100.0))
     assert isinstance(sysd, control.StateSpace) and sysd.dt == 0.01
-    assert len(DISCRETE_METHODS) == 6
+    assert len(DISCRETE_METHODS) == 9 and {"zoh", "gl-fir", "lubich-fir"} <= set(DISCRETE_METHODS)
 
 
 @pytest.mark.parametrize("kw, match", [
     ({"dt": 0.1, "band": (0.1, 100.0)}, "too coarse"),
     ({"dt": -1.0}, "dt"),
-    ({"method": "zoh"}, "method"),
+    ({"method": "foh"}, "method"),
     ({"order": 0}, "order"),
     ({"prewarp": 1e4}, "prewarp"),
     ({"band": (10.0, 1.0)}, "wb < wh"),

@@ -87,7 +87,7 @@ def test_fopid_by_matsuda_with_rolloff():
     (lambda: carlson_zpk(0.5, order=4), "order"),
     (lambda: matsuda_zpk(0.5, order=13), "order"),
     (lambda: cfe_zpk(0.5, band=(1.0, 0.1)), "wb < wh"),
-    (lambda: fotf("1/(s^0.5+1)").approximate(method="charef"), "method must be one of .*matsuda"),
+    (lambda: fotf("1/(s^0.5+1)").approximate(method="charef2"), "method must be one of .*charef"),
 ])
 def test_bad_input(call, match):
     with pytest.raises(ParameterError, match=match):
