@@ -2,7 +2,6 @@
 
 Result objects only (plain arrays); :mod:`foanalysis.plotting.systems` draws them.
 """
-import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -110,74 +109,5 @@ def system_bode(g, omega, approximations=(), band=DEFAULT_BAND, order=DEFAULT_OR
     return out
 
 
-@dataclass
-class NyquistResponse:
-    """``L(j w)`` for ``w > 0`` (the ``w < 0`` branch is its conjugate) and the encirclements of -1.
-
-    Attributes
-    ----------
-    system : FOTF
-        The open loop ``L``.
-    omega : ndarray
-        Frequencies, rad/s, increasing.
-    response : ndarray of complex
-        ``L(j omega)``.
-    encirclements : int or None
-        The net number of clockwise turns of ``L(j w)`` around -1 over ``-inf < w < inf``
-        measured on the grid (None when the curve passes through -1 or ``L`` has a pole on the
-        axis, where the plain curve does not close).
-    """
-
-    system: object
-    omega: np.ndarray
-    response: np.ndarray
-    encirclements: object
-
-    def as_dict(self):
-        return {"system": str(self.system), "omega": self.omega.tolist(), "re": self.response.real.tolist(),
-                "im": self.response.imag.tolist(), "encirclements_clockwise": self.encirclements}
-
-    def plot(self, **kw):
-        """Draw the Nyquist curve (:func:`foanalysis.plotting.systems.plot_nyquist`).
-
-        Parameters
-        ----------
-        **kw
-            Passed on to :func:`~foanalysis.plotting.systems.plot_nyquist` (``ax=``).
-        """
-        from ..plotting.systems import plot_nyquist
-
-        return plot_nyquist(self, **kw)
-
-
-def nyquist_response(g, omega=None, points=2000):
-    """Nyquist data of the open loop ``g`` on ``omega`` (default: its corners widened by 3 decades).
-
-    Parameters
-    ----------
-    g : FOTF, str or python-control system
-        The open loop.
-    omega : array_like, optional
-        Frequencies in rad/s (> 0); default: ``points`` log-spaced over the corners of ``g``
-        widened by 3 decades.
-    points : int
-        Grid size when ``omega`` is omitted, 10 to 1 000 000.
-    """
-    from ..errors import check_int
-    from ..systems.fotf import as_fotf
-    from ..systems.frequency import check_omega, default_range
-
-    g = as_fotf(g)
-    if omega is None:
-        points = check_int("points", points, lo=10, hi=1_000_000)
-        lo, hi = default_range(g)
-        omega = np.logspace(math.log10(lo), math.log10(hi), points)
-    w = np.sort(check_omega(omega))
-    L = g.freqresp(w)
-    enc = None
-    d = 1.0 + L
-    if np.all(np.isfinite(L)) and np.min(np.abs(d)) > 1e-9 and g.relative_degree >= 0 and abs(g.dcgain()) < math.inf:
-        # arg(1 + L) over w > 0, doubled by conjugate symmetry; the ends close through the limits
-        turn = float(np.sum(np.angle(d[1:] / d[:-1])))
-        enc = int(round(-2 * turn / (2 * math.pi)))
-    return NyquistResponse(g, w, L, enc)
+# The Nyquist data lived here first; their own module since issue 28 (the indented contour).
+from .nyquist import NyquistResponse, nyquist_response  # noqa: E402  (re-exported)

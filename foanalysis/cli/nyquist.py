@@ -16,7 +16,9 @@ def register(sub):
         "nyquist",
         help="Nyquist curve of an FO open loop (exact response), with the encirclements of -1",
         description="Nyquist curve L(jw) of an FO system on a log grid (w > 0 solid, w < 0 dashed), the "
-        "critical point -1 and the net clockwise encirclements counted on the grid.",
+        "critical point -1 and the net clockwise encirclements of the contour indented around an (FO) "
+        "integrator at s = 0, with the closed loop's unstable poles Z = N + P; the figure is clipped to "
+        "the region around -1 when the curve runs far out.",
     )
     p.add_argument("system", help=SYSTEM_HELP)
     p.add_argument("--omega-range", nargs=2, type=float, metavar=("LO", "HI"), default=None,
@@ -38,7 +40,7 @@ def run(args):
     """
     import numpy as np
 
-    from ..analysis.bode import nyquist_response
+    from ..analysis.nyquist import nyquist_response
     from ..errors import check_int, check_pair, check_positive
     from ..systems import fotf
     from .bode import check_out
@@ -61,6 +63,12 @@ def run(args):
     if args.json:
         emit_json(nyq.as_dict())
         return 0
-    print(f"Nyquist of {g}: {nyq.omega.size} frequencies {nyq.omega[0]:.3g}-{nyq.omega[-1]:.3g} rad/s; "
-          f"clockwise encirclements of -1: {'n/a' if nyq.encirclements is None else nyq.encirclements}")
+    line = (f"Nyquist of {g}: {nyq.omega.size} frequencies {nyq.omega[0]:.3g}-{nyq.omega[-1]:.3g} rad/s; "
+            f"clockwise encirclements of -1: {'n/a' if nyq.encirclements is None else nyq.encirclements}")
+    if nyq.integrator_order:
+        line += f" (contour indented at s = 0: arc of {nyq.integrator_order:g} pi at infinity)"
+    if nyq.closed_loop_unstable is not None:
+        line += (f"; open-loop unstable poles {nyq.open_loop_unstable}, closed loop "
+                 f"{'stable' if nyq.closed_loop_unstable == 0 else f'{nyq.closed_loop_unstable} unstable poles'}")
+    print(line)
     return 0

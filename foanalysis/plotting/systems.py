@@ -8,7 +8,7 @@ approximation errors, both Nyquist branches of an exact response).
 """
 import numpy as np
 
-__all__ = ["plot_system_bode", "plot_nyquist", "plot_time_response"]
+__all__ = ["plot_system_bode", "plot_nyquist", "nyquist_view", "plot_time_response"]
 
 _APPROX_STYLE = {"oustaloup": dict(ls="--", color="C1", label="Oustaloup"),
                  "refined_oustaloup": dict(ls="-.", color="C2", label="refined Oustaloup")}
@@ -51,14 +51,45 @@ def plot_system_bode(bode, fig=None):
     return fig
 
 
+def nyquist_view(L):
+    """Half-width ``R`` of the square view of a Nyquist curve, and whether the curve leaves it.
+
+    The view is what decides the encirclements: -1 and the real-axis crossings within 20 of the
+    origin, with 25 % room (at least 2.5).  A low-frequency branch that runs to infinity (an
+    integrator) is clipped rather than let it shrink that region to a dot.
+
+    Parameters
+    ----------
+    L : ndarray of complex
+        ``L(j w)`` on the grid.
+
+    Returns
+    -------
+    (float, bool)
+    """
+    im = L.imag
+    cross = np.flatnonzero(np.sign(im[1:]) * np.sign(im[:-1]) < 0)
+    # real part at the crossing, linearly between the two samples around it
+    t = im[cross] / (im[cross] - im[cross + 1])
+    x = np.abs(L.real[cross] + t * (L.real[cross + 1] - L.real[cross]))
+    near = x[x <= 20.0]
+    radius = max(2.5, 1.25 * float(near.max())) if near.size else 2.5
+    finite = np.abs(L[np.isfinite(L)])
+    return radius, bool(finite.size and finite.max() > radius)
+
+
 def plot_nyquist(nyq, ax=None):
-    """Nyquist curve of a :class:`~foanalysis.analysis.bode.NyquistResponse`: ``w > 0`` solid,
+    """Nyquist curve of a :class:`~foanalysis.analysis.nyquist.NyquistResponse`: ``w > 0`` solid,
     ``w < 0`` (the conjugate) dashed, the critical point -1 marked.
+
+    When the curve runs far out (an integrator's low-frequency branch), the axes are clipped to
+    the square of :func:`nyquist_view` around the origin (a linear scale, not a compressed one),
+    and the figure says so, with the arc at infinity that closes the indented contour.
 
     Parameters
     ----------
     nyq : NyquistResponse
-        From :func:`~foanalysis.analysis.bode.nyquist_response`.
+        From :func:`~foanalysis.analysis.nyquist.nyquist_response`.
     ax : matplotlib.axes.Axes, optional
         Drawn into; a new Figure is made when omitted.
     """
@@ -71,8 +102,10 @@ def plot_nyquist(nyq, ax=None):
     L = nyq.response
     ax.plot(L.real, L.imag, color="C0", lw=1.6, label="w > 0")
     ax.plot(L.real, -L.imag, color="C0", lw=1.0, ls="--", label="w < 0")
-    mid = L.size // 2
-    if L.size > 2:
+    radius, clipped = nyquist_view(L)
+    inside = np.flatnonzero(np.abs(L) <= radius) if clipped else np.arange(L.size)
+    mid = int(inside[inside.size // 2]) if inside.size else L.size // 2
+    if L.size > 2 and mid + 1 < L.size:
         ax.annotate("", xy=(L.real[mid + 1], L.imag[mid + 1]), xytext=(L.real[mid], L.imag[mid]),
                     arrowprops=dict(arrowstyle="->", color="C0"))
     ax.plot([-1], [0], "r+", ms=12, mew=2, label="-1")
@@ -81,7 +114,19 @@ def plot_nyquist(nyq, ax=None):
     ax.set_xlabel("Re L(jw)")
     ax.set_ylabel("Im L(jw)")
     enc = "n/a" if nyq.encirclements is None else str(nyq.encirclements)
-    ax.set_title(f"Nyquist of {nyq.system}\nclockwise encirclements of -1: {enc}", fontsize="medium")
+    title = f"Nyquist of {nyq.system}\nclockwise encirclements of -1: {enc}"
+    if nyq.closed_loop_unstable is not None:
+        title += f" (closed loop: {nyq.closed_loop_unstable} unstable pole(s))"
+    ax.set_title(title, fontsize="medium")
+    if clipped:
+        ax.set_xlim(-radius, radius)
+        ax.set_ylim(-radius, radius)
+        ax.set_aspect("equal", adjustable="box")
+        note = f"view clipped to |Re|, |Im| <= {radius:.3g} (linear); |L| reaches {np.max(np.abs(L)):.3g}"
+        a = getattr(nyq, "integrator_order", 0.0)
+        if a:
+            note += f"\nw -> 0: closed by a clockwise arc of {a:g} pi at infinity (s^-{a:g} at the origin)"
+        ax.text(0.02, 0.02, note, transform=ax.transAxes, fontsize="small", va="bottom", color="0.3")
     ax.legend(loc="best", fontsize="small")
     ax.grid(True, alpha=0.3)
     return fig if fig is not None else ax.figure

@@ -49,14 +49,14 @@ def sheet_zero_count(orders, coefs):
         None when a zero sits on the cut (the phase there is undefined) or the count does not
         close to an integer.
     """
-    from .stability import _axis_phase, _axis_values, dominance_range
+    from .stability import axis_phase, axis_values, dominance_range
 
     log_lo, log_hi = dominance_range(orders, coefs)
-    lw, step, rel_min, stalled = _axis_phase(orders, coefs, log_lo, log_hi, angle=-math.pi)
+    lw, step, rel_min, stalled = axis_phase(orders, coefs, log_lo, log_hi, angle=-math.pi)
     if stalled or rel_min <= 1e-12:
         return None
     phi0 = math.atan2(0.0, coefs[-1])
-    val0, _ = _axis_values(orders, coefs, lw[:1], angle=-math.pi)
+    val0, _ = axis_values(orders, coefs, lw[:1], angle=-math.pi)
     first = math.remainder(float(math.atan2(val0[0].imag, val0[0].real)) - phi0, 2 * math.pi)
     phi_hi = phi0 + first + float(step.sum())
     asym = math.atan2(0.0, coefs[0]) - orders[0] * math.pi

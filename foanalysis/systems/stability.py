@@ -289,7 +289,7 @@ _AP_MAX_POINTS = 2_000_000
 _AP_CHUNK = 1_000_000
 
 
-def _axis_values(orders, coefs, logw, delays=None, angle=math.pi / 2):
+def axis_values(orders, coefs, logw, delays=None, angle=math.pi / 2):
     """``P(j w) / S(w)`` (``P(w e^{i angle}) / S(w)`` for another ray) with ``S = max_k |a_k| w^{alpha_k} > 0`` at ``w = exp(logw)``.
 
     Scaling by a positive ``S`` leaves the phase unchanged and keeps the evaluation finite
@@ -319,13 +319,13 @@ def _axis_values(orders, coefs, logw, delays=None, angle=math.pi / 2):
     return val, rel_out
 
 
-def _axis_phase(orders, coefs, log_lo, log_hi, tol=math.pi / 4, max_rounds=60, delays=None, start=None,
+def axis_phase(orders, coefs, log_lo, log_hi, tol=math.pi / 4, max_rounds=60, delays=None, start=None,
                 angle=math.pi / 2):
     """Continuous ``arg P(j w)`` on a log grid over ``[lo, hi]``, refined where it turns fast.
 
     Returns the grid (ln w), the phase steps, the smallest relative ``|P|`` and whether the
     refinement stalled on a jump of ~pi (a zero on the imaginary axis).  Only the new
-    midpoints are evaluated at each refinement round.  ``delays`` as in :func:`_axis_values`;
+    midpoints are evaluated at each refinement round.  ``delays`` as in :func:`axis_values`;
     ``start`` overrides the number of starting points (a delay needs points per turn of ``L w``);
     ``angle`` the ray ``s = w e^{i angle}`` (the imaginary axis by default; the cut of the principal
     sheet, ``-pi``, for :mod:`foanalysis.systems.sheet_roots`).
@@ -341,7 +341,7 @@ def _axis_phase(orders, coefs, log_lo, log_hi, tol=math.pi / 4, max_rounds=60, d
     if start is None:
         start = int(min(200 * decades, _AP_START, max(2000, _AP_WORK // max(1, len(orders))))) + 1
     lw = np.linspace(log_lo, log_hi, start)
-    val, rel = _axis_values(orders, coefs, lw, delays, angle)
+    val, rel = axis_values(orders, coefs, lw, delays, angle)
     stalled = False
     for _ in range(max_rounds):
         with np.errstate(divide="ignore", invalid="ignore"):  # a zero on the axis: judged as on_axis
@@ -360,7 +360,7 @@ def _axis_phase(orders, coefs, log_lo, log_hi, tol=math.pi / 4, max_rounds=60, d
                 f"the argument principle would need more than {_AP_MAX_POINTS} frequency points for this "
                 f"polynomial (limit {_AP_MAX_POINTS}); its phase turns too often between 10^{log_lo / math.log(10):.3g} "
                 f"and 10^{log_hi / math.log(10):.3g} rad/s")
-        v_new, rel_new = _axis_values(orders, coefs, mids, delays, angle)
+        v_new, rel_new = axis_values(orders, coefs, mids, delays, angle)
         lw = np.concatenate((lw, mids))
         val = np.concatenate((val, v_new))
         rel = np.concatenate((rel, rel_new))
@@ -467,9 +467,9 @@ def argument_principle_count(orders, coefs, log_lo, log_hi, zero_at_origin, labe
     ConsistencyError
         If the count does not close to an integer off the axis (a missed phase step: a bug).
     """
-    lw, step, rel_min, stalled = _axis_phase(orders, coefs, log_lo, log_hi, delays=delays, start=start)
+    lw, step, rel_min, stalled = axis_phase(orders, coefs, log_lo, log_hi, delays=delays, start=start)
     phi0 = math.atan2(0.0, coefs[-1])
-    val0, _ = _axis_values(orders, coefs, lw[:1], delays)
+    val0, _ = axis_values(orders, coefs, lw[:1], delays)
     first = math.remainder(float(math.atan2(val0[0].imag, val0[0].real)) - phi0, 2 * math.pi)
     phi_hi = phi0 + first + float(step.sum())
     asym = math.atan2(0.0, coefs[0]) + orders[0] * math.pi / 2
