@@ -33,12 +33,15 @@ __all__ = [
     "FIG9_SETTLE_BAND_N", "FIG9_DWELL_S", "FIG9_MINOR_P2P_N", "FIG9_RESIDUAL_P2P_N", "SIGMA_RANGE", "F_D_N",
     "TEXT_ERRATA", "OVERSHOOT_NOISE_N", "OVERSHOOT_RISE_N", "STEADY_NOISE_N", "SLIGHT_GAIN", "BOUND_REL_TOL",
     "LANDING_SAME_PEAK_REL", "LANDING_SETTLE_S", "verdict_bound_accuracy", "verdict_band_coverage", "verdict_slight_gain", "make_claim", "verdict_value", "verdict_all", "verdict_fraction", "verdict_over_conditions",
-    "verdict_param_interval", "verdict_ranking", "verdict_monotonic", "count_verdicts", "eq4_steady_error",
+    "verdict_param_interval", "verdict_ranking", "verdict_monotonic", "count_verdicts", "CATEGORIES", "count_by_category", "eq4_steady_error",
     "eq4_k_d_for_error", "fig11_pd_peak_verdict", "fig11_fo_peak_verdict", "fmt",
 ]
 
 VERDICTS = ("holds", "partly", "does not hold", "inconclusive")
 KINDS = ("paper", "toolkit")
+# A claim of the paper is either a printing error to check (a typo, an erratum of an equation: is the print
+# right?) or a substantive result (does the method do what the paper says?); the headline counts them apart.
+CATEGORIES = ("result", "erratum")
 # numbers.json keeps its boolean "holds" key: True / False, None for partly and inconclusive
 HOLDS = {"holds": True, "does not hold": False, "partly": None, "inconclusive": None}
 
@@ -259,7 +262,7 @@ def fmt(x, digits=3):
 
 # ---------------------------------------------------------------------- claims and verdicts
 def make_claim(claim, paper, ours, verdict, reason, *, kind="paper", source="", tolerance="", condition=None,
-               key=None):
+               key=None, category="result"):
     """One row of the claims table.
 
     Parameters
@@ -277,27 +280,32 @@ def make_claim(claim, paper, ours, verdict, reason, *, kind="paper", source="", 
         For an inconclusive verdict: where the claim would hold.
     key : str, optional
         Stable identifier (default: derived from the claim text).
+    category : {"result", "erratum"}
+        A substantive result, or a printing error of the paper (typo, erratum of an equation);
+        :data:`CATEGORIES`.
 
     Returns
     -------
     dict
         ``claim, paper, ours, holds, verdict, reason`` (the keys of earlier reports) and
-        ``key, kind, source, tolerance, condition``.
+        ``key, kind, source, tolerance, condition, category``.
 
     Raises
     ------
     ParameterError
-        Unknown verdict or kind (a ``ValueError``).
+        Unknown verdict, kind or category (a ``ValueError``).
     """
     if verdict not in VERDICTS:
         raise ParameterError(f"verdict must be one of {', '.join(VERDICTS)}, got {verdict!r}")
     if kind not in KINDS:
         raise ParameterError(f"kind must be one of {', '.join(KINDS)}, got {kind!r}")
+    if category not in CATEGORIES:
+        raise ParameterError(f"category must be one of {', '.join(CATEGORIES)}, got {category!r}")
     if key is None:
         key = "".join(ch if ch.isalnum() else "_" for ch in claim.lower()).strip("_")[:60]
     return {"claim": claim, "paper": paper, "ours": ours, "holds": HOLDS[verdict], "verdict": verdict,
             "reason": reason, "key": key, "kind": kind, "source": source, "tolerance": tolerance,
-            "condition": condition}
+            "condition": condition, "category": category}
 
 
 def verdict_value(measured, printed):
@@ -472,6 +480,22 @@ def count_verdicts(claims):
     out = {k: {v: 0 for v in VERDICTS} for k in KINDS}
     for c in claims:
         out[c.get("kind", "paper")][c["verdict"]] += 1
+    return out
+
+
+def count_by_category(claims):
+    """``{category: {verdict: n}}`` over the claims of the paper (kind ``"paper"``), every category and
+    verdict present: printing errors apart from substantive results.
+
+    Parameters
+    ----------
+    claims : list of dict
+        Claims from :func:`make_claim` (a claim without ``category`` counts as a result).
+    """
+    out = {k: {v: 0 for v in VERDICTS} for k in CATEGORIES}
+    for c in claims:
+        if c.get("kind", "paper") == "paper":
+            out[c.get("category", "result")][c["verdict"]] += 1
     return out
 
 

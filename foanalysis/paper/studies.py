@@ -345,3 +345,4 @@ QUADRUPED = Analysis(
 
 for _analysis in (STABILITY, CONTACT, MARGINS, QUADRUPED):
     register_analysis(_analysis)
+from . import space_analysis  # noqa: E402,F401 (registers contact_unknowns)

@@ -30,7 +30,47 @@ PAPER_REFERENCE = ("manuscript, 5 sections, 11 figures, 1 table, 20 references; 
 
 # Section modules, in the order they appear in index.md.
 SECTIONS = ["frequency_section", "derivation_section", "stability_section", "simulation_section",
-            "quadruped_section", "study_section"]
+            "quadruped_section", "study_section", "unknowns_section"]
+
+
+def apply_overrides(sections):
+    """Put the verdicts over the space of unknowns (``numbers["overrides"]`` of a section, see
+    :mod:`.unknowns_section`) into the claims they judge, in place and in their places.
+
+    The single-setting verdict and measurement stay in the claim as ``default_setting_verdict`` and
+    ``default_setting_ours``; the space verdict's table summary is ``space``.
+
+    Parameters
+    ----------
+    sections : list of Section
+        The built sections.
+
+    Returns
+    -------
+    list of str
+        Override keys that matched no claim (none in a complete report).
+    """
+    from ..paper.claims import HOLDS
+
+    by_key = {c["key"]: c for s in sections for c in s.claims}
+    missing = []
+    for s in sections:
+        for key, o in (s.numbers.get("overrides") or {}).items():
+            c = by_key.get(key)
+            if c is None:
+                missing.append(key)
+                continue
+            c["judged_over_unknowns"] = bool(o.get("reached", True))
+            if not c["judged_over_unknowns"]:  # --quick without the cached studies: marked, verdict kept
+                c["reason"] = ("Quick mode: not judged over the unknowns (the full report does; this is the verdict "
+                               "at the default setting). " + c["reason"])
+                continue
+            c["default_setting_verdict"], c["default_setting_ours"] = c["verdict"], c["ours"]
+            c["verdict"], c["holds"], c["condition"] = o["verdict"], HOLDS[o["verdict"]], o["condition"]
+            c["ours"] = f"{o['ours']}. At the default setting: {c['default_setting_ours']} ({c['default_setting_verdict']})"
+            c["reason"] = f"{o['reason']} {c['reason']}"
+            c["space"] = o.get("space")
+    return missing
 
 
 def claim(claim, paper, ours, holds, reason, **kw):
@@ -58,6 +98,8 @@ def _claims_table(claims, kind):
         if c.get("kind", "paper") != kind:
             continue
         verdict = f"**{c['verdict']}**" + (f": {c['condition']}" if c.get("condition") else "")
+        if c.get("judged_over_unknowns") is False:
+            verdict += " (quick: not judged over the unknowns)"
         why = (f"{c['tolerance']}. " if c.get("tolerance") else "") + c["reason"]
         cells = [str(i), c["claim"], c.get("source", ""), c["paper"], c["ours"], verdict, why]
         rows.append("| " + " | ".join(_cell(x) for x in cells) + " |")
@@ -65,13 +107,19 @@ def _claims_table(claims, kind):
 
 
 def _counts_line(claims):
-    from ..paper.claims import count_verdicts
+    from ..paper.claims import count_by_category, count_verdicts
 
     counts = count_verdicts(claims)
+    cats = count_by_category(claims)
     parts = []
     for kind, label in (("paper", "Claims of the paper"), ("toolkit", "Checks of the toolkit's own models")):
         n = sum(counts[kind].values())
         parts.append(f"**{label}: {n}; " + "; ".join(f"{v}: {k}" for v, k in counts[kind].items()) + ".**")
+        if kind == "paper":  # printing errors apart from what the method does
+            for cat, clabel in (("result", "substantive results (does the method do what the paper says)"),
+                                ("erratum", "printing errors checked (typos, errata of equations)")):
+                m = sum(cats[cat].values())
+                parts.append(f"- of which {clabel}: {m}; " + "; ".join(f"{v}: {k}" for v, k in cats[cat].items()) + ".")
     return "\n\n".join(parts)
 
 
@@ -171,11 +219,18 @@ def build_report(out="reports", quick=False, progress=None, sections=None, jobs=
                 module = importlib.import_module(f"foanalysis.report.{name}")
                 progress(f"section: {module.TITLE}")
                 built.append(module.build(ctx))
+        missing = apply_overrides(built)
+        if missing:
+            progress(f"warning: verdicts over the unknowns for claims not in the report: {', '.join(missing)}")
+        from ..paper.claims import count_by_category, count_verdicts
+
+        claims = [c for s in built for c in s.claims]
         numbers = {
             "generator": "foanalysis report" + (" --quick" if quick else ""),
             "quick": quick,
             "sections": {s.key: s.numbers for s in built},
-            "claims": [c for s in built for c in s.claims],
+            "claims": claims,
+            "counts": {"by_kind": count_verdicts(claims), "paper_by_category": count_by_category(claims)},
         }
         from ..jsonable import to_jsonable
 

@@ -75,12 +75,12 @@ step before it and only carries that step's error):
                    fmt(sb["printed_eq20"]["value"], 4), f"derived {fmt(sb['derived']['value'], 4)}", "does not hold",
                    "Eq. 20 is the correct Routh consequence of the printed eq. 17, but eq. 17 itself does not follow from "
                    "eq. 11/15/16: the sigma term of the printed polynomial carries no beta(1-beta) (see errata).",
-                   source="eq. 20"),
+                   source="eq. 20", category="erratum"),
         make_claim("Sec. 4.1 range 0 <= sigma <= 0.05 lies inside the eq. 20 bound", f"{lo:g}..{hi:g}",
                    f"printed bound {fmt(sb['printed_eq20']['value'], 4)}",
                    "holds" if sb["printed_eq20"]["paper_range_inside"] else "does not hold",
                    "The paper's chosen sigma_max = 0.05 exceeds its own printed bound; it is inside the corrected bound "
-                   f"{fmt(sb['derived']['value'], 4)}.", source="Sec. 4.1, eq. 20"),
+                   f"{fmt(sb['derived']['value'], 4)}.", source="Sec. 4.1, eq. 20", category="erratum"),
     ]
     # Eq. 8 and eq. 10 are claims of the frequency section, eq. 20 is the claim above: not listed twice.
     for e in result["errata"]:
@@ -89,17 +89,18 @@ step before it and only carries that step's error):
         if e.get("own_error", True):
             claims.append(make_claim(f"Eq. {e['equation']} as printed", str(e["printed"])[:120],
                                      str(e["correct"])[:120], "does not hold", str(e["evidence"])[:300],
-                                     source=f"eq. {e['equation']}"))
+                                     source=f"eq. {e['equation']}", category="erratum"))
         else:  # correct given the printed step before it: the step holds, the error is that step's
             claims.append(make_claim(f"Eq. {e['equation']} follows from the equation before it as printed",
                                      str(e["printed"])[:120], "the same expression, from the printed step before",
                                      "holds", f"{str(e['evidence'])[:240]}. It inherits the error of the step before "
                                      "(no error of its own); against the corrected chain it differs only through it.",
-                                     source=f"eq. {e['equation']}"))
+                                     source=f"eq. {e['equation']}", category="erratum"))
     for e in TEXT_ERRATA:
         claims.append(make_claim(f"{e['equation'] if not e['equation'][0].isdigit() else 'Eq. ' + e['equation']}: "
                                  f"{e['printed']}", e["printed"], e["correct"], "does not hold", e["evidence"],
-                                 source=e["equation"] if not e["equation"][0].isdigit() else f"eq. {e['equation']}"))
+                                 source=e["equation"] if not e["equation"][0].isdigit() else f"eq. {e['equation']}",
+                                 category="erratum"))
     numbers = {k: result[k] for k in ("conventions", "assumptions", "parameters", "paper_sigma_range", "sigma_bound",
                                        "variants", "values_by_k_e", "errata")}
     numbers["text_errata"] = TEXT_ERRATA

@@ -150,13 +150,14 @@ def build(ctx):
                    f"grid frequencies, alpha = {', '.join(f'{a:g}' for a in ALPHAS)}",
                    "holds" if eq8_err < 1e-12 else "does not hold",
                    "Euler's formula on the principal branch (j w)^a = w^a e^{j a pi/2}; the printed form against numpy's "
-                   "complex power (round-off level: below 1e-12).", source=src8, tolerance="round-off, 1e-12"),
+                   "complex power (round-off level: below 1e-12).", source=src8, tolerance="round-off, 1e-12",
+                   category="erratum"),
         make_claim("Eq. 8 reading: effective mass m_d w^a sin(a pi/2), effective damping m_d w^a cos(a pi/2) + "
                    "b_d (jw + rho)", "as printed",
                    "mass = -m_d w^(a-2) cos(a pi/2) [kg], damping = b_d + m_d w^(a-1) sin(a pi/2) [N s/m]",
                    "does not hold", "Z maps position to force, so Re Z = k - m w^2 holds inertia and Im Z = b w holds "
                    "damping; the print swaps them (its 'mass' has units N/m and is 0 at a = 2, where the mass must be "
-                   "m_d).", source=src8),
+                   "m_d).", source=src8, category="erratum"),
         make_claim("Lowering the order lowers the inertia the FO term stores (Sec. 3.1)", "qualitative",
                    f"effective mass at 50 rad/s: {fmt(m50[1.9])} kg (a=1.9) -> {fmt(m50[1.1])} kg (a=1.1); ordered by "
                    f"alpha from {fmt(inc_from, 2)} rad/s up" if inc_from else "not ordered",
@@ -194,7 +195,7 @@ def build(ctx):
                    f"max error against exact {fmt(eq10_err['mag_db'])} dB / {fmt(eq10_err['phase_deg'])} deg",
                    "does not hold", "Eq. 9 is a parallel sum of two admittances; eq. 10 is one second-order filter with "
                    "mass m_d/beta and damping b_d/(beta(1-beta)): Y_10 = beta(1-beta)/((1-beta) m_d s^2 + b_d (s + "
-                   "rho)), not Y_9.", source="eq. 9, 10"),
+                   "rho)), not Y_9.", source="eq. 9, 10", category="erratum"),
     ]
     cap_default = ("Bode of the exact FO admittance against every approximation at alpha = 1.3, one colour and line "
                    "style per model: in the error panels (error band shaded, Oustaloup filter band dashed) the eq. 10 "

@@ -1,0 +1,135 @@
+"""``contact_unknowns``: the six controllers of Sec. 4.1 at one setting of the unknowns per point, for
+the study engine (:mod:`foanalysis.studies`; registered when :mod:`foanalysis.paper.studies` is
+imported).
+
+A point of the study is one setting of the numeric unknowns of :mod:`.unknowns` -- inner-loop
+bandwidth, ``k_d``, the adaptive law (``eq11`` = 1: the factor beta(1-beta) of eq. 11 on the
+update rate, 0: the gain of eq. 7), the high stiffness of Fig. 9 -- and simulates all six controllers
+there, so the claims that compare controllers read one point.  The choices between models (FO and
+IO realisations, environment, run length, hence the steady window) are options: one study each.
+
+Outputs are ``<controller>_<metric>`` (``io_aic_overshoot_N``): overshoot, steady RMS and peak
+error over the last 2 s, stable / oscillating flags, and for the Fig. 9 profiles the settling time
+after the 4 s step and the detrended peak-to-peak force over 6-8 s and 7.5-8 s.
+"""
+import numpy as np
+
+from ..studies.analyses import Analysis, Output, Param, as_flag, choice, positive, register_analysis
+from .claims import FIG9_DWELL_S, FIG9_RAMP_S, FIG9_SETTLE_BAND_N, FIG9_SETTLE_UNTIL_S, FIG9_STEP_S
+from .params import PAPER_DEFAULT as _P, PAPER_SCENARIO as _S
+from .simulation.controllers import CONTROLLER_NAMES, get_controller
+
+__all__ = ["CONTACT_UNKNOWNS", "METRICS", "output_name", "EQ11_FACTOR"]
+
+# eq. 11's factor at the paper's order (beta = 0.3): the IO rows borrow it, as the report always did
+EQ11_FACTOR = _P.beta * (1.0 - _P.beta)
+# metric -> doc, worst direction, flag
+METRICS = {
+    "overshoot_N": ("overshoot above f_d in the first 2 s, N", "max", False),
+    "steady_rms_N": ("RMS force error over the last 2 s, N", "max", False),
+    "steady_peak_N": ("largest |force error| over the last 2 s, N", "max", False),
+    "stable": ("neither diverged nor lost contact", "", True),
+    "oscillating": ("sustained oscillation in the steady window", "", True),
+    "settle_s": ("time after the 4 s step until within 5 % of F_d up to 6 s (NaN: never), s", "max", False),
+    "p2p_ramp_N": ("detrended peak-to-peak force over 6-8 s, N", "max", False),
+    "p2p_resid_N": ("detrended peak-to-peak force over 7.5-8 s, N", "max", False),
+}
+
+
+def output_name(controller, metric):
+    """The output of ``metric`` for ``controller`` (``"io_aic_overshoot_N"``).
+
+    Parameters
+    ----------
+    controller : str
+        A controller name.
+    metric : str
+        A key of :data:`METRICS`.
+    """
+    return f"{controller.replace('-', '_')}_{metric}"
+
+
+def _row_of(controller, fo_real, io_real):
+    """(simulated controller, realisation, alpha or None) of one of the six rows."""
+    spec = get_controller(controller)
+    if spec.fractional:
+        return controller, fo_real, None
+    if io_real == "gl":  # the same GL scheme as the FO rows at alpha = 2: the IO impedance by GL
+        return controller.replace("io-", "fo-"), "gl", 2.0
+    return controller, "gl", None  # the simulator realises IO rows by exact ZOH whatever the realisation
+
+
+def _compute(options, c):
+    from .simulation.api import run_group
+    from .simulation.loop import InnerLoop, simulate_batch
+    from .simulation.metrics import settle_after, window_stats
+
+    n = c["sigma"].size
+    out = {output_name(k, m): np.full(n, np.nan) for k in CONTROLLER_NAMES for m in METRICS}
+    keys = np.stack([c["inner_bandwidth"], c["k_high"]], axis=1)
+    for key in np.unique(keys, axis=0):  # the inner loop and the profile are per batch: one batch per pair
+        idx = np.flatnonzero((keys == key).all(axis=1))
+        w = float(key[0])
+        groups = []
+        for name in CONTROLLER_NAMES:
+            sim, real, a2 = _row_of(name, options["fo_realisation"], options["io_realisation"])
+            spec = get_controller(sim)
+            own_law = spec.fractional and real == "eq10"  # the eq. 10 filter's law is eq. 11 already
+            factor = np.where((c["eq11"][idx] > 0.5) & spec.adaptive & (not own_law), EQ11_FACTOR, 1.0)
+            alpha = c["alpha"][idx] if a2 is None else np.full(idx.size, a2)
+            groups.append(run_group(sim, c["sigma"][idx] * factor, alpha, c["k_d"][idx], real))
+        res = simulate_batch(groups, environment=options["environment"], t_end=options["t_end"],
+                             inner=InnerLoop(kp=w * w, kv=2.0 * w), env_options={"k_high": float(key[1])})
+        t_end = options["t_end"]
+        steady = window_stats(res.t, res.force, res.f_d, (t_end - 2.0, t_end))
+        dev = res.force - res.f_d[None, :]
+        extra = {"settle_s": settle_after(res.t, dev, FIG9_STEP_S, min(FIG9_SETTLE_UNTIL_S, t_end), FIG9_SETTLE_BAND_N,
+                                          FIG9_DWELL_S) if t_end > FIG9_STEP_S else np.full(len(res.force), np.nan)}
+        if t_end >= FIG9_RAMP_S[1]:
+            extra["p2p_ramp_N"] = window_stats(res.t, res.force, res.f_d, FIG9_RAMP_S)["p2p_detrended_N"]
+            extra["p2p_resid_N"] = window_stats(res.t, res.force, res.f_d,
+                                                (FIG9_RAMP_S[1] - 0.5, FIG9_RAMP_S[1]))["p2p_detrended_N"]
+        for j, name in enumerate(CONTROLLER_NAMES):
+            sl = slice(j * idx.size, (j + 1) * idx.size)
+            vals = {"overshoot_N": res.metrics["overshoot_N"][sl], "steady_rms_N": steady["rms_N"][sl],
+                    "steady_peak_N": steady["peak_abs_N"][sl], "stable": as_flag(res.metrics["stable"][sl]),
+                    "oscillating": as_flag(res.metrics["oscillating"][sl]),
+                    **{k: v[sl] for k, v in extra.items()}}
+            for m, v in vals.items():
+                out[output_name(name, m)][idx] = np.asarray(v, dtype=float)
+    return out
+
+
+def _cost(options):
+    n = options["t_end"] / _S.dt
+    # six runs per point; the GL rows carry their history (O(n) per step)
+    return 6 * n * 4e-6, 6 * n * (1.2e-3 + 3 * n * 2e-9), int(6 * 64 * n) + 4096
+
+
+CONTACT_UNKNOWNS = Analysis(
+    name="contact_unknowns",
+    doc="the six controllers of Sec. 4.1 at one setting of the unstated choices per point (issue 27)",
+    params={p.name: p for p in (
+        Param("inner_bandwidth", 600.0, 0.0, 1500.0, hi_open=False,
+              doc="inner position servo, rad/s (kp = w^2, kv = 2 w)"),
+        Param("k_d", _P.k_d, 0.0, lo_open=False, doc="elastic term of the -ic controllers, N/m"),
+        Param("eq11", 0.0, 0.0, 1.0, lo_open=False, hi_open=False,
+              doc="1: eq. 11's beta(1-beta) on sigma; 0: eq. 7's gain"),
+        Param("sigma", _S.sigma_max, 0.0, lo_open=False, doc="update rate (sigma_max for fuzzy)"),
+        Param("alpha", _P.alpha, 1.0, 2.0, doc="FO order of the FO rows"),
+        Param("k_high", 20000.0, 0.0, doc="high stiffness of the Fig. 9 profiles, N/m"),
+    )},
+    options={
+        "fo_realisation": ("gl", choice("fo_realisation", ("gl", "oustaloup", "beta_mapped", "eq10"))),
+        "io_realisation": ("zoh", choice("io_realisation", ("zoh", "gl"))),
+        "environment": ("paper", choice("environment", ("paper", "step", "ramp", "constant"))),
+        "t_end": (4.0, positive("t_end")),
+    },
+    outputs={o.name: o for o in (Output(output_name(k, m), worse, doc + f" ({k})", flag=flag)
+                                 for k in CONTROLLER_NAMES for m, (doc, worse, flag) in METRICS.items())},
+    compute=_compute,
+    cost=_cost,
+    chunk_points=128,
+)
+
+register_analysis(CONTACT_UNKNOWNS)
