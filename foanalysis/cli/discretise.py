@@ -6,7 +6,10 @@
 ``--json`` keys: ``method``, ``dt``, ``order``, ``sos`` (rows ``b0 b1 b2 1 a1 a2``), ``num``, ``den``
 (the multiplied-out z^-1 coefficients, for reference: run the sections), ``max_error_db``,
 ``max_error_deg`` and ``band`` (where that error holds), ``stable``; ``memory`` (FIR methods);
-``precision`` with ``--precision float32,q7.24`` (each format's error against float64).  ``--export c|python|json --out
+``precision`` with ``--precision float32,q7.24`` (each format's error against float64);
+``sampled_loop`` with ``--plant P`` (:func:`foanalysis.design.sampled_loop.verify_sampled`: the
+controller in the sampled loop with ``P`` through a ZOH; ``sampled`` and ``continuous`` step
+information and margins, ``max_deviation``).  ``--export c|python|json --out
 DIR`` writes ``DIR/<name>.c`` (``.py``, ``.json``).
 """
 
@@ -48,6 +51,12 @@ def register(sub):
                    help="run the sections in these formats against float64, e.g. float32,q7.24 (qM.N: M integer, "
                    "N fraction bits, round to nearest, saturate)")
     p.add_argument("--precision-steps", type=int, default=10000, help="samples of the --precision run (default 10000)")
+    p.add_argument("--plant", default=None, metavar="P",
+                   help="check the controller in the sampled loop with this continuous plant through a ZOH: step "
+                   "response and margins against the continuous design")
+    p.add_argument("--t", type=float, default=None, metavar="T",
+                   help="horizon of the --plant check in s (default 20 / the continuous gain crossover)")
+    p.add_argument("--substeps", type=int, default=10, help="sub-steps per sample of the --plant check (default 10)")
     p.add_argument("--export", choices=sorted(_SUFFIX), default=None, help="write the realisation as code")
     p.add_argument("--out", metavar="DIR", default=None, help="folder of --export (default: the current one)")
     p.add_argument("--name", default="fo_filter", help="identifier of the exported code (default fo_filter)")
@@ -110,6 +119,12 @@ def run(args):
     if args.precision:
         formats = [f.strip() for f in args.precision.split(",") if f.strip()]
         doc["precision"] = d.precision(n_steps=args.precision_steps, formats=formats)
+    check = None
+    if args.plant:
+        from ..design.sampled_loop import verify_sampled
+
+        check = verify_sampled(d, args.plant, t=args.t, substeps=args.substeps)
+        doc["sampled_loop"] = check.as_dict()
     if args.json:
         emit_json(doc)
         return 0
@@ -124,6 +139,23 @@ def run(args):
             r = pr[f]
             print(f"    {f:>8}: max error {r['max_error']:.3g} ({r['relative_error']:.3g} of the peak)"
                   + (f", {r['saturations']} saturations" if r["saturations"] else ""))
+    if check is not None:
+        _print_check(check)
     for row in sos:
         print("  " + " ".join(f"{v: .10g}" for v in row))
     return 0
+
+
+def _print_check(check):
+    def num(x, unit=""):
+        return "none" if x is None else f"{x:.4g}{unit}"
+
+    print(f"  sampled loop with {check.plant} (ZOH, output on dt/{check.substeps}), against the continuous design:")
+    rows = (("overshoot %", "Overshoot"), ("settling time s", "SettlingTime"), ("rise time s", "RiseTime"))
+    for label, key in rows:
+        print(f"    {label:>16}: {num(check.step_info[key])} sampled, {num(check.step_info_continuous[key])} continuous")
+    for label, key in (("gain margin", "gain_margin"), ("phase margin deg", "phase_margin_deg"),
+                       ("gain crossover", "gain_crossover")):
+        print(f"    {label:>16}: {num(check.margins[key])} sampled (ZOH model), "
+              f"{num(check.margins_continuous[key])} continuous")
+    print(f"    max |y_sampled - y_continuous| = {check.max_deviation:.4g}")

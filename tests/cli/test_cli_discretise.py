@@ -49,3 +49,53 @@ def test_the_cli_spells_every_method_of_the_module():
     from foanalysis.cli.discretise import METHODS
 
     assert tuple(METHODS) == tuple(DISCRETE_METHODS)
+
+
+def test_gl_fir_memory_and_precision_in_the_json(run_cli):
+    from scipy.signal import sosfilt
+    from scipy.special import binom
+
+    code, out, err = run_cli(["discretise", "s^0.5", "--dt", "0.01", "--band", "1,100", "--method", "gl-fir",
+                              "--memory", "30", "--precision", "float32,q7.24,q20.40", "--precision-steps", "200", "--json"])
+    assert code == 0, err
+    doc = json.loads(out)
+    assert doc["memory"] == 30 and doc["method"] == "gl-fir"
+    # the FIR's impulse response is the GL weights (-1)^k C(0.5, k) / dt^0.5
+    x = np.zeros(30)
+    x[0] = 1.0
+    k = np.arange(30)
+    assert np.allclose(sosfilt(np.array(doc["sos"]), x), (-1.0) ** k * binom(0.5, k) / 0.1, rtol=1e-6, atol=1e-9)
+    pr = doc["precision"]
+    assert pr["n_steps"] == 200 and set(pr) >= {"float32", "q7.24", "peak"}
+    assert 0 < pr["float32"]["max_error"] < 1e-3 * pr["peak"]  # 29 zeros near |z| = 1 in cascade: 1.3e-4
+    # the cascade's inner signals pass 2^7 (zeros near |z| = 1): q7.24 saturates and says so; q20.40 holds
+    assert pr["q7.24"]["saturations"] > 0 and pr["q20.40"]["saturations"] == 0
+    assert pr["q20.40"]["max_error"] < 1e-9 * pr["peak"]
+
+
+def test_plant_check_in_the_json_and_the_text(run_cli):
+    argv = ["discretise", "1 + 0.5s^-0.5", "--dt", "0.05", "--band", "0.01,20", "--order", "3", "--plant",
+            "exp(-0.3s)/(s + 1)", "--t", "4", "--substeps", "2"]
+    code, out, err = run_cli(argv + ["--json"])
+    assert code == 0, err
+    chk = json.loads(out)["sampled_loop"]
+    from foanalysis.design.sampled_loop import verify_sampled
+
+    want = verify_sampled("1 + 0.5s^-0.5", "exp(-0.3s)/(s + 1)", 0.05, band=(0.01, 20), order=3, t=4, substeps=2)
+    assert chk["sampled"]["margins"]["phase_margin_deg"] == pytest.approx(want.margins["phase_margin_deg"])
+    assert chk["continuous"]["step_info"]["Overshoot"] == pytest.approx(want.step_info_continuous["Overshoot"])
+    assert chk["max_deviation"] == pytest.approx(want.max_deviation)
+    code, out, err = run_cli(argv)
+    assert code == 0 and "phase margin deg" in out and "continuous" in out, err
+
+
+@pytest.mark.parametrize("extra, match", [
+    (["--plant", "s + 1"], "improper"),
+    (["--method", "gl-fir", "--memory", "0"], "memory must be"),
+    (["--memory", "10"], "memory is the FIR length"),
+    (["--precision", "float16"], "format must be"),
+])
+def test_bad_check_input_exits_2_with_one_line(run_cli, extra, match):
+    code, out, err = run_cli(["discretise", "s^0.5", "--dt", "0.01", "--band", "1,100", *extra])
+    lines = err.strip().splitlines()
+    assert code == 2 and len(lines) == 1 and match in lines[0] and "Traceback" not in err, err
