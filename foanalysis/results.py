@@ -15,7 +15,40 @@ site that the keys are deprecated in favour of the attributes.
 import importlib
 import warnings
 
-__all__ = ["DictAccess", "delegate_plot"]
+__all__ = ["DictAccess", "brief_repr", "delegate_plot"]
+
+
+def brief_repr(result):
+    """``Name(field=value, ...)`` of a dataclass result, each array shown by its size and range.
+
+    A time response of 500 samples printed its 1000 numbers; a notebook wants what the result is
+    (issue 28).  The numbers stay in the fields.  Use as ``__repr__ = brief_repr`` in the class body
+    (``@dataclass`` keeps a ``__repr__`` the class defines).
+
+    Parameters
+    ----------
+    result : dataclass instance
+        The result to describe.
+
+    Returns
+    -------
+    str
+    """
+    import dataclasses
+
+    return f"{type(result).__name__}(" + ", ".join(
+        f"{f.name}={_brief(getattr(result, f.name))}" for f in dataclasses.fields(result)) + ")"
+
+
+def _brief(value):
+    if getattr(value, "ndim", 0) and hasattr(value, "dtype"):  # a numpy array (not a scalar)
+        import numpy as np
+
+        finite = value[np.isfinite(value)] if value.dtype.kind in "fciu" else value[:0]
+        if value.dtype.kind == "c" or not finite.size:
+            return f"<{value.size} values>"
+        return f"<{value.size} values in [{float(finite.min()):.6g}, {float(finite.max()):.6g}]>"
+    return repr(value)
 
 
 def delegate_plot(function):

@@ -45,7 +45,7 @@ from ..deprecation import renamed_kwargs
 from ..errors import (ParameterError, ParseError, StabilityWarning, check_array, check_int, check_positive, check_real,
                       check_real_array)
 from ..systems.fopoly import FOPoly, parse_fo_poly
-from ..results import delegate_plot
+from ..results import brief_repr, delegate_plot
 
 __all__ = ["MAX_SAMPLES", "check_time", "check_time_grid", "FOTimeResponse", "step_response",
            "forced_response", "gl_system_sequence", "gl_derivative", "gl_solve"]
@@ -87,6 +87,8 @@ class FOTimeResponse:
     error_estimate: object = None
     tol: object = None
     within_tol: object = None
+
+    __repr__ = brief_repr  # sizes and ranges, not every sample (issue 28)
 
     def __iter__(self):
         # python-control's TimeResponseData habit: ``t, y = step_response(...)``.

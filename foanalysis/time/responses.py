@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ParameterError, check_array
+from ..results import brief_repr
 
 __all__ = ["SystemTimeResponse", "system_response", "stepped_response", "step_doubling_estimate",
            "judge_accuracy", "split_feedthrough"]
@@ -61,6 +62,8 @@ class SystemTimeResponse:
     tol: object = None
     within_tol: object = None
     method_choice: object = None
+
+    __repr__ = brief_repr  # sizes and ranges, not every sample (issue 28)
 
     def __iter__(self):
         yield self.t

@@ -241,3 +241,12 @@ def test_signal_names_and_notebook_display():
     assert G._isstatic() is False and fotf("3")._isstatic() is True
     assert G._repr_html_() is None and G._repr_latex_().startswith("$$")  # notebooks show the LaTeX
     assert G._repr_eval_() == repr(G)
+
+
+def test_time_responses_print_sizes_and_ranges_not_every_sample():
+    t = np.linspace(0.0, 10.0, 501)
+    r = G.step_response(t, method="exact")
+    text = repr(r)
+    assert len(text) < 700 and text.count("501 values") == 4  # t, y, u, error estimate
+    assert f"y=<501 values in [0, {float(np.max(1 - erfcx(np.sqrt(t)))):.6g}]>" in text
+    assert r.y.size == 501  # every sample still in the field
