@@ -25,146 +25,13 @@ import shutil
 
 import numpy as np
 
-from ..errors import FOAnalysisError, ParameterError
+from ..errors import ParameterError
+from .folder import (PARTIAL_SUFFIX, RECORD_NAME, STORE_NAME, StudyError, check_readable, damaged_error,
+                     folder_state, read_record, recover_record, remove_partial, store_path, write_record)
 
 __all__ = ["STORE_NAME", "RECORD_NAME", "StudyError", "create_store", "read_record", "folder_state",
-           "recover_record", "write_chunk", "done_chunks", "check_chunks", "read_coords", "open_results", "write_failed",
-           "read_failed", "Writer"]
-
-STORE_NAME = "study.zarr"
-RECORD_NAME = "study.json"
-#: What a study folder may hold besides the user's own figures: a name outside these (and the
-#: ``.partial`` names of a creation in progress) makes the folder "not a study folder".
-_OURS = (STORE_NAME, RECORD_NAME, "failed.json", "figures")
-_PARTIAL = ".partial"
-
-
-class StudyError(FOAnalysisError):
-    """A study cannot run or be read: scheduler unreachable, estimate over the limits, folder
-    holds another study, a damaged or half-created folder."""
-
-
-def _path(folder):
-    return os.path.join(folder, STORE_NAME)
-
-
-def folder_state(folder):
-    """What ``folder`` holds: ``"new"`` (absent or empty), ``"study"`` (a record and a store),
-    ``"partial"`` (only what a creation killed half-way leaves: a store without its record, or
-    ``.partial`` names) or ``"foreign"`` (anything else).
-
-    Parameters
-    ----------
-    folder : str
-        A folder that may hold a study.
-    """
-    if not os.path.isdir(folder):
-        return "new"
-    names = set(os.listdir(folder))
-    if not names:
-        return "new"
-    if STORE_NAME in names and RECORD_NAME in names:
-        return "study"
-    ours = {n for n in names if n in _OURS or (n.endswith(_PARTIAL) and n[:-len(_PARTIAL)] in _OURS)}
-    if ours == names and (names - {"failed.json", "figures"}):
-        return "partial"
-    return "foreign"
-
-
-def _damaged(path, what):
-    return StudyError(f"{path} is damaged ({what}); rerun 'foanalysis study run FILE --out DIR' with the study's "
-                      "file to rebuild it")
-
-
-def read_record(folder):
-    """The record of an existing study folder (dict) or None when there is none.
-
-    Parameters
-    ----------
-    folder : str
-        A folder that may hold a study.
-
-    Raises
-    ------
-    StudyError
-        ``study.json`` is there but is not a record (not JSON, truncated, keys missing).
-    """
-    p = os.path.join(folder, RECORD_NAME)
-    if not os.path.exists(p) or not os.path.exists(_path(folder)):
-        return None
-    try:
-        with open(p, encoding="utf-8") as f:
-            rec = json.load(f)
-    except (ValueError, UnicodeDecodeError) as exc:  # JSONDecodeError is a ValueError
-        raise _damaged(p, f"not JSON: {' '.join(str(exc).split())[:120]}") from None
-    missing = [k for k in ("description", "fingerprint", "analysis", "dims", "shape", "chunk_shape")
-               if not isinstance(rec, dict) or k not in rec]
-    if missing:
-        raise _damaged(p, f"no {missing[0]!r} in the record")
-    return rec
-
-
-def recover_record(folder):
-    """The record rebuilt from the store's attributes (which repeat it), or None when the store
-    has none (a skeleton whose creation was killed).
-
-    Parameters
-    ----------
-    folder : str
-        A folder holding ``study.zarr``.
-    """
-    import zarr
-
-    try:
-        g = zarr.open_group(_path(folder), mode="r")
-        attrs = dict(g.attrs)
-        n_chunks = int(g["chunk_done"].shape[0])
-        rec = {k: v for k, v in attrs.items() if k != "study_description"}
-        rec["description"] = json.loads(attrs["study_description"])
-    except Exception:  # noqa: BLE001 - any unreadable piece means: nothing to recover
-        return None
-    if not all(k in rec for k in ("fingerprint", "analysis", "dims", "shape", "chunk_shape")):
-        return None
-    rec["n_chunks"] = n_chunks
-    return rec
-
-
-def write_record(folder, record):
-    """Write ``study.json`` atomically (a temporary name, flushed, then renamed into place).
-
-    Parameters
-    ----------
-    folder : str
-        The study folder.
-    record : dict
-        The record.
-    """
-    p = os.path.join(folder, RECORD_NAME)
-    tmp = p + _PARTIAL
-    with open(tmp, "w", encoding="utf-8") as f:
-        json.dump(record, f, indent=1, sort_keys=True)
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, p)
-
-
-def remove_partial(folder):
-    """Remove what a killed creation left in ``folder`` (only names this module writes; call it
-    only when :func:`folder_state` says ``"partial"``).
-
-    Parameters
-    ----------
-    folder : str
-        A half-created study folder.
-    """
-    for name in os.listdir(folder):
-        if name in (STORE_NAME, RECORD_NAME, "failed.json") or name.endswith(_PARTIAL):
-            p = os.path.join(folder, name)
-            if os.path.isdir(p):
-                shutil.rmtree(p)
-            else:
-                os.remove(p)
-
+           "recover_record", "write_record", "remove_partial", "check_readable", "write_chunk", "done_chunks",
+           "check_chunks", "read_coords", "open_results", "write_failed", "read_failed"]
 
 def _nan_fill_attr():
     # xarray's encoding of a float64 NaN _FillValue in a zarr v3 attribute: base64 of its bytes
@@ -200,7 +67,7 @@ def create_store(folder, study, cshape, n_chunks, record):
     import zarr
 
     os.makedirs(folder, exist_ok=True)
-    tmp = _path(folder) + _PARTIAL
+    tmp = store_path(folder) + PARTIAL_SUFFIX
     if os.path.exists(tmp):
         shutil.rmtree(tmp)
     attrs = {"study_description": json.dumps(record["description"], sort_keys=True),
@@ -229,9 +96,9 @@ def create_store(folder, study, cshape, n_chunks, record):
     for o in study.outputs:
         array(o, study.dims, study.shape, cshape, "float64", np.nan, out_attrs)
     array("chunk_done", ("chunk",), (n_chunks,), (1,), "int8", 0, {})
-    if os.path.exists(_path(folder)):
-        shutil.rmtree(_path(folder))
-    os.replace(tmp, _path(folder))
+    if os.path.exists(store_path(folder)):
+        shutil.rmtree(store_path(folder))
+    os.replace(tmp, store_path(folder))
     write_record(folder, {**record, "chunk_shape": list(cshape), "n_chunks": n_chunks})
 
 
@@ -252,7 +119,7 @@ def _create_store_xarray(folder, study, cshape, n_chunks, record):
     attrs["chunk_shape"] = list(cshape)
     enc = {o: {"chunks": cshape or None} for o in study.outputs}
     enc["chunk_done"] = {"chunks": (1,)}
-    xr.Dataset(data, coords=coords, attrs=attrs).to_zarr(_path(folder), mode="w", compute=False, encoding=enc,
+    xr.Dataset(data, coords=coords, attrs=attrs).to_zarr(store_path(folder), mode="w", compute=False, encoding=enc,
                                                          consolidated=False)
 
 
@@ -260,16 +127,16 @@ def _open(folder, mode="r"):
     import zarr
 
     try:
-        return zarr.open_group(_path(folder), mode=mode)
+        return zarr.open_group(store_path(folder), mode=mode)
     except Exception as exc:  # noqa: BLE001 - one line naming the file instead of zarr's traceback
-        raise _damaged(_path(folder), f"{type(exc).__name__}: {' '.join(str(exc).split())[:120]}") from None
+        raise damaged_error(store_path(folder), f"{type(exc).__name__}: {' '.join(str(exc).split())[:120]}") from None
 
 
 def _array(group, folder, name):
     try:
         return group[name]
     except Exception as exc:  # noqa: BLE001
-        raise _damaged(os.path.join(_path(folder), name, "zarr.json"),
+        raise damaged_error(os.path.join(store_path(folder), name, "zarr.json"),
                        f"{type(exc).__name__}: {' '.join(str(exc).split())[:120]}") from None
 
 
@@ -300,7 +167,13 @@ class Writer:
         self._get("chunk_done")[cid] = 1
 
     def unmark(self, cids):
-        """Clear the done marks of ``cids`` (their data are missing or damaged)."""
+        """Clear the done marks of ``cids`` (their data are missing or damaged).
+
+        Parameters
+        ----------
+        cids : iterable of int
+            Chunk ids.
+        """
         for cid in cids:
             self._get("chunk_done")[int(cid)] = 0
 
@@ -339,18 +212,18 @@ def done_chunks(folder):
     except StudyError:
         raise
     except Exception as exc:  # noqa: BLE001
-        raise _damaged(os.path.join(_path(folder), "chunk_done"),
+        raise damaged_error(os.path.join(store_path(folder), "chunk_done"),
                        f"{type(exc).__name__}: {' '.join(str(exc).split())[:120]}") from None
 
 
 def _chunk_files(folder, name):
     """Relative keys of the chunk files present for array ``name`` (one directory walk)."""
-    root = os.path.join(_path(folder), name)
+    root = os.path.join(store_path(folder), name)
     keys = set()
     for d, _, files in os.walk(root):
         rel = os.path.relpath(d, root)
         for f in files:
-            if f != "zarr.json" and not f.endswith(_PARTIAL) and not f.startswith("."):
+            if f != "zarr.json" and not f.endswith(PARTIAL_SUFFIX) and not f.startswith("."):
                 keys.add(f if rel == "." else f"{rel}/{f}".replace(os.sep, "/"))
     return keys
 
@@ -436,7 +309,7 @@ def read_coords(folder, names):
         except StudyError:
             raise
         except Exception as exc:  # noqa: BLE001
-            raise _damaged(os.path.join(_path(folder), n), f"{type(exc).__name__}: "
+            raise damaged_error(os.path.join(store_path(folder), n), f"{type(exc).__name__}: "
                            f"{' '.join(str(exc).split())[:120]}") from None
     return out
 
@@ -462,23 +335,9 @@ def open_results(folder):
         raise ParameterError(f"--out/DIR must be a folder written by 'foanalysis study run', got {folder!r} "
                              f"(no {STORE_NAME} and {RECORD_NAME} there)")
     try:
-        return xr.open_zarr(_path(folder), consolidated=False)
+        return xr.open_zarr(store_path(folder), consolidated=False)
     except Exception as exc:  # noqa: BLE001 - one line naming the store instead of a traceback
-        raise _damaged(_path(folder), f"{type(exc).__name__}: {' '.join(str(exc).split())[:120]}") from None
-
-
-def check_readable(folder):
-    """The record of a folder to read (None when it holds no study at all).
-
-    Raises
-    ------
-    StudyError
-        A half-created folder (a run killed while creating it) or a damaged record.
-    """
-    if folder_state(folder) == "partial":
-        raise StudyError(f"{folder} is a half-created study folder (the run that created it was stopped before it "
-                         "finished); rerun 'foanalysis study run FILE --out DIR' to rebuild it")
-    return read_record(folder)
+        raise damaged_error(store_path(folder), f"{type(exc).__name__}: {' '.join(str(exc).split())[:120]}") from None
 
 
 def write_failed(folder, failed):
@@ -514,4 +373,4 @@ def read_failed(folder):
         with open(p, encoding="utf-8") as f:
             return {int(k): v for k, v in json.load(f).items()}
     except (ValueError, UnicodeDecodeError, AttributeError) as exc:
-        raise _damaged(p, f"not a record of failed chunks: {' '.join(str(exc).split())[:120]}") from None
+        raise damaged_error(p, f"not a record of failed chunks: {' '.join(str(exc).split())[:120]}") from None

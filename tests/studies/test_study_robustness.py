@@ -15,7 +15,7 @@ import pytest
 
 from foanalysis.errors import ParameterError
 from foanalysis.studies import Study, StudyError, open_results, run_study, summarize
-from foanalysis.studies import execute, spec, store
+from foanalysis.studies import cluster, execute, spec, store
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 # 5 x 4 x 3 = 60 points in 10 chunks of (1, 2, 3): small, but several chunks per output
@@ -82,7 +82,8 @@ def test_sizes_are_checked_before_anything_is_built(desc, match, monkeypatch):
 
 
 def test_cli_refuses_a_huge_grid_in_one_line(tmp_path, run_cli):
-    f = _toml(tmp_path / "big.toml", 'analysis = "stability"\n[grid]\nalpha = { linspace = [1.1, 1.9, 1000000000000] }\n')
+    f = _toml(tmp_path / "big.toml",
+              'analysis = "stability"\n[grid]\nalpha = { linspace = [1.1, 1.9, 1000000000000] }\n')
     code, out, err = run_cli(["study", "run", f, "--out", str(tmp_path / "o"), "--scheduler", "serial"])
     assert code == 2 and _one_line(err) and "1e+12 points" in err and "at most 1e+09" in err, err
     assert not (tmp_path / "o").exists()
@@ -371,7 +372,7 @@ def test_ctrl_c_under_the_local_cluster_is_one_line(tmp_path):
 
 # ------------------------------------------------------------------ serial below the break-even
 def test_default_scheduler_is_serial_below_the_break_even(monkeypatch, tmp_path):
-    monkeypatch.setattr(execute.os, "cpu_count", lambda: 2)
+    monkeypatch.setattr(cluster.os, "cpu_count", lambda: 2)
     st = Study.from_dict({"analysis": "margins", "grid": {"alpha": {"linspace": [1.1, 1.9, 8]}}})
     per_point, per_chunk, _ = execute.get_analysis("margins").cost(st.options)
     # the rule by hand: serial seconds = points x per point + chunks x per chunk, against the constant
@@ -385,11 +386,11 @@ def test_default_scheduler_is_serial_below_the_break_even(monkeypatch, tmp_path)
     assert execute.choose_scheduler(big, 1, n) == "local"
     assert execute.choose_scheduler(big, 1, n, workers=1) == "serial"   # forced
     assert execute.choose_scheduler(st, 1, 8, workers=2) == "local"     # forced
-    monkeypatch.setattr(execute.os, "cpu_count", lambda: 1)
+    monkeypatch.setattr(cluster.os, "cpu_count", lambda: 1)
     assert execute.choose_scheduler(big, 1, n) == "serial"              # one core: nothing to gain
-    monkeypatch.setattr(execute.os, "cpu_count", lambda: 2)
+    monkeypatch.setattr(cluster.os, "cpu_count", lambda: 2)
     started = []
-    monkeypatch.setattr(execute, "local_cluster", lambda *a, **k: started.append(1) or 1 / 0)
+    monkeypatch.setattr(cluster, "local_cluster", lambda *a, **k: started.append(1) or 1 / 0)
     r = run_study(STAB, str(tmp_path / "a"), progress=False)  # default scheduler, a tiny study
     assert r.scheduler == "serial" and r.complete and not started
 
