@@ -268,6 +268,10 @@ class DiscreteApproximation:
         series, on which :meth:`response` is evaluated.
     memory : int or None
         Taps per power of the FIR methods (the memory length is ``memory * dt`` s).
+    sections : {"paired", "split"}
+        How :attr:`sos` groups the roots: ``zpk2sos``'s second-order sections (``"paired"``), or
+        each real pole in a first-order row (``"split"``, robust in float32 when real poles crowd
+        ``z = 1``; :mod:`.precision`).  ``dataclasses.replace(d, sections="split")`` switches.
     """
 
     system: object
@@ -282,6 +286,7 @@ class DiscreteApproximation:
     continuous: object = None
     series: object = None
     memory: object = None
+    sections: str = "paired"
 
     @property
     def stable(self):
@@ -290,7 +295,12 @@ class DiscreteApproximation:
 
     @property
     def sos(self):
-        """Second-order sections ``[b0, b1, b2, 1, a1, a2]`` per row, as ``scipy.signal.sosfilt`` runs them."""
+        """Second-order sections ``[b0, b1, b2, 1, a1, a2]`` per row, as ``scipy.signal.sosfilt`` runs them
+        (``.sections``: zpk2sos's pairs, or each real pole in a first-order row)."""
+        if self.sections == "split":
+            from .precision import split_sections
+
+            return split_sections(self.zeros, self.poles, self.gain)
         from scipy.signal import zpk2sos
 
         return zpk2sos(self.zeros, self.poles, self.gain)
@@ -310,7 +320,9 @@ class DiscreteApproximation:
             B = np.zeros((m, 1))
             B[0, 0] = 1.0
             return control.ss(A, B, taps[1:][None, :], [[taps[0]]], self.dt)
-        blocks = [control.tf2ss(control.tf(row[:3], row[3:], self.dt)) for row in self.sos]
+        # a first-order row [b0, b1, 0, 1, a1, 0] is one state, not two with a cancellation at z = 0
+        blocks = [control.tf2ss(control.tf(row[:2], row[3:5], self.dt) if row[2] == row[5] == 0 else
+                                control.tf(row[:3], row[3:], self.dt)) for row in self.sos]
         out = blocks[0]
         for blk in blocks[1:]:
             out = control.series(out, blk)
@@ -374,7 +386,7 @@ class DiscreteApproximation:
 
 
 def discretisation(system, dt, method="oustaloup-bilinear", order=DEFAULT_ORDER, band=None, prewarp=None,
-                   rolloff=None, memory=None):
+                   rolloff=None, memory=None, sections="paired"):
     """Discrete-time realisation of ``system`` at sample time ``dt`` (module docstring), full result.
 
     Parameters
@@ -400,6 +412,9 @@ def discretisation(system, dt, method="oustaloup-bilinear", order=DEFAULT_ORDER,
         Taps kept per power by ``"gl-fir"`` and ``"lubich-fir"`` (1..100000; default
         :data:`.fir.DEFAULT_MEMORY` = 200): the memory length ``memory * dt`` s of the short-memory
         principle.  The other methods refuse it.
+    sections : {"paired", "split"}
+        The grouping of :attr:`DiscreteApproximation.sos` (``"split"``: real poles in first-order
+        rows, for float32 and fixed point; :mod:`.precision`).
 
     Returns
     -------
@@ -433,6 +448,10 @@ def discretisation(system, dt, method="oustaloup-bilinear", order=DEFAULT_ORDER,
         raise ParameterError(f"{g} has a delay: discretise the delay-free part and add z^-k for the delay")
     if g.is_zero:
         raise ParameterError("the zero system needs no discretisation")
+    from .precision import SECTION_FORMS
+
+    if sections not in SECTION_FORMS:
+        raise ParameterError(f"sections must be one of {', '.join(SECTION_FORMS)}, got {sections!r}")
     if memory is not None and method not in _FIR:
         raise ParameterError(f"memory is the FIR length of {' and '.join(_FIR)}, not a setting of {method}")
     series = None
@@ -451,7 +470,7 @@ def discretisation(system, dt, method="oustaloup-bilinear", order=DEFAULT_ORDER,
         order = check_int("order", order, lo=1, hi=20 if method.endswith("cfe") else 1000)
         z, p, k, _ = _direct(g, dt, method, band, order)
         ap = None
-    out = DiscreteApproximation(g, method, dt, order, band, z, p, k, prewarp, ap, series, memory)
+    out = DiscreteApproximation(g, method, dt, order, band, z, p, k, prewarp, ap, series, memory, sections)
     if not out.stable:
         import warnings
 

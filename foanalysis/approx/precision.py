@@ -14,6 +14,15 @@ Every format runs the sections exactly as :mod:`.export` writes them (transposed
   ``2^-N`` (ties upwards) and saturated to the range (saturations are counted, not wrapped).
 
 The error reported is ``max |y_fmt - y_float64|`` over the run and that divided by ``max |y_float64|``.
+
+Section forms (:func:`split_sections`): ``scipy.signal.zpk2sos`` pairs two real poles into one
+second-order section (``"paired"``, the default of :attr:`.discretise.DiscreteApproximation.sos`).
+Two real poles near ``z = 1`` (a band that reaches far below Nyquist) then sit in ``a1 ~ -2``,
+``a2 ~ 1``, whose rounding moves them by ``~ sqrt(eps)`` relative to ``1 - p``: in float32 the
+20-pole ``s^0.5`` filter on 0.01..100 rad/s at dt = 0.01 s is 0.19 off after a step.  ``"split"``
+keeps each real pole in a first-order row ``[b0, b1, 0, 1, -p, 0]`` (rounding moves it by
+``eps``) and only complex pairs in second-order rows: 9e-5 on the same filter (benchmarks/).
+The rows run in ``sosfilt`` and in the exported code unchanged.
 """
 import re
 
@@ -21,7 +30,9 @@ import numpy as np
 
 from ..errors import ParameterError, check_int
 
-__all__ = ["run_sections", "precision_report", "parse_format", "DEFAULT_FORMATS"]
+__all__ = ["run_sections", "precision_report", "parse_format", "split_sections", "DEFAULT_FORMATS", "SECTION_FORMS"]
+
+SECTION_FORMS = ("paired", "split")
 
 DEFAULT_FORMATS = ("float32", "q7.24")
 _Q = re.compile(r"^q(?:(\d+)\.)?(\d+)$")
@@ -46,6 +57,52 @@ def parse_format(fmt):
         raise ParameterError(f"format {fmt} must have N >= 1 fraction bits and a word 1 + M + N of at most 64 bits, "
                              f"got M = {M}, N = {N}")
     return ("fixed", M, N)
+
+
+def split_sections(zeros, poles, gain):
+    """Rows ``[b0, b1, b2, 1, a1, a2]`` with each real pole in its own first-order row (module docstring).
+
+    Complex pole pairs form second-order rows; each complex zero pair goes to the nearest complex
+    pole pair still without zeros (or, without one, to the two nearest real poles, merged into one
+    row), then each real zero to the nearest row with room.  Rows run from the poles farthest from
+    the unit circle to the nearest (``zpk2sos``'s order); the gain sits in the first.
+
+    Parameters
+    ----------
+    zeros, poles : array_like of complex
+        Conjugate-symmetric z-plane roots, no more zeros than poles.
+    gain : float
+
+    Returns
+    -------
+    ndarray
+        ``(n_rows, 6)``.
+    """
+    z, p = np.asarray(zeros, dtype=complex), np.asarray(poles, dtype=complex)
+    if z.size > p.size:
+        raise ParameterError(f"sections need no more zeros than poles, got {z.size} zeros and {p.size} poles")
+    rows = [{"p": [c, np.conj(c)], "z": []} for c in p[p.imag > 0]] + [{"p": [complex(r)], "z": []}
+                                                                        for r in np.sort(p[p.imag == 0].real)]
+    for c in sorted(z[z.imag > 0], key=abs):
+        free = [f for f in rows if len(f["p"]) == 2 and not f["z"]]
+        if not free:
+            single = sorted((f for f in rows if len(f["p"]) == 1 and not f["z"]), key=lambda f: abs(f["p"][0] - c))
+            a, b = single[:2]
+            rows = [f for f in rows if f is not a and f is not b] + [{"p": a["p"] + b["p"], "z": []}]
+            free = rows[-1:]
+        min(free, key=lambda f: abs(f["p"][0] - c))["z"] = [c, np.conj(c)]
+    for r in np.sort(z[z.imag == 0].real):
+        room = [f for f in rows if len(f["z"]) < len(f["p"])]
+        min(room, key=lambda f: min(abs(q - r) for q in f["p"]))["z"].append(complex(r))
+    rows.sort(key=lambda f: max(abs(q) for q in f["p"]))
+    out = np.zeros((len(rows), 6))
+    for i, f in enumerate(rows):
+        a = np.real(np.poly(f["p"]))
+        b = np.concatenate((np.zeros(len(f["p"]) - len(f["z"])), np.real(np.poly(f["z"])) if f["z"] else [1.0]))
+        out[i, : b.size], out[i, 3: 3 + a.size] = b, a
+    if len(out):
+        out[0, :3] *= gain
+    return out
 
 
 def _fixed(sos, x, M, N):

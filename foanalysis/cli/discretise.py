@@ -47,6 +47,9 @@ def register(sub):
                    help="an improper controller's roll-off: real poles at -ROLLOFF rad/s above the band")
     p.add_argument("--memory", type=int, default=None,
                    help="taps per power of gl-fir and lubich-fir (the memory length MEMORY*dt s; default 200)")
+    p.add_argument("--sections", choices=("paired", "split"), default="paired",
+                   help="paired: scipy's zpk2sos second-order sections; split: each real pole in a first-order row "
+                   "(robust in float32 and fixed point when poles crowd z = 1) (default paired)")
     p.add_argument("--precision", default=None, metavar="FORMATS",
                    help="run the sections in these formats against float64, e.g. float32,q7.24 (qM.N: M integer, "
                    "N fraction bits, round to nearest, saturate)")
@@ -94,6 +97,7 @@ def run(args):
     kw = {} if args.rolloff is None else {"rolloff": args.rolloff}
     if args.memory is not None:
         kw["memory"] = args.memory
+    kw["sections"] = args.sections
     d = discretisation(G, args.dt, args.method, order=args.order, band=None if band is None else tuple(band), **kw)
     err = d.error()
     sos = d.sos
@@ -128,7 +132,8 @@ def run(args):
     if args.json:
         emit_json(doc)
         return 0
-    print(f"{d.method} of {G} at dt = {d.dt:g} s, order {d.order}: {len(sos)} second-order sections, "
+    print(f"{d.method} of {G} at dt = {d.dt:g} s, order {d.order}: {len(sos)} {'' if d.sections == 'paired' else 'split '}"
+          "second-order sections, "
           f"{'stable' if d.stable else 'NOT stable'}")
     print(f"  error against the exact response over {d.band[0]:g}..{d.band[1]:g} rad/s: "
           f"{doc['max_error_db']:.3g} dB, {doc['max_error_deg']:.3g} deg")

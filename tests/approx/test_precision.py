@@ -60,20 +60,43 @@ def test_fixed_point_error_shrinks_with_the_fraction_bits_and_saturation_is_coun
     assert np.max(np.abs(d.sos)) > 1 and rep["q0.15"]["saturations"] > 0  # coefficients beyond [-1, 1)
 
 
-def test_the_twenty_pole_realisation_holds_in_float32_sections_where_the_polynomial_fails():
+def test_the_twenty_pole_realisation_holds_in_float32_split_sections_where_the_polynomial_fails():
+    import dataclasses
+
     from scipy.signal import lfilter, sos2tf
 
-    # (a band down to 1 rad/s at dt = 0.01 s: slower poles crowd z = 1, where a float32 a1 ~ -2 loses them)
-    d = discretisation("s^0.5", 0.01, "oustaloup-bilinear", band=(1, 100), order=10)
-    assert d.poles.size >= 20
+    # 21 real poles over four decades at dt = 0.01 s: the slow ones crowd z = 1
+    d = discretisation("s^0.5", 0.01, "oustaloup-bilinear", band=(0.01, 100), order=10)
+    split = dataclasses.replace(d, sections="split")
+    assert d.poles.size >= 20 and split.sections == "split"
     x = np.ones(3000)
-    rep = d.precision(n_steps=x.size, formats=("float32",), signal=x)
-    b, a = sos2tf(d.sos)
     ref = sosfilt(d.sos, x)
-    poly = lfilter(b.astype(np.float32), a.astype(np.float32), x.astype(np.float32)).astype(float)
+    b, a = sos2tf(d.sos)
+    with np.errstate(all="ignore"):
+        poly = lfilter(b.astype(np.float32), a.astype(np.float32), x.astype(np.float32)).astype(float)
     poly_err = np.max(np.abs(poly - ref)) if np.all(np.isfinite(poly)) else np.inf
-    assert rep["float32"]["relative_error"] < 1e-4
+    paired = d.precision(n_steps=x.size, formats=("float32",), signal=x)["float32"]["relative_error"]
+    rep = split.precision(n_steps=x.size, formats=("float32",), signal=x)
+    assert rep["float32"]["relative_error"] < 1e-4 < 1e-3 < paired
     assert poly_err > 1e3 * rep["float32"]["max_error"]
+
+
+def test_split_sections_are_the_same_filter_with_real_poles_in_first_order_rows():
+    from foanalysis.approx.precision import split_sections
+
+    d = discretisation("1.2 + 0.8s^-0.9 + 0.3s^0.7", 0.001, band=(0.01, 100), rolloff=1000)
+    rows = split_sections(d.zeros, d.poles, d.gain)
+    n_real = int(np.sum(d.poles.imag == 0))
+    assert int(np.sum((rows[:, 5] == 0) & (rows[:, 2] == 0))) >= n_real - 2 * int(np.sum(d.zeros.imag > 0))
+    w = np.logspace(-2, 2, 30) * 0.001
+    z = np.exp(1j * w)
+    want = d.gain * np.prod(z[:, None] - d.zeros, axis=1) / np.prod(z[:, None] - d.poles, axis=1)
+    got = np.prod([(r[0] + r[1] / z + r[2] / z**2) / (1 + r[4] / z + r[5] / z**2) for r in rows], axis=0)
+    assert np.allclose(got, want, rtol=1e-6)  # rows' coefficients rounded once (poles 1e-5 from z = 1)
+    with pytest.raises(ParameterError, match="no more zeros than poles"):
+        split_sections([0.1, 0.2], [0.5], 1.0)
+    with pytest.raises(ParameterError, match="sections must be one of"):
+        discretisation("s^0.5", 0.01, band=(1, 100), sections="cascade")
 
 
 @pytest.mark.parametrize("fmt, match", [("float16", "format must be"), ("q0.0", "fraction bits"),
