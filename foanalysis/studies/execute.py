@@ -37,7 +37,7 @@ from .spec import Study, load_study, memory_limit
 from .store import StudyError
 
 __all__ = ["StudyError", "RunResult", "plan_chunks", "estimate", "run_study", "compute_chunk", "local_cluster",
-           "WORKER_MALLOC_TRIM", "SERIAL_BREAK_EVEN_S", "choose_scheduler"]
+           "WORKER_MALLOC_TRIM", "SERIAL_BREAK_EVEN_S", "MAX_CHUNKS", "choose_scheduler"]
 
 
 @dataclass
@@ -157,7 +157,16 @@ def estimate(study, workers, chunk_points):
     }
 
 
+#: Chunks of one study at most: each is a file per output and a mark (a million chunks of a
+#: four-output study is five million files) and one entry of the chunk plan in memory.
+MAX_CHUNKS = 10**6
+
+
 def _check_estimate(study, est):
+    if est["chunks"] > MAX_CHUNKS:
+        raise StudyError(f"the study has {est['chunks']:.3g} chunks of {math.ceil(est['points'] / est['chunks'])} "
+                         f"point(s); at most {MAX_CHUNKS:.0e} are supported (a file per output each): raise "
+                         "chunk_points")
     hours = est["seconds"] / 3600.0
     if hours > study.max_hours:
         raise StudyError(f"the study is estimated at {hours:.3g} h on {est['workers']} worker(s) "

@@ -89,6 +89,19 @@ def test_cli_refuses_a_huge_grid_in_one_line(tmp_path, run_cli):
     assert not (tmp_path / "o").exists()
 
 
+def test_chunk_count_is_capped_before_the_plan_is_built(tmp_path, monkeypatch):
+    # 2e6 one-point chunks, under the time limit (max_hours raised): refused before chunk_blocks runs
+    def refuse(*a, **k):
+        raise AssertionError("the chunk plan was built before the chunk count was checked")
+
+    monkeypatch.setattr(execute, "chunk_blocks", refuse)
+    desc = {"analysis": "stability", "chunk_points": 1, "max_hours": 1e6,
+            "grid": {"alpha": {"linspace": [1.1, 1.9, 1000]}, "sigma": {"logspace": [1e-3, 1.0, 2000]}}}
+    with pytest.raises(StudyError, match=r"the study has 2e\+06 chunks of 1 point\(s\); at most 1e\+06"):
+        run_study(desc, str(tmp_path / "c"), scheduler="serial", progress=False)
+    assert not (tmp_path / "c").exists()
+
+
 # ------------------------------------------------------------------ arguments
 @pytest.mark.parametrize("value", [math.nan, math.inf, -1.0, 0.0])
 def test_timeout_must_be_positive_and_finite(value, tmp_path):
