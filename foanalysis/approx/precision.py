@@ -65,7 +65,8 @@ def split_sections(zeros, poles, gain):
     Complex pole pairs form second-order rows; each complex zero pair goes to the nearest complex
     pole pair still without zeros (or, without one, to the two nearest real poles, merged into one
     row), then each real zero to the nearest row with room.  Rows run from the poles farthest from
-    the unit circle to the nearest (``zpk2sos``'s order); the gain sits in the first.
+    the unit circle to the nearest (``zpk2sos``'s order); each row is scaled to a peak gain of 1 on
+    the unit circle (257 points) and the rest of the gain sits in the first.
 
     Parameters
     ----------
@@ -101,7 +102,14 @@ def split_sections(zeros, poles, gain):
         b = np.concatenate((np.zeros(len(f["p"]) - len(f["z"])), np.real(np.poly(f["z"])) if f["z"] else [1.0]))
         out[i, : b.size], out[i, 3: 3 + a.size] = b, a
     if len(out):
-        out[0, :3] *= gain
+        # each row scaled to a peak gain of 1 on the unit circle (L-infinity scaling: no row's signal
+        # outgrows the input), the rest of the gain in the first row
+        z = np.exp(-1j * np.linspace(0.0, np.pi, 257))
+        peak = np.max(np.abs((out[:, :1] + out[:, 1:2] * z + out[:, 2:3] * z**2)
+                             / (out[:, 3:4] + out[:, 4:5] * z + out[:, 5:6] * z**2)), axis=1)
+        peak = np.where(np.isfinite(peak) & (peak > 0), peak, 1.0)
+        out[:, :3] /= peak[:, None]
+        out[0, :3] *= gain * np.prod(peak)
     return out
 
 
