@@ -367,6 +367,24 @@ class DiscreteApproximation:
 
         return precision_report(self.sos, n_steps, formats, signal, seed)
 
+    def verify(self, plant, t=None, substeps=10):
+        """This controller in the sampled loop with ``plant`` through a ZOH, against the continuous design.
+
+        :func:`foanalysis.design.sampled_loop.verify_sampled` (step responses, margins).
+
+        Parameters
+        ----------
+        plant : FOTF, str or python-control system
+            The continuous plant, proper.
+        t : float, optional
+            Horizon in s.
+        substeps : int
+            Sub-steps per sample of the output between the samples.
+        """
+        from ..design.sampled_loop import verify_sampled
+
+        return verify_sampled(self, plant, t=t, substeps=substeps)
+
     def error(self, omega=None):
         """Errors against the exact ``G(j omega)``: ``{"omega", "mag_db", "phase_deg", "max_mag_db", "max_phase_deg"}``.
 

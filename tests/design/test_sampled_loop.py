@@ -105,3 +105,12 @@ def test_bad_input(kw, match):
     args = {"controller": "1 + 0.5s^-0.5", "plant": "1/(s + 1)", "dt": 0.05, "band": (0.01, 20), "t": 2.0, **kw}
     with pytest.raises(ParameterError, match=match):
         verify_sampled(**args)
+
+
+def test_the_realisation_method_is_the_module_function():
+    from foanalysis.approx.discretise import discretisation
+
+    d = discretisation("1 + 0.5s^-0.5", 0.05, band=(0.01, 20), order=3)
+    a = d.verify("1/(s + 1)", t=3, substeps=2)
+    b = verify_sampled(d, "1/(s + 1)", t=3, substeps=2)
+    assert np.array_equal(a.y_fine, b.y_fine) and a.margins == b.margins and a.discrete is d
