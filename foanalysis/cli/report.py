@@ -22,6 +22,9 @@ def register(sub):
     p.add_argument("--quick", action="store_true", help="coarser grids and shorter runs; every section kept")
     p.add_argument("--only", default=None, help=argparse_hidden())
     p.add_argument("--json", action="store_true", help="print numbers.json on stdout")
+    p.add_argument("--cache", default=None, metavar="DIR",
+                   help="folder of the cached studies over the unknowns (default $FOANALYSIS_REPORT_CACHE or "
+                        "~/.cache/foanalysis/report-studies); a rerun reads them, --quick only reads them")
     p.set_defaults(func=run)
 
 
@@ -49,6 +52,11 @@ def run(args):
         unknown = [s for s in sections if s not in SECTIONS]
         if unknown:
             raise ParameterError(f"only must name sections among {', '.join(x[:-8] for x in SECTIONS)}, got {unknown}")
+    if getattr(args, "cache", None):
+        import os
+
+        # an environment variable, so the section worker processes see it too
+        os.environ["FOANALYSIS_REPORT_CACHE"] = os.path.abspath(args.cache)
     numbers = build_report(args.out, quick=args.quick, sections=sections)
     if args.json:
         emit_json(numbers)

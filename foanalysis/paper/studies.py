@@ -244,7 +244,13 @@ QUADRUPED_FIELDS = (
     ("pitch_max_abs_rad", "max", "largest |pitch| while trotting, rad", False),
     ("fell", "", "the robot fell (trunk height or attitude out of range)", True),
     ("trunk_contact", "", "the trunk touched the ground", True),
+    ("knee_torque_rate_rms", "max", "RMS rate of the knee torques while trotting, N m/s (Sec. 4.2: 'smoother joint "
+                                    "output')", False),
+    ("hip_torque_rate_rms", "max", "RMS rate of the hip torques while trotting, N m/s", False),
 )
+# outputs nested in the walk metrics: output -> (metric, joint)
+_NESTED = {"knee_torque_rate_rms": ("walking_torque_rate_rms_Nm_per_s", "knee"),
+           "hip_torque_rate_rms": ("walking_torque_rate_rms_Nm_per_s", "hip")}
 
 
 
@@ -268,7 +274,7 @@ def _quadruped_compute(options, c):
         m = run_quadruped(options["controller"], t_end=options["t_end"], model=options["model"],
                           fo_scheme=options["fo_scheme"], **kw).metrics
         for k, *_ in QUADRUPED_FIELDS:
-            v = m.get(k)
+            v = (m.get(_NESTED[k][0]) or {}).get(_NESTED[k][1]) if k in _NESTED else m.get(k)
             out[k][i] = np.nan if v is None else float(v)
     return out
 

@@ -128,6 +128,10 @@ UNKNOWNS = {u.name: u for u in (
             "the paper's PD has kd = 100 N s/m and its FO impedance b_d = 50 N s/m; comparing at equal damping "
             "(PD kd = 50, i.e. gains x 0.5) separates the order from the damping",
             "Sec. 4.2: the two controllers are not tuned to each other"),
+    Unknown("defuzzification", "defuzzification", "", ("centroid", "weighted"), "centroid",
+            "the text names the centre of gravity, eq. 21 prints a weighted average of the output centres; the "
+            "simulator's fuzzy rows use the centroid (declared; the fuzzy verdicts are not yet judged over it)",
+            "Sec. 3.4, eq. 21"),
     Unknown("sampled_loop", "stability model", "", ("exact_eq10", "simulated_gl"), "exact_eq10",
             "the loop the paper's controller runs in is sampled at T = 4 ms: the exact sampled-data model of the "
             "eq. 10 filter (ZOH, eq. 11) and the simulated GL-operator loop with the full plant",
@@ -175,6 +179,12 @@ CLAIM_UNKNOWNS = {
     "fig__11__fo_impedance_keeps_all_walking_peaks_below_50_n": ("quadruped_model", "contact_softness", "gait_period"),
     "fo_impedance_lowers_the_walking_peaks_below_pd_s": ("quadruped_model", "contact_softness", "gait_period",
                                                          "quadruped_damping"),
+    # claims judged first in issue 27 (foanalysis.report.further_claims)
+    "each_of_fo_order__adaptation_and_fuzzy_scheduling_is_needed": ("inner_bandwidth", "fo_realisation",
+                                                                    "adaptive_law", "k_d"),
+    "fo_impedance_gives_smoother_joint_output_while_walking": ("quadruped_model", "contact_softness", "gait_period",
+                                                               "quadruped_damping"),
+    "a_lower_update_rate_suppresses_the_instability_only_a_little": ("k_high",),
 }
 
 

@@ -84,6 +84,12 @@ def _shade_stance(ax, t, on):
         ax.axvspan(t[a], t[b - 1], lw=0, **STANCE_SHADE)
 
 
+# axis labels with units of the sensitivity study's settings
+_AXIS = {"solref_timeconst": "contact time constant [s]", "period": "trot period [s]",
+         "pd_gain_scale": "PD gain scale [-]", "alpha": "FO order alpha [-]", "m_d": "FO m_d [N s^alpha/m]",
+         "b_d": "FO b_d [N s/m]", "drop_height": "drop height [m]", "k_d": "FO k_d [N/m]"}
+
+
 def plot_quadruped_study(study, fig=None, paper=(70.0, 50.0)):
     """Sensitivity study: mean stance peak and largest walking peak of PD and FO per setting.
 
@@ -120,13 +126,13 @@ def plot_quadruped_study(study, fig=None, paper=(70.0, 50.0)):
         a.axhline(paper[0], color="C3", ls="-.", lw=0.8)
         a.axhline(paper[1], color="C0", ls="-.", lw=0.8)
         a.set_xticks(x, [f"{r['value']:g}" for r in rows])
-        a.set_xlabel(rows[0]["parameter"])
+        a.set_xlabel(_AXIS.get(rows[0]["parameter"], rows[0]["parameter"]))
         a.set_title(g)
     for a in axes[::ncol]:
         a.set_ylabel("vertical foot force [N]")
     axes[0].legend(fontsize="x-small", loc="upper left")
     frac = study.fo_below_pd_fraction
-    fig.suptitle(f"FO below PD in {'-' if frac is None else format(frac, '.2f')} of the settings: {study.verdict}"
+    fig.suptitle(f"FO below PD in {'-' if frac is None else format(frac, '.2f')} of the unique settings: {study.verdict}"
                  f" (dash-dot: paper {paper[0]:g} N PD, {paper[1]:g} N FO bound)", fontsize="medium")
     return fig
 

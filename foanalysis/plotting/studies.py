@@ -5,7 +5,7 @@ optional ``ax``; without one they return a new Figure (no pyplot state).
 """
 import numpy as np
 
-__all__ = ["plot_study_map", "plot_study_histogram"]
+__all__ = ["plot_study_map", "plot_study_histogram", "plot_split_histogram"]
 
 
 def _fig_ax(ax, size=(6.0, 4.2)):
@@ -81,3 +81,40 @@ def plot_study_histogram(h, ax=None):
     ax.set_title(f"{h.var}: {int(np.sum(h.counts))} points" + (f", {h.nan} undefined (NaN)" if h.nan else ""),
                  fontsize=9)
     return fig
+
+
+def plot_split_histogram(edges, counts, n_apart, xlabel, label="stable runs", apart_label="diverged or lost contact",
+                         ax=None):
+    """A histogram of the runs that finished well, with the runs that did not in a bar of their own.
+
+    A diverged run has no meaningful value of the drawn quantity (its overshoot is where the run stopped),
+    so it is never mixed into a bin: it is counted in a separate bar right of the histogram.
+
+    Parameters
+    ----------
+    edges : array_like
+        Bin edges of ``counts``.
+    counts : array_like of int
+        Runs per bin (the well-finished ones).
+    n_apart : int
+        Runs drawn apart.
+    xlabel : str
+        The quantity with its unit (``"overshoot above F_d (N)"``).
+    label, apart_label : str
+        Legend entries (the counts are appended).
+    ax : matplotlib.axes.Axes, optional
+        Drawn into; a new Figure is made when omitted.
+    """
+    fig, ax = _fig_ax(ax)
+    edges = np.asarray(edges, float)
+    counts = np.asarray(counts)
+    ax.stairs(counts, edges, fill=True, alpha=0.7, label=f"{label} ({int(counts.sum())})")
+    width = edges[-1] - edges[0]
+    x_apart = edges[-1] + 0.12 * width
+    ax.bar([x_apart], [n_apart], width=0.08 * width, color="tab:red", alpha=0.8,
+           label=f"{apart_label} ({int(n_apart)}), any value")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("runs")
+    ax.legend(fontsize=9, loc="upper center")
+    return fig
+

@@ -202,7 +202,9 @@ def build(ctx):
                    f"filter departs by up to {fmt(eq10_err['mag_db'], 2)} dB and the beta-mapped model by "
                    f"{fmt(beta_err[1.3]['mag_db'], 2)} dB / {fmt(beta_err[1.3]['phase_deg'], 2)} deg, while both "
                    "Oustaloup filters stay below "
-                   f"{fmt(max(default.max_error()[k]['mag_db'] for k in ('oustaloup', 'refined_oustaloup')), 1)} dB")
+                   f"{fmt(max(default.max_error()[k]['mag_db'] for k in ('oustaloup', 'refined_oustaloup')), 1)} dB "
+                   f"inside the error band {ERROR_BAND[0]:g}-{ERROR_BAND[1]:g} rad/s (outside it they depart towards "
+                   "the ends of their filter band)")
     cap_orders = ("Analogue of the paper's Fig. 2: exact FO admittance (solid) and the beta-mapped model (dash-dot) for "
                   "alpha = 1.1 to 1.9 beside the integer-order admittance (alpha = 2, grey dashed); " + phase_text)
     cap_eff = ("Effective mass and damping of the FO impedance against frequency for alpha = 1.1 to 1.9 (left, centre), "
@@ -234,7 +236,9 @@ the paper's labels are swapped (its "effective mass" has units N/m and vanishes 
 **Lower order, more stable contact.** With the spring environment closing the loop around the admittance, the
 phase margin of `k_e Y(jw)` (k_e = 8000 N/m) is
 {', '.join(f"{fmt(pm[a]['phase_margin_deg'])} deg at alpha = {a:g}" for a in ALPHAS + [2.0])}: it falls
-with the order, the integer-order impedance having the least.
+with the order, the integer-order impedance having the least. This is the paper's continuous-time argument and it is
+monotone by construction (the phase of (jw)^alpha is -90 alpha deg), so it cannot fail: the claim is judged instead on
+the sampled loop the controller runs in (T = 4 ms), in the section "Verdicts over the unknowns".
 """
     regenerate = [
         (f"foanalysis bode --alpha 1.3 --band {BAND[0]:g} {BAND[1]:g} --order {DEFAULT_ORDER} --error-band {ERROR_BAND[0]:g} "

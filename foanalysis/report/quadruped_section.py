@@ -13,7 +13,7 @@ def _over_settings(study, holds):
     # the study's own rule (fraction of settings) for any per-setting outcome
     from ..paper.quadruped.study import study_verdict
 
-    rows = [r for r in study.rows if r["fo_below_pd"] is not None]
+    rows = [r for r in study.unique_rows() if r["fo_below_pd"] is not None]  # the default once
     yes = [f"{r['parameter']} = {r['value']:g}" for r in rows if holds(r)]
     frac = len(yes) / len(rows) if rows else None
     return study_verdict(frac), frac, yes

@@ -412,6 +412,18 @@ def build(ctx):
             kd_rows.append(f"| {c} | {k_d:g} | {fmt(o)} | {fmt(e)} | {fmt(P.eq4_steady_error(k_d, k_ss))} |")
 
     st_lo, st_hi = sw.modes["ideal"]["last_stable"], sw.modes["ideal"]["first_unstable"]
+    # Fig. 8: the rows that never settle (a sustained friction limit cycle), said in the caption with its size
+    p2p8 = dict(zip(cmp.controller, window_stats(cmp.t, cmp.force, cmp.f_d, ss_win)["p2p_N"].tolist()))
+    cyc = [c for c in names if met[c]["oscillating"]]
+    limit_cycle_text = ("; " + ", ".join(f"{get_controller(c).label} ({fmt(p2p8[c], 2)} N peak-to-peak)" for c in cyc)
+                        + (" holds" if len(cyc) == 1 else " hold") + " a sustained friction limit cycle that does not "
+                        "decay") if cyc else ""
+    # how well the envelope fit reproduces the exact rate log(rho)/T where both are measurable and nonzero
+    gr_fit, gr_exact = np.asarray(sw.modes["ideal"]["growth_rate"], float), np.asarray(sw.predicted["growth_rate"], float)
+    ok_fit = np.isfinite(gr_fit) & np.isfinite(gr_exact) & (np.abs(gr_exact) > 0.5)
+    rel_fit = (np.abs(gr_fit[ok_fit] / gr_exact[ok_fit] - 1.0)) if ok_fit.any() else np.array([np.nan])
+    fit_text = (f"it follows log(rho)/T within {fmt(100 * np.nanmedian(rel_fit), 2)} % (median; up to "
+                f"{fmt(100 * np.nanmax(rel_fit), 2)} %) where |log(rho)/T| > 0.5 /s")
     md = f"""
 The 1-DOF robot of Sec. 4.1 (true mass 0.8 kg, model 1 kg, viscous 1 N s/m and Coulomb 3 N friction), a
 position-based impedance scheme with an inner position controller, a unilateral spring environment
@@ -431,7 +443,7 @@ not say which its simulations use, so the verdicts below try both (the eq. 11 ru
 
 ![Fig. 7 analogue: contact force of the six controllers over {P.FIG7_WINDOW_S[0]:g}-{P.FIG7_WINDOW_S[1]:g} s (IO solid, FO dashed with markers); the overshoot above the dashed 30 N line is largest for IO-AIC ({fmt(over['io-aic'], 3)} N) and smallest for FO-IC ({fmt(over['fo-ic'], 2)} N)]({fig7})
 
-![Fig. 8 analogue: force error f_e - f_d over {ss_win[0]:g}-{ss_win[1]:g} s, one panel per controller on its own scale: IO-IC and FO-IC keep the offset eq. 4 predicts for k_d = {DEFAULT_K_D:g} N/m ({fmt(sse['io-ic'], 3)} N), the adaptive ones stay within {fmt(max(steady_gl[c]['peak_abs_N'] for c in ADAPTIVE), 2)} N of zero]({fig8})
+![Fig. 8 analogue: force error f_e - f_d over {ss_win[0]:g}-{ss_win[1]:g} s, one panel per controller on its own scale: IO-IC and FO-IC keep the offset eq. 4 predicts for k_d = {DEFAULT_K_D:g} N/m ({fmt(sse['io-ic'], 3)} N), the adaptive ones stay within {fmt(max(steady_gl[c]['peak_abs_N'] for c in ADAPTIVE), 2)} N of zero{limit_cycle_text}]({fig8})
 
 The FO rows under each realisation the simulator offers (the IO rows do not depend on it), sigma = 0.05:
 
@@ -459,7 +471,7 @@ How the -IC results move with k_d (the steady error follows eq. 4 with the mean 
 
 The growth rate is the least-squares slope of the log of the envelope (maxima over 0.1 s blocks) of the
 sample-to-sample change of the force deviation, over the later half of the blocks where it is above round-off and
-below saturation (no contact loss, no stop): for the linear ideal-tracking loop it reproduces log(rho)/T. At
+below saturation (no contact loss, no stop): for the linear ideal-tracking loop {fit_text}. At
 sigma = 0 the exact model keeps the (unexcited) integrator eigenvalue at z = 1, so its rate is 0 while the
 simulated deviation decays. A run that lost contact at once has no measurable envelope and is drawn on the upper edge.
 

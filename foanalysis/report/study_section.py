@@ -33,8 +33,10 @@ def build(ctx):
     """
     import numpy as np
 
-    from ..plotting.studies import plot_study_histogram, plot_study_map
-    from ..studies import histogram, open_results, run_study, stability_map, summarize
+    from ..paper.claims import fmt
+
+    from ..plotting.studies import plot_split_histogram, plot_study_map
+    from ..studies import open_results, run_study, stability_map, summarize
 
     desc = _description(ctx.quick)
     tmp = tempfile.mkdtemp(prefix="foanalysis_study_")
@@ -45,10 +47,15 @@ def build(ctx):
         s = summarize(folder)
         fig_map = ctx.figure(plot_study_map(stability_map(folder, "sigma", "alpha", reduce="min")),
                              "study_stability_map_sigma_alpha")
-        fig_hist = ctx.figure(plot_study_histogram(histogram(folder, "overshoot_N")), "study_overshoot_histogram")
         ds = open_results(folder)
         stable = np.asarray(ds["stable"].values)  # (alpha, sigma, k_e, sample)
         over = np.asarray(ds["overshoot_N"].values)
+        # the runs that diverged or lost contact in a bar of their own: their "overshoot" is where they stopped
+        good = (stable == 1) & np.isfinite(over)
+        hist_counts, hist_edges = np.histogram(over[good], bins=30)
+        n_apart = int(over.size - good.sum())
+        fig_hist = ctx.figure(plot_split_histogram(hist_edges, hist_counts, n_apart, "overshoot above F_d (N)"),
+                              "study_overshoot_histogram")
         alphas, sigmas, ds_k_e = ds.alpha.values, ds.sigma.values, ds.k_e.values
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
@@ -101,7 +108,9 @@ def build(ctx):
         "",
         f"![stable for every k_e and robot]({fig_map})",
         "",
-        f"![overshoot histogram]({fig_hist})",
+        f"![Overshoot of the {int(hist_counts.sum())} stable runs (histogram, {fmt(hist_edges[0], 3)}-"
+        f"{fmt(hist_edges[-1], 3)} N) and, in a bar of their own, the {n_apart} runs that diverged or lost contact]"
+        f"({fig_hist})",
     ])
     numbers = {k: s[k] for k in ("points", "completed", "stable_fraction", "metrics", "metrics_stable")}
     numbers["per_alpha"] = s["per_parameter"]["alpha"]

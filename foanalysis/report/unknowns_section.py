@@ -30,6 +30,7 @@ K_STABLE = "lowering_the_order_makes_the_contact_more_stable__sec__3_1__"
 K_PD70 = "fig__11__under_pd_the_walking_contact_peaks_reach_about_70_n"
 K_FO50 = "fig__11__fo_impedance_keeps_all_walking_peaks_below_50_n"
 K_FO_PD = "fo_impedance_lowers_the_walking_peaks_below_pd_s"
+MEMORY_WINDOWS = (0, 125, 250, 500)  # GL memory in samples (0: the full memory; 0.5, 1 and 2 s)
 K_E_SIM = (1e4, 1.5e4, 2e4, 2.5e4, 3e4, 4e4, 5e4, 7e4, 1e5, 1.4e5)
 
 
@@ -215,7 +216,8 @@ def _quadruped_runs(run):
             g = dict(grid, **({"pd_gain_scale": [0.5, 1.0]} if ctrl == "pd" else {}))
             ds = cached_study({"name": f"unknowns-quadruped-{ctrl}-{model}", "analysis": "quadruped",
                                "fixed": {"controller": ctrl, "model": model, "t_end": 3.0},
-                               "outputs": ["mean_stance_peak", "peak_force", "fell"], "grid": g}, run)
+                               "outputs": ["mean_stance_peak", "peak_force", "fell", "knee_torque_rate_rms"],
+                               "grid": g}, run)
             for r in _records(ds):
                 out[(ctrl, model, float(r["solref_timeconst"]), float(r["period"]),
                      float(r.get("pd_gain_scale", 1.0)))] = r
@@ -320,9 +322,19 @@ def _judge_all(ctx, run):
         S4 += _contact(fo, io, "2-4", grid4, run)
         S10 += _contact(fo, io, "8-10", grid10, run)
     SIG = [r for w in WINDOWS for r in _contact("gl", "zoh", w, {"sigma": list(SIGMAS), "eq11": [0.0, 1.0]}, run)]
+    # the ramp over three update rates too (the claim that a lower rate suppresses the instability a little)
     F9 = tuple(_records(cached_study({"name": f"unknowns-fig9-{env}", "analysis": "contact_unknowns",
                                       "fixed": {"environment": env, "t_end": 10.0},
-                                      "grid": {"k_high": list(U["k_high"].values)}}, run)) for env in ("step", "ramp"))
+                                      "grid": {"k_high": list(U["k_high"].values), "sigma": sig}}, run))
+               for env, sig in (("step", [0.05]), ("ramp", [0.01, 0.025, 0.05])))
+    ramp_by_sigma = {}
+    for r in F9[1]:
+        ramp_by_sigma.setdefault(r["k_high"], []).append(r)
+    F9 = (F9[0], [r for r in F9[1] if r["sigma"] == 0.05])
+    memory = {L: _records(cached_study({"name": f"unknowns-memory-{L}", "analysis": "contact",
+                                        "fixed": {"controller": "fo-aic", "t_end": 10.0, "memory": L or None},
+                                        "outputs": ["overshoot_N", "steady_state_error_N"],
+                                        "grid": {"sigma": [0.05]}}, run))[0] for L in MEMORY_WINDOWS}
     ctx.progress("  quadruped studies over model, contact softness, gait (cached)")
     quad = _quadruped_runs(run)
     ctx.progress("  sampled-loop stability against the order (cached)")
@@ -330,7 +342,28 @@ def _judge_all(ctx, run):
     verdicts = _contact_claims(S4, S10, SIG, F9)
     verdicts.update(_quadruped_claims(quad))
     verdicts[skey] = sv
-    return verdicts, lims, pm, len(S4) + len(S10) + len(SIG) + sum(len(f) for f in F9)
+    return verdicts, lims, pm, len(S4) + len(S10) + len(SIG) + sum(len(f) for f in F9), _further(S4, quad, ramp_by_sigma,
+                                                                                                memory)
+
+
+def _further(S4, quad, ramp_by_sigma, memory):
+    """The claims judged first here (issue 27 item 4): list of (claim, SpaceVerdict or None)."""
+    from ..approx.defaults import DEFAULT_ORDER
+    from ..paper import claims as P
+    from ..paper.simulation.fuzzy import FuzzyScheduler
+    from . import further_claims as F
+    import numpy as np
+
+    e, de = np.meshgrid(np.linspace(-30.0, 30.0, 61), np.linspace(-300.0, 300.0, 61))
+    sig = {d: np.asarray(FuzzyScheduler(P.SIGMA_RANGE[1], defuzz=d)(e, de), dtype=float)
+           for d in ("centroid", "weighted")}
+    mem = {(None if L == 0 else L): {"overshoot_N": r["overshoot_N"], "steady_rms_N": r["steady_state_error_N"]}
+           for L, r in memory.items()}
+    return [F.ablation(S4, _v), F.smoother_joints(quad), F.update_rate_suppression(ramp_by_sigma, _v),
+            F.short_memory(mem, P.FIG7_OVERSHOOT_N["fo-aic"].tol, P.FIG8_AIC.tol),
+            F.eq21_defuzzification(float(np.max(np.abs(sig["centroid"] - sig["weighted"]))), P.SIGMA_RANGE[1]),
+            F.mapping_efficiency(DEFAULT_ORDER, int(round(10.0 / 0.004))),
+            F.conclusion_vs_sec42(P.LANDING_SAME_PEAK_REL)]
 
 
 def _not_reached():
@@ -345,8 +378,11 @@ reads them and reaches the same verdicts.
 
 {unknowns_table()}
 """
-    overrides = {k: {"reached": False} for k in CLAIM_UNKNOWNS}
-    return Section("unknowns", TITLE, md, {"overrides": overrides, "reached": False}, [], [])
+    from .further_claims import KEYS, placeholder
+
+    overrides = {k: {"reached": False} for k in CLAIM_UNKNOWNS if k not in KEYS.values()}
+    return Section("unknowns", TITLE, md, {"overrides": overrides, "reached": False},
+                   [placeholder(name) for name in KEYS], [])
 
 
 def build(ctx):
@@ -362,7 +398,7 @@ def build(ctx):
     from .study_cache import NotCached
 
     try:
-        verdicts, lims, pm, n_contact = _judge_all(ctx, not ctx.quick)
+        verdicts, lims, pm, n_contact, further = _judge_all(ctx, not ctx.quick)
     except NotCached:  # --quick reads the studies only when the cache holds them
         return _not_reached()
     overrides = {}
@@ -389,6 +425,14 @@ def build(ctx):
         if v.near_edge:
             extra += " (within 10 % of the tolerance of its edge)"
         rows.append(f"| {i} | `{key}` | {names} | {v.n_settings} | {v.n_holds} | **{v.verdict}** | {extra} |")
+    claims = []
+    for c, v in further:  # the claims judged first here: their own rows of the claims table
+        if v is not None:
+            c["space"] = {k: x for k, x in v.as_dict().items() if k != "rows" or v.n_settings <= 64}
+            rows.append(f"| {len(rows) - 1} | `{c['key']}` | {', '.join(label_of(n) for n in CLAIM_UNKNOWNS[c['key']])} | "
+                        f"{v.n_settings} | {v.n_holds} | **{v.verdict}** | {v.region or ''} |")
+            c["judged_over_unknowns"] = True
+        claims.append(c)
     stab = ["| alpha | " + " | ".join(f"{a:g}" for a in ALPHAS) + " |", "|---|" + "---|" * len(ALPHAS),
             "| exact sampled loop, eq. 10 filter (kN/m) | " + " | ".join(_fmt_lim(lims["exact_eq10"][a]) for a in ALPHAS) + " |",
             "| simulated loop, GL operator (kN/m) | " + " | ".join(_fmt_lim(lims["simulated_gl"][a]) for a in ALPHAS) + " |",
@@ -402,8 +446,9 @@ a verdict within 10 % of the tolerance of its edge says so. The verdicts replace
 claims table (the latter stay in numbers.json as `default_setting_verdict`). Studies: {n_contact} contact points (six
 controllers each) on the `contact_unknowns` analysis, {len(K_E_EXACT) * len(ALPHAS)} exact sampled-loop points, 
 {len(K_E_SIM) * len(ALPHAS)} simulated stability runs and the quadruped walks, run by `foanalysis.studies` and cached
-(a rerun reads them). The Fig. 9 single-run profile is declared and not examined (the simulator runs the two events
-apart).
+(a rerun reads them). The Fig. 9 single-run profile and the defuzzification are declared and not examined (the
+simulator runs the two events apart; the fuzzy rows use the centroid). The last rows of the table are claims the
+report did not judge before (issue 27); they are listed at the end of the claims table.
 
 {unknowns_table()}
 
@@ -424,4 +469,4 @@ paper's argument rests on (monotone by construction: shown, not judged):
                "contact_phase_margin_deg": {str(a): x for a, x in pm.items()}, "reached": True}
     regenerate = [("python -c \"from foanalysis.paper.unknowns import unknowns_table; print(unknowns_table())\"",
                    "the table of unknowns")]
-    return Section("unknowns", TITLE, md, numbers, [], regenerate)
+    return Section("unknowns", TITLE, md, numbers, claims, regenerate)

@@ -110,3 +110,16 @@ def test_bad_arguments_raise(kw, match):
         verdict_over_space([space_row({"x": 1}, True)], **kw)
     with pytest.raises(ParameterError, match="rows must be dicts"):
         verdict_over_space([{"holds": True}])
+
+
+def test_quadruped_study_counts_the_default_setting_once():
+    from foanalysis.paper.quadruped.study import SETTING_DEFAULTS, QuadrupedStudy
+
+    def row(p, v, below):
+        return {"group": p, "parameter": p, "value": v, "pd": {}, "fo": {}, "fo_below_pd": below}
+    # the default (in every group) is the only setting where FO is below PD, plus one other
+    rows = [row(p, SETTING_DEFAULTS[p], True) for p in ("period", "alpha", "b_d")]
+    rows += [row("period", 0.4, False), row("alpha", 1.5, False), row("b_d", 25.0, True)]
+    s = QuadrupedStudy(rows)
+    assert len(s.unique_rows()) == 4
+    assert s.fo_below_pd_fraction == pytest.approx(2 / 4)  # not 4/6

@@ -280,3 +280,58 @@ def test_fig9_caption_peak_to_peak_about_the_trend(simulation):
         coef = np.polyfit(t[m], f[m], 1)  # independent detrend: numpy's least-squares line
         p2p = np.ptp(f[m] - np.polyval(coef, t[m]))
         assert _num(re.escape(key) + r" ([\d.]+) N", cap.split("over 6-8 s:")[1]) == pytest.approx(p2p, rel=0.05)
+
+
+@pytest.fixture(scope="module")
+def study():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from foanalysis.report import study_section
+
+    ctx = RecordingContext()
+    return study_section.build(ctx), ctx.figures
+
+
+def test_fig8_caption_names_every_limit_cycle_with_its_drawn_size(simulation):
+    sec, figs = simulation
+    cap = _caption(sec.markdown, "fig8_steady")
+    panels = {ax.get_title(): ax for ax in figs["fig8_steady"].axes if ax.get_visible() and ax.get_title()}
+    from foanalysis.paper.simulation.controllers import get_controller
+
+    cycling = [c for c, m in sec.numbers["controllers"].items() if m["oscillating"]]
+    assert ("sustained friction limit cycle" in cap) == bool(cycling)
+    for c in sec.numbers["controllers"]:
+        if c not in cycling:  # a settled row is never called a limit cycle
+            assert f"{get_controller(c).label} (" not in cap.split("N of zero")[-1]
+    for c in cycling:
+        label = get_controller(c).label
+        p2p = _num(re.escape(label) + r" \(([\d.]+) N peak-to-peak\)", cap)
+        y = panels[label].get_lines()[0].get_ydata()
+        assert p2p == pytest.approx(np.ptp(y), rel=0.02)
+
+
+def test_bode_caption_bound_holds_inside_the_band_only(frequency):
+    sec, figs = frequency
+    cap = _caption(sec.markdown, "bode_alpha_1.3")
+    band = sec.numbers["error_band"]
+    assert f"inside the error band {band[0]:g}-{band[1]:g} rad/s" in cap
+    fig = figs["bode_alpha_1.3"]
+    labels = [ln.get_label() for ln in fig.axes[0].get_lines()][1:]
+    err = dict(zip(labels, fig.axes[2].get_lines()))
+    bound = _num(r"Oustaloup filters stay below ([\d.]+) dB", cap)
+    w = err["Oustaloup"].get_xdata()
+    outside = (w < band[0]) | (w > band[1])
+    assert np.max(np.abs(err["Oustaloup"].get_ydata()[outside])) > bound  # "outside it they depart"
+
+
+def test_study_histogram_keeps_diverged_runs_out_of_the_bins(study):
+    sec, figs = study
+    cap = _caption(sec.markdown, "study_overshoot_histogram")
+    ax = figs["study_overshoot_histogram"].axes[0]
+    n_stable = int(_num(r"Overshoot of the (\d+) stable runs", cap))
+    n_apart = int(_num(r"the (\d+) runs that diverged or lost contact", cap))
+    bars = [p for p in ax.patches if p.get_facecolor()[0] > 0.5]  # the red bar of the runs apart
+    assert sum(p.get_height() for p in bars) == n_apart
+    assert n_stable + n_apart == sec.numbers["points"] and "(N)" in ax.get_xlabel()
+    assert sec.numbers["stable_fraction"] == pytest.approx(n_stable / sec.numbers["points"])

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 from ...errors import ParameterError, check_int, check_range
 
-__all__ = ["DEFAULT_SETTINGS", "HOLDS_FRACTION", "NOT_HOLDS_FRACTION", "QuadrupedStudy", "sensitivity_study", "study_verdict",
+__all__ = ["DEFAULT_SETTINGS", "SETTING_DEFAULTS", "HOLDS_FRACTION", "NOT_HOLDS_FRACTION", "QuadrupedStudy", "sensitivity_study", "study_verdict",
            "matched_tuning"]
 
 HOLDS_FRACTION = 0.8
@@ -28,6 +28,11 @@ DEFAULT_SETTINGS = (
     ("FO m_d", "m_d", (0.5, 1.0, 2.0)),
     ("FO b_d", "b_d", (25.0, 50.0, 100.0)),
 )
+
+
+# the default scenario's value of each varied setting (run.DEFAULT_SOLREF, TrotGait, the paper's gains and FO)
+SETTING_DEFAULTS = {"solref_timeconst": 0.005, "period": 0.5, "pd_gain_scale": 1.0, "alpha": 1.7, "m_d": 1.0,
+                    "b_d": 50.0}
 
 
 def study_verdict(fraction):
@@ -73,10 +78,22 @@ class QuadrupedStudy:
     settings: dict = field(default_factory=dict)
     matched: dict = None
 
+    def unique_rows(self):
+        """The rows with the default scenario once: each one-at-a-time group holds the default among its
+        values, and counting it in every group would weigh one setting several times (issue 27)."""
+        out, seen_default = [], False
+        for r in self.rows:
+            if r["value"] == SETTING_DEFAULTS.get(r["parameter"]):
+                if seen_default:
+                    continue
+                seen_default = True
+            out.append(r)
+        return out
+
     @property
     def fo_below_pd_fraction(self):
-        """Fraction of the settings (both runs standing) where FO's mean stance peak is below PD's."""
-        v = [r["fo_below_pd"] for r in self.rows if r["fo_below_pd"] is not None]
+        """Fraction of the unique settings (both runs standing) where FO's mean stance peak is below PD's."""
+        v = [r["fo_below_pd"] for r in self.unique_rows() if r["fo_below_pd"] is not None]
         return sum(v) / len(v) if v else None
 
     @property
