@@ -57,7 +57,7 @@ def register(sub):
     p.add_argument("--plant", default=None, metavar="P",
                    help="check the controller in the sampled loop with this continuous plant through a ZOH: step "
                    "response and margins against the continuous design")
-    p.add_argument("--t", type=float, default=None, metavar="T",
+    p.add_argument("--t-end", type=float, default=None,
                    help="horizon of the --plant check in s (default 20 / the continuous gain crossover)")
     p.add_argument("--substeps", type=int, default=10, help="sub-steps per sample of the --plant check (default 10)")
     p.add_argument("--export", choices=sorted(_SUFFIX), default=None, help="write the realisation as code")
@@ -127,7 +127,7 @@ def run(args):
     if args.plant:
         from ..design.sampled_loop import verify_sampled
 
-        check = verify_sampled(d, args.plant, t=args.t, substeps=args.substeps)
+        check = verify_sampled(d, args.plant, t=args.t_end, substeps=args.substeps)
         doc["sampled_loop"] = check.as_dict()
     if args.json:
         emit_json(doc)
@@ -161,6 +161,6 @@ def _print_check(check):
         print(f"    {label:>16}: {num(check.step_info[key])} sampled, {num(check.step_info_continuous[key])} continuous")
     for label, key in (("gain margin", "gain_margin"), ("phase margin deg", "phase_margin_deg"),
                        ("gain crossover", "gain_crossover")):
-        print(f"    {label:>16}: {num(check.margins[key])} sampled (ZOH model), "
+        print(f"    {label:>16}: {num(check.margins[key])} sampled, "
               f"{num(check.margins_continuous[key])} continuous")
     print(f"    max |y_sampled - y_continuous| = {check.max_deviation:.4g}")

@@ -24,14 +24,19 @@ is the same superposition on the sub-grid (one FFT convolution).
 The continuous design's loop is :func:`foanalysis.time.loop.simulate_loop` (Lubich's BDF2 on the
 sub-grid) with the exact FO controller.
 
-Margins of the sampled loop use the standard ZOH frequency-domain model below Nyquist,
+Margins of the sampled loop are those of ``L = C_d(z) P_zoh(z)`` on ``z = e^{j w dt}``,
+``0 < w < pi/dt``, with the ZOH equivalent of the plant by Poisson's summation
 
-    ``L(j w) = C_d(e^{j w dt}) (1 - e^{-j w dt}) / (j w dt) P(j w)``,  ``0 < w < pi/dt``,
+    ``P_zoh(e^{j w dt}) = (1 - e^{-j w dt}) sum_{|k| <= K} P(j w_k) / (j w_k dt) + (P(inf)/2)(1 - e^{-j w dt})``,
+    ``w_k = w + 2 pi k / dt``
 
-which keeps the hold's phase lag ``w dt / 2`` and gain droop and drops the aliases of ``P`` above
-Nyquist (exact when ``|P|`` is small there); crossovers are bracketed on a log grid and refined by
-Brent's method, with python-control's conventions (:mod:`foanalysis.analysis.margins`).  The
-continuous margins are :func:`foanalysis.analysis.margins.stability_margins` of ``C P``.
+(the last term: the mid-value the sum takes at a biproper plant's jump at the sample instant).
+``K = 0`` is the standard ZOH model ``C_d (1 - e^{-j w dt})/(j w dt) P(j w)`` (the hold's lag
+``w dt/2`` and droop, no aliases); the default ``K = 200`` is exact up to ``O(K^-r)``, ``r`` the
+plant's relative degree (python-control's ``sample_system(P, dt, "zoh")`` to 1e-7 for ``r = 2``, 1e-3
+for ``r = 1``; tests).  Crossovers are bracketed on a log grid and refined by Brent's method, with
+python-control's conventions (:mod:`foanalysis.analysis.margins`).  The continuous margins are
+:func:`foanalysis.analysis.margins.stability_margins` of ``C P``.
 """
 import math
 from dataclasses import dataclass, field
@@ -66,8 +71,8 @@ class SampledLoopCheck:
         python-control's step characteristics (:func:`foanalysis.design.indices.step_info`) of
         ``y_fine`` and of ``y_continuous``.
     margins, margins_continuous : dict
-        ``{"gain_margin", "phase_margin_deg", "gain_crossover", "phase_crossover"}`` of the ZOH model
-        (module docstring) and of the continuous loop.
+        ``{"gain_margin", "phase_margin_deg", "gain_crossover", "phase_crossover"}`` of the sampled
+        loop ``C_d(z) P_zoh(z)`` (module docstring) and of the continuous loop.
     max_deviation : float
         ``max |y_fine - y_continuous|``.
     notes : dict
@@ -124,7 +129,7 @@ def _crossings(fun, lo, hi, points=4000):
     return np.array(out)
 
 
-def zoh_margins(response, lo, hi):
+def zoh_margins(response, lo, hi, nyquist=None):
     """Gain and phase margins of a loop given by its frequency response, python-control's choices.
 
     Parameters
@@ -133,6 +138,9 @@ def zoh_margins(response, lo, hi):
         ``L(omega)`` for an array of frequencies (rad/s).
     lo, hi : float
         Search range, rad/s, ``0 < lo < hi``.
+    nyquist : float, optional
+        The Nyquist frequency of a discrete loop, where ``L`` is real: a phase crossover when
+        ``L`` is negative there (python-control counts it too).
 
     Returns
     -------
@@ -146,9 +154,11 @@ def zoh_margins(response, lo, hi):
         wpc = _crossings(lambda x: np.imag(response(np.exp(x))) / np.abs(response(np.exp(x))), lo, hi)
     if wpc.size:
         wpc = wpc[np.real(response(wpc)) < 0]
+    if nyquist is not None and np.real(response(np.array([nyquist]))[0]) < 0:
+        wpc = np.concatenate((wpc, [nyquist]))
     out = {"gain_margin": math.inf, "phase_margin_deg": math.inf, "gain_crossover": None, "phase_crossover": None}
     if wpc.size:
-        gms = 1.0 / np.abs(response(wpc))
+        gms = 1.0 / np.abs(np.real(response(wpc)))  # real at a crossover (and at Nyquist, up to the truncation)
         i = int(np.argmin(np.abs(np.log(gms))))
         out["gain_margin"], out["phase_crossover"] = float(gms[i]), float(wpc[i])
     if wgc.size:
@@ -166,7 +176,7 @@ def _horizon(margins_c, t):
 
 
 def verify_sampled(controller, plant, dt=None, method="oustaloup-bilinear", order=5, band=None, t=None,
-                   substeps=10, rolloff=None, prewarp=None, memory=None):
+                   substeps=10, rolloff=None, prewarp=None, memory=None, aliases=200):
     """The discrete controller with the continuous plant through a ZOH, against the continuous design.
 
     Parameters
@@ -185,6 +195,9 @@ def verify_sampled(controller, plant, dt=None, method="oustaloup-bilinear", orde
     substeps : int
         ``m``: sub-steps per sample for the output between the samples and the continuous loop,
         1..100.
+    aliases : int
+        ``K``: the aliases ``|k| <= K`` of the sampled plant's frequency response in the margins
+        (module docstring), 0..2000; 0 is the plain ZOH model.
 
     Returns
     -------
@@ -193,8 +206,13 @@ def verify_sampled(controller, plant, dt=None, method="oustaloup-bilinear", orde
     Raises
     ------
     ParameterError
-        A bad block, dt, horizon (more than 20000 samples or fewer than 2), an improper plant, or
-        the loop's equation without a solution (``1 + D S(0) = 0``).
+        A bad block, dt, horizon (more than 20000 samples, 200000 sub-grid points, or fewer than 2
+        samples), an improper plant, or the loop's equation without a solution (``1 + D S(0) = 0``).
+
+    Warns
+    -----
+    StabilityWarning
+        When the sampled loop's gain margin is below 1 or its phase margin negative.
 
     Examples
     --------
@@ -223,6 +241,7 @@ def verify_sampled(controller, plant, dt=None, method="oustaloup-bilinear", orde
         raise ParameterError(f"plant {P} is improper (relative degree {float(P.relative_degree):g} < 0): a plant "
                              "must be causal (proper)")
     m = check_int("substeps", substeps, lo=1, hi=100)
+    aliases = check_int("aliases", aliases, lo=0, hi=2000)
     mc = stability_margins(C * P)
     margins_c = {"gain_margin": mc.gain_margin, "phase_margin_deg": mc.phase_margin_deg,
                  "gain_crossover": mc.gain_crossover, "phase_crossover": mc.phase_crossover}
@@ -231,6 +250,9 @@ def verify_sampled(controller, plant, dt=None, method="oustaloup-bilinear", orde
     if not 2 <= n <= 20_000:
         raise ParameterError(f"t = {T:g} s at dt = {dt:g} s gives {n} samples: the check takes 2..20000 "
                              "(shorten t or lengthen dt)")
+    if (n - 1) * m + 1 > 200_000:
+        raise ParameterError(f"t = {T:g} s at dt = {dt:g} s with substeps = {m} gives {(n - 1) * m + 1} points on "
+                             "the sub-grid, above 200000: shorten t or take fewer substeps")
     h = dt / m
     t_fine = np.arange((n - 1) * m + 1) * h
     S = _step_response(P, t_fine)
@@ -273,13 +295,27 @@ def verify_sampled(controller, plant, dt=None, method="oustaloup-bilinear", orde
     yc = np.asarray(cont.y, dtype=float)
     nyq = math.pi / dt
 
+    k = np.arange(-aliases, aliases + 1)
+    jump = float(S[0]) if P.delay == 0 else 0.0  # a biproper plant's step jumps at the sample instant
+
     def loop(w):
         w = np.asarray(w, dtype=float)
-        hold = np.where(w * dt > 1e-8, (1.0 - np.exp(-1j * w * dt)) / (1j * w * dt + 1e-300), 1.0 - 0.5j * w * dt)
-        return d.response(w) * hold * P.freqresp(w)
+        wk = w[:, None] + (2.0 * math.pi / dt) * k[None, :]
+        pk = P.freqresp(np.abs(wk).ravel()).reshape(wk.shape)
+        pk = np.where(wk < 0, np.conj(pk), pk)  # P(-j w) = conj P(j w): a real system
+        back = 1.0 - np.exp(-1j * w * dt)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            pd = back * np.sum(pk / (1j * wk * dt), axis=1) + 0.5 * jump * back
+        return d.response(w) * pd
 
     lo = min(mc.omega_range[0], d.band[0] / 10.0)
-    margins = zoh_margins(loop, lo, 0.999 * nyq)
+    margins = zoh_margins(loop, lo, 0.999 * nyq, nyquist=nyq)
+    if margins["gain_margin"] < 1.0 or margins["phase_margin_deg"] < 0.0:
+        from ..errors import StabilityWarning
+
+        warnings.warn(f"the sampled loop at dt = {dt:g} s has gain margin {margins['gain_margin']:.4g} "
+                      f"and phase margin {margins['phase_margin_deg']:.4g} deg: the sampled loop is likely unstable "
+                      "(take a smaller dt or another order)", StabilityWarning, stacklevel=2)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         info = step_info((t_fine, y_fine))
@@ -287,7 +323,7 @@ def verify_sampled(controller, plant, dt=None, method="oustaloup-bilinear", orde
     notes = {"sampled_output": "superposition of the plant's exact step response (time.exact) at each held step, "
                                f"on dt/{m}",
              "continuous_loop": f"simulate_loop, lubich2 on dt/{m}, exact FO controller",
-             "margins": "ZOH model L = C_d(e^{jw dt}) (1 - e^{-jw dt})/(jw dt) P(jw) below Nyquist (aliases dropped)",
+             "margins": f"L = C_d(z) P_zoh(z) below Nyquist, P_zoh by Poisson's sum over {aliases} aliases each side",
              "margins_continuous": "stability_margins(C P)"}
     return SampledLoopCheck(d, P, dt, m, t_fine[::m], y, u, t_fine, y_fine, yc, info, info_c, margins, margins_c,
                             float(np.max(np.abs(y_fine - yc))), notes)

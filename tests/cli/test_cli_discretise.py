@@ -75,7 +75,7 @@ def test_gl_fir_memory_and_precision_in_the_json(run_cli):
 
 def test_plant_check_in_the_json_and_the_text(run_cli):
     argv = ["discretise", "1 + 0.5s^-0.5", "--dt", "0.05", "--band", "0.01,20", "--order", "3", "--plant",
-            "exp(-0.3s)/(s + 1)", "--t", "4", "--substeps", "2"]
+            "exp(-0.3s)/(s + 1)", "--t-end", "4", "--substeps", "2"]
     code, out, err = run_cli(argv + ["--json"])
     assert code == 0, err
     chk = json.loads(out)["sampled_loop"]

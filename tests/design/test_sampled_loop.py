@@ -70,19 +70,33 @@ def _independent_margins(chk):
     return wgc, np.degrees(np.angle(L(wgc)[0])) + 180.0, wpc, 1.0 / abs(L(wpc)[0]), L
 
 
-def test_margins_of_the_zoh_model_and_against_the_exact_discrete_loop():
-    chk = verify_sampled("1 + 0.5s^-0.5", "2/(s^2 + 1.4s + 1)", 0.02, band=(0.01, 20), order=4, t=5)
+def test_margins_of_the_plain_zoh_model_by_an_independent_search():
+    chk = verify_sampled("1 + 0.5s^-0.5", "2/(s^2 + 1.4s + 1)", 0.02, band=(0.01, 20), order=4, t=5, aliases=0)
     wgc, pm, wpc, gm, L = _independent_margins(chk)
     m = chk.margins
     assert m["gain_crossover"] == pytest.approx(wgc, rel=1e-9)
     assert m["phase_margin_deg"] == pytest.approx(pm, abs=1e-7)
     assert m["phase_crossover"] == pytest.approx(wpc, rel=1e-9) and m["gain_margin"] == pytest.approx(gm, rel=1e-8)
-    # the exact discrete loop C_d(z) P_zoh(z) (aliases included) is close: the plant rolls off at -40 dB/dec
-    Pd = control.sample_system(control.tf([2.0], [1.0, 1.4, 1.0]), 0.02, "zoh")
-    exact = abs(complex(Pd(np.exp(1j * wgc * 0.02))) * sosfreqz(chk.discrete.sos, worN=[wgc * 0.02])[1][0])
-    assert exact == pytest.approx(1.0, abs=2e-3)
     # and the continuous margins are stability_margins of C P, approached as dt shrinks
     assert abs(m["phase_margin_deg"] - chk.margins_continuous["phase_margin_deg"]) < 1.5
+
+
+def test_margins_with_aliases_are_those_of_python_controls_exact_zoh_loop():
+    # a coarse sample time, where the aliases matter: C_d(z) sample_system(P, dt, 'zoh')(z) at the crossovers
+    dt = 0.25
+    chk = verify_sampled("1 + 0.5s^-0.5", "2/(s^2 + 1.4s + 1)", dt, band=(0.01, 2), order=4, t=10, substeps=2)
+    Pd = control.sample_system(control.tf([2.0], [1.0, 1.4, 1.0]), dt, "zoh")
+
+    def L(w):
+        return complex(Pd(np.exp(1j * w * dt))) * sosfreqz(chk.discrete.sos, worN=[w * dt])[1][0]
+
+    m = chk.margins
+    assert abs(L(m["gain_crossover"])) == pytest.approx(1.0, abs=1e-6)
+    assert np.degrees(np.angle(L(m["gain_crossover"]))) + 180 == pytest.approx(m["phase_margin_deg"], abs=1e-4)
+    assert L(m["phase_crossover"]).imag == pytest.approx(0.0, abs=1e-6)
+    assert 1 / abs(L(m["phase_crossover"])) == pytest.approx(m["gain_margin"], rel=1e-6)
+    plain = verify_sampled(chk.discrete, "2/(s^2 + 1.4s + 1)", t=10, substeps=2, aliases=0).margins
+    assert abs(plain["gain_margin"] - m["gain_margin"]) > 1e-3  # the aliases are not negligible here
 
 
 def test_json_document_and_the_result_unpacks():
@@ -100,6 +114,7 @@ def test_json_document_and_the_result_unpacks():
     ({"substeps": 0}, "substeps"),
     ({"t": 1e5}, "samples"),
     ({"t": -1.0}, "t must be"),
+    ({"aliases": -1}, "aliases"),
 ])
 def test_bad_input(kw, match):
     args = {"controller": "1 + 0.5s^-0.5", "plant": "1/(s + 1)", "dt": 0.05, "band": (0.01, 20), "t": 2.0, **kw}
@@ -114,3 +129,14 @@ def test_the_realisation_method_is_the_module_function():
     a = d.verify("1/(s + 1)", t=3, substeps=2)
     b = verify_sampled(d, "1/(s + 1)", t=3, substeps=2)
     assert np.array_equal(a.y_fine, b.y_fine) and a.margins == b.margins and a.discrete is d
+
+
+def test_a_sample_time_that_destabilises_the_loop_warns_and_still_runs():
+    from foanalysis.errors import StabilityWarning
+
+    # continuous: gm 1.94, pm 50 deg; at dt = 0.8 s the loop's phase crossover is at Nyquist, with |L| > 1
+    with pytest.warns(StabilityWarning, match="likely unstable"):
+        chk = verify_sampled("4 + s^-0.5", "exp(-0.2s)/(s + 1)", 0.8, band=(0.01, 1.5), order=3, t=30, substeps=4)
+    assert chk.margins["gain_margin"] < 1 < chk.margins_continuous["gain_margin"]
+    assert chk.margins["phase_crossover"] == pytest.approx(np.pi / 0.8)
+    assert np.max(np.abs(chk.y[-5:])) > 1e3  # and the samples grow
