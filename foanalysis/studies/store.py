@@ -244,7 +244,8 @@ def check_chunks(folder, outputs, record=None, values=True):
     record : dict, optional
         The folder's record (default: read it).
     values : bool
-        Return the outputs' values too (NaN in the chunks that are not done).
+        Return the outputs' values too (NaN in the chunks that are not done); without, every
+        output is still decoded, one at a time.
 
     Returns
     -------
@@ -272,7 +273,7 @@ def check_chunks(folder, outputs, record=None, values=True):
             if key not in present:
                 problems.setdefault(int(cid), f"{os.path.join(STORE_NAME, o, key)} is missing")
         try:  # one read of the whole array; chunk by chunk only to find a damaged one
-            arrays[o] = np.asarray(arr[...], dtype=float)
+            out = np.asarray(arr[...], dtype=float)
         except Exception:  # noqa: BLE001 - zarr/numcodecs raise several kinds on a damaged chunk
             out = np.full(shape, np.nan)
             for cid in np.flatnonzero(marked):
@@ -282,13 +283,15 @@ def check_chunks(folder, outputs, record=None, values=True):
                     key = arr.metadata.encode_chunk_key(np.unravel_index(cid, grid) if grid else ())
                     problems.setdefault(int(cid), f"{os.path.join(STORE_NAME, o, key)} is damaged "
                                         f"({type(exc).__name__}: {' '.join(str(exc).split())[:80]})")
+        if values:  # else one output in memory at a time: the check only decodes
             arrays[o] = out
+        del out
     done = marked.copy()
     done[list(problems)] = False
     for cid in problems:  # what a missing file reads as (NaN) is not a result either
         for o in arrays:
             arrays[o][blocks[cid]] = np.nan
-    return done, problems, (arrays if values else {})
+    return done, problems, arrays
 
 
 def read_coords(folder, names):
