@@ -117,11 +117,11 @@ def _step_response(P, t):
     return np.asarray(y, dtype=float)
 
 
-def _crossings(fun, lo, hi, points=4000):
+def _crossings(fun, lo, hi, per_decade=200):
     """Roots of ``fun(log w)`` on ``[lo, hi]``: sign changes on a log grid refined by Brent's method."""
     from scipy.optimize import brentq
 
-    x = np.linspace(math.log(lo), math.log(hi), points)
+    x = np.linspace(math.log(lo), math.log(hi), max(400, int(per_decade * math.log10(hi / lo))))
     v = fun(x)
     out = []
     for i in np.flatnonzero(np.isfinite(v[:-1]) & np.isfinite(v[1:]) & (np.sign(v[:-1]) * np.sign(v[1:]) < 0)):
