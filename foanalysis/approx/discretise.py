@@ -367,6 +367,17 @@ class DiscreteApproximation:
 
         return precision_report(self.sos, n_steps, formats, signal, seed)
 
+    def error_to_nyquist(self, points=200):
+        """:meth:`error` on ``points`` log-spaced frequencies from the band's low edge to 0.99 ``pi/dt``.
+
+        Parameters
+        ----------
+        points : int
+            Number of frequencies, 2..100000.
+        """
+        n = check_int("points", points, lo=2, hi=100_000)
+        return self.error(np.logspace(math.log10(self.band[0]), math.log10(0.99 * math.pi / self.dt), n))
+
     def verify(self, plant, t=None, substeps=10):
         """This controller in the sampled loop with ``plant`` through a ZOH, against the continuous design.
 

@@ -5,7 +5,8 @@
 
 ``--json`` keys: ``method``, ``dt``, ``order``, ``sos`` (rows ``b0 b1 b2 1 a1 a2``), ``num``, ``den``
 (the multiplied-out z^-1 coefficients, for reference: run the sections), ``max_error_db``,
-``max_error_deg`` and ``band`` (where that error holds), ``stable``; ``memory`` (FIR methods);
+``max_error_deg`` and ``band`` (where that error holds), ``stable``; ``error_to_nyquist`` (the same
+from the band's low edge to 0.99 pi/dt: ``max_error_db``, ``max_error_deg``, ``omega``); ``memory`` (FIR methods);
 ``precision`` with ``--precision float32,q7.24`` (each format's error against float64);
 ``sampled_loop`` with ``--plant P`` (:func:`foanalysis.design.sampled_loop.verify_sampled`: the
 controller in the sampled loop with ``P`` through a ZOH; ``sampled`` and ``continuous`` step
@@ -120,6 +121,9 @@ def run(args):
            "band": list(d.band), "stable": d.stable}
     if d.memory is not None:
         doc["memory"] = d.memory
+    nyq = d.error_to_nyquist()
+    doc["error_to_nyquist"] = {"max_error_db": float(nyq["max_mag_db"]), "max_error_deg": float(nyq["max_phase_deg"]),
+                               "omega": [float(nyq["omega"][0]), float(nyq["omega"][-1])]}
     if args.precision:
         formats = [f.strip() for f in args.precision.split(",") if f.strip()]
         doc["precision"] = d.precision(n_steps=args.precision_steps, formats=formats)
@@ -136,7 +140,9 @@ def run(args):
           "second-order sections, "
           f"{'stable' if d.stable else 'NOT stable'}")
     print(f"  error against the exact response over {d.band[0]:g}..{d.band[1]:g} rad/s: "
-          f"{doc['max_error_db']:.3g} dB, {doc['max_error_deg']:.3g} deg")
+          f"{doc['max_error_db']:.3g} dB, {doc['max_error_deg']:.3g} deg; up to 0.99 Nyquist "
+          f"({doc['error_to_nyquist']['omega'][1]:.4g} rad/s): {doc['error_to_nyquist']['max_error_db']:.3g} dB, "
+          f"{doc['error_to_nyquist']['max_error_deg']:.3g} deg")
     if "precision" in doc:
         pr = doc["precision"]
         print(f"  precision over {pr['n_steps']} samples of a {pr['signal']} (peak |y| = {pr['peak']:.6g}):")

@@ -111,3 +111,14 @@ def test_the_docstring_lists_every_method():
 
     for name in mod.DISCRETE_METHODS:
         assert f'"{name}"' in mod.__doc__, name
+
+
+def test_error_up_to_nyquist_is_the_error_on_that_grid():
+    d = discretisation("s^0.5", 0.01, "gl-fir", band=(1, 100), memory=40)
+    e = d.error_to_nyquist(points=50)
+    w = np.logspace(0, math.log10(0.99 * math.pi / 0.01), 50)
+    exact = np.sqrt(1j * w)
+    mag = 20 * np.log10(np.abs(_truncated(0.5, 40, 0.01, w) / exact))
+    assert np.allclose(e["omega"], w) and e["max_mag_db"] == pytest.approx(np.max(np.abs(mag)), rel=1e-9)
+    with pytest.raises(ParameterError, match="points"):
+        d.error_to_nyquist(points=1)
