@@ -10,6 +10,7 @@
 * :mod:`.discretise`: discrete-time realisations at a sample time (indirect bilinear/matched/ZOH
   Oustaloup, direct Tustin/Al-Alaoui CFE and power series, Grunwald-Letnikov and Lubich FIR), with
   their error against the exact response;
+* :mod:`.zmaps`: the generating functions and root maps behind :mod:`.discretise`;
 * :mod:`.fir`: the short-memory FIR weights of ``s^a`` (Grunwald-Letnikov, Lubich's BDF2);
 * :mod:`.precision`: the sections run in float32 and fixed point against float64, and the split
   sections (real poles in first-order rows) that hold in float32;

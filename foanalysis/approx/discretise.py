@@ -45,76 +45,15 @@ import numpy as np
 
 from ..errors import ParameterError, check_int, check_positive
 from .defaults import DEFAULT_BAND, DEFAULT_ORDER
-from .fir import DEFAULT_MEMORY, binomial_series, fir_weights
+from .fir import DEFAULT_MEMORY
+from .zmaps import FIR_METHODS as _FIR
+from .zmaps import direct_zpk, generating_pade, generating_series, indirect_zpk
 
 __all__ = ["DiscreteApproximation", "discretise", "discretisation", "generating_series", "generating_pade",
            "DISCRETE_METHODS"]
 
 DISCRETE_METHODS = ("oustaloup-bilinear", "oustaloup-matched", "zoh", "tustin-cfe", "al-alaoui-cfe", "tustin-pse",
                     "euler-pse", "gl-fir", "lubich-fir")
-_FIR = {"gl-fir": "gl", "lubich-fir": "lubich2"}
-# x-coefficient ``a`` of the rule's denominator (1 + a x) and the scale of ``w`` times dt
-_RULES = {"tustin": (1.0, 2.0), "al-alaoui": (1.0 / 7.0, 8.0 / 7.0), "euler": (0.0, 1.0)}
-
-
-def _rule(name):
-    if name not in _RULES:
-        raise ParameterError(f"rule must be one of {', '.join(_RULES)}, got {name!r}")
-    return _RULES[name]
-
-
-def generating_series(alpha, n, rule="tustin"):
-    """Power-series coefficients of ``((1 - x)/(1 + a x))^alpha`` up to ``x^n`` (ascending).
-
-    Parameters
-    ----------
-    alpha : float
-        The order.
-    n : int
-        Last power kept, >= 0.
-    rule : {"tustin", "al-alaoui", "euler"}
-        ``a = 1``, ``1/7`` or ``0`` (the scale ``2/dt``, ``8/(7 dt)``, ``1/dt`` is not included).
-
-    Returns
-    -------
-    ndarray
-        ``n + 1`` coefficients; for ``"euler"`` the Grunwald-Letnikov weights ``(-1)^k C(alpha, k)``.
-    """
-    a, _ = _rule(rule)
-    n = check_int("n", n, lo=0)
-    k = np.arange(n + 1)
-    first = binomial_series(alpha, n) * (-1.0) ** k        # (1 - x)^alpha
-    second = binomial_series(-alpha, n) * a ** k           # (1 + a x)^-alpha
-    return np.convolve(first, second)[: n + 1]
-
-
-def generating_pade(alpha, n, rule="tustin"):
-    """``[n/n]`` Pade approximant ``P(x)/Q(x)`` of ``((1 - x)/(1 + a x))^alpha`` (ascending, ``Q(0) = 1``).
-
-    The convergents of Chen & Moore's continued-fraction expansion are these approximants; for
-    Tustin ``Q(x) = P(-x)/P(0)`` (the function is ``1/f(-x)``), e.g. ``n = 3``:
-    ``P = 15 - 15 alpha x + 6 alpha^2 x^2 + (4 alpha - alpha^3) x^3`` up to a factor.
-
-    Parameters
-    ----------
-    alpha : float
-        The order (fractional; an integer one is exact at ``n >= |alpha|``).
-    n : int
-        Degree of numerator and denominator, 1..20.
-    rule : {"tustin", "al-alaoui", "euler"}
-        The generating function.
-
-    Returns
-    -------
-    p, q : ndarray
-    """
-    n = check_int("n", n, lo=1, hi=20)
-    c = generating_series(alpha, 2 * n, rule)
-    # sum_j q_j c_{k-j} = 0 for k = n+1..2n, q_0 = 1
-    rows = np.array([[c[k - j] for j in range(1, n + 1)] for k in range(n + 1, 2 * n + 1)])
-    q = np.concatenate(([1.0], np.linalg.solve(rows, -c[n + 1: 2 * n + 1])))
-    p = np.array([np.dot(q[: k + 1], c[k::-1]) for k in range(n + 1)])
-    return p, q
 
 
 def _check_dt_band(dt, band):
@@ -130,115 +69,6 @@ def _check_dt_band(dt, band):
                              f"pi/dt = {nyquist:g} rad/s must lie above it (take dt < {math.pi / wh:g} s or a lower wh)")
     return dt, (wb, wh)
 
-
-def _clean(roots):
-    r = np.asarray(roots, dtype=complex)
-    return np.where(np.abs(r.imag) <= 1e-12 * np.maximum(np.abs(r), 1e-300), r.real + 0j, r)
-
-
-def _gain_at(zeros, poles, z0, value):
-    shape = np.exp(np.sum(np.log(z0 - zeros)) - np.sum(np.log(z0 - poles)))
-    return value / shape
-
-
-def _indirect(g, dt, method, band, order, prewarp, rolloff):
-    from .realise import approximate
-
-    wb, wh = band
-    ap = approximate(g, method="oustaloup", band=band, order=order, rolloff=rolloff)
-    zc, pc = np.asarray(ap.zeros, complex), np.asarray(ap.poles, complex)
-    excess = pc.size - zc.size
-    wm = math.sqrt(wb * wh)
-    if method == "oustaloup-bilinear":
-        c = 2.0 / dt if prewarp is None else prewarp / math.tan(prewarp * dt / 2.0)
-        zd = np.concatenate(((c + zc) / (c - zc), -np.ones(excess)))
-        pd = (c + pc) / (c - pc)
-        # gain of prod (s - r) under s = c (z-1)/(z+1): k prod(c - z_i) / prod(c - p_i), in logs
-        k = ap.gain * np.exp(np.sum(np.log(c - zc)) - np.sum(np.log(c - pc)))
-        k = float(k.real)
-    elif method == "zoh":
-        zd, pd, k = _zoh(ap, dt, wm)
-    else:
-        zd = np.concatenate((np.exp(zc * dt), -np.ones(excess)))
-        pd = np.exp(pc * dt)
-        z0 = np.exp(1j * wm * dt)
-        k = float(abs(_gain_at(zd, pd, z0, ap.response([wm])[0]))) * np.sign(ap.gain)
-    return _clean(zd), _clean(pd), k, ap
-
-
-def _zoh(ap, dt, wm):
-    """Zeros, poles, gain of the ZOH equivalent of the balanced sections ``ap.ss`` (module docstring)."""
-    import control
-
-    sampled = control.sample_system(ap.ss, dt, "zoh")
-    A, B, C, D = (np.asarray(m, dtype=float) for m in (sampled.A, sampled.B, sampled.C, sampled.D))
-    pd = np.exp(np.asarray(ap.poles, complex) * dt)
-    zd = np.asarray(sampled.zeros(), dtype=complex)
-    zd = zd[np.isfinite(zd)]
-    z0 = np.exp(1j * wm * dt)
-    # the sampled state space at z0 by one linear solve (no polynomial): the gain's reference
-    val = (C @ np.linalg.solve(z0 * np.eye(A.shape[0]) - A, B) + D)[0, 0]
-    return zd, pd, float(_gain_at(zd, pd, z0, val).real)
-
-
-def _direct(g, dt, method, band, order, memory=DEFAULT_MEMORY):
-    P = np.polynomial.polynomial
-    rule = {"tustin-cfe": "tustin", "al-alaoui-cfe": "al-alaoui", "tustin-pse": "tustin", "euler-pse": "euler"
-            }.get(method, "euler")
-    a, scale = _rule(rule)
-    scale = scale / dt
-    num_terms = [(a_, c) for a_, _, c in g.num_nodelay.terms]
-    den_terms = [(a_, c) for a_, _, c in g.den.terms]
-    if method in _FIR and len(den_terms) == 1:
-        # over a monomial c s^lam (an FOPID as parsed): each term's own power, one FIR, no ratio of series
-        lam, cd = den_terms[0]
-        num_terms, den_terms = [(a_ - lam, c / cd) for a_, c in num_terms], [(0, 1.0)]
-    orders = sorted({t[0] for t in num_terms} | {t[0] for t in den_terms})
-    parts = {}
-    for alpha in orders:
-        n, f = math.floor(alpha), alpha - math.floor(alpha)
-        if method in _FIR:  # the whole power, integer part included (its series is exact)
-            parts[alpha] = (fir_weights(float(alpha), memory, _FIR[method]) / dt ** float(alpha), np.ones(1))
-            continue
-        if f == 0:
-            p, q = np.ones(1), np.ones(1)
-        elif method.endswith("cfe"):
-            p, q = generating_pade(float(f), order, rule)
-        else:
-            p, q = generating_series(float(f), order, rule), np.ones(1)
-        one, den1 = np.array([1.0, -1.0]), np.array([1.0, a])
-        for _ in range(abs(n)):
-            p, q = (P.polymul(p, one), P.polymul(q, den1)) if n > 0 else (P.polymul(p, den1), P.polymul(q, one))
-        parts[alpha] = (scale ** float(alpha) * p, q)
-    common = {}
-    for alpha, (p, q) in parts.items():
-        common[alpha] = q
-    def combine(terms):
-        out = np.zeros(1)
-        for alpha, c in terms:
-            term = float(c) * parts[alpha][0]
-            for beta, q in common.items():
-                if beta != alpha:
-                    term = P.polymul(term, q)
-            out = P.polyadd(out, term)
-        return out
-    num, den = combine(num_terms), combine(den_terms)
-    def roots_in_z(c):
-        c = np.trim_zeros(np.where(np.abs(c) > 1e-14 * np.max(np.abs(c)), c, 0.0), "b")
-        lead0 = np.flatnonzero(c)[0]        # x^lead0 factor: lead0 poles at z = 0
-        c = c[lead0:]
-        return 1.0 / _clean(P.polyroots(c)) if c.size > 1 else np.zeros(0, complex), lead0, c.size - 1
-    zx, zl, zdeg = roots_in_z(num)
-    px, pl, pdeg = roots_in_z(den)
-    # N(x)/D(x) with x = 1/z: z^(pdeg + pl - zdeg - zl) prod(z - z_i)/prod(z - p_i), up to the gain
-    shift = (pdeg + pl) - (zdeg + zl)
-    zd = np.concatenate((zx, np.zeros(max(shift, 0))))
-    pd = np.concatenate((px, np.zeros(max(-shift, 0))))
-    wm = math.sqrt(band[0] * band[1])
-    z0 = np.exp(1j * wm * dt)
-    val = P.polyval(1.0 / z0, num) / P.polyval(1.0 / z0, den)
-    k = _gain_at(zd, pd, z0, val)
-    return _clean(zd), _clean(pd), float(k.real), (num, den)
 
 
 @dataclass
@@ -490,14 +320,14 @@ def discretisation(system, dt, method="oustaloup-bilinear", order=DEFAULT_ORDER,
             prewarp = check_positive("prewarp", prewarp)
             if prewarp >= math.pi / dt:
                 raise ParameterError(f"prewarp must lie below Nyquist pi/dt = {math.pi / dt:g} rad/s, got {prewarp:g}")
-        z, p, k, ap = _indirect(g, dt, method, band, order, prewarp, rolloff)
+        z, p, k, ap = indirect_zpk(g, dt, method, band, order, prewarp, rolloff)
     elif method in _FIR:
         memory = check_int("memory", DEFAULT_MEMORY if memory is None else memory, lo=1, hi=100_000)
-        z, p, k, series = _direct(g, dt, method, band, order, memory)
+        z, p, k, series = direct_zpk(g, dt, method, band, order, memory)
         ap = None
     else:
         order = check_int("order", order, lo=1, hi=20 if method.endswith("cfe") else 1000)
-        z, p, k, _ = _direct(g, dt, method, band, order)
+        z, p, k, _ = direct_zpk(g, dt, method, band, order)
         ap = None
     out = DiscreteApproximation(g, method, dt, order, band, z, p, k, prewarp, ap, series, memory, sections)
     if not out.stable:
