@@ -61,6 +61,9 @@ def register(sub):
     p.add_argument("--t-end", type=float, default=None,
                    help="horizon of the --plant check in s (default 20 / the continuous gain crossover)")
     p.add_argument("--substeps", type=int, default=10, help="sub-steps per sample of the --plant check (default 10)")
+    p.add_argument("--plot", metavar="FILE", default=None,
+                   help="figure of the --plant check: sampled (held steps, samples) against continuous step response, "
+                   ".png/.svg/.pdf")
     p.add_argument("--export", choices=sorted(_SUFFIX), default=None, help="write the realisation as code")
     p.add_argument("--out", metavar="DIR", default=None, help="folder of --export (default: the current one)")
     p.add_argument("--name", default="fo_filter", help="identifier of the exported code (default fo_filter)")
@@ -92,6 +95,12 @@ def run(args):
         band = parse_float_list("band", args.band)
         if len(band) != 2:
             raise ParameterError(f"band must be two numbers WB,WH, got {args.band!r}")
+    if args.plot:
+        from .common import check_output_path
+
+        if not args.plant:
+            raise ParameterError("--plot draws the --plant check: give --plant P")
+        check_output_path("plot", args.plot, (".png", ".svg", ".pdf"))
     if args.out and not args.export:
         raise ParameterError("--out names the folder of --export: give --export c|python|json")
     G = fotf(args.controller)
@@ -133,6 +142,8 @@ def run(args):
 
         check = verify_sampled(d, args.plant, t=args.t_end, substeps=args.substeps)
         doc["sampled_loop"] = check.as_dict()
+        if args.plot:
+            _figure(check, args.plot)
     if args.json:
         emit_json(doc)
         return 0
@@ -155,6 +166,26 @@ def run(args):
     for row in sos:
         print("  " + " ".join(f"{v: .10g}" for v in row))
     return 0
+
+
+def _figure(check, path):
+    from matplotlib.figure import Figure
+
+    from .common import save_figure
+
+    fig = Figure(figsize=(7, 4.5), layout="constrained")
+    ax = fig.subplots()
+    ax.plot(check.t_fine, check.y_continuous, "k-", lw=2, label="continuous design")
+    ax.plot(check.t_fine, check.y_fine, "-", color="tab:blue", lw=1.2, label=f"sampled, dt = {check.dt:g} s (ZOH)")
+    ax.plot(check.t, check.y, "o", color="tab:blue", ms=3, label="samples")
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("y")
+    ax.legend(loc="best")
+    pm, pmc = check.margins["phase_margin_deg"], check.margins_continuous["phase_margin_deg"]
+    ax.set_title(f"{check.discrete.method}, order {check.discrete.order}: PM {pm:.3g} deg sampled, {pmc:.3g} "
+                 "continuous" if pm is not None and pmc is not None else
+                 f"{check.discrete.method}, order {check.discrete.order}")
+    save_figure(fig, path)
 
 
 def _print_check(check):

@@ -99,3 +99,21 @@ def test_bad_check_input_exits_2_with_one_line(run_cli, extra, match):
     code, out, err = run_cli(["discretise", "s^0.5", "--dt", "0.01", "--band", "1,100", *extra])
     lines = err.strip().splitlines()
     assert code == 2 and len(lines) == 1 and match in lines[0] and "Traceback" not in err, err
+
+
+def test_plot_draws_the_sampled_and_continuous_steps(run_cli, tmp_path, monkeypatch):
+    import foanalysis.cli.common as common
+
+    seen = {}
+    monkeypatch.setattr(common, "save_figure", lambda fig, path: seen.update(fig=fig, path=path))
+    path = str(tmp_path / "chk.png")
+    code, out, err = run_cli(["discretise", "1 + 0.5s^-0.5", "--dt", "0.1", "--band", "0.01,10", "--order", "3",
+                              "--plant", "1/(s + 1)", "--t-end", "3", "--substeps", "4", "--plot", path, "--json"])
+    assert code == 0, err
+    chk = json.loads(out)["sampled_loop"]
+    cont, fine, samples = seen["fig"].axes[0].get_lines()[:3]
+    assert np.allclose(samples.get_xdata(), np.arange(31) * 0.1)
+    assert np.max(np.abs(fine.get_ydata() - cont.get_ydata())) == pytest.approx(chk["max_deviation"])
+    assert seen["path"] == path
+    code, out, err = run_cli(["discretise", "s^0.5", "--dt", "0.01", "--band", "1,100", "--plot", path])
+    assert code == 2 and "--plant" in err and len(err.strip().splitlines()) == 1
