@@ -108,3 +108,21 @@ def test_charef_fractional_pole_within_its_ripple(alpha, y):
     exact = (1 + 1j * w / pT) ** -alpha
     assert np.max(np.abs(20 * np.log10(np.abs(zpk_response(z, p, k, w) / exact)))) < y
     assert zpk_response(z, p, k, [1e-9])[0] == pytest.approx(1.0, rel=1e-6)
+
+
+@pytest.mark.parametrize("f", [0.3, 0.5, 0.8])
+def test_charef_filter_of_s_f_is_the_fractional_zero_within_its_ripple(f):
+    # approximate(method="charef"): pT^f (1 + s/pT)^f, pT = wb/100, by Charef's poles with 2N+1 of them
+    from foanalysis.approx.realise import approximate
+
+    wb, wh, N = 0.01, 100.0, 5
+    ap = approximate(f"s^{f}", method="charef", band=(wb, wh), order=N)
+    assert abs(ap.poles.size - (2 * N + 1)) <= 1 and ap.zeros.size == ap.poles.size
+    pt = wb / 100
+    w = np.logspace(-2, 1, 60)  # up to wh/10, where Charef's ripple holds
+    zero = pt**f * (1 + 1j * w / pt) ** f
+    ripple = 10 * (1 - f) * f * np.log10(10 * wh / pt) / (2 * N)
+    assert np.max(np.abs(20 * np.log10(np.abs(ap.response(w) / zero)))) <= ripple + 1e-9
+    # and the exact s^f, a decade above pT's two decades: the fractional zero's own offset only
+    exact = (1j * w) ** f
+    assert np.max(np.abs(20 * np.log10(np.abs(ap.response(w) / exact)))) <= ripple + 0.01
