@@ -69,7 +69,18 @@ def sheet_zero_count(orders, coefs):
 
 def upper_hull(points):
     """The upper convex hull of ``(x, y, ...)`` tuples by increasing ``x`` (monotone chain): the
-    Newton polygon of ``log |c_k|`` against the orders."""
+    Newton polygon of ``log |c_k|`` against the orders.
+
+    Parameters
+    ----------
+    points : iterable of tuple
+        ``(x, y, ...)``; items past the second ride along (e.g. the coefficient's sign).
+
+    Returns
+    -------
+    list of tuple
+        The hull's vertices by increasing ``x``.
+    """
     hull = []
     for p in sorted(points):
         while len(hull) >= 2 and (hull[-1][0] - hull[-2][0]) * (p[1] - hull[-2][1]) \
