@@ -93,6 +93,22 @@ def copy_tree(dest, worktree=False):
             shutil.copy2(src, dest / name)
 
 
+def _select_tests(pyproject, folders):
+    """Point the scratch copy's ``[tool.mutmut]`` test selection at ``folders``."""
+    lines = pyproject.read_text().splitlines()
+    out, skip = [], False
+    for line in lines:
+        if line.startswith("pytest_add_cli_args_test_selection"):
+            out.append("pytest_add_cli_args_test_selection = " + json.dumps(folders))
+            skip = not line.rstrip().endswith("]")
+            continue
+        if skip:
+            skip = not line.rstrip().endswith("]")
+            continue
+        out.append(line)
+    pyproject.write_text("\n".join(out) + "\n")
+
+
 def _module_file(mutant):
     """``foanalysis/time/gl.py`` for a mutant name ``foanalysis.time.gl.x_func__mutmut_3``."""
     module = mutant.split(".x")[0] if ".x" in mutant else mutant.rsplit(".", 1)[0]
@@ -197,6 +213,8 @@ def main(argv=None):
     ap.add_argument("--out", type=Path, default=ROOT / "docs" / "mutation.md")
     ap.add_argument("--survivors", action="store_true", help="print the diff of every surviving mutant")
     ap.add_argument("--max-children", type=int, default=2)
+    ap.add_argument("--tests", nargs="+", metavar="DIR",
+                    help="test folders to run (default: [tool.mutmut] pytest_add_cli_args_test_selection)")
     ap.add_argument("--worktree", action="store_true",
                     help="mutate the working tree as it is (default: the committed HEAD)")
     args = ap.parse_args(argv)
@@ -208,6 +226,8 @@ def main(argv=None):
     work.mkdir(parents=True, exist_ok=True)
     if not (work / "pyproject.toml").exists():  # a reused scratch folder keeps its mutants and coverage
         copy_tree(work, args.worktree)
+    if args.tests:
+        _select_tests(work / "pyproject.toml", args.tests)
     run = ["mutmut", "run", "--max-children", str(args.max_children)]
     print(f"generating mutants and recording test coverage in {work} ...", flush=True)
     gen = subprocess.run(run + ["__no_such_mutant__"], cwd=work, capture_output=True, text=True)
@@ -230,7 +250,7 @@ def main(argv=None):
     dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=ROOT,
                            capture_output=True, text=True).stdout.strip()
     command = "python tools/mutation.py" + (f" --per-package {args.per_package}" if args.per_package != 40 else "") \
-        + (f" --seed {args.seed}" if args.seed != 29 else "")
+        + (f" --seed {args.seed}" if args.seed != 29 else "") + (" --tests " + " ".join(args.tests) if args.tests else "")
     lines = table(chosen, codes, equivalent, command, seconds,
                   commit + (" plus the working tree's edits" if args.worktree and dirty else ""))
     survivors = [n for n in flat if n not in equivalent and _STATUS.get(codes[n], "survived") in ("survived", "no tests")]
