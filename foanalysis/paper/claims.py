@@ -33,7 +33,7 @@ __all__ = [
     "FIG9_SETTLE_BAND_N", "FIG9_DWELL_S", "FIG9_MINOR_P2P_N", "FIG9_RESIDUAL_P2P_N", "SIGMA_RANGE", "F_D_N",
     "TEXT_ERRATA", "OVERSHOOT_NOISE_N", "OVERSHOOT_RISE_N", "STEADY_NOISE_N", "SLIGHT_GAIN", "BOUND_REL_TOL",
     "LANDING_SAME_PEAK_REL", "LANDING_SETTLE_S", "verdict_bound_accuracy", "verdict_band_coverage", "verdict_slight_gain", "make_claim", "verdict_value", "verdict_all", "verdict_fraction", "verdict_over_conditions",
-    "verdict_param_interval", "verdict_ranking", "verdict_monotonic", "count_verdicts", "CATEGORIES", "count_by_category", "eq4_steady_error",
+    "verdict_param_interval", "verdict_ranking", "verdict_monotonic", "count_verdicts", "CATEGORIES", "count_by_category", "QUICK_UNREACHED", "eq4_steady_error",
     "eq4_k_d_for_error", "fig11_pd_peak_verdict", "fig11_fo_peak_verdict", "fmt",
 ]
 
@@ -42,6 +42,10 @@ KINDS = ("paper", "toolkit")
 # A claim of the paper is either a printing error to check (a typo, an erratum of an equation: is the print
 # right?) or a substantive result (does the method do what the paper says?); the headline counts them apart.
 CATEGORIES = ("result", "erratum")
+# Claims whose verdict --quick cannot reach with its shorter runs (claim key -> why); the quick report marks
+# them and keeps the full report's reading out of its counts' promise (issue 27 item 7).  Found by comparing
+# the verdicts of `foanalysis report --quick` with the committed full report (tests/report/test_report.py).
+QUICK_UNREACHED = {}
 # numbers.json keeps its boolean "holds" key: True / False, None for partly and inconclusive
 HOLDS = {"holds": True, "does not hold": False, "partly": None, "inconclusive": None}
 

@@ -100,6 +100,8 @@ def _claims_table(claims, kind):
         verdict = f"**{c['verdict']}**" + (f": {c['condition']}" if c.get("condition") else "")
         if c.get("judged_over_unknowns") is False:
             verdict += " (quick: not judged over the unknowns)"
+        if c.get("quick_unreached"):
+            verdict += " (quick cannot reach this verdict; see the full report)"
         why = (f"{c['tolerance']}. " if c.get("tolerance") else "") + c["reason"]
         cells = [str(i), c["claim"], c.get("source", ""), c["paper"], c["ours"], verdict, why]
         rows.append("| " + " | ".join(_cell(x) for x in cells) + " |")
@@ -220,6 +222,12 @@ def build_report(out="reports", quick=False, progress=None, sections=None, jobs=
                 progress(f"section: {module.TITLE}")
                 built.append(module.build(ctx))
         missing = apply_overrides(built)
+        if quick:
+            from ..paper.claims import QUICK_UNREACHED
+
+            for c in (c for sec in built for c in sec.claims if c["key"] in QUICK_UNREACHED):
+                c["quick_unreached"] = True
+                c["reason"] = f"Quick mode cannot reach this verdict: {QUICK_UNREACHED[c['key']]}. {c['reason']}"
         if missing:
             progress(f"warning: verdicts over the unknowns for claims not in the report: {', '.join(missing)}")
         from ..paper.claims import count_by_category, count_verdicts

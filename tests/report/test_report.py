@@ -151,3 +151,24 @@ def test_destination_with_user_data_is_refused_and_untouched(tmp_path, make):
     kept = out if make == "file" else out / "keep.txt"
     assert kept.read_text() == "user data"
     assert sorted(os.listdir(tmp_path)) == ["dest"]
+
+
+def test_quick_reaches_the_full_reports_verdicts_or_marks_them(quick_report):
+    """Issue 27 item 7: --quick gives the committed (full) report's verdicts, or says it cannot reach one."""
+    from foanalysis.paper.claims import QUICK_UNREACHED
+
+    quick = json.loads((quick_report / "numbers.json").read_text())
+    full_path = os.path.join(os.path.dirname(__file__), "..", "..", "reports", "numbers.json")
+    with open(full_path) as fh:
+        full = {c["key"]: c for c in json.load(fh)["claims"]}
+    q = {c["key"]: c for c in quick["claims"]}
+    assert set(q) == set(full)  # the same claims
+    text = (quick_report / "index.md").read_text()
+    marked = 0
+    for key, c in q.items():
+        if c.get("judged_over_unknowns") is False or key in QUICK_UNREACHED:
+            marked += 1
+            assert "not judged over the unknowns" in c["reason"] or "quick mode cannot reach" in c["reason"], key
+            continue
+        assert c["verdict"] == full[key]["verdict"], (key, c["verdict"], full[key]["verdict"])
+    assert text.count("(quick: not judged over the unknowns)") + text.count("(quick cannot reach") >= marked
