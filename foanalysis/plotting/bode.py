@@ -98,8 +98,17 @@ def plot_bode_comparison(comparisons, fig=None, models=None, reference=None, tit
                            + (f" (Oustaloup band {comp0.band[0]:g}-{comp0.band[1]:g} rad/s, N={comp0.order})"
                               if with_filters else "")), fontsize=9)
     handles, labels = ax_mag.get_legend_handles_labels()
-    if not single:  # many entries: beside the axes (below the title), not over the curves
-        fig.legend(handles, labels, fontsize=6, loc="outside right center")
+    if not single:
+        # colour = order and line style = model, one legend entry each (not one per curve: 11 entries at 6 pt
+        # were unreadable at page width), below the axes, not over the curves
+        from matplotlib.lines import Line2D
+
+        proxies = [Line2D([], [], color=ORDER_COLOURS[i % len(ORDER_COLOURS)], lw=2.5,
+                          label=f"alpha = {c.params.alpha:g}") for i, c in enumerate(comparisons)]
+        proxies += [Line2D([], [], color="0.2", lw=1.6, ls=MODEL_STYLE[n].get("ls", "-"),
+                           label=MODEL_STYLE[n]["label"]) for n in drawn]
+        proxies += [h for h, lab in zip(handles, labels) if reference is not None and lab == reference["label"]]
+        fig.legend(handles=proxies, fontsize=10, loc="outside lower center", ncol=min(4, len(proxies)))
     else:
         ax_mag.legend(handles, labels, fontsize=7, ncol=2, loc="lower left")
     ax_eph.legend(fontsize=7, loc="upper left")

@@ -123,3 +123,13 @@ def test_quadruped_study_counts_the_default_setting_once():
     s = QuadrupedStudy(rows)
     assert len(s.unique_rows()) == 4
     assert s.fo_below_pd_fraction == pytest.approx(2 / 4)  # not 4/6
+
+
+def test_region_names_the_value_every_holding_setting_shares():
+    # a single holding setting is listed as it is
+    v = verdict_over_space(_planted(lambda w, law: w == 150.0 and law == "eq7"), [BW, LAW])
+    assert v.condition == "holds only at inner-loop bandwidth 150 rad/s, adaptive law eq7"
+    # holds only at 150 rad/s, and there not for the softest k_d: neither unknown decides alone
+    rows = [space_row({"inner_bandwidth": w, "k_d": k}, w == 150.0 and k != 25.0) for w in BW.values for k in KD.values]
+    v = verdict_over_space(rows, [BW, KD])
+    assert v.condition == "holds only where inner-loop bandwidth = 150 rad/s (6 of the 7 settings there)"

@@ -335,3 +335,15 @@ def test_study_histogram_keeps_diverged_runs_out_of_the_bins(study):
     assert sum(p.get_height() for p in bars) == n_apart
     assert n_stable + n_apart == sec.numbers["points"] and "(N)" in ax.get_xlabel()
     assert sec.numbers["stable_fraction"] == pytest.approx(n_stable / sec.numbers["points"])
+
+
+def test_fig2_overlay_legend_is_one_entry_per_order_and_model(frequency):
+    sec, figs = frequency
+    fig = figs["bode_orders_fig2"]
+    (leg,) = fig.legends
+    texts = [t.get_text() for t in leg.get_texts()]
+    orders = [t for t in texts if t.startswith("alpha = ") and t != "alpha = 2"]
+    curves = [ln.get_label() for ln in fig.axes[0].get_lines() if ln.get_label().startswith("exact FO, alpha=")]
+    assert len(orders) == len(curves) >= 5  # one colour per drawn order ...
+    assert "exact FO" in texts and any("beta" in t for t in texts)  # ... one style per model
+    assert len(texts) <= len(orders) + 3 and min(t.get_fontsize() for t in leg.get_texts()) >= 9
