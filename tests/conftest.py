@@ -5,6 +5,13 @@ import subprocess
 import mpmath
 import pytest
 
+if os.environ.get("MUTANT_UNDER_TEST"):
+    # under mutmut every call goes through a trampoline (about three frames a call): a parser
+    # nesting the 200 levels its grammar allows would hit Python's default 1000 frames
+    import sys
+
+    sys.setrecursionlimit(max(sys.getrecursionlimit(), 20000))
+
 if os.environ.get("MUTANT_UNDER_TEST") == "stats":
     # tools/mutation.py: mutmut's stats phase records, in this process, which tests call which
     # function; a child process (a CLI test's `python -m foanalysis`) would try to record too and
