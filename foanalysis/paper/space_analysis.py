@@ -61,15 +61,15 @@ def _row_of(controller, fo_real, io_real):
 
 def _compute(options, c):
     from .simulation.api import run_group
-    from .simulation.loop import InnerLoop, simulate_batch
+    from .simulation.loop import simulate_batch
     from .simulation.metrics import settle_after, window_stats
 
     n = c["sigma"].size
     out = {output_name(k, m): np.full(n, np.nan) for k in CONTROLLER_NAMES for m in METRICS}
-    keys = np.stack([c["inner_bandwidth"], c["k_high"]], axis=1)
-    for key in np.unique(keys, axis=0):  # the inner loop and the profile are per batch: one batch per pair
-        idx = np.flatnonzero((keys == key).all(axis=1))
-        w = float(key[0])
+    # the profile is per batch (one batch per k_high); the servo gains go per run
+    for k_high in np.unique(c["k_high"]):
+        idx = np.flatnonzero(c["k_high"] == k_high)
+        w = c["inner_bandwidth"][idx]
         groups = []
         for name in CONTROLLER_NAMES:
             sim, real, a2 = _row_of(name, options["fo_realisation"], options["io_realisation"])
@@ -78,8 +78,9 @@ def _compute(options, c):
             factor = np.where((c["eq11"][idx] > 0.5) & spec.adaptive & (not own_law), EQ11_FACTOR, 1.0)
             alpha = c["alpha"][idx] if a2 is None else np.full(idx.size, a2)
             groups.append(run_group(sim, c["sigma"][idx] * factor, alpha, c["k_d"][idx], real))
-        res = simulate_batch(groups, environment=options["environment"], t_end=options["t_end"],
-                             inner=InnerLoop(kp=w * w, kv=2.0 * w), env_options={"k_high": float(key[1])})
+        gains = {"inner_kp": np.tile(w * w, len(groups)), "inner_kv": np.tile(2.0 * w, len(groups))}
+        res = simulate_batch(groups, environment=options["environment"], t_end=options["t_end"], per_run=gains,
+                             env_options={"k_high": float(k_high)})
         t_end = options["t_end"]
         steady = window_stats(res.t, res.force, res.f_d, (t_end - 2.0, t_end))
         dev = res.force - res.f_d[None, :]

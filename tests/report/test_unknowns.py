@@ -106,3 +106,13 @@ def test_contact_unknowns_matches_the_simulator_it_wraps():
     assert out_gl[output_name("io-aic", "overshoot_N")][0] == pytest.approx(float(gl2.metrics["overshoot_N"][0]),
                                                                              rel=1e-9)
     assert math.isnan(out[output_name("io-aic", "p2p_ramp_N")][0])  # no 6-8 s window in a 0.6 s run
+
+
+def test_per_run_servo_gains_are_validated():
+    from foanalysis.paper.simulation.api import run_group
+    from foanalysis.paper.simulation.loop import simulate_batch
+
+    with pytest.raises(ParameterError, match="inner_kp"):
+        simulate_batch([run_group("io-ic", 0.0, 2.0, 100.0, "gl")], t_end=0.04, per_run={"inner_kp": [-1.0]})
+    with pytest.raises(ParameterError, match=r"per_run\['inner_kv'\] must have one value per run"):
+        simulate_batch([run_group("io-ic", 0.0, 2.0, 100.0, "gl")], t_end=0.04, per_run={"inner_kv": [1.0, 2.0]})

@@ -49,7 +49,7 @@ from .metrics import force_metrics
 __all__ = ["InnerLoop", "Approach", "RunGroup", "ContactResult", "simulate_batch", "PER_RUN_KEYS"]
 
 # Parameters that may differ between the runs of one batch (``simulate_batch(per_run=...)``).
-PER_RUN_KEYS = ("m_d", "b_d", "m", "m_hat", "c_v", "F_c", "k_e")
+PER_RUN_KEYS = ("m_d", "b_d", "m", "m_hat", "c_v", "F_c", "k_e", "inner_kp", "inner_kv")
 
 _X_MAX, _F_MAX = 1.0, 1e5
 
@@ -229,9 +229,10 @@ def _per_run_columns(per_run, B, p, sc):
     unknown = sorted(set(per_run) - set(PER_RUN_KEYS))
     if unknown:
         raise ParameterError(f"per_run keys must be among {', '.join(PER_RUN_KEYS)}, got {unknown[0]!r}")
-    out = {"m_d": p.m_d, "b_d": p.b_d, "m": sc.m, "m_hat": sc.m_hat, "c_v": sc.c_v, "F_c": sc.F_c, "k_e": sc.k_e}
+    out = {"m_d": p.m_d, "b_d": p.b_d, "m": sc.m, "m_hat": sc.m_hat, "c_v": sc.c_v, "F_c": sc.F_c, "k_e": sc.k_e,
+           "inner_kp": None, "inner_kv": None}  # None: the InnerLoop's gains
     for name, value in per_run.items():
-        arr = check_array(name, value, lo=0, lo_open=name not in ("c_v", "F_c"))  # friction may be 0
+        arr = check_array(name, value, lo=0, lo_open=name not in ("c_v", "F_c", "inner_kv"))  # friction, kv may be 0
         if arr.shape != (B,):
             raise ParameterError(f"per_run[{name!r}] must have one value per run, shape ({B},), got shape {arr.shape}")
         out[name] = arr
@@ -282,8 +283,9 @@ def simulate_batch(groups, params=None, scenario=None, environment="paper", forc
         (``2 order + 1`` sections).  ``oustaloup_band``, ``oustaloup_N``: deprecated spellings.
     per_run : dict of array_like, optional
         Values that differ between runs, one per run of the whole batch (groups concatenated):
-        keys of :data:`PER_RUN_KEYS` (``m_d``, ``b_d``, ``m``, ``m_hat``, ``c_v``, ``F_c``, ``k_e``),
-        each > 0 (``c_v``, ``F_c`` >= 0).  They override ``params``/``scenario`` for those runs;
+        keys of :data:`PER_RUN_KEYS` (``m_d``, ``b_d``, ``m``, ``m_hat``, ``c_v``, ``F_c``, ``k_e``, and the
+        inner servo's ``inner_kp``, ``inner_kv`` in place of ``inner.kp``, ``inner.kv``), each > 0 (``c_v``,
+        ``F_c``, ``inner_kv`` >= 0).  They override ``params``/``scenario`` for those runs;
         ``k_e`` scales the whole stiffness profile by ``k_e / scenario.k_e`` (ripple, steps and
         ramps keep their relative size).  ``ContactResult.k_e`` stays the trace of ``scenario``.
     env_options : dict, optional
@@ -394,6 +396,10 @@ def simulate_batch(groups, params=None, scenario=None, environment="paper", forc
         def k_e_fun(tt):  # noqa: F811 - per-run stiffness: the profile scaled run by run
             return k_scale * k_ref_fun(tt)
     kp, kv, n_sub, v_s = inner.kp, inner.kv, inner.n_sub, inner.v_s
+    if col["inner_kp"] is not None:  # per-run servo gains (a study over the inner-loop bandwidth: one batch)
+        kp = col["inner_kp"]
+    if col["inner_kv"] is not None:
+        kv = col["inner_kv"]
     h = T / n_sub
 
     force_tr = np.zeros((B, n + 1))
@@ -476,7 +482,9 @@ def simulate_batch(groups, params=None, scenario=None, environment="paper", forc
         # "T" and scenario["T"]: deprecated spellings of "dt", kept for JSON readers
         "environment": environment, "force": force, "t_end": t_end, "dt": T, "T": T, "ideal_tracking": ideal_tracking,
         "friction": friction, "unilateral": unilateral, "memory": memory,
-        "inner": {"kp": kp, "kv": kv, "force_compensation": inner.force_compensation, "n_sub": n_sub, "v_s": v_s},
+        "inner": {"kp": kp if np.ndim(kp) == 0 else np.asarray(kp).tolist(),
+                  "kv": kv if np.ndim(kv) == 0 else np.asarray(kv).tolist(),
+                  "force_compensation": inner.force_compensation, "n_sub": n_sub, "v_s": v_s},
         "approach": {"gap": approach.gap, "speed": approach.speed},
         "impedance": {"m_d": p.m_d, "b_d": p.b_d}, "scenario": {**sc.as_dict(), "T": sc.dt},
         "per_run": sorted(per_run or ()),
