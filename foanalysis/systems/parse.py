@@ -381,15 +381,15 @@ def _decimal(text):
     return Fraction(int(head + tail or "0"), 10 ** len(tail))
 
 
-def _fast_polynomial(text):
-    """The FOTF of a plain sum of monomials ``c s^a`` (``a >= 0``), or None to use the full parser.
+def _fast_quasipoly(text, max_terms=None):
+    """The :class:`QuasiPoly` of a plain sum of monomials ``c s^a`` (``a >= 0``), or None.
 
-    The common long input (a fitted or generated pseudo-polynomial of 10^4 terms) is read by one
-    regular expression and summed once: 10^4 terms in a few tens of ms.  It gives the same FOTF as
-    the full grammar (terms merged in the order written); anything else (an error included) goes
-    to the full parser, whose messages name the position.
+    ``max_terms`` bounds the terms written (1 for a numerator without parentheses: ``a + b/(d)``
+    is ``a + (b/(d))``).
+
+    One regular expression per term and one sum at the end; None sends the text to the full
+    parser (anything else, an error included: its messages name the position).
     """
-    from .fotf import FOTF
     from .quasipoly import MAX_ORDER as Q_MAX, QuasiPoly
 
     merged = {}
@@ -417,6 +417,10 @@ def _fast_polynomial(text):
         merged[a] = merged.get(a, 0.0) + c
         first = False
         pos = m.end()
+        if max_terms is not None:
+            max_terms -= 1
+            if max_terms < 0:
+                return None
     if first:
         return None
     # descending order; floats of valid orders are distinct (QuasiPoly refuses orders closer than
@@ -424,8 +428,42 @@ def _fast_polynomial(text):
     terms = tuple((a, zero, c) for a, c in sorted(merged.items(), key=lambda k: float(k[0]), reverse=True)
                   if c != 0.0)
     try:
-        num = QuasiPoly(terms)
+        return QuasiPoly(terms)
     except ParameterError:  # e.g. orders too close to resolve: the full parser reports it
+        return None
+
+
+# N / (D) or (N) / (D) with plain pseudo-polynomials N and D (no nested parentheses)
+_FAST_RATIO = re.compile(r"\s*(?:\(([^()]*)\)|([^()/]*?))\s*/\s*\(([^()]*)\)\s*")
+
+
+def _fast_polynomial(text):
+    """The FOTF of a plain sum of monomials ``c s^a`` (``a >= 0``), or of a ratio ``N/(D)``,
+    ``(N)/(D)`` of two, or None to use the full parser.
+
+    The common long input (a fitted or generated pseudo-polynomial of 10^4 terms) is read by one
+    regular expression per term and summed once: 10^4 terms in a few tens of ms.  It gives the
+    same FOTF as the full grammar (terms merged in the order written, the ratio normalised as
+    ``/`` does); anything else (an error included) goes to the full parser, whose messages name
+    the position.
+    """
+    from .fotf import FOTF
+    from .quasipoly import QuasiPoly
+
+    zero = Fraction(0)
+    ratio = _FAST_RATIO.fullmatch(text)
+    if ratio is not None:
+        bare = ratio.group(1) is None
+        num = _fast_quasipoly(ratio.group(2) if bare else ratio.group(1), max_terms=1 if bare else None)
+        den = _fast_quasipoly(ratio.group(3))
+        if num is None or den is None or den.is_zero:
+            return None  # a zero divisor: the full parser names it
+        try:
+            return FOTF.from_quasipolys(num, den)
+        except ParameterError:
+            return None
+    num = _fast_quasipoly(text)
+    if num is None:
         return None
     # already normalised (orders >= 0 over the constant 1, no delay): FOTF.from_quasipolys would
     # only shift every order by 0
