@@ -11,6 +11,9 @@
   Goal: under 50 ms each (absolute; the baseline column is the goal itself, ratio = 50 ms / ours).
 * integer-order check: margins of ``1/(s (s+1)(s+2))`` against ``control.stability_margins``
   (polynomial method) for scale.
+* parsing (issue 28): ``fotf("1/(" + 10^4 terms + ")")``, the terms ``k s^(k/1000)``; goal under
+  0.1 s (absolute; the baseline column is the goal); the baseline row is the full grammar on the
+  same text (the recursive-descent parser the fast path stands in for).
 """
 from _timing import make_row, side_by_side
 
@@ -84,4 +87,24 @@ def run(quick=False):
     rows.append(make_row("margins, integer order 1/(s(s+1)(s+2))", "1 system", "foanalysis (exact response)",
                          "control.stability_margins (polynomial)", m["ours"], m["ctl"], our_err=gm_err,
                          err_kind="rel diff of gm", note="same numbers; ours also gives Ms, Mt, delay margin, norms"))
+    rows += parse_rows(quick)
     return rows
+
+
+def parse_rows(quick=False):
+    """The 10^4-term parse (issue 28) against its 0.1 s goal and against the full grammar."""
+    from foanalysis.systems.parse import _Parser, parse_system
+
+    terms = " + ".join(f"{k + 1}*s^{k / 1000:.3f}" for k in range(10**4))
+    text = f"1/({terms})"
+
+    def full():
+        return _Parser(text).expr()
+
+    med, res = side_by_side({"fast": lambda: parse_system(text), "full": full}, {"fast": 5 if quick else 9, "full": 1})
+    same = (res["fast"]._num, res["fast"]._den) == (res["full"]._num, res["full"]._den)
+    note = "same FOTF as the full grammar" if same else "DIFFERS from the full grammar"
+    return [make_row("parse 1/(10^4 terms)", "10^4 terms", "parse_system (fast path)", "goal 0.1 s",
+                     med["fast"], 0.1, target=1, note=note),
+            make_row("parse 1/(10^4 terms)", "10^4 terms", "parse_system (fast path)", "full grammar",
+                     med["fast"], med["full"], note=note)]

@@ -112,10 +112,11 @@ class FOTF(ControlCitizen):
         if num.is_zero:
             self._num, self._den = num, QuasiPoly.from_terms([(0, 0, 1.0)])
             return self
-        low = min(min(num.orders), min(den.orders))
-        lag = min(den.delays)
+        # terms are sorted by descending order: the lowest is the last (no scan of 10^4 Fractions)
+        low = min(num.terms[-1][0], den.terms[-1][0])
+        lag = min(den.delays) if any(L.numerator for _, L, _ in den.terms) else 0
         num, den = num.shift(order=-low, delay=-lag), den.shift(order=-low, delay=-lag)
-        if min(num.delays) < 0:
+        if any(L.numerator < 0 for _, L, _ in num.terms):
             raise ParameterError(
                 f"the system has a negative delay exp(+{float(-min(num.delays)):g} s) (a prediction, "
                 "not causal); a delayed denominator cannot be divided out")

@@ -393,7 +393,7 @@ def _fast_quasipoly(text, max_terms=None):
     from .quasipoly import MAX_ORDER as Q_MAX, QuasiPoly
 
     merged = {}
-    pos, n, zero, one = 0, len(text), Fraction(0), Fraction(1)
+    pos, n, zero = 0, len(text), Fraction(0)
     first = True
     while pos < n:
         m = _FAST_TERM.match(text, pos)
@@ -411,10 +411,20 @@ def _fast_quasipoly(text, max_terms=None):
             c = 1.0
         if sign == "-":
             c = -c
-        a = _decimal(order) if order is not None else (one if has_s else zero)
-        if order is not None and float(order) > 999.0 and a > Q_MAX:
+        # keyed by the order's float (a cheap hash; equal orders have equal floats), the exact
+        # value made once per distinct order; two spellings of one float go to the full parser
+        if order is None:
+            order = "1" if has_s else "0"
+        key = float(order)
+        if key > 999.0 and _decimal(order) > Q_MAX:
             return None
-        merged[a] = merged.get(a, 0.0) + c
+        entry = merged.get(key)
+        if entry is None:
+            merged[key] = [order, c]
+        elif entry[0] == order:
+            entry[1] += c
+        else:
+            return None
         first = False
         pos = m.end()
         if max_terms is not None:
@@ -425,8 +435,7 @@ def _fast_quasipoly(text, max_terms=None):
         return None
     # descending order; floats of valid orders are distinct (QuasiPoly refuses orders closer than
     # its MIN_ORDER_GAP), and float keys sort 10^4 terms without 10^5 Fraction comparisons
-    terms = tuple((a, zero, c) for a, c in sorted(merged.items(), key=lambda k: float(k[0]), reverse=True)
-                  if c != 0.0)
+    terms = tuple((_decimal(text), zero, c) for _, (text, c) in sorted(merged.items(), reverse=True) if c != 0.0)
     try:
         return QuasiPoly(terms)
     except ParameterError:  # e.g. orders too close to resolve: the full parser reports it

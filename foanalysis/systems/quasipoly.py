@@ -282,6 +282,8 @@ class QuasiPoly:
         delay : number
             Delay in s multiplied in as ``exp(-delay s)``.
         """
+        if order == 0 and delay == 0:
+            return self  # immutable: a 10^4-term polynomial is not rebuilt (and re-checked) for nothing
         return QuasiPoly(tuple((a + order, L + delay, c) for a, L, c in self.terms))
 
     # --- evaluation --------------------------------------------------------------------------
