@@ -6,7 +6,8 @@ A point of the study is one setting of the numeric unknowns of :mod:`.unknowns` 
 bandwidth, ``k_d``, the adaptive law (``eq11`` = 1: the factor beta(1-beta) of eq. 11 on the
 update rate, 0: the gain of eq. 7), the high stiffness of Fig. 9 -- and simulates all six controllers
 there, so the claims that compare controllers read one point.  The choices between models (FO and
-IO realisations, environment, run length, hence the steady window) are options: one study each.
+IO realisations, environment, run length, hence the steady window, the fuzzy rows' defuzzification)
+are options: one study each.
 
 Outputs are ``<controller>_<metric>`` (``io_aic_overshoot_N``): overshoot, steady RMS and peak
 error over the last 2 s, stable / oscillating flags, and for the Fig. 9 profiles the settling time
@@ -80,7 +81,7 @@ def _compute(options, c):
             groups.append(run_group(sim, c["sigma"][idx] * factor, alpha, c["k_d"][idx], real))
         gains = {"inner_kp": np.tile(w * w, len(groups)), "inner_kv": np.tile(2.0 * w, len(groups))}
         res = simulate_batch(groups, environment=options["environment"], t_end=options["t_end"], per_run=gains,
-                             env_options={"k_high": float(k_high)})
+                             env_options={"k_high": float(k_high)}, fuzzy_options={"defuzz": options["defuzz"]})
         t_end = options["t_end"]
         steady = window_stats(res.t, res.force, res.f_d, (t_end - 2.0, t_end))
         dev = res.force - res.f_d[None, :]
@@ -125,6 +126,8 @@ CONTACT_UNKNOWNS = Analysis(
         "io_realisation": ("zoh", choice("io_realisation", ("zoh", "gl"))),
         "environment": ("paper", choice("environment", ("paper", "step", "ramp", "constant"))),
         "t_end": (4.0, positive("t_end")),
+        # the fuzzy rows' defuzzification: the text's centre of gravity, or eq. 21's weighted average
+        "defuzz": ("centroid", choice("defuzz", ("centroid", "weighted"))),
     },
     outputs={o.name: o for o in (Output(output_name(k, m), worse, doc + f" ({k})", flag=flag)
                                  for k in CONTROLLER_NAMES for m, (doc, worse, flag) in METRICS.items())},

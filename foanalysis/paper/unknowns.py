@@ -129,8 +129,9 @@ UNKNOWNS = {u.name: u for u in (
             "(PD kd = 50, i.e. gains x 0.5) separates the order from the damping",
             "Sec. 4.2: the two controllers are not tuned to each other"),
     Unknown("defuzzification", "defuzzification", "", ("centroid", "weighted"), "centroid",
-            "the text names the centre of gravity, eq. 21 prints a weighted average of the output centres; the "
-            "simulator's fuzzy rows use the centroid (declared; the fuzzy verdicts are not yet judged over it)",
+            "the text names the centre of gravity, eq. 21 prints a weighted average of the output centres: both are "
+            "the paper's; judged for the Fig. 7/8 fuzzy rows, the ranking and the ablation (the weighted average at "
+            "the GL realisation), not for the Fig. 9 and update-rate claims (centroid there)",
             "Sec. 3.4, eq. 21"),
     Unknown("sampled_loop", "stability model", "", ("exact_eq10", "simulated_gl"), "exact_eq10",
             "the loop the paper's controller runs in is sampled at T = 4 ms: the exact sampled-data model of the "
@@ -155,20 +156,20 @@ def label_of(name):
 _FIG7 = ("inner_bandwidth",)
 CLAIM_UNKNOWNS = {
     "fig__7_overshoot_ranking_io_aic___fuzzy_io_aic___io_ic___fo_": ("inner_bandwidth", "io_realisation", "fo_realisation",
-                                                           "adaptive_law", "k_d"),
+                                                           "adaptive_law", "k_d", "defuzzification"),
     "fig__7_overshoot_of_io_ic": _FIG7 + ("io_realisation", "k_d"),
     "fig__7_overshoot_of_io_aic": _FIG7 + ("io_realisation", "adaptive_law"),
-    "fig__7_overshoot_of_fuzzy_io_aic": _FIG7 + ("io_realisation", "adaptive_law"),
+    "fig__7_overshoot_of_fuzzy_io_aic": _FIG7 + ("io_realisation", "adaptive_law", "defuzzification"),
     "fig__7_overshoot_of_fo_ic": _FIG7 + ("fo_realisation", "k_d"),
     "fig__7_overshoot_of_fo_aic": _FIG7 + ("fo_realisation", "adaptive_law"),
-    "fig__7_overshoot_of_fuzzy_fo_aic": _FIG7 + ("fo_realisation", "adaptive_law"),
+    "fig__7_overshoot_of_fuzzy_fo_aic": _FIG7 + ("fo_realisation", "adaptive_law", "defuzzification"),
     "one_k_d_gives_both_the_fig__7_overshoot_and_the_fig__8_error": ("io_realisation", "inner_bandwidth", "steady_window"),
     "fig__8_steady_state_error_of_io_ic": ("k_d", "io_realisation", "steady_window"),
     "fig__8_steady_state_error_of_fo_ic": ("k_d", "fo_realisation", "steady_window"),
     "fig__8_steady_state_error_of_io_aic": ("adaptive_law", "io_realisation", "steady_window"),
-    "fig__8_steady_state_error_of_fuzzy_io_aic": ("adaptive_law", "io_realisation", "steady_window"),
+    "fig__8_steady_state_error_of_fuzzy_io_aic": ("adaptive_law", "io_realisation", "steady_window", "defuzzification"),
     "fig__8_steady_state_error_of_fo_aic": ("fo_realisation", "adaptive_law", "steady_window"),
-    "fig__8_steady_state_error_of_fuzzy_fo_aic": ("fo_realisation", "adaptive_law", "steady_window"),
+    "fig__8_steady_state_error_of_fuzzy_fo_aic": ("fo_realisation", "adaptive_law", "steady_window", "defuzzification"),
     "a_higher_update_rate_gives_a_smaller_steady_state_error__fig": ("adaptive_law", "steady_window"),
     "the_steady_accuracy_is_set_by_sigma_max__whatever_the_impeda": ("adaptive_law", "steady_window"),
     "fig__9__after_the_stiffness_step_at_4_s_fo_converges_faster_": ("k_high",),
@@ -181,7 +182,7 @@ CLAIM_UNKNOWNS = {
                                                          "quadruped_damping"),
     # claims judged first in issue 27 (foanalysis.report.further_claims)
     "each_of_fo_order__adaptation_and_fuzzy_scheduling_is_needed": ("inner_bandwidth", "fo_realisation",
-                                                                    "adaptive_law", "k_d"),
+                                                                    "adaptive_law", "k_d", "defuzzification"),
     "fo_impedance_gives_smoother_joint_output_while_walking": ("quadruped_model", "contact_softness", "gait_period",
                                                                "quadruped_damping"),
     "a_lower_update_rate_suppresses_the_instability_only_a_little": ("k_high",),

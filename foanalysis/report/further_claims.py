@@ -63,7 +63,7 @@ def ablation(S4, value):
 
     rows = []
     for r in S4:
-        if r["io_realisation"] != "zoh":
+        if r["io_realisation"] != "zoh" or (r["fo_realisation"] != "gl" and r["defuzzification"] != "centroid"):
             continue
         ov = {c: value(r, c, "overshoot_N") for c in ("fuzzy-fo-aic", "fuzzy-io-aic", "fo-aic")}
         err = {c: value(r, c, "steady_rms_N") for c in ("fuzzy-fo-aic", "fo-ic")}
@@ -71,7 +71,7 @@ def ablation(S4, value):
             continue
         law = "eq11" if (r["eq11"] > 0.5 or r["fo_realisation"] == "eq10") else "eq7"
         setting = {"inner_bandwidth": r["inner_bandwidth"], "fo_realisation": r["fo_realisation"],
-                   "adaptive_law": law, "k_d": r["k_d"]}
+                   "adaptive_law": law, "k_d": r["k_d"], "defuzzification": r["defuzzification"]}
         gaps = [ov["fuzzy-io-aic"] - ov["fuzzy-fo-aic"], ov["fo-aic"] - ov["fuzzy-fo-aic"]]
         rows.append(space_row(setting, min(gaps) > 0 and err["fo-ic"] > err["fuzzy-fo-aic"], min(gaps)))
     return _judged("ablation", TITLES["ablation"],

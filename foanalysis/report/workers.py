@@ -56,8 +56,10 @@ def build_sections_in_workers(names, folder, quick, jobs):
     os.makedirs(results, exist_ok=True)
     env = dict(os.environ)
     env["PYTHONPATH"] = os.pathsep.join(p for p in (_package_root(), env.get("PYTHONPATH")) if p)
-    # slowest first (simulation, quadruped), so two workers finish together
-    pending = sorted(names, key=lambda n: n not in ("simulation_section", "quadruped_section"))
+    # slowest first (the studies over the unknowns when not cached, simulation, quadruped), so the workers
+    # finish together
+    slowest = ("unknowns_section", "simulation_section", "quadruped_section")
+    pending = sorted(names, key=lambda n: slowest.index(n) if n in slowest else len(slowest))
     running = {}
     try:
         while pending or running:

@@ -90,7 +90,7 @@ def test_contact_unknowns_matches_the_simulator_it_wraps():
 
     c = {k: np.array(v) for k, v in {"inner_bandwidth": [600.0, 200.0], "k_d": [484.0, 100.0], "eq11": [0.0, 1.0],
                                      "sigma": [0.05, 0.05], "alpha": [1.3, 1.3], "k_high": [2e4, 2e4]}.items()}
-    opts = {"fo_realisation": "gl", "io_realisation": "zoh", "environment": "paper", "t_end": 0.6}
+    opts = {"fo_realisation": "gl", "io_realisation": "zoh", "environment": "paper", "t_end": 0.6, "defuzz": "centroid"}
     out = CONTACT_UNKNOWNS.compute(opts, c)
     ref = compare_controllers(sigma=0.05, t_end=0.6)  # the default setting: 600 rad/s, k_d = 484, eq. 7's gain
     for i, name in enumerate(ref.controller):
@@ -116,3 +116,17 @@ def test_per_run_servo_gains_are_validated():
         simulate_batch([run_group("io-ic", 0.0, 2.0, 100.0, "gl")], t_end=0.04, per_run={"inner_kp": [-1.0]})
     with pytest.raises(ParameterError, match=r"per_run\['inner_kv'\] must have one value per run"):
         simulate_batch([run_group("io-ic", 0.0, 2.0, 100.0, "gl")], t_end=0.04, per_run={"inner_kv": [1.0, 2.0]})
+
+
+def test_contact_unknowns_defuzzification_touches_the_fuzzy_rows_only():
+    from foanalysis.paper.simulation.controllers import CONTROLLER_NAMES
+    from foanalysis.paper.space_analysis import CONTACT_UNKNOWNS, output_name
+
+    c = {k: np.array([v]) for k, v in {"inner_bandwidth": 600.0, "k_d": 484.0, "eq11": 0.0, "sigma": 0.05,
+                                        "alpha": 1.3, "k_high": 2e4}.items()}
+    opts = {"fo_realisation": "gl", "io_realisation": "zoh", "environment": "paper", "t_end": 0.6}
+    cen = CONTACT_UNKNOWNS.compute(dict(opts, defuzz="centroid"), c)
+    wei = CONTACT_UNKNOWNS.compute(dict(opts, defuzz="weighted"), c)
+    for name in CONTROLLER_NAMES:
+        k = output_name(name, "overshoot_N")
+        assert (cen[k][0] == wei[k][0]) == (not name.startswith("fuzzy")), name
