@@ -193,6 +193,13 @@ def plot_fig8(result, window):
     return fig
 
 
+_FIG3_DASHES = ("-", (0, (6, 2)), (0, (3, 1.5)), (0, (6, 1.5, 1.5, 1.5)), (0, (1.5, 1.5)), (0, (8, 2, 2, 2, 2, 2)))
+
+
+def _fig3_width(i, n):
+    return 3.2 - 2.2 * i / max(n - 1, 1)
+
+
 def plot_fig3(results, inset=None):
     """Fig. 3 analogue: ``{"step": r, "slope": r, "sine": r}`` from ``fig3_scenario``, one row each.
 
@@ -218,17 +225,24 @@ def plot_fig3(results, inset=None):
         ax = axes[row, 0]
         plot_contact_force(res, ax=ax, by="alpha", title=f"{name} desired force")
         ax.get_legend().remove()
+        # the orders' curves lie almost on each other: each its own dash pattern and width (widest first,
+        # drawn lowest), so a curve under another still shows at its edges
+        for i, line in enumerate(ax.get_lines()[: len(res)]):
+            line.set_linestyle(_FIG3_DASHES[i % len(_FIG3_DASHES)])
+            line.set_linewidth(_fig3_width(i, len(res)))
+            line.set_zorder(2 + i)
         if inset is not None:
             zx = axes[row, 1]
             sel = (res.t >= inset[0]) & (res.t <= inset[1])
             for i, line in enumerate(ax.get_lines()[: len(res)]):
-                zx.plot(res.t[sel], res.force[i, sel], color=line.get_color(), lw=1.2)
+                zx.plot(res.t[sel], res.force[i, sel], color=line.get_color(), lw=_fig3_width(i, len(res)),
+                        ls=line.get_linestyle(), zorder=2 + i)
             zx.plot(res.t[sel], res.f_d[sel], color="k", ls=(0, (4, 3)), lw=0.8)
             zx.set_title(f"{name}: first {inset[1] - inset[0]:g} s (contact)", fontsize=9)
             zx.set_xlabel("t [s]")
             zx.grid(True, alpha=0.3)
     handles, labels = axes[0, 0].get_legend_handles_labels()
-    fig.legend(handles, labels, fontsize=7, ncol=4, loc="outside lower center")
+    fig.legend(handles, labels, fontsize=9, ncol=4, loc="outside lower center")
     fig.suptitle("Fig. 3 analogue: FO-AIC by order and IO-AIC", fontsize=10)
     return fig
 

@@ -347,3 +347,14 @@ def test_fig2_overlay_legend_is_one_entry_per_order_and_model(frequency):
     assert len(orders) == len(curves) >= 5  # one colour per drawn order ...
     assert "exact FO" in texts and any("beta" in t for t in texts)  # ... one style per model
     assert len(texts) <= len(orders) + 3 and min(t.get_fontsize() for t in leg.get_texts()) >= 9
+
+
+def test_fig3_curves_are_told_apart_by_style_and_width(simulation):
+    sec, figs = simulation
+    fig = figs["fig3_orders"]
+    for ax in fig.axes[:2]:
+        lines = [ln for ln in ax.get_lines() if ln.get_color() != "k"][:6]
+        styles = {(str(ln.get_linestyle()), round(ln.get_linewidth(), 2)) for ln in lines}
+        assert len(styles) == len(lines) >= 5  # no two orders drawn alike
+        assert sorted((ln.get_linewidth() for ln in lines), reverse=True) == [ln.get_linewidth() for ln in lines]
+    assert min(t.get_fontsize() for t in fig.legends[0].get_texts()) >= 9
