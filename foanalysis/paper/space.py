@@ -203,15 +203,13 @@ def _region(rows, unknowns):
             if text:
                 return text
     yes = [r for r in rows if r["holds"]]
-    # every holding setting shares one value of one unknown: the claim needs that value (necessary, not enough)
-    for n in varied:
-        vals = {str(r["setting"].get(n)) for r in yes}
-        if len(vals) == 1 and len(yes) > 1:
-            v = yes[0]["setting"].get(n)
-            there = [r for r in rows if str(r["setting"].get(n)) == str(v)]
-            label = umap[n].label if n in umap else n
-            return (f"holds only where {label} = {_value_text(umap.get(n), v)} ({len(yes)} of the {len(there)} "
-                    "settings there)")
+    # the values every holding setting shares: the claim needs them (necessary, not enough)
+    shared = [n for n in varied if len(yes) > 1 and len({str(r["setting"].get(n)) for r in yes}) == 1]
+    if shared:
+        there = [r for r in rows if all(str(r["setting"].get(n)) == str(yes[0]["setting"].get(n)) for n in shared)]
+        where = " and ".join(f"{umap[n].label if n in umap else n} = {_value_text(umap.get(n), yes[0]['setting'][n])}"
+                             for n in shared)
+        return f"holds only where {where} ({len(yes)} of the {len(there)} settings there)"
 
     def setting_text(s):
         return ", ".join(f"{umap[k].label if k in umap else k} {_value_text(umap.get(k), v)}" for k, v in s.items()

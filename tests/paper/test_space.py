@@ -133,3 +133,10 @@ def test_region_names_the_value_every_holding_setting_shares():
     rows = [space_row({"inner_bandwidth": w, "k_d": k}, w == 150.0 and k != 25.0) for w in BW.values for k in KD.values]
     v = verdict_over_space(rows, [BW, KD])
     assert v.condition == "holds only where inner-loop bandwidth = 150 rad/s (6 of the 7 settings there)"
+
+
+def test_region_names_every_shared_value():
+    rows = [space_row({"inner_bandwidth": w, "adaptive_law": law, "k_d": k}, law == "eq7" and k == 100.0 and w <= 200.0)
+            for w in BW.values for law in LAW.values for k in (50.0, 100.0)]
+    v = verdict_over_space(rows, [BW, LAW, KD])
+    assert v.condition == "holds only where adaptive law = eq7 and k_d = 100 N/m (2 of the 6 settings there)"
