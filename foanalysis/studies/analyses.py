@@ -452,9 +452,19 @@ def load_registered():
     return ANALYSES
 
 
+# the engine's own and the paper's analyses first, in this order; any other by name after them
+_FIRST = ("system", "stability", "contact", "margins", "quadruped")
+
+
 def analysis_names():
-    """The names of every analysis, registered ones included (tuple of str, in registration order)."""
-    return tuple(load_registered())
+    """The names of every analysis, registered ones included (tuple of str).
+
+    The built-in ones come first in a fixed order (``system``, ``stability``, ``contact``,
+    ``margins``, ``quadruped``), the others after them by name: the list, and the error message
+    that shows it, do not depend on which module happened to register first.
+    """
+    names = load_registered()
+    return tuple(sorted(names, key=lambda n: (_FIRST.index(n) if n in _FIRST else len(_FIRST), n)))
 
 
 def get_analysis(name):
