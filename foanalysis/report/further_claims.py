@@ -31,7 +31,18 @@ CATEGORY = {"eq21": "erratum", "conclusion": "erratum"}
 
 
 def placeholder(name):
-    """The claim ``name`` when its studies are not at hand (``--quick`` without the cache): inconclusive, marked."""
+    """The claim ``name`` when its studies are not at hand (``--quick`` without the cache): inconclusive, marked.
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`TITLES`.
+
+    Returns
+    -------
+    dict
+        The claim, with ``judged_over_unknowns`` False.
+    """
     c = _claim(name, TITLES[name], "", "not reached in quick mode", "inconclusive",
                "Quick mode: the studies this claim reads are not in the cache (the full report computes them).",
                condition="not reached in quick mode", category=CATEGORY.get(name, "result"))
@@ -58,7 +69,20 @@ def _judged(name, claim, paper, rows, why, source, scale=None, unit=""):
 def ablation(S4, value):
     """Removing any one of the three ingredients of Fuzzy-FO-AIC makes something worse (Sec. 4.1, Fig. 7/8):
     the FO order (Fuzzy-IO-AIC: larger overshoot), the adaptation (FO-IC: larger steady error), the fuzzy
-    schedule (FO-AIC: larger overshoot)."""
+    schedule (FO-AIC: larger overshoot).
+
+    Parameters
+    ----------
+    S4 : list of dict
+        Records of the contact study over the unknowns (one per setting).
+    value : callable
+        ``value(record, controller, output)``: the output of one controller in a record, or None.
+
+    Returns
+    -------
+    tuple
+        ``(claim dict, verdict over the space or None)``.
+    """
     from ..paper.space import space_row
 
     rows = []
@@ -83,7 +107,18 @@ def ablation(S4, value):
 
 
 def smoother_joints(runs):
-    """Sec. 4.2: FO 'promotes smoother joint output throughout the walking cycle': knee torque-rate RMS."""
+    """Sec. 4.2: FO 'promotes smoother joint output throughout the walking cycle': knee torque-rate RMS.
+
+    Parameters
+    ----------
+    runs : dict
+        ``{(controller, model, softness, period, damping scale): walk metrics or None}``.
+
+    Returns
+    -------
+    tuple
+        ``(claim dict, verdict over the space or None)``.
+    """
     from ..paper.space import space_row
 
     rows = []
@@ -104,7 +139,20 @@ def smoother_joints(runs):
 
 def update_rate_suppression(ramp_by_sigma, value):
     """Sec. 4.1 (Fig. 9): 'a reduction in the update rate may provide some degree of suppression of such
-    unstable behaviour, although its effectiveness is limited'."""
+    unstable behaviour, although its effectiveness is limited'.
+
+    Parameters
+    ----------
+    ramp_by_sigma : dict
+        ``{k_high: [record per sigma_max]}`` of the Fig. 9 ramp runs.
+    value : callable
+        ``value(record, controller, output)``: the output of one controller in a record, or None.
+
+    Returns
+    -------
+    tuple
+        ``(claim dict, verdict over the space or None)``.
+    """
     from ..paper.space import space_row
 
     rows = []
@@ -124,7 +172,20 @@ def update_rate_suppression(ramp_by_sigma, value):
 
 def short_memory(memory_runs, tol_over, tol_err):
     """Sec. 2: real-time FO operators follow the short-memory principle: a window of L samples must give the
-    full-memory numbers within the tolerances the claims use."""
+    full-memory numbers within the tolerances the claims use.
+
+    Parameters
+    ----------
+    memory_runs : dict
+        ``{window in samples or None (full memory): {"overshoot_N", "steady_rms_N"}}``.
+    tol_over, tol_err : float
+        Accepted differences of the overshoot and of the steady RMS error (N).
+
+    Returns
+    -------
+    tuple
+        ``(claim dict, verdict over the space or None)``.
+    """
     from ..paper.claims import fmt
 
     full = memory_runs[None]
@@ -144,7 +205,20 @@ def short_memory(memory_runs, tol_over, tol_err):
 
 
 def eq21_defuzzification(max_diff, sigma_max):
-    """Eq. 21 against the text's 'center of gravity': eq. 21 is a weighted average of the output-set centres."""
+    """Eq. 21 against the text's 'center of gravity': eq. 21 is a weighted average of the output-set centres.
+
+    Parameters
+    ----------
+    max_diff : float
+        Largest difference of sigma between eq. 21 and the Mamdani centroid over the input grid.
+    sigma_max : float
+        The schedule's largest sigma (the scale of the difference).
+
+    Returns
+    -------
+    tuple
+        ``(claim dict, verdict over the space or None)``.
+    """
     from ..paper.claims import fmt
 
     return _claim("eq21", TITLES["eq21"], "'the center of gravity defuzzification "
@@ -157,7 +231,20 @@ def eq21_defuzzification(max_diff, sigma_max):
 
 
 def mapping_efficiency(order, n_steps):
-    """Sec. 1, 3.2: the beta mapping (eq. 9) to integer-order impedances 'improves computational efficiency'."""
+    """Sec. 1, 3.2: the beta mapping (eq. 9) to integer-order impedances 'improves computational efficiency'.
+
+    Parameters
+    ----------
+    order : int
+        Oustaloup order N of the comparison filter.
+    n_steps : int
+        Steps of the run (the GL memory at its end).
+
+    Returns
+    -------
+    tuple
+        ``(claim dict, verdict over the space or None)``.
+    """
     states = {"beta-mapped (eq. 9)": 2, f"Oustaloup (N = {order})": 2 * order + 1 + 2,
               f"GL full memory after {n_steps} steps": n_steps}
     ours = ", ".join(f"{k}: {v} numbers per step" for k, v in states.items())
@@ -170,7 +257,18 @@ def mapping_efficiency(order, n_steps):
 
 def conclusion_vs_sec42(landing_same_peak_rel):
     """Sec. 5 says FO 'significantly reduces peak contact force overshoot' with no exception; Sec. 4.2 says
-    neither controller reduces the landing overshoot."""
+    neither controller reduces the landing overshoot.
+
+    Parameters
+    ----------
+    landing_same_peak_rel : float
+        Relative difference of the two landing peaks measured by the quadruped section.
+
+    Returns
+    -------
+    tuple
+        ``(claim dict, verdict over the space or None)``.
+    """
     return _claim("conclusion", TITLES["conclusion"],
                   "stated without exception", "Sec. 4.2: at landing 'neither of the control strategies ... effectively "
                   "reduces the oscillatory overshooting contact force'; the Sec. 4.2 claim of the quadruped section "

@@ -26,7 +26,20 @@ K_FO50 = "fig__11__fo_impedance_keeps_all_walking_peaks_below_50_n"
 K_FO_PD = "fo_impedance_lowers_the_walking_peaks_below_pd_s"
 
 def law_of_row(r, controller):
-    """The adaptive law a row ran: the eq. 10 filter's own law is eq. 11 whatever the flag."""
+    """The adaptive law a row ran: the eq. 10 filter's own law is eq. 11 whatever the flag.
+
+    Parameters
+    ----------
+    r : dict
+        A record of the contact study over the unknowns.
+    controller : str
+        The controller whose row is read (e.g. ``"fo-aic"``).
+
+    Returns
+    -------
+    str
+        ``"eq7"`` or ``"eq11"``.
+    """
     if controller.startswith("fo") or controller.startswith("fuzzy-fo"):
         if r["fo_realisation"] == "eq10":
             return "eq11"
@@ -43,6 +56,17 @@ def _setting(r, names, controller=None):
 
 
 def value(r, controller, metric):
+    """One controller's output in a record, None where it is missing or not finite.
+
+    Parameters
+    ----------
+    r : dict
+        A record of the contact study over the unknowns.
+    controller : str
+        E.g. ``"fuzzy-fo-aic"``.
+    metric : str
+        E.g. ``"overshoot_N"``.
+    """
     from ..paper.space_analysis import output_name
 
     x = r[output_name(controller, metric)]
@@ -60,6 +84,19 @@ def _own(records, controller):
 
 
 def judge(key, rows, scale=None, unit=""):
+    """The verdict of claim ``key`` over its unknowns (:func:`foanalysis.paper.space.verdict_over_space`).
+
+    Parameters
+    ----------
+    key : str
+        The claim's key in :data:`foanalysis.paper.unknowns.CLAIM_UNKNOWNS`.
+    rows : list
+        ``space_row`` per setting.
+    scale : float, optional
+        The tolerance's scale, for the near-edge flag.
+    unit : str
+        Unit of the margins, for the text.
+    """
     from ..paper.space import verdict_over_space
     from ..paper.unknowns import unknowns_for
 
@@ -67,7 +104,17 @@ def judge(key, rows, scale=None, unit=""):
 
 
 def contact_claims(S4, S10, SIG, F9):
-    """Space verdicts of the Sec. 4.1 claims: key -> SpaceVerdict."""
+    """Space verdicts of the Sec. 4.1 claims: key -> SpaceVerdict.
+
+    Parameters
+    ----------
+    S4, S10 : list of dict
+        Records of the contact studies over the unknowns (4 s and 10 s runs).
+    SIG : list of dict
+        Records of the sigma_max sweep.
+    F9 : list of dict
+        Records of the Fig. 9 stiffness-step runs.
+    """
     from ..paper import claims as P
     from ..paper.space import margin_to_interval, space_row
     from ..paper.unknowns import CLAIM_UNKNOWNS as CU
@@ -186,6 +233,13 @@ def contact_claims(S4, S10, SIG, F9):
 
 
 def quadruped_claims(runs):
+    """Space verdicts of the Sec. 4.2 quadruped claims: key -> SpaceVerdict.
+
+    Parameters
+    ----------
+    runs : dict
+        ``{(controller, model, softness, period, damping scale): walk metrics or None}``.
+    """
     from ..paper import claims as P
     from ..paper.space import margin_below, margin_to_interval, space_row
 
