@@ -2,8 +2,14 @@
 import os
 import subprocess
 
+import tempfile
+
 import mpmath
 import pytest
+
+# the report's study cache (foanalysis/report/study_cache.py): the tests neither read the user's
+# cached studies nor write into ~/.cache; every session starts from an empty one of its own
+os.environ["FOANALYSIS_REPORT_CACHE"] = tempfile.mkdtemp(prefix="foanalysis-tests-report-cache-")
 
 if os.environ.get("MUTANT_UNDER_TEST"):
     # under mutmut every call goes through a trampoline (about three frames a call): a parser

@@ -44,7 +44,8 @@ def placeholder(name):
         The claim, with ``judged_over_unknowns`` False.
     """
     c = _claim(name, TITLES[name], "", "not reached in quick mode", "inconclusive",
-               "Quick mode: the studies this claim reads are not in the cache (the full report computes them).",
+               "Quick mode: not judged over the unknowns (the studies this claim reads are not in the cache; the "
+               "full report computes them).",
                condition="not reached in quick mode", category=CATEGORY.get(name, "result"))
     c["judged_over_unknowns"] = False
     return c
