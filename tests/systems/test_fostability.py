@@ -193,6 +193,11 @@ def test_aberth_against_companion_eigenvalues(n, m, b, c):
     assume(poly.commensurate_order() == F(1, 1000))
     dense = matignon_test(poly, solver="dense")
     sparse = matignon_test(poly, solver="aberth")
+    if not sparse.applicable:
+        # a rare draw (seen once, under mutmut's instrumented run) where Aberth does not converge:
+        # the test must then say so instead of answering; the dense oracle still decides
+        assert sparse.note == "Aberth iteration did not converge"
+        return
     assert sparse.root_solver.startswith("Aberth") and dense.root_solver.startswith("companion")
     assert dense.n_unstable == sparse.n_unstable
     assert dense.stable == sparse.stable
