@@ -179,7 +179,9 @@ def verdict_bound_accuracy(approx, exact, rel_tol=BOUND_REL_TOL):
         Relative tolerance of a match.
     """
     rel = approx / exact - 1.0
-    if abs(rel) > rel_tol:
+    # compared to 12 decimals: the quotient carries float noise (1.1 / 1.0 - 1 = 0.10000000000000009), and a
+    # bound exactly 10 % off is within 10 %
+    if round(abs(rel), 12) > rel_tol:
         return "does not hold"
     return "holds" if rel <= 0 else "partly"
 
