@@ -293,7 +293,10 @@ def plot_sweep(sweep, ax=None, title=None):
     predicted growth rate ``log(rho)/T`` of the exact ZOH model is drawn for comparison.  Runs that
     diverged (and were stopped) are marked with a cross; unstable runs whose growth rate could not be
     measured (contact lost before the envelope could be fitted) are drawn as triangles on the upper
-    edge of the axes.
+    edge of the axes, other unstable runs (contact lost or growing, rate measured) as diamonds.  Runs counted stable whose force nevertheless fell to zero (the bilateral spring
+    of the ideal-tracking mode: a unilateral contact would have been lost) are ringed, and runs counted
+    stable with a sustained oscillation in their last window are squares, so no run is drawn as plainly
+    stable that is not.
 
     Parameters
     ----------
@@ -304,7 +307,10 @@ def plot_sweep(sweep, ax=None, title=None):
     title : str, optional
         Axes title.
     """
-    fig, (ax,) = _new_axes(ax, figsize=(8.0, 4.6))
+    own = ax is None
+    fig, (ax,) = _new_axes(ax, figsize=(9.0, 6.4))
+    if own:  # room for the legend below the axes
+        fig.subplots_adjust(bottom=0.29, top=0.92, left=0.09, right=0.97)
     v = np.asarray(sweep.values)
     colours = {"ideal": "tab:blue", "full": "tab:orange"}
     for mode, d in sweep.modes.items():
@@ -317,10 +323,22 @@ def plot_sweep(sweep, ax=None, title=None):
         m = div & ok
         if m.any():
             ax.plot(v[m], g[m], "x", color=c, ms=7, mew=1.6, label=f"diverged, stopped ({mode})")
+        m = ~st & ~div & ok
+        if m.any():
+            ax.plot(v[m], g[m], "D", color=c, ms=5, mfc="none", mew=1.2,
+                    label=f"unstable: contact lost or growing ({mode})")
         m = ~st & ~ok
         if m.any():
             ax.plot(v[m], np.full(m.sum(), 1.0), "^", color=c, ms=6, mfc="none", transform=ax.get_xaxis_transform(),
                     clip_on=False, label=f"unstable, rate not measurable ({mode})")
+        lost = st & np.asarray(d.get("contact_lost", np.zeros(v.size)), bool) & ok
+        if lost.any():
+            ax.plot(v[lost], g[lost], "o", color=c, ms=9, mfc="none", mew=1.3,
+                    label=f"counted stable, force fell to zero ({mode}: bilateral spring)")
+        osc = st & np.asarray(d.get("oscillating", np.zeros(v.size)), bool) & ok & ~lost
+        if osc.any():
+            ax.plot(v[osc], g[osc], "s", color=c, ms=6, mfc="none", mew=1.1,
+                    label=f"counted stable, sustained oscillation ({mode})")
     if "growth_rate" in sweep.predicted:
         ax.plot(v, sweep.predicted["growth_rate"], color="k", ls=(0, (5, 2)), lw=1.2,
                 label="exact ZOH model of the eq. 10 filter, log(rho)/T")
@@ -331,9 +349,11 @@ def plot_sweep(sweep, ax=None, title=None):
                 ax.axvline(val, color="tab:red" if key == "printed" else "0.45", ls=style, lw=1.2,
                            label=f"{key} bound {val:.3g}")
     ax.axhline(0.0, color="k", lw=0.6)
-    ax.set_xlabel(sweep.param)
+    ax.set_xlabel(f"{sweep.param} [-]")
     ax.set_ylabel("growth rate of |f - f_d| [1/s]")
-    ax.set_title(title or f"Growth rate of the force deviation against {sweep.param}", fontsize=9)
-    ax.legend(fontsize=7, loc="lower right", framealpha=0.9)
+    # padded: the triangles of unmeasurable runs sit on the upper edge
+    ax.set_title(title or f"Growth rate of the force deviation against {sweep.param}", fontsize=9, pad=14)
+    # the legend below the axes: at page width it stays readable (9 pt) and hides no point
+    ax.legend(fontsize=9, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2, framealpha=0.9)
     ax.grid(True, alpha=0.3)
     return fig

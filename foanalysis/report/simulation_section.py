@@ -8,6 +8,7 @@ from ..deprecation import REALISATION_ALIASES, with_old_keys
 from ..paper.params import PAPER_DEFAULT, PAPER_SCENARIO
 from ..paper.simulation.controllers import ADAPTIVE_NAMES, CONTROLLERS, get_controller
 from .section import Section
+from .sweep_captions import FIT_MIN_RATE, sweep_caption, sweep_facts
 
 TITLE = "Contact simulations of Sec. 4.1 (Fig. 3, 7, 8, 9)"
 
@@ -116,7 +117,6 @@ def build(ctx):
     sw_gl = sweep_stability("sigma", np.linspace(0.0, 2.0, 21 if ctx.quick else 41), realisation="gl", t_end=sweep_t)
 
     # ------------------------------------------------------------------ measurements
-    fd = cmp.f_d
 
     def steady(res):
         st = window_stats(res.t, res.force, res.f_d, ss_win)
@@ -366,6 +366,8 @@ def build(ctx):
         "The sigma bounds (eq. 17-20) describe the FO-AIC controller as simulated with the exact FO operator",
         "(the bounds are derived for the eq. 10 filter)",
         "GL operator loses stability at sigma " + ", ".join(f"{fmt(lo)}..{fmt(hi)} ({m})" for m, (lo, hi) in gl_on.items())
+        + "; force at zero (contact lost) from sigma " + ", ".join(
+            f"{fmt(d['first_lost'])} ({m})" for m, d in sweep_facts(sw_gl)["modes"].items())
         + f"; exact bound of the eq. 10 filter {fmt(exact_eq10)}", "does not hold",
         "The bounds hold for the eq. 10 filter (sweep above); the GL realisation of the FO impedance tolerates several "
         "times larger update rates, so eq. 20 says nothing about the controller the paper simulates.",
@@ -411,19 +413,24 @@ def build(ctx):
         for k_d, o, e in zip(d["k_d"], d["overshoot_N"], d["steady_rms_N"]):
             kd_rows.append(f"| {c} | {k_d:g} | {fmt(o)} | {fmt(e)} | {fmt(P.eq4_steady_error(k_d, k_ss))} |")
 
-    st_lo, st_hi = sw.modes["ideal"]["last_stable"], sw.modes["ideal"]["first_unstable"]
     # Fig. 8: the rows that never settle (a sustained friction limit cycle), said in the caption with its size
     p2p8 = dict(zip(cmp.controller, window_stats(cmp.t, cmp.force, cmp.f_d, ss_win)["p2p_N"].tolist()))
     cyc = [c for c in names if met[c]["oscillating"]]
     limit_cycle_text = ("; " + ", ".join(f"{get_controller(c).label} ({fmt(p2p8[c], 2)} N peak-to-peak)" for c in cyc)
                         + (" holds" if len(cyc) == 1 else " hold") + " a sustained friction limit cycle that does not "
                         "decay") if cyc else ""
-    # how well the envelope fit reproduces the exact rate log(rho)/T where both are measurable and nonzero
-    gr_fit, gr_exact = np.asarray(sw.modes["ideal"]["growth_rate"], float), np.asarray(sw.predicted["growth_rate"], float)
-    ok_fit = np.isfinite(gr_fit) & np.isfinite(gr_exact) & (np.abs(gr_exact) > 0.5)
-    rel_fit = (np.abs(gr_fit[ok_fit] / gr_exact[ok_fit] - 1.0)) if ok_fit.any() else np.array([np.nan])
-    fit_text = (f"it follows log(rho)/T within {fmt(100 * np.nanmedian(rel_fit), 2)} % (median; up to "
-                f"{fmt(100 * np.nanmax(rel_fit), 2)} %) where |log(rho)/T| > 0.5 /s")
+    # the sweep captions say what the drawn runs show (stable, grown, force at zero, contact lost, fit error)
+    sweep_cap = sweep_caption(sw, "Sigma sweep of FO-AIC (eq. 10 realisation, constant k_e = 8000): growth rate of the "
+                              "force deviation fitted on its envelope against sigma, with the exact ZOH rate "
+                              "log(rho)/T and the printed, derived and exact bounds", fmt)
+    sweep_cap_gl = sweep_caption(sw_gl, "The same sweep with the FO impedance realised by the Grunwald-Letnikov "
+                                 "operator (the realisation of Fig. 7/8); the dashed curve is the eq. 10 filter's "
+                                 "exact rate, drawn for comparison, not a model of this loop", fmt, bound_text=False,
+                                 fit=False)
+    fit = sweep_facts(sw)["fit"]
+    fit_text = (f"it follows log(rho)/T within {fmt(fit['median_pct'], 2)} % at the median and "
+                f"{fmt(fit['max_pct'], 2)} % at worst where |log(rho)/T| > {FIT_MIN_RATE:g} /s" if fit["n"] else
+                "no run is measurable against it")
     md = f"""
 The 1-DOF robot of Sec. 4.1 (true mass 0.8 kg, model 1 kg, viscous 1 N s/m and Coulomb 3 N friction), a
 position-based impedance scheme with an inner position controller, a unilateral spring environment
@@ -465,9 +472,9 @@ How the -IC results move with k_d (the steady error follows eq. 4 with the mean 
 
 ![Fig. 9 analogue: IO-IC, Fuzzy-IO-AIC, FO-IC and Fuzzy-FO-AIC, one panel each, with a stiffness step at 4 s (left) and rising stiffness over 6-8 s (right); grey dotted: k_e (right axis); peak-to-peak force about its trend over 6-8 s: {', '.join(f'{c} {fmt(v, 2)} N' for c, v in p2p.items())}]({fig9})
 
-![Sigma sweep of FO-AIC (eq. 10 realisation, constant k_e = 8000): growth rate of the force deviation fitted on its envelope against sigma, with the exact ZOH rate log(rho)/T and the printed, derived and exact bounds; runs that diverged or lost contact are marked; the ideal-tracking runs lose stability between sigma = {fmt(st_lo)} and {fmt(st_hi)}, on the exact bound {fmt(exact_eq10)}]({fig_sw})
+![{sweep_cap}]({fig_sw})
 
-![The same sweep with the FO impedance realised by the Grunwald-Letnikov operator (the realisation of Fig. 7/8): the loss of stability lies at sigma {', '.join(f'{fmt(lo)}..{fmt(hi)} ({m})' for m, (lo, hi) in gl_on.items())}, {fmt(min([lo for lo, _ in gl_on.values() if lo is not None] or [float('nan')]) / exact_eq10, 2)} times or more the exact bound {fmt(exact_eq10)} of the eq. 10 filter, for which the bounds are derived]({fig_sw_gl})
+![{sweep_cap_gl}]({fig_sw_gl})
 
 The growth rate is the least-squares slope of the log of the envelope (maxima over 0.1 s blocks) of the
 sample-to-sample change of the force deviation, over the later half of the blocks where it is above round-off and
@@ -501,6 +508,7 @@ the discretisation. The slope profile of Fig. 3 adds 4 N/s to the 30 N step; its
         "sigma_sweep_growth_rate": {m: d["growth_rate"] for m, d in sw.modes.items()},
         "sigma_sweep_bounds": {k: float(np.asarray(sw.predicted[k])) for k in ("printed", "derived", "exact")},
         "sigma_sweep_gl": {m: {"last_stable": lo, "first_unstable": hi} for m, (lo, hi) in gl_on.items()},
+        "sigma_sweep_facts": {"eq10": sweep_facts(sw), "gl": sweep_facts(sw_gl)},
         "overshoot_gl_alpha_2_N": over2,
         "k_e_mean_steady_window": k_ss,
         "windows_s": {"fig7": list(P.FIG7_WINDOW_S), "fig8": list(ss_win), "fig3_tracking": list(track_win),

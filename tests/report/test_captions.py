@@ -1,8 +1,9 @@
 """Every quantitative statement of a figure caption is true of the figure's data, and the regeneration
 commands the report prints reproduce its tables.
 
-The sections are built in-process (quick mode) with a context that keeps the Figure objects, so
-the captions of the markdown can be checked against the lines actually drawn.
+The sections come from the session's quick report (tests/report/conftest.py), built in this process
+with the Figure objects kept, so the captions of the markdown can be checked against the lines
+actually drawn.
 """
 import io
 import json
@@ -14,23 +15,6 @@ import numpy as np
 import pytest
 
 from foanalysis.cli import main
-
-
-class RecordingContext:
-    """A ReportContext that keeps every figure instead of writing it."""
-
-    def __init__(self):
-        self.quick, self.figures, self.folder = True, {}, None
-
-    def progress(self, msg):
-        pass
-
-    def figure(self, fig, name, svg=False):
-        self.figures[name] = fig
-        return f"figures/{name}.png"
-
-    def svg_link(self, rel_png):
-        return ""
 
 
 def _caption(md, name):
@@ -45,26 +29,16 @@ def _num(pattern, text):
     return float(m.group(1))
 
 
-@pytest.fixture(scope="module")
-def frequency():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    from foanalysis.report import frequency_section
-
-    ctx = RecordingContext()
-    return frequency_section.build(ctx), ctx.figures
+@pytest.fixture
+def frequency(quick_build):
+    """The frequency section and its figures, from the session's quick report (conftest.py)."""
+    return quick_build.sections["frequency_section"], quick_build.figures
 
 
-@pytest.fixture(scope="module")
-def simulation():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    from foanalysis.report import simulation_section
-
-    ctx = RecordingContext()
-    return simulation_section.build(ctx), ctx.figures
+@pytest.fixture
+def simulation(quick_build):
+    """The simulation section and its figures, from the session's quick report (conftest.py)."""
+    return quick_build.sections["simulation_section"], quick_build.figures
 
 
 def _lines_by_label(ax):
@@ -147,19 +121,68 @@ def test_fig7_caption_overshoots_are_the_drawn_maxima(simulation):
     assert io_aic > max(others)
 
 
-def test_sweep_caption_brackets_the_exact_bound(simulation):
+def _sweep_marks(ax, mode):
+    """sigma -> set of marks drawn for one tracking mode of a sweep figure."""
+    marks = {}
+    for ln in ax.get_lines():
+        lab = ln.get_label()
+        if not lab.endswith(f"({mode})") and f"({mode}:" not in lab and lab != f"simulated ({mode} tracking)":
+            continue
+        for x in np.asarray(ln.get_xdata(), float):
+            marks.setdefault(round(float(x), 6), set()).add(lab.split(" (")[0])
+    return marks
+
+
+_UNSTABLE = ("diverged, stopped", "unstable: contact lost or growing", "unstable, rate not measurable")
+
+
+@pytest.mark.parametrize("name", ["sigma_sweep", "sigma_sweep_gl"])
+def test_sweep_caption_is_what_the_sweep_draws(simulation, name):
     sec, figs = simulation
-    cap = _caption(sec.markdown, "sigma_sweep")
-    lo = _num(r"lose stability between sigma = ([\d.]+)", cap)
-    hi = _num(r"lose stability between sigma = [\d.]+ and ([\d.]+)", cap)
-    exact = _num(r"on the exact bound ([\d.]+)", cap)
-    step = 0.4 / 20  # quick sweep: 21 points on [0, 0.4]
-    assert lo - step <= exact <= hi + step
-    ax = figs["sigma_sweep"].axes[0]
-    assert ax.get_title()  # titled
-    labels = [ln.get_label() for ln in ax.get_lines()]
-    assert any(lab.startswith("exact ZOH model") for lab in labels)
-    assert any("diverged" in lab or "not measurable" in lab for lab in labels)
+    cap = _caption(sec.markdown, name)
+    ax = figs[name].axes[0]
+    lines = _lines_by_label(ax)
+    # the fit against log(rho)/T, recomputed from the two drawn curves (only where it models the loop: eq. 10)
+    if name == "sigma_sweep_gl":
+        assert "follows log(rho)/T" not in cap and "not a model of this loop" in cap
+    sim, exact = lines["simulated (ideal tracking)"], lines["exact ZOH model of the eq. 10 filter, log(rho)/T"]
+    ex = dict(zip(np.round(exact.get_xdata(), 6), exact.get_ydata()))
+    pairs = [(y, ex[round(x, 6)]) for x, y in zip(sim.get_xdata(), sim.get_ydata())
+             if round(x, 6) in ex and abs(ex[round(x, 6)]) > 0.5]
+    rel = [100 * abs(a / b - 1) for a, b in pairs]
+    assert name == "sigma_sweep_gl" or _num(r"log\(rho\)/T within ([\d.e-]+) % at the median", cap) == pytest.approx(np.median(rel), rel=0.02)
+    if name == "sigma_sweep":
+        assert _num(r"% at the median and ([\d.e-]+) % at worst", cap) == pytest.approx(max(rel), rel=0.02)
+        assert int(_num(r"over the (\d+) ideal-tracking runs", cap)) == len(rel)
+    # stable up to lo, unstable from hi: every drawn run up to lo carries no unstable mark, the run at hi does
+    marks = _sweep_marks(ax, "ideal")
+    lo = _num(r"stable up to sigma = ([\d.]+) and lose stability from", cap)
+    hi = _num(r"lose stability from ([\d.]+)", cap)
+    for x, m in marks.items():
+        if x <= lo + 1e-9:
+            assert not m & set(_UNSTABLE), (x, m)
+    assert marks[round(hi, 6)] & set(_UNSTABLE)
+    # a run counted stable whose force fell to zero is ringed and named in the caption, never called plainly stable
+    ringed = sorted(x for x, m in marks.items() if "counted stable, force fell to zero" in m)
+    if ringed:
+        m = re.search(r"at sigma = ([\d.]+)(?:-([\d.]+))? their force falls to zero", cap)
+        assert m and float(m.group(1)) == pytest.approx(ringed[0]) and float(m.group(2) or m.group(1)) == \
+            pytest.approx(ringed[-1])
+    else:
+        assert "falls to zero" not in cap.split("full plant")[0]
+    # the full plant: contact lost from the first run that carries an unstable mark
+    full = _sweep_marks(ax, "full")
+    first_bad = min(x for x, m in full.items() if m & set(_UNSTABLE))
+    assert _num(r"loses contact from sigma = ([\d.]+)", cap) == pytest.approx(first_bad)
+    if name == "sigma_sweep":
+        assert sec.numbers["sigma_sweep"]["ideal"]["last_stable"] == pytest.approx(lo)
+        step = 0.4 / 20  # quick sweep: 21 points on [0, 0.4]
+        exact_bound = _num(r"the exact bound is ([\d.]+)", cap)
+        assert lo - step <= exact_bound <= hi + step
+    else:  # how far above the eq. 10 bound the GL runs first fail
+        first = min(first_bad, hi)
+        assert _num(r"first loss of stability or contact, at sigma = ([\d.]+)", cap) == pytest.approx(first)
+    assert ax.get_title() and min(t.get_fontsize() for t in ax.get_legend().get_texts()) >= 9
 
 
 def test_fig8_and_fig9_draw_each_controller_in_its_own_panel(simulation):
@@ -282,15 +305,10 @@ def test_fig9_caption_peak_to_peak_about_the_trend(simulation):
         assert _num(re.escape(key) + r" ([\d.]+) N", cap.split("over 6-8 s:")[1]) == pytest.approx(p2p, rel=0.05)
 
 
-@pytest.fixture(scope="module")
-def study():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    from foanalysis.report import study_section
-
-    ctx = RecordingContext()
-    return study_section.build(ctx), ctx.figures
+@pytest.fixture
+def study(quick_build):
+    """The study section and its figures, from the session's quick report (conftest.py)."""
+    return quick_build.sections["study_section"], quick_build.figures
 
 
 def test_fig8_caption_names_every_limit_cycle_with_its_drawn_size(simulation):

@@ -40,8 +40,10 @@ class SweepResult:
     fixed : dict
         The other parameters (sigma or beta, controller, realisation, environment, k_e, ...).
     modes : dict
-        ``mode -> {"stable": bool (P,), "growth_rate": (P,), "diverged", "contact_lost",
-        "first_unstable": float or None, "last_stable": float or None}``.
+        ``mode -> {"stable": bool (P,), "growth_rate": (P,), "diverged", "contact_lost", "oscillating"
+        (a sustained oscillation in the last window), "first_unstable": float or None, "last_stable": float
+        or None}``.  In ``"ideal"`` mode the spring is bilateral by default, so a run whose force crosses
+        zero (``contact_lost``) still counts as stable there.
     predicted : dict
         ``"spectral_radius"`` (P,) and the bounds ``"printed"``, ``"derived"``, ``"exact"`` (scalars for a
         sigma sweep, arrays (P,) for a beta sweep).
@@ -158,7 +160,8 @@ def sweep_stability(param="sigma", values=None, controller="fo-aic", realisation
         unst = _unstable(res.metrics, res, count_contact_loss=opts.get("unilateral", True))
         first, last = _bracket(values, unst)
         out[m] = {"stable": ~unst, "growth_rate": res.metrics["growth_rate"], "diverged": res.metrics["diverged"],
-                  "contact_lost": res.metrics["contact_lost"], "first_unstable": first, "last_stable": last}
+                  "contact_lost": res.metrics["contact_lost"], "oscillating": res.metrics["oscillating"],
+                  "first_unstable": first, "last_stable": last}
     T, m_d, b_d, k_e = sc.dt, params.m_d, params.b_d, sc.k_e
     pb = b_arr if param == "beta" else beta
     rho = np.asarray(spectral_radius(s_arr, b_arr, T, m_d, b_d, k_e), dtype=float)
