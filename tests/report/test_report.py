@@ -10,12 +10,10 @@ from foanalysis.report import build_report
 from foanalysis.report import build as build_mod
 
 
-@pytest.fixture(scope="module")
-def quick_report(tmp_path_factory):
-    out = tmp_path_factory.mktemp("rep") / "reports"
-    code = main(["report", "--quick", "--out", str(out)])
-    assert code == 0
-    return out
+@pytest.fixture
+def quick_report(quick_build):
+    """The folder of the session's quick report (tests/report/conftest.py)."""
+    return quick_build.folder
 
 
 def test_every_relative_link_resolves(quick_report):
@@ -87,40 +85,61 @@ def test_report_numbers_agree_with_the_library(quick_report):
     assert comp.max_error()["beta_mapped"]["mag_db"] == pytest.approx(stated, rel=0.05)
 
 
-def test_failure_midway_leaves_previous_report_intact(tmp_path, monkeypatch):
-    out = tmp_path / "reports"
-    # a previous report (the only kind of folder a report replaces)
-    build_report(str(out), quick=True, progress=lambda m: None, sections=["derivation_section"])
-    before = (out / "index.md").read_bytes()
-
-    def boom(ctx):
-        raise RuntimeError("section failed")
-
+def _fake_section(key, fail=False):
+    """A section module that builds instantly (or fails): atomic replacement does not need real ones."""
     import types
 
-    failing = types.SimpleNamespace(TITLE="failing", build=boom)
+    from foanalysis.report.section import Section
+
+    def build(ctx):
+        if fail:
+            raise RuntimeError("section failed")
+        return Section(key=key, title=key, markdown=f"body of {key}\n")
+
+    return types.SimpleNamespace(TITLE=key, build=build)
+
+
+def test_failure_midway_leaves_previous_report_intact(tmp_path, monkeypatch):
+    out = tmp_path / "reports"
+    fakes = {"first_section": _fake_section("first"), "second_section": _fake_section("second"),
+             "failing_section": _fake_section("failing", fail=True)}
     real_import = __import__("importlib").import_module
 
     def fake_import(name, *a, **k):
-        if name.endswith("failing_section"):
-            return failing
-        return real_import(name, *a, **k)
+        short = name.rsplit(".", 1)[-1]
+        return fakes[short] if short in fakes else real_import(name, *a, **k)
 
     monkeypatch.setattr("importlib.import_module", fake_import)
+    # a previous report (the only kind of folder a report replaces)
+    build_report(str(out), quick=True, progress=lambda m: None, sections=["first_section"])
+    before = (out / "index.md").read_bytes()
+    assert b"body of first" in before
     with pytest.raises(RuntimeError, match="section failed"):
         build_report(str(out), quick=True, progress=lambda m: None,
-                     sections=["frequency_section", "failing_section"])
+                     sections=["second_section", "failing_section"])
     assert (out / "index.md").read_bytes() == before
     assert sorted(os.listdir(tmp_path)) == ["reports"]  # no temporary folder left behind
+    # and a complete build does replace it
+    build_report(str(out), quick=True, progress=lambda m: None, sections=["second_section"])
+    assert b"body of second" in (out / "index.md").read_bytes()
+    assert sorted(os.listdir(tmp_path)) == ["reports"]
 
 
-def test_report_is_deterministic(tmp_path):
-    a, b = tmp_path / "a", tmp_path / "b"
-    for d in (a, b):
-        build_report(str(d), quick=True, progress=lambda m: None, sections=["frequency_section"])
-    assert (a / "numbers.json").read_bytes() == (b / "numbers.json").read_bytes()
-    for f in sorted(os.listdir(a / "figures")):
-        assert (a / "figures" / f).read_bytes() == (b / "figures" / f).read_bytes(), f
+def test_worker_built_sections_equal_the_in_process_build(tmp_path, quick_build):
+    """The CLI builds sections in two worker processes; their figures and numbers are byte for byte
+    those of the session's in-process build (deterministic, and independent of where they ran)."""
+    out = tmp_path / "r"
+    code = main(["report", "--quick", "--out", str(out), "--only", "derivation,stability"])
+    assert code == 0
+    figures = sorted(os.listdir(out / "figures"))
+    assert figures  # the stability section draws its regions
+    for f in figures:
+        assert (out / "figures" / f).read_bytes() == (quick_build.folder / "figures" / f).read_bytes(), f
+    numbers = json.loads((out / "numbers.json").read_text())
+    assert set(numbers["sections"]) == {"derivation", "stability"}
+    in_process = json.loads((quick_build.folder / "numbers.json").read_text())
+    for key, value in numbers["sections"].items():
+        assert value == in_process["sections"][key], key
 
 
 def test_report_bad_section_is_one_line_error(capsys, tmp_path):
