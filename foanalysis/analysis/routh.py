@@ -163,7 +163,9 @@ class RouthResult:
         missing = sorted((used - set(syms)), key=lambda x: x.name)
         if missing:
             raise ParameterError(f"symbols must include every free symbol of the table, missing {missing}")
-        funcs = sp.lambdify(syms, list(self.first_column), modules="numpy")
+        # scipy before numpy: a coefficient with a special function (gamma(alpha), erf, a Bessel function) is
+        # printed as scipy.special's ufunc; numpy alone has none and fails on arrays (TypeError, NameError)
+        funcs = sp.lambdify(syms, list(self.first_column), modules=["scipy", "numpy"])
 
         def evaluate(*values):
             if len(values) != len(syms):
