@@ -4,7 +4,7 @@ A convolution-quadrature scheme (Grunwald-Letnikov, Lubich) of an FO system is `
 with causal sequences ``A``, ``B``: :func:`causal_convolve` forms ``B * u`` and :func:`toeplitz_solve`
 solves for ``y`` in O(N log^2 N); :func:`recursive_solve` is the O(N^2) full-memory reference.
 """
-__all__ = ["causal_convolve", "series_inverse", "toeplitz_solve", "recursive_solve"]
+__all__ = ["causal_convolve", "kernel_convolver", "series_inverse", "toeplitz_solve", "recursive_solve"]
 
 
 def causal_convolve(a, b, n):
@@ -31,6 +31,41 @@ def causal_convolve(a, b, n):
         return ifft(fft(a, size) * fft(b, size))[:n]
     size = next_fast_len(a.size + b.size - 1, real=True)
     return irfft(rfft(a, size) * rfft(b, size), size)[:n]
+
+
+def kernel_convolver(g, n):
+    """``x -> causal_convolve(g, x, n)`` with the spectrum of ``g`` computed once.
+
+    For a kernel applied to several signals (the equal sections of a multiple pole): each call then
+    costs two FFTs instead of three.
+
+    Parameters
+    ----------
+    g : ndarray
+        The kernel (real or complex), at least ``n`` samples.
+    n : int
+        Samples kept, the length of every signal.
+    """
+    import numpy as np
+
+    from scipy.fft import fft, ifft, irfft, next_fast_len, rfft
+
+    g = np.asarray(g)[:n]
+    if n * n <= _DIRECT:
+        return lambda x: np.convolve(g, x)[:n]
+    if np.iscomplexobj(g):
+        size = next_fast_len(2 * n - 1)
+        spectrum = fft(g, size)
+        return lambda x: ifft(spectrum * fft(x, size))[:n]
+    size = next_fast_len(2 * n - 1, real=True)
+    spectrum = rfft(g, size)
+
+    def apply(x):
+        if np.iscomplexobj(x):  # (a complex signal after a complex zero: real and imaginary parts)
+            return apply(x.real) + 1j * apply(x.imag)
+        return irfft(spectrum * rfft(x, size), size)[:n]
+
+    return apply
 
 
 

@@ -9,7 +9,9 @@ of the schemes of its factors: the same discrete solution.  Computed from the ex
 itself for ``1/(s+1)^6`` at ``dt = 1e-3`` (the recursion then grows as ``1e40``).  A cascade of
 first-order sections in ``lambda`` (poles and zeros by ``numpy.roots`` on the
 polynomial in ``lambda``, each zero paired with its nearest pole) keeps every section's
-coefficients of size ``dt^-q`` and its root exact to round-off.
+coefficients of size ``dt^-q`` and its root exact to round-off.  A multiple root, which
+``numpy.roots`` returns as a cluster ``eps^(1/m)`` wide, is recognised (:func:`multiple_roots`) and
+its ``m`` equal sections share one solve for their kernel, then cost one FFT convolution each.
 
 An integer-order system is factored in ``s`` itself, down to first-order recursions: each pole
 ``p`` gives the scheme's polynomial ``delta_p(zeta)/dt - p`` in the shift ``zeta`` (degree p of the
@@ -31,8 +33,8 @@ import numpy as np
 from ..errors import ParameterError
 from ..systems.quasipoly import fraction_gcd
 
-__all__ = ["MAX_SECTION_DEGREE", "BDF_POLYNOMIALS", "EXPANDED_SHARE", "Realisation", "realise", "solve_realisation",
-           "factor_roots", "pole_groups", "group_output", "expanded_roundoff"]
+__all__ = ["MAX_SECTION_DEGREE", "BDF_POLYNOMIALS", "EXPANDED_SHARE", "MULTIPLE_ROOT_TOL", "Realisation", "realise",
+           "solve_realisation", "multiple_roots", "factor_roots", "pole_groups", "group_output", "expanded_roundoff"]
 
 # Degree in lambda = s^q up to which a system is factored (numpy.roots is backward stable there;
 # beyond, the w-polynomial of an incommensurate system is long and sparse and its roots mostly lie
@@ -51,8 +53,8 @@ class Realisation:
     num, den : tuple of (Fraction, float)
         The pseudo-polynomials' terms (order, coefficient), for the expanded form.
     zeros, poles : ndarray of complex or None
-        Roots in ``lambda`` of the numerator and denominator, one first-order section per pole;
-        None for the expanded form.
+        Roots in ``lambda`` of the numerator and denominator, one first-order section per pole
+        (a multiple pole as exactly equal values, :func:`multiple_roots`); None for the expanded form.
     gain : float
         Ratio of their leading coefficients in ``lambda``.
     roundoff : float or None
@@ -73,12 +75,15 @@ class Realisation:
         return self.poles is not None
 
     def describe(self):
-        """One line: ``"3 sections in s^1"`` or ``"expanded form (degree 899 in s^(1/500))"``."""
+        """One line: ``"3 first-order recursion(s) in s"``, ``"5 first-order section(s) in s^(4/5) (1
+        distinct pole(s))"`` or ``"expanded form (degree 899 in s^(1/500))"``."""
         q = str(self.q) if self.q.denominator == 1 else f"({self.q})"
         if self.sectioned and self.q == 1:
             return f"{len(self.poles)} first-order recursion(s) in s"
         if self.sectioned:
-            return f"{len(self.poles)} first-order section(s) in s^{q}"
+            distinct = len(set(complex(p) for p in self.poles))  # a multiple pole's sections share one solve
+            more = f" ({distinct} distinct pole(s))" if distinct < len(self.poles) else ""
+            return f"{len(self.poles)} first-order section(s) in s^{q}{more}"
         degree = int(self.den[0][0] / self.q) if self.q else 0
         if self.roundoff is not None:
             return f"expanded form (degree {degree} in s^{q}; well conditioned at this step: round-off bound {self.roundoff:.1e})"
@@ -163,6 +168,7 @@ def realise(num, den, max_degree=MAX_SECTION_DEGREE, dt=None, scheme="gl"):
     dc, nc = _dense(den.terms, q, nd), _dense(num.terms, q, nn)
     with np.errstate(all="ignore"):
         zeros, poles = np.roots(nc), np.roots(dc)
+        poles = multiple_roots(dc, poles)  # an m-fold pole as m equal sections: one kernel (_fractional_cascade)
     if not (np.all(np.isfinite(poles)) and np.all(np.isfinite(zeros))):
         return Realisation(q, num.terms, den.terms)
     if dt is not None and q != 1 and nd > 1:
@@ -172,6 +178,138 @@ def realise(num, den, max_degree=MAX_SECTION_DEGREE, dt=None, scheme="gl"):
         if bound <= max(1e-12, EXPANDED_SHARE * (dt * slowest) ** p):
             return Realisation(q, num.terms, den.terms, roundoff=bound)
     return Realisation(q, num.terms, den.terms, zeros, poles, nc[0] / dc[0])
+
+
+# A cluster of roots is one multiple root when the Taylor coefficients b_0 .. b_(m-1) of the polynomial
+# at its centre are at most this many times their rounding bound n eps sum_k |a_k| C(k,j) |c|^(k-j).
+# Measured on multiple roots of rounded coefficients (multiplicity 2..8, real and complex, with other
+# roots): 0.01 .. 2;
+# on the distinct pair (lambda+1)(lambda+1+d): 94 at d = 1e-6, 9e5 at d = 1e-4, 1.0 at d = 1e-7 (merged,
+# which moves the polynomial by d^2/4 = 2.5e-15: below its own round-off).
+MULTIPLE_ROOT_TOL = 8.0
+
+
+def _taylor(coef, c):
+    """``(b_j, bound_j)`` for ``j = 0, 1, ..``: Taylor coefficients ``P^(j)(c)/j!`` of ``coef`` (descending) at ``c``.
+
+    Repeated synthetic division by ``lambda - c`` (a generator: one O(n) division per coefficient);
+    the same recursion on ``|a_k|`` and ``|c|`` gives ``sum_k |a_k| C(k,j) |c|^(k-j)``, the scale of
+    their rounding.  A bound local to ``c`` (not the norm of the coefficients), so that a cluster of
+    small roots is judged on its own scale.
+    """
+    a, ab = [complex(x) for x in coef], [abs(x) for x in coef]
+    while a:
+        qa, qb = [a[0]], [ab[0]]
+        for x, xb in zip(a[1:], ab[1:]):
+            qa.append(x + c * qa[-1])
+            qb.append(xb + abs(c) * qb[-1])
+        yield qa[-1], qb[-1]
+        a, ab = qa[:-1], qb[:-1]
+
+
+def _multiple_root(coef, c, m):
+    """The ``m``-fold root of ``coef`` near ``c`` to round-off, or None (b_0 .. b_(m-1) above their bounds).
+
+    Tried at the cluster's mean, then at up to two Newton steps on ``P^(m-1)``, whose root the
+    ``m``-fold one is, and simple: a third root near the cluster (``(lambda+1)^2 (lambda+1.001)``)
+    makes the mean of the pair 4e-10 off, which the step brings to round-off.  Off by ``d``, the
+    centre gives ``b_j ~ b_m C(m,j) d^(m-j)``: if one of ``b_0 .. b_(m-3)`` fails, ``d`` is not
+    small and the cluster is not one root; the test stops there, O(n) per coefficient (the
+    hierarchy of a degree-64 polynomial has dozens of clusters that are not).
+    """
+    tol = MULTIPLE_ROOT_TOL * len(coef) * np.finfo(float).eps
+    for _ in range(3):
+        b, fails = [], False
+        for j, (bj, bound) in zip(range(m + 1), _taylor(coef, c)):  # b_0 .. b_m (m <= degree)
+            b.append(bj)
+            if j < m and not abs(bj) <= tol * bound:  # (a NaN fails)
+                if j < m - 2:
+                    return None
+                fails = True
+        if not fails:
+            return c
+        if b[m] == 0:
+            return None
+        c = c - b[m - 1] / (m * b[m])
+    return None
+
+
+def multiple_roots(coef, roots):
+    """The roots with every cluster that is a multiple root replaced by its mean, ``m`` times.
+
+    ``numpy.roots`` returns an ``m``-fold root as ``m`` roots spread by ``eps^(1/m)`` around it
+    (7e-4 for ``(lambda + 1)^5``).  Each section is then exact to its own root, the cascade to the
+    polynomial, but the sections all differ: one Toeplitz solve each (complex for the spurious
+    pairs), 3x the expanded form's cost on ``1/(s^0.8+1)^5``.  Replaced by their mean (which
+    rounding does not spread: the sum of the cluster is well conditioned), the ``m`` sections are
+    equal and :func:`_fractional_cascade` solves for one kernel and convolves.  A cluster is merged
+    only where the polynomial has the multiple root to round-off (:data:`MULTIPLE_ROOT_TOL`): the
+    merged factorisation is then as exact as the split one, and two genuinely distinct close roots
+    stay apart.  Candidate clusters are the single-linkage hierarchy of the roots, tried from the
+    largest down (a cluster that is not one root is split at its widest gap).
+
+    Parameters
+    ----------
+    coef : ndarray
+        The polynomial's coefficients, descending powers, real.
+    roots : ndarray of complex
+        Its roots (``numpy.roots``), conjugates paired.
+
+    Returns
+    -------
+    ndarray of complex
+        The roots, in their order, multiple ones as exactly equal values (conjugate clusters as
+        exact conjugates, a cluster about the real axis real); the input where the result would not
+        be conjugate-symmetric.
+    """
+    import math
+
+    roots = np.asarray(roots, dtype=complex)
+    if roots.size < 2 or not np.all(np.isfinite(roots)):
+        return roots
+    out = roots.copy()
+
+    def visit(node):
+        idx, children = node
+        if children is None:
+            return
+        # fsum: a conjugate cluster's mean is exactly the conjugate, a self-conjugate one's exactly real
+        c = _multiple_root(coef, complex(math.fsum(roots[idx].real), math.fsum(roots[idx].imag)) / len(idx), len(idx))
+        if c is not None:
+            out[idx] = c
+            return
+        for child in children:
+            visit(child)
+
+    visit(_single_linkage(roots))
+    if not np.array_equal(np.sort_complex(out), np.sort_complex(out.conj())):
+        return roots  # (ties in the hierarchy broke the symmetry: keep numpy's roots)
+    return out
+
+
+def _single_linkage(points):
+    """The single-linkage hierarchy of complex points: ``(indices, (left, right) or None)``, nested.
+
+    Kruskal on all pairs (at most 64 points here); scipy.cluster would cost 24 ms of import.
+    """
+    n = len(points)
+    parent = list(range(n))
+    node = {i: ([i], None) for i in range(n)}
+
+    def find(i):
+        while parent[i] != i:
+            parent[i] = i = parent[parent[i]]  # (path halving)
+        return i
+
+    rows, cols = np.triu_indices(n, 1)
+    for k in np.argsort(np.abs(points[rows] - points[cols]), kind="stable"):
+        a, b = find(int(rows[k])), find(int(cols[k]))
+        if a != b:
+            parent[b] = a
+            node[a] = (node[a][0] + node[b][0], (node[a], node.pop(b)))
+            if len(node) == 1:
+                break
+    return node[find(0)]
 
 
 # delta_p(zeta) = sum_{j=1..p} (1 - zeta)^j / j, ascending powers of the shift zeta (BDF-p; p = 1: GL)
@@ -253,7 +391,7 @@ def solve_realisation(real, f, dt, scheme="gl", method="fast"):
         return solve(A / A[0], causal_convolve(B / A[0], f, n))
     if real.q == 1:
         return _integer_cascade(real, f, dt, 1 if scheme == "gl" else int(scheme[-1]))
-    return _fractional_cascade(real, f, dt, scheme, solve)
+    return _fractional_cascade(real, f, dt, scheme, solve, kernels=method == "fast")
 
 
 def pole_groups(zeros, poles):
@@ -304,7 +442,7 @@ def pole_groups(zeros, poles):
     return groups + lone_groups
 
 
-def _fractional_cascade(real, f, dt, scheme, solve):
+def _fractional_cascade(real, f, dt, scheme, solve, kernels=True):
     """First-order sections in ``lambda = s^q``: ``(lambda - z)/(lambda - p) = 1 + (p - z)/(lambda - p)``.
 
     Each section is one Toeplitz solve with the column ``dt^-q w^(q) - p delta_0``: its roots are
@@ -313,25 +451,44 @@ def _fractional_cascade(real, f, dt, scheme, solve):
     on ``1/((s^1.5+1)(s^1.5+2)(s^1.5+0.5))`` with BDF3 at dt = 1e-3, against 3e-10 here).  A real
     pole is a real solve; a conjugate pair one complex solve, ``y = x + 2 Re(r v)`` with the pair's
     residue ``r`` (:func:`pole_groups`).
+
+    With ``kernels``, the sections of a multiple pole (equal values, :func:`multiple_roots`) share one
+    solve: the section's kernel ``g = T(W - p)^-1 e_0`` by the stable solve, then each of the ``m``
+    sections is one FFT convolution with it (its spectrum computed once; measured 1/40 of a solve
+    at N = 1e4, 1/7 at 1e5).  ``1/(s^0.8+1)^5``: one real solve and five convolutions instead of
+    three solves, two of them complex.  The convolution's round-off, ``eps ||g||_1 ||x||``, is that
+    of the solve's own FFT corrections (measured against the O(N^2) recursion: no worse than the
+    cascade of solves, to a factor 2).
+    Without (the O(N^2) reference), every section is its own recursion.
     """
+    from collections import Counter
+
+    from .convolution import causal_convolve, kernel_convolver
     from .weights import system_sequence
 
     n = f.size
     W = system_sequence([(1.0, float(real.q))], n, dt, scheme)[0]  # the column of lambda itself
+    groups = pole_groups(real.zeros, real.poles)
+    repeats = Counter(complex(poles[0]) for poles, _ in groups if poles)
+    kernel = {}
 
     def section(p, x):
         A = W.astype(complex) if p.imag else W.copy()
         A[0] -= p if p.imag else p.real
         _check_leading(A, dt, scheme)
-        return solve(A / A[0], x / A[0])
+        if not (kernels and repeats[complex(p)] > 1):
+            return solve(A / A[0], x / A[0])
+        if complex(p) not in kernel:
+            impulse = np.zeros(n, dtype=A.dtype)
+            impulse[0] = 1.0 / A[0]
+            kernel[complex(p)] = kernel_convolver(solve(A / A[0], impulse), n)
+        return kernel[complex(p)](x)
 
     y = np.asarray(f, dtype=float) * real.gain
-    for poles, zeros in pole_groups(real.zeros, real.poles):
+    for poles, zeros in groups:
         if poles:
             y = group_output(poles, zeros, y, section(poles[0], y))
         else:  # a zero without a pole of its own (see pole_groups): multiply by (lambda - z)
-            from .convolution import causal_convolve
-
             B = W.astype(complex)
             B[0] -= zeros[0]
             y = causal_convolve(B, y, n)
