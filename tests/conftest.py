@@ -67,3 +67,16 @@ def _run_cli(argv):
 def run_cli():
     """``run_cli(argv) -> (exit code, stdout, stderr)``: a CLI call in this process."""
     return _run_cli
+
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_collection_modifyitems(config, items):
+    """Under pytest-xdist (``-n``, ``--dist loadgroup``): one worker per test module, so a module's
+    fixtures are built once; the modules of tests/report share the session's quick report
+    (tests/report/conftest.py), so they go to one worker together."""
+    if not config.pluginmanager.hasplugin("xdist"):
+        return
+    for item in items:
+        parts = item.path.relative_to(config.rootpath).parts
+        group = "tests/report" if parts[:2] == ("tests", "report") else "/".join(parts)
+        item.add_marker(pytest.mark.xdist_group(group))
