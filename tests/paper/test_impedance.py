@@ -302,11 +302,35 @@ def _mp_admittance_response(alpha, method, wb, wh, N, rho, omega, dps=30):
         return np.array([complex(mp.polyval(den, 1j * mp.mpf(w)) / mp.polyval(D, 1j * mp.mpf(w))) for w in omega])
 
 
-def _mp_admittance_poles(alpha, method, wb, wh, N, rho=0.0, dps=50):
-    """Roots of ``m_d num + b_d (s + rho) den`` at high precision (independent oracle)."""
+def _mp_admittance_poles(alpha, method, wb, wh, N, rho=0.0, dps=50, start=None):
+    """Roots of ``m_d num + b_d (s + rho) den`` at high precision (independent oracle).
+
+    Newton's iteration on the published polynomial at ``dps`` digits from each point of ``start``
+    (the poles under test); it is an oracle because of what is checked after it, not because of
+    where it starts: every iterate must converge (its last step below 1e-30 of its size) and the
+    limits must be as many as the degree and pairwise distinct, so they are all the roots, whatever
+    the starting points were.  (``mp.polyroots`` gives the same roots ten times slower.)
+    """
     with mp.workdps(dps):
         _, D = _mp_admittance(alpha, method, wb, wh, N, rho, dps)
-        roots = mp.polyroots(D, maxsteps=200, extraprec=200)
+        while D[0] == 0:
+            D = D[1:]
+        assert len(start) == len(D) - 1, "one starting point per root"
+        roots = []
+        for r0 in start:
+            r = mp.mpc(complex(r0))
+            for _ in range(60):
+                val, der = mp.polyval(D, r, derivative=True)
+                step = val / der
+                r -= step
+                if abs(step) <= mp.mpf(10) ** -30 * abs(r):  # (a root at 0: step 0)
+                    break
+            else:
+                raise AssertionError(f"Newton from {r0} did not converge")
+            roots.append(r)
+        for i, a in enumerate(roots):
+            for b in roots[:i]:
+                assert abs(a - b) > 1e-6 * max(abs(a), abs(b)), "two starts reached the same root"
     return np.sort_complex(np.array([complex(r) for r in roots]))
 
 
@@ -318,7 +342,7 @@ def _mp_admittance_poles(alpha, method, wb, wh, N, rho=0.0, dps=50):
 ])
 def test_approximate_admittance_poles_against_mpmath_roots(alpha, method, wb, wh, N, rho):
     A = approximate_admittance(ImpedanceParams(alpha=alpha, rho=rho), method, (wb, wh), N)
-    ref = _mp_admittance_poles(alpha, method, wb, wh, N, rho)
+    ref = _mp_admittance_poles(alpha, method, wb, wh, N, rho, start=A.poles)
     assert A.poles.size == ref.size
     assert np.all(A.poles.real <= 0.0)  # the admittance of a passive FO impedance has no RHP pole
     np.testing.assert_allclose(A.poles, ref, rtol=1e-9, atol=1e-12 * wb)
