@@ -7,9 +7,11 @@
 
 Both run the Grunwald-Letnikov scheme on the same step input at equal N (horizon 10 s).  Exact
 values: ``1/(s^1.3+1)`` by the Mittag-Leffler series (mpmath, 40 digits), ``1/(s+1)^6`` by
-``1 - e^-t sum_{j<6} t^j/j!``, ``1/(s^0.8+1)^5`` and ``1/(0.8s^2.2+0.5s^0.9+1)`` by mpmath's Talbot
-inversion at 30 digits.  "ours" is what the toolkit runs at that step: the sections, or the expanded form
-where :func:`foanalysis.time.sections.expanded_roundoff` judges it well conditioned.  The
+``1 - e^-t sum_{j<6} t^j/j!``, ``1/(s^0.8+1)^5``, ``1/(0.8s^2.2+0.5s^0.9+1)`` and the five distinct
+poles ``1/((s^0.8+1)*(s^0.8+2)*(s^0.8+3)*(s^0.8+4)*(s^0.8+5))`` by mpmath's Talbot inversion at 30
+digits.  "ours" is what the toolkit runs at that step: the sections, or the expanded form where
+:func:`foanalysis.time.sections.expanded_roundoff` judges it well conditioned; a multiple pole
+(``(s^0.8+1)^5``) is one kernel solve and a convolution per section, distinct poles one solve each.  The
 last rows are the error-against-step curves of old and new on ``1/(s+1)^6``, GL and BDF3.
 """
 import math
@@ -20,6 +22,7 @@ __all__ = ["run"]
 
 T_END = 10.0
 POINTS = (0.5, 1.0, 2.0, 5.0, 10.0)
+DISTINCT5 = "1/((s^0.8+1)*(s^0.8+2)*(s^0.8+3)*(s^0.8+4)*(s^0.8+5))"  # five distinct FO poles
 
 
 def _exact(name):
@@ -32,7 +35,8 @@ def _exact(name):
 
         return [1.0 - mittag_leffler(1.3, -x**1.3) for x in POINTS]
     den = {"1/(s^0.8+1)^5": lambda s: (s ** mp.mpf(0.8) + 1) ** 5,
-           "1/(0.8s^2.2+0.5s^0.9+1)": lambda s: mp.mpf(0.8) * s ** mp.mpf(2.2) + mp.mpf(0.5) * s ** mp.mpf(0.9) + 1}[name]
+           "1/(0.8s^2.2+0.5s^0.9+1)": lambda s: mp.mpf(0.8) * s ** mp.mpf(2.2) + mp.mpf(0.5) * s ** mp.mpf(0.9) + 1,
+           DISTINCT5: lambda s: mp.fprod(s ** mp.mpf(0.8) + k for k in range(1, 6))}[name]
     with mp.workdps(30):
         return [float(mp.invertlaplace(lambda s: 1 / (s * den(s)), x, method="talbot")) for x in POINTS]
 
@@ -77,7 +81,7 @@ def run(quick=False):
     import warnings
 
     rows = []
-    for name in ("1/(s^1.3+1)", "1/(s+1)^6", "1/(s^0.8+1)^5", "1/(0.8s^2.2+0.5s^0.9+1)"):
+    for name in ("1/(s^1.3+1)", "1/(s+1)^6", "1/(s^0.8+1)^5", "1/(0.8s^2.2+0.5s^0.9+1)", DISTINCT5):
         exact = _exact(name)
         for n in ((10_000,) if quick else (10_000, 100_000)):
             ours, base, dt, real = _solvers(name, n, "gl")
