@@ -124,7 +124,7 @@ CONTACT_UNKNOWNS = Analysis(
     options={
         "fo_realisation": ("gl", choice("fo_realisation", ("gl", "oustaloup", "beta_mapped", "eq10"))),
         "io_realisation": ("zoh", choice("io_realisation", ("zoh", "gl"))),
-        "environment": ("paper", choice("environment", ("paper", "step", "ramp", "constant"))),
+        "environment": ("paper", choice("environment", ("paper", "step", "ramp", "constant", "fig9"))),
         "t_end": (4.0, positive("t_end")),
         # the fuzzy rows' defuzzification: the text's centre of gravity, or eq. 21's weighted average
         "defuzz": ("centroid", choice("defuzz", ("centroid", "weighted"))),

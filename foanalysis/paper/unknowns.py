@@ -109,9 +109,10 @@ UNKNOWNS = {u.name: u for u in (
             "mean 8000 N/m of Sec. 4.1 (beyond 5x the GL controllers leave the range the paper studies)",
             "Fig. 9, Sec. 4.1: the stiffness after the step is not printed"),
     Unknown("fig9_run", "Fig. 9 run", "", ("split", "single"), "split",
-            "the paper shows one run with a step at 4 s and a rise over 6-8 s; the toolkit runs the two events "
-            "apart (each from the same 8000 N/m); the single run (the rise starting from the stepped stiffness) "
-            "has no profile in the simulator yet, so this unknown is declared and not examined",
+            "the paper shows one run with a step at 4 s and a rise over 6-8 s and prints neither stiffness; the "
+            "toolkit's Fig. 9 runs the two events apart (each from 8000 N/m: 'split'); 'single' is the one run "
+            "(environment 'fig9': the step to k_high, then the rise by the same increase again, to 2 k_high - "
+            "8000 N/m), in which the rise starts while the step's oscillation may still last",
             "Fig. 9: one run, profile not printed"),
     Unknown("quadruped_model", "quadruped model", "", ("planar", "3d"), "planar",
             "the paper's robot is a quadruped with the stated masses; the toolkit ships a planar (sagittal) model "
@@ -130,8 +131,8 @@ UNKNOWNS = {u.name: u for u in (
             "Sec. 4.2: the two controllers are not tuned to each other"),
     Unknown("defuzzification", "defuzzification", "", ("centroid", "weighted"), "centroid",
             "the text names the centre of gravity, eq. 21 prints a weighted average of the output centres: both are "
-            "the paper's; judged for the Fig. 7/8 fuzzy rows, the ranking and the ablation (the weighted average at "
-            "the GL realisation), not for the Fig. 9 and update-rate claims (centroid there)",
+            "the paper's; judged for every claim that reads a fuzzy row (Fig. 7/8, the ranking, the ablation, the "
+            "order and update-rate claims, Fig. 9; the weighted average at the GL realisation)",
             "Sec. 3.4, eq. 21"),
     Unknown("sampled_loop", "stability model", "", ("exact_eq10", "simulated_gl"), "exact_eq10",
             "the loop the paper's controller runs in is sampled at T = 4 ms: the exact sampled-data model of the "
@@ -172,9 +173,12 @@ CLAIM_UNKNOWNS = {
     "fig__8_steady_state_error_of_fuzzy_fo_aic": ("fo_realisation", "adaptive_law", "steady_window", "defuzzification"),
     "a_higher_update_rate_gives_a_smaller_steady_state_error__fig": ("adaptive_law", "steady_window"),
     "the_steady_accuracy_is_set_by_sigma_max__whatever_the_impeda": ("adaptive_law", "steady_window"),
-    "fig__9__after_the_stiffness_step_at_4_s_fo_converges_faster_": ("k_high",),
-    "fig__9__under_rising_stiffness__6_8_s__fuzzy_io_aic_oscillat": ("k_high",),
-    "fig__9__io_ic_shows_only_minor_fluctuations__6_8_s__that_do_": ("k_high",),
+    "fig__9__after_the_stiffness_step_at_4_s_fo_converges_faster_": ("k_high", "defuzzification", "fig9_run"),
+    "fig__9__under_rising_stiffness__6_8_s__fuzzy_io_aic_oscillat": ("k_high", "defuzzification", "fig9_run"),
+    "fig__9__io_ic_shows_only_minor_fluctuations__6_8_s__that_do_": ("k_high", "fig9_run"),
+    "fo_lowers_the_overshoot_because_of_its_order__not_its_discre": ("inner_bandwidth", "adaptive_law", "defuzzification"),
+    "lower_update_rates_give_lower_overshoot__fig__7__longitudina": ("inner_bandwidth", "adaptive_law", "io_realisation",
+                                                                     "fo_realisation", "defuzzification"),
     "lowering_the_order_makes_the_contact_more_stable__sec__3_1__": ("sampled_loop",),
     "fig__11__under_pd_the_walking_contact_peaks_reach_about_70_n": ("quadruped_model", "contact_softness", "gait_period"),
     "fig__11__fo_impedance_keeps_all_walking_peaks_below_50_n": ("quadruped_model", "contact_softness", "gait_period"),
@@ -185,7 +189,7 @@ CLAIM_UNKNOWNS = {
                                                                     "adaptive_law", "k_d", "defuzzification"),
     "fo_impedance_gives_smoother_joint_output_while_walking": ("quadruped_model", "contact_softness", "gait_period",
                                                                "quadruped_damping"),
-    "a_lower_update_rate_suppresses_the_instability_only_a_little": ("k_high",),
+    "a_lower_update_rate_suppresses_the_instability_only_a_little": ("k_high", "defuzzification", "fig9_run"),
 }
 
 

@@ -110,8 +110,8 @@ def plot_bode_comparison(comparisons, fig=None, models=None, reference=None, tit
         proxies += [h for h, lab in zip(handles, labels) if reference is not None and lab == reference["label"]]
         fig.legend(handles=proxies, fontsize=10, loc="outside lower center", ncol=min(4, len(proxies)))
     else:
-        ax_mag.legend(handles, labels, fontsize=7, ncol=2, loc="lower left")
-    ax_eph.legend(fontsize=7, loc="upper left")
+        ax_mag.legend(handles, labels, fontsize=9, ncol=2, loc="lower left")
+    ax_eph.legend(fontsize=9, loc="upper left")
     for ax in (ax_mag, ax_ph, ax_emag, ax_eph):
         ax.grid(True, which="both", alpha=0.3)
     return fig
@@ -150,9 +150,10 @@ def plot_error_atlas(atlas, fig=None):
             data = np.asarray(atlas.models[name][key], dtype=float)
             mesh = ax.pcolormesh(alpha, order, np.log10(np.maximum(data, 1e-6)), shading="nearest", cmap="viridis")
             cb = fig.colorbar(mesh, ax=ax)
-            cb.set_label(f"log10 max |{key.replace('_', ' ')} error|", fontsize=7)
-            ax.set_xlabel("alpha")
-            ax.set_ylabel("order N")
+            unit = "dB" if key == "mag_db" else "deg"
+            cb.set_label(f"log10 of max |{'magnitude' if key == 'mag_db' else 'phase'} error| [{unit}]", fontsize=8)
+            ax.set_xlabel("order alpha [-]")
+            ax.set_ylabel("filter order N [-]")
             ax.set_title(f"{name}: {'magnitude (dB)' if i == 0 else 'phase (deg)'}", fontsize=8)
     fig.suptitle(f"Max error over {atlas.error_band[0]:g}-{atlas.error_band[1]:g} rad/s "
                  f"(filter band {atlas.band[0]:g}-{atlas.band[1]:g} rad/s)", fontsize=9)
@@ -194,5 +195,5 @@ def plot_effective_parameters(data, fig=None):
     for ax in (ax_m, ax_b, ax_p):
         ax.set_xlabel("frequency (rad/s)")
         ax.grid(True, which="both", alpha=0.3)
-    ax_m.legend(fontsize=7)
+    ax_m.legend(fontsize=9)
     return fig

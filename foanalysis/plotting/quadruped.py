@@ -59,7 +59,7 @@ def plot_quadruped_forces(results, ax=None, output_dt=0.004, paper=None):
             title += f" - fell at {m['fall_time_s']:.2f} s"
         a.set_title(title)
         a.set_ylabel("foot contact force [N]")
-        a.legend(loc="upper right", ncol=6 if paper else 5, fontsize="small")
+        a.legend(loc="upper right", ncol=6 if paper else 5, fontsize=9)
     axes[-1].set_xlabel("time [s]")
     return fig
 
@@ -130,7 +130,12 @@ def plot_quadruped_study(study, fig=None, paper=(70.0, 50.0)):
         a.set_title(g)
     for a in axes[::ncol]:
         a.set_ylabel("vertical foot force [N]")
-    axes[0].legend(fontsize="x-small", loc="upper left")
+    # one legend for the figure, below the panels: inside a panel it hid the points it sat on
+    handles, labels = axes[0].get_legend_handles_labels()
+    from matplotlib.layout_engine import ConstrainedLayoutEngine
+
+    outside = isinstance(fig.get_layout_engine(), ConstrainedLayoutEngine)
+    fig.legend(handles, labels, loc="outside lower center" if outside else "lower center", ncol=4, fontsize=9)
     frac = study.fo_below_pd_fraction
     fig.suptitle(f"FO below PD in {'-' if frac is None else format(frac, '.2f')} of the unique settings: {study.verdict}"
                  f" (dash-dot: paper {paper[0]:g} N PD, {paper[1]:g} N FO bound)", fontsize="medium")

@@ -53,7 +53,7 @@ def _finish_time_axes(ax, ylabel, title, legend=True):
     if title:
         ax.set_title(title, fontsize=9)
     if legend:
-        ax.legend(fontsize=7, ncol=2, loc="best")
+        ax.legend(fontsize=9, ncol=2, loc="best")
     ax.grid(True, alpha=0.3)
 
 
@@ -133,7 +133,7 @@ def plot_fig7(result, window=(0.0, 1.5)):
     fig, (ax,) = _new_axes(None, figsize=(8.0, 4.6))
     plot_contact_force(result, ax=ax, window=window,
                        title=f"Fig. 7 analogue: contact transient, {window[0]:g}-{window[1]:g} s")
-    ax.legend(fontsize=7, ncol=2, loc="lower right")
+    ax.legend(fontsize=9, ncol=2, loc="lower right")
     # The FO curves lie within a few newtons of f_d, under each other at full scale: zoom on them.
     fo = [i for i, c in enumerate(result.controller) if c.startswith(("fo", "fuzzy-fo"))]
     if fo:

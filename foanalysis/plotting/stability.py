@@ -93,5 +93,5 @@ def plot_region(result, ax=None, onsets=None, operating_point=None, operating_la
                  f"fixed: {fixed}", fontsize=8)
     ax.set_xlim(result.x[0], result.x[-1])
     ax.set_ylim(result.y[0], result.y[-1])
-    ax.legend(handles=handles, fontsize=7, loc="best", framealpha=0.85)
+    ax.legend(handles=handles, fontsize=9, loc="best", framealpha=0.85)
     return fig

@@ -32,7 +32,7 @@ def _is_log(v):
     return v.size > 1 and np.all(v > 0) and v.max() / v.min() >= 10.0
 
 
-def plot_study_map(m, ax=None):
+def plot_study_map(m, ax=None, labels=None, annotate=False):
     """Draw a :class:`~foanalysis.studies.StudyMap` as a colour map (axes log where the grid is).
 
     Parameters
@@ -41,8 +41,13 @@ def plot_study_map(m, ax=None):
         From :func:`~foanalysis.studies.summary.stability_map`.
     ax : matplotlib.axes.Axes, optional
         Drawn into; a new Figure is made when omitted.
+    labels : dict, optional
+        Axis labels (with units) by parameter name; the name itself otherwise.
+    annotate : bool
+        Write each cell's value in it (a share as a percentage).
     """
     fig, ax = _fig_ax(ax)
+    labels = labels or {}
     xl, yl = _is_log(m.x), _is_log(m.y)
     xe = np.exp(_edges(np.log(m.x))) if xl else _edges(m.x)
     ye = np.exp(_edges(np.log(m.y))) if yl else _edges(m.y)
@@ -53,8 +58,14 @@ def plot_study_map(m, ax=None):
         ax.set_xscale("log")
     if yl:
         ax.set_yscale("log")
-    ax.set_xlabel(m.x_name)
-    ax.set_ylabel(m.y_name)
+    ax.set_xlabel(labels.get(m.x_name, m.x_name))
+    ax.set_ylabel(labels.get(m.y_name, m.y_name))
+    if annotate:
+        for j, yv in enumerate(m.y):
+            for i, xv in enumerate(m.x):
+                val = m.values[j, i]
+                if np.isfinite(val):
+                    ax.text(xv, yv, f"{val:.0%}" if flag else f"{val:.3g}", ha="center", va="center", fontsize=9)
     over = ", ".join(m.reduced_over) if m.reduced_over else "nothing"
     names = {"mean": "stable fraction", "min": "stable for every value of the others",
              "max": "stable for some value of the others"}

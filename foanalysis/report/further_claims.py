@@ -145,7 +145,8 @@ def update_rate_suppression(ramp_by_sigma, value):
     Parameters
     ----------
     ramp_by_sigma : dict
-        ``{k_high: [record per sigma_max]}`` of the Fig. 9 ramp runs.
+        ``{(k_high, defuzzification, Fig. 9 run): [record per sigma_max]}`` of the Fig. 9 ramp runs (``"split"``:
+        the rise alone, ``"single"``: the paper's one run with the step before it).
     value : callable
         ``value(record, controller, output)``: the output of one controller in a record, or None.
 
@@ -157,13 +158,13 @@ def update_rate_suppression(ramp_by_sigma, value):
     from ..paper.space import space_row
 
     rows = []
-    for k_high, recs in sorted(ramp_by_sigma.items()):
+    for (k_high, dz, run9), recs in sorted(ramp_by_sigma.items()):
         recs = sorted(recs, key=lambda r: r["sigma"])
         lo, hi = recs[0], recs[-1]
         p_lo, p_hi = value(lo, "fuzzy-io-aic", "p2p_ramp_N"), value(hi, "fuzzy-io-aic", "p2p_ramp_N")
         fo = [value(hi, c, "p2p_ramp_N") for c in ("fo-ic", "fuzzy-fo-aic")]
         ok = None if None in (p_lo, p_hi, *fo) else (p_lo < p_hi and p_lo > max(fo))
-        rows.append(space_row({"k_high": k_high}, ok))
+        rows.append(space_row({"k_high": k_high, "defuzzification": dz, "fig9_run": run9}, ok))
     sig = sorted({r["sigma"] for recs in ramp_by_sigma.values() for r in recs})
     return _judged("suppression", TITLES["suppression"],
                    "'some degree of suppression ... effectiveness is limited'", rows,

@@ -19,6 +19,52 @@ def _over_settings(study, holds):
     return study_verdict(frac), frac, yes
 
 
+def fig11_caption(m):
+    """The Fig. 11 analogue's caption, from the two runs' metrics (what the figure draws).
+
+    Parameters
+    ----------
+    m : dict
+        ``{"pd": metrics, "fo": metrics}`` of :func:`foanalysis.paper.quadruped.run.run_quadruped`.
+    """
+    from ..paper import claims as P
+    from ..paper.claims import fmt
+
+    return ("Fig. 11 analogue: vertical contact force of the four feet against time under PD (top) and FO impedance "
+            "(bottom), scheduled stance of the pair FL/RR shaded; the landing spike at touch-down "
+            f"({fmt(m['pd']['touchdown_s'], 2)} s, PD peak {fmt(m['pd']['landing_peak_N'])} N; FO "
+            f"{fmt(m['fo']['touchdown_s'], 2)} s, {fmt(m['fo']['landing_peak_N'])} N) and the walking peaks from "
+            f"{fmt(m['pd']['walking_from_s'], 2)} s on (largest: PD {fmt(m['pd']['peak_force'])} N, FO "
+            f"{fmt(m['fo']['peak_force'])} N, black dashed) against the paper's values (magenta dash-dot: about "
+            f"{P.FIG11_PD.value:g} N under PD, below {P.FIG11_FO_LIMIT_N:g} N under FO)")
+
+
+def _where(rows, holds):
+    yes = [f"{r['parameter']} = {r['value']:g}" for r in rows if holds(r)]
+    return ", ".join(yes) if yes else "no setting"
+
+
+def sensitivity_caption(study):
+    """The sensitivity figure's caption, from the rows it draws (each setting once, the default once).
+
+    Parameters
+    ----------
+    study : QuadrupedStudy
+        The study drawn.
+    """
+    from ..paper import claims as P
+
+    rows = [r for r in study.unique_rows() if r["fo_below_pd"] is not None]
+    lo, hi = P.FIG11_PD.interval
+    return ("Sensitivity of the stance peaks (one setting changed at a time around the default): mean stance peak "
+            "(dots) and largest peak (triangles) of PD (red) and FO (blue) against contact softness, gait period, PD "
+            f"gain scale, FO order, m_d and b_d; dash-dot: the paper's {P.FIG11_PD.value:g} N (PD) and "
+            f"{P.FIG11_FO_LIMIT_N:g} N (FO bound). FO's mean stance peak is below PD's at "
+            f"{_where(rows, lambda r: r['fo_below_pd'])}; PD's is within {lo:g}-{hi:g} N at "
+            f"{_where(rows, lambda r: lo <= r['pd']['mean_stance_peak'] <= hi)}; FO's largest peak is below "
+            f"{P.FIG11_FO_LIMIT_N:g} N at {_where(rows, lambda r: r['fo']['peak_force'] < P.FIG11_FO_LIMIT_N)}")
+
+
 def build(ctx):
     """The quadruped section: PD and FO walking runs on MuJoCo (Sec. 4.2), the Fig. 11 analogue, the
     sensitivity study and the claims judged from it.
@@ -34,7 +80,8 @@ def build(ctx):
     from ..paper.claims import fmt, make_claim
     from ..plotting.quadruped import plot_quadruped_forces
     from ..paper.quadruped.run import DEFAULT_SOLREF, run_quadruped
-    from ..paper.quadruped.study import HOLDS_FRACTION, NOT_HOLDS_FRACTION, sensitivity_study
+    from ..paper.quadruped.study import HOLDS_FRACTION, NOT_HOLDS_FRACTION
+    from .quadruped_studies import sensitivity_from_studies
 
     ctx.progress("  PD and FO runs")
     runs = {c: run_quadruped(c, t_end=5.0, drop_height=0.1) for c in ("pd", "fo")}
@@ -42,11 +89,11 @@ def build(ctx):
                    "fo": (P.FIG11_FO_LIMIT_N, f"paper: below {P.FIG11_FO_LIMIT_N:g} N")}
     fig = ctx.figure(plot_quadruped_forces([runs["pd"], runs["fo"]], paper=paper_lines), "fig11_quadruped_forces")
     m = {c: r.as_dict()["metrics"] for c, r in runs.items()}
-    ctx.progress("  sensitivity study")
-    # serial here: the report already builds its sections in parallel worker processes
+    ctx.progress("  sensitivity study (cached walks of the study engine, shared with the verdicts over the unknowns)")
     # the same study in --quick: its verdict is near a threshold and must not depend on the mode
-    study = sensitivity_study(t_end=3.0, workers=1)
+    study = sensitivity_from_studies(run=True)
     sfig = ctx.figure(study.plot(), "quadruped_sensitivity")
+    sens_cap = sensitivity_caption(study)
 
     keys = [("weight_balance", "weight balance (cycle-averaged summed vertical force / weight)"),
             ("contacts_per_stance", "contact episodes per stance (1 = no bounce)"),
@@ -132,7 +179,7 @@ Grunwald-Letnikov operator on the foot velocity. Form and reasons: `foanalysis.q
 
 {chr(10).join(rows)}
 
-![Fig. 11 analogue: vertical contact force of the four feet against time under PD (top) and FO impedance (bottom), scheduled stance of the pair FL/RR shaded; the landing spike at touch-down ({fmt(m['pd']['touchdown_s'], 2)} s, PD peak {fmt(m['pd']['landing_peak_N'])} N; FO {fmt(m['fo']['touchdown_s'], 2)} s, {fmt(m['fo']['landing_peak_N'])} N) and the walking peaks from {fmt(m['pd']['walking_from_s'], 2)} s on (largest: PD {fmt(pd_w)} N, FO {fmt(fo_w)} N, black dashed) against the paper's values (magenta dash-dot: about {P.FIG11_PD.value:g} N under PD, below {P.FIG11_FO_LIMIT_N:g} N under FO)]({fig})
+![{fig11_caption(m)}]({fig})
 
 Sensitivity study (one setting changed at a time around the default; FO below PD in {fmt(f_or, 2)} of the settings,
 verdict "{v_or}"). With the paper's gains PD tracks the free-air swing more tightly ({1e3 * m['pd']['tracking_rms']:.1f}
@@ -142,7 +189,7 @@ FO {fmt(mt['fo']['mean_stance_peak'])} N.
 
 {chr(10).join(srows)}
 
-![Sensitivity of the stance peaks: mean stance peak (dots) and largest peak (triangles) of PD (red) and FO (blue) against contact softness, gait period, PD gain scale, FO order, m_d and b_d; dash-dot: the paper's 70 N (PD) and 50 N (FO bound)]({sfig})
+![{sens_cap}]({sfig})
 """
     numbers = {"metrics": m, "study": study.as_dict()}
     regenerate = [("foanalysis quadruped --controller both --out fig11.png --json", "Fig. 11 analogue and metrics"),

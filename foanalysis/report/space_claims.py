@@ -7,7 +7,8 @@ Records are dicts, one per study point: the grid coordinates, the ``contact_unkn
 """
 import math
 
-__all__ = ["contact_claims", "quadruped_claims", "judge", "value", "law_of_row", "ADAPTIVE", "WINDOWS"]
+__all__ = ["contact_claims", "quadruped_claims", "order_claim", "rate_overshoot_claim", "judge", "value", "law_of_row",
+           "ADAPTIVE", "WINDOWS"]
 
 ADAPTIVE = ("io-aic", "fuzzy-io-aic", "fo-aic", "fuzzy-fo-aic")
 FIG9 = ("io-ic", "fuzzy-io-aic", "fo-ic", "fuzzy-fo-aic")
@@ -24,6 +25,10 @@ K_STABLE = "lowering_the_order_makes_the_contact_more_stable__sec__3_1__"
 K_PD70 = "fig__11__under_pd_the_walking_contact_peaks_reach_about_70_n"
 K_FO50 = "fig__11__fo_impedance_keeps_all_walking_peaks_below_50_n"
 K_FO_PD = "fo_impedance_lowers_the_walking_peaks_below_pd_s"
+K_ORDER = "fo_lowers_the_overshoot_because_of_its_order__not_its_discre"
+K_RATE_OVER = "lower_update_rates_give_lower_overshoot__fig__7__longitudina"
+# the FO rows against the same GL scheme at alpha = 2 (what the IO rows are under io_realisation = gl)
+ORDER_PAIRS = (("fo-aic", "io-aic"), ("fuzzy-fo-aic", "fuzzy-io-aic"))
 
 def law_of_row(r, controller):
     """The adaptive law a row ran: the eq. 10 filter's own law is eq. 11 whatever the flag.
@@ -206,29 +211,53 @@ def contact_claims(S4, S10, SIG, F9):
             rows2.append(space_row(setting, ratio <= lim, lim - ratio, ratio))
     out[key] = judge(key, rows)
     out[key2] = judge(key2, rows2, lim, "")
-    # Fig. 9 over k_high
+    out.update(fig9_claims(F9))
+    return out
+
+
+def fig9_claims(F9):
+    """Space verdicts of the three Fig. 9 claims: key -> SpaceVerdict.
+
+    Parameters
+    ----------
+    F9 : (list of dict, list of dict)
+        Records of the stiffness-step runs and of the rising-stiffness runs (sigma_max = 0.05), each
+        with ``k_high``, ``defuzzification`` and ``fig9_run`` (``"split"``: the event alone, ``"single"``:
+        the paper's one run).
+    """
+    from ..paper import claims as P
+    from ..paper.space import space_row
+    from ..paper.unknowns import CLAIM_UNKNOWNS as CU
+
+    out = {}
     step, ramp = F9
 
     def nan9(x):
         return 9.0 if x is None else x
-    rows = [space_row({"k_high": r["k_high"]}, nan9(value(r, "fo-ic", "settle_s")) < nan9(value(r, "io-ic", "settle_s"))
-                      and nan9(value(r, "fuzzy-fo-aic", "settle_s")) < nan9(value(r, "fuzzy-io-aic", "settle_s"))) for r in step]
-    out[K_FIG9_STEP] = judge(K_FIG9_STEP,
-                                                                       rows)
+    def fig9_setting(r, names):
+        full = {"k_high": float(r["k_high"]), "defuzzification": r.get("defuzzification", "centroid"),
+                "fig9_run": r.get("fig9_run", "split")}
+        return {n: full[n] for n in names}
+
+    rows = [space_row(fig9_setting(r, CU[K_FIG9_STEP]),
+                      nan9(value(r, "fo-ic", "settle_s")) < nan9(value(r, "io-ic", "settle_s"))
+                      and nan9(value(r, "fuzzy-fo-aic", "settle_s")) < nan9(value(r, "fuzzy-io-aic", "settle_s")))
+            for r in step]
+    out[K_FIG9_STEP] = judge(K_FIG9_STEP, rows)
     rows, rows2 = [], []
     for r in ramp:
         p2p = {c: value(r, c, "p2p_ramp_N") for c in FIG9}
         ok = None if None in p2p.values() else (p2p["fuzzy-io-aic"] == max(p2p.values()) and max(
             p2p["fo-ic"], p2p["fuzzy-fo-aic"]) < min(p2p["io-ic"], p2p["fuzzy-io-aic"]))
-        rows.append(space_row({"k_high": r["k_high"]}, ok))
+        rows.append(space_row(fig9_setting(r, CU[K_FIG9_RAMP]), ok))
+        if r.get("defuzzification", "centroid") != "centroid":
+            continue  # IO-IC has no fuzzy schedule: its rows once
         resid = value(r, "io-ic", "p2p_resid_N")
-        rows2.append(space_row({"k_high": r["k_high"]}, p2p["io-ic"] is not None and resid is not None and
+        rows2.append(space_row(fig9_setting(r, CU[K_FIG9_MINOR]), p2p["io-ic"] is not None and resid is not None and
                                p2p["io-ic"] <= P.FIG9_MINOR_P2P_N and resid > P.FIG9_RESIDUAL_P2P_N,
                                None, p2p["io-ic"]))  # two conditions: no one margin
-    out[K_FIG9_RAMP] = judge(K_FIG9_RAMP,
-                                                                       rows)
-    out[K_FIG9_MINOR] = judge(
-        K_FIG9_MINOR, rows2)
+    out[K_FIG9_RAMP] = judge(K_FIG9_RAMP, rows)
+    out[K_FIG9_MINOR] = judge(K_FIG9_MINOR, rows2)
     return out
 
 
@@ -270,3 +299,92 @@ def quadruped_claims(runs):
                 K_FO50, rows_fo, tol, "N"),
             K_FO_PD: judge(
                 K_FO_PD, rows_or, tol, "N")}
+
+
+def order_claim(S4):
+    """'FO lowers the overshoot because of its order, not its discretisation' over the unknowns.
+
+    The order is isolated where the discretisation is the same: the GL scheme at alpha = 1.3 (the FO
+    rows) against the GL scheme at alpha = 2 (the IO rows under ``io_realisation = gl``).  Only the
+    GL operator runs at both orders, so the FO realisation is fixed; the claim is judged over the
+    inner-loop bandwidth, the adaptive law and the defuzzification.  At a setting it holds when
+    FO-AIC and Fuzzy-FO-AIC each overshoot less than their alpha = 2 twin by more than the Fig. 7
+    reading tolerance; the margin is the smaller excess (N).
+
+    Parameters
+    ----------
+    S4 : list of dict
+        Records of the contact studies over the unknowns (4 s runs).
+
+    Returns
+    -------
+    SpaceVerdict
+    """
+    from ..paper import claims as P
+    from ..paper.space import space_row
+
+    rows = []
+    for r in S4:
+        if r["fo_realisation"] != "gl" or r["io_realisation"] != "gl" or r["k_d"] != 484.0:
+            continue  # the adaptive rows do not read k_d: one k_d is every k_d
+        gaps = []
+        for fo, twin in ORDER_PAIRS:
+            a, b = value(r, fo, "overshoot_N"), value(r, twin, "overshoot_N")
+            gaps.append(None if None in (a, b) else b - a - P.FIG7_OVERSHOOT_N[fo].tol)
+        setting = {"inner_bandwidth": float(r["inner_bandwidth"]), "adaptive_law": "eq11" if r["eq11"] > 0.5 else "eq7",
+                   "defuzzification": r["defuzzification"]}
+        rows.append(space_row(setting, None if None in gaps else min(gaps) > 0, None if None in gaps else min(gaps)))
+    return judge(K_ORDER, rows, min(P.FIG7_OVERSHOOT_N[fo].tol for fo, _ in ORDER_PAIRS), "N")
+
+
+def rate_overshoot_claim(SIG4):
+    """'Lower update rates give lower overshoot' (Fig. 7, longitudinal comparison) over the unknowns.
+
+    At a setting (inner-loop bandwidth, adaptive law, IO and FO realisations, defuzzification) every
+    adaptive controller's overshoot must not fall as sigma grows (within ``OVERSHOOT_NOISE_N``) and
+    must rise by more than ``OVERSHOOT_RISE_N`` over the sigma range.  Each row depends only on its
+    own realisation, so the IO rows of one realisation are paired with the FO rows of every other,
+    as for the ranking.  Margin (N): the smaller of the smallest rise minus ``OVERSHOOT_RISE_N`` and
+    the largest fall against sigma subtracted from ``OVERSHOOT_NOISE_N``.
+
+    Parameters
+    ----------
+    SIG4 : list of dict
+        Records of the sigma studies over the unknowns (4 s runs; grid sigma x bandwidth x law).
+
+    Returns
+    -------
+    SpaceVerdict
+    """
+    from ..paper import claims as P
+    from ..paper.space import space_row
+
+    groups = {}
+    for r in SIG4:
+        groups.setdefault((r["fo_realisation"], r["io_realisation"], float(r["inner_bandwidth"]), float(r["eq11"]),
+                           r["defuzzification"]), []).append(r)
+    io_names = [c for c in ADAPTIVE if c.startswith(("io", "fuzzy-io"))]
+    fo_names = [c for c in ADAPTIVE if c not in io_names]
+    io_seq, fo_seq = {}, {}
+    for (fo, io, w, law, dz), rs in groups.items():
+        rs = sorted(rs, key=lambda r: r["sigma"])
+        if fo == "gl":
+            io_seq[(io, w, law, dz)] = {c: [value(r, c, "overshoot_N") for r in rs] for c in io_names}
+        if io == "zoh":
+            fo_seq[(fo, w, law, dz)] = {c: [value(r, c, "overshoot_N") for r in rs] for c in fo_names}
+    rows = []
+    for (fo, w, law, dz), fs in fo_seq.items():
+        for io in ("zoh", "gl"):
+            if (io, w, law, dz) not in io_seq:
+                continue
+            seqs = dict(fs, **io_seq[(io, w, law, dz)])
+            setting = {"inner_bandwidth": w, "adaptive_law": "eq11" if law > 0.5 else "eq7", "io_realisation": io,
+                       "fo_realisation": fo, "defuzzification": dz}
+            if any(None in q for q in seqs.values()):
+                rows.append(space_row(setting, None))
+                continue
+            _, bad = P.verdict_monotonic(seqs, increasing=True, tol=P.OVERSHOOT_NOISE_N)
+            rise = min(q[-1] - q[0] for q in seqs.values()) - P.OVERSHOOT_RISE_N
+            back = min(b - a for q in seqs.values() for a, b in zip(q, q[1:])) + P.OVERSHOOT_NOISE_N
+            rows.append(space_row(setting, not bad and rise > 0, min(rise, back)))
+    return judge(K_RATE_OVER, rows, P.OVERSHOOT_RISE_N, "N")

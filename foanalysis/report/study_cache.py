@@ -3,11 +3,13 @@
 The cache folder is ``$FOANALYSIS_REPORT_CACHE`` (``foanalysis report --cache DIR`` sets it), else
 ``~/.cache/foanalysis/report-studies``.  Each study lives in ``<name>-<fingerprint>-v<CACHE_VERSION>``:
 the study engine's fingerprint covers the description (analysis, options, grid), and
-:data:`CACHE_VERSION` is bumped whenever a model behind an analysis changes its numbers.
+:data:`CACHE_VERSION` is bumped whenever a model behind an analysis changes its numbers.  A study is
+computed under an exclusive lock (``<folder>.lock``), so report sections running in parallel that
+need the same study compute it once.
 """
 import os
 
-__all__ = ["CACHE_VERSION", "NotCached", "cache_dir", "cached_study"]
+__all__ = ["CACHE_VERSION", "NotCached", "cache_dir", "cached_study", "study_records"]
 
 CACHE_VERSION = 1
 
@@ -50,7 +52,7 @@ def cached_study(desc, run=True):
 
     import xarray as xr
 
-    from ..studies import Study, open_results, run_study, summarize
+    from ..studies import Study
 
     importlib.import_module("foanalysis.paper.studies")  # registers the paper's analyses
     study = Study.from_dict(desc)
@@ -59,6 +61,28 @@ def cached_study(desc, run=True):
     # dask takes seconds a study, this takes milliseconds (written only once the store is complete)
     flat = folder + ".json"
     if os.path.isfile(flat):
+        with open(flat) as fh:
+            return xr.Dataset.from_dict(json.load(fh))
+    if run:  # two sections of one report may ask for the same study at once: the second waits, then reads
+        import fcntl
+
+        with open(folder + ".lock", "w") as lock:
+            fcntl.flock(lock, fcntl.LOCK_EX)
+            try:
+                return _read_or_run(study, folder, flat, run)
+            finally:
+                fcntl.flock(lock, fcntl.LOCK_UN)
+    return _read_or_run(study, folder, flat, run)
+
+
+def _read_or_run(study, folder, flat, run):
+    import json
+
+    import xarray as xr
+
+    from ..studies import open_results, run_study, summarize
+
+    if os.path.isfile(flat):  # completed by another process while this one waited
         with open(flat) as fh:
             return xr.Dataset.from_dict(json.load(fh))
     if not run:
@@ -78,3 +102,17 @@ def cached_study(desc, run=True):
         json.dump(ds.to_dict(data="list"), fh)
     os.replace(tmp, flat)
     return ds
+
+
+def study_records(ds):
+    """Every point of a grid study as a dict (coordinates and outputs), once each (the store's
+    bookkeeping dimensions, e.g. ``chunk``, dropped).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A study's results (:func:`cached_study`).
+    """
+    grid = set(ds.attrs.get("dims") or [])
+    ds = ds.drop_dims([d for d in ds.dims if d not in grid])
+    return ds.to_dataframe().reset_index().to_dict("records")

@@ -23,6 +23,31 @@ def _description(quick):
     }
 
 
+def map_caption(smap, fmt):
+    """The stability map's caption, from the map it draws: where every run is stable and the least stable cell.
+
+    Parameters
+    ----------
+    smap : StudyMap
+        ``stable`` reduced by ``mean`` over the other dimensions.
+    fmt : callable
+        Number formatter.
+    """
+    import numpy as np
+
+    v = np.asarray(smap.values, float)
+    full = {}
+    for j, a in enumerate(smap.y):
+        s = [x for i, x in enumerate(smap.x) if v[j, i] == 1.0]
+        if s:
+            full[a] = s
+    where = "; ".join(f"alpha = {fmt(a)} at sigma = {', '.join(fmt(x) for x in s)}" for a, s in full.items()) or "nowhere"
+    j, i = np.unravel_index(np.nanargmin(v), v.shape)
+    return (f"Stable share of the runs per (sigma, alpha), over the {' and '.join(smap.reduced_over)} of the study "
+            f"(percentages in the cells): every run is stable at {where}; the least stable cell is alpha = "
+            f"{fmt(smap.y[j])}, sigma = {fmt(smap.x[i])} ({v[j, i]:.0%})")
+
+
 def build(ctx):
     """Build the study section of the report.
 
@@ -45,8 +70,10 @@ def build(ctx):
         ctx.progress("  contact study (serial, one batched simulation per chunk)")
         run_study(desc, folder, scheduler="serial", progress=False)
         s = summarize(folder)
-        fig_map = ctx.figure(plot_study_map(stability_map(folder, "sigma", "alpha", reduce="min")),
-                             "study_stability_map_sigma_alpha")
+        smap = stability_map(folder, "sigma", "alpha", reduce="mean")
+        fig_map = ctx.figure(plot_study_map(smap, labels={"sigma": "update rate sigma [-]", "alpha": "FO order alpha [-]"},
+                                            annotate=True), "study_stability_map_sigma_alpha")
+        map_cap = map_caption(smap, fmt)
         ds = open_results(folder)
         stable = np.asarray(ds["stable"].values)  # (alpha, sigma, k_e, sample)
         over = np.asarray(ds["overshoot_N"].values)
@@ -106,7 +133,7 @@ def build(ctx):
         + finding + " (Stable = neither diverged nor lost contact; GL realisation, inner servo, friction, "
         "unilateral spring.)",
         "",
-        f"![stable for every k_e and robot]({fig_map})",
+        f"![{map_cap}]({fig_map})",
         "",
         f"![Overshoot of the {int(hist_counts.sum())} stable runs (histogram, {fmt(hist_edges[0], 3)}-"
         f"{fmt(hist_edges[-1], 3)} N) and, in a bar of their own, the {n_apart} runs that diverged or lost contact]"

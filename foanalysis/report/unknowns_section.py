@@ -22,42 +22,19 @@ K_E_SIM = (1e4, 1.5e4, 2e4, 2.5e4, 3e4, 4e4, 5e4, 7e4, 1e5, 1.4e5)
 
 
 def _records(ds):
-    """Every point of a grid study as a dict (coordinates and outputs), once each (the store's
-    bookkeeping dimensions, e.g. ``chunk``, dropped)."""
-    grid = set(ds.attrs.get("dims") or [])
-    ds = ds.drop_dims([d for d in ds.dims if d not in grid])
-    return ds.to_dataframe().reset_index().to_dict("records")
+    from .study_cache import study_records
+
+    return study_records(ds)
 
 
-def _contact(fo, io, window, grid, run, defuzz="centroid"):
+def _contact(fo, io, window, grid, run, defuzz="centroid", tag=""):
     from .study_cache import cached_study
 
-    desc = {"name": f"unknowns-contact-{fo}-{io}-{window}-{defuzz}", "analysis": "contact_unknowns",
+    desc = {"name": f"unknowns-contact-{tag}{fo}-{io}-{window}-{defuzz}", "analysis": "contact_unknowns",
             "fixed": {"fo_realisation": fo, "io_realisation": io, "t_end": WINDOWS[window], "defuzz": defuzz},
             "grid": grid}
     return [dict(r, fo_realisation=fo, io_realisation=io, steady_window=window, defuzzification=defuzz)
             for r in _records(cached_study(desc, run))]
-
-
-def _quadruped_runs(run):
-    """Mean stance peak, largest peak and fall per (controller, model, softness, period, PD gain scale)."""
-    from ..paper.unknowns import UNKNOWNS
-    from .study_cache import cached_study
-
-    grid = {"solref_timeconst": list(UNKNOWNS["contact_softness"].values),
-            "period": list(UNKNOWNS["gait_period"].values)}
-    out = {}
-    for model in UNKNOWNS["quadruped_model"].values:
-        for ctrl in ("pd", "fo"):
-            g = dict(grid, **({"pd_gain_scale": [0.5, 1.0]} if ctrl == "pd" else {}))
-            ds = cached_study({"name": f"unknowns-quadruped-{ctrl}-{model}", "analysis": "quadruped",
-                               "fixed": {"controller": ctrl, "model": model, "t_end": 3.0},
-                               "outputs": ["mean_stance_peak", "peak_force", "fell", "knee_torque_rate_rms"],
-                               "grid": g}, run)
-            for r in _records(ds):
-                out[(ctrl, model, float(r["solref_timeconst"]), float(r["period"]),
-                     float(r.get("pd_gain_scale", 1.0)))] = r
-    return out
 
 
 def _largest_stable(recs, var, flag="stable"):
@@ -112,6 +89,7 @@ def _judge_all(ctx, run):
     """
     from ..paper import claims as P
     from ..paper.unknowns import UNKNOWNS as U
+    from .quadruped_studies import unknowns_walks
     from .study_cache import cached_study
 
     ctx.progress("  contact studies over the unknowns (cached)")
@@ -128,28 +106,43 @@ def _judge_all(ctx, run):
         S4 += _contact(fo, io, "2-4", grid4, run, dz)
         S10 += _contact(fo, io, "8-10", grid10, run, dz)
     SIG = [r for w in WINDOWS for r in _contact("gl", "zoh", w, {"sigma": list(SIGMAS), "eq11": [0.0, 1.0]}, run)]
-    # the ramp over three update rates too (the claim that a lower rate suppresses the instability a little)
-    F9 = tuple(_records(cached_study({"name": f"unknowns-fig9-{env}", "analysis": "contact_unknowns",
-                                      "fixed": {"environment": env, "t_end": 10.0},
-                                      "grid": {"k_high": list(U["k_high"].values), "sigma": sig}}, run))
-               for env, sig in (("step", [0.05]), ("ramp", [0.01, 0.025, 0.05])))
+    # the overshoot over the paper's update rates at every setting of the Fig. 7 unknowns (4 s runs)
+    grid_sig4 = {"inner_bandwidth": list(U["inner_bandwidth"].values), "sigma": list(SIGMAS), "eq11": [0.0, 1.0]}
+    SIG4 = [r for fo, io, dz in combos for r in _contact(fo, io, "2-4", grid_sig4, run, dz, tag="sigma-")]
+    # the ramp over three update rates too (the claim that a lower rate suppresses the instability a little),
+    # and both defuzzifications (the Fig. 9 claims compare the fuzzy rows)
+    # and the paper's single run (the fig9 profile: the step, then the rise from the stepped stiffness), which
+    # carries both events: its records serve the step claims and the ramp claims
+    F9 = ([], [])
+    rates = [0.01, 0.025, 0.05]
+    for dz in U["defuzzification"].values:
+        for env, sig, parts, run9 in (("step", [0.05], (0,), "split"), ("ramp", rates, (1,), "split"),
+                                      ("fig9", rates, (0, 1), "single")):
+            fixed = {"environment": env, "t_end": 10.0, **({"defuzz": dz} if dz != "centroid" else {})}
+            recs = [dict(r, defuzzification=dz, fig9_run=run9) for r in _records(cached_study(
+                {"name": f"unknowns-fig9-{env}" + ("" if dz == "centroid" else f"-{dz}"), "analysis": "contact_unknowns",
+                 "fixed": fixed, "grid": {"k_high": list(U["k_high"].values), "sigma": sig}}, run))]
+            for i in parts:
+                F9[i].extend(r for r in recs if i == 1 or r["sigma"] == 0.05)
     ramp_by_sigma = {}
     for r in F9[1]:
-        ramp_by_sigma.setdefault(r["k_high"], []).append(r)
+        ramp_by_sigma.setdefault((r["k_high"], r["defuzzification"], r["fig9_run"]), []).append(r)
     F9 = (F9[0], [r for r in F9[1] if r["sigma"] == 0.05])
     memory = {L: _records(cached_study({"name": f"unknowns-memory-{L}", "analysis": "contact",
                                         "fixed": {"controller": "fo-aic", "t_end": 10.0, "memory": L or None},
                                         "outputs": ["overshoot_N", "steady_state_error_N"],
                                         "grid": {"sigma": [0.05]}}, run))[0] for L in MEMORY_WINDOWS}
     ctx.progress("  quadruped studies over model, contact softness, gait (cached)")
-    quad = _quadruped_runs(run)
+    quad = unknowns_walks(run)
     ctx.progress("  sampled-loop stability against the order (cached)")
     skey, sv, lims, pm = _stability(P, run)
     verdicts = SC.contact_claims(S4, S10, SIG, F9)
+    verdicts[SC.K_ORDER] = SC.order_claim(S4)
+    verdicts[SC.K_RATE_OVER] = SC.rate_overshoot_claim(SIG4)
     verdicts.update(SC.quadruped_claims(quad))
     verdicts[skey] = sv
-    return verdicts, lims, pm, len(S4) + len(S10) + len(SIG) + sum(len(f) for f in F9), _further(S4, quad, ramp_by_sigma,
-                                                                                                memory)
+    n_contact = len(S4) + len(S10) + len(SIG) + len(SIG4) + sum(len(f) for f in F9)
+    return verdicts, lims, pm, n_contact, _further(S4, quad, ramp_by_sigma, memory)
 
 
 def _further(S4, quad, ramp_by_sigma, memory):
@@ -252,9 +245,8 @@ a verdict within 10 % of the tolerance of its edge says so. The verdicts replace
 claims table (the latter stay in numbers.json as `default_setting_verdict`). Studies: {n_contact} contact points (six
 controllers each) on the `contact_unknowns` analysis, {len(K_E_EXACT) * len(ALPHAS)} exact sampled-loop points, 
 {len(K_E_SIM) * len(ALPHAS)} simulated stability runs and the quadruped walks, run by `foanalysis.studies` and cached
-(a rerun reads them). The Fig. 9 single-run profile and the defuzzification are declared and not examined (the
-simulator runs the two events apart; the fuzzy rows use the centroid). The last rows of the table are claims the
-report did not judge before (issue 27); they are listed at the end of the claims table.
+(a rerun reads them). The last rows of the table are claims the report did not judge before (issue 27); they are
+listed at the end of the claims table.
 
 {unknowns_table()}
 

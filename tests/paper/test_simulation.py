@@ -10,7 +10,6 @@ import numpy as np
 import pytest
 
 from foanalysis.errors import ParameterError, StabilityWarning
-from foanalysis.paper.params import ContactScenario
 from foanalysis.paper.simulation import (
     CONTROLLER_NAMES,
     compare_controllers,
@@ -260,7 +259,7 @@ def test_metrics_on_synthetic_traces():
     ({"t_end": 0.0}, r"t_end must be in \(0, inf\), got 0"),
     ({"controller": "pid"}, r"controller must be one of io-ic, io-aic, fuzzy-io-aic, fo-ic, fo-aic, fuzzy-fo-aic, got 'pid'"),
     ({"realisation": "tustin"}, r"realisation must be one of gl, oustaloup, beta_mapped, eq10, lubich2, lubich3, got 'tustin'"),
-    ({"environment": "wall"}, r"environment must be one of paper, step, ramp, constant, got 'wall'"),
+    ({"environment": "wall"}, r"environment must be one of paper, step, ramp, constant, fig9, got 'wall'"),
     ({"force": "pulse"}, r"force must be one of step, slope, sine, got 'pulse'"),
     ({"alpha": 2.5}, r"alpha must be in \(1, 2\] for the FO controllers, got 2.5"),
     ({"k_d": -1.0}, r"k_d must be in \[0, inf\), got -1"),

@@ -376,3 +376,124 @@ def test_fig3_curves_are_told_apart_by_style_and_width(simulation):
         assert len(styles) == len(lines) >= 5  # no two orders drawn alike
         assert sorted((ln.get_linewidth() for ln in lines), reverse=True) == [ln.get_linewidth() for ln in lines]
     assert min(t.get_fontsize() for t in fig.legends[0].get_texts()) >= 9
+
+
+def test_study_map_caption_is_the_drawn_map(study):
+    sec, figs = study
+    cap = _caption(sec.markdown, "study_stability_map_sigma_alpha")
+    ax = figs["study_stability_map_sigma_alpha"].axes[0]
+    (mesh,) = ax.collections
+    texts = {(round(t.get_position()[0], 9), round(t.get_position()[1], 9)): t.get_text() for t in ax.texts}
+    xs, ys = sorted({k[0] for k in texts}), sorted({k[1] for k in texts})
+    vals = np.asarray(mesh.get_array(), float).reshape(len(ys), len(xs))  # (alpha, sigma) cells
+    assert len(texts) == vals.size  # every cell carries its share
+    full = {}
+    for j, a in enumerate(ys):
+        for i, s in enumerate(xs):
+            assert texts[(s, a)] == f"{vals[j, i]:.0%}"
+            if vals[j, i] == 1.0:
+                full.setdefault(a, []).append(s)
+    stated = re.search(r"every run is stable at (.*?); the least", cap).group(1)
+    if full:
+        got = {float(m.group(1)): [float(x) for x in m.group(2).split(", ")]
+               for m in re.finditer(r"alpha = ([\d.]+) at sigma = ([\d., ]+?)(?:;|$)", stated)}
+        assert got == {float(f"{a:.3g}"): [float(f"{x:.3g}") for x in s] for a, s in full.items()}
+    else:
+        assert stated == "nowhere"
+    j, i = np.unravel_index(np.nanargmin(vals), vals.shape)
+    assert _num(r"least stable cell is alpha = ([\d.]+)", cap) == pytest.approx(ys[j])
+    assert _num(r"sigma = ([\d.]+) \(\d+%\)$", cap) == pytest.approx(xs[i])
+    assert "[-]" in ax.get_xlabel() and "[-]" in ax.get_ylabel()
+
+
+@pytest.fixture
+def stability(quick_build):
+    """The stability section and its figures, from the session's quick report (conftest.py)."""
+    return quick_build.sections["stability_section"], quick_build.figures
+
+
+def _boundaries(ax):
+    """Boundary name -> (x, y) of its drawn contour (the longest segment), by the colours of BOUNDARY_STYLE."""
+    from matplotlib.colors import to_rgba
+    from matplotlib.contour import ContourSet
+
+    from foanalysis.plotting.stability import BOUNDARY_STYLE
+
+    out = {}
+    for c in ax.collections:
+        if not isinstance(c, ContourSet):
+            continue
+        for name, st in BOUNDARY_STYLE.items():
+            if np.allclose(c.get_edgecolor()[0], to_rgba(st["color"])):
+                seg = max(c.allsegs[0], key=len)
+                out[name] = (seg[:, 0], seg[:, 1])
+    return out
+
+
+def _x_at(xy, y0):
+    x, y = xy
+    order = np.argsort(y)
+    return float(np.interp(y0, y[order], x[order]))
+
+
+def test_sigma_beta_region_caption_is_the_drawn_boundaries(stability):
+    sec, figs = stability
+    cap = _caption(sec.markdown, "stability_region_sigma_beta")
+    ax = figs["stability_region_sigma_beta"].axes[0]
+    b = _boundaries(ax)
+    for name, pat in (("printed_eq20", r"printed eq\. 20 boundary \(gold, black-cased\) is at sigma = ([\d.]+)"),
+                      ("derived", r"the derived \(dashed\) at ([\d.]+)"), ("sampled_exact", r"the exact \(solid\) at ([\d.]+)")):
+        assert _num(pat, cap) == pytest.approx(_x_at(b[name], 0.3), rel=0.02), name
+    (star,) = [ln for ln in ax.get_lines() if ln.get_marker() == "*"]
+    s_op = star.get_xdata()[0]
+    printed, exact = _x_at(b["printed_eq20"], 0.3), _x_at(b["sampled_exact"], 0.3)
+    assert (f"{'outside' if printed < s_op else 'inside'} the printed bound and "
+            f"{'inside' if exact > s_op else 'outside'} the exact one") in cap
+    assert min(t.get_fontsize() for t in ax.get_legend().get_texts()) >= 9
+
+
+def test_t_sigma_region_caption_is_the_drawn_boundaries(stability):
+    sec, figs = stability
+    cap = _caption(sec.markdown, "stability_region_T_sigma")
+    ax = figs["stability_region_T_sigma"].axes[0]
+    b = _boundaries(ax)
+    T = np.linspace(*ax.get_xlim(), 40)[1:-1]
+
+    def y_at(name):
+        x, y = b[name]
+        order = np.argsort(x)
+        return np.interp(T, x[order], y[order])
+
+    ratio = y_at("sampled_exact") / y_at("printed_eq20")
+    assert _num(r"the exact bound is ([\d.]+)-", cap) == pytest.approx(ratio.min(), rel=0.03)
+    assert _num(r"the exact bound is [\d.]+-([\d.]+) times", cap) == pytest.approx(ratio.max(), rel=0.03)
+    dev = np.abs(y_at("derived") / y_at("sampled_exact") - 1)
+    assert _num(r"and ([\d.]+) % off at the largest", cap) == pytest.approx(100 * dev[-1], abs=1.5)
+
+
+def test_error_atlas_caption_beta_mapped_is_flat_in_n(frequency):
+    cap = _caption(frequency[0].markdown, "error_atlas")
+    lo, hi = frequency[0].numbers["error_band"]
+    panels = {ax.get_title(): ax for ax in frequency[1]["error_atlas"].axes if ax.get_title()}
+    beta = [ax for t, ax in panels.items() if t.startswith("beta_mapped")]
+    assert f"over {lo:g}-{hi:g} rad/s" in cap and beta and "does not depend on N" in cap
+    for ax in beta:  # every row (one N) of the drawn map is the same
+        (mesh,) = [c for c in ax.collections]
+        v = np.asarray(mesh.get_array(), float)
+        n_alpha = len(np.unique(np.round(mesh.get_coordinates()[0, :, 0], 9))) - 1
+        v = v.reshape(-1, n_alpha)
+        assert np.allclose(v, v[0])
+    others = [ax for t, ax in panels.items() if not t.startswith("beta_mapped")]
+    assert any(not np.allclose(np.asarray(a.collections[0].get_array(), float).reshape(-1, n_alpha),
+                               np.asarray(a.collections[0].get_array(), float).reshape(-1, n_alpha)[0]) for a in others)
+
+
+def test_every_report_figure_has_legends_readable_at_page_width(quick_build):
+    small = []
+    for name, fig in quick_build.figures.items():
+        legends = list(fig.legends) + [ax.get_legend() for ax in fig.axes if ax.get_legend() is not None]
+        for leg in legends:
+            sizes = [t.get_fontsize() for t in leg.get_texts()]
+            if sizes and min(sizes) < 9:
+                small.append((name, min(sizes)))
+    assert not small and len(quick_build.figures) >= 15

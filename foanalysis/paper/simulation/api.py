@@ -121,7 +121,7 @@ def simulate_contact(controller="fo-aic", sigma=None, realisation="gl", environm
         Default ``scenario.sigma_max`` (0.05).
     realisation : {"gl", "lubich2", "lubich3", "oustaloup", "beta_mapped", "eq10"}
         FO impedance realisation (FO controllers only; ``"beta"``: deprecated name of ``"beta_mapped"``).
-    environment : {"paper", "step", "ramp", "constant"}
+    environment : {"paper", "step", "ramp", "constant", "fig9"}
     force : {"step", "slope", "sine"}
     t_end : float
         Duration in s, > 0.
@@ -183,7 +183,7 @@ def compare_controllers(sigma=None, realisation="gl", environment="paper", force
         Update rate of IO-AIC/FO-AIC and ``sigma_max`` of the fuzzy controllers, >= 0.
     realisation : {"gl", "oustaloup", "beta_mapped", "eq10", "lubich2", "lubich3"}
         FO impedance realisation (FO controllers only).
-    environment : {"paper", "step", "ramp", "constant"}
+    environment : {"paper", "step", "ramp", "constant", "fig9"}
         Stiffness profile (:mod:`foanalysis.paper.simulation.environment`).
     force : {"step", "slope", "sine"}
         Desired-force profile.

@@ -10,6 +10,9 @@ Stiffness profiles
 ``step``   Fig. 9, first event: ``k_low = 8000`` until ``t_step = 4 s``, then ``k_high = 20000``.
 ``ramp``   Fig. 9, second event: ``k_low`` until 6 s, linear rise to ``k_high`` at 8 s, then held.
 ``constant``  ``k_e = k_low`` (used by the stability checks).
+``fig9``   Fig. 9 as one run: the ``step`` to ``k_high`` at 4 s, then over 6-8 s a linear rise by the
+           same increase again, to ``2 k_high - k_low`` (the paper does not print the rise's end
+           value; the toolkit's Fig. 9 runs the two events apart, this profile is the other reading).
 
 The paper does not print the high stiffness of Fig. 9; ``k_high = 20000`` N/m (2.5 x the mean
 of Sec. 4.1) is our documented choice.
@@ -33,7 +36,7 @@ __all__ = [
     "force_profile",
 ]
 
-STIFFNESS_PROFILES = ("paper", "step", "ramp", "constant")
+STIFFNESS_PROFILES = ("paper", "step", "ramp", "constant", "fig9")
 FORCE_PROFILES = ("step", "slope", "sine")
 
 
@@ -43,7 +46,7 @@ def stiffness_profile(name="paper", k_mean=PAPER_SCENARIO.k_e, k_amplitude=PAPER
 
     Parameters
     ----------
-    name : {"paper", "step", "ramp", "constant"}
+    name : {"paper", "step", "ramp", "constant", "fig9"}
         Profile, see the module docstring.
     k_mean : float
         Mean / low stiffness in N/m (8000, Sec. 4.1).
@@ -83,6 +86,12 @@ def stiffness_profile(name="paper", k_mean=PAPER_SCENARIO.k_e, k_amplitude=PAPER
         return lambda t: k_mean + (k_high - k_mean) * np.clip((np.asarray(t, dtype=float) - t0) / (t1 - t0), 0.0, 1.0)
     if name == "constant":
         return lambda t: np.full(np.shape(t), k_mean, dtype=float)
+    if name == "fig9":
+        def k_e(t):
+            t = np.asarray(t, dtype=float)
+            rise = (k_high - k_mean) * np.clip((t - t0) / (t1 - t0), 0.0, 1.0)
+            return np.where(t < t_step, k_mean, k_high + rise)
+        return k_e
     raise ParameterError(f"environment must be one of {', '.join(STIFFNESS_PROFILES)}, got {name!r}")
 
 
