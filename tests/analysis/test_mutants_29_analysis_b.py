@@ -213,3 +213,101 @@ def test_routh_evaluator_with_a_gamma_coefficient():
     np.testing.assert_allclose(entries[-1], gamma_fn(grid), rtol=1e-12)
     roots_ok = [np.all(np.roots([1, 2, gamma_fn(x)]).real < 0) for x in grid]
     np.testing.assert_array_equal(stable, roots_ok)
+
+
+# ---------------------------------------------------------------------- beyond the sample: margins' other branches
+def _mixed_loop():
+    """A stable loop with three gain crossovers, one of negative phase margin (python-control: 95, -113, 124 deg)."""
+    num = 6 * np.polymul([1, 0.33], [1, 2 * 0.32 * 1.13, 1.13**2])
+    den = np.polymul(np.polymul([1, 0], [1, 4.8]), np.polymul([1, 2 * 0.033 * 1.84, 1.84**2], [1, 3 * 1.84]))
+    return control.tf(num, den)
+
+
+def test_margins_of_a_loop_with_mixed_sign_phase_margins_match_python_control():
+    L = _mixed_loop()
+    assert np.all(np.real(control.feedback(L, 1).poles()) < 0)
+    _, pms, _, _, wgcs, _ = control.stability_margins(L, returnall=True)
+    pms, wgcs = np.asarray(pms), np.asarray(wgcs)
+    assert np.any(pms < 0) and np.any(pms > 0)
+    m = stability_margins(L)
+    assert m.stable is True
+    order = np.argsort(wgcs)
+    np.testing.assert_allclose(m.gain_crossovers, wgcs[order], rtol=1e-6)
+    np.testing.assert_allclose(m.phase_margins_deg, pms[order], rtol=1e-6, atol=1e-6)
+    # reported: the smallest magnitude (95 deg), not the most negative (-113 deg)
+    i = int(np.argmin(np.abs(pms)))
+    assert m.phase_margin_deg == pytest.approx(pms[i], rel=1e-6) and m.gain_crossover == pytest.approx(wgcs[i], rel=1e-6)
+    # delay margins by definition: the extra delay tau with exp(-j w tau) L(j w) = -1, tau > 0
+    resp = np.array([complex(L(1j * w)) for w in wgcs[order]])
+    tau = np.mod(np.angle(resp) + np.pi, 2 * np.pi) / wgcs[order]
+    np.testing.assert_allclose(m.delay_margins, tau, rtol=1e-6)
+    assert all(t > 0 for t in m.delay_margins)
+    assert m.delay_margin == pytest.approx(tau.min(), rel=1e-6)
+    # python-control finds no phase crossover: gain margin infinite (null in JSON, with the reason)
+    assert m.gain_margin == math.inf and m.as_dict()["gain_margin"] is None and m.reasons["gain_margin"]
+
+
+def test_margins_json_keeps_the_range_searched():
+    d = stability_margins("1/(s*(s + 1)*(s + 2))", omega_range=(0.5, 60.0)).as_dict()
+    assert d["omega_range"] == [0.5, 60.0]
+
+
+def test_a_zero_of_L_at_the_origin_is_no_phase_crossover():
+    # L = 10 s/(s + 1)^4: phase 90 - 4 atan(w) = -180 deg at w = tan(67.5 deg) = 1 + sqrt(2); L(0) = 0
+    w = 1 + math.sqrt(2)
+    m = stability_margins("10*s/(s+1)^4")
+    assert m.phase_crossovers == [pytest.approx(w, rel=1e-9)]
+    assert m.gain_margins == [pytest.approx((1 + w**2) ** 2 / (10 * w), rel=1e-9)]
+    # (python-control lists w = 0 too, with gm = inf; here a zero of L is never a crossover: the curve leaves
+    # the origin at +90 deg, it does not cross the negative real axis there)
+    assert m.gain_margin == pytest.approx((1 + w**2) ** 2 / (10 * w), rel=1e-9) and "gain_margin" not in m.reasons
+
+
+def test_bandwidth_reasons_at_the_edges():
+    # T(0) = 0 (a zero of L at the origin): undefined, with that reason
+    m = stability_margins("s/(s+1)")
+    assert m.bandwidth is None and "|T(0)| = 0" in m.reasons["bandwidth"]
+    # a range that starts above the bandwidth (python-control: 0.796 rad/s)
+    L = control.tf([1.0], [1, 3, 2, 0])
+    assert float(control.bandwidth(control.feedback(L, 1))) < 10
+    m = stability_margins("1/(s*(s + 1)*(s + 2))", omega_range=(10.0, 100.0))
+    assert m.bandwidth is None and "already 3 dB below" in m.reasons["bandwidth"]
+
+
+def test_undecided_loop_still_has_sensitivity_peaks_and_bandwidth():
+    # s + 2 + 0.5 s exp(-s): neutral, no stability verdict; the peaks and bandwidth are still those of the
+    # closed forms S = 1/(1 + L), T = L/(1 + L) on a dense grid (|S| -> 1/(1 - 0.5) = 2 as w -> inf)
+    m = stability_margins("(0.5*exp(-s)*s + 1)/(s+1)")
+    assert m.stable is None
+    w = np.logspace(-4, np.log10(m.omega_range[1]), 200001)
+    s = 1j * w
+    L = (0.5 * np.exp(-s) * s + 1) / (s + 1)
+    S, T = np.abs(1 / (1 + L)), np.abs(L / (1 + L))
+    assert m.peak_sensitivity == pytest.approx(S.max(), rel=1e-4)
+    assert m.peak_complementary_sensitivity == pytest.approx(T.max(), rel=1e-4)
+    assert m.bandwidth == pytest.approx(w[np.argmax(T < 0.5 * 10 ** (-3 / 20))], rel=1e-4)
+
+
+@pytest.mark.parametrize("rng, msg", [((1.0, 1.0), "lo < hi"), ((1.0, 1e31), "inside"), ((1e-31, 1.0), "inside")])
+def test_margins_omega_range_checks(rng, msg):
+    from foanalysis.errors import ParameterError
+
+    with pytest.raises(ParameterError, match=msg):
+        stability_margins("1/(s+1)", omega_range=rng)
+
+
+# ---------------------------------------------------------------------- beyond the sample: norms' edges
+def test_hinf_of_a_biproper_loop_with_a_negative_high_frequency_gain():
+    # |G(jw)|^2 = (1 + 4 w^2)/(1 + w^2) rises from 1 to 4: the supremum 2 is the limit w -> inf
+    n = system_norms("(1 - 2*s)/(s+1)")
+    assert n.hinf == pytest.approx(2.0, rel=1e-12) and n.peak_frequency == math.inf
+    w = np.logspace(-3, 6, 50)
+    assert np.all(np.abs((1 - 2j * w) / (1j * w + 1)) < n.hinf)
+
+
+def test_h2_of_a_half_order_pole_at_the_origin_diverges_for_that_reason():
+    # |G|^2 ~ 1/w at 0: int_0 dw/w diverges (q = -1/2 exactly); q = -0.4 converges:
+    # (1/pi) int_0^inf w^-0.8/(1 + w^2) dw = 1/(2 sin(0.1 pi))
+    n = system_norms("1/(s^0.5*(s+1))")
+    assert n.h2 == math.inf and "not integrable" in n.h2_reason and "w^-0.5" in n.h2_reason
+    assert system_norms("1/(s^0.4*(s+1))").h2 == pytest.approx(math.sqrt(1 / (2 * math.sin(0.1 * math.pi))), rel=1e-9)
