@@ -179,6 +179,7 @@ CLAIM_UNKNOWNS = {
     "fo_lowers_the_overshoot_because_of_its_order__not_its_discre": ("inner_bandwidth", "adaptive_law", "defuzzification"),
     "lower_update_rates_give_lower_overshoot__fig__7__longitudina": ("inner_bandwidth", "adaptive_law", "io_realisation",
                                                                      "fo_realisation", "defuzzification"),
+    "fig__3__lowering_the_order_lowers_the_contact_overshoot__fo_": ("inner_bandwidth", "adaptive_law", "fo_realisation"),
     "lowering_the_order_makes_the_contact_more_stable__sec__3_1__": ("sampled_loop",),
     "fig__11__under_pd_the_walking_contact_peaks_reach_about_70_n": ("quadruped_model", "contact_softness", "gait_period"),
     "fig__11__fo_impedance_keeps_all_walking_peaks_below_50_n": ("quadruped_model", "contact_softness", "gait_period"),

@@ -7,8 +7,8 @@ Records are dicts, one per study point: the grid coordinates, the ``contact_unkn
 """
 import math
 
-__all__ = ["contact_claims", "quadruped_claims", "order_claim", "rate_overshoot_claim", "judge", "value", "law_of_row",
-           "ADAPTIVE", "WINDOWS"]
+__all__ = ["contact_claims", "quadruped_claims", "order_claim", "rate_overshoot_claim", "fig3_order_claim", "judge",
+           "value", "law_of_row", "ADAPTIVE", "WINDOWS"]
 
 ADAPTIVE = ("io-aic", "fuzzy-io-aic", "fo-aic", "fuzzy-fo-aic")
 FIG9 = ("io-ic", "fuzzy-io-aic", "fo-ic", "fuzzy-fo-aic")
@@ -27,6 +27,7 @@ K_FO50 = "fig__11__fo_impedance_keeps_all_walking_peaks_below_50_n"
 K_FO_PD = "fo_impedance_lowers_the_walking_peaks_below_pd_s"
 K_ORDER = "fo_lowers_the_overshoot_because_of_its_order__not_its_discre"
 K_RATE_OVER = "lower_update_rates_give_lower_overshoot__fig__7__longitudina"
+K_FIG3_ORDER = "fig__3__lowering_the_order_lowers_the_contact_overshoot__fo_"
 # the FO rows against the same GL scheme at alpha = 2 (what the IO rows are under io_realisation = gl)
 ORDER_PAIRS = (("fo-aic", "io-aic"), ("fuzzy-fo-aic", "fuzzy-io-aic"))
 
@@ -388,3 +389,40 @@ def rate_overshoot_claim(SIG4):
             back = min(b - a for q in seqs.values() for a, b in zip(q, q[1:])) + P.OVERSHOOT_NOISE_N
             rows.append(space_row(setting, not bad and rise > 0, min(rise, back)))
     return judge(K_RATE_OVER, rows, P.OVERSHOOT_RISE_N, "N")
+
+
+def fig3_order_claim(AL):
+    """'Lowering the order lowers the contact overshoot' (Fig. 3, FO-AIC) over the unknowns.
+
+    At a setting (inner-loop bandwidth, adaptive law, FO realisation) FO-AIC's overshoot must rise with
+    alpha over the studied orders (the report's default-setting verdict: strictly).  The study runs
+    the step of the desired force (the slope and sine profiles of Fig. 3 change the contact overshoots
+    by hundredths of a newton, see the simulation section).  Margin (N): the smallest rise from one
+    order to the next.
+
+    Parameters
+    ----------
+    AL : list of dict
+        Records of the order studies over the unknowns (grid alpha x bandwidth x law, 4 s runs).
+
+    Returns
+    -------
+    SpaceVerdict
+    """
+    from ..paper import claims as P
+    from ..paper.space import space_row
+
+    groups = {}
+    for r in AL:
+        groups.setdefault((r["fo_realisation"], float(r["inner_bandwidth"]), float(r["eq11"])), []).append(r)
+    rows = []
+    for (fo, w, law), rs in groups.items():
+        seq = [value(r, "fo-aic", "overshoot_N") for r in sorted(rs, key=lambda r: r["alpha"])]
+        setting = {"inner_bandwidth": w, "adaptive_law": law_of_row({"fo_realisation": fo, "eq11": law}, "fo-aic"),
+                   "fo_realisation": fo}
+        if None in seq:
+            rows.append(space_row(setting, None))
+            continue
+        step = min(b - a for a, b in zip(seq, seq[1:]))
+        rows.append(space_row(setting, step > 0, step))
+    return judge(K_FIG3_ORDER, rows, P.OVERSHOOT_RISE_N, "N")

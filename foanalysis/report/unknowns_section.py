@@ -109,6 +109,9 @@ def _judge_all(ctx, run):
     # the overshoot over the paper's update rates at every setting of the Fig. 7 unknowns (4 s runs)
     grid_sig4 = {"inner_bandwidth": list(U["inner_bandwidth"].values), "sigma": list(SIGMAS), "eq11": [0.0, 1.0]}
     SIG4 = [r for fo, io, dz in combos for r in _contact(fo, io, "2-4", grid_sig4, run, dz, tag="sigma-")]
+    # FO-AIC over the orders of Fig. 3 at every setting of its unknowns (the IO and fuzzy rows do not enter)
+    grid_al = {"inner_bandwidth": list(U["inner_bandwidth"].values), "alpha": list(ALPHAS), "eq11": [0.0, 1.0]}
+    AL = [r for fo in U["fo_realisation"].values for r in _contact(fo, "zoh", "2-4", grid_al, run, tag="alpha-")]
     # the ramp over three update rates too (the claim that a lower rate suppresses the instability a little),
     # and both defuzzifications (the Fig. 9 claims compare the fuzzy rows)
     # and the paper's single run (the fig9 profile: the step, then the rise from the stepped stiffness), which
@@ -139,9 +142,10 @@ def _judge_all(ctx, run):
     verdicts = SC.contact_claims(S4, S10, SIG, F9)
     verdicts[SC.K_ORDER] = SC.order_claim(S4)
     verdicts[SC.K_RATE_OVER] = SC.rate_overshoot_claim(SIG4)
+    verdicts[SC.K_FIG3_ORDER] = SC.fig3_order_claim(AL)
     verdicts.update(SC.quadruped_claims(quad))
     verdicts[skey] = sv
-    n_contact = len(S4) + len(S10) + len(SIG) + len(SIG4) + sum(len(f) for f in F9)
+    n_contact = len(S4) + len(S10) + len(SIG) + len(SIG4) + len(AL) + sum(len(f) for f in F9)
     return verdicts, lims, pm, n_contact, _further(S4, quad, ramp_by_sigma, memory)
 
 

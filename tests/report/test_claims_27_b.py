@@ -234,3 +234,24 @@ def test_sensitivity_figure_draws_the_rows_and_keeps_its_legend_off_the_panels()
     assert ax.get_legend() is None and len(fig.legends) == 1  # one figure legend, outside the panels
     assert min(t.get_fontsize() for t in fig.legends[0].get_texts()) >= 9
     assert "[s]" in ax.get_xlabel() and "[N s/m]" in fig.axes[1].get_xlabel() and "[N]" in ax.get_ylabel()
+
+
+@pytest.mark.parametrize("seq_of, verdict, region", [
+    (lambda fo, w: (1.0, 2.0, 4.0), "holds", None),
+    (lambda fo, w: (4.0, 2.0, 1.0), "does not hold", None),
+    (lambda fo, w: (1.0, 2.0, 4.0) if fo != "eq10" else (2.0, 1.9, 4.0), "inconclusive",
+     "holds for FO realisation = gl, oustaloup; not for eq10"),
+])
+def test_fig3_order_claim_three_verdicts(seq_of, verdict, region):
+    recs = []
+    for fo in ("gl", "oustaloup", "eq10"):
+        for w in (200.0, 600.0):
+            for law in (0.0, 1.0):
+                for a, o in zip((1.1, 1.5, 1.9), seq_of(fo, w)):
+                    recs.append(_rec({"fo-aic": o}, fo=fo, io="zoh", w=w, law=law, alpha=a))
+    v = SC.fig3_order_claim(recs)
+    # the eq. 10 filter runs eq. 11 whatever the flag: its two law settings are one
+    assert v.verdict == verdict and v.n_settings == 2 * 2 + 2 * 2 + 2
+    assert v.region == region
+    if verdict == "holds":
+        assert v.margin == pytest.approx(1.0)
