@@ -311,3 +311,55 @@ def test_h2_of_a_half_order_pole_at_the_origin_diverges_for_that_reason():
     n = system_norms("1/(s^0.5*(s+1))")
     assert n.h2 == math.inf and "not integrable" in n.h2_reason and "w^-0.5" in n.h2_reason
     assert system_norms("1/(s^0.4*(s+1))").h2 == pytest.approx(math.sqrt(1 / (2 * math.sin(0.1 * math.pi))), rel=1e-9)
+
+
+# ---------------------------------------------------------------------- beyond the sample: reasons, Nyquist, Bode, Routh
+@pytest.mark.parametrize("g, words", [("1/(s*(s+1))", "imaginary axis"), ("1/(s^2+1)", "imaginary axis"),
+                                      ("1/(s^0.5)", "imaginary axis"),
+                                      # the pole at s = 0 of a retarded system: s + 1 + exp(-s) has no root on the
+                                      # axis (1 + cos w = 0 needs w = pi, where w - sin w = pi != 0) nor right of it
+                                      ("1/(s*(s + 1 + exp(-s)))", "imaginary axis"),
+                                      ("1/((s-1)*(s-2))", "unstable (2 pole(s) with Re s > 0)"),
+                                      ("1/(s-1)", "unstable (1 pole(s) with Re s > 0)")])
+def test_norm_reasons_tell_a_pole_on_the_axis_from_poles_on_the_right(g, words):
+    n = system_norms(g)
+    assert n.hinf == math.inf and words in n.hinf_reason
+
+
+def test_nyquist_of_a_loop_with_a_zero_at_the_origin():
+    # L = s/(s + 1)^2: no integrator (order 0, not -1); 1 + L = (s^2 + 3 s + 1)/(s + 1)^2 is stable
+    L = control.tf([1, 0], [1, 2, 1])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        count = control.nyquist_response(L).count
+    r = nyquist_response("s/(s+1)^2")
+    assert r.integrator_order == 0.0
+    assert (r.encirclements, r.closed_loop_unstable) == (count, 0) == (0, 0)
+
+
+def test_nyquist_of_a_delayed_top_term_has_no_count():
+    # L(jw) -> 1/(1 + 0.5 exp(-jw)) as w -> inf: no limit, so no count
+    assert nyquist_response("(s+2)/(s + 1 + 0.5*s*exp(-s))").encirclements is None
+
+
+def test_system_bode_entries_states_units_and_notes():
+    W = np.logspace(-1, 1, 5)
+    b = system_bode("exp(-0.1s)/(s^0.5+1)", W, approximations=("oustaloup",), order=5)
+    assert b.approximations["oustaloup"]["states"] == (2 * 5 + 1) + 5  # Oustaloup's 2N + 1 poles, Pade(5)
+    b = system_bode("1/(s+1)", W, approximations=("oustaloup",))
+    ap = b.approximations["oustaloup"]
+    assert ap["states"] == 1 and ap["max_mag_err_db"] < 1e-9  # nothing fractional: exact
+    assert b.as_dict()["units"] == {"omega": "rad/s", "mag": "dB", "phase": "deg (continuous)"}
+    # improper: no realisation, the method is left out with the reason
+    b = system_bode("s^1.5+1", W, approximations=("oustaloup", "refined_oustaloup"))
+    assert b.approximations == {}
+    assert len(b.notes) == 2 and b.notes[0].startswith("oustaloup left out: ") and "improper" in b.notes[0]
+    assert b.notes[1].startswith("refined_oustaloup left out: ")
+
+
+def test_routh_evaluator_zero_entry_is_not_stable():
+    # s^2 + k s + 1: Hurwitz iff k > 0; at k = 0 the roots +-j lie on the axis
+    k = sp.Symbol("k")
+    stable, _ = routh_table([1, k, 1]).evaluator([k])(np.array([-1.0, 0.0, 1e-9, 1.0]))
+    expected = [bool(np.all(np.roots([1, x, 1]).real < 0)) for x in (-1.0, 0.0, 1e-9, 1.0)]
+    assert stable.tolist() == expected == [False, False, True, True]
