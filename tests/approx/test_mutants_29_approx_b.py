@@ -57,3 +57,21 @@ def test_zpk_to_ss_is_balanced(band, order, rtol):
 def test_discretisation_names_a_bad_prewarp(prewarp, msg):
     with pytest.raises(ParameterError, match=msg):
         discretisation("1/(s^0.5+1)", 0.01, method="oustaloup-bilinear", prewarp=prewarp)
+
+
+def test_discretisation_prewarp_at_nyquist_is_refused():
+    dt = 0.01
+    with pytest.raises(ParameterError, match="prewarp must lie below Nyquist"):
+        discretisation("1/(s^0.5+1)", dt, method="oustaloup-bilinear", prewarp=np.pi / dt)
+
+
+@pytest.mark.parametrize("wp", [5.0, 50.0, 150.0])
+def test_prewarped_tustin_matches_the_continuous_approximation_at_the_prewarp_frequency(wp):
+    # s = (wp / tan(wp dt / 2)) (z - 1)/(z + 1) maps z = exp(j wp dt) onto s = j wp exactly
+    d = discretisation("1/(s^0.5+1)", 0.01, method="oustaloup-bilinear", prewarp=wp, order=5, band=(0.1, 100))
+    assert d.prewarp == wp
+    w = np.array([wp])
+    np.testing.assert_allclose(d.response(w), d.continuous.response(w), rtol=1e-9)
+    # plain Tustin (no prewarp) warps the frequency axis: it does not match there
+    plain = discretisation("1/(s^0.5+1)", 0.01, method="oustaloup-bilinear", order=5, band=(0.1, 100))
+    assert abs(plain.response(w)[0] - d.continuous.response(w)[0]) > 1e-6 * abs(d.continuous.response(w)[0])
