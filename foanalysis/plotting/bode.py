@@ -111,7 +111,7 @@ def plot_bode_comparison(comparisons, fig=None, models=None, reference=None, tit
         fig.legend(handles=proxies, fontsize=10, loc="outside lower center", ncol=min(4, len(proxies)))
     else:
         ax_mag.legend(handles, labels, fontsize=9, ncol=2, loc="lower left")
-    ax_eph.legend(fontsize=9, loc="upper left")
+    ax_eph.legend(fontsize=9, loc="lower left")  # the lower left is empty: no curve hidden
     for ax in (ax_mag, ax_ph, ax_emag, ax_eph):
         ax.grid(True, which="both", alpha=0.3)
     return fig

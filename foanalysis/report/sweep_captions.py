@@ -33,7 +33,8 @@ def sweep_facts(sw):
     dict
         ``modes``: mode -> ``last_stable``, ``first_unstable`` (the sweep's bracket), ``first_lost``
         (first sigma whose force fell to zero), ``lost_counted_stable`` (sigmas counted stable with
-        the force at zero), ``first_flat`` (first stable sigma > 0 whose fitted rate is within
+        the force at zero), ``oscillating_counted_stable`` (sigmas counted stable with a sustained
+        oscillation in their last window, drawn as squares), ``first_flat`` (first stable sigma > 0 whose fitted rate is within
         :data:`FLAT_RATE` of zero, after which every stable run stays there; None if none);
         ``fit``: ``median_pct``, ``max_pct``, ``worst_sigma``, ``n`` of the ideal-mode fit against
         ``log(rho)/T`` where ``|log(rho)/T| > FIT_MIN_RATE``; ``exact``: the exact bound.
@@ -52,9 +53,10 @@ def sweep_facts(sw):
             if np.all(flat[i:][rest]):
                 first_flat = float(v[i])
                 break
+        osc = st & ~lost & np.isfinite(g) & np.asarray(d.get("oscillating", np.zeros(v.size)), bool)
         modes[m] = {"last_stable": d["last_stable"], "first_unstable": d["first_unstable"],
                     "first_lost": _first(v, lost), "lost_counted_stable": [float(x) for x in v[st & lost]],
-                    "first_flat": first_flat}
+                    "oscillating_counted_stable": [float(x) for x in v[osc]], "first_flat": first_flat}
     fit = {"median_pct": None, "max_pct": None, "worst_sigma": None, "n": 0}
     if "ideal" in sw.modes and "growth_rate" in sw.predicted:
         gf = np.asarray(sw.modes["ideal"]["growth_rate"], dtype=float)
@@ -67,6 +69,10 @@ def sweep_facts(sw):
     return {"modes": modes, "fit": fit, "exact": float(np.asarray(sw.predicted["exact"]))}
 
 
+def _span(xs, fmt):
+    return fmt(xs[0]) if len(xs) == 1 else f"{fmt(xs[0])}-{fmt(xs[-1])}"
+
+
 def _mode_text(m, f, fmt):
     parts = []
     if m == "ideal":
@@ -77,9 +83,7 @@ def _mode_text(m, f, fmt):
             parts.append(f"the ideal-tracking runs (bilateral spring) are stable up to sigma = {fmt(lo)} and lose "
                          f"stability from {fmt(hi)}")
         if f["lost_counted_stable"]:
-            s = f["lost_counted_stable"]
-            where = fmt(s[0]) if len(s) == 1 else f"{fmt(s[0])}-{fmt(s[-1])}"
-            parts.append(f"at sigma = {where} their force falls to zero although they count as stable (ringed): a "
+            parts.append(f"at sigma = {_span(f['lost_counted_stable'], fmt)} their force falls to zero although they count as stable (ringed): a "
                          "unilateral contact would be lost there")
     else:
         if f["first_lost"] is None:
@@ -90,6 +94,10 @@ def _mode_text(m, f, fmt):
         if f["first_flat"] is not None:
             parts.append(f"its fitted rate is within {FLAT_RATE:g} /s of zero from sigma = {fmt(f['first_flat'])} (the "
                          "deviation no longer decays measurably)")
+    if f["oscillating_counted_stable"]:
+        who = "their" if m == "ideal" else "its"
+        parts.append(f"at sigma = {_span(f['oscillating_counted_stable'], fmt)} {who} runs count as stable but hold a "
+                     "sustained oscillation (squares)")
     return "; ".join(parts)
 
 

@@ -172,6 +172,14 @@ def test_sweep_caption_is_what_the_sweep_draws(simulation, name):
         assert "falls to zero" not in cap.split("full plant")[0]
     # the full plant: contact lost from the first run that carries an unstable mark
     full = _sweep_marks(ax, "full")
+    # runs counted stable with a sustained oscillation are squares, and the caption names their span
+    for mode, mk in (("ideal", marks), ("full", full)):
+        sq = sorted(x for x, m in mk.items() if "counted stable, sustained oscillation" in m)
+        m = re.search(r"at sigma = ([\d.]+)(?:-([\d.]+))? (?:their|its) runs count as stable but hold a sustained "
+                      r"oscillation", cap.split("full plant")[0 if mode == "ideal" else 1])
+        assert bool(sq) == bool(m), mode
+        if sq:
+            assert float(m.group(1)) == pytest.approx(sq[0]) and float(m.group(2) or m.group(1)) == pytest.approx(sq[-1])
     first_bad = min(x for x, m in full.items() if m & set(_UNSTABLE))
     assert _num(r"loses contact from sigma = ([\d.]+)", cap) == pytest.approx(first_bad)
     if name == "sigma_sweep":

@@ -255,3 +255,38 @@ def test_fig3_order_claim_three_verdicts(seq_of, verdict, region):
     assert v.region == region
     if verdict == "holds":
         assert v.margin == pytest.approx(1.0)
+
+
+def test_sweep_caption_on_a_planted_sweep_names_every_kind_of_run():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from foanalysis.paper.claims import fmt
+    from foanalysis.paper.simulation.sweep import SweepResult
+    from foanalysis.plotting.simulation import plot_sweep
+    from foanalysis.report.sweep_captions import sweep_caption, sweep_facts
+
+    v = np.array([0.0, 0.1, 0.2, 0.3, 0.4])
+    ideal = {"stable": np.array([1, 1, 1, 0, 0], bool), "growth_rate": np.array([-5.0, -2.0, -0.01, 1.0, np.nan]),
+             "diverged": np.array([0, 0, 0, 0, 1], bool), "contact_lost": np.array([0, 0, 1, 1, 1], bool),
+             "oscillating": np.zeros(5, bool), "first_unstable": 0.3, "last_stable": 0.2}
+    full = {"stable": np.array([1, 1, 1, 0, 0], bool), "growth_rate": np.array([-5.0, 0.01, 0.02, np.nan, np.nan]),
+            "diverged": np.zeros(5, bool), "contact_lost": np.array([0, 0, 0, 1, 1], bool),
+            "oscillating": np.array([0, 1, 1, 0, 0], bool), "first_unstable": 0.3, "last_stable": 0.2}
+    sw = SweepResult("sigma", v, {}, {"ideal": ideal, "full": full},
+                     {"growth_rate": np.array([-4.0, -2.2, -0.02, 1.1, 2.0]), "exact": 0.25, "printed": 0.04,
+                      "derived": 0.26})
+    f = sweep_facts(sw)
+    assert f["modes"]["ideal"]["lost_counted_stable"] == [0.2] and f["modes"]["full"]["oscillating_counted_stable"] == [0.1, 0.2]
+    assert f["modes"]["full"]["first_flat"] == 0.1 and f["modes"]["full"]["first_lost"] == 0.3
+    cap = sweep_caption(sw, "head", fmt)
+    assert "stable up to sigma = 0.2 and lose stability from 0.3" in cap
+    assert "at sigma = 0.2 their force falls to zero although they count as stable" in cap
+    assert "loses contact from sigma = 0.3 (stable up to 0.2)" in cap
+    assert "at sigma = 0.1-0.2 its runs count as stable but hold a sustained oscillation (squares)" in cap
+    assert "within 9.1 % at the median and 25 % at worst (sigma = 0)" in cap  # |1 - 5/4|, |1 - 2/2.2|, |1 - 1/1.1|
+    ax = plot_sweep(sw).axes[0]
+    labels = {ln.get_label(): list(ln.get_xdata()) for ln in ax.get_lines()}
+    assert labels["counted stable, sustained oscillation (full)"] == [0.1, 0.2]
+    assert labels["counted stable, force fell to zero (ideal: bilateral spring)"] == [0.2]
+    assert labels["unstable: contact lost or growing (ideal)"] == [0.3]
