@@ -215,12 +215,15 @@ def build_report(out="reports", quick=False, progress=None, sections=None, jobs=
 
             built = build_sections_in_workers(names, tmp, quick, jobs)
         else:
+            from .section_cache import cached_section
+
             ctx = ReportContext(folder=tmp, quick=quick, progress=progress)
             built = []
             for name in names:
                 module = importlib.import_module(f"foanalysis.report.{name}")
                 progress(f"section: {module.TITLE}")
-                built.append(module.build(ctx))
+                # the full report reads a section the same code built before (the quick one builds them all)
+                built.append(module.build(ctx) if quick else cached_section(name, ctx, module.build))
         missing = apply_overrides(built)
         if quick:
             from ..paper.claims import QUICK_UNREACHED

@@ -112,7 +112,8 @@ def progress_printer(stream):
 
 
 def build_section(name, folder, quick):
-    """Build one section in a worker process (progress lines go to that process's stderr).
+    """Build one section in a worker process (progress lines go to that process's stderr); in the full
+    report, a section the same code built before is read from :mod:`.section_cache`.
 
     Parameters
     ----------
@@ -136,4 +137,9 @@ def build_section(name, folder, quick):
     module = importlib.import_module(f"foanalysis.report.{name}")
     progress = progress_printer(sys.stderr)
     progress(f"section: {module.TITLE}")
-    return module.build(ReportContext(folder=folder, quick=quick, progress=progress))
+    ctx = ReportContext(folder=folder, quick=quick, progress=progress)
+    if quick:  # the quick report builds every section; the full one reads a section its code built before
+        return module.build(ctx)
+    from .section_cache import cached_section
+
+    return cached_section(name, ctx, module.build)

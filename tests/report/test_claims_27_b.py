@@ -290,3 +290,39 @@ def test_sweep_caption_on_a_planted_sweep_names_every_kind_of_run():
     assert labels["counted stable, sustained oscillation (full)"] == [0.1, 0.2]
     assert labels["counted stable, force fell to zero (ideal: bilateral spring)"] == [0.2]
     assert labels["unstable: contact lost or growing (ideal)"] == [0.3]
+
+
+def test_section_cache_reads_what_the_same_code_built_and_rebuilds_on_a_change(tmp_path, monkeypatch):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib.figure import Figure
+
+    from foanalysis.report import section_cache as C
+    from foanalysis.report.section import ReportContext, Section
+
+    monkeypatch.setenv("FOANALYSIS_REPORT_CACHE", str(tmp_path / "cache"))
+    calls = []
+
+    def build(ctx):
+        calls.append(1)
+        fig = Figure()
+        fig.add_subplot().plot([0, 1], [len(calls), 2])
+        rel = ctx.figure(fig, "demo", svg=True)
+        return Section("demo", "Demo", f"![x]({rel})", {"n": len(calls)}, [], [])
+
+    def run(folder):
+        ctx = ReportContext(folder=str(folder), quick=False, progress=lambda m: None)
+        return C.cached_section("demo_section", ctx, build)
+
+    first = run(tmp_path / "a")
+    second = run(tmp_path / "b")
+    assert len(calls) == 1 and second.numbers == first.numbers == {"n": 1}  # read, not built again
+    for f in ("figures/demo.png", "figures/demo.svg"):  # the figure files come back with it
+        assert (tmp_path / "b" / f).read_bytes() == (tmp_path / "a" / f).read_bytes()
+    monkeypatch.setitem(C._KEY, "key", "0" * 16)  # other code: built again
+    assert run(tmp_path / "c").numbers == {"n": 2} and len(calls) == 2
+    # the key covers the package's files
+    C._KEY.clear()
+    k = C.code_key()
+    assert len(k) == 16 and C.code_key() == k
