@@ -363,3 +363,33 @@ def test_routh_evaluator_zero_entry_is_not_stable():
     stable, _ = routh_table([1, k, 1]).evaluator([k])(np.array([-1.0, 0.0, 1e-9, 1.0]))
     expected = [bool(np.all(np.roots([1, x, 1]).real < 0)) for x in (-1.0, 0.0, 1e-9, 1.0)]
     assert stable.tolist() == expected == [False, False, True, True]
+
+
+# ---------------------------------------------------------------------- the bode / nyquist --json documents
+def test_nyquist_json_document_against_the_closed_form_and_python_control():
+    # L = 10/(s (s + 1)(s + 2)): unstable closed loop, two clockwise turns (python-control), no open-loop RHP pole
+    w = np.logspace(-2, 2, 40)
+    d = json.loads(json.dumps(nyquist_response("10/(s*(s+1)*(s+2))", omega=w).as_dict()))
+    assert set(d) == {"system", "omega", "re", "im", "encirclements_clockwise", "integrator_order",
+                      "open_loop_unstable_poles", "closed_loop_unstable_poles"}
+    ref = 10 / (1j * w * (1j * w + 1) * (1j * w + 2))
+    np.testing.assert_allclose(d["omega"], w, rtol=0)
+    np.testing.assert_allclose(np.array(d["re"]) + 1j * np.array(d["im"]), ref, rtol=1e-12)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        count = control.nyquist_response(control.tf([10.0], [1, 3, 2, 0])).count
+    assert (d["encirclements_clockwise"], d["integrator_order"]) == (count, 1.0) == (2, 1.0)
+    assert (d["open_loop_unstable_poles"], d["closed_loop_unstable_poles"]) == (0, 2)
+    assert d["system"] == str(nyquist_response("10/(s*(s+1)*(s+2))").system)
+
+
+def test_bode_json_document_against_the_closed_form():
+    w = np.array([0.1, 1.0, 10.0])
+    d = json.loads(json.dumps(system_bode("1/(s^0.5+1)", w[::-1]).as_dict()))
+    assert set(d) == {"system", "omega", "mag_db", "phase_deg", "re", "im", "approximations", "notes", "units"}
+    ref = 1 / ((1j * w) ** 0.5 + 1)
+    assert d["omega"] == w.tolist()
+    np.testing.assert_allclose(np.array(d["re"]) + 1j * np.array(d["im"]), ref, rtol=1e-12)
+    np.testing.assert_allclose(d["mag_db"], 20 * np.log10(np.abs(ref)), rtol=1e-12)
+    np.testing.assert_allclose(d["phase_deg"], np.degrees(np.angle(ref)), atol=1e-9)
+    assert d["approximations"] == {} and d["notes"] == []

@@ -255,3 +255,41 @@ def test_fig11_fo_bound_is_strict(peak, verdict):
                                              (-math.inf, 3, "-inf"), (False, 3, "False"), (7, 1, "7")])
 def test_fmt_more_cases(x, digits, text):
     assert P.fmt(x, digits) == text
+
+
+# ---------------------------------------------------------------------- messages and defaults (the reader's words)
+def test_make_claim_defaults_are_empty_for_exact_or_qualitative_claims():
+    c = P.make_claim("c", "p", "o", "holds", "r")
+    assert (c["source"], c["tolerance"], c["condition"], c["kind"], c["category"]) == ("", "", None, "paper", "result")
+
+
+def test_vocabulary_messages_list_every_allowed_word():
+    with pytest.raises(ParameterError) as e:
+        P.make_claim("x", "p", "o", "maybe", "r")
+    assert str(e.value) == "verdict must be one of holds, partly, does not hold, inconclusive, got 'maybe'"
+    with pytest.raises(ParameterError) as e:
+        P.make_claim("x", "p", "o", "holds", "r", kind="other")
+    assert str(e.value) == "kind must be one of paper, toolkit, got 'other'"
+    with pytest.raises(ParameterError) as e:
+        P.verdict_fraction(4, 3)
+    assert str(e.value) == "need 0 <= n_ok <= n and n > 0, got n_ok=4, n=3"
+
+
+@pytest.mark.parametrize("x, text", [(0.123456, "0.123"), (1234.5, "1.23e3"), (math.inf, "inf"), (math.nan, "n/a"),
+                                     (None, "n/a")])
+def test_fmt_default_is_three_significant_digits(x, text):
+    assert P.fmt(x) == text
+
+
+@pytest.mark.parametrize("seqs, increasing, tol, expected", [
+    ({"x": [1.0, 0.5]}, True, 0.0, ("does not hold", ["x"])),  # by default no step back is accepted
+    ({"x": [1.0, 0.75, 2.0]}, True, 0.5, ("holds", [])),
+    ({"x": [1.0, 0.25]}, True, 0.5, ("does not hold", ["x"])),
+    # "a fall of less than this is numerical noise" (OVERSHOOT_NOISE_N): a fall of exactly tol is not
+    ({"x": [1.0, 0.75]}, True, 0.25, ("does not hold", ["x"])), ({"x": [1.0, 1.25]}, False, 0.25, ("does not hold", ["x"])),
+    ({"x": [1.0, 0.875]}, True, 0.25, ("holds", [])), ({"x": [1.0, 1.125]}, False, 0.25, ("holds", [])),
+    ({"x": [1.0, 1.5]}, False, 0.0, ("does not hold", ["x"])),
+    ({"a": [3.0, 2.0], "b": [1.0, 2.0], "c": [5.0, 5.5]}, False, 0.25, ("partly", ["b", "c"])),
+])
+def test_verdict_monotonic_tolerance_and_direction(seqs, increasing, tol, expected):
+    assert P.verdict_monotonic(seqs, increasing=increasing, tol=tol) == expected
