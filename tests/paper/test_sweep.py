@@ -45,7 +45,7 @@ def test_full_loop_sweep_runs_batched_and_flags_instability():
     res = sweep_stability("sigma", [0.05, 0.4], t_end=3.0, modes=("full",))
     assert list(res.modes["full"]["stable"]) == [True, False]
     ax = res.plot().axes[0]  # SweepResult.plot -> plotting.simulation.plot_sweep
-    assert ax.get_xlabel() == "sigma"
+    assert ax.get_xlabel() == "sigma [-]"  # a dimensionless parameter, with its unit
     marks = [ln for ln in ax.get_lines() if ln.get_label() == "diverged, stopped (full)"]
     if marks:  # the unstable run was stopped: marked at its sigma
         assert list(marks[0].get_xdata()) == [0.4]
