@@ -12,6 +12,9 @@ polynomial in ``lambda``, each zero paired with its nearest pole) keeps every se
 coefficients of size ``dt^-q`` and its root exact to round-off.  A multiple root, which
 ``numpy.roots`` returns as a cluster ``eps^(1/m)`` wide, is recognised (:func:`multiple_roots`) and
 its ``m`` equal sections share one solve for their kernel, then cost one FFT convolution each.
+Where every pole is stable for the scheme (:func:`contour_applies`), the whole cascade is instead one
+kernel, computed from its generating function on a circle (:func:`contour_kernel`), and one FFT
+convolution: no Toeplitz solve at all, whatever the number of distinct poles.
 
 An integer-order system is factored in ``s`` itself, down to first-order recursions: each pole
 ``p`` gives the scheme's polynomial ``delta_p(zeta)/dt - p`` in the shift ``zeta`` (degree p of the
@@ -33,8 +36,9 @@ import numpy as np
 from ..errors import ParameterError
 from ..systems.quasipoly import fraction_gcd
 
-__all__ = ["MAX_SECTION_DEGREE", "BDF_POLYNOMIALS", "EXPANDED_SHARE", "MULTIPLE_ROOT_TOL", "Realisation", "realise",
-           "solve_realisation", "multiple_roots", "factor_roots", "pole_groups", "group_output", "expanded_roundoff"]
+__all__ = ["MAX_SECTION_DEGREE", "BDF_POLYNOMIALS", "EXPANDED_SHARE", "MULTIPLE_ROOT_TOL", "SCHEME_SECTOR",
+           "CONTOUR_MAX_AMPLIFICATION", "Realisation", "realise", "solve_realisation", "multiple_roots", "factor_roots",
+           "pole_groups", "group_output", "expanded_roundoff", "contour_applies", "contour_kernel"]
 
 # Degree in lambda = s^q up to which a system is factored (numpy.roots is backward stable there;
 # beyond, the w-polynomial of an incommensurate system is long and sparse and its roots mostly lie
@@ -458,7 +462,8 @@ def _fractional_cascade(real, f, dt, scheme, solve, kernels=True):
     at N = 1e4, 1/7 at 1e5).  ``1/(s^0.8+1)^5``: one real solve and five convolutions instead of
     three solves, two of them complex.  The convolution's round-off, ``eps ||g||_1 ||x||``, is that
     of the solve's own FFT corrections (measured against the O(N^2) recursion: no worse than the
-    cascade of solves, to a factor 2).
+    cascade of solves, to a factor 2).  And where :func:`contour_applies`, the whole cascade's kernel
+    comes from its generating function (:func:`contour_kernel`) and there is no solve at all.
     Without (the O(N^2) reference), every section is its own recursion.
     """
     from collections import Counter
@@ -467,6 +472,8 @@ def _fractional_cascade(real, f, dt, scheme, solve, kernels=True):
     from .weights import system_sequence
 
     n = f.size
+    if kernels and contour_applies(real, scheme, n):  # the whole cascade as one kernel: no solve
+        return causal_convolve(contour_kernel(real, n, dt, scheme), np.asarray(f, dtype=float), n)
     W = system_sequence([(1.0, float(real.q))], n, dt, scheme)[0]  # the column of lambda itself
     groups = pole_groups(real.zeros, real.poles)
     repeats = Counter(complex(poles[0]) for poles, _ in groups if poles)
@@ -493,6 +500,137 @@ def _fractional_cascade(real, f, dt, scheme, solve, kernels=True):
             B[0] -= zeros[0]
             y = causal_convolve(B, y, n)
     return np.real(y)
+
+
+# |arg delta_p(zeta)| <= SCHEME_SECTOR[p] over the closed unit disc |zeta| <= 1 (delta_p the scheme's
+# generating polynomial, p = 1: GL).  GL and BDF2 are A-stable: pi/2 (approached at zeta -> 1); BDF3 is
+# A(86.03 deg)-stable: pi - 86.03 deg, the maximum of |arg delta_3(e^(i theta))| over 2e6 points of the
+# circle (at theta = 0.9386; the harmonic function arg delta_p takes its extremes on the circle).
+SCHEME_SECTOR = {1: np.pi / 2, 2: np.pi / 2, 3: 1.640044588595305}
+
+# The kernel's samples are its circle's samples times rho^-n: at most this amplification of their
+# round-off (rho^-N) is accepted (eps times it: 2.2e-12), else the sections' solves are kept.
+CONTOUR_MAX_AMPLIFICATION = 1e4
+_CONTOUR_OVERSAMPLING = 8  # M = 8 N points on the circle
+
+
+def _contour_radius(real, n):
+    """``(M, log rho)`` of :func:`contour_kernel` for ``n`` samples (its docstring gives the argument)."""
+    from collections import Counter
+
+    from scipy.fft import next_fast_len
+
+    m = next_fast_len(_CONTOUR_OVERSAMPLING * n, real=True)
+    poles = list(real.poles)
+    multiplicity = max(Counter(complex(p) for p in poles).values()) if poles else 1
+    beta = max(float(real.q) * (len(poles) - len(real.zeros)) - 1.0, multiplicity - 1.0, 0.0)
+    return m, -(np.log(1.0 / np.finfo(float).eps) + beta * np.log1p(m / n)) / m
+
+
+def contour_applies(real, scheme, n):
+    """Whether :func:`contour_kernel` computes the cascade's kernel here (else: one solve per section).
+
+    It needs the kernel's generating function analytic on the closed disc ``|zeta| <= rho`` and the
+    kernel not growing exponentially: no discrete pole, no root of ``W(zeta) = p_k``, in the closed unit
+    disc.  ``W(zeta) = (delta_p(zeta)/dt)^q`` maps that disc into the sector ``|arg W| <= q theta_p``
+    (:data:`SCHEME_SECTOR`: ``pi/2`` for GL and BDF2, ``pi - 86.03 deg`` for BDF3), so a pole with
+    ``|arg p_k| > q theta_p`` is never reached: stable for the scheme at every step.  That is sufficient,
+    not necessary: a pole inside the sector (a continuous-time stable pole of BDF3 within
+    ``q 3.97 deg`` of the boundary, a pole at 0, any pole for ``q theta_p >= pi``) may still be stable
+    for the scheme at a given step, or not; those keep the solves, which give the scheme's samples
+    either way.  Also kept: a kernel that may grow so fast (a high multiplicity or pole excess) that
+    the radius needed against aliasing would amplify round-off more than
+    :data:`CONTOUR_MAX_AMPLIFICATION`.
+
+    Parameters
+    ----------
+    real : Realisation
+        A sectioned fractional realisation (:func:`realise`).
+    scheme : {"gl", "lubich1", "lubich2", "lubich3"}
+    n : int
+        Samples wanted.
+    """
+    if not real.sectioned or real.q == 1 or len(real.poles) == 0:
+        return False
+    sector = float(real.q) * SCHEME_SECTOR[1 if scheme == "gl" else int(scheme[-1])]
+    if not all(p != 0 and abs(np.angle(p)) > sector for p in real.poles):
+        return False
+    _, log_rho = _contour_radius(real, n)
+    return -log_rho * n <= np.log(CONTOUR_MAX_AMPLIFICATION)
+
+
+def contour_kernel(real, n, dt, scheme):
+    """The cascade's kernel ``g_0 .. g_(n-1)``, ``y = g * f``, from its generating function on a circle.
+
+    The scheme's samples are ``y = g * f`` with ``g``'s generating function
+    ``G(zeta) = gain prod_k (W - z_k) / prod_k (W - p_k)``, ``W(zeta) = (delta_p(zeta)/dt)^q`` the
+    generating function of the column of ``lambda = s^q`` (:func:`foanalysis.time.weights.system_sequence`;
+    its Taylor coefficients ARE that column: Lubich's weights are the series of the principal power
+    ``c^q (1 - zeta)^q prod_r (1 - zeta/r)^q`` of ``delta_p = c (1 - zeta) prod_r (1 - zeta/r)``, ``|r| > 1``,
+    and the starting correction is in ``f``, not in the column).  ``G`` is evaluated pointwise in
+    factored form at ``zeta_j = rho e^(-2 pi i j / M)``, ``M = 8 n``, where every factor is a few
+    roundings from exact (``1 - zeta`` formed without cancellation, the powers from ``log |.|`` and
+    ``atan2``); one inverse real FFT gives ``rho^n g_n`` up to aliasing, ``sum_(k >= 1) g_(n + kM)
+    rho^(kM)``.  So: no Toeplitz solve, one FFT of ``M`` points for all the sections at once (Lubich's
+    FFT evaluation of convolution-quadrature weights).
+
+    Error: aliasing is below ``eps max|g|`` when ``rho^M = eps / (1 + M/n)^beta``, ``beta`` the kernel's
+    growth exponent beyond ``n`` (``|g_m| <~ (m/n)^beta max|g|``: ``t^(q (n_p - n_z) - 1)`` while the
+    response rises, ``t^(m-1)`` for an ``m``-fold pole); the round-off of the FFT, ``~eps max|G|``, is
+    amplified by ``rho^-n <= rho^-N = (eps^-1 9^beta)^(1/8)``: 90 for a first-order section in
+    ``lambda = s^q``, ``q <= 1``, 700 for ``beta = 6.6``, so ``eps^(7/8)`` relative at worst
+    (:data:`CONTOUR_MAX_AMPLIFICATION` caps it).  Measured against an extended-precision (80-bit)
+    recursion with the exact column, N = 2000, 1476 cases over q = 0.3 .. 1.9, GL and BDF1-3,
+    dt = 0.1 .. 1e-4, real, repeated and complex poles (down to 0.001 rad outside the sector) and zeros:
+    at most 5.7e-13 of max|y|, where the double recursion
+    (:func:`~foanalysis.time.convolution.recursive_solve`) was off by up to 1.2e-9 and the solves by up
+    to 6.6e-7, both at q = 1.9 (the rounding of the column, ``n eps`` relative at index ``n``, which
+    ``W`` does not have).  Requires :func:`contour_applies` (a stable discrete kernel).
+
+    Parameters
+    ----------
+    real : Realisation
+        A sectioned fractional realisation.
+    n : int
+        Samples.
+    dt : float
+        Step, > 0.
+    scheme : {"gl", "lubich1", "lubich2", "lubich3"}
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        Real.
+    """
+    from scipy.fft import irfft
+
+    from .weights import _factor_roots
+
+    m, log_rho = _contour_radius(real, n)
+    rho = np.exp(log_rho)
+    half = np.arange(m // 2 + 1, dtype=float) * (np.pi / m)  # theta/2, theta = 2 pi j / M
+    s, c = np.sin(half), np.cos(half)
+    # 1 - zeta = (1 - rho) + 2 rho sin^2(theta/2) + i rho sin(theta): log |.| + i arg, principal
+    re, im = -np.expm1(log_rho) + 2.0 * rho * s * s, 2.0 * rho * s * c
+    log_w = 0.5 * np.log(re * re + im * im) + 1j * np.arctan2(im, re)
+    lead, roots = _factor_roots(1 if scheme == "gl" else int(scheme[-1]))
+    if roots:
+        zeta = rho * ((1.0 - 2.0 * s * s) - 2j * s * c)
+        for r in roots:  # 1 - zeta/r, |zeta/r| < 0.6: no cancellation
+            x = 1.0 - zeta / r
+            log_w += 0.5 * np.log(x.real * x.real + x.imag * x.imag) + 1j * np.angle(x)
+    q = float(real.q)
+    W = (lead / dt) ** q * np.exp(q * log_w)
+    G = np.full(W.shape, complex(real.gain))
+    zeros, poles = list(real.zeros), list(real.poles)
+    for k in range(0, max(len(poles), len(zeros)), 8):  # a ratio per 8 factors: no overflow, one division each
+        num, den = np.ones_like(W), np.ones_like(W)
+        for z in zeros[k: k + 8]:
+            num *= W - z
+        for p in poles[k: k + 8]:
+            den *= W - p
+        G *= num / den
+    return irfft(G, m)[:n] * np.exp(-log_rho * np.arange(n))
 
 
 def group_output(poles, zeros, x, v):

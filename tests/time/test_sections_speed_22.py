@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from foanalysis.systems import fotf
-from foanalysis.time import convolution
+from foanalysis.time import convolution, sections
 from foanalysis.time.convolution import recursive_solve
 from foanalysis.time.sections import multiple_roots, realise, solve_realisation
 from foanalysis.time.weights import system_sequence
@@ -96,6 +96,8 @@ def test_distinct_close_roots_are_not_merged(roots):
 
 
 def test_fo_multiple_pole_realised_as_equal_sections_and_one_solve(monkeypatch):
+    # the solves' path, kept where the contour kernel does not apply (tests/time/test_sections_contour_22.py)
+    monkeypatch.setattr(sections, "contour_applies", lambda *a: False)
     real = realisation("1/(s^0.8+1)^5")
     assert real.sectioned and np.all(real.poles == real.poles[0]) and abs(real.poles[0] + 1.0) < 1e-14
     calls = []
@@ -145,10 +147,12 @@ def test_fast_cascade_equals_the_recursion_on_exact_roots(text, q, poles, zeros,
     assert np.max(np.abs(rec - ref)) <= tol * np.max(np.abs(ref))
 
 
-def test_merged_roots_are_closer_to_the_exact_scheme_than_the_split_ones():
-    # 1/(s^1.5+1)^3 at dt = 5e-3: numpy's split roots move the discrete solution by ~1e-7, the merged one not
+def test_merged_roots_are_closer_to_the_exact_scheme_than_the_split_ones(monkeypatch):
+    # 1/(s^1.5+1)^3 at dt = 5e-3: numpy's split roots move the solves' discrete solution by ~1e-7, the
+    # merged one not (the contour kernel, which evaluates the factors pointwise, is exact on both)
     from foanalysis.time.sections import Realisation
 
+    monkeypatch.setattr(sections, "contour_applies", lambda *a: False)
     real = realisation("1/(s^1.5+1)^3")
     split = Realisation(real.q, real.num, real.den, real.zeros, np.roots([1.0, 3.0, 3.0, 1.0]), real.gain)
     n, dt = 2000, 5e-3
