@@ -8,6 +8,7 @@ on the principal sheet); the documented keys of ``margins --json`` (the MarginsR
 """
 import json
 import math
+import re
 import warnings
 
 import control
@@ -114,8 +115,11 @@ def test_margins_repr_lists_counts_and_at_most_three_crossovers(hi, n):
 
 def test_margins_repr_of_a_textbook_loop():
     L = control.tf([1.0], [1, 3, 2, 0])
-    gm, pm, _, wpc, wgc, _ = control.stability_margins(L)
+    gm, pm, sm, wpc, wgc, _ = control.stability_margins(L)
     text = repr(stability_margins("1/(s*(s + 1)*(s + 2))"))
+    shown = dict(re.findall(r"(delay_margin|peak_sensitivity)=([-+0-9.e]+|None)", text))
+    assert float(shown["delay_margin"]) == pytest.approx(math.radians(pm) / wgc, rel=1e-5)
+    assert float(shown["peak_sensitivity"]) == pytest.approx(1 / sm, rel=1e-5)
     assert f"gain_margin={gm:.6g} at {wpc:.6g} rad/s" in text
     assert f"phase_margin_deg={pm:.6g} at {wgc:.6g} rad/s" in text
     assert f"phase_crossovers=1 [{math.sqrt(2):.6g}]" in text and f"gain_crossovers=1 [{wgc:.6g}]" in text

@@ -293,3 +293,9 @@ def test_fmt_default_is_three_significant_digits(x, text):
 ])
 def test_verdict_monotonic_tolerance_and_direction(seqs, increasing, tol, expected):
     assert P.verdict_monotonic(seqs, increasing=increasing, tol=tol) == expected
+
+
+def test_verdict_monotonic_defaults_to_increasing_without_tolerance():
+    assert P.verdict_monotonic({"x": [1.0, 0.5]}) == ("does not hold", ["x"])
+    assert P.verdict_monotonic({"x": [1.0, 0.999]}) == ("does not hold", ["x"])
+    assert P.verdict_monotonic({"x": [0.5, 1.0]}) == ("holds", [])
