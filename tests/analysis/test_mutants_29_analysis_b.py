@@ -397,3 +397,11 @@ def test_bode_json_document_against_the_closed_form():
     np.testing.assert_allclose(d["mag_db"], 20 * np.log10(np.abs(ref)), rtol=1e-12)
     np.testing.assert_allclose(d["phase_deg"], np.degrees(np.angle(ref)), atol=1e-9)
     assert d["approximations"] == {} and d["notes"] == []
+
+
+def test_nyquist_refuses_a_denominator_whose_lowest_terms_cancel():
+    # s + 1 - exp(-s) vanishes at s = 0 (it is ~ 2 s there): a pole at the origin that the lowest-order terms
+    # (1 - 1 = 0) do not show, so the low-frequency limit is not known: no count, and no error
+    r = nyquist_response("1/(s + 1 - exp(-s))")
+    assert r.encirclements is None and r.closed_loop_unstable is None
+    assert np.all(np.isfinite(r.response))

@@ -9,7 +9,7 @@ import pytest
 
 from foanalysis.systems import fotf
 from foanalysis.systems.fopoly import parse_fo_poly
-from foanalysis.systems.parse import parse_monomials
+from foanalysis.systems.parse import ParseError, parse_monomials
 
 
 @pytest.mark.parametrize("text, terms", [
@@ -33,3 +33,19 @@ def test_double_star_polynomial_at_j_omega_is_the_closed_form():
     # the transfer-function grammar reads the same polynomial
     g = fotf("1/(s**2.5 + 3*s**0.5 + 1)")
     np.testing.assert_allclose(g.freqresp(s.imag), 1 / (s**2.5 + 3 * s**0.5 + 1), rtol=1e-13)
+
+
+@pytest.mark.parametrize("text, msg", [
+    ("*s^2 + 1", "expected a coefficient before '*' at position 1, found '*'"),
+    ("2*3", "expected 's' after '*' at position 3, found '3'"),
+    ("2*", "expected 's' after '*' at position 3, found end of input"),
+    ("1 + x", "expected a number or 's' at position 5, found 'x'"),
+    ("s**", "expected an order (a non-negative decimal number) at position 4, found end of input"),
+    ("s^", "expected an order (a non-negative decimal number) at position 3, found end of input"),
+    ("s**-1", "expected a non-negative order at position 4, found '-'"),
+])
+def test_monomial_errors_name_what_was_expected_and_where(text, msg):
+    # positions are 1-based, counted by hand: the first character the grammar cannot take
+    with pytest.raises(ParseError) as e:
+        parse_monomials(text)
+    assert str(e.value) == f"cannot parse FO polynomial {text!r}: {msg}"
