@@ -10,8 +10,10 @@ values: ``1/(s^1.3+1)`` by the Mittag-Leffler series (mpmath, 40 digits), ``1/(s
 ``1 - e^-t sum_{j<6} t^j/j!``, ``1/(s^0.8+1)^5``, ``1/(0.8s^2.2+0.5s^0.9+1)`` and the five distinct
 poles ``1/((s^0.8+1)*(s^0.8+2)*(s^0.8+3)*(s^0.8+4)*(s^0.8+5))`` by mpmath's Talbot inversion at 30
 digits.  "ours" is what the toolkit runs at that step: the sections, or the expanded form where
-:func:`foanalysis.time.sections.expanded_roundoff` judges it well conditioned; a multiple pole
-(``(s^0.8+1)^5``) is one kernel solve and a convolution per section, distinct poles one solve each.  The
+:func:`foanalysis.time.sections.expanded_roundoff` judges it well conditioned; where every pole is
+stable for the scheme (:func:`foanalysis.time.sections.contour_applies`, all the systems here) the
+sections' whole kernel comes from its generating function on a circle (one FFT,
+:func:`foanalysis.time.sections.contour_kernel`) and one FFT convolution, no Toeplitz solve.  The
 last rows are the error-against-step curves of old and new on ``1/(s+1)^6``, GL and BDF3.
 """
 import math
