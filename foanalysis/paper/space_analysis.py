@@ -20,7 +20,7 @@ from .claims import FIG9_DWELL_S, FIG9_RAMP_S, FIG9_SETTLE_BAND_N, FIG9_SETTLE_U
 from .params import PAPER_DEFAULT as _P, PAPER_SCENARIO as _S
 from .simulation.controllers import CONTROLLER_NAMES, get_controller
 
-__all__ = ["CONTACT_UNKNOWNS", "METRICS", "output_name", "EQ11_FACTOR"]
+__all__ = ["CONTACT_UNKNOWNS", "AIC_UNKNOWNS", "METRICS", "AIC_METRICS", "output_name", "EQ11_FACTOR"]
 
 # eq. 11's factor at the paper's order (beta = 0.3): the IO rows borrow it, as the report always did
 EQ11_FACTOR = _P.beta * (1.0 - _P.beta)
@@ -102,21 +102,29 @@ def _compute(options, c):
     return out
 
 
-def _cost(options):
-    n = options["t_end"] / _S.dt
-    # six runs per point; the GL rows carry their history (O(n) per step)
-    return 6 * n * 4e-6, 6 * n * (1.2e-3 + 3 * n * 2e-9), int(6 * 64 * n) + 4096
+def _cost_of(runs):
+    """The cost model of ``runs`` contact runs per point."""
+    def cost(options):
+        n = options["t_end"] / _S.dt
+        # the GL rows carry their history (O(n) per step)
+        return runs * n * 4e-6, runs * n * (1.2e-3 + 3 * n * 2e-9), int(runs * 64 * n) + 4096
+    return cost
+
+
+# the parameters both analyses share
+_BANDWIDTH = Param("inner_bandwidth", 600.0, 0.0, 1500.0, hi_open=False,
+                   doc="inner position servo, rad/s (kp = w^2, kv = 2 w)")
+_EQ11 = Param("eq11", 0.0, 0.0, 1.0, lo_open=False, hi_open=False,
+              doc="1: eq. 11's beta(1-beta) on sigma; 0: eq. 7's gain")
 
 
 CONTACT_UNKNOWNS = Analysis(
     name="contact_unknowns",
     doc="the six controllers of Sec. 4.1 at one setting of the unstated choices per point (issue 27)",
     params={p.name: p for p in (
-        Param("inner_bandwidth", 600.0, 0.0, 1500.0, hi_open=False,
-              doc="inner position servo, rad/s (kp = w^2, kv = 2 w)"),
+        _BANDWIDTH,
         Param("k_d", _P.k_d, 0.0, lo_open=False, doc="elastic term of the -ic controllers, N/m"),
-        Param("eq11", 0.0, 0.0, 1.0, lo_open=False, hi_open=False,
-              doc="1: eq. 11's beta(1-beta) on sigma; 0: eq. 7's gain"),
+        _EQ11,
         Param("sigma", _S.sigma_max, 0.0, lo_open=False, doc="update rate (sigma_max for fuzzy)"),
         Param("alpha", _P.alpha, 1.0, 2.0, doc="FO order of the FO rows"),
         Param("k_high", 20000.0, 0.0, doc="high stiffness of the Fig. 9 profiles, N/m"),
@@ -132,8 +140,76 @@ CONTACT_UNKNOWNS = Analysis(
     outputs={o.name: o for o in (Output(output_name(k, m), worse, doc + f" ({k})", flag=flag)
                                  for k in CONTROLLER_NAMES for m, (doc, worse, flag) in METRICS.items())},
     compute=_compute,
-    cost=_cost,
+    cost=_cost_of(6),
     chunk_points=128,
 )
 
 register_analysis(CONTACT_UNKNOWNS)
+
+
+# ``aic_unknowns``: FO-AIC alone (and its IO-AIC twin) at one setting of the unknowns per point, with the
+# force profile and the environment as options -- the Fig. 3 tracking claim (step, slope and sine force
+# over 1-5 s) and the sigma bound against the simulated controller (constant k_e, a sigma grid) read it
+AIC_METRICS = {
+    "overshoot_N": ("overshoot above f_d in the first 2 s, N", "max", False),
+    "track_rms_N": ("RMS force error over the tracking phase (from 1 s to the end of the run), N", "max", False),
+    "unstable": ("diverged, lost contact or a growing oscillation (the sigma sweep's test)", "", True),
+}
+AIC_ROWS = ("fo-aic", "io-aic")
+
+
+def _aic_compute(options, c):
+    from .claims import FIG3_TRACKING_S
+    from .simulation.api import run_group
+    from .simulation.loop import simulate_batch
+    from .simulation.metrics import window_stats
+    from .simulation.sweep import _unstable
+
+    rows = AIC_ROWS if options["io_twin"] == "yes" else AIC_ROWS[:1]
+    n = c["sigma"].size
+    groups = []
+    for name in rows:
+        sim, real, a2 = _row_of(name, options["fo_realisation"], options["io_realisation"])
+        spec = get_controller(sim)
+        own_law = spec.fractional and real == "eq10"
+        factor = np.where((c["eq11"] > 0.5) & (not own_law), EQ11_FACTOR, 1.0)
+        groups.append(run_group(sim, c["sigma"] * factor, c["alpha"] if a2 is None else np.full(n, a2), 0.0, real))
+    w = c["inner_bandwidth"]
+    res = simulate_batch(groups, environment=options["environment"], force=options["force"], t_end=options["t_end"],
+                         per_run={"inner_kp": np.tile(w * w, len(rows)), "inner_kv": np.tile(2.0 * w, len(rows))})
+    track = window_stats(res.t, res.force, res.f_d, (FIG3_TRACKING_S[0], options["t_end"]))["rms_N"]
+    unst = _unstable(res.metrics, res)
+    out = {output_name(k, m): np.full(n, np.nan) for k in AIC_ROWS for m in AIC_METRICS}
+    for j, name in enumerate(rows):
+        sl = slice(j * n, (j + 1) * n)
+        vals = {"overshoot_N": res.metrics["overshoot_N"][sl], "track_rms_N": track[sl], "unstable": as_flag(unst[sl])}
+        for m, v in vals.items():
+            out[output_name(name, m)] = np.asarray(v, dtype=float)
+    return out
+
+
+AIC_UNKNOWNS = Analysis(
+    name="aic_unknowns",
+    doc="FO-AIC and its IO-AIC twin at one setting of the unstated choices per point (issue 27: Fig. 3, eq. 20)",
+    params={p.name: p for p in (
+        _BANDWIDTH,
+        _EQ11,
+        Param("sigma", _S.sigma_max, 0.0, lo_open=False, doc="update rate"),
+        Param("alpha", _P.alpha, 1.0, 2.0, doc="FO order of the FO-AIC row"),
+    )},
+    options={
+        "fo_realisation": ("gl", choice("fo_realisation", ("gl", "oustaloup", "beta_mapped", "eq10"))),
+        "io_realisation": ("zoh", choice("io_realisation", ("zoh", "gl"))),
+        "environment": ("paper", choice("environment", ("paper", "constant"))),
+        "force": ("step", choice("force", ("step", "slope", "sine"))),
+        "t_end": (5.0, positive("t_end")),
+        "io_twin": ("yes", choice("io_twin", ("yes", "no"))),
+    },
+    outputs={o.name: o for o in (Output(output_name(k, m), worse, doc + f" ({k})", flag=flag)
+                                 for k in AIC_ROWS for m, (doc, worse, flag) in AIC_METRICS.items())},
+    compute=_aic_compute,
+    cost=_cost_of(2),
+    chunk_points=128,
+)
+
+register_analysis(AIC_UNKNOWNS)

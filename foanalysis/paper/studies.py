@@ -237,6 +237,8 @@ QUADRUPED_FIELDS = (
     ("mean_stance_peak", "max", "mean of the stance force peaks while trotting, N (Sec. 4.2: 'below 50')", False),
     ("peak_force", "max", "largest foot force while trotting, N", False),
     ("landing_peak_N", "max", "largest foot force of the drop, N", False),
+    ("landing_settle_time_s", "max", "time from touch-down until the total foot force stays within 10 % of the "
+                                     "weight (NaN: not settled before walking starts), s", False),
     ("weight_balance", "", "mean vertical contact force / weight while trotting (1 = carried)", False),
     ("contacts_per_stance", "max", "mean contact episodes per stance (1 = no bounce)", False),
     ("tracking_rms", "max", "free-air foot tracking RMS, m", False),

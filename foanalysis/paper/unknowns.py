@@ -129,6 +129,15 @@ UNKNOWNS = {u.name: u for u in (
             "the paper's PD has kd = 100 N s/m and its FO impedance b_d = 50 N s/m; comparing at equal damping "
             "(PD kd = 50, i.e. gains x 0.5) separates the order from the damping",
             "Sec. 4.2: the two controllers are not tuned to each other"),
+    Unknown("drop_height", "drop height", "m", (0.05, 0.1, 0.2), 0.1,
+            "Fig. 11's robot 'descends from a specified height' that is not printed; from half to twice the "
+            "toolkit's 0.1 m (0.2 m is half the leg's length: a drop, not a fall)",
+            "Sec. 4.2: the height is not given"),
+    Unknown("fig3_comparison", "Fig. 3 tracking comparison", "", ("orders", "io_aic"), "orders",
+            "'a slight enhancement in force tracking' follows 'as the order decreases' in the text and sits beside "
+            "FO against IO-AIC in the figure: the lower order against the higher (alpha = 1.1 against 1.9) or "
+            "FO-AIC (alpha = 1.1) against IO-AIC",
+            "Fig. 3 text, Sec. 3.2: what the enhancement is measured against is not said"),
     Unknown("defuzzification", "defuzzification", "", ("centroid", "weighted"), "centroid",
             "the text names the centre of gravity, eq. 21 prints a weighted average of the output centres: both are "
             "the paper's; judged for every claim that reads a fuzzy row (Fig. 7/8, the ranking, the ablation, the "
@@ -181,9 +190,16 @@ CLAIM_UNKNOWNS = {
                                                                      "fo_realisation", "defuzzification"),
     "fig__3__lowering_the_order_lowers_the_contact_overshoot__fo_": ("inner_bandwidth", "adaptive_law", "fo_realisation"),
     "lowering_the_order_makes_the_contact_more_stable__sec__3_1__": ("sampled_loop",),
+    "fig__3__a_lower_order_tracks_slightly_better_in_the_tracking": ("fig3_comparison", "inner_bandwidth",
+                                                                     "adaptive_law", "fo_realisation",
+                                                                     "io_realisation"),
+    "the_sigma_bounds__eq__17_20__describe_the_fo_aic_controller_": ("inner_bandwidth", "adaptive_law",
+                                                                     "fo_realisation"),
     "fig__11__under_pd_the_walking_contact_peaks_reach_about_70_n": ("quadruped_model", "contact_softness", "gait_period"),
     "fig__11__fo_impedance_keeps_all_walking_peaks_below_50_n": ("quadruped_model", "contact_softness", "gait_period"),
     "fo_impedance_lowers_the_walking_peaks_below_pd_s": ("quadruped_model", "contact_softness", "gait_period",
+                                                         "quadruped_damping"),
+    "neither_controller_damps_the_landing_oscillation": ("quadruped_model", "contact_softness", "drop_height",
                                                          "quadruped_damping"),
     # claims judged first in issue 27 (foanalysis.report.further_claims)
     "each_of_fo_order__adaptation_and_fuzzy_scheduling_is_needed": ("inner_bandwidth", "fo_realisation",

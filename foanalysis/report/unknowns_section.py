@@ -139,14 +139,51 @@ def _judge_all(ctx, run):
     quad = unknowns_walks(run)
     ctx.progress("  sampled-loop stability against the order (cached)")
     skey, sv, lims, pm = _stability(P, run)
+    ctx.progress("  Fig. 3 tracking, the sigma bound on the simulated loop, the landing (cached)")
+    more = _more(run)
     verdicts = SC.contact_claims(S4, S10, SIG, F9)
     verdicts[SC.K_ORDER] = SC.order_claim(S4)
     verdicts[SC.K_RATE_OVER] = SC.rate_overshoot_claim(SIG4)
     verdicts[SC.K_FIG3_ORDER] = SC.fig3_order_claim(AL)
     verdicts.update(SC.quadruped_claims(quad))
     verdicts[skey] = sv
+    verdicts.update({k: v for k, (v, _) in more["verdicts"].items()})
     n_contact = len(S4) + len(S10) + len(SIG) + len(SIG4) + len(AL) + sum(len(f) for f in F9)
-    return verdicts, lims, pm, n_contact, _further(S4, quad, ramp_by_sigma, memory)
+    return verdicts, lims, pm, n_contact, _further(S4, quad, ramp_by_sigma, memory), more
+
+
+def _more(run):
+    """The Fig. 3 tracking, sigma-bound and landing claims (:mod:`.space_claims_more`): their verdicts with
+    the text each adds, and the study sizes."""
+    from ..paper.claims import LANDING_SAME_PEAK_REL, fmt
+    from ..paper.params import PAPER_DEFAULT as PD, PAPER_SCENARIO as PS
+    from ..paper.sampled_data import critical_sigma
+    from ..paper.space_analysis import EQ11_FACTOR
+    from . import space_claims_more as M
+
+    F3, SB, walks = M.fig3_studies(run), M.bound_studies(run), M.landing_studies(run)
+    bound = float(critical_sigma(PD.alpha - 1.0, PS.dt, PD.m_d, PD.b_d, PS.k_e))
+    vb, edges = M.bounds_gl_claim(SB, bound)
+    vl, counts = M.landing_claim(walks)
+    lo_e = min(e[0] for e in edges.values() if e[0] is not None)
+    bw_lo = min(w for (_, w, law), e in edges.items() if law == "eq7" and e[0] == lo_e)
+    v3 = M.fig3_tracking_claim(F3)
+    gains = {c: [r["value"] for r in v3.rows if r["setting"]["fig3_comparison"] == c] for c in ("orders", "io_aic")}
+    verdicts = {
+        M.K_FIG3_TRACK: (v3, "the smallest gain of the three force profiles in the RMS force error over 1-"
+                         f"{M.FIG3_T_END:g} s: alpha = 1.1 against 1.9 {fmt(min(gains['orders']))} to "
+                         f"{fmt(max(gains['orders']))} %, FO-AIC against IO-AIC {fmt(min(gains['io_aic']))} to "
+                         f"{fmt(max(gains['io_aic']))} %; margins in percentage points to the 'slight' band"),
+        M.K_BOUNDS_GL: (vb, "the FO operator realised by GL or Oustaloup's filter, on the full plant at constant k_e: "
+                        f"first unstable at sigma = {fmt(lo_e)} at the least ({fmt(bw_lo)} rad/s, eq. 7's gain; under "
+                        f"eq. 11 the simulated rate is sigma beta(1-beta), so its edge is eq. 7's / {fmt(EQ11_FACTOR)}), "
+                        f"against the eq. 10 filter's exact bound {fmt(bound)}; margin: 10 % - |bound / edge - 1|"),
+        M.K_LANDING: (vl, f"peaks within {100 * LANDING_SAME_PEAK_REL:g} % of each other in {counts['same_peak']} of "
+                      f"{counts['n']} settings, an oscillation lasting into the walk in {counts['persists']} of {counts['n']}"
+                      + (f"; the landings that settle do so within {fmt(counts['longest_settle_s'], 2)} s of touch-down"
+                         if counts["longest_settle_s"] is not None else "")),
+    }
+    return {"verdicts": verdicts, "n_fig3": len(F3), "n_bound": len(SB), "n_landing": len(walks), "bound": bound}
 
 
 def _further(S4, quad, ramp_by_sigma, memory):
@@ -201,7 +238,7 @@ def build(ctx):
     from .study_cache import NotCached
 
     try:
-        verdicts, lims, pm, n_contact, further = _judge_all(ctx, not ctx.quick)
+        verdicts, lims, pm, n_contact, further, more = _judge_all(ctx, not ctx.quick)
     except NotCached:  # --quick reads the studies only when the cache holds them
         return _not_reached()
     overrides = {}
@@ -212,6 +249,8 @@ def build(ctx):
                           "reason": f"Judged over the declared unknowns ({names}; section 'Verdicts over the unknowns'): "
                                     "holds only if it holds at every plausible setting.",
                           "space": {k: x for k, x in v.as_dict().items() if k != "rows" or v.n_settings <= 64}}
+        if key in more["verdicts"]:
+            overrides[key]["ours"] += f" ({more['verdicts'][key][1]})"
     skey = SC.K_STABLE
     sv_over = overrides[skey]
     sv_over["ours"] = ("largest stable k_e (kN/m) at sigma = 0.05 for alpha = " + ", ".join(f"{a:g}" for a in ALPHAS)
@@ -248,7 +287,8 @@ otherwise *inconclusive* with the region where it holds. The margin is the worst
 a verdict within 10 % of the tolerance of its edge says so. The verdicts replace the single-setting verdicts in the
 claims table (the latter stay in numbers.json as `default_setting_verdict`). Studies: {n_contact} contact points (six
 controllers each) on the `contact_unknowns` analysis, {len(K_E_EXACT) * len(ALPHAS)} exact sampled-loop points, 
-{len(K_E_SIM) * len(ALPHAS)} simulated stability runs and the quadruped walks, run by `foanalysis.studies` and cached
+{len(K_E_SIM) * len(ALPHAS)} simulated stability runs, {more['n_fig3']} Fig. 3 points and {more['n_bound']} sigma-bound points
+(`aic_unknowns`: FO-AIC and its IO-AIC twin), {more['n_landing']} landings and the quadruped walks, run by `foanalysis.studies` and cached
 (a rerun reads them). The last rows of the table are claims the report did not judge before (issue 27); they are
 listed at the end of the claims table.
 
