@@ -158,7 +158,8 @@ def test_norms_as_dict_gives_the_reason_of_an_infinite_norm_as_margins_does():
 # ---------------------------------------------------------------------- Nyquist counts of biproper loops
 @pytest.mark.parametrize("num, den", [([1, 2], [1, 1]), ([-3, -3], [1, 2]), ([-3, 3], [1, 1]), ([1, 0, 4], [1, 2, 1]),
                                       ([-2, -1], [1, -1]), ([-0.5, -2], [1, 1]), ([1, 1], [1, -2]),
-                                      ([-2, -4], [1, 1]), ([3, 1], [2, 1])])
+                                      ([-2, -4], [1, 1]), ([3, 1], [2, 1]),
+                                      ([-2, 1], [4, 1]), ([-8, 1], [2, 1])])  # L(inf) = -1/2, -4: a ratio
 def test_nyquist_count_of_biproper_loops_matches_python_control(num, den):
     L = control.tf(num, den)
     with warnings.catch_warnings():
@@ -176,6 +177,7 @@ def test_nyquist_count_of_biproper_loops_matches_python_control(num, den):
     ("-3*(s^0.5+1)/(s^0.5+2)", 0),  # (-2 s^0.5 - 1): s^0.5 = -0.5, off the sheet; L(inf) = -3
     ("-2*(s^0.5+0.25)/(s^0.5+1)", 1),  # (0.5 - s^0.5): s = 0.25 in the right half-plane; L(inf) = -2
     ("(s^1.5 - 1)/(s^1.5+2)", 0),  # (2 s^1.5 + 1): s^1.5 = -0.5, arg s = 120 deg
+    ("(1 - 2*s^0.5)/(4*s^0.5 + 1)", 0),  # (2 s^0.5 + 2): s^0.5 = -1, off the sheet; L(inf) = -1/2
 ])
 def test_nyquist_count_of_fo_biproper_loops_matches_their_roots(loop, z):
     r = nyquist_response(loop)
