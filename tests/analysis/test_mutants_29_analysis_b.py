@@ -23,6 +23,7 @@ from foanalysis.analysis.margins import stability_margins
 from foanalysis.analysis.norms import system_norms
 from foanalysis.analysis.nyquist import nyquist_response
 from foanalysis.analysis.routh import routh_table
+from foanalysis.systems import fotf
 
 # the keys of `foanalysis margins --json` (MarginsResult's attributes, gain_margin_db, stable_means, units)
 MARGINS_KEYS = {"system", "stable", "stable_means", "gain_margin", "gain_margin_db", "phase_margin_deg",
@@ -47,6 +48,8 @@ def test_margins_json_of_a_stable_loop_matches_python_control():
     d = json.loads(json.dumps(stability_margins("12/((s+1)*(s+2)*(s+3))").as_dict()))
     assert set(d) == MARGINS_KEYS
     assert d["stable"] is True
+    assert d["system"] == str(fotf("12/((s+1)*(s+2)*(s+3))")) == "(12) / (s^3 + 6*s^2 + 11*s + 6)"
+    assert d["stable_means"] == "closed loop L/(1+L) under unit negative feedback"  # as `margins --help` says
     # closed form: phase -180 deg at w^2 = 11, |L| = K/60 there
     assert _close(d["gain_margin"], 60 / K) and _close(gm, 60 / K)
     assert _close(d["phase_crossover"], math.sqrt(11)) and _close(wpc, math.sqrt(11))
