@@ -9,7 +9,7 @@ need the same study compute it once.
 """
 import os
 
-__all__ = ["CACHE_VERSION", "NotCached", "cache_dir", "cached_study", "study_records"]
+__all__ = ["CACHE_VERSION", "NotCached", "cache_dir", "cached_study", "is_cached", "study_records"]
 
 CACHE_VERSION = 1
 
@@ -24,6 +24,27 @@ def cache_dir():
                                                                    "report-studies")
     os.makedirs(d, exist_ok=True)
     return d
+
+
+def _folder(desc):
+    import importlib
+
+    from ..studies import Study
+
+    importlib.import_module("foanalysis.paper.studies")  # registers the paper's analyses
+    study = Study.from_dict(desc)
+    return study, os.path.join(cache_dir(), f"{desc.get('name', 'study')}-{study.fingerprint()}-v{CACHE_VERSION}")
+
+
+def is_cached(desc):
+    """True when the study ``desc`` is complete in the cache (its results can be read without computing).
+
+    Parameters
+    ----------
+    desc : dict
+        A study description (:class:`foanalysis.studies.Study`).
+    """
+    return os.path.isfile(_folder(desc)[1] + ".json")
 
 
 def cached_study(desc, run=True):
@@ -47,16 +68,11 @@ def cached_study(desc, run=True):
     NotCached
         ``run`` is False and the study is not complete in the cache.
     """
-    import importlib
     import json
 
     import xarray as xr
 
-    from ..studies import Study
-
-    importlib.import_module("foanalysis.paper.studies")  # registers the paper's analyses
-    study = Study.from_dict(desc)
-    folder = os.path.join(cache_dir(), f"{desc.get('name', 'study')}-{study.fingerprint()}-v{CACHE_VERSION}")
+    study, folder = _folder(desc)
     # the completed study's results as plain JSON beside its store: reading 48 outputs back through zarr and
     # dask takes seconds a study, this takes milliseconds (written only once the store is complete)
     flat = folder + ".json"

@@ -27,12 +27,16 @@ def _records(ds):
     return study_records(ds)
 
 
+def _contact_desc(fo, io, window, grid, defuzz="centroid", tag=""):
+    return {"name": f"unknowns-contact-{tag}{fo}-{io}-{window}-{defuzz}", "analysis": "contact_unknowns",
+            "fixed": {"fo_realisation": fo, "io_realisation": io, "t_end": WINDOWS[window], "defuzz": defuzz},
+            "grid": grid}
+
+
 def _contact(fo, io, window, grid, run, defuzz="centroid", tag=""):
     from .study_cache import cached_study
 
-    desc = {"name": f"unknowns-contact-{tag}{fo}-{io}-{window}-{defuzz}", "analysis": "contact_unknowns",
-            "fixed": {"fo_realisation": fo, "io_realisation": io, "t_end": WINDOWS[window], "defuzz": defuzz},
-            "grid": grid}
+    desc = _contact_desc(fo, io, window, grid, defuzz, tag)
     return [dict(r, fo_realisation=fo, io_realisation=io, steady_window=window, defuzzification=defuzz)
             for r in _records(cached_study(desc, run))]
 
@@ -82,18 +86,13 @@ def _fmt_lim(x):
     return f"> {fmt(max(K_E_SIM) / 1e3)}" if math.isinf(x) else fmt(x / 1e3)
 
 
-def _judge_all(ctx, run):
-    """Every space verdict: ``(key -> SpaceVerdict, largest stable k_e, phase margins, contact points)``.
-
-    Raises NotCached (from :func:`.study_cache.cached_study`) when ``run`` is False and a study is not cached.
-    """
-    from ..paper import claims as P
+def _contact_plan():
+    """The contact studies over the unknowns, in the order :func:`_judge_all` reads them:
+    ``(part, fo, io, window, grid, defuzzification, tag)``; ``part`` names the record list it joins."""
     from ..paper.unknowns import UNKNOWNS as U
-    from .quadruped_studies import unknowns_walks
-    from .study_cache import cached_study
 
-    ctx.progress("  contact studies over the unknowns (cached)")
-    grid4 = {"inner_bandwidth": list(U["inner_bandwidth"].values), "k_d": list(U["k_d"].values), "eq11": [0.0, 1.0]}
+    bw = list(U["inner_bandwidth"].values)
+    grid4 = {"inner_bandwidth": bw, "k_d": list(U["k_d"].values), "eq11": [0.0, 1.0]}
     grid10 = {"inner_bandwidth": [600.0], "k_d": list(U["k_d"].values), "eq11": [0.0, 1.0]}
     # every FO realisation with the ZOH IO rows, and the GL IO rows once: the IO rows do not depend on the FO
     # realisation nor the FO rows on the IO one, so the ranking pairs them in post-processing
@@ -101,17 +100,92 @@ def _judge_all(ctx, run):
     combos = [(fo, "zoh", "centroid") for fo in U["fo_realisation"].values] + [("gl", "gl", "centroid"),
                                                                              ("gl", "zoh", "weighted"),
                                                                              ("gl", "gl", "weighted")]
-    S4, S10 = [], []
+    plan = []
     for fo, io, dz in combos:
-        S4 += _contact(fo, io, "2-4", grid4, run, dz)
-        S10 += _contact(fo, io, "8-10", grid10, run, dz)
-    SIG = [r for w in WINDOWS for r in _contact("gl", "zoh", w, {"sigma": list(SIGMAS), "eq11": [0.0, 1.0]}, run)]
+        plan += [("S4", fo, io, "2-4", grid4, dz, ""), ("S10", fo, io, "8-10", grid10, dz, "")]
+    plan += [("SIG", "gl", "zoh", w, {"sigma": list(SIGMAS), "eq11": [0.0, 1.0]}, "centroid", "") for w in WINDOWS]
     # the overshoot over the paper's update rates at every setting of the Fig. 7 unknowns (4 s runs)
-    grid_sig4 = {"inner_bandwidth": list(U["inner_bandwidth"].values), "sigma": list(SIGMAS), "eq11": [0.0, 1.0]}
-    SIG4 = [r for fo, io, dz in combos for r in _contact(fo, io, "2-4", grid_sig4, run, dz, tag="sigma-")]
+    grid_sig4 = {"inner_bandwidth": bw, "sigma": list(SIGMAS), "eq11": [0.0, 1.0]}
+    plan += [("SIG4", fo, io, "2-4", grid_sig4, dz, "sigma-") for fo, io, dz in combos]
     # FO-AIC over the orders of Fig. 3 at every setting of its unknowns (the IO and fuzzy rows do not enter)
-    grid_al = {"inner_bandwidth": list(U["inner_bandwidth"].values), "alpha": list(ALPHAS), "eq11": [0.0, 1.0]}
-    AL = [r for fo in U["fo_realisation"].values for r in _contact(fo, "zoh", "2-4", grid_al, run, tag="alpha-")]
+    grid_al = {"inner_bandwidth": bw, "alpha": list(ALPHAS), "eq11": [0.0, 1.0]}
+    plan += [("AL", fo, "zoh", "2-4", grid_al, "centroid", "alpha-") for fo in U["fo_realisation"].values]
+    return plan
+
+
+def prefetch():
+    """Compute the studies of :func:`_judge_all` into the cache in the reverse order (a helper process of a
+    cold full report, :func:`_start_helper`): the section reads them from the start while this fills them
+    from the end.  A study is computed once whichever reaches it first (:func:`.study_cache.cached_study`
+    holds a lock while it computes one, and the other then reads it), so the report is the same."""
+    from ..paper import claims as P
+    from . import space_claims_more as M
+    from .quadruped_studies import unknowns_walks
+
+    M.landing_studies(True)
+    M.bound_studies(True)
+    M.fig3_studies(True)
+    _stability(P, True)
+    unknowns_walks(True)
+    for part, fo, io, window, grid, dz, tag in reversed(_contact_plan()):
+        _contact(fo, io, window, grid, True, dz, tag=tag)
+
+
+def _start_helper():
+    """Start :func:`prefetch` in a child process on the other core (it dies with this process), or None."""
+    import os
+    import subprocess
+    import sys
+
+    from .workers import _die_with_parent, _package_root
+
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join(p for p in (_package_root(), env.get("PYTHONPATH")) if p)
+    try:
+        return subprocess.Popen([sys.executable, "-c", "from foanalysis.report.unknowns_section import prefetch; "
+                                 "prefetch()"], env=env, cwd=_package_root(), stdin=subprocess.DEVNULL,
+                                stdout=subprocess.DEVNULL, preexec_fn=_die_with_parent)
+    except OSError:  # no helper: this process computes every study itself
+        return None
+
+
+def _stop_helper(proc):
+    if proc is None:
+        return
+    try:
+        proc.wait(timeout=30)  # every study it could reach is in the cache by now: it ends by reading them
+    except Exception:
+        proc.kill()
+        proc.wait()
+
+
+def _judge_all(ctx, run):
+    """Every space verdict: ``(key -> SpaceVerdict, largest stable k_e, phase margins, contact points)``.
+
+    Raises NotCached (from :func:`.study_cache.cached_study`) when ``run`` is False and a study is not cached.
+    """
+    from .study_cache import is_cached
+
+    plan = _contact_plan()
+    # a cold cache: a helper process fills it from the other end on the second core
+    helper = _start_helper() if run and not all(is_cached(_contact_desc(*p[1:])) for p in plan) else None
+    try:
+        return _judge_all_studies(ctx, run, plan)
+    finally:
+        _stop_helper(helper)
+
+
+def _judge_all_studies(ctx, run, plan):
+    from ..paper import claims as P
+    from ..paper.unknowns import UNKNOWNS as U
+    from .quadruped_studies import unknowns_walks
+    from .study_cache import cached_study
+
+    ctx.progress("  contact studies over the unknowns (cached)")
+    got = {"S4": [], "S10": [], "SIG": [], "SIG4": [], "AL": []}
+    for part, fo, io, window, grid, dz, tag in plan:
+        got[part] += _contact(fo, io, window, grid, run, dz, tag=tag)
+    S4, S10, SIG, SIG4, AL = (got[k] for k in ("S4", "S10", "SIG", "SIG4", "AL"))
     # the ramp over three update rates too (the claim that a lower rate suppresses the instability a little),
     # and both defuzzifications (the Fig. 9 claims compare the fuzzy rows)
     # and the paper's single run (the fig9 profile: the step, then the rise from the stepped stiffness), which

@@ -180,3 +180,41 @@ def test_landing_claim_is_declared_over_the_drop_height():
     assert "drop_height" in CLAIM_UNKNOWNS[M.K_LANDING] and "gait_period" not in CLAIM_UNKNOWNS[M.K_LANDING]
     u = UNKNOWNS["drop_height"]
     assert u.default == 0.1 and u.unit == "m"
+
+
+# ------------------------------------------------------------------ the cold report's helper process
+def test_contact_plan_reads_the_studies_of_the_section_in_its_order():
+    from foanalysis.report import unknowns_section as US
+
+    plan = US._contact_plan()
+    names = [US._contact_desc(*p[1:])["name"] for p in plan]
+    combos = [f"{fo}-zoh-{{w}}-centroid" for fo in UNKNOWNS["fo_realisation"].values] + [
+        "gl-gl-{w}-centroid", "gl-zoh-{w}-weighted", "gl-gl-{w}-weighted"]
+    want = [f"unknowns-contact-{c.format(w=w)}" for c in combos for w in ("2-4", "8-10")]
+    want += [f"unknowns-contact-gl-zoh-{w}-centroid" for w in ("2-4", "8-10")]
+    want += [f"unknowns-contact-sigma-{c.format(w='2-4')}" for c in combos]
+    want += [f"unknowns-contact-alpha-{fo}-zoh-2-4-centroid" for fo in UNKNOWNS["fo_realisation"].values]
+    assert names == want
+    # the sigma studies share their names with the 4 s and 10 s ones: their folders differ by the fingerprint
+    from foanalysis.report.study_cache import _folder
+    folders = [_folder(US._contact_desc(*p[1:]))[1] for p in plan]
+    assert len(set(folders)) == len(folders)
+    assert [p[0] for p in plan].count("S4") == len(combos)
+
+
+def test_prefetch_computes_every_study_of_the_section_from_the_other_end(monkeypatch):
+    from foanalysis.report import quadruped_studies, unknowns_section as US
+
+    calls = []
+    monkeypatch.setattr(US, "_contact", lambda fo, io, window, grid, run, dz, tag="": calls.append(
+        ("contact", US._contact_desc(fo, io, window, grid, dz, tag)["name"], run)))
+    monkeypatch.setattr(US, "_stability", lambda P, run: calls.append(("stability", run)))
+    for name in ("landing_studies", "bound_studies", "fig3_studies"):
+        monkeypatch.setattr(M, name, lambda run, name=name: calls.append((name, run)))
+    monkeypatch.setattr(quadruped_studies, "unknowns_walks", lambda run: calls.append(("walks", run)))
+    US.prefetch()
+    # the section reads the contact studies first and these last: the helper starts with these
+    assert calls[:5] == [("landing_studies", True), ("bound_studies", True), ("fig3_studies", True),
+                         ("stability", True), ("walks", True)]
+    plan = [US._contact_desc(*p[1:])["name"] for p in US._contact_plan()]
+    assert [c[1] for c in calls[5:]] == plan[::-1] and all(c[2] for c in calls[5:])
