@@ -239,8 +239,14 @@ def _more(run):
     bound = float(critical_sigma(PD.alpha - 1.0, PS.dt, PD.m_d, PD.b_d, PS.k_e))
     vb, edges = M.bounds_gl_claim(SB, bound)
     vl, counts = M.landing_claim(walks)
-    lo_e = min(e[0] for e in edges.values() if e[0] is not None)
-    bw_lo = min(w for (_, w, law), e in edges.items() if law == "eq7" and e[0] == lo_e)
+    firsts = [e[0] for e in edges.values() if e[0] is not None]
+    if firsts:
+        lo_e = min(firsts)
+        bw_lo = min(w for (_, w, law), e in edges.items() if law == "eq7" and e[0] == lo_e)
+        edge_text = f"first unstable at sigma = {fmt(lo_e)} at the least ({fmt(bw_lo)} rad/s, eq. 7's gain; under "
+    else:  # no setting went unstable on the grid: say so rather than fail on an empty minimum
+        edge_text = (f"stable at every setting up to the grid's top sigma = {fmt(max(float(r['sigma']) for r in SB))} "
+                     "(eq. 7's gain; under ")
     v3 = M.fig3_tracking_claim(F3)
     gains = {c: [r["value"] for r in v3.rows if r["setting"]["fig3_comparison"] == c] for c in ("orders", "io_aic")}
     verdicts = {
@@ -249,8 +255,8 @@ def _more(run):
                          f"{fmt(max(gains['orders']))} %, FO-AIC against IO-AIC {fmt(min(gains['io_aic']))} to "
                          f"{fmt(max(gains['io_aic']))} %; margins in percentage points to the 'slight' band"),
         M.K_BOUNDS_GL: (vb, "the FO operator realised by GL or Oustaloup's filter, on the full plant at constant k_e: "
-                        f"first unstable at sigma = {fmt(lo_e)} at the least ({fmt(bw_lo)} rad/s, eq. 7's gain; under "
-                        f"eq. 11 the simulated rate is sigma beta(1-beta), so its edge is eq. 7's / {fmt(EQ11_FACTOR)}), "
+                        + edge_text
+                        + f"eq. 11 the simulated rate is sigma beta(1-beta), so its edge is eq. 7's / {fmt(EQ11_FACTOR)}), "
                         f"against the eq. 10 filter's exact bound {fmt(bound)}; margin: 10 % - |bound / edge - 1|"),
         M.K_LANDING: (vl, f"peaks within {100 * LANDING_SAME_PEAK_REL:g} % of each other in {counts['same_peak']} of "
                       f"{counts['n']} settings, an oscillation lasting into the walk in {counts['persists']} of {counts['n']}"
