@@ -74,8 +74,8 @@ def system_bode(g, omega, approximations=(), band=DEFAULT_BAND, order=DEFAULT_OR
     omega : array_like
         Frequencies, rad/s (> 0).
     approximations : sequence of {"oustaloup", "refined_oustaloup"}
-        Approximations to compare (skipped with a note when the system has delays or is
-        improper, or has no fractional order).
+        Approximations to compare; a delay is approximated by Pade(5), and an approximation that
+        cannot be built (an improper system, no fractional order) is left out with a note.
     band, order
         Filter band (rad/s) and N.
     """
