@@ -85,3 +85,15 @@ def test_system_time_response_as_dict_keys():
     assert d["dt"] == pytest.approx(0.01, rel=1e-12)
     assert d["method_choice"].startswith("auto: exact")
     assert d["kind"] == "step"
+
+
+# mittag_leffler._asymptotic: a log-modulus of exactly 709 is finite (exp overflows only beyond 709.78)
+@pytest.mark.parametrize("z, alpha, closed", [(709.0, 1.0, math.exp(709.0)), (709.0 ** 2, 2.0, math.cosh(709.0))])
+def test_mittag_leffler_at_log_modulus_709_is_finite(z, alpha, closed):
+    # E_1(z) = exp(z), E_2(z) = cosh(sqrt(z)); both are below the float maximum 1.8e308 at 709
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no overflow warning either
+        v = complex(np.asarray(fa.mittag_leffler(z, alpha)).reshape(-1)[0])
+    assert math.isfinite(v.real)
+    assert v.real == pytest.approx(closed, rel=1e-12)
+    assert v.imag == pytest.approx(0.0, abs=1e-12 * closed)
