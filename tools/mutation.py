@@ -57,8 +57,8 @@ PACKAGES = {
     "quadruped metrics": ["foanalysis/paper/quadruped/metrics.py"],
 }
 
-# mutmut's exit codes (mutmut.stats.status_by_exit_code), folded into the four columns we report.
-_STATUS = {1: "killed", 3: "killed", 0: "survived", 5: "no tests", 33: "no tests",
+# mutmut's exit codes (mutmut.stats.status_by_exit_code), folded into the columns we report.
+_STATUS = {1: "killed", 3: "killed", 0: "survived", 5: "no tests", 33: "no tests", 4: "not run",
            36: "timeout", 24: "timeout", -24: "timeout", 152: "timeout", 255: "timeout"}
 
 
@@ -162,31 +162,88 @@ def mutant_diff(work, name):
     return "\n".join(line for line in out.splitlines() if line[:1] in "+-" and line[:3] not in ("+++", "---"))
 
 
+def recheck(work, names, jobs=2):
+    """Run each of ``names`` in a fresh process (no fork): ``{name: exit code}``, also kept in the
+    scratch folder's ``recheck.json``.
+
+    mutmut runs each mutant in a child forked from a process that has run the suite; where a test
+    starts a thread pool (the study store's, Dask's), the child can deadlock on a lock some thread
+    of the parent held at the fork, and the mutant "times out" whatever it does.  Here a mutant runs
+    as mutmut would run it (``MUTANT_UNDER_TEST``, the tests that call its function, fastest first,
+    ``-x``), but in a new interpreter; the time limit is mutmut's (``timeout_multiplier`` times the
+    tests' recorded time) plus 30 s for the interpreter's start.  Exit 152 stands for a timeout.
+    """
+    import os
+    from concurrent.futures import ThreadPoolExecutor
+
+    mutants = work / "mutants"
+    stats = json.loads((mutants / "mutmut-stats.json").read_text())
+    config = tomllib.loads((work / "pyproject.toml").read_text())["tool"]["mutmut"]
+    store = work / "recheck.json"
+    done = json.loads(store.read_text()) if store.exists() else {}
+
+    def one(name):
+        tests = stats["tests_by_mangled_function_name"].get(name.partition("__mutmut_")[0], [])
+        if not tests:
+            return name, 33
+        tests = sorted(tests, key=lambda t: stats["duration_by_test"].get(t, 0.0))
+        limit = config.get("timeout_multiplier", 15.0) * sum(stats["duration_by_test"].get(t, 1.0) for t in tests) + 30
+        env = {**os.environ, "MUTANT_UNDER_TEST": name, "PYTHONPATH": str(mutants)}
+        cmd = [sys.executable, "-m", "pytest", "-q", *config.get("pytest_add_cli_args", []), *tests]
+        try:
+            code = subprocess.run(cmd, cwd=mutants, env=env, capture_output=True, timeout=limit).returncode
+            if code == 4:  # a test id pytest cannot take on the command line (a parameter with '::'): its files
+                files = sorted({t.split("::")[0] for t in tests})
+                code = subprocess.run(cmd[:-len(tests)] + files, cwd=mutants, env=env, capture_output=True,
+                                      timeout=limit).returncode
+        except subprocess.TimeoutExpired:
+            code = 152
+        return name, code
+
+    todo = [n for n in names if done.get(n) in (None, 4)]
+    with ThreadPoolExecutor(max_workers=jobs) as pool:
+        for name, code in pool.map(one, todo):
+            done[name] = code
+            store.write_text(json.dumps(done, indent=1, sort_keys=True))
+            print(f"  {name}: {_STATUS.get(code, 'survived')} (exit {code}, fresh process)", flush=True)
+    return {n: done[n] for n in names}
+
+
 def table(chosen, codes, equivalent, command, seconds, commit):
-    rows = ["| package | sampled | killed | survived | no tests | equivalent | kill rate |",
-            "| --- | ---: | ---: | ---: | ---: | ---: | ---: |"]
-    tot = dict(sampled=0, killed=0, survived=0, none=0, eq=0)
+    """The markdown table of :func:`main`: per package, the sampled mutants by outcome and the kill rate.
+
+    A timeout is its own column and leaves the kill rate's denominator: mutmut counts it as killed
+    (an endless loop is a detected bug), but under mutmut's forked children a test that starts a
+    thread pool can deadlock whatever the mutant (the study store's tests do), so a timeout does not
+    say that a test caught the mutant.  Mutants that have not run (a run stopped early) are counted
+    as such and leave it too.
+    """
+    rows = ["| package | sampled | killed | survived | no tests | equivalent | timed out | not run | kill rate |",
+            "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
+    keys = ("sampled", "killed", "survived", "none", "eq", "timeout", "not_run")
+    tot = dict.fromkeys(keys, 0)
+
+    def rate(c):
+        denom = c["killed"] + c["survived"] + c["none"]
+        return f"{100 * c['killed'] / denom:.0f} %" if denom else "n/a"
+
     for p, names in chosen.items():
-        c = dict(sampled=len(names), killed=0, survived=0, none=0, eq=0)
+        c = dict.fromkeys(keys, 0)
+        c["sampled"] = len(names)
         for n in names:
             if n in equivalent:
                 c["eq"] += 1
                 continue
-            status = _STATUS.get(codes[n], "survived")
-            if status in ("killed", "timeout"):
-                c["killed"] += 1
-            elif status == "no tests":
-                c["none"] += 1
-            else:
-                c["survived"] += 1
+            status = "not run" if codes[n] is None else _STATUS.get(codes[n], "survived")
+            key = {"killed": "killed", "timeout": "timeout", "no tests": "none", "not run": "not_run"}.get(status,
+                                                                                                       "survived")
+            c[key] += 1
         for k in tot:
             tot[k] += c[k]
-        denom = c["sampled"] - c["eq"]
-        rate = f"{100 * c['killed'] / denom:.0f} %" if denom else "n/a"
-        rows.append(f"| {p} | {c['sampled']} | {c['killed']} | {c['survived']} | {c['none']} | {c['eq']} | {rate} |")
-    denom = tot["sampled"] - tot["eq"]
-    rows.append(f"| **all** | {tot['sampled']} | {tot['killed']} | {tot['survived']} | {tot['none']} | "
-                f"{tot['eq']} | {100 * tot['killed'] / max(denom, 1):.0f} % |")
+        rows.append(f"| {p} | {c['sampled']} | {c['killed']} | {c['survived']} | {c['none']} | {c['eq']} | "
+                    f"{c['timeout']} | {c['not_run']} | {rate(c)} |")
+    rows.append(f"| **all** | {tot['sampled']} | {tot['killed']} | {tot['survived']} | {tot['none']} | {tot['eq']} | "
+                f"{tot['timeout']} | {tot['not_run']} | {rate(tot)} |")
     head = [
         "# Mutation testing of the core packages",
         "",
@@ -197,9 +254,10 @@ def table(chosen, codes, equivalent, command, seconds, commit):
         f"Commit {commit}, mutmut {MUTMUT_VERSION}, {datetime.now(timezone.utc):%Y-%m-%d}, "
         f"{seconds / 60:.1f} min on this machine.",
         "Each package's mutants are a fixed-seed sample of all mutmut generates for its files; a",
-        "mutant runs the tests that call its function and is *killed* when one fails (timeouts",
-        "count as killed). Kill rate = killed / (sampled - equivalent). Equivalent mutants are",
-        "listed in `tools/mutation_equivalent.toml` with the reason no test can tell them apart.",
+        "mutant runs the tests that call its function and is *killed* when one fails.",
+        "Kill rate = killed / (killed + survived + no tests): equivalent mutants (listed in",
+        "`tools/mutation_equivalent.toml` with the reason no test can tell them apart), timeouts and",
+        "mutants not run leave it (see `table` in `tools/mutation.py` for why a timeout is not a kill here).",
         "",
     ]
     return head + rows
@@ -217,50 +275,80 @@ def main(argv=None):
                     help="test folders to run (default: [tool.mutmut] pytest_add_cli_args_test_selection)")
     ap.add_argument("--worktree", action="store_true",
                     help="mutate the working tree as it is (default: the committed HEAD)")
+    ap.add_argument("--recheck", action="store_true",
+                    help="run the mutants that timed out or did not run again, each in a fresh process (no fork)")
+    ap.add_argument("--report-only", action="store_true",
+                    help="write the table from --workdir's results as they are (a run stopped early) without running")
     args = ap.parse_args(argv)
+    if args.report_only and not args.workdir:
+        ap.error("--report-only needs --workdir, the scratch folder of an earlier run")
     if args.per_package < 1:
         ap.error(f"--per-package must be an integer >= 1, got {args.per_package}")
     _check_mutmut()
     t0 = time.perf_counter()
     work = args.workdir or Path(tempfile.mkdtemp(prefix="foanalysis-mutation-"))
     work.mkdir(parents=True, exist_ok=True)
+    stamp = work / ".mutation-commit"  # the commit the scratch copy was taken from
     if not (work / "pyproject.toml").exists():  # a reused scratch folder keeps its mutants and coverage
+        commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True,
+                                text=True).stdout.strip()
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=ROOT,
+                               capture_output=True, text=True).stdout.strip()
         copy_tree(work, args.worktree)
+        stamp.write_text(commit + (" plus the working tree's edits" if args.worktree and dirty else ""))
     if args.tests:
         _select_tests(work / "pyproject.toml", args.tests)
     run = ["mutmut", "run", "--max-children", str(args.max_children)]
-    print(f"generating mutants and recording test coverage in {work} ...", flush=True)
-    gen = subprocess.run(run + ["__no_such_mutant__"], cwd=work, capture_output=True, text=True)
+    if not args.report_only:
+        print(f"generating mutants and recording test coverage in {work} ...", flush=True)
+        gen = subprocess.run(run + ["__no_such_mutant__"], cwd=work, capture_output=True, text=True)
     if not (work / "mutants" / "mutmut-stats.json").exists():
-        sys.exit(f"mutmut could not record which tests call which function in {work}:\n{gen.stdout[-3000:]}")
+        sys.exit(f"mutmut could not record which tests call which function in {work}:\n"
+                 + ("(no earlier run there)" if args.report_only else gen.stdout[-3000:]))
     names = all_mutants(work)
     if not names:
         sys.exit(f"mutmut generated no mutants in {work}; run `mutmut run` there to see why")
     chosen = sample(names, args.per_package, args.seed)
     flat = [n for v in chosen.values() for n in v]
-    print(f"{len(names)} mutants generated; running {len(flat)} sampled ...", flush=True)
-    done = subprocess.run(run + flat, cwd=work, capture_output=True, text=True)
-    if done.returncode != 0:
-        sys.exit(f"mutmut run failed (exit {done.returncode}) in {work}:\n{done.stdout[-3000:]}{done.stderr[-3000:]}")
+    if not args.report_only:
+        print(f"{len(names)} mutants generated; running {len(flat)} sampled ...", flush=True)
+        done = subprocess.run(run + flat, cwd=work, capture_output=True, text=True)
+        if done.returncode != 0:
+            sys.exit(f"mutmut run failed (exit {done.returncode}) in {work}:\n{done.stdout[-3000:]}{done.stderr[-3000:]}")
     codes = results(work, flat)
     equivalent = load_equivalent()
+    rechecked = {}
+    if args.recheck or (work / "recheck.json").exists():
+        again = [n for n in flat if n not in equivalent and (codes[n] is None or _STATUS.get(codes[n]) == "timeout")]
+        if args.recheck:
+            print(f"rechecking {len(again)} mutants that timed out or did not run, each in a fresh process ...", flush=True)
+            rechecked = recheck(work, again, args.max_children)
+        else:
+            kept = json.loads((work / "recheck.json").read_text())
+            rechecked = {n: kept[n] for n in again if n in kept}
+        codes.update(rechecked)
     seconds = time.perf_counter() - t0
-    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True,
-                            text=True).stdout.strip()
-    dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=ROOT,
-                           capture_output=True, text=True).stdout.strip()
+    commit = stamp.read_text().strip() if stamp.exists() else "(unknown: a scratch folder of an older script)"
     command = "python tools/mutation.py" + (f" --per-package {args.per_package}" if args.per_package != 40 else "") \
         + (f" --seed {args.seed}" if args.seed != 29 else "") + (" --tests " + " ".join(args.tests) if args.tests else "")
-    lines = table(chosen, codes, equivalent, command, seconds,
-                  commit + (" plus the working tree's edits" if args.worktree and dirty else ""))
-    survivors = [n for n in flat if n not in equivalent and _STATUS.get(codes[n], "survived") in ("survived", "no tests")]
+    lines = table(chosen, codes, equivalent, command, seconds, commit)
+    if rechecked:
+        at = next(i for i, x in enumerate(lines) if x.startswith("Commit ")) + 1
+        lines.insert(at, f"{len(rechecked)} mutants that timed out under mutmut's forked children or had not run were "
+                     "run again each in a fresh process (`--recheck`, see `recheck`); their results are those.")
+    if args.report_only:
+        at = next(i for i, x in enumerate(lines) if x.startswith("Commit ")) + 1
+        lines.insert(at, "(Written by `--report-only` from a run's scratch folder; the minutes "
+                     "are those of writing it, not of the run.)")
+    survivors = [n for n in flat if n not in equivalent and codes[n] is not None
+                 and _STATUS.get(codes[n], "survived") in ("survived", "no tests")]
     lines += ["", "## Equivalent mutants", ""]
     lines += [f"- `{n}`: {equivalent[n]}" for n in flat if n in equivalent] or ["(none in this sample)"]
     lines += ["", "## Surviving mutants (tests to write)", ""]
     lines += [f"- `{n}` ({_STATUS.get(codes[n], 'survived')})" for n in survivors] or ["(none)"]
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text("\n".join(lines) + "\n")
-    print("\n".join(lines[lines.index("| package | sampled | killed | survived | no tests | equivalent | kill rate |"):]))
+    print("\n".join(lines[next(i for i, x in enumerate(lines) if x.startswith("| package")):]))
     if args.survivors:
         for n in survivors:
             print(f"\n### {n}\n{mutant_diff(work, n)}")
