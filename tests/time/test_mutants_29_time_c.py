@@ -97,3 +97,29 @@ def test_mittag_leffler_at_log_modulus_709_is_finite(z, alpha, closed):
     assert math.isfinite(v.real)
     assert v.real == pytest.approx(closed, rel=1e-12)
     assert v.imag == pytest.approx(0.0, abs=1e-12 * closed)
+
+
+# sections.pole_groups: a complex zero left with only real poles goes to the plain complex cascade
+def test_cascade_with_a_zero_left_over_equals_expanded_form():
+    from foanalysis.time import sections as S
+
+    # lambda = s^0.5: (lambda + 1.2)(lambda^2 + 4 lambda + 4.25) / ((lambda^2 + 2 lambda + 2)(lambda + 3)):
+    # the real zero goes to the pair, the complex zero pair finds only the real pole -3 for one of them
+    num = fa.parse_fo_poly("s^1.5 + 5.2 s + 9.05 s^0.5 + 5.1")
+    den = fa.parse_fo_poly("s^1.5 + 5 s + 8 s^0.5 + 6")
+    real = S.realise(num, den)
+    assert real.sectioned and len(real.poles) == 3
+    groups = S.pole_groups(real.zeros, real.poles)
+    assert sum(len(z) for _, z in groups) == 3 and sum(len(p) for p, _ in groups) == 3
+    expanded = S.realise(num, den, max_degree=0)
+    assert not expanded.sectioned
+    dt, f = 0.005, np.ones(401)
+    for method in ("fast", "recursive"):
+        y = S.solve_realisation(real, f, dt, "gl", method)
+        ref = S.solve_realisation(expanded, f, dt, "gl", "recursive")
+        np.testing.assert_allclose(y, ref, rtol=0, atol=1e-11)
+    # the GL samples approach the exact step response (inverse Laplace) at this step
+    t = np.arange(401) * dt
+    ex = _quiet(fa.fotf("(s^1.5 + 5.2 s + 9.05 s^0.5 + 5.1)/(s^1.5 + 5 s + 8 s^0.5 + 6)").step_response, t,
+                method="exact")
+    assert np.max(np.abs(y[40:] - ex.y[40:])) < 0.03
