@@ -6,12 +6,15 @@ same values, and the damaged-store messages from the documented one-line form
 """
 import json
 import math
+import os
 from dataclasses import replace
 
 import numpy as np
 import pytest
 
 from foanalysis.studies import get_analysis, register_analysis, run_study, summarize
+from foanalysis.studies import store
+from foanalysis.studies.folder import StudyError
 from foanalysis.studies.analyses import ANALYSES, Output, Param
 from foanalysis.studies.summary import histogram
 
@@ -116,3 +119,58 @@ def test_histogram_of_a_folder_without_a_study_is_the_not_a_study_error(tmp_path
     from foanalysis.errors import ParameterError
     with pytest.raises(ParameterError, match="must be a folder written by 'foanalysis study run'"):
         histogram(str(tmp_path), "level")
+
+
+# ------------------------------------------------------------------ damaged stores (store.py)
+def _garble(path):
+    with open(path, "wb") as f:
+        f.write(b"\x00 not a zarr chunk \xff" * 3)
+
+
+def test_done_chunks_names_the_full_path_of_a_damaged_chunk_done(tmp_path, planted):
+    # mutant 20: the message names <store>/chunk_done, not a bare "chunk_done"
+    folder = _run(tmp_path)
+    _garble(os.path.join(store.store_path(folder), "chunk_done", "c", "0"))
+    with pytest.raises(StudyError) as err:
+        store.done_chunks(folder)
+    msg = str(err.value)
+    assert msg.startswith(os.path.join(store.store_path(folder), "chunk_done") + " is damaged ("), msg
+
+
+def test_read_coords_message_names_the_exception_type_and_text(tmp_path, planted):
+    # mutant 16: "<store>/x is damaged (<ExceptionType>: <text>)", not "(None)"
+    folder = _run(tmp_path)
+    _garble(os.path.join(store.store_path(folder), "x", "c", "0"))
+    import zarr
+    try:  # the oracle: what zarr itself raises reading the garbled coordinate
+        zarr.open_group(store.store_path(folder), mode="r")["x"][...]
+    except Exception as exc:  # noqa: BLE001
+        want = type(exc).__name__, " ".join(str(exc).split())[:40]
+    else:
+        pytest.fail("zarr read the garbled chunk")
+    with pytest.raises(StudyError) as err:
+        store.read_coords(folder, ["x", "y"])
+    msg = str(err.value)
+    assert msg.startswith(os.path.join(store.store_path(folder), "x") + " is damaged (" + want[0] + ": "), msg
+    assert want[1] in msg and "(None)" not in msg
+
+
+def test_open_results_message_keeps_the_exceptions_words_single_spaced(tmp_path, planted):
+    # mutant 17: the words of the exception text are joined by single spaces, not "XX XX"
+    folder = _run(tmp_path)
+    with open(os.path.join(store.store_path(folder), "cost", "zarr.json"), "w") as f:
+        f.write("{")
+    import xarray as xr
+    try:  # the oracle: what xarray itself raises opening the damaged store
+        xr.open_zarr(store.store_path(folder), consolidated=False)
+    except Exception as exc:  # noqa: BLE001
+        words = str(exc).split()
+        want = type(exc).__name__ + ": " + " ".join(words[:3])
+    else:
+        pytest.fail("xarray opened the damaged store")
+    assert len(words) >= 3
+    with pytest.raises(StudyError) as err:
+        store.open_results(folder)
+    msg = str(err.value)
+    assert msg.startswith(store.store_path(folder) + " is damaged (" + want), msg
+    assert "XX" not in msg
