@@ -100,3 +100,69 @@ def test_moving_average_of_two_samples():
     want = s / c
     assert np.allclose(want, [1.0, 3.0, 3.5, 5.0, 5.5])
     assert np.allclose(moving_average(x, 2), want, rtol=0, atol=1e-14)
+
+
+# ---------------------------------------------------------------- study summary and histogram
+
+X = np.arange(1.0, 5.0)  # a 4 x 5 grid
+Y = np.arange(1.0, 6.0)
+
+
+def _cost(x, y):
+    return x ** 2 * y + 0.5 * y
+
+
+def _stable(x, y):
+    return ((x + y) % 3 != 0).astype(float)  # stable on some points only
+
+
+@pytest.fixture
+def planted_f(tmp_path):
+    from dataclasses import replace
+
+    from foanalysis.studies import get_analysis, register_analysis, run_study
+    from foanalysis.studies.analyses import ANALYSES, Output, Param
+
+    base = get_analysis("stability")
+
+    def compute(options, cols):
+        x, y = np.asarray(cols["x"], float), np.asarray(cols["y"], float)
+        return {"cost": _cost(x, y), "stable": _stable(x, y)}
+
+    an = replace(base, name="planted29f", params={"x": Param("x", 1.0, 0.0), "y": Param("y", 1.0, 0.0)},
+                 options={}, outputs={"cost": Output("cost", "max"), "stable": Output("stable", "", flag=True)},
+                 compute=compute, cost=lambda options: (1e-6, 1e-3, 64), chunk_points=5,
+                 default_outputs=(), specialise=None, check_values=None, takes_outputs=False)
+    register_analysis(an)
+    desc = {"analysis": "planted29f", "chunk_points": 5,
+            "grid": {"x": [float(v) for v in X], "y": [float(v) for v in Y]}}
+    folder = str(tmp_path / "s")
+    run_study(desc, folder, scheduler="serial", progress=False)
+    yield folder
+    ANALYSES.pop("planted29f")
+
+
+def test_summary_metrics_stable_are_numpys_statistics_over_the_stable_points(planted_f):
+    from foanalysis.studies import summarize
+
+    xg, yg = np.meshgrid(X, Y, indexing="ij")
+    c, s = _cost(xg, yg).ravel(), _stable(xg, yg).ravel()
+    assert 0 < s.sum() < s.size
+    cs = c[s == 1.0]
+    got = summarize(planted_f)["metrics_stable"]["cost"]
+    assert got["count"] == cs.size and got["nan"] == 0 and got["inf"] == 0
+    assert got["min"] == cs.min() and got["max"] == cs.max()
+    assert got["mean"] == pytest.approx(cs.mean(), rel=1e-14)
+    assert got["p05"] == pytest.approx(np.percentile(cs, 5), rel=1e-14)
+    assert got["p95"] == pytest.approx(np.percentile(cs, 95), rel=1e-14)
+
+
+def test_histogram_edges_are_numpys(planted_f):
+    from foanalysis.studies import histogram
+
+    xg, yg = np.meshgrid(X, Y, indexing="ij")
+    c = _cost(xg, yg).ravel()
+    h = histogram(planted_f, "cost", bins=6)
+    counts, edges = np.histogram(c, bins=6)
+    assert np.array_equal(np.asarray(h.counts), counts)
+    assert np.allclose(np.asarray(h.edges, float), edges, rtol=1e-14, atol=0)
