@@ -75,11 +75,12 @@ def _group_stats(an, values, sel, outputs):
         v = values[o][sel]
         q = "p95" if spec.worse == "max" else "p05"
         bad_inf = np.isposinf(v).any() if spec.worse == "max" else np.isneginf(v).any()
+        inf = math.inf if spec.worse == "max" else -math.inf  # the worst side's infinity (-inf where lower is worse)
         v = v[np.isfinite(v)]
         if v.size == 0:
-            out[o] = {"worst": math.inf if bad_inf else None, "mean": None, q: None}
+            out[o] = {"worst": inf if bad_inf else None, "mean": None, q: None}
             continue
-        worst = math.inf if bad_inf else float(v.max() if spec.worse == "max" else v.min())
+        worst = inf if bad_inf else float(v.max() if spec.worse == "max" else v.min())
         out[o] = {"worst": worst, "mean": float(v.mean()), q: float(np.percentile(v, 95 if q == "p95" else 5))}
     return out
 

@@ -88,8 +88,8 @@ def test_per_parameter_worst_is_inf_when_an_infinite_value_is_on_the_worse_side(
         want_c = math.inf if np.isposinf(c[i]).any() else cf.max()
         assert row["cost"]["worst"] == want_c
         if np.isneginf(m[i]).any():
-            # an infinite worst case is reported as infinite (its sign is not asserted here)
-            assert math.isinf(row["margin"]["worst"])
+            # lower is worse: the worst of a sample holding -inf is -inf (it was +inf before 2026-12-24)
+            assert row["margin"]["worst"] == -math.inf
         else:
             assert row["margin"]["worst"] == mf.min()
         # the other statistics are over the finite values: never inf
@@ -98,7 +98,7 @@ def test_per_parameter_worst_is_inf_when_an_infinite_value_is_on_the_worse_side(
         assert row["margin"]["mean"] == pytest.approx(mf.mean(), rel=1e-15)
         assert row["margin"]["p05"] == pytest.approx(np.percentile(mf, 5), rel=1e-15)
     assert s["per_parameter"]["x"][1]["cost"]["worst"] == math.inf
-    assert math.isinf(s["per_parameter"]["x"][2]["margin"]["worst"])
+    assert s["per_parameter"]["x"][2]["margin"]["worst"] == -math.inf
 
 
 def test_histogram_equals_numpys_and_empty_counts_are_ints(tmp_path, planted):
