@@ -251,8 +251,8 @@ def table(chosen, codes, equivalent, command, seconds, commit):
         "",
         f"    {command}",
         "",
-        f"Commit {commit}, mutmut {MUTMUT_VERSION}, {datetime.now(timezone.utc):%Y-%m-%d}, "
-        f"{seconds / 60:.1f} min on this machine.",
+        f"Commit {commit}, mutmut {MUTMUT_VERSION}, {datetime.now(timezone.utc):%Y-%m-%d}"
+        + (f", {seconds / 60:.1f} min on this machine." if seconds is not None else "."),
         "Each package's mutants are a fixed-seed sample of all mutmut generates for its files; a",
         "mutant runs the tests that call its function and is *killed* when one fails.",
         "Kill rate = killed / (killed + survived + no tests): equivalent mutants (listed in",
@@ -327,10 +327,11 @@ def main(argv=None):
             kept = json.loads((work / "recheck.json").read_text())
             rechecked = {n: kept[n] for n in again if n in kept}
         codes.update(rechecked)
-    seconds = time.perf_counter() - t0
+    seconds = None if args.report_only else time.perf_counter() - t0
     commit = stamp.read_text().strip() if stamp.exists() else "(unknown: a scratch folder of an older script)"
     command = "python tools/mutation.py" + (f" --per-package {args.per_package}" if args.per_package != 40 else "") \
-        + (f" --seed {args.seed}" if args.seed != 29 else "") + (" --tests " + " ".join(args.tests) if args.tests else "")
+        + (f" --seed {args.seed}" if args.seed != 29 else "") + (" --tests " + " ".join(args.tests) if args.tests else "") \
+        + (" --recheck" if rechecked else "")
     lines = table(chosen, codes, equivalent, command, seconds, commit)
     if rechecked:
         at = next(i for i, x in enumerate(lines) if x.startswith("Commit ")) + 1
@@ -338,8 +339,7 @@ def main(argv=None):
                      "run again each in a fresh process (`--recheck`, see `recheck`); their results are those.")
     if args.report_only:
         at = next(i for i, x in enumerate(lines) if x.startswith("Commit ")) + 1
-        lines.insert(at, "(Written by `--report-only` from a run's scratch folder; the minutes "
-                     "are those of writing it, not of the run.)")
+        lines.insert(at, "(Written by `--report-only` from the scratch folder of that run.)")
     survivors = [n for n in flat if n not in equivalent and codes[n] is not None
                  and _STATUS.get(codes[n], "survived") in ("survived", "no tests")]
     lines += ["", "## Equivalent mutants", ""]
