@@ -163,7 +163,7 @@ def _aic_compute(options, c):
     from .simulation.api import run_group
     from .simulation.loop import simulate_batch
     from .simulation.metrics import window_stats
-    from .simulation.sweep import _unstable
+    from .simulation.sweep import run_is_unstable
 
     rows = AIC_ROWS if options["io_twin"] == "yes" else AIC_ROWS[:1]
     n = c["sigma"].size
@@ -178,7 +178,7 @@ def _aic_compute(options, c):
     res = simulate_batch(groups, environment=options["environment"], force=options["force"], t_end=options["t_end"],
                          per_run={"inner_kp": np.tile(w * w, len(rows)), "inner_kv": np.tile(2.0 * w, len(rows))})
     track = window_stats(res.t, res.force, res.f_d, (FIG3_TRACKING_S[0], options["t_end"]))["rms_N"]
-    unst = _unstable(res.metrics, res)
+    unst = run_is_unstable(res.metrics, res)
     out = {output_name(k, m): np.full(n, np.nan) for k in AIC_ROWS for m in AIC_METRICS}
     for j, name in enumerate(rows):
         sl = slice(j * n, (j + 1) * n)

@@ -137,14 +137,14 @@ def _start_helper():
     import subprocess
     import sys
 
-    from .workers import _die_with_parent, _package_root
+    from .workers import die_with_parent, package_root
 
     env = dict(os.environ)
-    env["PYTHONPATH"] = os.pathsep.join(p for p in (_package_root(), env.get("PYTHONPATH")) if p)
+    env["PYTHONPATH"] = os.pathsep.join(p for p in (package_root(), env.get("PYTHONPATH")) if p)
     try:
         return subprocess.Popen([sys.executable, "-c", "from foanalysis.report.unknowns_section import prefetch; "
-                                 "prefetch()"], env=env, cwd=_package_root(), stdin=subprocess.DEVNULL,
-                                stdout=subprocess.DEVNULL, preexec_fn=_die_with_parent)
+                                 "prefetch()"], env=env, cwd=package_root(), stdin=subprocess.DEVNULL,
+                                stdout=subprocess.DEVNULL, preexec_fn=die_with_parent)
     except OSError:  # no helper: this process computes every study itself
         return None
 

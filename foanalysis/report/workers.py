@@ -20,7 +20,7 @@ __all__ = ["build_sections_in_workers"]
 _RESULT_DIR = ".sections"
 
 
-def _die_with_parent():
+def die_with_parent():
     """preexec_fn of the children: SIGKILL when the parent dies (kept across exec)."""
     try:
         import ctypes
@@ -31,7 +31,8 @@ def _die_with_parent():
         pass
 
 
-def _package_root():
+def package_root():
+    """The folder that holds the ``foanalysis`` package (the children's working folder and PYTHONPATH)."""
     return os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 
@@ -55,7 +56,7 @@ def build_sections_in_workers(names, folder, quick, jobs):
     results = os.path.join(folder, _RESULT_DIR)
     os.makedirs(results, exist_ok=True)
     env = dict(os.environ)
-    env["PYTHONPATH"] = os.pathsep.join(p for p in (_package_root(), env.get("PYTHONPATH")) if p)
+    env["PYTHONPATH"] = os.pathsep.join(p for p in (package_root(), env.get("PYTHONPATH")) if p)
     # slowest first (the studies over the unknowns when not cached, simulation, quadruped), so the workers
     # finish together
     slowest = ("unknowns_section", "simulation_section", "quadruped_section")
@@ -68,8 +69,8 @@ def build_sections_in_workers(names, folder, quick, jobs):
                 cmd = [sys.executable, "-m", "foanalysis.report.workers", name, folder, "1" if quick else "0",
                        os.path.join(results, f"{name}.pickle")]
                 # cwd = the package's root: `python -m` looks in the cwd first, so the child runs this code
-                running[name] = subprocess.Popen(cmd, env=env, stdin=subprocess.DEVNULL, cwd=_package_root(),
-                                                 preexec_fn=_die_with_parent)
+                running[name] = subprocess.Popen(cmd, env=env, stdin=subprocess.DEVNULL, cwd=package_root(),
+                                                 preexec_fn=die_with_parent)
             for name, proc in list(running.items()):
                 code = proc.poll()
                 if code is None:

@@ -604,7 +604,7 @@ def contour_kernel(real, n, dt, scheme):
     """
     from scipy.fft import irfft
 
-    from .weights import _factor_roots
+    from .weights import generating_factor_roots
 
     m, log_rho = _contour_radius(real, n)
     rho = np.exp(log_rho)
@@ -613,7 +613,7 @@ def contour_kernel(real, n, dt, scheme):
     # 1 - zeta = (1 - rho) + 2 rho sin^2(theta/2) + i rho sin(theta): log |.| + i arg, principal
     re, im = -np.expm1(log_rho) + 2.0 * rho * s * s, 2.0 * rho * s * c
     log_w = 0.5 * np.log(re * re + im * im) + 1j * np.arctan2(im, re)
-    lead, roots = _factor_roots(1 if scheme == "gl" else int(scheme[-1]))
+    lead, roots = generating_factor_roots(1 if scheme == "gl" else int(scheme[-1]))
     if roots:
         zeta = rho * ((1.0 - 2.0 * s * s) - 2j * s * c)
         for r in roots:  # 1 - zeta/r, |zeta/r| < 0.6: no cancellation

@@ -40,7 +40,7 @@ def gl_weights(alpha, n):
     return np.concatenate(([1.0], np.cumprod(1.0 - (alpha + 1.0) / i)))
 
 
-def _factor_roots(p):
+def generating_factor_roots(p):
     """``(c, roots)`` with ``delta_p(z) = c (1 - z) prod_r (1 - z/r)``."""
     if p == 1:
         return 1.0, ()
@@ -71,7 +71,7 @@ def lubich_weights(alpha, n, order=2):
     """
     order = check_int("order", order, lo=1, hi=3)
     n = check_int("n", n, lo=1)
-    c, roots = _factor_roots(order)
+    c, roots = generating_factor_roots(order)
     w = gl_weights(alpha, n) * c**alpha
     i = np.arange(n)
     if order == 2:

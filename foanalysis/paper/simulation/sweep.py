@@ -62,7 +62,7 @@ class SweepResult:
     plot = delegate_plot("simulation.plot_sweep")
 
 
-def _unstable(metrics, result, count_contact_loss=True):
+def run_is_unstable(metrics, result, count_contact_loss=True):
     f = result.force
     ss = result.t >= result.t[-1] - min(2.0, 0.5 * result.t[-1])
     amp = np.max(np.abs(f[:, ss] - f[:, ss].mean(axis=1, keepdims=True)), axis=1)
@@ -157,7 +157,7 @@ def sweep_stability(param="sigma", values=None, controller="fo-aic", realisation
             opts.setdefault("unilateral", False)
         res = simulate_batch([group], params=params, scenario=sc, environment=environment, t_end=t_end,
                              ideal_tracking=ideal, **opts)
-        unst = _unstable(res.metrics, res, count_contact_loss=opts.get("unilateral", True))
+        unst = run_is_unstable(res.metrics, res, count_contact_loss=opts.get("unilateral", True))
         first, last = _bracket(values, unst)
         out[m] = {"stable": ~unst, "growth_rate": res.metrics["growth_rate"], "diverged": res.metrics["diverged"],
                   "contact_lost": res.metrics["contact_lost"], "oscillating": res.metrics["oscillating"],
