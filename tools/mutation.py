@@ -277,6 +277,9 @@ def main(argv=None):
                     help="mutate the working tree as it is (default: the committed HEAD)")
     ap.add_argument("--recheck", action="store_true",
                     help="run the mutants that timed out or did not run again, each in a fresh process (no fork)")
+    ap.add_argument("--fresh", action="store_true",
+                    help="run every sampled mutant in a fresh process (--recheck's way) instead of mutmut's forked "
+                         "children, which deadlock in tests that start thread pools")
     ap.add_argument("--report-only", action="store_true",
                     help="write the table from --workdir's results as they are (a run stopped early) without running")
     args = ap.parse_args(argv)
@@ -310,7 +313,7 @@ def main(argv=None):
         sys.exit(f"mutmut generated no mutants in {work}; run `mutmut run` there to see why")
     chosen = sample(names, args.per_package, args.seed)
     flat = [n for v in chosen.values() for n in v]
-    if not args.report_only:
+    if not args.report_only and not args.fresh:
         print(f"{len(names)} mutants generated; running {len(flat)} sampled ...", flush=True)
         done = subprocess.run(run + flat, cwd=work, capture_output=True, text=True)
         if done.returncode != 0:
@@ -318,9 +321,11 @@ def main(argv=None):
     codes = results(work, flat)
     equivalent = load_equivalent()
     rechecked = {}
-    if args.recheck or (work / "recheck.json").exists():
+    if args.fresh:
+        print(f"{len(names)} mutants generated; running {len(flat)} sampled, each in a fresh process ...", flush=True)
+    if args.recheck or args.fresh or (work / "recheck.json").exists():
         again = [n for n in flat if n not in equivalent and (codes[n] is None or _STATUS.get(codes[n]) == "timeout")]
-        if args.recheck:
+        if args.recheck or args.fresh:
             print(f"rechecking {len(again)} mutants that timed out or did not run, each in a fresh process ...", flush=True)
             rechecked = recheck(work, again, args.max_children)
         else:
@@ -331,9 +336,12 @@ def main(argv=None):
     commit = stamp.read_text().strip() if stamp.exists() else "(unknown: a scratch folder of an older script)"
     command = "python tools/mutation.py" + (f" --per-package {args.per_package}" if args.per_package != 40 else "") \
         + (f" --seed {args.seed}" if args.seed != 29 else "") + (" --tests " + " ".join(args.tests) if args.tests else "") \
-        + (" --recheck" if rechecked else "")
+        + (" --fresh" if args.fresh else " --recheck" if rechecked else "")
     lines = table(chosen, codes, equivalent, command, seconds, commit)
-    if rechecked:
+    if rechecked and args.fresh:
+        at = next(i for i, x in enumerate(lines) if x.startswith("Commit ")) + 1
+        lines.insert(at, "Every mutant ran in a fresh process (`--fresh`, see `recheck`), not in mutmut's forked children.")
+    elif rechecked:
         at = next(i for i, x in enumerate(lines) if x.startswith("Commit ")) + 1
         lines.insert(at, f"{len(rechecked)} mutants that timed out under mutmut's forked children or had not run were "
                      "run again each in a fresh process (`--recheck`, see `recheck`); their results are those.")
