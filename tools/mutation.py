@@ -6,8 +6,8 @@ runs the tests that exercise the mutated function, and writes the kill rate per 
 ``docs/mutation.md``.  It is run on demand by a developer, never in CI (it takes minutes)::
 
     pip install -e ".[test,mutation]"
-    python tools/mutation.py                      # the committed table: 40 mutants per package
-    python tools/mutation.py --per-package 10     # a quick look
+    python tools/mutation.py --per-package 30 --fresh   # the committed table (docs/mutation.md says)
+    python tools/mutation.py --per-package 10           # a quick look, in mutmut's forked children
     python tools/mutation.py --survivors          # also print the diff of every survivor
 
 How it works
@@ -21,12 +21,16 @@ How it works
 3. A fixed-seed sample of ``--per-package`` mutants is drawn from each package of
    :data:`PACKAGES`, and ``mutmut run NAMES...`` runs exactly those: each mutant runs only the
    tests that call its function, in a forked process, stopping at the first failure.
+   With ``--fresh`` each runs in a new interpreter instead (:func:`recheck`): a child forked from
+   a process that has run the suite deadlocks in tests that start thread pools (the study store's,
+   Dask's), and a deadlock would count as a timeout.  ``--recheck`` does that only for the mutants
+   that timed out or did not run.
 4. Mutants listed in ``tools/mutation_equivalent.toml`` (with the reason each one cannot be
    told apart from the original by any test) leave the denominator; the table lists them.
 
-The kill rate is ``killed / (sampled - equivalent)``; a mutant that no test reaches ("no tests")
-or that survives counts against it.  Timeouts count as killed (mutmut's convention: an infinite
-loop is a detected bug).
+The kill rate is ``killed / (killed + survived + no tests)``; a mutant that no test reaches ("no
+tests") or that survives counts against it.  Timeouts and mutants not run are reported in columns
+of their own and leave the rate (see :func:`table`).
 """
 from __future__ import annotations
 
