@@ -112,6 +112,16 @@ def test_histogram_equals_numpys_and_empty_counts_are_ints(tmp_path, planted):
     h = histogram(folder, "void", bins=4)
     assert h.nan == 40 and h.counts.dtype.kind == "i"
     assert json.dumps(h.counts.tolist()) == "[0, 0, 0, 0]"
+    # histogram mutant 39: the empty histogram still has bins + 1 edges, numpy's own for no data
+    np.testing.assert_array_equal(h.edges, np.histogram(np.array([]), bins=4)[1])
+
+
+def test_per_parameter_row_of_an_output_without_a_finite_value_keeps_its_keys(tmp_path, planted):
+    # _group_stats mutant 55 ("worst" renamed in the no-finite-value branch): every row still has the
+    # documented keys worst, mean, p95 (all None: no value, and no +inf on the worse side)
+    s = summarize(_run(tmp_path))
+    for row in s["per_parameter"]["x"]:
+        assert row["void"] == {"worst": None, "mean": None, "p95": None}
 
 
 def test_histogram_of_a_folder_without_a_study_is_the_not_a_study_error(tmp_path):
